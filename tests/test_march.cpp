@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 namespace {
@@ -170,4 +171,167 @@ TEST_CASE_TEMPLATE("shadow march is exact for a homogeneous medium and sums opti
     // A linear density ramp σt = y is integrated exactly by the midpoint rule too.
     F ramp = brume::shadow_transmittance(V(F(0)), V(F(0), F(1), F(0)), F(2), 5, [](const V& p) { return p.y; });
     CHECK(ramp == doctest::Approx(std::exp(-2.0)).epsilon(sizeof(F) == 4 ? 1e-6 : 1e-14));
+}
+
+// ---- Long marches: the compensated sums ----------------------------------------------------
+
+TEST_CASE_TEMPLATE("1e5 and 1e6 equal steps stay at the float error of a short march", F, float, double) {
+    // Light from the side: the source is the same at every step, so the in-step integration is
+    // exact at every step count and only the summation's rounding remains. A plain running sum
+    // of 1e6 equal optical depths rounds the same way each time: before the compensated sums,
+    // float was off by 0.1–0.5 % at 1e5 steps and 0.9–4.6 % (T) and 0.3–0.5 % (L) at 1e6.
+    // Measured now: T 3.0e-8 … 5.1e-7, L 3.6e-8 … 2.0e-7 relative (float), at every step count.
+    for (long double sigma_t : {0.5L, 1.5L, 3.0L}) {
+        homogeneous_box<F> box{F(0.2L * sigma_t), F(0.8L * sigma_t), F(0.4), {F(1), F(0), F(0)}};
+        long double p = (1 - 0.16L) / (4 * 3.14159265358979323846L * std::pow(1 + 0.16L, 1.5L));
+        long double s_a = static_cast<long double>(box.sigma_a), s_s = static_cast<long double>(box.sigma_s);
+        long double st = s_a + s_s;
+        long double reference = s_s * p * std::exp(-st) * -std::expm1(-st * 2) / st;
+        long double t_reference = std::exp(-st * 2);
+        double tolerance = sizeof(F) == 4 ? 2e-6 : 1e-13;
+        for (int n : {100000, 1000000}) {
+            auto r = box.render(n, F(0.5), F(0), 1);
+            INFO("sigma_t " << static_cast<double>(sigma_t) << " steps " << n);
+            CHECK(std::abs(r.radiance.x - reference) / reference < tolerance);
+            CHECK(std::abs(r.transmittance - t_reference) / t_reference < tolerance);
+        }
+    }
+}
+
+TEST_CASE_TEMPLATE("1e6 shadow steps stay at the float error of a short shadow ray", F, float, double) {
+    using V = glm::vec<3, F>;
+    // σt·ds = 3e-6 added 1e6 times: a plain float sum ends 4.5 % high in τ.
+    F t = brume::shadow_transmittance(V(F(0)), V(F(0), F(1), F(0)), F(1.5), 1000000, [](const V&) { return F(2); });
+    CHECK(t == doctest::Approx(std::exp(-3.0)).epsilon(sizeof(F) == 4 ? 2e-6 : 1e-13));
+}
+
+TEST_CASE_TEMPLATE("a skipped zero term and an added zero term give the same bits", F, float, double) {
+    // The compensated sum is unchanged by adding 0, so a march that skips empty samples is the
+    // same computation as one that adds them.
+    F sum = F(0), err = F(0);
+    for (int k = 0; k < 1000; ++k) brume::detail::compensated_add(sum, err, F(0.1));
+    const F s0 = sum, e0 = err;
+    brume::detail::compensated_add(sum, err, F(0));
+    CHECK(sum == s0);
+    CHECK(err == e0);
+    CHECK(err != F(0));  // the pair really carries a low part
+    // The pair holds 1000·fl(0.1) to far better than one rounding of the sum.
+    CHECK(std::abs(static_cast<double>(sum) + static_cast<double>(err) - 1000.0 * static_cast<double>(F(0.1))) < 1e-12);
+}
+
+// ---- Huge and infinite coefficients ----------------------------------------------------------
+
+namespace {
+
+template <class F>
+brume::march_result<F> uniform_march(int steps, F sigma_a, F sigma_s, F in_scattered, F emitted) {
+    using V = glm::vec<3, F>;
+    return brume::march(
+        brume::ray<F>{V(F(0)), V(F(0), F(0), F(1))}, F(0), F(2), brume::march_settings<F>{steps, F(0.5), F(0)},
+        [=](const V&) { return brume::medium_sample<F>{sigma_a, sigma_s, V(emitted)}; },
+        [=](const V&) { return V(in_scattered); });
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("huge coefficients give the finite answer: an opaque layer shows its source", F, float, double) {
+    const F big = std::numeric_limits<F>::max();
+    // σs = 1e30 with S = 1e9: the layer is opaque and shows S. Forming σs·S first overflowed to
+    // inf (float), and with a second step T = 0 turned it into inf·0 = NaN.
+    for (int n : {1, 2, 16}) {
+        auto r = uniform_march<F>(n, F(0), F(1e30), F(1e9), F(0));
+        INFO("steps " << n);
+        CHECK(r.radiance.x == doctest::Approx(1e9));
+        CHECK(r.transmittance == F(0));
+        auto q = uniform_march<F>(n, F(0), big / F(4), F(10), F(0));
+        CHECK(q.radiance.x == doctest::Approx(10));
+    }
+    // σa + σs overflows: the sum was inf, the in-step factor 0 and the light lost. The albedo
+    // weights never form the sum: (σs·S + σa·Le)/σt with σa = σs is (S + Le)/2.
+    auto r = uniform_march<F>(4, big, big, F(2), F(4));
+    CHECK(r.radiance.x == doctest::Approx(3));
+    CHECK(r.transmittance == F(0));
+    // Albedo weights of unequal coefficients.
+    auto w = uniform_march<F>(1, big / F(4), big / F(2), F(3), F(6));  // ωs = 2/3, ωa = 1/3
+    CHECK(w.radiance.x == doctest::Approx(4));
+}
+
+TEST_CASE_TEMPLATE("infinite coefficients make a sample opaque with a defined source", F, float, double) {
+    const F inf = std::numeric_limits<F>::infinity();
+    // σs = +inf: T drops to 0 at the first sample, which adds ωs·S + ωa·Le = S.
+    auto s = uniform_march<F>(8, F(1), inf, F(2), F(5));
+    CHECK(s.radiance.x == F(2));
+    CHECK(s.transmittance == F(0));
+    auto a = uniform_march<F>(8, inf, F(1), F(2), F(5));  // σa = +inf: the emission Le
+    CHECK(a.radiance.x == F(5));
+    CHECK(a.transmittance == F(0));
+    auto both = uniform_march<F>(8, inf, inf, F(2), F(5));  // both: weights ½
+    CHECK(both.radiance.x == F(3.5));
+    CHECK(both.transmittance == F(0));
+    // An infinite coefficient per unit density in a box that is partly empty: 0·inf is never formed.
+    using V = glm::vec<3, F>;
+    auto box = brume::march_density_box(
+        brume::ray<F>{V(F(0), F(0), F(-3)), V(F(0), F(0), F(1))}, V(F(-1)), V(F(1)),
+        brume::march_settings<F>{16, F(0.5), F(0)}, brume::density_medium<F>{F(0), inf, F(0), 4},
+        brume::directional_light<F>{V(F(1), F(0), F(0)), V(F(1))},
+        [](const V& p) { return p.z > F(0) ? F(1) : F(0); });
+    CHECK(std::isfinite(box.radiance.x));
+    CHECK(box.radiance.x == F(0));  // the lit face is in its own infinitely dense shadow
+    CHECK(box.transmittance == F(0));
+    F shadow = brume::shadow_transmittance(V(F(0)), V(F(1), F(0), F(0)), F(1), 4, [=](const V&) { return inf; });
+    CHECK(shadow == F(0));
+}
+
+// ---- Settings outside their domains ------------------------------------------------------------
+
+TEST_CASE_TEMPLATE("step counts below 1 march one step, never an unshadowed or empty result", F, float, double) {
+    homogeneous_box<F> box{F(0.3), F(1.2), F(0.4), {F(1), F(0), F(0)}};
+    auto one = box.render(1, F(0.5), F(0));
+    for (int n : {0, -1, -1000000}) {
+        INFO("steps " << n);
+        auto r = box.render(n, F(0.5), F(0));
+        CHECK(r.radiance.x == one.radiance.x);
+        CHECK(r.transmittance == one.transmittance);
+    }
+    auto shadowed = box.render(32, F(0.5), F(0), 1);
+    for (int m : {0, -3}) {
+        INFO("shadow steps " << m);
+        auto r = box.render(32, F(0.5), F(0), m);
+        // shadow_steps = 0 used to skip the shadow march: the side light arrived unattenuated.
+        CHECK(r.radiance.x == shadowed.radiance.x);
+    }
+    using V = glm::vec<3, F>;
+    auto sigma = [](const V&) { return F(2); };
+    F one_sample = brume::shadow_transmittance(V(F(0)), V(F(1), F(0), F(0)), F(1), 1, sigma);
+    CHECK(brume::shadow_transmittance(V(F(0)), V(F(1), F(0), F(0)), F(1), 0, sigma) == one_sample);
+    CHECK(brume::shadow_transmittance(V(F(0)), V(F(1), F(0), F(0)), F(1), -7, sigma) == one_sample);
+    // A negative or NaN distance is no distance.
+    CHECK(brume::shadow_transmittance(V(F(0)), V(F(1), F(0), F(0)), F(-1), 4, sigma) == F(1));
+    CHECK(brume::shadow_transmittance(V(F(0)), V(F(1), F(0), F(0)), std::numeric_limits<F>::quiet_NaN(), 4,
+                                      sigma) == F(1));
+}
+
+TEST_CASE_TEMPLATE("offsets and exit thresholds outside [0, 1] are clamped, NaN has a fixed meaning", F, float,
+                   double) {
+    homogeneous_box<F> box{F(0.3), F(1.2), F(0.4), {F(0), F(0), F(-1)}};
+    const F nan = std::numeric_limits<F>::quiet_NaN();
+    auto same = [](const brume::march_result<F>& a, const brume::march_result<F>& b) {
+        return a.radiance.x == b.radiance.x && a.transmittance == b.transmittance;
+    };
+    CHECK(same(box.render(16, nan, F(0)), box.render(16, F(0.5), F(0))));
+    CHECK(same(box.render(16, F(-0.25), F(0)), box.render(16, F(0), F(0))));
+    CHECK(same(box.render(16, F(3), F(0)), box.render(16, F(1), F(0))));
+    CHECK(!same(box.render(16, F(1), F(0)), box.render(16, F(0), F(0))));  // the clamp is not a constant
+    CHECK(same(box.render(16, F(0.5), nan), box.render(16, F(0.5), F(0))));
+    CHECK(same(box.render(16, F(0.5), F(-1)), box.render(16, F(0.5), F(0))));
+    CHECK(same(box.render(16, F(0.5), F(7)), box.render(16, F(0.5), F(1))));
+    // A threshold of 1 stops after the first step that attenuates: T < 1 there.
+    CHECK(box.render(16, F(0.5), F(1)).transmittance > box.render(16, F(0.5), F(0)).transmittance);
+    for (F o : {nan, F(-1), F(2)})
+        for (F e : {nan, F(-1), F(2)}) {
+            auto r = box.render(16, o, e);
+            CHECK(std::isfinite(r.radiance.x));
+            CHECK(r.transmittance >= F(0));
+            CHECK(r.transmittance <= F(1));
+        }
 }

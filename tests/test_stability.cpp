@@ -269,14 +269,13 @@ TEST_CASE_TEMPLATE("planck and the blackbody kernels stay finite and accurate fr
     CHECK(worst_lum <= 4.0L);
 }
 
-// ---- 1e5 march steps ----------------------------------------------------------------------------
+// ---- 1e5 and 1e6 march steps --------------------------------------------------------------------
 
 namespace {
 
 /// Inputs of the long march, all exactly representable in float, so that the float and double
 /// runs see the same values and share one long-double reference.
 struct long_march_inputs {
-    static constexpr int steps = 100000;
     static constexpr int shadow_steps = 4;
     template <class G>
     static glm::vec<3, G> view_direction() {
@@ -289,7 +288,7 @@ struct long_march_inputs {
     static constexpr double hg_g = 0.75, sigma_a = 0.375, sigma_s = 1.125;  // albedo 0.75
 
     template <class G>
-    static brume::march_result<G> run() {
+    static brume::march_result<G> run(int steps) {
         using V = glm::vec<3, G>;
         const brume::ray<G> view{V(G(-0.3125), G(0.1875), G(-3)), view_direction<G>()};
         const brume::march_settings<G> settings{steps, G(0.5), G(0)};
@@ -300,39 +299,42 @@ struct long_march_inputs {
     }
 };
 
-const brume::march_result<ld>& long_march_reference() {
-    static const brume::march_result<ld> ref = long_march_inputs::run<ld>();
-    return ref;
+const brume::march_result<ld>& long_march_reference(int steps) {
+    static const brume::march_result<ld> ref5 = long_march_inputs::run<ld>(100000);
+    static const brume::march_result<ld> ref6 = long_march_inputs::run<ld>(1000000);
+    return steps == 100000 ? ref5 : ref6;
 }
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("1e5 march steps with 4 shadow steps each stay finite and accurate", F, float,
-                   double) {
-    const auto res = long_march_inputs::run<F>();
-    const auto& ref = long_march_reference();
-    INFO("radiance = ", res.radiance.x, ", ", res.radiance.y, ", ", res.radiance.z,
-         "; transmittance = ", res.transmittance);
-    CHECK(finite_non_negative(res.radiance));
-    CHECK(finite_non_negative(res.transmittance));
-    CHECK(res.transmittance <= F(1));
-    // The ray really crosses the box: optical depth of a few units.
-    CHECK(ref.transmittance > 0.005L);
-    CHECK(ref.transmittance < 0.5L);
-    // Energy: with shadow ≤ 1 and albedo ω = σs/σt, Σ T_i·(1 − e^(−σt_i·dt)) telescopes to
-    // 1 − T, so L ≤ E·p·ω·(1 − T) per channel.
-    using in = long_march_inputs;
-    const F p = brume::hg_phase(glm::dot(in::to_light<F>(), in::view_direction<F>()), F(in::hg_g));
-    const F albedo = F(in::sigma_s / (in::sigma_a + in::sigma_s));
-    const F bound = p * albedo * (F(1) - res.transmittance);  // irradiance 1 in the red channel
-    CHECK(res.radiance.x <= bound * (F(1) + F(1e-3)));
-    // Error: summing 1e5 steps; for τ a random walk of roundings (test_transmittance.cpp:
-    // 4.9e-6 on τ ≈ 9 in float), for L a sum of 1e5 positive terms.
-    // Measured: radiance 3.0e-6 (float), 1.4e-14 (double) relative to the largest component;
-    // transmittance 7.7e-6 (float), 5.2e-15 (double); the energy bound is met with L at 0.12
-    // of it (the shadow rays attenuate the light).
-    const ld tol_l = std::is_same_v<F, float> ? 1e-5L : 4e-14L;
-    const ld tol_t = std::is_same_v<F, float> ? 2e-5L : 2e-14L;
-    CHECK(rel_error(res.radiance, ref.radiance) <= tol_l);
-    CHECK(rel_error(res.transmittance, ref.transmittance) <= tol_t);
+TEST_CASE_TEMPLATE("1e5 and 1e6 march steps with 4 shadow steps each stay finite and accurate", F,
+                   float, double) {
+    for (int steps : {100000, 1000000}) {
+        const auto res = long_march_inputs::run<F>(steps);
+        const auto& ref = long_march_reference(steps);
+        INFO("steps = ", steps, "; radiance = ", res.radiance.x, ", ", res.radiance.y, ", ",
+             res.radiance.z, "; transmittance = ", res.transmittance);
+        CHECK(finite_non_negative(res.radiance));
+        CHECK(finite_non_negative(res.transmittance));
+        CHECK(res.transmittance <= F(1));
+        // The ray really crosses the box: optical depth of a few units.
+        CHECK(ref.transmittance > 0.005L);
+        CHECK(ref.transmittance < 0.5L);
+        // Energy: with shadow ≤ 1 and albedo ω = σs/σt, Σ T_i·(1 − e^(−σt_i·dt)) telescopes to
+        // 1 − T, so L ≤ E·p·ω·(1 − T) per channel.
+        using in = long_march_inputs;
+        const F p =
+            brume::hg_phase(glm::dot(in::to_light<F>(), in::view_direction<F>()), F(in::hg_g));
+        const F albedo = F(in::sigma_s / (in::sigma_a + in::sigma_s));
+        const F bound = p * albedo * (F(1) - res.transmittance);  // irradiance 1 in the red channel
+        CHECK(res.radiance.x <= bound * (F(1) + F(1e-3)));
+        // Error: τ and L are compensated sums (march.hpp), so the step count adds nothing
+        // measurable. Measured at 1e5 and at 1e6 steps alike: radiance 5.2e-8 (float), 5.8e-16
+        // (double) relative to the largest component; transmittance 1.6e-7 (float), 4.3e-16
+        // (double). With plain running sums it was 3.0e-6 and 7.7e-6 (float) at 1e5 steps.
+        const ld tol_l = std::is_same_v<F, float> ? 1.5e-7L : 2e-15L;
+        const ld tol_t = std::is_same_v<F, float> ? 5e-7L : 1.5e-15L;
+        CHECK(rel_error(res.radiance, ref.radiance) <= tol_l);
+        CHECK(rel_error(res.transmittance, ref.transmittance) <= tol_t);
+    }
 }

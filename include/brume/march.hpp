@@ -10,10 +10,13 @@
 // sampled once at t_i = t_min + (i + offset)·dt and held constant, and the step's integral is
 // taken exactly under that assumption (Hillaire 2015):
 //   L += T·(σs·S + σa·Le)·(1 − exp(−σt·dt))/σt,   τ += σt·dt,   T = exp(−τ).
-// The factor (1 − exp(−σt·dt))/σt = dt·one_minus_exp_over_x(σt·dt) is finite as σt → 0 and
-// bounded by 1/σt as σt·dt → ∞, so no step can add more light than the layer can emit: the
-// naive L += T·σs·S·dt overshoots when σt·dt is large. Transmittance is the exponential of the
-// summed optical depth τ, not a product of per-step exponentials.
+// It is evaluated as T·(1 − exp(−σt·dt))·(ωs·S + ωa·Le) with albedo weights ωs = σs/σt,
+// ωa = σa/σt: no step can add more light than the layer can emit (the naive L += T·σs·S·dt
+// overshoots when σt·dt is large), the factor is exact as σt → 0, σs·S is never formed and no
+// weight divides by σa + σs, so huge coefficients cannot overflow into inf or NaN (an
+// overflowing σa + σs only makes its step opaque, as it nearly is). Transmittance is the exponential of
+// the summed optical depth τ, not a product of per-step exponentials; τ and L are compensated
+// sums, so the result does not drift with the step count.
 #pragma once
 
 #include <tuple>
@@ -26,12 +29,16 @@
 
 namespace brume {
 
-/// How a march samples its interval.
+/// How a march samples its interval. Values outside the domains below are not errors inside
+/// a kernel (a shader cannot report one): each has the defined meaning stated, and the CLI and
+/// scene layers reject them before they get here.
 template <class F>
 struct march_settings {
-    int_t<F> steps;           ///< number of primary steps N ≥ 1
-    F offset;                 ///< sample position within a step, in [0, 1); 0.5 = midpoint, jitter otherwise
-    F exit_transmittance;     ///< stop once transmittance falls below this (0.01 typical; 0 never stops)
+    int_t<F> steps;           ///< number of primary steps N ≥ 1; N < 1 is marched as 1 step
+    F offset;                 ///< sample position within a step, in [0, 1]; 0.5 = midpoint, jitter
+                              ///< otherwise; outside [0, 1] clamped to it, NaN taken as 0.5
+    F exit_transmittance;     ///< stop once transmittance falls below this, in [0, 1] (0.01
+                              ///< typical; 0 never stops); above 1 taken as 1, below 0 or NaN as 0
 };
 
 /// Result of a march: premultiplied colour (radiance toward the eye) and the transmittance of
@@ -43,48 +50,136 @@ struct march_result {
     F transmittance;
 };
 
+namespace detail {
+
+/// Adds x to the running sum kept as an unevaluated pair sum + err with sum = fl(sum + err)
+/// (a double-word number): Knuth's TwoSum gives the exact rounding error of sum + x, which is
+/// added to err and folded back by Dekker's FastTwoSum. The pair then carries the total with
+/// O(ε²) relative error per term, so n terms lose about n·ε² + ε instead of n·ε/2 when they
+/// all round one way (a plain float sum of 1e6 equal steps is 2–7 % off; a Kahan-style err that
+/// only accumulates is still 1e-5 off, its own sum drifting). `sum` alone is the sum rounded to
+/// T. Adding x = 0 leaves the pair unchanged, so skipping a zero term gives the same bits as
+/// adding it. Needs |sum + x| ≥ the pending error (true for sums of non-negative terms). No
+/// product can contract into an FMA, and the code generator's folding is exact, so the traced
+/// and native sums are the same operations.
+template <class T>
+void compensated_add(T& sum, T& err, const T& x) {
+    T total = sum + x;
+    T x_part = total - sum;
+    T e = ((sum - (total - x_part)) + (x - x_part)) + err;
+    sum = total + e;
+    err = e - (sum - total);
+}
+
+/// A step's optical depth, capped at 2^16: e^(−65536) is 0 in float, double and long double,
+/// so the cap changes no transmittance, and it keeps the running sum finite (≤ 2^47 for any
+/// int step count) when a coefficient is infinite, where TwoSum would form ∞ − ∞.
+template <class F>
+F step_optical_depth(F sigma_t, F distance) {
+    return min(optical_depth(sigma_t, distance), F(65536));
+}
+
+/// coefficient × density, exactly 0 where the density is 0 (an infinite coefficient in empty
+/// space stays empty instead of forming 0·∞ = NaN).
+template <class F>
+F per_density(F density, F coefficient) {
+    return select(density == F(0), F(0), density * coefficient);
+}
+
+/// The source of a homogeneous step per unit extinction, (σs·S + σa·Le)/σt = ωs·S + ωa·Le,
+/// as albedo weights of the larger coefficient ω = 1/(1 + q) and the smaller q/(1 + q),
+/// q = min/max ∈ [0, 1]: never forms σs·S or σa + σs, so it is finite for any finite S, Le and
+/// coefficients up to +inf (σs = 1e30 no longer overflows). Equal coefficients (also both 0 or
+/// both +inf) give q = 1, weights ½.
+template <class F>
+vec3<F> source_per_extinction(F sigma_a, F sigma_s, const vec3<F>& in_scattered,
+                              const vec3<F>& emitted) {
+    bool_t<F> scattering_larger = sigma_s >= sigma_a;
+    F larger = select(scattering_larger, sigma_s, sigma_a);
+    F smaller = select(scattering_larger, sigma_a, sigma_s);
+    F q = select(smaller == larger, F(1), smaller / select(larger > F(0), larger, F(1)));
+    F w_larger = F(1) / (F(1) + q);
+    F w_smaller = q * w_larger;
+    F w_s = select(scattering_larger, w_larger, w_smaller);
+    F w_a = select(scattering_larger, w_smaller, w_larger);
+    return in_scattered * w_s + emitted * w_a;
+}
+
+/// Clamps the march settings into their domains (see march_settings).
+template <class F>
+F clamp_offset(F o) {
+    return select(o >= F(0), select(o <= F(1), o, F(1)), select(o < F(0), F(0), F(0.5)));
+}
+template <class F>
+F clamp_exit(F e) {
+    return select(e > F(0), min(e, F(1)), F(0));
+}
+
+}  // namespace detail
+
 /// Marches r from t_min to t_max (r.direction unit length, so t is distance).
 ///   medium(vec3<F> position) -> medium_sample<F>   coefficients and emitted radiance there
 ///   in_scattering(vec3<F> position) -> vec3<F>     S: radiance scattered toward the eye per unit σs
+/// Per step i, with x = σt·dt:  L += T·(1 − e^(−x))·(ωs·S + ωa·Le),  τ += x,  T = e^(−τ),
+/// the same in-step integral as T·(σs·S + σa·Le)·(1 − e^(−σt·dt))/σt, weighted by albedos so that
+/// no product σs·S can overflow. L and τ are compensated sums (detail::compensated_add).
+/// Domain and edges: σa, σs ≥ 0 including +inf, S and Le finite, t_min, t_max finite. An empty
+/// interval (t_max ≤ t_min) returns no light, T = 1. An infinite (or σa + σs overflowing)
+/// coefficient makes its sample opaque: it adds T·(ωs·S + ωa·Le) and leaves T = 0. steps < 1
+/// marches 1 step; offset and exit threshold as march_settings states.
 /// Early exit: after a step leaves the transmittance below settings.exit_transmittance the
 /// loop stops; what it skips is at most that transmittance times the largest remaining source
-/// radiance (σs·S + σa·Le)/σt. An empty interval (t_max ≤ t_min) returns no light, T = 1.
-/// Float error: 3.6e-6 relative for march_density_box against its long-double instantiation,
-/// dominated by exp of the rounded optical depth (docs/numerics.md); 1e5 steps stay finite.
+/// radiance (σs·S + σa·Le)/σt.
+/// Float error: 3.6e-6 relative for march_density_box against its long-double instantiation
+/// (8 … 256 steps), dominated by exp of the rounded optical depth (docs/numerics.md); the
+/// compensated sums keep it there at any step count: 5.2e-8 (L) and 1.6e-7 (T) at 1e5 and at
+/// 1e6 steps through a smooth field, where plain running sums gave 3.0e-6 and 7.7e-6 at 1e5
+/// steps and up to 4.6 % (T) at 1e6 equal steps (tests/test_stability.cpp, test_march.cpp).
 template <class F, class Medium, class InScattering>
 march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>& settings,
                       Medium&& medium, InScattering&& in_scattering) {
-    F dt = max(t_max - t_min, F(0)) / F(max(settings.steps, int_t<F>(1)));
-    auto state = std::make_tuple(vec3<F>(F(0)), F(0));  // radiance, optical depth τ
-    state = bounded_loop<F>(settings.steps, state, [&](int_t<F> i, auto& s) {
-        auto& [radiance, tau] = s;
-        F t = t_min + (F(i) + settings.offset) * dt;
+    int_t<F> steps = max(settings.steps, int_t<F>(1));
+    F span = t_max - t_min;
+    F dt = select(span > F(0), span, F(0)) / F(steps);
+    F offset = detail::clamp_offset(settings.offset);
+    F exit_transmittance = detail::clamp_exit(settings.exit_transmittance);
+    // radiance and its error, optical depth τ and its error, transmittance e^(−τ) before the step
+    auto state = std::make_tuple(vec3<F>(F(0)), vec3<F>(F(0)), F(0), F(0), F(1));
+    state = bounded_loop<F>(steps, state, [&](int_t<F> i, auto& s) {
+        auto& [radiance, radiance_err, tau, tau_err, transmittance] = s;
+        F t = t_min + (F(i) + offset) * dt;
         vec3<F> position = r.origin + r.direction * t;
         medium_sample<F> m = medium(position);
-        F sigma_t = extinction(m.sigma_a, m.sigma_s);
-        vec3<F> source = in_scattering(position) * m.sigma_s + m.emission * m.sigma_a;
-        F weight = transmittance_from_optical_depth(tau) * dt * one_minus_exp_over_x(sigma_t * dt);
-        radiance = radiance + source * weight;
-        tau = accumulate_optical_depth(tau, sigma_t, dt);
-        return transmittance_from_optical_depth(tau) >= settings.exit_transmittance;
+        F x = detail::step_optical_depth(extinction(m.sigma_a, m.sigma_s), dt);
+        vec3<F> source =
+            detail::source_per_extinction(m.sigma_a, m.sigma_s, in_scattering(position), m.emission);
+        detail::compensated_add(radiance, radiance_err, source * (transmittance * one_minus_exp(x)));
+        detail::compensated_add(tau, tau_err, x);
+        transmittance = transmittance_from_optical_depth(tau);
+        return transmittance >= exit_transmittance;
     });
-    return {std::get<0>(state), transmittance_from_optical_depth(std::get<1>(state))};
+    return {std::get<0>(state), std::get<4>(state)};
 }
 
 /// Transmittance from `position` toward a directional light over `distance` (typically to the
 /// volume's exit), by the midpoint rule with `steps` samples of sigma_t(vec3<F>) -> F:
-///   T = exp(−Σ_j σt(position + to_light·(j + ½)·ds)·ds),   ds = distance/steps.
-/// Exact for a homogeneous medium. Domain: to_light unit length, distance ≥ 0, steps ≥ 1.
-/// Float error: 8.2e-6 relative measured, from exp of the rounded summed depth (docs/numerics.md).
+///   T = exp(−Σ_j σt(position + to_light·(j + ½)·ds)·ds),   ds = distance/steps,
+/// the sum compensated as in march. Exact for a homogeneous medium.
+/// Domain: to_light unit length, distance ≥ 0 (negative or NaN counts as 0: T = 1), σt ≥ 0
+/// including +inf (T = 0), steps ≥ 1 (fewer count as 1: one midpoint sample, never an
+/// unshadowed 1).
+/// Float error: 3.9e-6 relative measured (1 … 64 steps), from exp of the rounded summed depth
+/// (docs/numerics.md); 3.0e-8 at 1e6 equal steps, where a plain sum gave 2.3 %.
 template <class F, class SigmaT>
 F shadow_transmittance(const vec3<F>& position, const vec3<F>& to_light, F distance,
                        int_t<F> steps, SigmaT&& sigma_t) {
-    F ds = max(distance, F(0)) / F(max(steps, int_t<F>(1)));
-    auto state = std::make_tuple(F(0));
-    state = bounded_loop<F>(steps, state, [&](int_t<F> j, auto& s) {
-        auto& [tau] = s;
+    int_t<F> n = max(steps, int_t<F>(1));
+    F ds = select(distance > F(0), distance, F(0)) / F(n);
+    auto state = std::make_tuple(F(0), F(0));  // τ and its error
+    state = bounded_loop<F>(n, state, [&](int_t<F> j, auto& s) {
+        auto& [tau, tau_err] = s;
         vec3<F> sample = position + to_light * ((F(j) + F(0.5)) * ds);
-        tau = accumulate_optical_depth(tau, sigma_t(sample), ds);
+        detail::compensated_add(tau, tau_err, detail::step_optical_depth(sigma_t(sample), ds));
         return bool_t<F>(true);
     });
     return transmittance_from_optical_depth(std::get<0>(state));
@@ -123,12 +218,13 @@ march_result<F> march_density_box(const ray<F>& view, const vec3<F>& box_min, co
     F sigma_t_per_density = extinction(medium.sigma_a, medium.sigma_s);
     auto sample_medium = [&](const vec3<F>& p) {
         F rho = density(p);
-        return medium_sample<F>{rho * medium.sigma_a, rho * medium.sigma_s, vec3<F>(F(0))};
+        return medium_sample<F>{detail::per_density(rho, medium.sigma_a),
+                                detail::per_density(rho, medium.sigma_s), vec3<F>(F(0))};
     };
     auto sun = [&](const vec3<F>& p) {
         F to_exit = max(intersect_box(ray<F>{p, light.to_light}, box_min, box_max).t_exit, F(0));
         F shadow = shadow_transmittance(p, light.to_light, to_exit, medium.shadow_steps,
-                                        [&](const vec3<F>& q) { return density(q) * sigma_t_per_density; });
+                                        [&](const vec3<F>& q) { return detail::per_density(density(q), sigma_t_per_density); });
         return light.irradiance * (phase * shadow);
     };
     return march(view, t_min, t_max, settings, sample_medium, sun);

@@ -61,8 +61,9 @@ F one_minus_exp(F x) {
 }
 
 /// (1 − e^(−x))/x, the mean transmittance across a layer of optical depth x; 1 at x = 0.
-/// Domain: x ≥ 0 including +inf (gives 0). This is the in-step factor of the energy-conserving
-/// march: ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0.
+/// Domain: x ≥ 0 including +inf (gives 0). The in-step factor of an energy-conserving march:
+/// ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0 (brume::march
+/// forms it as one_minus_exp times albedo weights instead, so that σs·S cannot overflow).
 /// Float error: 1 ulp measured against −expm1(−x)/x in long double (docs/numerics.md).
 template <class F>
 F one_minus_exp_over_x(F x) {
