@@ -12,6 +12,7 @@
 #include <cstring>
 #include <map>
 #include <string>
+#include <tuple>
 
 namespace standin {
 
@@ -118,6 +119,15 @@ struct brume::scalar_traits<standin::Real> {
     static State loop(standin::Int count, State state, Body&& body) {
         for (int i = 0; i < count.v; ++i) {
             if (!body(standin::Int(i), state).v) break;
+        }
+        return state;
+    }
+    template <class State, class Then, class Else>
+    static State branch(standin::Bool cond, State state, Then&& then_body, Else&& else_body) {
+        if (cond.v) {
+            then_body(state);
+        } else {
+            else_body(state);
         }
         return state;
     }
@@ -232,4 +242,28 @@ TEST_CASE("noise and camera kernels trace and match native double bit for bit") 
         CHECK(same(rd.direction, rs.direction));
         CHECK(same(rd.origin, rs.origin));
     }
+}
+
+namespace brume::traceable_test {
+// A kernel with a real branch, in brume's style (unqualified math, F(...) literals).
+template <class F>
+F skip_where_zero(F density, F k) {
+    auto s = std::make_tuple(F(1), F(0));
+    s = if_stmt<F>(
+        density > F(0), s,
+        [&](std::tuple<F, F>& t) {
+            std::get<0>(t) = exp(-density * k);
+            std::get<1>(t) = sqrt(density);
+        },
+        [&](std::tuple<F, F>& t) { std::get<1>(t) = F(-1); });
+    return std::get<0>(s) + std::get<1>(s);
+}
+}  // namespace brume::traceable_test
+
+TEST_CASE("if_stmt traces with the stand-in and matches native double bit for bit") {
+    for (double d : {0.0, -0.0, 1e-300, 0.25, 3.0}) {
+        CHECK(same(brume::traceable_test::skip_where_zero(d, 2.0),
+                   brume::traceable_test::skip_where_zero(Real(d), Real(2.0))));
+    }
+    CHECK(brume::traceable_test::skip_where_zero(0.0, 2.0) == 0.0);
 }

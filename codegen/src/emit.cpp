@@ -257,6 +257,7 @@ private:
     std::set<std::string> taken_;
     std::vector<std::string> var_name_;  // per region: the counter name
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::string> loop_var_names_;
+    std::map<std::pair<std::uint32_t, std::uint32_t>, std::string> if_var_names_;  // (If, var)
     int temp_counter_ = 0, var_counter_ = 0;
 
     const Node& node(std::uint32_t n) const { return fn_.nodes[n]; }
@@ -282,6 +283,7 @@ private:
             case Op::LoopIndex:
             case Op::LoopVar:
             case Op::LoopResult:
+            case Op::IfResult:
                 return true;
             case Op::Result:
                 return statement_call(op(n, 0));
@@ -291,7 +293,7 @@ private:
     }
     bool inlinable(std::uint32_t n) const {
         return !is_atom(n) && !force_[n] && uses_[n] == 1 && !cross_[n] && node(n).op != Op::Loop &&
-               !statement_call(n) && node(n).op != Op::Call && node(n).op != Op::Extern;
+               node(n).op != Op::If && !statement_call(n) && node(n).op != Op::Call && node(n).op != Op::Extern;
     }
 
     void count_uses() {
@@ -309,6 +311,19 @@ private:
                     if (op(n, 1 + nv + k) != reg.vars[k]) use(op(n, 1 + nv + k), nd.index);
                 }
                 use(op(n, 1 + 2 * nv), nd.index);
+                continue;
+            }
+            if (nd.op == Op::If) {
+                const std::uint32_t nv = (nd.count - 1) / 3;
+                use(op(n, 0), nd.region);
+                for (std::uint32_t k = 0; k < nv; ++k) {
+                    if (!lv_.if_var[nd.index][k]) continue;
+                    const std::uint32_t init = op(n, 1 + k), then = op(n, 1 + nv + k),
+                                        els = op(n, 1 + 2 * nv + k);
+                    if (then == init || els == init) use(init, nd.region);
+                    if (then != init) use(then, nd.index);
+                    if (els != init) use(els, nd.aux);
+                }
                 continue;
             }
             if (nd.op == Op::Result) continue;  // structural: the call is emitted once
@@ -490,6 +505,8 @@ private:
                 return {loop_var_names_.at({nd.region, nd.index}), p_atom};
             case Op::LoopResult:
                 return {loop_var_names_.at({node(op(n, 0)).index, nd.index}), p_atom};
+            case Op::IfResult:
+                return {if_var_names_.at({op(n, 0), nd.index}), p_atom};
             case Op::Result: {
                 const std::uint32_t call = op(n, 0);
                 if (!statement_call(call)) return {call_text(call, {}), p_atom};
@@ -565,6 +582,10 @@ private:
                 emit_loop(out, n, indent);
                 continue;
             }
+            if (nd.op == Op::If) {
+                emit_if(out, n, indent);
+                continue;
+            }
             if (nd.op == Op::Call || nd.op == Op::Extern) {
                 if (!statement_call(n)) continue;
                 emit_call_statement(out, n, indent);
@@ -590,6 +611,42 @@ private:
         const std::string text = call_text(call, outs);
         out += pad + glsl_type(shapes[0]) + " " + names[0] + " = " + text + ";\n";
         call_output_names_[call] = names;
+    }
+
+    /// `T sN = <init>;` (or `T sN;` when both branches assign it) for each live state
+    /// variable, then `if (c) { <then>; sN = ...; } else { <else>; sN = ...; }`, the else part
+    /// left out when it is empty.
+    void emit_if(std::string& out, std::uint32_t n, int indent) {
+        const std::string pad = indent_str(indent), inner = indent_str(indent + 1);
+        const Node& nd = node(n);
+        const std::uint32_t nv = (nd.count - 1) / 3;
+        const std::vector<bool>& live = lv_.if_var[nd.index];
+        std::string then_assigns, else_assigns;
+        for (std::uint32_t k = 0; k < nv; ++k) {
+            if (!live[k]) continue;
+            const std::uint32_t init = op(n, 1 + k), then = op(n, 1 + nv + k),
+                                els = op(n, 1 + 2 * nv + k);
+            const std::string name = fresh("s", var_counter_);
+            if_var_names_[{n, k}] = name;
+            const std::string type = glsl_type(node(init).type);
+            if (then != init && els != init)
+                out += pad + type + " " + name + ";\n";
+            else
+                out += pad + type + " " + name + " = " + expr(init).text + ";\n";
+        }
+        const std::string cond = expr(op(n, 0)).text;
+        std::string then_text, else_text;
+        emit_region(then_text, nd.index, indent + 1);
+        for (std::uint32_t k = 0; k < nv; ++k)
+            if (live[k] && op(n, 1 + nv + k) != op(n, 1 + k))
+                then_text += inner + if_var_names_.at({n, k}) + " = " + expr(op(n, 1 + nv + k)).text + ";\n";
+        emit_region(else_text, nd.aux, indent + 1);
+        for (std::uint32_t k = 0; k < nv; ++k)
+            if (live[k] && op(n, 1 + 2 * nv + k) != op(n, 1 + k))
+                else_text += inner + if_var_names_.at({n, k}) + " = " + expr(op(n, 1 + 2 * nv + k)).text + ";\n";
+        out += pad + "if (" + cond + ") {\n" + then_text;
+        if (!else_text.empty()) out += pad + "} else {\n" + else_text;
+        out += pad + "}\n";
     }
 
     void emit_loop(std::string& out, std::uint32_t loop, int indent) {

@@ -104,6 +104,20 @@ void Interpreter::eval_region(const Function& fn, const Prepared& p, std::uint32
                 }
                 break;
             }
+            case Op::If: {
+                const std::uint32_t nv = (nd.count - 1) / 3;
+                const bool taken = v[ops[0]] != 0;
+                eval_region(fn, p, taken ? nd.index : nd.aux, v, args, calls);
+                const auto& live = p.lv.if_var[nd.index];
+                std::vector<std::uint32_t> r(nv, 0);
+                for (std::uint32_t k = 0; k < nv; ++k)
+                    if (live[k]) r[k] = v[ops[1 + (taken ? nv : 2 * nv) + k]];
+                calls[n] = std::move(r);
+                break;
+            }
+            case Op::IfResult:
+                v[n] = calls.at(ops[0]).at(nd.index);
+                break;
             case Op::Call: {
                 const Function& callee = *m_.functions[nd.index];
                 std::vector<std::uint32_t> a(ops, ops + nd.count);

@@ -155,10 +155,12 @@ int op_arity(Op op) {
         case Op::LoopVar:
             return 0;
         case Op::Loop:
+        case Op::If:
         case Op::Call:
         case Op::Extern:
             return -1;
         case Op::LoopResult:
+        case Op::IfResult:
         case Op::Result:
         case Op::Fetch:
         case Op::Neg:
@@ -518,11 +520,18 @@ std::uint32_t make_impl(Op op, Type type, const std::uint32_t* ops, std::size_t 
         const std::uint32_t r = fn.nodes[ops[k]].region;
         if (!is_ancestor_or_self(fn, r, f.region))
             throw Error("function 'brume_" + fn.name +
-                        "': a value computed inside a loop body is used outside it; carry it in "
-                        "the loop state instead");
+                        "': a value computed inside a loop body or a conditional branch is used "
+                        "outside it; carry it in the loop's or the if_stmt's state instead");
         if (fn.regions[r].depth > fn.regions[region].depth) region = r;
     }
     if (op == Op::LoopIndex || op == Op::LoopVar) region = f.region;
+    // Never above the innermost enclosing branch: skipped work stays skipped. Leaves
+    // (constants, parameters, uniforms, inputs) cost nothing and stay where they are.
+    const bool leaf = op == Op::Const || op == Op::Param || op == Op::Uniform || op == Op::Input;
+    if (!leaf) {
+        const std::uint32_t fl = fn.regions[f.region].floor;
+        if (fn.regions[fl].depth > fn.regions[region].depth) region = fl;
+    }
 
     Module& m = *f.module;
     if (m.options.fold) {
@@ -531,18 +540,26 @@ std::uint32_t make_impl(Op op, Type type, const std::uint32_t* ops, std::size_t 
     }
     const bool hashed = m.options.cse || op == Op::Const || op == Op::Param || op == Op::Uniform ||
                         op == Op::Input || op == Op::LoopIndex || op == Op::LoopVar ||
-                        op == Op::Result || op == Op::LoopResult;
+                        op == Op::Result || op == Op::LoopResult || op == Op::IfResult;
     const std::uint64_t hash = node_hash(op, type, ops, n, index, aux, region);
     if (hashed) {
+        // Only a node visible here is reused: one inside another branch (or a branch that
+        // is closed) is not, even if equal.
+        auto visible = [&](std::uint32_t id) {
+            return is_ancestor_or_self(fn, fn.nodes[id].region, f.region);
+        };
         auto range = fn.cse.equal_range(hash);
         for (auto it = range.first; it != range.second; ++it)
-            if (same_node(fn, it->second, op, type, ops, n, index, aux, region)) return it->second;
+            if (same_node(fn, it->second, op, type, ops, n, index, aux, region) &&
+                visible(it->second))
+                return it->second;
         if (m.options.cse && n == 2 && is_commutative(op)) {
             const std::uint32_t swapped[2] = {ops[1], ops[0]};
             const std::uint64_t h2 = node_hash(op, type, swapped, 2, index, aux, region);
             auto r2 = fn.cse.equal_range(h2);
             for (auto it = r2.first; it != r2.second; ++it)
-                if (same_node(fn, it->second, op, type, swapped, 2, index, aux, region))
+                if (same_node(fn, it->second, op, type, swapped, 2, index, aux, region) &&
+                    visible(it->second))
                     return it->second;
         }
     }
@@ -604,8 +621,10 @@ std::uint32_t open_loop() {
     Frame& f = current();
     Function& fn = *f.fn;
     Region r;
+    r.kind = RegionKind::Loop;
     r.parent = f.region;
     r.depth = fn.regions[f.region].depth + 1;
+    r.floor = fn.regions[f.region].floor;
     fn.regions.push_back(r);
     f.region = static_cast<std::uint32_t>(fn.regions.size() - 1);
     const std::uint32_t idx = make(Op::LoopIndex, Type::Int, {});
@@ -625,6 +644,95 @@ std::uint32_t loop_var(Type type) {
 void abandon_loop() {
     Frame& f = current();
     f.region = f.fn->regions[f.region].parent;
+}
+
+namespace {
+std::uint32_t open_branch_region(RegionKind kind, std::uint32_t parent, std::uint32_t sibling) {
+    Frame& f = current();
+    Function& fn = *f.fn;
+    Region r;
+    r.kind = kind;
+    r.parent = parent;
+    r.depth = fn.regions[parent].depth + 1;
+    r.sibling = sibling;
+    const auto id = static_cast<std::uint32_t>(fn.regions.size());
+    r.floor = id;
+    fn.regions.push_back(r);
+    f.region = id;
+    return id;
+}
+}  // namespace
+
+std::uint32_t open_then() { return open_branch_region(RegionKind::Then, current().region, none); }
+
+std::uint32_t open_else() {
+    Frame& f = current();
+    const Region& then = f.fn->regions[f.region];
+    if (then.kind != RegionKind::Then) throw Error("internal: open_else outside a then branch");
+    return open_branch_region(RegionKind::Else, then.parent, f.region);
+}
+
+void abandon_branch() {
+    Frame& f = current();
+    f.region = f.fn->regions[f.region].parent;
+}
+
+std::vector<std::uint32_t> close_if(std::uint32_t cond, const std::vector<std::uint32_t>& inits,
+                                    const std::vector<std::uint32_t>& thens,
+                                    const std::vector<std::uint32_t>& elses) {
+    Frame& f = current();
+    Function& fn = *f.fn;
+    const std::uint32_t else_region = f.region;
+    const Region& er = fn.regions[else_region];
+    if (er.kind != RegionKind::Else || er.branch != none)
+        throw Error("internal: close_if without an open else branch");
+    const std::uint32_t then_region = er.sibling;
+    if (inits.size() != thens.size() || inits.size() != elses.size())
+        throw Error("internal: if_stmt state size mismatch");
+    for (std::uint32_t v : thens)
+        if (!is_ancestor_or_self(fn, fn.nodes[v].region, then_region))
+            throw Error("function 'brume_" + fn.name +
+                        "': an if_stmt's then branch leaves its state holding a value from "
+                        "another branch or loop");
+    for (std::uint32_t v : elses)
+        if (!is_ancestor_or_self(fn, fn.nodes[v].region, else_region))
+            throw Error("function 'brume_" + fn.name +
+                        "': an if_stmt's else branch leaves its state holding a value from "
+                        "another branch or loop");
+    f.region = er.parent;
+    for (std::uint32_t v : inits)
+        if (!is_ancestor_or_self(fn, fn.nodes[v].region, f.region))
+            throw Error("internal: if_stmt initial value is not visible where it is built");
+    if (!is_ancestor_or_self(fn, fn.nodes[cond].region, f.region))
+        throw Error("internal: if_stmt condition is not visible where it is built");
+
+    // A variable both branches leave equal needs no branch: it is that value (an initial
+    // value or a node from outside, the only ones both branches can see).
+    const bool fold = f.module->options.fold;
+    std::vector<bool> same(inits.size());
+    bool all_same = true;
+    for (std::size_t k = 0; k < inits.size(); ++k) {
+        same[k] = thens[k] == elses[k];
+        all_same = all_same && same[k];
+    }
+    if (fold && all_same) return thens;
+
+    std::vector<std::uint32_t> ops;
+    ops.reserve(1 + 3 * inits.size());
+    ops.push_back(cond);
+    ops.insert(ops.end(), inits.begin(), inits.end());
+    ops.insert(ops.end(), thens.begin(), thens.end());
+    ops.insert(ops.end(), elses.begin(), elses.end());
+    const std::uint32_t node = push_node(fn, Op::If, Type::Bool, ops.data(), ops.size(),
+                                         then_region, else_region, f.region, 0, false);
+    fn.regions[then_region].branch = node;
+    fn.regions[else_region].branch = node;
+    std::vector<std::uint32_t> results(inits.size());
+    for (std::size_t k = 0; k < inits.size(); ++k)
+        results[k] = fold && same[k] ? thens[k]
+                                     : make(Op::IfResult, fn.nodes[inits[k]].type, {node},
+                                            static_cast<std::uint32_t>(k));
+    return results;
 }
 
 std::vector<std::uint32_t> close_loop(std::uint32_t count, const std::vector<std::uint32_t>& inits,

@@ -14,8 +14,13 @@ Liveness dead_code(const Function& fn) {
     Liveness lv;
     lv.node.assign(fn.nodes.size(), false);
     lv.loop_var.resize(fn.regions.size());
-    for (std::size_t r = 0; r < fn.regions.size(); ++r)
+    lv.if_var.resize(fn.regions.size());
+    for (std::size_t r = 0; r < fn.regions.size(); ++r) {
         lv.loop_var[r].assign(fn.regions[r].vars.size(), false);
+        const Region& reg = fn.regions[r];
+        if (reg.kind == RegionKind::Then && reg.branch != none)
+            lv.if_var[r].assign((fn.nodes[reg.branch].count - 1) / 3, false);
+    }
 
     std::vector<std::uint32_t> work(fn.results.begin(), fn.results.end());
     auto mark_var = [&](std::uint32_t region, std::uint32_t k) {
@@ -28,12 +33,24 @@ Liveness dead_code(const Function& fn) {
         work.push_back(fn.op(reg.loop, 1 + nvars + k));  // next value
         work.push_back(reg.vars[k]);
     };
+    auto mark_if_var = [&](std::uint32_t branch, std::uint32_t k) {
+        const Node& b = fn.nodes[branch];
+        auto&& live = lv.if_var[b.index][k];
+        if (live) return;
+        live = true;
+        const std::uint32_t nvars = (b.count - 1) / 3;
+        work.push_back(branch);
+        // The initial value is live only through a branch that leaves it unchanged.
+        work.push_back(fn.op(branch, 1 + nvars + k));      // then
+        work.push_back(fn.op(branch, 1 + 2 * nvars + k));  // else
+    };
     while (!work.empty()) {
         const std::uint32_t n = work.back();
         work.pop_back();
         const Node& nd = fn.nodes[n];
         if (nd.op == Op::LoopVar) mark_var(nd.region, nd.index);
         if (nd.op == Op::LoopResult) mark_var(fn.nodes[fn.op(n, 0)].index, nd.index);
+        if (nd.op == Op::IfResult) mark_if_var(fn.op(n, 0), nd.index);
         if (lv.node[n]) continue;
         lv.node[n] = true;
         switch (nd.op) {
@@ -45,6 +62,9 @@ Liveness dead_code(const Function& fn) {
                 work.push_back(reg.index_node);
                 break;
             }
+            case Op::If:
+                work.push_back(fn.op(n, 0));  // condition
+                break;
             case Op::LoopVar:
                 break;
             default:

@@ -8,9 +8,9 @@
 // Rules for kernels (they are what makes a kernel traceable):
 //   - call the math below unqualified from inside namespace brume (`exp(x)`, never `std::exp`);
 //   - spell literals `F(0.5)`; the symbolic type has no implicit conversion from double;
-//   - never branch with a C++ `if` on an F-valued condition: use `select(c, a, b)` for values
-//     and `bounded_loop<F>` for loops; comparisons yield `bool_t<F>`, which for the symbolic
-//     type has no conversion to `bool`.
+//   - never branch with a C++ `if` on an F-valued condition: use `select(c, a, b)` for values,
+//     `if_stmt<F>` for work that can be skipped and `bounded_loop<F>` for loops; comparisons
+//     yield `bool_t<F>`, which for the symbolic type has no conversion to `bool`.
 // Function names and semantics mirror GLSL ES 3.00 §8 (Built-in Functions), so that the
 // emitted shader computes what the native instantiation computes.
 #pragma once
@@ -72,6 +72,17 @@ struct scalar_traits<F> {
         return state;
     }
 
+    /// A real branch: runs `then_body(state)` when `cond` holds, else `else_body(state)`.
+    template <class State, class Then, class Else>
+    static State branch(bool_type cond, State state, Then&& then_body, Else&& else_body) {
+        if (cond) {
+            then_body(state);
+        } else {
+            else_body(state);
+        }
+        return state;
+    }
+
     template <std::size_t N>
     static F fetch(const constant_table<N>& table, int_type index) {
         return F(table.values[static_cast<std::size_t>(index)]);
@@ -98,6 +109,30 @@ template <class F> using vec4 = typename scalar_traits<F>::vec4;
 template <class F, class State, class Body>
 State bounded_loop(int_t<F> count, State state, Body&& body) {
     return scalar_traits<F>::loop(count, std::move(state), std::forward<Body>(body));
+}
+
+/// Structured conditional with explicit state, for work that can be skipped (a shadow march
+/// where the density is zero); `select` stays the tool for cheap value choices, since it
+/// evaluates both sides.
+///   state = if_stmt<F>(cond, state, [&](State& s) { ... });                       // no else
+///   state = if_stmt<F>(cond, state, [&](State& s) { ... }, [&](State& s) { ... }); // with else
+/// Each body takes `State&` and modifies it; the result is the state after the branch taken.
+/// State is what bounded_loop accepts: a traced value, a std::tuple of them, or a described
+/// struct (BRUME_STRUCT). Bodies must be free of other side effects: a tracing type calls both
+/// bodies once each (on copies of the state), a SIMD type may run both and blend by mask.
+/// Natively (bool) it is a plain C++ `if`; the code generator records a conditional region
+/// and emits `if (cond) { ... } else { ... }` assigning the changed state variables, which are
+/// declared before the `if`; work inside a branch is never hoisted out of it.
+template <class F, class State, class Then, class Else>
+State if_stmt(bool_t<F> cond, State state, Then&& then_body, Else&& else_body) {
+    return scalar_traits<F>::branch(std::move(cond), std::move(state), std::forward<Then>(then_body),
+                                    std::forward<Else>(else_body));
+}
+
+template <class F, class State, class Then>
+State if_stmt(bool_t<F> cond, State state, Then&& then_body) {
+    return scalar_traits<F>::branch(std::move(cond), std::move(state), std::forward<Then>(then_body),
+                                    [](State&) {});
 }
 
 /// Reads `table[index]` (index in [0, N)).

@@ -2,7 +2,7 @@
 //
 // Every node is evaluated with the same scalar semantics that constant folding uses (float
 // arithmetic, math.hpp's definitions of min, max, mix, ...), loops run as the emitted `for`
-// runs, calls recurse into the callee. Comparing the interpreter with the native float
+// runs, a conditional evaluates only the branch taken, calls recurse into the callee. Comparing the interpreter with the native float
 // instantiation of a kernel on many inputs checks that tracing, folding, hash-consing,
 // hoisting and dead-code elimination preserved the kernel's meaning.
 #pragma once

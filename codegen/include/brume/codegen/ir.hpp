@@ -2,8 +2,9 @@
 //
 // A Module holds traced functions, constant tables, external function declarations and
 // uniforms. A Function is a list of scalar nodes in SSA form, in creation order, each owned by
-// a region: region 0 is the function body, every structured loop owns one region (its body),
-// nested in the region where the loop was built. Vectors exist only at interfaces (parameters,
+// a region: region 0 is the function body, every structured loop owns one region (its body)
+// and every conditional two (its then and else branches), nested in the region where the loop
+// or conditional was built. Vectors exist only at interfaces (parameters,
 // results, calls, uniforms, inputs); inside a function every node is a scalar, so component
 // operations of brume::generic::generic_vec3 become scalar nodes.
 //
@@ -13,7 +14,10 @@
 //      plus a few exact algebraic identities (x·1, −(−x), select(c, a, a), ...);
 //   2. hash-consing: a node equal to an existing one (same op, type, operands) is reused;
 //   3. placement: a node lives in the innermost region of its operands, so a computation
-//      inside a loop body that reads no loop-carried value is hoisted out of the loop.
+//      inside a loop body that reads no loop-carried value is hoisted out of the loop; but
+//      never out of a conditional branch (that would compute skipped work unconditionally):
+//      the innermost branch enclosing the region being built is a floor for placement, and
+//      hash-consing only reuses a node visible from there (never one inside another branch).
 // Dead-code elimination runs afterwards (passes.hpp), from a function's results.
 #pragma once
 
@@ -61,6 +65,8 @@ enum class Op : std::uint8_t {
     // Structure.
     Loop,        ///< operands: count, inits..., nexts..., active; index = body region
     LoopResult,  ///< operand: loop; index = variable
+    If,          ///< operands: cond, inits..., thens..., elses...; index = then region, aux = else
+    IfResult,    ///< operand: if; index = variable
     Call,        ///< operands: flattened arguments; index = callee function
     Extern,      ///< operands: flattened arguments; index = module extern
     Result,      ///< operand: call or extern; index = flattened result component
@@ -138,13 +144,21 @@ struct Node {
     std::uint32_t aux = 0;    ///< Const: value bits; Param/Uniform/Input: component
 };
 
-/// A region: the body of a function (region 0) or of a loop.
+enum class RegionKind : std::uint8_t { Body, Loop, Then, Else };
+
+/// A region: the body of a function (region 0), of a loop, or a branch of a conditional.
 struct Region {
+    RegionKind kind = RegionKind::Body;
     std::uint32_t parent = none;
     std::uint32_t depth = 0;
     std::uint32_t loop = none;        ///< the Loop node (set when the loop is closed)
     std::uint32_t index_node = none;  ///< the LoopIndex node
     std::vector<std::uint32_t> vars;  ///< LoopVar nodes, in state order
+    std::uint32_t branch = none;      ///< Then/Else: the If node (set when it is closed)
+    std::uint32_t sibling = none;     ///< Else: its Then region
+    /// The innermost Then/Else region at or above this one (0 if none): nodes built here are
+    /// never placed above it.
+    std::uint32_t floor = 0;
 };
 
 /// A named value at a function interface.
@@ -290,6 +304,18 @@ std::vector<std::uint32_t> close_loop(std::uint32_t count, const std::vector<std
                                       std::uint32_t active);
 /// Abandons the innermost open loop after an exception (restores the region).
 void abandon_loop();
+
+// Conditionals: open the then branch, switch to the else branch, close with each branch's
+// final state. The state's initial values are visible inside both branches as they are.
+std::uint32_t open_then();  ///< returns the then region
+std::uint32_t open_else();  ///< closes the then region, returns the else region
+/// Closes the innermost conditional (the current region is its else branch); returns the
+/// value of every state variable after it.
+std::vector<std::uint32_t> close_if(std::uint32_t cond, const std::vector<std::uint32_t>& inits,
+                                    const std::vector<std::uint32_t>& thens,
+                                    const std::vector<std::uint32_t>& elses);
+/// Abandons the innermost open branch after an exception (restores the region).
+void abandon_branch();
 
 /// A call of a traced function: returns its flattened results.
 std::vector<std::uint32_t> call(Function& callee, const std::vector<std::uint32_t>& args);

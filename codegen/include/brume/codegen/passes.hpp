@@ -4,7 +4,9 @@
 // elimination: a node is live when a result depends on it. Loops are handled per variable: a
 // loop-carried variable is live when its result is used after the loop or its value is read
 // inside the body by a live node; a live loop keeps its count and active flag, and its dead
-// variables are neither declared nor updated.
+// variables are neither declared nor updated. Conditionals likewise: a state variable of an
+// if_stmt is live when its result is used; then its initial value and both branches' final
+// values are live, and a live conditional keeps its condition.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +19,7 @@ namespace brume::codegen {
 struct Liveness {
     std::vector<bool> node;                   ///< per node
     std::vector<std::vector<bool>> loop_var;  ///< per region, per loop-carried variable
+    std::vector<std::vector<bool>> if_var;    ///< per then region, per if_stmt state variable
     std::size_t live_count() const;
 };
 

@@ -7,7 +7,8 @@
 //   - comparisons return Bool, which has no conversion to bool, so a host `if` on a traced
 //     value does not compile;
 //   - the math functions are found by argument-dependent lookup in this namespace;
-//   - scalar_traits<Float> supplies loops, table reads and named function boundaries.
+//   - scalar_traits<Float> supplies loops, conditionals, table reads and named function
+//     boundaries.
 // Vectors are brume::generic::generic_vec2/3/4<Float>.
 #pragma once
 
@@ -635,6 +636,43 @@ struct scalar_traits<codegen::Float> {
             return ST::make(rit);
         } catch (...) {
             codegen::builder::abandon_loop();
+            throw;
+        }
+    }
+
+    /// Records a conditional: each body is traced once, in its own branch region, on a copy
+    /// of the state; the If node carries the condition, the initial values and each branch's
+    /// final values. A constant condition (with folding on) traces only the taken body, in
+    /// place, as a native `if` would run it.
+    template <class State, class Then, class Else>
+    static State branch(bool_type cond, State state, Then&& then_body, Else&& else_body) {
+        using ST = codegen::result_traits<State>;
+        auto& b = codegen::builder::current();
+        const std::uint32_t c = cond.node();
+        const codegen::Node& cn = b.fn->nodes[c];
+        if (cn.op == codegen::Op::Const && b.module->options.fold) {
+            if (cn.aux != 0)
+                then_body(state);
+            else
+                else_body(state);
+            return state;
+        }
+        std::vector<std::uint32_t> init, thens, elses;
+        ST::flatten(state, init);
+        codegen::builder::open_then();
+        try {
+            State s = state;
+            then_body(s);
+            ST::flatten(s, thens);
+            codegen::builder::open_else();
+            State e = state;
+            else_body(e);
+            ST::flatten(e, elses);
+            std::vector<std::uint32_t> res = codegen::builder::close_if(c, init, thens, elses);
+            const std::uint32_t* it = res.data();
+            return ST::make(it);
+        } catch (...) {
+            codegen::builder::abandon_branch();
             throw;
         }
     }
