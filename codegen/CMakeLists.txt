@@ -24,7 +24,8 @@ add_library(brume_codegen STATIC
     src/ir.cpp
     src/symbolic.cpp
     src/passes.cpp
-    src/emit.cpp
+    src/emit_function.cpp
+    src/emit_entry.cpp
     src/interp.cpp
     src/library.cpp)
 target_include_directories(brume_codegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
