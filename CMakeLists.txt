@@ -88,6 +88,11 @@ if(BRUME_BUILD_EXAMPLES)
     add_subdirectory(examples)
 endif()
 
+# Benchmarks of the kernels against hand-written loops (benchmarks/): need the renderer's scene.
+if(TARGET brume_render AND EXISTS ${PROJECT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+    add_subdirectory(benchmarks)
+endif()
+
 if(BRUME_BUILD_TESTS)
     add_subdirectory(tests)
 endif()

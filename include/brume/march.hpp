@@ -150,10 +150,19 @@ march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>
         F t = t_min + (F(i) + offset) * dt;
         vec3<F> position = r.origin + r.direction * t;
         medium_sample<F> m = medium(position);
-        F x = detail::step_optical_depth(extinction(m.sigma_a, m.sigma_s), dt);
-        vec3<F> source =
-            detail::source_per_extinction(m.sigma_a, m.sigma_s, in_scattering(position), m.emission);
-        detail::compensated_add(radiance, radiance_err, source * (transmittance * one_minus_exp(x)));
+        F sigma_t = extinction(m.sigma_a, m.sigma_s);
+        F x = detail::step_optical_depth(sigma_t, dt);
+        // A sample with exactly zero extinction adds exactly 0 (an unchanged compensated sum):
+        // skip its in-scattering (the shadow ray) and emission. A real branch natively and in
+        // the shaders; no cut-off, so no light is lost.
+        auto lit = if_stmt<F>(sigma_t != F(0), std::make_tuple(radiance, radiance_err), [&](auto& l) {
+            auto& [l_sum, l_err] = l;
+            vec3<F> source = detail::source_per_extinction(m.sigma_a, m.sigma_s,
+                                                           in_scattering(position), m.emission);
+            detail::compensated_add(l_sum, l_err, source * (transmittance * one_minus_exp(x)));
+        });
+        radiance = std::get<0>(lit);
+        radiance_err = std::get<1>(lit);
         detail::compensated_add(tau, tau_err, x);
         transmittance = transmittance_from_optical_depth(tau);
         return transmittance >= exit_transmittance;

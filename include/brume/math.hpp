@@ -31,6 +31,17 @@
 
 #include "detail/generic_vec.hpp"
 
+/// BRUME_FLATTEN asks GCC and Clang to inline every call in a function's body, recursively. On
+/// the native bounded_loop it inlines a march's step (the noise, the hashes, the ray-box test,
+/// the shadow loop), where GCC 12 otherwise stops inlining and the double march costs up to
+/// 1.4× a hand-written loop (benchmarks/). Define BRUME_NO_FORCE_INLINE to leave the decisions
+/// to the compiler.
+#if defined(BRUME_NO_FORCE_INLINE) || !(defined(__GNUC__) || defined(__clang__))
+#define BRUME_FLATTEN
+#else
+#define BRUME_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace brume {
 
 /// A table of constants baked into a kernel (e.g. the CIE 1931 colour-matching functions).
@@ -64,8 +75,10 @@ struct scalar_traits<F> {
 
     /// Runs `body(i, state)` for i = 0, 1, ..., count - 1 and stops after the first iteration
     /// whose body returns false. The body always runs to completion before the test.
+    /// Flattened (BRUME_FLATTEN): the body and all it calls are inlined into the loop, as in
+    /// a hand-written loop; only this native loop, never the tracing types' instantiations.
     template <class State, class Body>
-    static State loop(int_type count, State state, Body&& body) {
+    BRUME_FLATTEN static State loop(int_type count, State state, Body&& body) {
         for (int_type i = 0; i < count; ++i) {
             if (!body(i, state)) break;
         }

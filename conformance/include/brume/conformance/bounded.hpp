@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -633,9 +634,9 @@ inline bounded_uint select(const bounded_bool& c, const bounded_uint& a, const b
 
 }  // namespace brume::conformance
 
-/// brume's kernels on `bounded`: GLSL-sized ints, generic vectors, plain loops. A loop whose
-/// continue flag is open, a table read at an open index and a loop count that is open mark the
-/// evaluation ambiguous.
+/// brume's kernels on `bounded`: GLSL-sized ints, generic vectors, plain loops and branches. A
+/// loop whose continue flag is open, a table read at an open index and a loop count that is open
+/// mark the evaluation ambiguous; a branch whose condition is open merges both branches.
 template <>
 struct brume::scalar_traits<brume::conformance::bounded> {
     using F = brume::conformance::bounded;
@@ -658,6 +659,35 @@ struct brume::scalar_traits<brume::conformance::bounded> {
             if (!go.v) break;
         }
         return state;
+    }
+
+    /// brume::if_stmt: runs the branch the condition picks. An open condition (a GPU could take
+    /// either branch) runs both on copies and merges the states as `select` does: the taken
+    /// branch's values with bounds widened to cover the other's.
+    template <class State, class Then, class Else>
+    static State branch(bool_type cond, State state, Then&& then_body, Else&& else_body) {
+        if (cond.certain) {
+            if (cond.v)
+                then_body(state);
+            else
+                else_body(state);
+            return state;
+        }
+        State taken = state, other = state;
+        then_body(taken);
+        else_body(other);
+        return merge(cond, taken, other);
+    }
+    template <class T>
+    static T merge(const bool_type& c, const T& a, const T& b) {
+        return select(c, a, b);  // by argument-dependent lookup: bounded or generic vectors
+    }
+    template <class... T>
+    static std::tuple<T...> merge(const bool_type& c, const std::tuple<T...>& a,
+                                  const std::tuple<T...>& b) {
+        return [&]<std::size_t... I>(std::index_sequence<I...>) {
+            return std::tuple<T...>{merge(c, std::get<I>(a), std::get<I>(b))...};
+        }(std::index_sequence_for<T...>{});
     }
 
     template <std::size_t N>

@@ -1,0 +1,41 @@
+# Benchmarks: speed goals as printed ratios, never as timed tests (Google Benchmark, Debian
+# libbenchmark-dev). Added by the root CMakeLists.txt when the renderer is built (the scene is
+# its default cloud, render/include/brume/render/scene.hpp, header-only).
+#
+# Targets:
+#   brume-bench-march           the march kernels against a hand-written loop (ratios, identity)
+#   brume-bench-march-noinline  the same without forced inlining (BRUME_NO_FORCE_INLINE)
+#   brume_bench_test_handwritten  doctest: the hand-written loop computes the kernels' bits;
+#                               CTest prefix "bench/"
+
+# The kernel path and the hand-written path must round alike: no fused multiply-adds.
+set(BRUME_BENCH_FP_FLAGS -ffp-contract=off)
+set(BRUME_BENCH_SCENE_INCLUDE $<TARGET_PROPERTY:brume_render,INTERFACE_INCLUDE_DIRECTORIES>)
+
+find_package(benchmark CONFIG QUIET)
+if(benchmark_FOUND)
+    foreach(variant IN ITEMS brume-bench-march brume-bench-march-noinline)
+        add_executable(${variant} march_benchmark.cpp)
+        target_include_directories(${variant} PRIVATE ${BRUME_BENCH_SCENE_INCLUDE})
+        target_link_libraries(${variant} PRIVATE brume::brume benchmark::benchmark brume_warnings)
+        target_compile_options(${variant} PRIVATE ${BRUME_BENCH_FP_FLAGS})
+    endforeach()
+    target_compile_definitions(brume-bench-march-noinline PRIVATE BRUME_NO_FORCE_INLINE)
+else()
+    message(STATUS "brume: Google Benchmark not found (Debian libbenchmark-dev): "
+                   "brume-bench-march not built")
+endif()
+
+if(BRUME_BUILD_TESTS)
+    find_package(doctest CONFIG REQUIRED)
+    include(doctest)
+    add_executable(brume_bench_test_handwritten test_handwritten.cpp)
+    target_include_directories(brume_bench_test_handwritten PRIVATE ${BRUME_BENCH_SCENE_INCLUDE})
+    target_link_libraries(brume_bench_test_handwritten
+        PRIVATE brume::brume brume_doctest_main brume_warnings)
+    target_compile_options(brume_bench_test_handwritten PRIVATE ${BRUME_BENCH_FP_FLAGS})
+    doctest_discover_tests(brume_bench_test_handwritten
+        TEST_PREFIX "bench/"
+        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+        PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,285 @@
+// benchmarks/handwritten.hpp - the cloud march written out by hand, as a baseline to time the
+// kernels against. Not a second source: nothing but the benchmark and its identity test uses
+// it, and the test (benchmarks/test_handwritten.cpp) proves it computes the kernels' bits.
+//
+// It performs the operations of brume::render_cloud_pixel / brume::march_density_box
+// (march.hpp, geometry.hpp, noise.hpp, transmittance.hpp) in the same order, as one would
+// write them without templates: plain loops, std:: math, ternaries for the kernels' select and
+// a real `if` where the kernels have if_stmt (samples with zero extinction skip the shadow
+// ray and the source). The per-pixel set-up outside the march (brume::camera_ray and
+// brume::hg_phase, once per pixel) calls the kernels.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <brume/render.hpp>
+#include <brume/render/scene.hpp>
+
+namespace brume_bench::hand {
+
+template <class F>
+using vec3 = glm::vec<3, F>;
+
+inline std::uint32_t hash_pcg(std::uint32_t v) {
+    std::uint32_t state = v * 747796405u + 2891336453u;
+    std::uint32_t word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+template <class F>
+F lattice(int x, int y, int z) {
+    std::uint32_t h = hash_pcg(std::uint32_t(x) + hash_pcg(std::uint32_t(y) + hash_pcg(std::uint32_t(z))));
+    return F(h >> 8u) * F(5.9604644775390625e-8);
+}
+
+template <class F>
+F lerp(F a, F b, F t) {
+    return a * (F(1) - t) + b * t;
+}
+
+template <class F>
+F value_noise(const vec3<F>& p) {
+    F fx = std::floor(p.x), fy = std::floor(p.y), fz = std::floor(p.z);
+    int ix = int(fx), iy = int(fy), iz = int(fz);
+    F ux = p.x - fx, uy = p.y - fy, uz = p.z - fz;
+    ux = ux * ux * (F(3) - F(2) * ux);
+    uy = uy * uy * (F(3) - F(2) * uy);
+    uz = uz * uz * (F(3) - F(2) * uz);
+    F x00 = lerp(lattice<F>(ix, iy, iz), lattice<F>(ix + 1, iy, iz), ux);
+    F x10 = lerp(lattice<F>(ix, iy + 1, iz), lattice<F>(ix + 1, iy + 1, iz), ux);
+    F x01 = lerp(lattice<F>(ix, iy, iz + 1), lattice<F>(ix + 1, iy, iz + 1), ux);
+    F x11 = lerp(lattice<F>(ix, iy + 1, iz + 1), lattice<F>(ix + 1, iy + 1, iz + 1), ux);
+    return lerp(lerp(x00, x10, uy), lerp(x01, x11, uy), uz);
+}
+
+template <class F>
+F length(const vec3<F>& p) {
+    return std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+}
+
+/// brume::cloud_density.
+template <class F>
+F cloud_density(const vec3<F>& p) {
+    F sum = F(0), amplitude = F(0.5), total = F(0);
+    vec3<F> q = p * F(2.5);
+    for (int k = 0; k < 4; ++k) {
+        sum = sum + amplitude * value_noise(q);
+        total = total + amplitude;
+        q = q * F(2) + vec3<F>(F(17.13), F(-3.71), F(9.29));
+        amplitude = amplitude * F(0.5);
+    }
+    F shape = sum / total - F(0.3) - F(0.9) * (length(p) - F(0.55));
+    return (shape < F(0) ? F(0) : shape) * F(4);
+}
+
+/// A soft sphere: 3·(1 − |p|) inside the unit sphere, 0 outside.
+template <class F>
+F sphere_density(const vec3<F>& p) {
+    F falloff = F(1) - length(p);
+    return (falloff < F(0) ? F(0) : falloff) * F(3);
+}
+
+/// The same sphere written with the kernels' math, for the kernel path.
+template <class F>
+F sphere_density_kernel(const brume::vec3<F>& p) {
+    using brume::max;
+    return max(F(1) - length(p), F(0)) * F(3);  // length by argument-dependent lookup, as in kernels
+}
+
+template <class F>
+F small_normal() {
+    return sizeof(F) > 4 ? F(2.2250738585072014e-308) : F(1.1754943508222875e-38);
+}
+
+/// Far end of the ray's overlap with the box (the slab method as brume::intersect_box).
+template <class F>
+void box_span(const vec3<F>& o, const vec3<F>& d, const vec3<F>& lo, const vec3<F>& hi, F& t_enter,
+              F& t_exit, bool& hit) {
+    const F big = F(3.4028234663852886e38);
+    F near[3], far[3];
+    for (int a = 0; a < 3; ++a) {
+        bool parallel = std::fabs(d[a]) < small_normal<F>();
+        F inv = F(1) / (parallel ? F(1) : d[a]);
+        F t_lo = (lo[a] - o[a]) * inv;
+        F t_hi = (hi[a] - o[a]) * inv;
+        bool inside = o[a] >= lo[a] && o[a] <= hi[a];
+        near[a] = parallel ? (inside ? -big : big) : (t_hi < t_lo ? t_hi : t_lo);
+        far[a] = parallel ? (inside ? big : -big) : (t_lo < t_hi ? t_hi : t_lo);
+    }
+    F n01 = near[0] < near[1] ? near[1] : near[0];
+    t_enter = n01 < near[2] ? near[2] : n01;
+    F f01 = far[1] < far[0] ? far[1] : far[0];
+    t_exit = far[2] < f01 ? far[2] : f01;
+    hit = t_enter <= t_exit && t_exit >= F(0);
+}
+
+/// 1 − e^(−x) as brume::one_minus_exp: both forms evaluated, the series below ln 2.
+template <class F>
+F one_minus_exp(F x) {
+    constexpr int n = sizeof(F) > 4 ? 17 : 10;
+    static constexpr std::array<double, n + 1> inv_factorial = [] {
+        std::array<double, n + 1> c{};
+        double factorial = 1.0;
+        for (int k = 1; k <= n; ++k) {
+            factorial *= k;
+            c[k] = 1.0 / factorial;
+        }
+        return c;
+    }();
+    F s = F(inv_factorial[n]);
+    for (int k = n - 1; k >= 1; --k) s = F(inv_factorial[k]) - x * s;
+    F small = x * s;
+    F large = F(1) - std::exp(-x);
+    return std::fabs(x) < F(0.693147180559945309417232121458176568) ? small : large;
+}
+
+/// sum + err += x, the double-word sum of brume::detail::compensated_add.
+template <class T>
+void add(T& sum, T& err, const T& x) {
+    T total = sum + x;
+    T x_part = total - sum;
+    T e = ((sum - (total - x_part)) + (x - x_part)) + err;
+    sum = total + e;
+    err = e - (sum - total);
+}
+
+template <class F>
+F depth(F sigma_t, F distance) {
+    F x = sigma_t == F(0) || distance == F(0) ? F(0) : sigma_t * distance;
+    return F(65536) < x ? F(65536) : x;
+}
+
+template <class F>
+F scaled(F rho, F k) {
+    return rho == F(0) ? F(0) : rho * k;
+}
+
+/// brume::render_cloud_pixel with `density` for brume::cloud_density.
+template <class F, class Density>
+glm::vec<4, F> pixel(int px, int py, int width, int height, const brume::cloud_scene<F>& sc, Density&& density) {
+    const brume::ray<F> view = brume::camera_ray(sc.camera, px, py, width, height);
+    const F phase = brume::hg_phase(glm::dot(sc.light.to_light, view.direction), sc.medium.hg_g);
+    F t_enter, t_exit;
+    bool hit;
+    box_span(view.origin, view.direction, sc.box_min, sc.box_max, t_enter, t_exit, hit);
+    const F t_min = hit ? (t_enter < F(0) ? F(0) : t_enter) : F(0);
+    const F t_max = hit ? t_exit : F(0);
+    const F sigma_a = sc.medium.sigma_a, sigma_s = sc.medium.sigma_s;
+    const F sigma_t_unit = sigma_a + sigma_s;
+    const int steps = sc.settings.steps < 1 ? 1 : sc.settings.steps;
+    const int shadow_steps = sc.medium.shadow_steps < 1 ? 1 : sc.medium.shadow_steps;
+    const F span = t_max - t_min;
+    const F dt = (span > F(0) ? span : F(0)) / F(steps);
+    const F o = sc.settings.offset;
+    const F offset = o >= F(0) ? (o <= F(1) ? o : F(1)) : (o < F(0) ? F(0) : F(0.5));
+    const F e = sc.settings.exit_transmittance;
+    const F exit_t = e > F(0) ? (F(1) < e ? F(1) : e) : F(0);
+
+    vec3<F> radiance(F(0)), radiance_err(F(0));
+    F tau = F(0), tau_err = F(0), transmittance = F(1);
+    for (int i = 0; i < steps; ++i) {
+        const F t = t_min + (F(i) + offset) * dt;
+        const vec3<F> p = view.origin + view.direction * t;
+        const F rho = density(p);
+        const F s_a = scaled(rho, sigma_a), s_s = scaled(rho, sigma_s);
+        const F x = depth(s_a + s_s, dt);
+        if (s_a + s_s != F(0)) {
+            // Shadow ray to the box exit.
+            F n, exit_light;
+            bool h;
+            box_span(p, sc.light.to_light, sc.box_min, sc.box_max, n, exit_light, h);
+            const F to_exit = exit_light < F(0) ? F(0) : exit_light;
+            const F ds = (to_exit > F(0) ? to_exit : F(0)) / F(shadow_steps);
+            F s_tau = F(0), s_err = F(0);
+            for (int j = 0; j < shadow_steps; ++j) {
+                const vec3<F> q = p + sc.light.to_light * ((F(j) + F(0.5)) * ds);
+                add(s_tau, s_err, depth(scaled(density(q), sigma_t_unit), ds));
+            }
+            const vec3<F> in_scattered = sc.light.irradiance * (phase * std::exp(-s_tau));
+            // Albedo weights of the larger and the smaller coefficient.
+            const bool scattering_larger = s_s >= s_a;
+            const F larger = scattering_larger ? s_s : s_a;
+            const F smaller = scattering_larger ? s_a : s_s;
+            const F q = smaller == larger ? F(1) : smaller / (larger > F(0) ? larger : F(1));
+            const F w_larger = F(1) / (F(1) + q);
+            const F w_smaller = q * w_larger;
+            const F w_s = scattering_larger ? w_larger : w_smaller;
+            const F w_a = scattering_larger ? w_smaller : w_larger;
+            const vec3<F> source = in_scattered * w_s + vec3<F>(F(0)) * w_a;
+            add(radiance, radiance_err, source * (transmittance * one_minus_exp(x)));
+        }
+        add(tau, tau_err, x);
+        transmittance = std::exp(-tau);
+        if (!(transmittance >= exit_t)) break;
+    }
+    return {radiance.x, radiance.y, radiance.z, transmittance};
+}
+
+}  // namespace brume_bench::hand
+
+namespace brume_bench {
+
+/// RGBA image, row-major, top row first.
+template <class F>
+using image = std::vector<F>;
+
+template <class F, class Pixel>
+image<F> render(int width, int height, Pixel&& pixel) {
+    image<F> img(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const glm::vec<4, F> v = pixel(x, y);
+            F* out = &img[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4];
+            out[0] = v.x;
+            out[1] = v.y;
+            out[2] = v.z;
+            out[3] = v.w;
+        }
+    return img;
+}
+
+enum class field { cloud, sphere };
+
+/// The image through the kernels: brume::render_cloud_pixel (cloud) or camera_ray +
+/// march_density_box over the soft sphere.
+template <class F>
+image<F> kernel_image(const brume::cloud_scene<F>& scene, field f, int width, int height) {
+    if (f == field::cloud)
+        return render<F>(width, height, [&](int x, int y) {
+            return brume::render_cloud_pixel<F>(x, y, width, height, scene);
+        });
+    return render<F>(width, height, [&](int x, int y) {
+        brume::ray<F> view = brume::camera_ray(scene.camera, x, y, width, height);
+        brume::march_result<F> m =
+            brume::march_density_box(view, scene.box_min, scene.box_max, scene.settings, scene.medium,
+                                     scene.light, [](const brume::vec3<F>& p) { return hand::sphere_density_kernel<F>(p); });
+        return glm::vec<4, F>(m.radiance.x, m.radiance.y, m.radiance.z, m.transmittance);
+    });
+}
+
+/// The same image through the hand-written loop.
+template <class F>
+image<F> hand_image(const brume::cloud_scene<F>& scene, field f, int width, int height) {
+    if (f == field::cloud)
+        return render<F>(width, height, [&](int x, int y) {
+            return hand::pixel(x, y, width, height, scene, [](const hand::vec3<F>& p) { return hand::cloud_density<F>(p); });
+        });
+    return render<F>(width, height, [&](int x, int y) {
+        return hand::pixel(x, y, width, height, scene, [](const hand::vec3<F>& p) { return hand::sphere_density<F>(p); });
+    });
+}
+
+/// The default cloud scene of the renderer (render/include/brume/render/scene.hpp) marched
+/// with 64 primary and 8 shadow steps, as the measurement.
+template <class F>
+brume::cloud_scene<F> bench_scene() {
+    brume::cloud_scene<F> s = brume::render::default_cloud_scene<F>();
+    s.settings.steps = 64;
+    s.medium.shadow_steps = 8;
+    return s;
+}
+
+}  // namespace brume_bench
