@@ -61,10 +61,22 @@ if(BRUME_SANITIZE)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# Subprojects
+# Modules, bottom layer first. Each links only what is below it (checked at the end):
+#   include/ (brume::brume)   kernels; nothing of ours
+#   io/                       writing output files; nothing of ours
+#   runtime/                  Vulkan compute, EGL + GLES; nothing of ours
+#   codegen/                  trace, IR, emit, SPIR-V; include/
+#   conformance/, render/     include/, codegen/, runtime/, io/
+#   tools/                    the commands (brume, brume-render, brume-gpu-info); everything
 # ---------------------------------------------------------------------------------------------
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 if(BRUME_BUILD_TESTS)
     enable_testing()
+    include(BrumeTesting)
+endif()
+
+if(BRUME_BUILD_CODEGEN OR BRUME_BUILD_RUNTIME)
+    add_subdirectory(io)
 endif()
 
 if(BRUME_BUILD_CODEGEN AND EXISTS ${PROJECT_SOURCE_DIR}/codegen/CMakeLists.txt)
@@ -84,6 +96,10 @@ if(BRUME_BUILD_CODEGEN AND BRUME_BUILD_RUNTIME AND EXISTS ${PROJECT_SOURCE_DIR}/
     add_subdirectory(render)  # the cloud rendered natively, on Vulkan and on GLES (docs/render.md)
 endif()
 
+if(BRUME_BUILD_CODEGEN)
+    add_subdirectory(tools)
+endif()
+
 if(BRUME_BUILD_EXAMPLES)
     add_subdirectory(examples)
 endif()
@@ -91,6 +107,9 @@ endif()
 if(BRUME_BUILD_TESTS)
     add_subdirectory(tests)
 endif()
+
+include(BrumeLayers)
+brume_check_layers()
 
 # ---------------------------------------------------------------------------------------------
 # Installation and package config: find_package(brume CONFIG) + brume::brume

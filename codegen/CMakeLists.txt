@@ -1,11 +1,11 @@
 # The shader generator: traces brume's kernels with symbolic types, optimises the IR and emits
 # GLSL ES 3.00 and SPIR-V (through glslang, validated with SPIRV-Tools). Added by the root
-# CMakeLists.txt, which provides brume::brume and brume_warnings.
+# CMakeLists.txt, which provides brume::brume and brume_warnings. codegen/ uses include/ only;
+# the `brume` command that drives it is in tools/.
 #
 # Targets:
 #   brume_codegen          IR, passes, emitters, interpreter, kernel registry (no glslang)
 #   brume_codegen_glslang  the one translation unit that includes glslang and SPIRV-Tools
-#   brume_cli              the command-line tool `brume` (CLI11)
 #   brume_codegen_bench    times tracing + emitting the library and glslang's start-up
 #   brume_codegen_tests    tests/codegen/test_*.cpp (doctest), registered with CTest
 
@@ -14,7 +14,6 @@ find_package(glslang CONFIG REQUIRED)
 find_package(SPIRV-Tools CONFIG REQUIRED)
 find_package(SPIRV-Tools-link CONFIG QUIET)
 find_package(SPIRV-Tools-opt CONFIG QUIET)
-find_package(CLI11 CONFIG REQUIRED)
 
 # Float semantics must match the native instantiation bit for bit (constant folding and the
 # interpreter compute what the kernels compute): no contraction into fused multiply-adds.
@@ -43,29 +42,17 @@ if(TARGET SPIRV-Tools-link)
     target_link_libraries(brume_codegen_glslang PRIVATE SPIRV-Tools-link)
 endif()
 
-# The executable is named `brume`; the target is brume_cli because `brume` is the library.
-add_executable(brume_cli tools/brume.cpp)
-set_target_properties(brume_cli PROPERTIES OUTPUT_NAME brume)
-target_link_libraries(brume_cli PRIVATE brume_codegen_glslang CLI11::CLI11 brume_warnings)
-
 add_executable(brume_codegen_bench bench/bench.cpp)
 target_link_libraries(brume_codegen_bench PRIVATE brume_codegen_glslang brume_warnings)
 
 if(BRUME_BUILD_TESTS)
-    find_package(doctest CONFIG REQUIRED)
-    include(doctest)
     file(GLOB brume_codegen_test_sources CONFIGURE_DEPENDS
         ${PROJECT_SOURCE_DIR}/tests/codegen/test_*.cpp)
     list(SORT brume_codegen_test_sources)
-    add_executable(brume_codegen_tests ${PROJECT_SOURCE_DIR}/tests/codegen/main.cpp ${brume_codegen_test_sources})
-    target_link_libraries(brume_codegen_tests PRIVATE brume_codegen_glslang doctest::doctest brume_warnings)
+    add_executable(brume_codegen_tests ${brume_codegen_test_sources})
+    target_link_libraries(brume_codegen_tests PRIVATE
+        brume_codegen_glslang brume_doctest_main brume_warnings)
     target_compile_options(brume_codegen_tests PRIVATE ${BRUME_CODEGEN_FP_FLAGS})
-    target_compile_definitions(brume_codegen_tests PRIVATE
-        BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-        BRUME_CLI_PATH="$<TARGET_FILE:brume_cli>")
-    add_dependencies(brume_codegen_tests brume_cli)
-    doctest_discover_tests(brume_codegen_tests
-        TEST_PREFIX "codegen: "
-        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-        PROPERTIES TIMEOUT 300)
+    target_compile_definitions(brume_codegen_tests PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    brume_discover_tests(brume_codegen_tests PREFIX "codegen: ")
 endif()

@@ -7,6 +7,7 @@
 #
 # The Vulkan loader, libEGL and libGLESv2 are opened at run time with dlopen, so the library
 # needs only their headers to build and programs using it start on machines without them.
+# runtime/ depends on nothing else of brume's; its command brume-gpu-info is in tools/.
 
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -40,11 +41,6 @@ if(TARGET SPIRV-Tools-static)
     target_compile_definitions(brume_runtime PRIVATE BRUME_HAVE_SPIRV_TOOLS=1)
 endif()
 
-# brume-gpu-info: lists the Vulkan devices and EGL platform this machine offers, and what the
-# runtime chooses, with the time each takes to set up.
-add_executable(brume-gpu-info tools/gpu_info.cpp)
-target_link_libraries(brume-gpu-info PRIVATE brume_runtime brume_warnings)
-
 # ---------------------------------------------------------------------------------------------
 # Tests: tests/runtime/test_<stem>.cpp -> brume_runtime_test_<stem>; each doctest TEST_CASE is
 # the CTest test "runtime/<stem>/<name>". A test that finds no GPU API exits with 77 and is
@@ -54,8 +50,6 @@ if(NOT BRUME_BUILD_TESTS)
     return()
 endif()
 
-find_package(doctest CONFIG REQUIRED)
-include(doctest)
 find_program(BRUME_GLSLANG_VALIDATOR glslangValidator REQUIRED
              DOC "glslangValidator (Debian: glslang-tools), compiles tests/runtime/*.comp")
 
@@ -81,18 +75,6 @@ foreach(shader IN LISTS compute_shaders)
 endforeach()
 add_custom_target(brume_runtime_test_spirv DEPENDS ${spirv_headers})
 
-add_library(brume_runtime_test_main STATIC ${test_dir}/main.cpp)
-target_link_libraries(brume_runtime_test_main PUBLIC doctest::doctest PRIVATE brume_warnings)
-target_compile_features(brume_runtime_test_main PUBLIC cxx_std_20)
-
-# Under AddressSanitizer, LeakSanitizer reports allocations that Mesa (lavapipe, llvmpipe, its
-# LLVM JIT and the glvnd dispatch) keeps until the process ends. lsan.supp suppresses leaks
-# whose stack passes through those libraries only; our own code stays checked.
-set(test_environment "")
-if(BRUME_SANITIZE MATCHES "address")
-    set(test_environment "LSAN_OPTIONS=suppressions=${test_dir}/lsan.supp:print_suppressions=0")
-endif()
-
 file(GLOB runtime_tests CONFIGURE_DEPENDS ${test_dir}/test_*.cpp)
 list(SORT runtime_tests)
 foreach(source IN LISTS runtime_tests)
@@ -102,11 +84,8 @@ foreach(source IN LISTS runtime_tests)
     add_executable(${target} ${source})
     add_dependencies(${target} brume_runtime_test_spirv)
     target_include_directories(${target} PRIVATE ${test_dir} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-    target_link_libraries(${target} PRIVATE brume_runtime brume_runtime_test_main brume_warnings)
-    doctest_discover_tests(${target}
-        TEST_PREFIX "runtime/${stem}/"
-        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-        PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT "${test_environment}")
+    target_link_libraries(${target} PRIVATE brume_runtime brume_doctest_main brume_warnings)
+    brume_discover_tests(${target} PREFIX "runtime/${stem}/" SKIP_77)
 endforeach()
 
 # The skip and failure paths, forced: each runs one test case of a test executable in an
@@ -115,36 +94,30 @@ endforeach()
 #   BRUME_VULKAN_DEVICE=x  -> exit 1 (test failure) naming the request and listing devices
 #   no EGL vendor library  -> exit 77
 #   BRUME_EGL_PLATFORM=x   -> exit 1 naming the request
-function(brume_runtime_expect name target test_case rc regex env)
-    add_test(NAME runtime/forced/${name}
-        COMMAND ${CMAKE_COMMAND}
-            "-DCOMMAND=$<TARGET_FILE:${target}>;--test-case=${test_case}"
-            "-DEXPECT_RC=${rc}"
-            "-DEXPECT_REGEX=${regex}"
-            -P ${PROJECT_SOURCE_DIR}/cmake/ExpectCommand.cmake)
-    set(environment ${env} ${test_environment})
-    set_tests_properties(runtime/forced/${name} PROPERTIES
-        TIMEOUT 300 ENVIRONMENT "${environment}")
+function(brume_runtime_expect name target test_case rc regex)
+    brume_expect_test(NAME runtime/forced/${name} RC ${rc} REGEX "${regex}" ENV ${ARGN}
+        COMMAND $<TARGET_FILE:${target}> "--test-case=${test_case}")
 endfunction()
 
 if(TARGET brume_runtime_test_vulkan)
-    set(no_icd "VK_DRIVER_FILES=/nonexistent/brume-no-icd.json;VK_ICD_FILENAMES=/nonexistent/brume-no-icd.json")
+    set(no_icd VK_DRIVER_FILES=/nonexistent/brume-no-icd.json
+               VK_ICD_FILENAMES=/nonexistent/brume-no-icd.json)
     brume_runtime_expect(vulkan_without_a_driver_skips brume_runtime_test_vulkan
         "vulkan device creation reports a name and a driver" 77
         "SKIPPED: brume::gpu \\(vulkan\\): create instance: .*VK_ERROR_INCOMPATIBLE_DRIVER.*\\[unavailable\\]"
-        "${no_icd}")
+        ${no_icd})
     brume_runtime_expect(vulkan_missing_requested_device_fails brume_runtime_test_vulkan
         "vulkan device creation reports a name and a driver" 1
         "BRUME_VULKAN_DEVICE=\"nonexistent-device\" matches no Vulkan device.*the devices are:"
-        "BRUME_VULKAN_DEVICE=nonexistent-device")
+        BRUME_VULKAN_DEVICE=nonexistent-device)
 endif()
 if(TARGET brume_runtime_test_gles)
     brume_runtime_expect(gles_without_egl_vendor_skips brume_runtime_test_gles
         "gles context reports its renderer and version" 77
         "SKIPPED: brume::gpu \\(gles\\): .*\\[unavailable\\]"
-        "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/brume-no-vendor.json")
+        __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/brume-no-vendor.json)
     brume_runtime_expect(gles_bad_platform_request_fails brume_runtime_test_gles
         "gles context reports its renderer and version" 1
         "BRUME_EGL_PLATFORM=\"bogus\" is not one of"
-        "BRUME_EGL_PLATFORM=bogus")
+        BRUME_EGL_PLATFORM=bogus)
 endif()

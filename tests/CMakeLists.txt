@@ -1,12 +1,7 @@
 # Unit tests: every tests/test_<stem>.cpp becomes the executable brume_test_<stem>, and each of
 # its doctest TEST_CASEs becomes one CTest test named "<stem>/<test case name>".
 
-find_package(doctest CONFIG REQUIRED)
-include(doctest)
-
-add_library(brume_doctest_main STATIC doctest_main.cpp)
-target_link_libraries(brume_doctest_main PUBLIC doctest::doctest PRIVATE brume_warnings)
-target_compile_features(brume_doctest_main PUBLIC cxx_std_20)
+# The test helpers (brume_doctest_main, brume_discover_tests) are in cmake/BrumeTesting.cmake.
 
 file(GLOB brume_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(SORT brume_test_sources)
@@ -18,13 +13,12 @@ foreach(source IN LISTS brume_test_sources)
 
     add_executable(${target} ${source})
     target_link_libraries(${target} PRIVATE brume::brume brume_doctest_main brume_warnings)
+    # examples/numerics_measure.hpp: the measurement that docs/numerics.md quotes.
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
     target_compile_definitions(${target} PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  BRUME_CMAKE_COMMAND="${CMAKE_COMMAND}")
 
-    doctest_discover_tests(${target}
-        TEST_PREFIX "${stem}/"
-        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-        PROPERTIES TIMEOUT 300)
+    brume_discover_tests(${target} PREFIX "${stem}/")
 endforeach()
 
 # Installs this build tree to a scratch prefix, then configures, builds and runs the tiny

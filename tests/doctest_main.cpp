@@ -1,3 +1,4 @@
-// The one translation unit that holds doctest's runner; every tests/test_*.cpp links it.
+// The one translation unit that holds doctest's runner; every test executable links it
+// (brume_doctest_main, cmake/BrumeTesting.cmake).
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>

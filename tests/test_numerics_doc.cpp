@@ -13,7 +13,7 @@
 // If a kernel changes, regenerate the table with `brume-numerics --markdown` and paste it.
 #include <doctest/doctest.h>
 
-#include "../examples/numerics_measure.hpp"
+#include "numerics_measure.hpp"  // examples/
 
 #include <cstdlib>
 #include <fstream>

@@ -11,7 +11,7 @@
 // Debian 12 / g++ 12.2 / glibc 2.36, x86-64, -O2 and -O0 alike (the bounds leave ~1.5–3× room).
 #include <doctest/doctest.h>
 
-#include "../examples/numerics_measure.hpp"
+#include "numerics_measure.hpp"  // examples/
 
 #include <brume/brume.hpp>
 

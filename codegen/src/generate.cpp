@@ -2,11 +2,7 @@
 #include "brume/codegen/generate.hpp"
 
 #include <chrono>
-#include <fstream>
 #include <set>
-#include <system_error>
-
-#include <unistd.h>
 
 #include "brume/codegen/emit.hpp"
 #include "brume/codegen/library.hpp"
@@ -410,34 +406,6 @@ Generated generate_shaders() {
         g.files.push_back({"spirv/" + km.kernel + ".spv", spirv_bytes(km.spirv)});
     g.files.push_back({"README.md", shaders_readme(lib, modules)});
     return g;
-}
-
-void write_file_atomic(const std::filesystem::path& path, const std::string& bytes) {
-    namespace fs = std::filesystem;
-    fs::path dir = path.parent_path();
-    if (dir.empty()) dir = ".";
-    const fs::path tmp =
-        dir / ("." + path.filename().string() + ".tmp-" + std::to_string(::getpid()));
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            throw Error("cannot write '" + path.string() + "': cannot create a file in '" +
-                        dir.string() + "'");
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        out.close();
-        if (!out) {
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            throw Error("cannot write '" + path.string() + "'");
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        std::error_code ec2;
-        fs::remove(tmp, ec2);
-        throw Error("cannot write '" + path.string() + "': " + ec.message());
-    }
 }
 
 }  // namespace brume::codegen

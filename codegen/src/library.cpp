@@ -433,12 +433,12 @@ void define_reference_externs(Module& m, const std::vector<std::string>& names) 
 // =============================================================================================
 // Noise, camera and the cloud render pixel (noise.hpp, camera.hpp, render/). Appended section:
 // these kernels are registered by append_render_kernels(), called at the end of make_kernels().
-// brume_render_cloud_pixel is traced by render/include/brume/render/traced.hpp, shared with
-// the renderer's pixel shaders (render/src/shaders.cpp); its composition is
+// brume_render_cloud_pixel is traced by codegen/include/brume/codegen/traced_cloud.hpp, shared
+// with the renderer's pixel shaders (render/src/renderer.cpp); its composition is
 // brume::render_cloud_pixel in include/brume/render.hpp.
 // =============================================================================================
 
-#include "../../render/include/brume/render/traced.hpp"
+#include "brume/codegen/traced_cloud.hpp"
 
 namespace brume::codegen {
 namespace {
@@ -534,7 +534,7 @@ void append_render_kernels(std::vector<Kernel>& k) {
                 brume::density_medium<Float>{sa, ss, g, sn},
                 directional_light<Float>{l, irr},
             };
-            outputs(e, brume::render::render_cloud_pixel_call(x, y, w, h, scene));
+            outputs(e, render_cloud_pixel_call(x, y, w, h, scene));
         });
 }
 

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include <brume/io/file.hpp>
 
 namespace brume::render {
 
@@ -144,9 +145,9 @@ std::vector<std::filesystem::path> write_image_files(const std::filesystem::path
     if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
     const std::vector<std::filesystem::path> paths = {dir / (name + ".png"), dir / (name + ".pfm"),
                                                       dir / (name + "_transmittance.pfm")};
-    write_file_atomic(paths[0], encode_png(img, t));
-    write_file_atomic(paths[1], encode_pfm_radiance(img));
-    write_file_atomic(paths[2], encode_pfm_transmittance(img));
+    io::write_file(paths[0], encode_png(img, t));
+    io::write_file(paths[1], encode_pfm_radiance(img));
+    io::write_file(paths[2], encode_pfm_transmittance(img));
     return paths;
 }
 

@@ -8,9 +8,9 @@
 #include <brume/codegen/ir.hpp>
 #include <brume/codegen/shader_tools.hpp>
 #include <brume/codegen/symbolic.hpp>
+#include <brume/codegen/traced_cloud.hpp>
 
 #include "brume/render/probe.hpp"
-#include "brume/render/traced.hpp"
 
 namespace brume::render {
 
@@ -98,7 +98,8 @@ pixel_shaders cloud_shaders(const cloud_scene<float>& scene) {
     return build("render_cloud", [&](codegen::Entry& e) {
         codegen::Int x, y, w, h;
         pixel_inputs(e, x, y, w, h);
-        e.output("pixel", render_cloud_pixel_call(x, y, w, h, traced_constant(scene)));
+        e.output("pixel",
+                 codegen::render_cloud_pixel_call(x, y, w, h, codegen::traced_constant(scene)));
     });
 }
 

@@ -22,12 +22,13 @@
 #include <brume/codegen/interp.hpp>
 #include <brume/codegen/ir.hpp>
 #include <brume/codegen/symbolic.hpp>
+#include <brume/codegen/traced_cloud.hpp>
+#include <brume/io/file.hpp>
 
 #include "brume/render/image.hpp"
 #include "brume/render/probe.hpp"
 #include "brume/render/renderer.hpp"
 #include "brume/render/scene.hpp"
-#include "brume/render/traced.hpp"
 
 namespace fs = std::filesystem;
 using namespace brume::render;
@@ -63,7 +64,7 @@ cg::Function& trace_cloud_entry(cg::Module& m, const brume::cloud_scene<float>& 
     cg::Entry e(m, "render_cloud");
     cg::Int x = e.input<cg::Int>("x"), y = e.input<cg::Int>("y");
     cg::Int w = e.input<cg::Int>("width"), h = e.input<cg::Int>("height");
-    e.output("pixel", render_cloud_pixel_call(x, y, w, h, traced_constant(scene)));
+    e.output("pixel", cg::render_cloud_pixel_call(x, y, w, h, cg::traced_constant(scene)));
     return e.finish();
 }
 
@@ -348,13 +349,13 @@ TEST_CASE("image files are written atomically and unwritable places are reported
     const fs::path dir = fs::path(BRUME_RENDER_TEST_OUT) / "atomic";
     fs::remove_all(dir);
     fs::create_directories(dir);
-    write_file_atomic(dir / "a.bin", "first");
-    write_file_atomic(dir / "a.bin", "second");
+    brume::io::write_file(dir / "a.bin", "first");
+    brume::io::write_file(dir / "a.bin", "second");
     CHECK(read_file(dir / "a.bin") == "second");
     int entries = 0;
     for (const auto& e : fs::directory_iterator(dir)) entries += e.is_regular_file();
     CHECK(entries == 1);
-    CHECK_THROWS(write_file_atomic(dir / "missing-dir" / "b.bin", "x"));
+    CHECK_THROWS(brume::io::write_file(dir / "missing-dir" / "b.bin", "x"));
     CHECK_THROWS(
         write_image_files(dir / "a.bin", "native", native_default()));  // a file, not a dir
 }

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <utility>
@@ -72,16 +71,12 @@ Generated generate_shaders();
 /// shaders/README.md for the library and the kernel modules.
 std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& modules);
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so
-/// that the file is never left half-written. Throws Error.
-void write_file_atomic(const std::filesystem::path& path, const std::string& bytes);
-
 /// SPIR-V words as bytes (little endian, as .spv files are stored).
 std::string spirv_bytes(const std::vector<std::uint32_t>& words);
 
 /// The command that regenerates shaders/ (printed by the up-to-date check).
 inline constexpr const char* regenerate_command =
     "cmake --preset release && cmake --build --preset release --target brume_cli && "
-    "build/release/codegen/brume generate --out-dir shaders";
+    "build/release/tools/brume generate --out-dir shaders";
 
 }  // namespace brume::codegen

@@ -6,7 +6,6 @@
 // transmittance T of the pixel's view ray (1 where it misses the cloud).
 #pragma once
 
-#include <brume/codegen/generate.hpp>
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -82,9 +81,5 @@ std::vector<float> decode_pfm(const std::string& bytes, int& width, int& height,
 std::vector<std::filesystem::path> write_image_files(const std::filesystem::path& dir,
                                                      const std::string& name, const image& img,
                                                      const tonemap& t = {});
-
-/// Atomic write: a temporary file next to `path`, then a rename (the generator's; its Error is
-/// a std::runtime_error).
-using brume::codegen::write_file_atomic;
 
 }  // namespace brume::render

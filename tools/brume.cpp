@@ -1,4 +1,4 @@
-// brume - the shader code generator's command-line tool.
+// brume - the command-line tool: shader generation (codegen/) and conformance (conformance/).
 //
 //   brume glsl [--kernel NAME ...] [--target snippet|vulkan-compute|es-fragment] [-o FILE]
 //   brume spirv [--kernel NAME ...] -o FILE
@@ -25,12 +25,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include "brume/codegen/generate.hpp"
-#include "brume/codegen/ir.hpp"
-#include "brume/codegen/library.hpp"
-#include "brume/codegen/shader_tools.hpp"
+#include <brume/codegen/generate.hpp>
+#include <brume/codegen/ir.hpp>
+#include <brume/codegen/library.hpp>
+#include <brume/codegen/shader_tools.hpp>
+#include <brume/io/file.hpp>
 #if defined(BRUME_HAVE_CONFORMANCE)
-#include "brume/conformance/check.hpp"
+#include <brume/conformance/check.hpp>
 #endif
 
 namespace fs = std::filesystem;
@@ -42,7 +43,7 @@ constexpr int exit_error = 2;
 constexpr int exit_out_of_date = 1;
 
 /// Test hook: BRUME_CODEGEN_TEST_CORRUPT=1 damages each output just before its validation, so
-/// that tests can watch the tool refuse to write it (tests/codegen/test_cli.cpp).
+/// that tests can watch the tool refuse to write it (tests/tools/test_cli.cpp).
 bool corrupt_for_test() {
     const char* v = std::getenv("BRUME_CODEGEN_TEST_CORRUPT");
     return v != nullptr && std::string(v) == "1";
@@ -55,7 +56,7 @@ void emit(const std::string& path, const std::string& bytes) {
         if (!std::cout) throw Error("cannot write to standard output");
         return;
     }
-    write_file_atomic(path, bytes);
+    brume::io::write_file(path, bytes);
 }
 
 std::string read_file(const fs::path& p, bool& found) {
@@ -103,7 +104,7 @@ int run_spirv(const std::vector<std::string>& kernels, const std::string& out) {
     if (corrupt_for_test()) words[words.size() / 2] = 0xdeadbeefu;
     shader_tools::Check c = shader_tools::validate_spirv(words);
     if (!c.ok) throw Error("validation by spirv-val failed:\n" + c.log);
-    write_file_atomic(out, spirv_bytes(words));
+    brume::io::write_file(out, spirv_bytes(words));
     return 0;
 }
 
@@ -144,7 +145,7 @@ int run_generate(const std::string& dir, bool check) {
     if (ec) throw Error("cannot create '" + (root / "spirv").string() + "': " + ec.message());
     std::size_t bytes = 0;
     for (const GeneratedFile& f : g.files) {
-        write_file_atomic(root / f.path, f.bytes);
+        brume::io::write_file(root / f.path, f.bytes);
         bytes += f.bytes.size();
     }
     for (const auto& e : fs::directory_iterator(root / "spirv"))
@@ -218,7 +219,7 @@ int run_check(const CheckArgs& a) {
     std::cout.flush();
     if (!a.csv.empty()) {
         try {
-            write_file_atomic(a.csv, bc::to_csv(r));
+            brume::io::write_file(a.csv, bc::to_csv(r));
         } catch (const std::exception& e) {
             std::cerr << "brume: error: " << e.what() << "\n";
             return bc::exit_usage;

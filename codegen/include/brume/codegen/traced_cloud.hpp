@@ -1,4 +1,4 @@
-// brume/render/traced.hpp - the cloud kernels for the shader generator (F = codegen::Float).
+// brume/codegen/traced_cloud.hpp - the cloud kernels for the shader generator (F = Float).
 //
 // brume_render_cloud_pixel is brume::render_cloud_pixel (brume/render.hpp) behind a named function
 // boundary, with the scene flattened into parameters (a GLSL function takes no C++ struct):
@@ -9,22 +9,18 @@
 //       vec3 to_light, vec3 irradiance)
 //
 // Used by the library registry (codegen/src/library.cpp, shaders/brume.glsl) and by the
-// renderer's pixel entries (render/src/shaders.cpp), so both trace the same function.
+// renderer's pixel entries (render/src/renderer.cpp), so both trace the same function.
 #pragma once
-
-#include <brume/codegen/symbolic.hpp>
 
 #include <brume/render.hpp>
 
-namespace brume::render {
+#include "symbolic.hpp"
+
+namespace brume::codegen {
 
 /// A native scene as traced constants (each float is the literal of the shader, bit for bit).
-inline codegen::Vec3 traced_constant(const glm::vec3& v) {
-    return codegen::Vec3(codegen::Float(v.x), codegen::Float(v.y), codegen::Float(v.z));
-}
-inline cloud_scene<codegen::Float> traced_constant(const cloud_scene<float>& s) {
-    using codegen::Float;
-    using codegen::Int;
+inline Vec3 traced_constant(const glm::vec3& v) { return Vec3(Float(v.x), Float(v.y), Float(v.z)); }
+inline cloud_scene<Float> traced_constant(const cloud_scene<float>& s) {
     return cloud_scene<Float>{
         pinhole_camera<Float>{traced_constant(s.camera.eye), traced_constant(s.camera.target),
                               traced_constant(s.camera.up), Float(s.camera.tan_half_fov_y)},
@@ -40,13 +36,9 @@ inline cloud_scene<codegen::Float> traced_constant(const cloud_scene<float>& s) 
 }
 
 /// Calls brume_render_cloud_pixel (traced once per module).
-inline codegen::Vec4 render_cloud_pixel_call(const codegen::Int& x, const codegen::Int& y,
-                                             const codegen::Int& width, const codegen::Int& height,
-                                             const cloud_scene<codegen::Float>& s) {
-    using codegen::Float;
-    using codegen::Int;
-    using codegen::Vec3;
-    return codegen::function(
+inline Vec4 render_cloud_pixel_call(const Int& x, const Int& y, const Int& width, const Int& height,
+                                    const cloud_scene<Float>& s) {
+    return function(
         "render_cloud_pixel",
         {"x", "y", "width", "height", "eye", "target", "up", "tan_half_fov_y", "box_min", "box_max",
          "steps", "offset", "exit_transmittance", "sigma_a", "sigma_s", "hg_g", "shadow_steps",
@@ -71,4 +63,4 @@ inline codegen::Vec4 render_cloud_pixel_call(const codegen::Int& x, const codege
         s.light.irradiance);
 }
 
-}  // namespace brume::render
+}  // namespace brume::codegen

@@ -1,4 +1,4 @@
-// The `brume` tool: subcommands, exit codes, stderr, atomic writes.
+// The `brume` command run as a user runs it: subcommands, exit codes, stderr, file writes.
 #include <doctest/doctest.h>
 
 #include <cstdlib>

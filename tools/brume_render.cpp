@@ -29,9 +29,9 @@
 #include <brume/gpu/error.hpp>
 #include <brume/gpu/gles.hpp>
 #include <brume/gpu/vulkan.hpp>
-
-#include "brume/render/renderer.hpp"
-#include "brume/render/scene.hpp"
+#include <brume/io/file.hpp>
+#include <brume/render/renderer.hpp>
+#include <brume/render/scene.hpp>
 
 namespace fs = std::filesystem;
 using namespace brume::render;
@@ -159,8 +159,8 @@ int main(int argc, char** argv) {
                 fs::create_directories(out_dir);
                 const fs::path comp = fs::path(out_dir) / "render_cloud.comp";
                 const fs::path frag = fs::path(out_dir) / "render_cloud.frag";
-                write_file_atomic(comp, cloud->compute_glsl);
-                write_file_atomic(frag, cloud->es_fragment);
+                brume::io::write_file(comp, cloud->compute_glsl);
+                brume::io::write_file(frag, cloud->es_fragment);
                 std::printf("  -> %s, %s\n", comp.string().c_str(), frag.string().c_str());
             }
         };

@@ -1,0 +1,78 @@
+# Test helpers shared by every test folder (tests/, and the tests of io/, codegen/, runtime/,
+# conformance/, render/ and tools/). Included once by the root CMakeLists.txt when
+# BRUME_BUILD_TESTS is ON, after brume_warnings exists.
+#
+#   brume_doctest_main                 the one doctest runner every test executable links
+#   BRUME_TEST_ENVIRONMENT             environment of every test (LeakSanitizer suppressions)
+#   brume_discover_tests(<target> PREFIX <p> [TIMEOUT <s>] [SKIP_77])
+#                                      one CTest test per doctest TEST_CASE, named <p><case>
+#   brume_expect_test(NAME <n> RC <code> REGEX <re> [ENV <VAR=value>...] [TIMEOUT <s>]
+#                     COMMAND <exe> <arg>...)
+#                                      runs a command and checks its exit code and output
+#                                      (cmake/ExpectCommand.cmake)
+include_guard(GLOBAL)
+
+find_package(doctest CONFIG REQUIRED)
+include(doctest)
+
+# Under AddressSanitizer, LeakSanitizer reports allocations that Mesa (lavapipe, llvmpipe, its
+# LLVM JIT and the glvnd dispatch) keeps until the process ends. tests/runtime/lsan.supp
+# suppresses leaks whose stack passes through those libraries only; our own code stays checked.
+set(BRUME_TEST_ENVIRONMENT "")
+if(BRUME_SANITIZE MATCHES "address")
+    set(BRUME_TEST_ENVIRONMENT
+        "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/runtime/lsan.supp:print_suppressions=0")
+endif()
+
+add_library(brume_doctest_main STATIC ${PROJECT_SOURCE_DIR}/tests/doctest_main.cpp)
+target_link_libraries(brume_doctest_main PUBLIC doctest::doctest PRIVATE brume_warnings)
+target_compile_features(brume_doctest_main PUBLIC cxx_std_20)
+
+# SKIP_77: a test case that finds no GPU API ends the process with exit code 77
+# (tests/runtime/gpu_test.hpp), which CTest then reports as skipped, not passed.
+function(brume_discover_tests target)
+    cmake_parse_arguments(PARSE_ARGV 1 arg "SKIP_77" "PREFIX;TIMEOUT" "")
+    if(NOT DEFINED arg_PREFIX)
+        message(FATAL_ERROR "brume_discover_tests(${target}): PREFIX is required")
+    endif()
+    if(NOT arg_TIMEOUT)
+        set(arg_TIMEOUT 300)
+    endif()
+    set(properties TIMEOUT ${arg_TIMEOUT})
+    if(arg_SKIP_77)
+        list(APPEND properties SKIP_RETURN_CODE 77)
+    endif()
+    if(BRUME_TEST_ENVIRONMENT)
+        list(APPEND properties ENVIRONMENT "${BRUME_TEST_ENVIRONMENT}")
+    endif()
+    doctest_discover_tests(${target}
+        TEST_PREFIX "${arg_PREFIX}"
+        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+        PROPERTIES ${properties})
+endfunction()
+
+# The environment (no Vulkan driver, no EGL vendor, a bad device request) is the CTest test's
+# ENVIRONMENT and is inherited by the command. The regex is matched against stdout and stderr
+# together, newlines folded into spaces.
+function(brume_expect_test)
+    cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME;RC;REGEX;TIMEOUT" "ENV;COMMAND")
+    foreach(required NAME RC REGEX COMMAND)
+        if(NOT DEFINED arg_${required})
+            message(FATAL_ERROR "brume_expect_test: ${required} is required")
+        endif()
+    endforeach()
+    if(NOT arg_TIMEOUT)
+        set(arg_TIMEOUT 300)
+    endif()
+    add_test(NAME ${arg_NAME}
+        COMMAND ${CMAKE_COMMAND}
+            "-DCOMMAND=${arg_COMMAND}"
+            "-DEXPECT_RC=${arg_RC}"
+            "-DEXPECT_REGEX=${arg_REGEX}"
+            -P ${PROJECT_SOURCE_DIR}/cmake/ExpectCommand.cmake)
+    set(environment ${arg_ENV} ${BRUME_TEST_ENVIRONMENT})
+    set_tests_properties(${arg_NAME} PROPERTIES TIMEOUT ${arg_TIMEOUT})
+    if(environment)
+        set_tests_properties(${arg_NAME} PROPERTIES ENVIRONMENT "${environment}")
+    endif()
+endfunction()

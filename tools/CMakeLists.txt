@@ -1,0 +1,120 @@
+# The commands: `brume` (generate, check, ...), `brume-render` and `brume-gpu-info`. tools/ is
+# the top layer: it may use every module (io/, codegen/, runtime/, conformance/, render/), and no
+# module uses it. Added last by the root CMakeLists.txt.
+#
+# Targets:
+#   brume_cli         the command `brume` (CLI11); `brume check` when conformance/ is built
+#   brume-render      the cloud rendered natively, on Vulkan and on GLES (docs/render.md)
+#   brume-gpu-info    the Vulkan devices and EGL platform the runtime finds here
+#   brume_tools_tests tests/tools/test_*.cpp (doctest): the commands run as a user runs them
+# CTest also runs `brume check` (conformance/native, /vulkan, /gles, conformance/forced/*) and
+# `brume-render` (render/tool/*, render/forced/tool_*) here, as the commands are built here.
+
+find_package(CLI11 CONFIG REQUIRED)
+
+# The executable is named `brume`; the target is brume_cli because `brume` is the library.
+add_executable(brume_cli brume.cpp)
+set_target_properties(brume_cli PROPERTIES OUTPUT_NAME brume)
+target_link_libraries(brume_cli PRIVATE brume_codegen_glslang brume_io CLI11::CLI11 brume_warnings)
+if(TARGET brume_conformance)
+    target_link_libraries(brume_cli PRIVATE brume_conformance)
+    target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_CONFORMANCE=1)
+endif()
+
+if(TARGET brume_runtime)
+    add_executable(brume-gpu-info brume_gpu_info.cpp)
+    target_link_libraries(brume-gpu-info PRIVATE brume_runtime brume_warnings)
+endif()
+
+if(TARGET brume_render)
+    add_executable(brume-render brume_render.cpp)
+    target_link_libraries(brume-render PRIVATE brume_render brume_io CLI11::CLI11 brume_warnings)
+    # The render must compute what the kernels say, operation by operation (render/).
+    target_compile_options(brume-render PRIVATE -ffp-contract=off)
+endif()
+
+if(NOT BRUME_BUILD_TESTS)
+    return()
+endif()
+
+set(cli $<TARGET_FILE:brume_cli>)
+# Environments without a GPU driver, for the forced skip paths.
+set(no_icd VK_DRIVER_FILES=/nonexistent/brume-no-icd.json
+           VK_ICD_FILENAMES=/nonexistent/brume-no-icd.json)
+set(no_egl __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/brume-no-vendor.json)
+
+# ---------------------------------------------------------------------------------------------
+# tests/tools/test_*.cpp: the commands run in a shell, their output, exit codes and files.
+# ---------------------------------------------------------------------------------------------
+file(GLOB tools_test_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/tools/test_*.cpp)
+list(SORT tools_test_sources)
+add_executable(brume_tools_tests ${tools_test_sources})
+target_link_libraries(brume_tools_tests PRIVATE
+    brume_codegen_glslang brume_io brume_doctest_main brume_warnings)
+target_compile_definitions(brume_tools_tests PRIVATE
+    BRUME_CLI_PATH="${cli}")
+add_dependencies(brume_tools_tests brume_cli)
+if(TARGET brume-render)
+    target_compile_definitions(brume_tools_tests PRIVATE
+        BRUME_RENDER_PATH="$<TARGET_FILE:brume-render>")
+    add_dependencies(brume_tools_tests brume-render)
+endif()
+brume_discover_tests(brume_tools_tests PREFIX "tools/")
+# tests/conformance/test_check.cpp runs `brume check` too.
+if(TARGET brume_conformance_tests)
+    target_compile_definitions(brume_conformance_tests PRIVATE BRUME_CLI_PATH="${cli}")
+    add_dependencies(brume_conformance_tests brume_cli)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# `brume check`, one test per backend. A GPU backend without a device exits 77 with
+# --skip-unavailable, which CTest reports as Skipped (the reason is in the output: ctest -V).
+# ---------------------------------------------------------------------------------------------
+if(TARGET brume_conformance)
+    add_test(NAME conformance/native
+        COMMAND ${cli} check --backend native --batch ${BRUME_CONFORMANCE_BATCH})
+    add_test(NAME conformance/vulkan
+        COMMAND ${cli} check --backend vulkan --batch ${BRUME_CONFORMANCE_BATCH} --skip-unavailable)
+    add_test(NAME conformance/gles
+        COMMAND ${cli} check --backend gles --batch ${BRUME_CONFORMANCE_BATCH} --skip-unavailable)
+    set_tests_properties(conformance/native conformance/vulkan conformance/gles PROPERTIES
+        SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "${BRUME_TEST_ENVIRONMENT}")
+
+    # The skip and failure paths, forced (each checks the exit code and the output).
+    brume_expect_test(NAME conformance/forced/vulkan_without_a_driver_skips
+        RC 77 REGEX "SKIPPED.*unavailable.*0 passed, 0 failed" ENV ${no_icd}
+        COMMAND ${cli} check --backend vulkan --kernel hg_phase --skip-unavailable)
+    brume_expect_test(NAME conformance/forced/vulkan_without_a_driver_fails_unless_asked
+        RC 1 REGEX "unavailable" ENV ${no_icd}
+        COMMAND ${cli} check --backend vulkan --kernel hg_phase)
+    brume_expect_test(NAME conformance/forced/vulkan_missing_requested_device_fails
+        RC 2 REGEX "nonexistent-device" ENV BRUME_VULKAN_DEVICE=nonexistent-device
+        COMMAND ${cli} check --backend vulkan --kernel hg_phase --skip-unavailable)
+    brume_expect_test(NAME conformance/forced/gles_without_egl_vendor_skips
+        RC 77 REGEX "SKIPPED.*unavailable.*0 passed, 0 failed" ENV ${no_egl}
+        COMMAND ${cli} check --backend gles --kernel hg_phase --skip-unavailable)
+    brume_expect_test(NAME conformance/forced/gles_bad_platform_request_fails
+        RC 2 REGEX "bogus" ENV BRUME_EGL_PLATFORM=bogus
+        COMMAND ${cli} check --backend gles --kernel hg_phase --skip-unavailable)
+    brume_expect_test(NAME conformance/forced/unknown_kernel_is_a_usage_error
+        RC 2 REGEX "unknown kernel 'no_such_kernel'"
+        COMMAND ${cli} check --backend native --kernel no_such_kernel)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# `brume-render` end to end: writes the three renders into the build tree and prints its
+# summary. Exit 77 (skipped) when a GPU API is unavailable, 1 when a backend fails.
+# ---------------------------------------------------------------------------------------------
+if(TARGET brume-render)
+    add_test(NAME render/tool/brume-render_writes_and_compares_all_backends
+        COMMAND brume-render --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-render-out)
+    set_tests_properties(render/tool/brume-render_writes_and_compares_all_backends PROPERTIES
+        SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "${BRUME_TEST_ENVIRONMENT}")
+
+    # Without a Vulkan driver: the native and GLES backends still run and pass, Vulkan is
+    # reported as skipped with the reason, and the exit status is 77 (skipped), not 0.
+    brume_expect_test(NAME render/forced/tool_without_vulkan_reports_skipped
+        RC 77 TIMEOUT 600 ENV ${no_icd}
+        REGEX "vulkan: SKIPPED \\(brume::gpu \\(vulkan\\): .*\\[unavailable\\]\\).*[0-9] passed, 0 failed, 1 skipped"
+        COMMAND $<TARGET_FILE:brume-render> --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-render-no-vulkan)
+endif()
