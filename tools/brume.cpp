@@ -10,14 +10,19 @@
 //   brume --help | --version
 //
 // Every output is validated in-process before it is written (glslang for GLSL, SPIRV-Tools
-// for SPIR-V) and written through a temporary file and a rename. Errors go to stderr with
-// exit status 2; `generate --check` exits with 1 when files are out of date.
+// for SPIR-V) and written with brume::io::write_file: a file is replaced whole or not at all
+// (through a temporary file and a rename, keeping its mode; a symbolic link is followed), and
+// standard output (`-o -`, `-o /dev/stdout`), FIFOs and devices are written directly. Errors
+// go to stderr with exit status 2, naming what was wrong and what is allowed; `generate
+// --check` exits with 1 when files are out of date.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <memory>
 #include <set>
 #include <sstream>
 #include <string>
@@ -34,12 +39,15 @@
 #include <brume/conformance/check.hpp>
 #endif
 
+#include "cli.hpp"
+
 namespace fs = std::filesystem;
 using namespace brume::codegen;
 
 namespace {
 
-constexpr int exit_error = 2;
+using brume::tools::exit_usage;
+using brume::tools::non_empty_path;
 constexpr int exit_out_of_date = 1;
 
 /// Test hook: BRUME_CODEGEN_TEST_CORRUPT=1 damages each output just before its validation, so
@@ -49,8 +57,9 @@ bool corrupt_for_test() {
     return v != nullptr && std::string(v) == "1";
 }
 
+/// Writes an output: `-` (the default of glsl) is standard output.
 void emit(const std::string& path, const std::string& bytes) {
-    if (path.empty() || path == "-") {
+    if (path == "-") {
         std::cout << bytes;
         std::cout.flush();
         if (!std::cout) throw Error("cannot write to standard output");
@@ -104,7 +113,7 @@ int run_spirv(const std::vector<std::string>& kernels, const std::string& out) {
     if (corrupt_for_test()) words[words.size() / 2] = 0xdeadbeefu;
     shader_tools::Check c = shader_tools::validate_spirv(words);
     if (!c.ok) throw Error("validation by spirv-val failed:\n" + c.log);
-    brume::io::write_file(out, spirv_bytes(words));
+    emit(out, spirv_bytes(words));
     return 0;
 }
 
@@ -186,6 +195,15 @@ struct CheckArgs {
 /// when a GPU backend has no device and nothing failed.
 int run_check(const CheckArgs& a) {
     namespace bc = brume::conformance;
+    if (!a.csv.empty() && a.csv != "-") {
+        // Before the check, which takes seconds to minutes: an unwritable --csv fails now.
+        try {
+            brume::io::check_writable(a.csv);
+        } catch (const std::exception& e) {
+            std::cerr << "brume: error: --csv: " << e.what() << "\n";
+            return exit_usage;
+        }
+    }
     bc::check_options o;
     o.native = o.vulkan = o.gles = false;
     for (const std::string& b : a.backends) {
@@ -219,10 +237,10 @@ int run_check(const CheckArgs& a) {
     std::cout.flush();
     if (!a.csv.empty()) {
         try {
-            brume::io::write_file(a.csv, bc::to_csv(r));
+            emit(a.csv, bc::to_csv(r));
         } catch (const std::exception& e) {
-            std::cerr << "brume: error: " << e.what() << "\n";
-            return bc::exit_usage;
+            std::cerr << "brume: error: --csv: " << e.what() << "\n";
+            return exit_usage;
         }
     }
     const int rc = r.exit_code(a.skip_unavailable);
@@ -239,94 +257,135 @@ int run_list() {
     return 0;
 }
 
-}  // namespace
+/// One subcommand: its options, registered on `app`, and what runs it once they are parsed.
+/// A new subcommand is one more add_* function below and one line in main().
+struct Command {
+    CLI::App* app = nullptr;
+    std::function<int()> run;
+};
 
-int main(int argc, char** argv) {
-    CLI::App app{"brume: generates GLSL ES 3.00 and SPIR-V from brume's C++ kernels"};
-    app.set_version_flag("--version", std::string("brume ") + BRUME_CODEGEN_VERSION);
-    app.require_subcommand(1, 1);
-
-    std::vector<std::string> glsl_kernels, spirv_kernels;
-    std::string glsl_out, spirv_out, target = "snippet", out_dir = "shaders";
-    bool check = false;
-
-    CLI::App* glsl = app.add_subcommand(
+Command add_glsl(CLI::App& app) {
+    struct Args {
+        std::vector<std::string> kernels;
+        std::string target = "snippet", out = "-";
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand(
         "glsl", "GLSL: the snippet library (default) or one kernel's full shader");
-    glsl->add_option("-k,--kernel", glsl_kernels,
-                     "kernel to emit (repeatable; default: the whole library)")
+    c->add_option("-k,--kernel", a->kernels,
+                  "kernel to emit (repeatable; default: the whole library)")
         ->delimiter(',');
-    glsl->add_option(
-            "--target", target,
-            "snippet (GLSL ES 3.00 functions, no #version), vulkan-compute (#version 450 compute "
-            "shader, one kernel) or es-fragment (#version 300 es fragment shader, one kernel)")
+    c->add_option(
+         "--target", a->target,
+         "snippet (GLSL ES 3.00 functions, no #version), vulkan-compute (#version 450 compute "
+         "shader, one kernel) or es-fragment (#version 300 es fragment shader, one kernel)")
         ->check(CLI::IsMember({"snippet", "vulkan-compute", "es-fragment"}));
-    glsl->add_option("-o,--output", glsl_out, "output file (default: standard output)");
+    c->add_option("-o,--output", a->out, "output file (default: -, standard output)")
+        ->check(non_empty_path);
+    return {c, [a] { return run_glsl(a->kernels, a->target, a->out); }};
+}
 
-    CLI::App* spirv =
+Command add_spirv(CLI::App& app) {
+    struct Args {
+        std::vector<std::string> kernels;
+        std::string out;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c =
         app.add_subcommand("spirv", "SPIR-V: compute entry points named after the kernels");
-    spirv
-        ->add_option("-k,--kernel", spirv_kernels,
-                     "kernel to compile (repeatable; default: all, linked)")
+    c->add_option("-k,--kernel", a->kernels, "kernel to compile (repeatable; default: all, linked)")
         ->delimiter(',');
-    spirv->add_option("-o,--output", spirv_out, "output .spv file")->required();
+    c->add_option("-o,--output", a->out, "output .spv file (- for standard output)")
+        ->required()
+        ->check(non_empty_path);
+    return {c, [a] { return run_spirv(a->kernels, a->out); }};
+}
 
-    CLI::App* gen = app.add_subcommand(
+Command add_generate(CLI::App& app) {
+    struct Args {
+        std::string out_dir = "shaders";
+        bool check = false;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand(
         "generate",
         "write (or --check) shaders/: brume.glsl, spirv/<kernel>.spv, README.md; prints timings");
-    gen->add_option("-d,--out-dir", out_dir, "directory to write (default: shaders)");
-    gen->add_flag("--check", check,
-                  "compare with the files in --out-dir instead of writing; exit 1 if they differ");
+    c->add_option("-d,--out-dir", a->out_dir, "directory to write (default: shaders)")
+        ->check(non_empty_path);
+    c->add_flag("--check", a->check,
+                "compare with the files in --out-dir instead of writing; exit 1 if they differ");
+    return {c, [a] { return run_generate(a->out_dir, a->check); }};
+}
 
-    app.add_subcommand("list", "list the kernels");
+Command add_list(CLI::App& app) {
+    return {app.add_subcommand("list", "list the kernels"), [] { return run_list(); }};
+}
 
 #if defined(BRUME_HAVE_CONFORMANCE)
-    CheckArgs check_args;
-    CLI::App* chk = app.add_subcommand(
+Command add_check(CLI::App& app) {
+    auto a = std::make_shared<CheckArgs>();
+    CLI::App* c = app.add_subcommand(
         "check",
         "kernel conformance: every kernel natively (double reference, float), on Vulkan and on "
         "GLES, judged against the GPU precision rules (docs/conformance.md)");
-    chk->add_option("-b,--backend", check_args.backends,
-                    "backends to run (comma-separated; default: native,vulkan,gles)")
+    c->add_option("-b,--backend", a->backends,
+                  "backends to run (comma-separated; default: native,vulkan,gles)")
         ->delimiter(',')
         ->check(CLI::IsMember({"native", "vulkan", "gles"}));
-    chk->add_option("-k,--kernel", check_args.kernels,
-                    "kernel to check (repeatable; default: every kernel of the registry)")
+    c->add_option("-k,--kernel", a->kernels,
+                  "kernel to check (repeatable; default: every kernel of the registry)")
         ->delimiter(',');
-    chk->add_option("--csv", check_args.csv, "also write one CSV row per kernel x backend here");
-    chk->add_option("--batch", check_args.batch,
-                    "inputs per kernel (default 1024; expensive kernels use a fraction)")
+    c->add_option("--csv", a->csv,
+                  "also write one CSV row per kernel x backend here (- for standard output); "
+                  "checked for writability before the check runs")
+        ->check(non_empty_path);
+    c->add_option("--batch", a->batch,
+                  "inputs per kernel (default 1024; expensive kernels use a fraction)")
         ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
-    chk->add_option("--seed", check_args.seed,
-                    "seed of the random part of the batches (default 1)");
-    chk->add_option("--vulkan-device", check_args.vulkan_device,
-                    "Vulkan device: index or name substring (default: BRUME_VULKAN_DEVICE, else "
-                    "automatic)");
-    chk->add_option("--egl-platform", check_args.egl_platform,
-                    "EGL platform: surfaceless, device, default, auto (default: "
-                    "BRUME_EGL_PLATFORM, else auto)");
-    chk->add_flag("--skip-unavailable", check_args.skip_unavailable,
-                  "exit 77 (skipped) instead of 1 when a GPU backend has no device");
-    chk->add_flag("-v,--verbose", check_args.verbose,
-                  "worst input of every row, progress on stderr");
+    c->add_option("--seed", a->seed, "seed of the random part of the batches (default 1)");
+    c->add_option("--vulkan-device", a->vulkan_device,
+                  "Vulkan device: index or name substring (default: BRUME_VULKAN_DEVICE, else "
+                  "automatic)");
+    c->add_option("--egl-platform", a->egl_platform,
+                  "EGL platform: surfaceless, device, default, auto (default: "
+                  "BRUME_EGL_PLATFORM, else auto)");
+    c->add_flag("--skip-unavailable", a->skip_unavailable,
+                "exit 77 (skipped) instead of 1 when a GPU backend has no device");
+    c->add_flag("-v,--verbose", a->verbose, "worst input of every row, progress on stderr");
+    return {c, [a] { return run_check(*a); }};
+}
 #endif
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"brume: generates GLSL ES 3.00 and SPIR-V from brume's C++ kernels", "brume"};
+    app.set_version_flag("--version", std::string("brume ") + BRUME_CODEGEN_VERSION);
+    app.require_subcommand(1, 1);
+
+    const std::vector<Command> commands = {
+        add_glsl(app),
+        add_spirv(app),
+        add_generate(app),
+        add_list(app),
+#if defined(BRUME_HAVE_CONFORMANCE)
+        add_check(app),
+#endif
+    };
 
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        const int rc = app.exit(e);
-        return rc == 0 ? 0 : exit_error;
+        return brume::tools::report_parse_error(app, e);
     }
 
     try {
-        if (glsl->parsed()) return run_glsl(glsl_kernels, target, glsl_out);
-        if (spirv->parsed()) return run_spirv(spirv_kernels, spirv_out);
-        if (gen->parsed()) return run_generate(out_dir, check);
-#if defined(BRUME_HAVE_CONFORMANCE)
-        if (chk->parsed()) return run_check(check_args);
-#endif
-        return run_list();
+        for (const Command& c : commands)
+            if (c.app->parsed()) return c.run();
+        std::cerr << "brume: error: no subcommand\n";
+        return exit_usage;
     } catch (const std::exception& e) {
         std::cerr << "brume: error: " << e.what() << "\n";
-        return exit_error;
+        return exit_usage;
     }
 }

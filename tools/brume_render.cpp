@@ -33,6 +33,8 @@
 #include <brume/render/renderer.hpp>
 #include <brume/render/scene.hpp>
 
+#include "cli.hpp"
+
 namespace fs = std::filesystem;
 using namespace brume::render;
 
@@ -94,11 +96,13 @@ void skipped(const char* name, const brume::gpu::error& e, Tally& tally) {
 int main(int argc, char** argv) {
     CLI::App app{
         "Renders brume's procedural cloud natively, on Vulkan and on GLES, compares the "
-        "GPU images with the native float render and writes PNG and PFM files."};
+        "GPU images with the native float render and writes PNG and PFM files.",
+        "brume-render"};
     std::string out_dir = "brume-render-out";
     int width = default_width, height = default_height;
     std::vector<std::string> backends = {"native", "vulkan", "gles"};
     app.add_option("--out-dir", out_dir, "directory for <backend>.png/.pfm/_transmittance.pfm")
+        ->check(brume::tools::non_empty_path)
         ->capture_default_str();
     app.add_option("--width", width, "image width in pixels")
         ->check(CLI::Range(1, 4096))
@@ -113,8 +117,7 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        const int rc = app.exit(e);  // prints the help, or the error and a hint
-        return rc == 0 ? 0 : 2;
+        return brume::tools::report_parse_error(app, e);  // or prints the help
     }
     auto wants = [&](const std::string& b) {
         for (const std::string& x : backends)
@@ -202,7 +205,7 @@ int main(int argc, char** argv) {
         ++tally.failed;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "brume-render: %s\n", e.what());
-        return 2;
+        return brume::tools::exit_usage;
     }
 
     std::printf("%d passed, %d failed", tally.passed, tally.failed);

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -43,16 +44,39 @@ fs::path scratch() {
     return s.dir;
 }
 
-Run run_cli(const std::string& args, const std::string& env = "") {
+/// Runs `shell` (a command line around the tool, which is $cli) with stdout and stderr
+/// captured in files.
+Run run_shell(const std::string& shell, const std::string& program = BRUME_CLI_PATH) {
     const fs::path out = scratch() / "stdout", err = scratch() / "stderr";
-    const std::string cmd = env + " '" + std::string(BRUME_CLI_PATH) + "' " + args + " >'" +
-                            out.string() + "' 2>'" + err.string() + "'";
+    const std::string cmd = "cli='" + program + "'; { " + shell + " ; } >'" + out.string() +
+                            "' 2>'" + err.string() + "'";
     const int rc = std::system(cmd.c_str());
     Run r;
     r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
     r.out = slurp(out);
     r.err = slurp(err);
     return r;
+}
+
+Run run_cli(const std::string& args, const std::string& env = "") {
+    return run_shell(env + " \"$cli\" " + args);
+}
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+bool contains(const std::string& s, const std::string& part) {
+    return s.find(part) != std::string::npos;
+}
+
+mode_t mode_of(const fs::path& p) {
+    struct stat st {};
+    REQUIRE(::stat(p.c_str(), &st) == 0);
+    return st.st_mode & 07777;
+}
+
+const std::string& hg_phase_glsl() {
+    static const std::string s = brume::codegen::build_library({"hg_phase"}).glsl;
+    return s;
 }
 
 }  // namespace
@@ -140,4 +164,138 @@ TEST_CASE("brume generate writes shaders/ and --check compares it") {
     CHECK(stale.status == 1);
     CHECK(stale.err.find("brume.glsl (differs)") != std::string::npos);
     CHECK(stale.err.find("regenerate with") != std::string::npos);
+}
+
+TEST_CASE("an unknown subcommand or option is named, with the valid ones") {
+    Run sub = run_cli("frobnicate");
+    CHECK(sub.status == 2);
+    CHECK(contains(sub.err, "unknown subcommand 'frobnicate'"));
+    CHECK(contains(sub.err, "valid subcommands: glsl, spirv, generate, list"));
+    Run opt = run_cli("glsl --frobnicate");
+    CHECK(opt.status == 2);
+    CHECK(contains(opt.err, "unknown option '--frobnicate' for 'brume glsl'"));
+    CHECK(contains(opt.err, "-k/--kernel, --target, -o/--output"));
+    Run top = run_cli("--frobnicate");
+    CHECK(top.status == 2);
+    CHECK(contains(top.err, "unknown option '--frobnicate' for 'brume'"));
+    CHECK(contains(top.err, "subcommands: glsl, spirv"));
+    Run none = run_cli("");
+    CHECK(none.status == 2);
+    CHECK(contains(none.err, "'brume' needs a subcommand: glsl, spirv, generate, list"));
+    Run positional = run_cli("list extra");
+    CHECK(positional.status == 2);
+    CHECK(contains(positional.err, "unexpected argument 'extra'"));
+    Run bad_value = run_cli("glsl --target nope");
+    CHECK(bad_value.status == 2);
+    CHECK(contains(bad_value.err, "nope not in {snippet,vulkan-compute,es-fragment}"));
+#ifdef BRUME_RENDER_PATH
+    Run render = run_shell("\"$cli\" --frobnicate", BRUME_RENDER_PATH);
+    CHECK(render.status == 2);
+    CHECK(contains(render.err, "unknown option '--frobnicate' for 'brume-render'"));
+    CHECK(contains(render.err, "--out-dir, --width, --height, --backend"));
+    Run render_extra = run_shell("\"$cli\" extra", BRUME_RENDER_PATH);
+    CHECK(render_extra.status == 2);
+    CHECK(contains(render_extra.err, "unexpected argument 'extra'"));
+#endif
+}
+
+TEST_CASE("an empty output path is an error, not standard output") {
+    for (const std::string args :
+         {"glsl -o ''", "spirv -k hg_phase -o ''", "generate --out-dir ''"}) {
+        Run r = run_cli(args);
+        CHECK_MESSAGE(r.status == 2, args);
+        CHECK_MESSAGE(contains(r.err, "the path is empty"), args);
+        CHECK_MESSAGE(r.out.empty(), args);
+    }
+    Run no_value = run_cli("glsl --output=");  // CLI11: an option without its value
+    CHECK(no_value.status == 2);
+    CHECK(contains(no_value.err, "--output"));
+    CHECK(no_value.out.empty());
+#ifdef BRUME_RENDER_PATH
+    Run render = run_shell("\"$cli\" --out-dir ''", BRUME_RENDER_PATH);
+    CHECK(render.status == 2);
+    CHECK(contains(render.err, "--out-dir: the path is empty"));
+#endif
+}
+
+TEST_CASE("-o /dev/stdout and -o - print to standard output, a file or a pipe") {
+    Run to_file = run_cli("glsl -k hg_phase -o /dev/stdout");
+    CHECK(to_file.status == 0);
+    CHECK(to_file.out == hg_phase_glsl());
+    Run dash = run_cli("glsl -k hg_phase -o -");
+    CHECK(dash.status == 0);
+    CHECK(dash.out == hg_phase_glsl());
+    Run piped = run_shell("\"$cli\" glsl -k hg_phase -o /dev/stdout | cat");
+    CHECK(piped.status == 0);
+    CHECK(piped.out == hg_phase_glsl());
+    struct stat st {};
+    REQUIRE(::lstat("/dev/stdout", &st) == 0);
+    CHECK(S_ISLNK(st.st_mode));  // the device link is still there
+}
+
+TEST_CASE("-o through a symbolic link writes its target, keeps the link and the mode") {
+    const fs::path target = scratch() / "target.glsl", link = scratch() / "link.glsl";
+    { std::ofstream(target) << "old\n"; }
+    REQUIRE(::chmod(target.c_str(), 0640) == 0);
+    fs::create_symlink(target.filename(), link);
+    Run r = run_cli("glsl -k hg_phase -o " + q(link));
+    CHECK(r.status == 0);
+    CHECK(fs::is_symlink(link));
+    CHECK(slurp(target) == hg_phase_glsl());
+    CHECK(mode_of(target) == 0640);
+    fs::remove(link);
+    fs::remove(target);
+}
+
+TEST_CASE("-o a FIFO writes to its reader") {
+    const fs::path fifo = scratch() / "fifo", got = scratch() / "from_fifo";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    Run r = run_shell("cat " + q(fifo) + " >" + q(got) + " & \"$cli\" glsl -k hg_phase -o " +
+                      q(fifo) + "; rc=$?; wait; exit $rc");
+    CHECK(r.status == 0);
+    CHECK(slurp(got) == hg_phase_glsl());
+    struct stat st {};
+    REQUIRE(::lstat(fifo.c_str(), &st) == 0);
+    CHECK(S_ISFIFO(st.st_mode));
+    fs::remove(fifo);
+    fs::remove(got);
+}
+
+TEST_CASE("a read-only output file is refused and left as it was") {
+    const fs::path ro = scratch() / "readonly.glsl";
+    { std::ofstream(ro) << "keep\n"; }
+    REQUIRE(::chmod(ro.c_str(), 0444) == 0);
+    Run r = run_cli("glsl -k hg_phase -o " + q(ro));
+    CHECK(r.status == 2);
+    CHECK(contains(r.err, "cannot write '" + ro.string() + "'"));
+    CHECK(contains(r.err, "read-only (mode 0444)"));
+    CHECK(slurp(ro) == "keep\n");
+    CHECK(mode_of(ro) == 0444);
+    Run spv = run_cli("spirv -k hg_phase -o " + q(ro));
+    CHECK(spv.status == 2);
+    CHECK(slurp(ro) == "keep\n");
+    fs::remove(ro);
+}
+
+TEST_CASE("brume check refuses an unwritable --csv before it runs the check") {
+    if (!contains(run_cli("--help").out, "check")) return;  // built without conformance/
+    const fs::path ro = scratch() / "readonly.csv";
+    { std::ofstream(ro) << "keep\n"; }
+    REQUIRE(::chmod(ro.c_str(), 0444) == 0);
+    for (const fs::path& csv : {scratch() / "no-such-dir" / "x.csv", ro}) {
+        Run r = run_cli("check --backend native --kernel hg_phase --csv " + q(csv));
+        CHECK_MESSAGE(r.status == 2, csv);
+        CHECK_MESSAGE(contains(r.err, "--csv: cannot write '" + csv.string() + "'"), r.err);
+        CHECK_MESSAGE(r.out.empty(), r.out);  // no report: the check did not run
+    }
+    CHECK(slurp(ro) == "keep\n");
+    Run empty = run_cli("check --backend native --kernel hg_phase --csv ''");
+    CHECK(empty.status == 2);
+    CHECK(contains(empty.err, "--csv: the path is empty"));
+    const fs::path ok = scratch() / "ok.csv";
+    Run good = run_cli("check --backend native --kernel hg_phase --csv " + q(ok));
+    CHECK(good.status == 0);
+    CHECK(contains(slurp(ok), "hg_phase"));
+    fs::remove(ro);
+    fs::remove(ok);
 }
