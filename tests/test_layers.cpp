@@ -89,6 +89,7 @@ std::vector<std::string> include_violations(const Layers& l, const std::string& 
     for (std::string line; std::getline(in, line);) {
         ++line_no;
         std::smatch m;
+        if (line.find("include") == std::string::npos) continue;  // std::regex is slow
         if (!std::regex_search(line, m, include_re)) continue;
         const std::string header = m[2];
         const std::string where = file.string() + ":" + std::to_string(line_no) + ": ";
