@@ -48,21 +48,65 @@ std::vector<Type> flat_output_types(const Function& fn) {
     return t;
 }
 
-std::string uniform_declarations(const Module& m, const std::vector<std::uint32_t>& uniforms,
-                                 bool vulkan, std::uint32_t binding) {
-    if (uniforms.empty()) return "";
-    std::string out;
-    if (vulkan) {
-        out += "layout(std140, set = 0, binding = " + std::to_string(binding) +
-               ") uniform BrumeUniforms {\n";
-        for (std::uint32_t u : uniforms)
-            out += "    " + glsl_type(m.uniforms[u].shape) + " " + m.uniforms[u].name + ";\n";
-        out += "};\n";
-    } else {
-        for (std::uint32_t u : uniforms)
-            out += "uniform " + glsl_type(m.uniforms[u].shape) + " " + m.uniforms[u].name + ";\n";
+/// The entry's inputs and outputs as fields of float slots ("result" names an unnamed output).
+void describe_ports(const Function& entry, ShaderInterface& i) {
+    auto fields = [](const std::vector<Port>& ports, std::vector<ShaderInterface::Field>& out) {
+        std::uint32_t off = 0;
+        for (const Port& p : ports) {
+            out.push_back({p.name.empty() ? "result" : p.name, p.shape, off});
+            off += p.shape.width;
+        }
+        return off;
+    };
+    i.input_floats = fields(entry.params, i.inputs);
+    i.output_floats = fields(entry.outputs, i.outputs);
+}
+
+/// std140 base alignment of a scalar or vector of 32-bit components (GLSL 4.50 §7.6.2.2).
+std::uint32_t std140_align(Shape s) { return s.width == 1 ? 4u : s.width == 2 ? 8u : 16u; }
+
+/// The module uniforms the entry reaches: a std140 block (Vulkan) or default-block uniforms.
+void describe_uniforms(const Module& m, const std::vector<std::uint32_t>& uniforms, bool vulkan,
+                       std::uint32_t binding, ShaderInterface& i) {
+    if (uniforms.empty()) return;
+    std::uint32_t off = 0;
+    for (std::uint32_t u : uniforms) {
+        const Shape s = m.uniforms[u].shape;
+        ShaderInterface::Uniform d{m.uniforms[u].name, s, 0, ShaderInterface::Role::value};
+        if (vulkan) {
+            off = (off + std140_align(s) - 1) / std140_align(s) * std140_align(s);
+            d.offset = off;
+            off += 4u * s.width;
+        }
+        i.uniforms.push_back(std::move(d));
     }
+    if (vulkan) {
+        i.uniform_block = true;
+        i.uniform_block_binding = binding;
+        i.uniform_block_name = "BrumeUniforms";
+    }
+}
+
+/// The declarations of the interface's uniforms of role `value` (block or default block).
+std::string uniform_declarations(const ShaderInterface& i) {
+    std::string out;
+    for (const ShaderInterface::Uniform& u : i.uniforms)
+        if (u.role == ShaderInterface::Role::value)
+            out += (i.uniform_block ? "    " : "uniform ") + glsl_type(u.shape) + " " + u.name +
+                   ";\n";
+    if (out.empty()) return "";
+    if (i.uniform_block)
+        out = "layout(std140, set = 0, binding = " + std::to_string(i.uniform_block_binding) +
+              ") uniform " + i.uniform_block_name + " {\n" + out + "};\n";
     return out + "\n";
+}
+
+/// `layout(std430, set = 0, binding = N) readonly buffer Block {\n    float array[];\n};\n`.
+std::string buffer_declaration(const ShaderInterface::Buffer& b) {
+    const char* access = b.read && !b.write ? "readonly " : b.write && !b.read ? "writeonly " : "";
+    return "layout(std430, set = " + std::to_string(b.set) +
+           ", binding = " + std::to_string(b.binding) + ") " + access + "buffer " + b.block +
+           " {\n    " + glsl_type(b.element) + " " + b.array + "[];\n};\n";
 }
 
 /// Declares the entry's parameters as locals, each component read from the flat float slot
@@ -91,59 +135,81 @@ std::string unpack_params(const Function& entry, const EntryText& t, ReadSlot&& 
 
 }  // namespace
 
-std::string emit_compute_shader(const Module& m, const Function& entry, const ComputeLayout& layout,
-                                const std::vector<std::string>& header) {
+EmittedShader emit_compute_shader(const Module& m, const Function& entry,
+                                  const ComputeLayout& layout,
+                                  const std::vector<std::string>& header) {
     if (!entry.entry) throw Error("emit_compute_shader: '" + entry.name + "' is not an entry");
     const Closure c = closure(m, {entry.id}, true);
-    const std::uint32_t n_in = entry.flat_params();
-    const std::uint32_t n_out = entry.flat_outputs();
+    EmittedShader sh;
+    ShaderInterface& i = sh.interface;
+    i.stage = ShaderInterface::Stage::compute;
+    i.workgroup_size = {layout.local_size_x, 1, 1};
+    describe_ports(entry, i);
+    const std::uint32_t n_in = i.input_floats, n_out = i.output_floats;
     if (n_out == 0) throw Error("emit_compute_shader: entry '" + entry.name + "' has no outputs");
+    using Buffer = ShaderInterface::Buffer;
+    if (n_in > 0)
+        i.buffers.push_back({0, layout.input_binding, "BrumeInput", "brume_in", Shape{},
+                             true, false, Buffer::Holds::inputs, n_in});
+    i.buffers.push_back({0, layout.output_binding, "BrumeOutput", "brume_out", Shape{}, false,
+                         true, Buffer::Holds::outputs, n_out});
+    describe_uniforms(m, c.uses.uniforms, true, layout.uniform_binding, i);
+
     std::string out = "#version 450\n";
     out += comment_block(header);
-    out += "\nlayout(local_size_x = " + std::to_string(layout.local_size_x) + ") in;\n\n";
-    if (n_in > 0)
-        out += "layout(std430, set = 0, binding = " + std::to_string(layout.input_binding) +
-               ") readonly buffer BrumeInput {\n    float brume_in[];\n};\n";
-    out += "layout(std430, set = 0, binding = " + std::to_string(layout.output_binding) +
-           ") writeonly buffer BrumeOutput {\n    float brume_out[];\n};\n\n";
-    out += uniform_declarations(m, c.uses.uniforms, true, layout.uniform_binding);
+    out += "\nlayout(local_size_x = " + std::to_string(i.workgroup_size[0]) + ") in;\n\n";
+    for (const Buffer& b : i.buffers) out += buffer_declaration(b);
+    out += "\n";
+    out += uniform_declarations(i);
     LibraryOptions none_opts;
     out += library_body(m, c, none_opts, true);
 
+    const std::string in_array = n_in > 0 ? i.buffers.front().array : "";
+    const std::string& out_array = i.buffers.back().array;
     EntryText t = entry_text(m, entry, 1);
     out += "void main() {\n";
     out += "    uint id = gl_GlobalInvocationID.x;\n";
-    out += "    if (id >= uint(brume_out.length()) / " + std::to_string(n_out) + "u) return;\n";
+    out += "    if (id >= uint(" + out_array + ".length()) / " + std::to_string(n_out) +
+           "u) return;\n";
     out += unpack_params(entry, t, [&](std::uint32_t slot) {
-        return "brume_in[id * " + std::to_string(n_in) + "u + " + std::to_string(slot) + "u]";
+        return in_array + "[id * " + std::to_string(n_in) + "u + " + std::to_string(slot) + "u]";
     });
     out += t.statements;
     const std::vector<Type> types = flat_output_types(entry);
     for (std::uint32_t k = 0; k < n_out; ++k)
-        out += "    brume_out[id * " + std::to_string(n_out) + "u + " + std::to_string(k) +
+        out += "    " + out_array + "[id * " + std::to_string(n_out) + "u + " + std::to_string(k) +
                "u] = " + output_value(types[k], t.outputs[k]) + ";\n";
     out += "}\n";
-    return out;
+    sh.glsl = std::move(out);
+    return sh;
 }
 
-std::string emit_es_fragment_shader(const Module& m, const Function& entry,
-                                    const std::vector<std::string>& header) {
+EmittedShader emit_es_fragment_shader(const Module& m, const Function& entry,
+                                      const std::vector<std::string>& header) {
     if (!entry.entry) throw Error("emit_es_fragment_shader: '" + entry.name + "' is not an entry");
     const Closure c = closure(m, {entry.id}, true);
-    const std::uint32_t n_in = entry.flat_params();
-    const std::uint32_t n_out = entry.flat_outputs();
+    EmittedShader sh;
+    ShaderInterface& i = sh.interface;
+    i.stage = ShaderInterface::Stage::fragment;
+    describe_ports(entry, i);
+    const std::uint32_t n_in = i.input_floats, n_out = i.output_floats;
     const std::uint32_t in_tex = (n_in + 3) / 4, out_tex = (n_out + 3) / 4;
     if (out_tex > 4) throw Error("emit_es_fragment_shader: more than 16 output components");
+    for (std::uint32_t k = 0; k < in_tex; ++k)
+        i.textures.push_back({"brume_in" + std::to_string(k), 4 * k});
+    for (std::uint32_t k = 0; k < out_tex; ++k)
+        i.targets.push_back({k, "brume_out" + std::to_string(k), 4 * k});
+    describe_uniforms(m, c.uses.uniforms, false, 0, i);
+
     std::string out = "#version 300 es\n";
     out += comment_block(header);
     out += "\nprecision highp float;\nprecision highp int;\n\n";
-    for (std::uint32_t k = 0; k < in_tex; ++k)
-        out += "uniform highp sampler2D brume_in" + std::to_string(k) + ";\n";
-    for (std::uint32_t k = 0; k < out_tex; ++k)
-        out += "layout(location = " + std::to_string(k) + ") out vec4 brume_out" +
-               std::to_string(k) + ";\n";
+    for (const ShaderInterface::Texture& tx : i.textures)
+        out += "uniform highp sampler2D " + tx.sampler + ";\n";
+    for (const ShaderInterface::Target& tg : i.targets)
+        out += "layout(location = " + std::to_string(tg.location) + ") out vec4 " + tg.name + ";\n";
     out += "\n";
-    out += uniform_declarations(m, c.uses.uniforms, false, 0);
+    out += uniform_declarations(i);
     LibraryOptions none_opts;
     out += library_body(m, c, none_opts, true);
 
@@ -151,24 +217,25 @@ std::string emit_es_fragment_shader(const Module& m, const Function& entry,
     out += "void main() {\n";
     if (in_tex > 0) out += "    ivec2 brume_pixel = ivec2(gl_FragCoord.xy);\n";
     for (std::uint32_t k = 0; k < in_tex; ++k)
-        out += "    vec4 brume_texel" + std::to_string(k) + " = texelFetch(brume_in" +
-               std::to_string(k) + ", brume_pixel, 0);\n";
+        out += "    vec4 brume_texel" + std::to_string(k) + " = texelFetch(" +
+               i.textures[k].sampler + ", brume_pixel, 0);\n";
     out += unpack_params(entry, t, [](std::uint32_t slot) {
         return "brume_texel" + std::to_string(slot / 4) + "." + swizzle_letter(slot % 4);
     });
     out += t.statements;
     const std::vector<Type> types = flat_output_types(entry);
-    for (std::uint32_t k = 0; k < out_tex; ++k) {
-        out += "    brume_out" + std::to_string(k) + " = vec4(";
+    for (const ShaderInterface::Target& tg : i.targets) {
+        out += "    " + tg.name + " = vec4(";
         for (std::uint32_t comp = 0; comp < 4; ++comp) {
-            const std::uint32_t f = 4 * k + comp;
+            const std::uint32_t f = tg.first_slot + comp;
             out += comp ? ", " : "";
             out += f < n_out ? output_value(types[f], t.outputs[f]) : "0.0";
         }
         out += ");\n";
     }
     out += "}\n";
-    return out;
+    sh.glsl = std::move(out);
+    return sh;
 }
 
 // ---- Pixel entries (emit.hpp) --------------------------------------------------------------
@@ -202,52 +269,77 @@ std::string pixel_value(const Function& entry, const EntryText& t) {
 
 }  // namespace
 
-std::string emit_pixel_compute_shader(const Module& m, const Function& entry,
-                                      const PixelComputeLayout& layout,
-                                      const std::vector<std::string>& header) {
+EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
+                                        const PixelComputeLayout& layout,
+                                        const std::vector<std::string>& header) {
     check_pixel_entry(entry, "emit_pixel_compute_shader");
     const Closure c = closure(m, {entry.id}, true);
     if (!c.uses.uniforms.empty())
         throw Error("emit_pixel_compute_shader: entry '" + entry.name +
                     "' uses uniforms; a pixel compute shader takes none (pass constants)");
+    EmittedShader sh;
+    ShaderInterface& i = sh.interface;
+    i.stage = ShaderInterface::Stage::compute;
+    i.workgroup_size = {layout.local_size_x, layout.local_size_y, 1};
+    describe_ports(entry, i);
+    using Role = ShaderInterface::Role;
+    i.push_constants = {{"width", Shape{Type::Int, 1}, 0, Role::image_width},
+                        {"height", Shape{Type::Int, 1}, 4, Role::image_height}};
+    i.push_constant_bytes = 8;
+    i.buffers.push_back({0, layout.output_binding, "BrumePixels", "brume_pixels",
+                         Shape{Type::Float, 4}, false, true,
+                         ShaderInterface::Buffer::Holds::outputs, 4});
+
     std::string out = "#version 450\n";
     out += comment_block(header);
-    out += "\nlayout(local_size_x = " + std::to_string(layout.local_size_x) +
-           ", local_size_y = " + std::to_string(layout.local_size_y) + ") in;\n\n";
-    out +=
-        "layout(push_constant) uniform BrumeImage {\n    int width;\n    int height;\n} "
-        "brume_image;\n";
-    out += "layout(std430, set = 0, binding = " + std::to_string(layout.output_binding) +
-           ") writeonly buffer BrumePixels {\n    vec4 brume_pixels[];\n};\n\n";
+    out += "\nlayout(local_size_x = " + std::to_string(i.workgroup_size[0]) +
+           ", local_size_y = " + std::to_string(i.workgroup_size[1]) + ") in;\n\n";
+    out += "layout(push_constant) uniform BrumeImage {\n";
+    for (const ShaderInterface::PushConstant& p : i.push_constants)
+        out += "    " + glsl_type(p.shape) + " " + p.name + ";\n";
+    out += "} brume_image;\n";
+    out += buffer_declaration(i.buffers[0]) + "\n";
     LibraryOptions none_opts;
     out += library_body(m, c, none_opts, true);
 
     EntryText t = entry_text(m, entry, 1);
     const std::vector<std::string>& in = t.input_names;
+    const std::string& pixels = i.buffers[0].array;
     out += "void main() {\n";
     out += "    int " + in[0] + " = int(gl_GlobalInvocationID.x);\n";
     out += "    int " + in[1] + " = int(gl_GlobalInvocationID.y);\n";
-    out += "    int " + in[2] + " = brume_image.width;\n";
-    out += "    int " + in[3] + " = brume_image.height;\n";
+    out += "    int " + in[2] + " = brume_image." + i.push_constants[0].name + ";\n";
+    out += "    int " + in[3] + " = brume_image." + i.push_constants[1].name + ";\n";
     out += "    if (" + in[0] + " >= " + in[2] + " || " + in[1] + " >= " + in[3] + " || uint(" +
-           in[1] + " * " + in[2] + " + " + in[0] + ") >= uint(brume_pixels.length())) return;\n";
+           in[1] + " * " + in[2] + " + " + in[0] + ") >= uint(" + pixels + ".length())) return;\n";
     out += t.statements;
-    out += "    brume_pixels[" + in[1] + " * " + in[2] + " + " + in[0] +
+    out += "    " + pixels + "[" + in[1] + " * " + in[2] + " + " + in[0] +
            "] = " + pixel_value(entry, t) + ";\n";
     out += "}\n";
-    return out;
+    sh.glsl = std::move(out);
+    return sh;
 }
 
-std::string emit_pixel_es_fragment_shader(const Module& m, const Function& entry,
-                                          const std::vector<std::string>& header) {
+EmittedShader emit_pixel_es_fragment_shader(const Module& m, const Function& entry,
+                                            const std::vector<std::string>& header) {
     check_pixel_entry(entry, "emit_pixel_es_fragment_shader");
     const Closure c = closure(m, {entry.id}, true);
+    EmittedShader sh;
+    ShaderInterface& i = sh.interface;
+    i.stage = ShaderInterface::Stage::fragment;
+    describe_ports(entry, i);
+    using Role = ShaderInterface::Role;
+    i.uniforms = {{"brume_width", Shape{Type::Int, 1}, 0, Role::image_width},
+                  {"brume_height", Shape{Type::Int, 1}, 0, Role::image_height}};
+    i.targets.push_back({0, "brume_pixel", 0});
+    describe_uniforms(m, c.uses.uniforms, false, 0, i);
+
     std::string out = "#version 300 es\n";
     out += comment_block(header);
     out += "\nprecision highp float;\nprecision highp int;\n\n";
-    out += "uniform int brume_width;\nuniform int brume_height;\n";
-    out += "layout(location = 0) out vec4 brume_pixel;\n\n";
-    out += uniform_declarations(m, c.uses.uniforms, false, 0);
+    out += "uniform int " + i.uniforms[0].name + ";\nuniform int " + i.uniforms[1].name + ";\n";
+    out += "layout(location = 0) out vec4 " + i.targets[0].name + ";\n\n";
+    out += uniform_declarations(i);
     LibraryOptions none_opts;
     out += library_body(m, c, none_opts, true);
 
@@ -256,13 +348,39 @@ std::string emit_pixel_es_fragment_shader(const Module& m, const Function& entry
     out += "void main() {\n";
     out += "    int " + in[0] + " = int(gl_FragCoord.x);\n";
     out += "    int " + in[1] + " = int(gl_FragCoord.y);\n";
-    out += "    int " + in[2] + " = brume_width;\n";
-    out += "    int " + in[3] + " = brume_height;\n";
+    out += "    int " + in[2] + " = " + i.uniforms[0].name + ";\n";
+    out += "    int " + in[3] + " = " + i.uniforms[1].name + ";\n";
     out += "    if (" + in[0] + " >= " + in[2] + " || " + in[1] + " >= " + in[3] + ") discard;\n";
     out += t.statements;
-    out += "    brume_pixel = " + pixel_value(entry, t) + ";\n";
+    out += "    " + i.targets[0].name + " = " + pixel_value(entry, t) + ";\n";
     out += "}\n";
-    return out;
+    sh.glsl = std::move(out);
+    return sh;
+}
+
+// ---- ShaderInterface (shader_interface.hpp) -------------------------------------------------
+
+std::uint32_t ShaderInterface::groups_for(std::uint64_t n, int axis) const {
+    const std::uint64_t size = workgroup_size.at(static_cast<std::size_t>(axis));
+    return static_cast<std::uint32_t>((n + size - 1) / size);
+}
+
+const ShaderInterface::Buffer* ShaderInterface::buffer_at(std::uint32_t binding) const {
+    for (const Buffer& b : buffers)
+        if (b.set == 0 && b.binding == binding) return &b;
+    return nullptr;
+}
+
+const ShaderInterface::PushConstant* ShaderInterface::push_constant(Role r) const {
+    for (const PushConstant& p : push_constants)
+        if (p.role == r) return &p;
+    return nullptr;
+}
+
+const ShaderInterface::Uniform* ShaderInterface::uniform(Role r) const {
+    for (const Uniform& u : uniforms)
+        if (u.role == r) return &u;
+    return nullptr;
 }
 
 }  // namespace brume::codegen

@@ -189,25 +189,29 @@ std::vector<std::string> module_header(const KernelShader& k, const char* what) 
 
 std::string kernel_compute_glsl(const std::string& kernel) {
     KernelShader k = trace_kernel_shader(kernel);
-    return emit_compute_shader(*k.module, *k.traced.entry, {}, module_header(k, "compute kernel"));
+    return emit_compute_shader(*k.module, *k.traced.entry, {}, module_header(k, "compute kernel"))
+        .glsl;
 }
 
 std::string kernel_es_fragment_glsl(const std::string& kernel) {
     KernelShader k = trace_kernel_shader(kernel);
-    return emit_es_fragment_shader(*k.module, *k.traced.entry, module_header(k, "fragment kernel"));
+    return emit_es_fragment_shader(*k.module, *k.traced.entry, module_header(k, "fragment kernel"))
+        .glsl;
 }
 
-KernelModule build_kernel_module(const std::string& kernel) {
+KernelModule build_kernel_module(const std::string& kernel, const ComputeLayout& layout) {
     KernelShader k = trace_kernel_shader(kernel);
     KernelModule out;
     out.kernel = kernel;
-    out.compute_glsl =
-        emit_compute_shader(*k.module, *k.traced.entry, {}, module_header(k, "compute kernel"));
-    out.inputs = k.traced.entry->params;
-    out.outputs = k.traced.entry->outputs;
+    out.compute = emit_compute_shader(*k.module, *k.traced.entry, layout,
+                                      module_header(k, "compute kernel"));
+    // The SPIR-V entry point is named after the kernel (several link into one module).
+    out.compute.interface.entry_point = kernel;
+    out.es_fragment =
+        emit_es_fragment_shader(*k.module, *k.traced.entry, module_header(k, "fragment kernel"));
     out.externs = k.info->externs;
     std::string log;
-    if (!shader_tools::compile_spirv(out.compute_glsl, shader_tools::Stage::Compute, kernel,
+    if (!shader_tools::compile_spirv(out.compute.glsl, shader_tools::Stage::Compute, kernel,
                                      out.spirv, log))
         throw Error("glslang (Vulkan GLSL 450) failed for kernel '" + kernel + "':\n" + log);
     shader_tools::Check v = shader_tools::validate_spirv(out.spirv);
@@ -327,20 +331,50 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
         r += "| `" + proto + "` | " + doc + " | " + users + " |\n";
     }
 
+    // The layout is the interface every module shares (ComputeLayout's defaults), read from
+    // the modules themselves so that the text cannot drift from the shaders.
+    const ShaderInterface layout = modules.empty() ? ShaderInterface{} : modules[0].compute.interface;
+    for (const KernelModule& km : modules) {
+        const ShaderInterface& i = km.compute.interface;
+        if (i.workgroup_size != layout.workgroup_size ||
+            i.buffers.back().binding != layout.buffers.back().binding)
+            throw Error("shaders_readme: kernel '" + km.kernel +
+                        "' has another compute layout than '" + modules[0].kernel + "'");
+    }
+    const ShaderInterface::Buffer* in_buffer = nullptr;
+    for (const KernelModule& km : modules)
+        for (const ShaderInterface::Buffer& b : km.compute.interface.buffers)
+            if (b.holds == ShaderInterface::Buffer::Holds::inputs && !in_buffer) in_buffer = &b;
+    const ShaderInterface::Buffer* out_buffer =
+        layout.buffers.empty() ? nullptr : &layout.buffers.back();
+    const std::string local_x = std::to_string(layout.workgroup_size[0]);
+    auto binding_row = [](const ShaderInterface::Buffer* b, const char* access,
+                          const std::string& what) {
+        if (!b) return std::string();
+        return "| set " + std::to_string(b->set) + ", binding " + std::to_string(b->binding) +
+               " | `" + access + " buffer " + b->block + " { " + glsl_type(b->element) + " " +
+               b->array + "[]; }` (std430) | " + what + " |\n";
+    };
+    const std::string in_array = in_buffer ? in_buffer->array : "brume_in";
+    const std::string out_array = out_buffer ? out_buffer->array : "brume_out";
     r += "\n## SPIR-V kernel modules (`spirv/<kernel>.spv`)\n\n";
-    r += "Each module is one compute shader (`local_size_x = 64`) whose entry point is the "
-         "kernel's C++\n"
+    r += "Each module is one compute shader (`local_size_x = " + local_x +
+         "`) whose entry point is the kernel's C++\n"
          "name (e.g. `hg_phase`). It evaluates the kernel once per invocation on records of "
          "floats:\n\n";
     r += "| Binding | Block | Contents |\n|---|---|---|\n";
-    r += "| set 0, binding 0 | `readonly buffer BrumeInput { float brume_in[]; }` (std430) | "
-         "`N_in` floats per invocation: the inputs in parameter order (absent when `N_in` = 0) |\n";
-    r += "| set 0, binding 1 | `writeonly buffer BrumeOutput { float brume_out[]; }` (std430) | "
-         "`N_out` floats per invocation: the return value, then the `out` parameters |\n\n";
-    r += "Invocation `id = gl_GlobalInvocationID.x` reads `brume_in[id * N_in + k]` and writes\n"
-         "`brume_out[id * N_out + k]`; invocations with `id >= length(brume_out) / N_out` do "
+    r += binding_row(in_buffer, "readonly",
+                     "`N_in` floats per invocation: the inputs in parameter order (absent when "
+                     "`N_in` = 0)");
+    r += binding_row(out_buffer, "writeonly",
+                     "`N_out` floats per invocation: the return value, then the `out` parameters");
+    r += "\n";
+    r += "Invocation `id = gl_GlobalInvocationID.x` reads `" + in_array +
+         "[id * N_in + k]` and writes\n"
+         "`" + out_array + "[id * N_out + k]`; invocations with `id >= length(" + out_array +
+         ") / N_out` do "
          "nothing, so\n"
-         "dispatch `ceil(n / 64)` groups with an output buffer of exactly `n * N_out` floats. A "
+         "dispatch `ceil(n / " + local_x + ")` groups with an output buffer of exactly `n * N_out` floats. A "
          "`vecN` is N\n"
          "consecutive floats; an `int` input is stored as a float holding the integer value (exact "
          "below\n"
@@ -355,24 +389,22 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
          "Reference media |\n";
     r += "|---|---|---|---|---|---|---|\n";
     for (const KernelModule& km : modules) {
-        auto ports = [](const std::vector<Port>& ps, std::uint32_t& total) {
+        auto ports = [](const std::vector<ShaderInterface::Field>& fs) {
             std::string s;
-            total = 0;
-            for (const Port& p : ps) {
-                s += (s.empty() ? "" : ", ") + glsl_type(p.shape) + " " +
-                     (p.name.empty() ? "result" : p.name) + " @" + std::to_string(total);
-                total += p.shape.width;
-            }
+            for (const ShaderInterface::Field& f : fs)
+                s += (s.empty() ? "" : ", ") + glsl_type(f.shape) + " " + f.name + " @" +
+                     std::to_string(f.offset);
             return s.empty() ? std::string("-") : s;
         };
-        std::uint32_t nin = 0, nout = 0;
-        const std::string in = ports(km.inputs, nin), out = ports(km.outputs, nout);
+        const ShaderInterface& i = km.compute.interface;
+        const std::string in = ports(i.inputs), out = ports(i.outputs);
         std::string media;
         for (const std::string& e : km.externs)
             media += (media.empty() ? "" : ", ") + std::string("`brume_") + e + "`";
         if (media.empty()) media = "-";
-        r += "| `spirv/" + km.kernel + ".spv` | `" + km.kernel + "` | " + std::to_string(nin) +
-             " | " + in + " | " + std::to_string(nout) + " | " + out + " | " + media + " |\n";
+        r += "| `spirv/" + km.kernel + ".spv` | `" + i.entry_point + "` | " +
+             std::to_string(i.input_floats) + " | " + in + " | " +
+             std::to_string(i.output_floats) + " | " + out + " | " + media + " |\n";
     }
     return r;
 }

@@ -88,7 +88,7 @@ int run_glsl(const std::vector<std::string>& kernels, const std::string& target,
                     " needs exactly one --kernel; valid kernels: " + kernel_list());
     if (target == "vulkan-compute") {
         KernelModule km = build_kernel_module(kernels[0]);  // compiles and validates
-        emit(out, km.compute_glsl);
+        emit(out, km.compute.glsl);
         return 0;
     }
     const std::string text = kernel_es_fragment_glsl(kernels[0]);

@@ -119,12 +119,13 @@ void check_interface(const adapter& a, const codegen::KernelModule& m) {
         throw std::runtime_error("adapter for " + a.kernel +
                                  " does not match the kernel's interface: " + what);
     };
-    if (a.params.size() != m.inputs.size())
+    const std::vector<codegen::ShaderInterface::Field>& inputs = m.compute.interface.inputs;
+    if (a.params.size() != inputs.size())
         fail(std::to_string(a.params.size()) + " parameters, the kernel has " +
-             std::to_string(m.inputs.size()));
+             std::to_string(inputs.size()));
     for (std::size_t i = 0; i < a.params.size(); ++i) {
         const param& p = a.params[i];
-        const codegen::Port& port = m.inputs[i];
+        const codegen::ShaderInterface::Field& port = inputs[i];
         if (p.name != port.name)
             fail("parameter " + std::to_string(i) + " is '" + p.name + "', the kernel's is '" +
                  port.name + "'");
@@ -137,21 +138,14 @@ void check_interface(const adapter& a, const codegen::KernelModule& m) {
     }
 }
 
-std::size_t output_floats(const codegen::KernelModule& m) {
-    std::size_t n = 0;
-    for (const codegen::Port& p : m.outputs) n += p.shape.width;
-    return n;
-}
-
 }  // namespace
 
 prepared_kernel prepare_kernel(const adapter& a, std::size_t batch_size, std::uint32_t seed) {
     prepared_kernel k;
     k.source = &a;
     k.module = codegen::build_kernel_module(a.kernel);
-    k.es_fragment = codegen::kernel_es_fragment_glsl(a.kernel);
     check_interface(a, k.module);
-    k.n_out = output_floats(k.module);
+    k.n_out = k.module.compute.interface.output_floats;
     const kernel_tolerance* tol = find_tolerance(a.kernel);
     k.abs_floor = tol ? tol->abs_floor : 0.0;
     k.inputs = make_batch(a, batch_size, seed);
@@ -225,63 +219,67 @@ std::vector<double> run_native_float(const prepared_kernel& k) {
 
 std::vector<double> run_vulkan(gpu::vulkan_context& vk, const prepared_kernel& k,
                                const std::vector<std::uint32_t>* spirv, const std::string& entry) {
+    using Buffer = codegen::ShaderInterface::Buffer;
+    const codegen::ShaderInterface& iface = k.module.compute.interface;
     const std::size_t n = k.inputs.records;
     std::vector<float> in = k.inputs.inputs;
-    if (in.empty()) in.assign(1, 0.0f);  // N_in = 0: binding 0 is not read, but must exist
     std::vector<float> out(n * k.n_out);
+    std::vector<float> unused(1, 0.0f);  // a binding below the last that the shader lacks
     gpu::compute_job job;
     job.spirv = spirv ? *spirv : k.module.spirv;
-    job.entry_point = entry.empty() ? k.source->kernel : entry;
-    job.buffers = {gpu::in(in), gpu::out(out)};
-    job.groups = {static_cast<std::uint32_t>((n + 63) / 64), 1, 1};  // local_size_x = 64
+    job.entry_point = entry.empty() ? iface.entry_point : entry;
+    std::uint32_t bindings = 0;
+    for (const Buffer& b : iface.buffers) bindings = std::max(bindings, b.binding + 1);
+    for (std::uint32_t b = 0; b < bindings; ++b) {
+        const Buffer* buf = iface.buffer_at(b);
+        if (buf == nullptr || (buf->holds == Buffer::Holds::inputs && in.empty()))
+            job.buffers.push_back(gpu::in(unused));
+        else if (buf->holds == Buffer::Holds::inputs)
+            job.buffers.push_back(gpu::in(in));
+        else
+            job.buffers.push_back(gpu::out(out));
+    }
+    job.groups = {iface.groups_for(n), 1, 1};
     vk.run(job);
     return std::vector<double>(out.begin(), out.end());
 }
 
-std::string es_fragment_for_group(const std::string& source, std::size_t groups,
-                                  std::size_t group) {
-    std::string s = source;
-    for (std::size_t g = 0; g < groups; ++g) {
-        const std::string decl = "layout(location = " + std::to_string(g) + ") out vec4 brume_out" +
-                                 std::to_string(g) + ";";
-        const std::size_t at = s.find(decl);
-        if (at == std::string::npos)
-            throw std::runtime_error("ES fragment shader has no declaration '" + decl + "'");
-        const std::string repl =
-            g == group ? "layout(location = 0) out vec4 brume_out" + std::to_string(g) + ";"
-                       : "vec4 brume_out" + std::to_string(g) + ";";
-        s.replace(at, decl.size(), repl);
-    }
-    return s;
-}
-
 std::vector<double> run_gles(gpu::gles_context& gl, const prepared_kernel& k,
                              const std::string* source) {
+    const codegen::ShaderInterface& iface = k.module.es_fragment.interface;
     const std::size_t n = k.inputs.records, n_in = k.inputs.n_in;
     const int width = static_cast<int>(std::min<std::size_t>(n, 64));
     const int height = static_cast<int>((n + static_cast<std::size_t>(width) - 1) / width);
     const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-    const std::size_t textures = (n_in + 3) / 4;
-    std::vector<std::vector<float>> texels(textures, std::vector<float>(pixels * 4, 0.0f));
+    // Texture t holds input slots first_slot .. first_slot + 3 of each record, one per pixel.
+    std::vector<std::vector<float>> texels(iface.textures.size(),
+                                           std::vector<float>(pixels * 4, 0.0f));
     for (std::size_t p = 0; p < pixels; ++p) {
         const float* rec = k.inputs.record(p < n ? p : 0);  // padding pixels repeat record 0
-        for (std::size_t f = 0; f < n_in; ++f) texels[f / 4][p * 4 + f % 4] = rec[f];
+        for (std::size_t t = 0; t < iface.textures.size(); ++t)
+            for (std::size_t c = 0; c < 4; ++c) {
+                const std::size_t slot = iface.textures[t].first_slot + c;
+                if (slot < n_in) texels[t][p * 4 + c] = rec[slot];
+            }
     }
-    const std::string& base = source ? *source : k.es_fragment;
-    const std::size_t groups = std::max<std::size_t>((k.n_out + 3) / 4, 1);
+    gpu::fragment_job job;
+    job.source = source ? *source : k.module.es_fragment.glsl;
+    job.width = width;
+    job.height = height;
+    job.targets = static_cast<int>(iface.targets.size());
+    job.strict = false;  // the compiler may drop a sampler whose inputs the kernel ignores
+    for (std::size_t t = 0; t < iface.textures.size(); ++t)
+        job.textures.push_back({iface.textures[t].sampler, width, height, texels[t]});
+    const std::vector<float> rgba = gl.run(job);
+    // Target t (location t, the t-th block of the read-back) holds output slots
+    // first_slot .. first_slot + 3.
     std::vector<double> out(n * k.n_out);
-    for (std::size_t g = 0; g < groups; ++g) {
-        gpu::fragment_job job;
-        job.source = groups == 1 ? base : es_fragment_for_group(base, groups, g);
-        job.width = width;
-        job.height = height;
-        job.strict = false;  // the compiler may drop a sampler whose inputs the kernel ignores
-        for (std::size_t t = 0; t < textures; ++t)
-            job.textures.push_back({"brume_in" + std::to_string(t), width, height, texels[t]});
-        const std::vector<float> rgba = gl.run(job);
+    for (std::size_t t = 0; t < iface.targets.size(); ++t) {
+        const float* block = rgba.data() + t * pixels * 4;
+        const std::size_t first = iface.targets[t].first_slot;
         for (std::size_t r = 0; r < n; ++r)
-            for (std::size_t c = 4 * g; c < std::min(k.n_out, 4 * g + 4); ++c)
-                out[r * k.n_out + c] = rgba[r * 4 + (c - 4 * g)];
+            for (std::size_t c = first; c < std::min(k.n_out, first + 4); ++c)
+                out[r * k.n_out + c] = block[r * 4 + (c - first)];
     }
     return out;
 }
@@ -385,9 +383,9 @@ std::string describe_worst(const prepared_kernel& k, const judgement& j) {
     // Output name: the module's port and component.
     std::size_t c = j.worst_output;
     std::string name = "result";
-    for (const codegen::Port& p : k.module.outputs) {
+    for (const codegen::ShaderInterface::Field& p : k.module.compute.interface.outputs) {
         if (c < p.shape.width) {
-            name = (p.name.empty() ? "result" : p.name) +
+            name = p.name +
                    (p.shape.width > 1 ? std::string(".") + "xyzw"[c] : std::string());
             break;
         }

@@ -2,6 +2,7 @@
 #include "brume/render/renderer.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <thread>
 
 #include <brume/codegen/emit.hpp>
@@ -47,7 +48,7 @@ std::vector<std::string> shader_header(const char* what) {
 
 /// Emits and compiles the pixel shaders of the entry traced by `trace(Entry&)`.
 template <class Trace>
-pixel_shaders build(const char* name, Trace&& trace) {
+pixel_shaders build(const char* name, const codegen::PixelComputeLayout& layout, Trace&& trace) {
     namespace cg = brume::codegen;
     cg::Module m;
     cg::Function* entry = nullptr;
@@ -57,17 +58,16 @@ pixel_shaders build(const char* name, Trace&& trace) {
         entry = &e.finish();
     }
     pixel_shaders s;
-    s.compute_glsl = cg::emit_pixel_compute_shader(m, *entry, {compute_tile, compute_tile, 0},
-                                                   shader_header(name));
+    s.compute = cg::emit_pixel_compute_shader(m, *entry, layout, shader_header(name));
     s.es_fragment = cg::emit_pixel_es_fragment_shader(m, *entry, shader_header(name));
     std::string log;
-    if (!cg::shader_tools::compile_spirv(s.compute_glsl, cg::shader_tools::Stage::Compute, "main",
-                                         s.spirv, log))
+    if (!cg::shader_tools::compile_spirv(s.compute.glsl, cg::shader_tools::Stage::Compute,
+                                         s.compute.interface.entry_point, s.spirv, log))
         throw cg::Error(std::string("glslang (Vulkan GLSL 450) failed for ") + name + ":\n" + log);
     const cg::shader_tools::Check v = cg::shader_tools::validate_spirv(s.spirv);
     if (!v.ok) throw cg::Error(std::string("spirv-val failed for ") + name + ":\n" + v.log);
     const cg::shader_tools::Check es =
-        cg::shader_tools::check_glsl_es(s.es_fragment, cg::shader_tools::Stage::Fragment);
+        cg::shader_tools::check_glsl_es(s.es_fragment.glsl, cg::shader_tools::Stage::Fragment);
     if (!es.ok)
         throw cg::Error(std::string("glslang (GLSL ES 3.00) failed for ") + name + ":\n" + es.log);
     return s;
@@ -94,46 +94,74 @@ image hash_probe_native(int width, int height) {
                         [&](int x, int y) { return hash_probe<float>(x, y, width); });
 }
 
-pixel_shaders cloud_shaders(const cloud_scene<float>& scene) {
-    return build("render_cloud", [&](codegen::Entry& e) {
+pixel_shaders cloud_shaders(const cloud_scene<float>& scene,
+                            const codegen::PixelComputeLayout& layout) {
+    return build("render_cloud", layout, [&](codegen::Entry& e) {
         codegen::Int x, y, w, h;
         pixel_inputs(e, x, y, w, h);
         e.output("pixel", render_cloud_pixel_call(x, y, w, h, traced_constant(scene)));
     });
 }
 
-pixel_shaders hash_probe_shaders() {
-    return build("hash_probe", [&](codegen::Entry& e) {
+pixel_shaders hash_probe_shaders(const codegen::PixelComputeLayout& layout) {
+    return build("hash_probe", layout, [&](codegen::Entry& e) {
         codegen::Int x, y, w, h;
         pixel_inputs(e, x, y, w, h);
         e.output("pixel", hash_probe<codegen::Float>(x, y, w));
     });
 }
 
+namespace {
+
+/// The interface's value of role `r` (the pixel entry's image size); throws when it is missing.
+template <class Value>
+const Value& with_role(const std::vector<Value>& values, codegen::ShaderInterface::Role r,
+                       const char* what) {
+    for (const Value& v : values)
+        if (v.role == r) return v;
+    throw codegen::Error(std::string("pixel shader interface has no ") + what);
+}
+
+}  // namespace
+
 image run_vulkan(gpu::vulkan_context& vk, const pixel_shaders& s, int width, int height,
                  double* seconds) {
+    using Role = codegen::ShaderInterface::Role;
+    const codegen::ShaderInterface& iface = s.compute.interface;
     image img(width, height);
     gpu::compute_job job;
     job.spirv = s.spirv;
+    job.entry_point = iface.entry_point;
+    if (iface.buffers.size() != 1 || iface.buffers[0].binding != 0)
+        throw codegen::Error("pixel compute interface: expected one buffer at binding 0");
     job.buffers = {gpu::out(img.rgba)};
-    struct {
-        std::int32_t width, height;
-    } size{width, height};
-    job.push(size);
-    job.groups = {static_cast<std::uint32_t>((width + compute_tile - 1) / compute_tile),
-                  static_cast<std::uint32_t>((height + compute_tile - 1) / compute_tile), 1};
+    // The push-constant block as the interface lays it out: the image size at its offsets.
+    job.push_constants.assign(iface.push_constant_bytes, std::byte{0});
+    auto put = [&](Role r, const char* what, std::int32_t v) {
+        const auto& p = with_role(iface.push_constants, r, what);
+        std::memcpy(job.push_constants.data() + p.offset, &v, sizeof v);
+    };
+    put(Role::image_width, "image width push constant", width);
+    put(Role::image_height, "image height push constant", height);
+    job.groups = {iface.groups_for(static_cast<std::uint64_t>(width), 0),
+                  iface.groups_for(static_cast<std::uint64_t>(height), 1), 1};
     const gpu::compute_stats stats = vk.run(job);
     if (seconds) *seconds = stats.execute_s;
     return img;
 }
 
 image run_gles(gpu::gles_context& gl, const pixel_shaders& s, int width, int height) {
+    using Role = codegen::ShaderInterface::Role;
+    const codegen::ShaderInterface& iface = s.es_fragment.interface;
     image img(width, height);
     gpu::fragment_job job;
-    job.source = s.es_fragment;
+    job.source = s.es_fragment.glsl;
     job.width = width;
     job.height = height;
-    job.uniforms = {{"brume_width", width}, {"brume_height", height}};
+    job.targets = static_cast<int>(iface.targets.size());
+    job.uniforms = {
+        {with_role(iface.uniforms, Role::image_width, "image width uniform").name, width},
+        {with_role(iface.uniforms, Role::image_height, "image height uniform").name, height}};
     // Row y of the read-back is gl_FragCoord.y = y + 0.5, which the shader takes as pixel row
     // y: the floats come back in the image's own order (emit_pixel_es_fragment_shader).
     gl.run(job, img.rgba);

@@ -159,8 +159,8 @@ int main(int argc, char** argv) {
                 fs::create_directories(out_dir);
                 const fs::path comp = fs::path(out_dir) / "render_cloud.comp";
                 const fs::path frag = fs::path(out_dir) / "render_cloud.frag";
-                write_file_atomic(comp, cloud->compute_glsl);
-                write_file_atomic(frag, cloud->es_fragment);
+                write_file_atomic(comp, cloud->compute.glsl);
+                write_file_atomic(frag, cloud->es_fragment.glsl);
                 std::printf("  -> %s, %s\n", comp.string().c_str(), frag.string().c_str());
             }
         };

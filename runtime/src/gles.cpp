@@ -205,6 +205,8 @@ std::string str(const char* s) { return s ? std::string(s) : std::string(); }
     X(PFNGLVIEWPORTPROC, glViewport)                             \
     X(PFNGLDISABLEPROC, glDisable)                               \
     X(PFNGLDRAWARRAYSPROC, glDrawArrays)                         \
+    X(PFNGLDRAWBUFFERSPROC, glDrawBuffers)                       \
+    X(PFNGLREADBUFFERPROC, glReadBuffer)                         \
     X(PFNGLREADPIXELSPROC, glReadPixels)
 
 #define BRUME_DECLARE(type, name) type name = nullptr;
@@ -496,11 +498,12 @@ struct gles_context::impl {
     EGLSurface surface = EGL_NO_SURFACE;
     GLint max_size = 0;
     GLint max_units = 0;
+    GLint max_targets = 1;  // min(GL_MAX_DRAW_BUFFERS, GL_MAX_COLOR_ATTACHMENTS)
 
     GLuint vertex_shader = 0;
     GLuint vao = 0;
     GLuint fbo = 0;
-    GLuint target = 0;  // the RGBA32F colour texture
+    std::vector<GLuint> targets;  // the RGBA32F colour textures, attachment i = targets[i]
     int target_width = 0, target_height = 0;
 
     struct program {
@@ -522,7 +525,7 @@ struct gles_context::impl {
                 if (vertex_shader) l->glDeleteShader(vertex_shader);
                 if (vao) l->glDeleteVertexArrays(1, &vao);
                 if (fbo) l->glDeleteFramebuffers(1, &fbo);
-                if (target) l->glDeleteTextures(1, &target);
+                if (!targets.empty()) l->glDeleteTextures(GLsizei(targets.size()), targets.data());
             }
             l->eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
             l->eglDestroyContext(display, context);
@@ -624,46 +627,73 @@ struct gles_context::impl {
         return programs.emplace(source, std::move(p)).first->second;
     }
 
-    void ensure_target(int w, int h) {
-        if (target && target_width == w && target_height == h) return;
-        if (target) l->glDeleteTextures(1, &target);
-        target = 0;
-        l->glGenTextures(1, &target);
-        l->glBindTexture(GL_TEXTURE_2D, target);
-        l->glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, w, h);
-        l->glBindTexture(GL_TEXTURE_2D, 0);  // never left where a sampler could read it
-        check_gl("create the " + std::to_string(w) + "x" + std::to_string(h) +
-                 " RGBA32F colour buffer");
-        target_width = w;
-        target_height = h;
-        if (!fbo) l->glGenFramebuffers(1, &fbo);
-        l->glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        l->glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, target, 0);
-        const GLenum status = l->glCheckFramebufferStatus(GL_FRAMEBUFFER);
-        if (status != GL_FRAMEBUFFER_COMPLETE) {
-            l->glDeleteTextures(1, &target);
-            target = 0;
-            fail(error::kind::unsupported, "create the RGBA32F framebuffer",
-                 framebuffer_status_name(status) + " on " + info.renderer +
-                     ": RGBA32F is not colour-renderable (needs EXT_color_buffer_float)");
+    // Steps of run(), in order.
+    void check_job(const fragment_job& job, std::size_t out_floats) const;
+    void ensure_targets(int w, int h, int n);
+    using name_set = std::set<std::string>;  // "name" or "name[i]" given a value or a texture
+    struct texture_list {
+        const libraries* l;
+        std::vector<GLuint> names;
+        ~texture_list() {
+            if (!names.empty()) l->glDeleteTextures(GLsizei(names.size()), names.data());
         }
-    }
+    };
+    void bind_textures(const fragment_job& job, const program& prog, texture_list& inputs,
+                       name_set& set_names);
+    void set_uniforms(const fragment_job& job, const program& prog, name_set& set_names);
+    void check_all_set(const program& prog, const name_set& set_names) const;
+    void reset_unset_uniforms(const fragment_job& job, const program& prog,
+                              const name_set& set_names);
+    void draw(const fragment_job& job);
+    void read_back(const fragment_job& job, std::span<float> out);
 
     void run(const fragment_job& job, std::span<float> out);
 };
 
+// ---------------------------------------------------------------------------------------------
+// One run: check the job, program, targets, textures, uniforms, draw, read back.
+// ---------------------------------------------------------------------------------------------
 void gles_context::impl::run(const fragment_job& job, std::span<float> out) {
     std::lock_guard lock(mutex);
+    check_job(job, out.size());
+    make_current("make the context current");
+    drain_gl_errors();
+    if (!info.color_buffer_float)
+        fail(error::kind::unsupported, "check the device",
+             info.renderer + " (" + info.version +
+                 ") cannot render to RGBA32F: EXT_color_buffer_float is missing");
+
+    const program& prog = get_program(job.source);
+    l->glUseProgram(prog.handle);
+    // The colour buffers first: creating them binds a texture, which must not displace inputs.
+    ensure_targets(job.width, job.height, job.targets);
+    texture_list inputs{l, {}};  // deleted when this run ends
+    name_set set_names;
+    bind_textures(job, prog, inputs, set_names);
+    set_uniforms(job, prog, set_names);
+    if (job.strict)
+        check_all_set(prog, set_names);
+    else
+        reset_unset_uniforms(job, prog, set_names);
+    draw(job);
+    read_back(job, out);
+}
+
+void gles_context::impl::check_job(const fragment_job& job, std::size_t out_floats) const {
     const std::string step = "check the job";
     const auto invalid = [&](std::string why) { fail(error::kind::invalid_argument, step, why); };
     if (job.width < 1 || job.height < 1 || job.width > max_size || job.height > max_size)
         invalid("the target is " + std::to_string(job.width) + "x" + std::to_string(job.height) +
                 "; each side must be in 1.." + std::to_string(max_size));
-    const std::size_t floats = std::size_t(job.width) * std::size_t(job.height) * 4;
-    if (out.size() != floats)
-        invalid("the output span has " + std::to_string(out.size()) + " floats; " +
-                std::to_string(job.width) + "x" + std::to_string(job.height) + " RGBA needs " +
-                std::to_string(floats));
+    if (job.targets < 1 || job.targets > max_targets)
+        invalid(std::to_string(job.targets) + " render targets; " + info.renderer +
+                " draws 1.." + std::to_string(max_targets));
+    const std::size_t floats = std::size_t(job.width) * std::size_t(job.height) * 4 *
+                               std::size_t(job.targets);
+    if (out_floats != floats)
+        invalid("the output span has " + std::to_string(out_floats) + " floats; " +
+                std::to_string(job.targets) + " x " + std::to_string(job.width) + "x" +
+                std::to_string(job.height) + " RGBA needs " + std::to_string(floats));
     if (job.textures.size() > std::size_t(max_units))
         invalid(std::to_string(job.textures.size()) + " textures; " + info.renderer + " has " +
                 std::to_string(max_units) + " fragment texture units");
@@ -681,28 +711,45 @@ void gles_context::impl::run(const fragment_job& job, std::span<float> out) {
                           [&](const texture& o) { return o.sampler == t.sampler; }) > 1)
             invalid("two textures are bound to the sampler \"" + t.sampler + "\"");
     }
+}
 
-    make_current("make the context current");
-    drain_gl_errors();
-    if (!info.color_buffer_float)
-        fail(error::kind::unsupported, "check the device",
-             info.renderer + " (" + info.version +
-                 ") cannot render to RGBA32F: EXT_color_buffer_float is missing");
+void gles_context::impl::ensure_targets(int w, int h, int n) {
+    if (!targets.empty() && target_width == w && target_height == h && int(targets.size()) == n)
+        return;
+    if (!targets.empty()) l->glDeleteTextures(GLsizei(targets.size()), targets.data());
+    targets.assign(std::size_t(n), 0);
+    l->glGenTextures(GLsizei(n), targets.data());
+    for (GLuint t : targets) {
+        l->glBindTexture(GL_TEXTURE_2D, t);
+        l->glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, w, h);
+    }
+    l->glBindTexture(GL_TEXTURE_2D, 0);  // never left where a sampler could read it
+    check_gl("create " + std::to_string(n) + " " + std::to_string(w) + "x" + std::to_string(h) +
+             " RGBA32F colour buffer(s)");
+    target_width = w;
+    target_height = h;
+    if (!fbo) l->glGenFramebuffers(1, &fbo);
+    l->glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    std::vector<GLenum> attachments;
+    for (int i = 0; i < max_targets; ++i)  // detach what an earlier run with more left
+        l->glFramebufferTexture2D(GL_FRAMEBUFFER, GLenum(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D,
+                                  i < n ? targets[std::size_t(i)] : 0, 0);
+    for (int i = 0; i < n; ++i) attachments.push_back(GLenum(GL_COLOR_ATTACHMENT0 + i));
+    l->glDrawBuffers(GLsizei(n), attachments.data());
+    const GLenum status = l->glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+        l->glDeleteTextures(GLsizei(targets.size()), targets.data());
+        targets.clear();
+        fail(error::kind::unsupported, "create the RGBA32F framebuffer",
+             framebuffer_status_name(status) + " on " + info.renderer +
+                 ": RGBA32F is not colour-renderable (needs EXT_color_buffer_float)");
+    }
+    check_gl("attach the colour buffers");
+}
 
-    const program& prog = get_program(job.source);
-    l->glUseProgram(prog.handle);
-    // The colour buffer first: creating it binds a texture, which must not displace the inputs.
-    ensure_target(job.width, job.height);
-
-    // Textures, on units 0..N-1 in job order; deleted when this run ends.
-    struct texture_list {
-        const libraries* l;
-        std::vector<GLuint> names;
-        ~texture_list() {
-            if (!names.empty()) l->glDeleteTextures(GLsizei(names.size()), names.data());
-        }
-    } inputs{l, {}};
-    std::set<std::string> set_names;  // "name" or "name[i]" given a value or a texture
+void gles_context::impl::bind_textures(const fragment_job& job, const program& prog,
+                                       texture_list& inputs, name_set& set_names) {
+    // Textures on units 0..N-1 in job order.
     const std::string tstep = "bind textures";
     for (std::size_t i = 0; i < job.textures.size(); ++i) {
         const texture& t = job.textures[i];
@@ -738,8 +785,10 @@ void gles_context::impl::run(const fragment_job& job, std::span<float> out) {
         set_names.insert(t.sampler);
     }
     l->glActiveTexture(GL_TEXTURE0);
+}
 
-    // Uniforms.
+void gles_context::impl::set_uniforms(const fragment_job& job, const program& prog,
+                                      name_set& set_names) {
     const std::string ustep = "set uniforms";
     for (const uniform& u : job.uniforms) {
         std::string base = u.name;
@@ -819,67 +868,74 @@ void gles_context::impl::run(const fragment_job& job, std::span<float> out) {
         check_gl(ustep + " (\"" + u.name + "\")");
         set_names.insert(slot.array ? base + "[" + std::to_string(element) + "]" : base);
     }
-    if (job.strict) {
-        std::string missing;
-        for (const auto& [name, slot] : prog.uniforms) {
-            for (GLint i = 0; i < (slot.array ? slot.size : 1); ++i) {
-                const std::string n = slot.array ? name + "[" + std::to_string(i) + "]" : name;
-                const bool given = set_names.count(n) || (slot.array && set_names.count(name));
-                if (!given) missing += (missing.empty() ? "" : ", ") + n;
-            }
-        }
-        if (!missing.empty())
-            fail(error::kind::invalid_argument, ustep,
-                 "no value or texture for the active uniform(s) " + missing +
-                     " (fragment_job::strict)");
-    } else {
-        // Programs are cached, so a uniform keeps the last run's value unless reset: every run
-        // starts from zeros, and an unset sampler reads a unit with no texture bound.
-        for (const auto& [name, slot] : prog.uniforms) {
-            const auto [kind, n] = type_shape(slot.type);
-            const GLint count = slot.array ? slot.size : 1;
-            for (GLint i = 0; i < count; ++i) {
-                const std::string element =
-                    slot.array ? name + "[" + std::to_string(i) + "]" : name;
-                if (set_names.count(element) || (slot.array && i == 0 && set_names.count(name)))
-                    continue;
-                const GLint loc = l->glGetUniformLocation(prog.handle, element.c_str());
-                static const GLfloat zf[4] = {};
-                static const GLint zi[4] = {};
-                static const GLuint zu[4] = {};
-                switch (kind) {
-                    case 'f':
-                        (n == 1   ? l->glUniform1fv
-                         : n == 2 ? l->glUniform2fv
-                         : n == 3 ? l->glUniform3fv
-                                  : l->glUniform4fv)(loc, 1, zf);
-                        break;
-                    case 'i':
-                    case 'b':
-                        (n == 1   ? l->glUniform1iv
-                         : n == 2 ? l->glUniform2iv
-                         : n == 3 ? l->glUniform3iv
-                                  : l->glUniform4iv)(loc, 1, zi);
-                        break;
-                    case 'u':
-                        (n == 1   ? l->glUniform1uiv
-                         : n == 2 ? l->glUniform2uiv
-                         : n == 3 ? l->glUniform3uiv
-                                  : l->glUniform4uiv)(loc, 1, zu);
-                        break;
-                    case 's':
-                        if (GLint(job.textures.size()) < max_units)
-                            l->glUniform1i(loc, GLint(job.textures.size()));
-                        break;
-                    default:
-                        break;
-                }
-            }
-        }
-        check_gl(ustep + " (resetting unset uniforms)");
-    }
+}
 
-    // Draw and read back.
+void gles_context::impl::check_all_set(const program& prog, const name_set& set_names) const {
+    const std::string ustep = "set uniforms";
+    std::string missing;
+    for (const auto& [name, slot] : prog.uniforms) {
+        for (GLint i = 0; i < (slot.array ? slot.size : 1); ++i) {
+            const std::string n = slot.array ? name + "[" + std::to_string(i) + "]" : name;
+            const bool given = set_names.count(n) || (slot.array && set_names.count(name));
+            if (!given) missing += (missing.empty() ? "" : ", ") + n;
+        }
+    }
+    if (!missing.empty())
+        fail(error::kind::invalid_argument, ustep,
+             "no value or texture for the active uniform(s) " + missing +
+                 " (fragment_job::strict)");
+}
+
+void gles_context::impl::reset_unset_uniforms(const fragment_job& job, const program& prog,
+                                              const name_set& set_names) {
+    const std::string ustep = "set uniforms";
+    // Programs are cached, so a uniform keeps the last run's value unless reset: every run
+    // starts from zeros, and an unset sampler reads a unit with no texture bound.
+    for (const auto& [name, slot] : prog.uniforms) {
+        const auto [kind, n] = type_shape(slot.type);
+        const GLint count = slot.array ? slot.size : 1;
+        for (GLint i = 0; i < count; ++i) {
+            const std::string element =
+                slot.array ? name + "[" + std::to_string(i) + "]" : name;
+            if (set_names.count(element) || (slot.array && i == 0 && set_names.count(name)))
+                continue;
+            const GLint loc = l->glGetUniformLocation(prog.handle, element.c_str());
+            static const GLfloat zf[4] = {};
+            static const GLint zi[4] = {};
+            static const GLuint zu[4] = {};
+            switch (kind) {
+                case 'f':
+                    (n == 1   ? l->glUniform1fv
+                     : n == 2 ? l->glUniform2fv
+                     : n == 3 ? l->glUniform3fv
+                              : l->glUniform4fv)(loc, 1, zf);
+                    break;
+                case 'i':
+                case 'b':
+                    (n == 1   ? l->glUniform1iv
+                     : n == 2 ? l->glUniform2iv
+                     : n == 3 ? l->glUniform3iv
+                              : l->glUniform4iv)(loc, 1, zi);
+                    break;
+                case 'u':
+                    (n == 1   ? l->glUniform1uiv
+                     : n == 2 ? l->glUniform2uiv
+                     : n == 3 ? l->glUniform3uiv
+                              : l->glUniform4uiv)(loc, 1, zu);
+                    break;
+                case 's':
+                    if (GLint(job.textures.size()) < max_units)
+                        l->glUniform1i(loc, GLint(job.textures.size()));
+                    break;
+                default:
+                    break;
+            }
+        }
+    }
+    check_gl(ustep + " (resetting unset uniforms)");
+}
+
+void gles_context::impl::draw(const fragment_job& job) {
     l->glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     l->glViewport(0, 0, job.width, job.height);
     l->glDisable(GL_BLEND);
@@ -891,8 +947,17 @@ void gles_context::impl::run(const fragment_job& job, std::span<float> out) {
     l->glBindVertexArray(vao);
     l->glDrawArrays(GL_TRIANGLES, 0, 3);
     check_gl("draw");
+}
+
+void gles_context::impl::read_back(const fragment_job& job, std::span<float> out) {
+    const std::size_t per_target = std::size_t(job.width) * std::size_t(job.height) * 4;
     l->glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    l->glReadPixels(0, 0, job.width, job.height, GL_RGBA, GL_FLOAT, out.data());
+    for (int t = 0; t < job.targets; ++t) {
+        l->glReadBuffer(GLenum(GL_COLOR_ATTACHMENT0 + t));
+        l->glReadPixels(0, 0, job.width, job.height, GL_RGBA, GL_FLOAT,
+                        out.data() + std::size_t(t) * per_target);
+    }
+    l->glReadBuffer(GL_COLOR_ATTACHMENT0);
     check_gl("read back pixels (glReadPixels GL_RGBA/GL_FLOAT)");
 }
 
@@ -1006,6 +1071,10 @@ gles_context::gles_context(const gles_options& options) : impl_(std::make_unique
     l.glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
     s.max_size = std::min({texture_size, renderbuffer_size, viewport[0], viewport[1]});
     l.glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &s.max_units);
+    GLint draw_buffers = 1, attachments = 1;
+    l.glGetIntegerv(GL_MAX_DRAW_BUFFERS, &draw_buffers);
+    l.glGetIntegerv(GL_MAX_COLOR_ATTACHMENTS, &attachments);
+    s.max_targets = std::max(1, std::min(draw_buffers, attachments));
 
     s.vertex_shader = s.compile(GL_VERTEX_SHADER, vertex_source, "compile the vertex shader");
     l.glGenVertexArrays(1, &s.vao);
@@ -1020,7 +1089,8 @@ const gles_info& gles_context::info() const noexcept { return impl_->info; }
 
 std::vector<float> gles_context::run(const fragment_job& job) {
     std::vector<float> out(std::size_t(std::max(job.width, 0)) *
-                           std::size_t(std::max(job.height, 0)) * 4);
+                           std::size_t(std::max(job.height, 0)) * 4 *
+                           std::size_t(std::max(job.targets, 0)));
     run(job, out);
     return out;
 }

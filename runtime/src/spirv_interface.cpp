@@ -1,13 +1,13 @@
 // See spirv_interface.hpp. Opcode and enum values are from the SPIR-V 1.6 specification
 // (sections 2.3 "Physical layout" and 3 "Binary form").
-#include "spirv_interface.hpp"
+#include <brume/gpu/spirv_interface.hpp>
 
 #include <algorithm>
 #include <cstdio>
 #include <map>
 #include <utility>
 
-namespace brume::gpu::detail {
+namespace brume::gpu {
 
 namespace {
 
@@ -15,6 +15,7 @@ constexpr std::uint32_t magic = 0x07230203;
 
 enum op : std::uint32_t {
     op_entry_point = 15,
+    op_execution_mode = 16,
     op_type_int = 21,
     op_type_float = 22,
     op_type_vector = 23,
@@ -33,6 +34,8 @@ enum decoration : std::uint32_t {
     dec_block = 2,
     dec_buffer_block = 3,
     dec_array_stride = 6,
+    dec_non_writable = 24,
+    dec_non_readable = 25,
     dec_binding = 33,
     dec_descriptor_set = 34,
     dec_offset = 35,
@@ -55,6 +58,10 @@ struct reader {
     std::map<std::uint32_t, std::uint32_t> constants;  // 32-bit OpConstant values
     std::map<std::uint32_t, std::vector<std::pair<std::uint32_t, std::uint32_t>>> decorations;
     std::map<std::uint32_t, std::map<std::uint32_t, std::uint32_t>> member_offsets;
+    // struct id -> member -> decorations without a value (NonWritable, NonReadable)
+    std::map<std::uint32_t, std::map<std::uint32_t, std::vector<std::uint32_t>>> member_flags;
+    std::map<std::uint32_t, std::array<std::uint32_t, 3>> local_sizes;  // by function id
+    std::vector<std::uint32_t> entry_functions;                       // per entry point
     struct variable {
         std::uint32_t type, id, storage;
     };
@@ -166,6 +173,7 @@ std::optional<std::string> read_spirv_interface(std::span<const std::uint32_t> w
                         if (end) break;
                     }
                     out.entry_points.push_back(std::move(e));
+                    r.entry_functions.push_back(w[2]);
                 }
                 break;
             case op_type_int:
@@ -188,8 +196,14 @@ std::optional<std::string> read_spirv_interface(std::span<const std::uint32_t> w
             case op_decorate:
                 if (count >= 3) r.decorations[w[1]].push_back({w[2], count >= 4 ? w[3] : 0});
                 break;
+            case op_execution_mode:
+                if (count >= 6 && w[2] == 17)  // LocalSize x y z
+                    r.local_sizes[w[1]] = {w[3], w[4], w[5]};
+                break;
             case op_member_decorate:
                 if (count >= 5 && w[3] == dec_offset) r.member_offsets[w[1]][w[2]] = w[4];
+                if (count >= 4 && (w[3] == dec_non_writable || w[3] == dec_non_readable))
+                    r.member_flags[w[1]][w[2]].push_back(w[3]);
                 break;
             default:
                 break;
@@ -220,6 +234,28 @@ std::optional<std::string> read_spirv_interface(std::span<const std::uint32_t> w
             b.arrayed = true;
             element = t->operands[0];
         }
+        if (const type_info* st = r.type(element); st && st->opcode == op_type_struct) {
+            const auto offsets = r.member_offsets.find(element);
+            const auto flags = r.member_flags.find(element);
+            bool all_nw = !st->operands.empty(), all_nr = !st->operands.empty();
+            for (std::uint32_t m = 0; m < st->operands.size(); ++m) {
+                std::uint32_t off = 0;
+                if (offsets != r.member_offsets.end())
+                    if (auto f = offsets->second.find(m); f != offsets->second.end()) off = f->second;
+                b.member_offsets.push_back(off);
+                std::vector<std::uint32_t> fl;
+                if (flags != r.member_flags.end())
+                    if (auto f = flags->second.find(m); f != flags->second.end()) fl = f->second;
+                all_nw = all_nw && std::count(fl.begin(), fl.end(), dec_non_writable) > 0;
+                all_nr = all_nr && std::count(fl.begin(), fl.end(), dec_non_readable) > 0;
+                const type_info* mt = r.type(st->operands[m]);
+                if (mt && mt->opcode == op_type_runtime_array)
+                    b.runtime_array_stride =
+                        r.decoration_value(st->operands[m], dec_array_stride).value_or(0);
+            }
+            b.non_writable = all_nw;
+            b.non_readable = all_nr;
+        }
         if (v.storage == sc_storage_buffer) {
             b.storage_buffer = true;
             b.what = "storage buffer";
@@ -233,10 +269,13 @@ std::optional<std::string> read_spirv_interface(std::span<const std::uint32_t> w
         }
         out.bindings.push_back(std::move(b));
     }
+    for (std::size_t e = 0; e < out.entry_points.size() && e < r.entry_functions.size(); ++e)
+        if (auto it = r.local_sizes.find(r.entry_functions[e]); it != r.local_sizes.end())
+            out.entry_points[e].local_size = it->second;
     std::sort(out.bindings.begin(), out.bindings.end(), [](const auto& a, const auto& b) {
         return std::pair(a.set, a.binding) < std::pair(b.set, b.binding);
     });
     return std::nullopt;
 }
 
-}  // namespace brume::gpu::detail
+}  // namespace brume::gpu

@@ -7,7 +7,7 @@
 #include <brume/gpu/vulkan.hpp>
 
 #include "dynlib.hpp"
-#include "spirv_interface.hpp"
+#include <brume/gpu/spirv_interface.hpp>
 
 #ifdef BRUME_HAVE_SPIRV_TOOLS
 #include <spirv-tools/libspirv.hpp>
@@ -536,8 +536,8 @@ const vulkan_context::impl::pipeline& vulkan_context::impl::get_pipeline(const c
 
     // 1. Structure and interface, safe on any input.
     const std::string vstep = "validate SPIR-V";
-    detail::spirv_interface iface;
-    if (auto why = detail::read_spirv_interface(job.spirv, iface))
+    spirv_interface iface;
+    if (auto why = read_spirv_interface(job.spirv, iface))
         throw shader_error(api, vstep, "not a SPIR-V module: " + *why, *why, {});
     if (iface.version > 0x00010600)
         throw shader_error(api, vstep,

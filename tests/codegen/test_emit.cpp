@@ -152,7 +152,7 @@ TEST_CASE("golden: constant table, external function, out parameter") {
 TEST_CASE("golden: compute shader around a kernel") {
     Module m;
     trace<Float>(m, "poly", {"x"}, [](Float x) { return x * x * Float(3) - x / (Float(1) + x); });
-    CHECK(emit_compute_shader(m, last_entry(m)) ==
+    CHECK(emit_compute_shader(m, last_entry(m)).glsl ==
           "#version 450\n"
           "\n"
           "layout(local_size_x = 64) in;\n"

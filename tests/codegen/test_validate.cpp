@@ -49,7 +49,7 @@ TEST_CASE("every kernel's compute module is valid SPIR-V with an entry point nam
         KernelModule km = build_kernel_module(k.name);  // throws on any glslang / spirv-val error
         CHECK(st::validate_spirv(km.spirv).ok);
         CHECK(st::entry_points(km.spirv) == std::vector<std::string>{k.name});
-        CHECK(km.compute_glsl.rfind("#version 450\n", 0) == 0);
+        CHECK(km.compute.glsl.rfind("#version 450\n", 0) == 0);
     }
 }
 
@@ -80,14 +80,14 @@ TEST_CASE("uniforms survive into both dialects") {
     Vec3 tint = uniform<Vec3>("tint");
     e.output("value", brume::hg_phase(x, g) * tint.y);
     e.finish();
-    const std::string comp = emit_compute_shader(m, e.function());
+    const std::string comp = emit_compute_shader(m, e.function()).glsl;
     CHECK(comp.find("uniform BrumeUniforms {\n    float anisotropy;\n    vec3 tint;\n};") !=
           std::string::npos);
     std::vector<std::uint32_t> words;
     std::string log;
     CHECK_MESSAGE(st::compile_spirv(comp, st::Stage::Compute, "scene", words, log), log);
     CHECK(st::validate_spirv(words).ok);
-    const std::string frag = emit_es_fragment_shader(m, e.function());
+    const std::string frag = emit_es_fragment_shader(m, e.function()).glsl;
     CHECK(frag.find("uniform float anisotropy;") != std::string::npos);
     const st::Check c = st::check_glsl_es(frag, st::Stage::Fragment);
     CHECK_MESSAGE(c.ok, c.log);

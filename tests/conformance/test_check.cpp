@@ -187,7 +187,7 @@ TEST_CASE("vulkan: the kernels pass, another kernel's module and a mutated shade
     const brume::codegen::KernelModule ext = brume::codegen::build_kernel_module("extinction");
     CHECK_FALSE(judge(depth, run_vulkan(vk, depth, &ext.spirv, "extinction")).pass());
     // transmittance with exp replaced by exp2 in its compute shader: a one-token formula error.
-    const std::string bad = mutate(t.module.compute_glsl, "exp(", "exp2(");
+    const std::string bad = mutate(t.module.compute.glsl, "exp(", "exp2(");
     std::vector<std::uint32_t> words;
     std::string log;
     REQUIRE(brume::codegen::shader_tools::compile_spirv(
@@ -202,26 +202,15 @@ TEST_CASE("vulkan: the kernels pass, another kernel's module and a mutated shade
     CHECK(judge(t, got).failures == 1);
 }
 
-TEST_CASE("gles: the kernels pass, a mutated shader fails, output groups are rewritten") {
+TEST_CASE("gles: the kernels pass, a mutated shader fails") {
     brume::gpu::gles_context& gl = gles();
     const prepared_kernel t = prepare_kernel(get("transmittance"), small_batch, 1);
     CHECK(judge(t, run_gles(gl, t)).pass());
-    const std::string bad = mutate(t.es_fragment, "exp(", "exp2(");
+    const std::string bad = mutate(t.module.es_fragment.glsl, "exp(", "exp2(");
     CHECK_FALSE(judge(t, run_gles(gl, t, &bad)).pass());
     // A kernel with 3 outputs, 12 inputs in 3 textures.
     const prepared_kernel box = prepare_kernel(get("intersect_box"), small_batch, 1);
     CHECK(judge(box, run_gles(gl, box)).pass());
-}
-
-TEST_CASE("es_fragment_for_group moves one output group to location 0") {
-    const std::string src =
-        "layout(location = 0) out vec4 brume_out0;\nlayout(location = 1) out vec4 brume_out1;\n"
-        "void main() { brume_out0 = vec4(1.0); brume_out1 = vec4(2.0); }\n";
-    const std::string g1 = es_fragment_for_group(src, 2, 1);
-    CHECK(g1.find("vec4 brume_out0;") != std::string::npos);
-    CHECK(g1.find("layout(location = 0) out vec4 brume_out0") == std::string::npos);
-    CHECK(g1.find("layout(location = 0) out vec4 brume_out1;") != std::string::npos);
-    CHECK_THROWS(es_fragment_for_group(src, 3, 0));
 }
 
 TEST_CASE("ulp distances count flush-to-zero floats; relative errors have a floor") {

@@ -19,6 +19,7 @@
 #include <stb/stb_image.h>
 
 #include <brume/codegen/emit.hpp>
+#include <brume/gpu/spirv_interface.hpp>
 #include <brume/codegen/interp.hpp>
 #include <brume/codegen/ir.hpp>
 #include <brume/codegen/symbolic.hpp>
@@ -245,22 +246,51 @@ TEST_CASE("the pixel shaders are emitted, compile to valid SPIR-V and pass glsla
     CHECK(!s.spirv.empty());
     // The render kernel is traced, not declared: the cloud density and the hash are defined in
     // the shader, no external function is left.
-    for (const std::string* src : {&s.compute_glsl, &s.es_fragment}) {
+    for (const std::string* src : {&s.compute.glsl, &s.es_fragment.glsl}) {
         CHECK(src->find("vec4 brume_render_cloud_pixel(int x, int y, int width, int height") !=
               std::string::npos);
         CHECK(src->find("float brume_cloud_density(vec3 p) {") != std::string::npos);
         CHECK(src->find("747796405u") != std::string::npos);
         CHECK(src->find("brume_density(") == std::string::npos);  // no external medium
     }
-    CHECK(s.compute_glsl.find("layout(local_size_x = 8, local_size_y = 8) in;") !=
+    // The text declares what the interface says.
+    const cg::ShaderInterface& ci = s.compute.interface;
+    CHECK(s.compute.glsl.find("layout(local_size_x = " + std::to_string(ci.workgroup_size[0]) +
+                              ", local_size_y = " + std::to_string(ci.workgroup_size[1]) +
+                              ") in;") != std::string::npos);
+    REQUIRE(ci.buffers.size() == 1);
+    CHECK(s.compute.glsl.find(ci.buffers[0].array + "[y * width + x] = vec4(") !=
           std::string::npos);
-    CHECK(s.compute_glsl.find("brume_pixels[y * width + x] = vec4(") != std::string::npos);
-    CHECK(s.es_fragment.find("int y = int(gl_FragCoord.y);") != std::string::npos);
-    CHECK(s.es_fragment.find("brume_pixel = vec4(") != std::string::npos);
+    CHECK(s.es_fragment.glsl.find("int y = int(gl_FragCoord.y);") != std::string::npos);
+    REQUIRE(s.es_fragment.interface.targets.size() == 1);
+    CHECK(s.es_fragment.glsl.find(s.es_fragment.interface.targets[0].name + " = vec4(") !=
+          std::string::npos);
     // The scene's values are the literals of the call, printed shortest round-trip.
-    CHECK(s.compute_glsl.find(", 48, 0.5, 0.01, 0.2, 6.0, 0.2, 6, ") != std::string::npos);
+    CHECK(s.compute.glsl.find(", 48, 0.5, 0.01, 0.2, 6.0, 0.2, 6, ") != std::string::npos);
     const pixel_shaders p = hash_probe_shaders();
-    CHECK(p.es_fragment.find("uint") != std::string::npos);
+    CHECK(p.es_fragment.glsl.find("uint") != std::string::npos);
+}
+
+TEST_CASE("the pixel compute interface is what its SPIR-V declares, for any workgroup size") {
+    for (const cg::PixelComputeLayout layout :
+         {cg::PixelComputeLayout{}, cg::PixelComputeLayout{16, 4, 0}}) {
+        const pixel_shaders s = hash_probe_shaders(layout);
+        const cg::ShaderInterface& i = s.compute.interface;
+        CHECK(i.workgroup_size == std::array<std::uint32_t, 3>{layout.local_size_x,
+                                                              layout.local_size_y, 1});
+        brume::gpu::spirv_interface spv;
+        REQUIRE(!brume::gpu::read_spirv_interface(s.spirv, spv));
+        REQUIRE(spv.entry_points.size() == 1);
+        CHECK(spv.entry_points[0].name == i.entry_point);
+        CHECK(spv.entry_points[0].local_size == i.workgroup_size);
+        CHECK(spv.has_push_constants);
+        CHECK(spv.push_constant_bytes == i.push_constant_bytes);
+        REQUIRE(spv.bindings.size() == 1);
+        CHECK(spv.bindings[0].binding == i.buffers.at(0).binding);
+        CHECK(spv.bindings[0].runtime_array_stride == 16);  // vec4 per pixel
+        CHECK(spv.bindings[0].non_readable);
+        CHECK(i.push_constant(cg::ShaderInterface::Role::image_height)->offset == 4);
+    }
 }
 
 TEST_CASE("the pixel emitters refuse entries that are not pixel entries") {
@@ -288,8 +318,13 @@ TEST_CASE("the pixel emitters refuse entries that are not pixel entries") {
     }
     CHECK_THROWS_WITH_AS(cg::emit_pixel_compute_shader(m, *with_uniform),
                          doctest::Contains("uses uniforms"), cg::Error);
-    const std::string es = cg::emit_pixel_es_fragment_shader(m, *with_uniform);
-    CHECK(es.find("uniform float u_scale;") != std::string::npos);
+    const cg::EmittedShader es = cg::emit_pixel_es_fragment_shader(m, *with_uniform);
+    CHECK(es.glsl.find("uniform float u_scale;") != std::string::npos);
+    // The interface lists the scene uniform after the image size, by role.
+    REQUIRE(es.interface.uniforms.size() == 3);
+    CHECK(es.interface.uniforms[2].name == "u_scale");
+    CHECK(es.interface.uniforms[2].role == cg::ShaderInterface::Role::value);
+    CHECK(es.interface.uniform(cg::ShaderInterface::Role::image_width)->name == "brume_width");
 }
 
 TEST_CASE("PFM files round-trip bit for bit and the PNG is the tonemapped image, top row first") {

@@ -306,3 +306,47 @@ TEST_CASE("an explicitly requested EGL platform that is not valid is an error no
         }
     }
 }
+
+TEST_CASE("gles draws several render targets at once, each read back in turn") {
+    gpu::gles_context& gl = gles();
+    const int w = 5, h = 3;
+    gpu::fragment_job job;
+    job.source = R"(#version 300 es
+precision highp float;
+layout(location = 0) out vec4 first;
+layout(location = 1) out vec4 second;
+layout(location = 2) out vec4 third;
+void main() {
+    vec2 p = floor(gl_FragCoord.xy);
+    first = vec4(p, 0.0, 1.0);
+    second = vec4(p.x + 10.0 * p.y, -1.0, 2.0, 3.0);
+    third = vec4(0.5);
+}
+)";
+    job.width = w;
+    job.height = h;
+    job.targets = 3;
+    const std::vector<float> out = gl.run(job);
+    REQUIRE(out.size() == std::size_t(3 * w * h * 4));
+    const std::size_t block = std::size_t(w) * h * 4;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t p = (std::size_t(y) * w + std::size_t(x)) * 4;
+            CHECK(out[p] == float(x));
+            CHECK(out[p + 1] == float(y));
+            CHECK(out[block + p] == float(x + 10 * y));
+            CHECK(out[block + p + 3] == 3.0f);
+            CHECK(out[2 * block + p + 2] == 0.5f);
+        }
+    // One target again on the same context: the extra attachments are gone.
+    job.source = copy_shader;
+    job.targets = 1;
+    std::vector<float> texels(std::size_t(w) * h * 4, 7.0f);
+    job.textures = {{"u_texels", w, h, texels}};
+    CHECK(gl.run(job) == texels);
+    // Target counts outside 1..max are refused with the range.
+    job.targets = 0;
+    CHECK_THROWS_WITH_AS(gl.run(job), doctest::Contains("render targets"), gpu::error);
+    job.targets = 1000;
+    CHECK_THROWS_WITH_AS(gl.run(job), doctest::Contains("draws 1.."), gpu::error);
+}

@@ -18,6 +18,8 @@
 //                       with the buffer layout documented in shaders/README.md
 //   emit_es_fragment_shader  GLSL ES 3.00 fragment shader around an entry function, reading
 //                       inputs from RGBA32F textures and writing RGBA32F render targets
+// Every shader entry comes back with its interface (shader_interface.hpp): the bindings,
+// names, offsets and workgroup size the text declares, for the runtime to bind.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +28,7 @@
 #include <vector>
 
 #include "ir.hpp"
+#include "shader_interface.hpp"
 
 namespace brume::codegen {
 
@@ -66,13 +69,13 @@ struct ComputeLayout {
 
 /// Vulkan GLSL compute shader for the entry function `entry`; external functions used are
 /// defined by the module's definitions (extern_function::define), prototypes otherwise.
-std::string emit_compute_shader(const Module& m, const Function& entry,
-                                const ComputeLayout& layout = {},
-                                const std::vector<std::string>& header = {});
+EmittedShader emit_compute_shader(const Module& m, const Function& entry,
+                                  const ComputeLayout& layout = {},
+                                  const std::vector<std::string>& header = {});
 
 /// GLSL ES 3.00 fragment shader for `entry` (inputs from textures, outputs to render targets).
-std::string emit_es_fragment_shader(const Module& m, const Function& entry,
-                                    const std::vector<std::string>& header = {});
+EmittedShader emit_es_fragment_shader(const Module& m, const Function& entry,
+                                      const std::vector<std::string>& header = {});
 
 // ---- Pixel entries: one invocation per pixel of a width x height image ----------------------
 //
@@ -98,9 +101,9 @@ struct PixelComputeLayout {
 
 /// Vulkan GLSL (#version 450) compute shader for the pixel entry `entry` (see above). Throws
 /// Error when `entry` is not a pixel entry or uses uniforms.
-std::string emit_pixel_compute_shader(const Module& m, const Function& entry,
-                                      const PixelComputeLayout& layout = {},
-                                      const std::vector<std::string>& header = {});
+EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
+                                        const PixelComputeLayout& layout = {},
+                                        const std::vector<std::string>& header = {});
 
 /// GLSL ES 3.00 fragment shader for the pixel entry `entry`, drawn over a width x height
 /// RGBA32F target: x = int(gl_FragCoord.x), y = int(gl_FragCoord.y); `uniform int brume_width,
@@ -109,8 +112,8 @@ std::string emit_pixel_compute_shader(const Module& m, const Function& entry,
 /// in the same order as the Vulkan shader's buffer: pixel (x, y) at vec4 y * width + x, with
 /// y = 0 the first row of the kernel's image (not flipped). Module uniforms are declared as
 /// `uniform` by name.
-std::string emit_pixel_es_fragment_shader(const Module& m, const Function& entry,
-                                          const std::vector<std::string>& header = {});
+EmittedShader emit_pixel_es_fragment_shader(const Module& m, const Function& entry,
+                                            const std::vector<std::string>& header = {});
 
 /// Functions the module defines for external declarations (extern_function::define), by name.
 const Function* extern_definition(const Module& m, const std::string& name);

@@ -9,7 +9,9 @@
 #include <utility>
 #include <vector>
 
+#include "emit.hpp"
 #include "ir.hpp"
+#include "shader_interface.hpp"
 #include "shader_tools.hpp"
 
 namespace brume::codegen {
@@ -35,13 +37,13 @@ std::string vulkan_validation_shader(const Library& lib);
 /// validated). `what` names the failing dialect.
 shader_tools::Check validate_library(const Library& lib, std::string* what = nullptr);
 
-/// One kernel behind a compute entry point (see shaders/README.md for the buffer layout).
+/// One kernel behind a compute entry point (see shaders/README.md for the buffer layout) and
+/// behind a GLSL ES 3.00 fragment shader, each with its interface.
 struct KernelModule {
     std::string kernel;
-    std::string compute_glsl;          ///< Vulkan GLSL source
+    EmittedShader compute;             ///< Vulkan GLSL source and its interface
     std::vector<std::uint32_t> spirv;  ///< validated SPIR-V, entry point named after the kernel
-    std::vector<Port> inputs;          ///< per invocation, read from binding 0 (in order)
-    std::vector<Port> outputs;         ///< per invocation, written to binding 1 ("result" first)
+    EmittedShader es_fragment;         ///< GLSL ES 3.00 fragment shader and its interface
     std::vector<std::string> externs;  ///< external functions defined by reference media
 };
 
@@ -51,7 +53,8 @@ std::string kernel_compute_glsl(const std::string& kernel);
 std::string kernel_es_fragment_glsl(const std::string& kernel);
 
 /// Compiles and validates; throws Error with glslang's / SPIRV-Tools' log on failure.
-KernelModule build_kernel_module(const std::string& kernel);
+/// shaders/ uses the default layout; another one changes only the module's interface.
+KernelModule build_kernel_module(const std::string& kernel, const ComputeLayout& layout = {});
 
 /// One SPIR-V module with a compute entry point per kernel (all when empty): the kernel's own
 /// module for one kernel, the modules linked (spvtools::Link) for several. Validated.

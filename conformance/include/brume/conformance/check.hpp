@@ -7,8 +7,8 @@
 //     brume::conformance::print_report(r, std::cout);
 //     return r.exit_code();
 //
-// The shaders are generated in-process from the current kernels (codegen::build_kernel_module,
-// codegen::kernel_es_fragment_glsl), never read from shaders/. docs/conformance.md explains the
+// The shaders are generated in-process from the current kernels (codegen::build_kernel_module),
+// never read from shaders/, and bound as their interfaces (codegen::ShaderInterface) say. docs/conformance.md explains the
 // error measures and the tolerances.
 #pragma once
 
@@ -66,8 +66,7 @@ const char* to_string(not_judged w);
 /// of each output and whether it is judged.
 struct prepared_kernel {
     const adapter* source = nullptr;
-    codegen::KernelModule module;  ///< SPIR-V and its interface (validated)
-    std::string es_fragment;       ///< GLSL ES 3.00 fragment shader
+    codegen::KernelModule module;  ///< SPIR-V, ES fragment shader and their interfaces
     batch inputs;
     std::size_t n_out = 0;
     std::vector<double> reference;       ///< native double, records × n_out
@@ -92,15 +91,11 @@ std::vector<double> run_native_double(const prepared_kernel& k);
 std::vector<double> run_vulkan(gpu::vulkan_context& vk, const prepared_kernel& k,
                                const std::vector<std::uint32_t>* spirv = nullptr,
                                const std::string& entry = "");
-/// Runs `source` (default: the kernel's ES fragment shader) over the batch, one pixel per
-/// record; kernels with more than 4 outputs run once per group of 4.
+/// Runs `source` (default: the kernel's ES fragment shader; another text must have the same
+/// interface) over the batch, one pixel per record, inputs in the interface's textures, every
+/// output group in its own render target, all in one draw.
 std::vector<double> run_gles(gpu::gles_context& gl, const prepared_kernel& k,
                              const std::string* source = nullptr);
-
-/// The ES fragment shader rewritten to write output group `group` (floats 4g..4g+3) to
-/// location 0, for a runtime with one RGBA32F colour buffer. Only the output declarations
-/// change.
-std::string es_fragment_for_group(const std::string& source, std::size_t groups, std::size_t group);
 
 /// The statistics of one backend on one kernel.
 struct judgement {

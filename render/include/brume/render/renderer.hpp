@@ -15,6 +15,7 @@
 #include <brume/gpu/gles.hpp>
 #include <brume/gpu/vulkan.hpp>
 
+#include <brume/codegen/emit.hpp>
 #include <brume/render.hpp>
 #include "image.hpp"
 
@@ -26,20 +27,18 @@ image render_native(const cloud_scene<float>& scene, int width, int height, unsi
 /// The hash probe (probe.hpp) evaluated natively.
 image hash_probe_native(int width, int height);
 
-/// A pixel kernel as the two GPU shaders.
+/// A pixel kernel as the two GPU shaders, each with the interface the runners bind.
 struct pixel_shaders {
-    std::string compute_glsl;          ///< Vulkan GLSL 450 (emit_pixel_compute_shader)
+    codegen::EmittedShader compute;    ///< Vulkan GLSL 450 (emit_pixel_compute_shader)
     std::vector<std::uint32_t> spirv;  ///< compiled by glslang, validated by SPIRV-Tools
-    std::string es_fragment;           ///< GLSL ES 3.00 (emit_pixel_es_fragment_shader)
+    codegen::EmittedShader es_fragment;  ///< GLSL ES 3.00 (emit_pixel_es_fragment_shader)
 };
 /// Traces brume_render_cloud_pixel for `scene`, emits and compiles both shaders; throws
 /// codegen::Error (with glslang's or spirv-val's log) on failure.
-pixel_shaders cloud_shaders(const cloud_scene<float>& scene);
+pixel_shaders cloud_shaders(const cloud_scene<float>& scene,
+                            const codegen::PixelComputeLayout& layout = {});
 /// The same for the hash probe.
-pixel_shaders hash_probe_shaders();
-
-/// Workgroup size of the compute shaders (8 x 8 invocations).
-inline constexpr int compute_tile = 8;
+pixel_shaders hash_probe_shaders(const codegen::PixelComputeLayout& layout = {});
 
 /// Runs the compute shader over width x height pixels; `seconds` receives the dispatch time
 /// (vkQueueSubmit to fence) when not null. Throws gpu::error.

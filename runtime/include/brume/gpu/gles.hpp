@@ -22,8 +22,10 @@
 // Shader interface:
 //   * the vertex shader is the runtime's: one triangle covering the viewport, no varyings, so
 //     the fragment shader reads its pixel from gl_FragCoord (pixel centres: x + 0.5, y + 0.5);
-//   * one `out vec4` at location 0 (declare `layout(location = 0) out vec4 colour;` or a
-//     single output), written to an RGBA32F colour buffer; needs EXT_color_buffer_float
+//   * fragment_job::targets `out vec4`s at locations 0..targets-1 (declare
+//     `layout(location = i) out vec4 colour_i;`, or a single output when targets = 1), each
+//     written to its own RGBA32F colour buffer; at most min(GL_MAX_DRAW_BUFFERS,
+//     GL_MAX_COLOR_ATTACHMENTS), 4 or more on every ES 3 device. Needs EXT_color_buffer_float
 //     (core in ES 3.2). Without it run() throws error::kind::unsupported;
 //   * each texture is an RGBA32F 2D texture with NEAREST filtering and no mipmaps, bound to the
 //     `uniform highp sampler2D <name>;` given; read it with texelFetch(name, ivec2(x, y), 0).
@@ -36,8 +38,9 @@
 // ignores names that are not active and sets every uniform the job leaves out to 0 (an unset
 // sampler reads a unit with no texture: (0, 0, 0, 1)), whatever an earlier run set.
 //
-// Output: rgba[(y * width + x) * 4 + c] is channel c of the pixel whose gl_FragCoord is
-// (x + 0.5, y + 0.5), i.e. row 0 is the bottom row in GL's convention, as glReadPixels returns.
+// Output: rgba[((t * height + y) * width + x) * 4 + c] is channel c of target t at the pixel
+// whose gl_FragCoord is (x + 0.5, y + 0.5), i.e. row 0 is the bottom row in GL's convention,
+// as glReadPixels returns; the targets follow one another.
 //
 // Compile and link failures throw gpu::shader_error carrying the driver's info log and the
 // line numbers it names, quoted from the source in what().
@@ -103,6 +106,7 @@ struct fragment_job {
     std::vector<texture> textures;
     std::vector<uniform> uniforms;
     bool strict = true;
+    int targets = 1;  // render targets (locations 0..targets-1)
 };
 
 class gles_context {
@@ -116,9 +120,9 @@ public:
 
     const gles_info& info() const noexcept;
 
-    // Renders and returns width * height * 4 floats (layout above).
+    // Renders and returns targets * width * height * 4 floats (layout above).
     std::vector<float> run(const fragment_job& job);
-    // The same into caller memory of exactly width * height * 4 floats.
+    // The same into caller memory of exactly targets * width * height * 4 floats.
     void run(const fragment_job& job, std::span<float> rgba);
 
 private:

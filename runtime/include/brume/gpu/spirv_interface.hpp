@@ -1,19 +1,24 @@
-// A minimal reader of the parts of a SPIR-V module that the compute runtime's interface
-// convention is about: entry points, descriptor bindings, the push-constant block's size.
+// brume::gpu::read_spirv_interface: a minimal reader of the parts of a SPIR-V module that the
+// compute runtime's interface convention is about: entry points and their workgroup sizes,
+// descriptor bindings and their blocks' layout, the push-constant block's size. The runtime
+// checks jobs with it; tests compare a generator's declared interface with it.
 // It is no validator (SPIRV-Tools is); it only has to be safe on any input, including garbage.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
-namespace brume::gpu::detail {
+namespace brume::gpu {
 
 struct spirv_entry_point {
-    std::uint32_t execution_model = 0;  // 5 = GLCompute
+    std::uint32_t execution_model = 0;  // 5 = GLCompute, 4 = Fragment
     std::string name;
+    // OpExecutionMode LocalSize x y z; all 0 when the module gives none (or uses LocalSizeId).
+    std::array<std::uint32_t, 3> local_size{0, 0, 0};
 };
 
 struct spirv_binding {
@@ -23,6 +28,12 @@ struct spirv_binding {
     bool storage_buffer = false;  // StorageBuffer class, or Uniform class + BufferBlock
     bool arrayed = false;         // an array of descriptors
     std::string what;             // "storage buffer", "uniform buffer", "image or sampler", ...
+    // The block's members: byte offsets (OpMemberDecorate Offset) in member order, and the
+    // ArrayStride of a runtime-array member (0 when there is none).
+    std::vector<std::uint32_t> member_offsets;
+    std::uint32_t runtime_array_stride = 0;
+    bool non_writable = false;  // every member NonWritable (readonly)
+    bool non_readable = false;  // every member NonReadable (writeonly)
 };
 
 struct spirv_interface {
@@ -37,4 +48,4 @@ struct spirv_interface {
 std::optional<std::string> read_spirv_interface(std::span<const std::uint32_t> words,
                                                 spirv_interface& out);
 
-}  // namespace brume::gpu::detail
+}  // namespace brume::gpu
