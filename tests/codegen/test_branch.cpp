@@ -316,10 +316,10 @@ TEST_CASE("if_stmt inside a loop and loops inside it are valid GLSL ES 3.00 and 
     e.output("b", function("nested_branches", {"x", "y"}, nested_branches<Float>, x, y));
     e.output("c", function("two_armed", {"x", "y"}, two_armed<Float>, x, y));
     e.finish();
-    const std::string es = emit_es_fragment_shader(m, e.function());
+    const std::string es = emit_es_fragment_shader(m, e.function()).glsl;
     const st::Check ces = st::check_glsl_es(es, st::Stage::Fragment);
     CHECK_MESSAGE(ces.ok, ces.log << es);
-    const std::string vk = emit_compute_shader(m, e.function());
+    const std::string vk = emit_compute_shader(m, e.function()).glsl;
     std::vector<std::uint32_t> words;
     std::string log;
     REQUIRE_MESSAGE(st::compile_spirv(vk, st::Stage::Compute, "main", words, log), log << vk);
