@@ -162,8 +162,8 @@ int main(int argc, char** argv) {
                 fs::create_directories(out_dir);
                 const fs::path comp = fs::path(out_dir) / "render_cloud.comp";
                 const fs::path frag = fs::path(out_dir) / "render_cloud.frag";
-                brume::io::write_file(comp, cloud->compute_glsl);
-                brume::io::write_file(frag, cloud->es_fragment);
+                brume::io::write_file(comp, cloud->compute.glsl);
+                brume::io::write_file(frag, cloud->es_fragment.glsl);
                 std::printf("  -> %s, %s\n", comp.string().c_str(), frag.string().c_str());
             }
         };
