@@ -233,3 +233,55 @@ TEST_CASE("noise and camera kernels trace and match native double bit for bit") 
         CHECK(same(rd.origin, rs.origin));
     }
 }
+
+static_assert(brume::scalar<Real>, "the stand-in satisfies brume::scalar");
+
+TEST_CASE("generic vec2, vec3 and vec4 have the same arithmetic as GLM's, bit for bit") {
+    using V2 = brume::vec2<Real>;
+    using V4 = brume::vec4<Real>;
+    const glm::dvec2 a2(0.3, -1.25), b2(2.5, 0.7);
+    const glm::dvec4 a4(0.3, -1.25, 4.0, 0.125), b4(2.5, 0.7, -3.0, 9.0);
+    const V2 s2a(Real(a2.x), Real(a2.y)), s2b(Real(b2.x), Real(b2.y));
+    const V4 s4a(Real(a4.x), Real(a4.y), Real(a4.z), Real(a4.w));
+    const V4 s4b(Real(b4.x), Real(b4.y), Real(b4.z), Real(b4.w));
+    const Real k(1.5);
+    auto eq2 = [](const glm::dvec2& d, const V2& s) { return same(d.x, s.x) && same(d.y, s.y); };
+    auto eq4 = [](const glm::dvec4& d, const V4& s) {
+        return same(d.x, s.x) && same(d.y, s.y) && same(d.z, s.z) && same(d.w, s.w);
+    };
+    CHECK(eq2(a2 + b2, s2a + s2b));
+    CHECK(eq2(a2 - b2, s2a - s2b));
+    CHECK(eq2(a2 * b2, s2a * s2b));
+    CHECK(eq2(a2 / b2, s2a / s2b));
+    CHECK(eq2(a2 * 1.5, s2a * k));
+    CHECK(eq2(1.5 / a2, k / s2a));
+    CHECK(eq2(-a2, -s2a));
+    CHECK(same(glm::dot(a2, b2), dot(s2a, s2b)));
+    CHECK(same(glm::length(a2), length(s2a)));
+    CHECK(eq4(a4 + b4, s4a + s4b));
+    CHECK(eq4(a4 - b4, s4a - s4b));
+    CHECK(eq4(a4 * b4, s4a * s4b));
+    CHECK(eq4(a4 / b4, s4a / s4b));
+    CHECK(eq4(a4 - 1.5, s4a - k));
+    CHECK(eq4(1.5 * a4, k * s4a));
+    CHECK(eq4(-a4, -s4a));
+    CHECK(same(glm::dot(a4, b4), dot(s4a, s4b)));
+    CHECK(same(glm::length(a4), length(s4a)));
+    V2 c2 = s2a;
+    c2 += s2b;
+    c2 *= k;
+    CHECK(eq2((a2 + b2) * 1.5, c2));
+    V4 c4 = s4a;
+    c4 -= s4b;
+    c4 /= k;
+    CHECK(eq4((a4 - b4) / 1.5, c4));
+    CHECK(eq4(glm::min(a4, b4), min(s4a, s4b)));
+    CHECK(eq4(glm::max(a4, b4), max(s4a, s4b)));
+    CHECK(eq2(glm::max(a2, b2), max(s2a, s2b)));
+    CHECK(eq4(a4 * (1.0 - 0.25) + b4 * 0.25, mix(s4a, s4b, Real(0.25))));
+    CHECK(eq2(a2 * (1.0 - 0.25) + b2 * 0.25, mix(s2a, s2b, Real(0.25))));
+    CHECK(eq4(a4, select(standin::Bool(true), s4a, s4b)));
+    CHECK(eq2(b2, select(standin::Bool(false), s2a, s2b)));
+    // normalize is a * inversesqrt(dot(a, a)), brume's (GLSL's) definition.
+    CHECK(eq4(a4 * brume::inversesqrt(glm::dot(a4, a4)), normalize(s4a)));
+}

@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 #include <glm/vec2.hpp>
@@ -146,7 +147,8 @@ template <std::floating_point F> F step(F edge, F x) { return x < edge ? F(0) : 
 template <class T>
 T select(bool c, const T& a, const T& b) { return c ? a : b; }
 
-/// Exactly representable constants used by several kernels.
+/// Constants used by several kernels, given to 36 digits and rounded once to F (π, 2π and
+/// 1/(4π) are irrational: F(…) is the nearest F, e.g. π in float is 3.14159274, 8.7e-8 above).
 template <class F> F pi() { return F(3.141592653589793238462643383279502884); }
 template <class F> F two_pi() { return F(6.283185307179586476925286766559005768); }
 template <class F> F inv_four_pi() { return F(0.07957747154594766788444188168625718101); }
@@ -160,5 +162,83 @@ template <class F> F smallest_normal() {
 /// The largest finite float, usable as an "infinite" sentinel in GLSL ES 3.00, whose
 /// implementations need not support infinities (§4.5.1).
 template <class F> F float_max() { return F(3.4028234663852886e38); }
+
+/// The largest value of F's precision below 1: 1 − 2^−p, p = mantissa_bits (0.99999994 for
+/// float and the symbolic type). Formed as F(1) − F(2^−p), exact in F.
+template <class F> F largest_below_one() {
+    return F(1) - F(std::ldexp(1.0, -scalar_traits<F>::mantissa_bits));
+}
+
+/// Clamp to [lo, hi] that also sends NaN to lo: `x > lo ? min(x, hi) : lo`. Kernels use it to
+/// enforce their documented domain, so that an input rounded just outside it (a cosine of
+/// 1 + 1 ulp from the dot product of two normalised vectors) or a NaN gives a defined result.
+/// (GLSL's min, max and clamp are undefined for NaN operands; the comparison is false for NaN
+/// natively and on GPUs whose comparisons follow IEEE 754.)
+template <class F> F clamp_to_domain(F x, F lo, F hi) { return select(x > lo, min(x, hi), lo); }
+
+// ---- The scalar concept ---------------------------------------------------------------------
+
+/// What a kernel may rely on of its scalar type F: the traits (bool, int, uint and vector
+/// types, mantissa_bits), explicit construction from a literal, arithmetic, comparisons
+/// yielding bool_t<F>, select, and the math functions above, found in namespace brume or by
+/// argument-dependent lookup. float, double, long double, the code generator's symbolic Float,
+/// conformance's per-operation bound type and the test stand-in all satisfy it (checked by
+/// static_assert where each is defined or tested).
+template <class F>
+concept scalar = requires(F a, F b, F c, bool_t<F> cond, int_t<F> i) {
+    typename scalar_traits<F>::bool_type;
+    typename scalar_traits<F>::int_type;
+    typename scalar_traits<F>::uint_type;
+    typename scalar_traits<F>::vec2;
+    typename scalar_traits<F>::vec3;
+    typename scalar_traits<F>::vec4;
+    { scalar_traits<F>::mantissa_bits } -> std::convertible_to<int>;
+    F(0.5);
+    F(i);
+    { a + b } -> std::same_as<F>;
+    { a - b } -> std::same_as<F>;
+    { a * b } -> std::same_as<F>;
+    { a / b } -> std::same_as<F>;
+    { -a } -> std::same_as<F>;
+    { a < b } -> std::same_as<bool_t<F>>;
+    { a <= b } -> std::same_as<bool_t<F>>;
+    { a > b } -> std::same_as<bool_t<F>>;
+    { a >= b } -> std::same_as<bool_t<F>>;
+    { a == b } -> std::same_as<bool_t<F>>;
+    { cond && cond } -> std::same_as<bool_t<F>>;
+    { cond || cond } -> std::same_as<bool_t<F>>;
+    { !cond } -> std::same_as<bool_t<F>>;
+    { select(cond, a, b) } -> std::same_as<F>;
+    { abs(a) } -> std::same_as<F>;
+    { sqrt(a) } -> std::same_as<F>;
+    { inversesqrt(a) } -> std::same_as<F>;
+    { exp(a) } -> std::same_as<F>;
+    { log(a) } -> std::same_as<F>;
+    { sin(a) } -> std::same_as<F>;
+    { cos(a) } -> std::same_as<F>;
+    { floor(a) } -> std::same_as<F>;
+    { min(a, b) } -> std::same_as<F>;
+    { max(a, b) } -> std::same_as<F>;
+    { clamp(a, b, c) } -> std::same_as<F>;
+    { mix(a, b, c) } -> std::same_as<F>;
+    { step(a, b) } -> std::same_as<F>;
+};
+
+static_assert(scalar<float> && scalar<double> && scalar<long double>);
+static_assert(!scalar<int> && !scalar<bool>);
+
+// ---- Deducing F from a vector argument, as GLM does -------------------------------------------
+
+/// The component type of a vector type V (glm::vec<N, F> or a generic vector).
+template <class V>
+using component_t = std::remove_cvref_t<decltype(std::declval<const V&>().x)>;
+
+/// V is vec3<F> of a scalar F: glm::vec3 and glm::dvec3 natively, the generic vec3 of a traced
+/// type. Kernels whose only floating-point arguments are vec3<F> (value_noise, fbm_noise,
+/// cloud_density) add an overload constrained on it, so `value_noise(glm::vec3{...})` deduces
+/// F = float and calls `value_noise<float>`.
+template <class V>
+concept vec3_of_scalar = requires { typename component_t<V>; } && scalar<component_t<V>> &&
+                         std::same_as<V, vec3<component_t<V>>>;
 
 }  // namespace brume
