@@ -81,13 +81,13 @@ float brume_one_minus_exp_over_x(float x) {
 // Optical depth sigma_t * distance of a homogeneous segment [dimensionless]; exactly 0
 // when either factor is 0. sigma_t [1/scene unit] >= 0, distance [scene units] >= 0.
 float brume_optical_depth(float sigma_t, float distance) {
-    return sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance;
+    return sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0;
 }
 
 // Beer-Lambert transmittance exp(-sigma_t * distance) of a homogeneous segment;
 // exactly 1 when sigma_t or distance is 0. sigma_t [1/scene unit], distance [scene units].
 float brume_transmittance(float sigma_t, float distance) {
-    return exp(-(sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance));
+    return exp(-(sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0));
 }
 
 // Transmittance exp(-tau) of an accumulated optical depth tau >= 0.
@@ -97,7 +97,7 @@ float brume_transmittance_from_optical_depth(float tau) {
 
 // tau + optical_depth(sigma_t, distance): adds a homogeneous segment to a running optical depth.
 float brume_accumulate_optical_depth(float tau, float sigma_t, float distance) {
-    return tau + (sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance);
+    return tau + (sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0);
 }
 
 // Isotropic phase function 1/(4 pi) [1/sr].
@@ -110,48 +110,54 @@ float brume_isotropic_phase() {
 // cos_theta: cosine between incident and scattered propagation directions (1 = forward);
 // g in (-1, 1), g > 0 scatters forward.
 float brume_hg_phase(float cos_theta, float g) {
-    float t0 = abs(g);
-    float t1 = 1.0 - t0;
-    float t2 = t1 * t1 + 2.0 * t0 * (1.0 - (g < 0.0 ? -cos_theta : cos_theta));
-    return 0.07957747 * t1 * (1.0 + t0) / (t2 * sqrt(t2));
+    float t0 = cos_theta > (-1.0) ? min(cos_theta, 1.0) : -1.0;
+    float t1 = abs(g);
+    float t2 = t1 > 0.0 ? min(t1, 0.99999994) : 0.0;
+    float t3 = 1.0 - t2;
+    float t4 = t3 * t3 + 2.0 * t2 * (1.0 - (g < 0.0 ? -t0 : t0));
+    return 0.07957747 * t3 * (1.0 + t2) / (t4 * sqrt(t4));
 }
 
 // (1 - blend) * hg_phase(cos_theta, g1) + blend * hg_phase(cos_theta, g2) [1/sr];
 // typically g1 > 0 (forward lobe), g2 < 0 (back-scatter), blend in [0, 1].
 float brume_dual_lobe_hg_phase(float cos_theta, float g1, float g2, float blend) {
-    return brume_hg_phase(cos_theta, g1) * (1.0 - blend) + brume_hg_phase(cos_theta, g2) * blend;
+    float t0 = blend > 0.0 ? min(blend, 1.0) : 0.0;
+    return brume_hg_phase(cos_theta, g1) * (1.0 - t0) + brume_hg_phase(cos_theta, g2) * t0;
 }
 
 // Samples cos_theta from Henyey-Greenstein by inversion: for u uniform in [0, 1] the result
 // has density 2 pi hg_phase(cos_theta, g) on [-1, 1]; stable at g -> 0 and |g| -> 1.
 float brume_sample_hg(float g, float u) {
     bool t0 = g < 0.0;
-    float t1 = t0 ? 1.0 - u : u;
-    float t2 = abs(g);
-    float t3 = 1.0 - t2;
-    float t4 = t3 + 2.0 * t2 * t1;
-    float t5 = t3 * (1.0 + t2) / (t4 > 0.0 ? t4 : 1.0);
-    float t6 = t2 * t2;
-    float t7 = 2.0 * t1 - 1.0;
-    float t8 = t7 * t7;
-    float t9 = 1.0 + t2 * t7;
-    float t10 = 0.5 * t2;
-    float t11 = t2 < 0.25 ? (t7 + t10 * (t8 + 3.0) + t6 * t7 + t10 * t2 * t2 * (t8 - 1.0)) / (t9 * t9) : (1.0 + t6 - t5 * t5) / (2.0 * (t2 > 0.0 ? t2 : 1.0));
-    return clamp(t0 ? -t11 : t11, -1.0, 1.0);
+    float t1 = u > 0.0 ? min(u, 1.0) : 0.0;
+    float t2 = t0 ? 1.0 - t1 : t1;
+    float t3 = abs(g);
+    float t4 = t3 > 0.0 ? min(t3, 0.99999994) : 0.0;
+    float t5 = 1.0 - t4;
+    float t6 = t5 + 2.0 * t4 * t2;
+    float t7 = t5 * (1.0 + t4) / (t6 > 0.0 ? t6 : 1.0);
+    float t8 = t4 * t4;
+    float t9 = 2.0 * t2 - 1.0;
+    float t10 = t9 * t9;
+    float t11 = 1.0 + t4 * t9;
+    float t12 = 0.5 * t4;
+    float t13 = t4 < 0.25 ? (t9 + t12 * (t10 + 3.0) + t8 * t9 + t12 * t4 * t4 * (t10 - 1.0)) / (t11 * t11) : (1.0 + t8 - t7 * t7) / (2.0 * (t4 > 0.0 ? t4 : 1.0));
+    return clamp(t0 ? -t13 : t13, -1.0, 1.0);
 }
 
-// Unit direction at angle acos(cos_theta) from the unit vector axis, azimuth 2 pi u
-// (branch-free orthonormal basis of Duff et al. 2017).
+// Unit direction at angle acos(cos_theta) from the unit vector axis, azimuth
+// 2 pi (u - 1/2) in [-pi, pi] (branch-free orthonormal basis of Duff et al. 2017).
 vec3 brume_direction_from_cos_theta(vec3 axis, float cos_theta, float u) {
     float t0 = axis.z < 0.0 ? -1.0 : 1.0;
     float t1 = -1.0 / (t0 + axis.z);
     float t2 = axis.x * axis.y * t1;
     float t3 = t0 * axis.x;
-    float t4 = sqrt(max((1.0 - cos_theta) * (1.0 + cos_theta), 0.0));
-    float t5 = 6.2831855 * (u - 0.5);
-    float t6 = t4 * sin(t5);
-    float t7 = t4 * cos(t5);
-    return vec3((1.0 + t3 * axis.x * t1) * t7 + t2 * t6 + axis.x * cos_theta, t0 * t2 * t7 + (t0 + axis.y * axis.y * t1) * t6 + axis.y * cos_theta, -(t3 * t7) - axis.y * t6 + axis.z * cos_theta);
+    float t4 = cos_theta > (-1.0) ? min(cos_theta, 1.0) : -1.0;
+    float t5 = sqrt((1.0 - t4) * (1.0 + t4));
+    float t6 = 6.2831855 * ((u > 0.0 ? min(u, 1.0) : 0.0) - 0.5);
+    float t7 = t5 * sin(t6);
+    float t8 = t5 * cos(t6);
+    return vec3((1.0 + t3 * axis.x * t1) * t8 + t2 * t7 + axis.x * t4, t0 * t2 * t8 + (t0 + axis.y * axis.y * t1) * t7 + axis.y * t4, -(t3 * t8) - axis.y * t7 + axis.z * t4);
 }
 
 // Extinction sigma_a + sigma_s [1/scene unit].
@@ -162,22 +168,24 @@ float brume_extinction(float sigma_a, float sigma_s) {
 // Single-scatter albedo sigma_s / sigma_t, 0 where sigma_t is 0 (never 0/0).
 float brume_single_scatter_albedo(float sigma_s, float sigma_t) {
     bool t0 = sigma_t > 0.0;
-    return t0 ? sigma_s / (t0 ? sigma_t : 1.0) : 0.0;
+    float t1 = sigma_s / (t0 ? sigma_t : 1.0);
+    return t0 ? (t1 > 0.0 ? min(t1, 1.0) : 0.0) : 0.0;
 }
 
 // Planck spectral radiance B(wavelength, T) [W sr^-1 m^-2 nm^-1] at wavelength_nm [nm] and
 // kelvin [K]; never overflows (0 at low T, Rayleigh-Jeans at high T). SI 2019 constants.
 float brume_planck(float wavelength_nm, float kelvin) {
-    float t0 = 14387769.0 / wavelength_nm / max(kelvin, 1e-30);
-    float t1 = wavelength_nm * wavelength_nm;
-    float t2 = exp(-(0.5 * t0));
-    return 1.191043e+20 / (t1 * t1 * wavelength_nm) * t2 * t2 / brume_one_minus_exp(t0);
+    float t0 = wavelength_nm > 1.0 ? min(wavelength_nm, 5e+07) : 1.0;
+    float t1 = 14387769.0 / t0 / (kelvin > 1e-30 ? min(kelvin, 1e+20) : 1e-30);
+    float t2 = t0 * t0;
+    float t3 = exp(-(0.5 * t1));
+    return 1.191043e+20 / (t2 * t2 * t0) * t3 * t3 / brume_one_minus_exp(t1);
 }
 
 // CIE 1931 XYZ of a blackbody at kelvin [K], normalised to Y = 1: a 95-band sum over the
 // colour-matching functions (360-830 nm, 5 nm) with weights relative to the 830 nm band.
 vec3 brume_blackbody_xyz(float kelvin) {
-    float t0 = 14387769.0 / clamp(kelvin, 0.001, 1e+20);
+    float t0 = 14387769.0 / (kelvin > 0.001 ? min(kelvin, 1e+20) : 0.001);
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -250,35 +258,40 @@ bool brume_intersect_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max
     float t2 = (box_min.x - origin.x) * t1;
     float t3 = (box_max.x - origin.x) * t1;
     bool t4 = origin.x >= box_min.x && origin.x <= box_max.x;
-    bool t5 = abs(direction.y) < 1.1754944e-38;
-    float t6 = 1.0 / (t5 ? 1.0 : direction.y);
-    float t7 = (box_min.y - origin.y) * t6;
-    float t8 = (box_max.y - origin.y) * t6;
-    bool t9 = origin.y >= box_min.y && origin.y <= box_max.y;
-    bool t10 = abs(direction.z) < 1.1754944e-38;
-    float t11 = 1.0 / (t10 ? 1.0 : direction.z);
-    float t12 = (box_min.z - origin.z) * t11;
-    float t13 = (box_max.z - origin.z) * t11;
-    bool t14 = origin.z >= box_min.z && origin.z <= box_max.z;
-    float t15 = max(t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3), t5 ? (t9 ? -3.4028235e+38 : 3.4028235e+38) : min(t7, t8));
-    float t16 = max(t15, t10 ? (t14 ? -3.4028235e+38 : 3.4028235e+38) : min(t12, t13));
-    float t17 = min(t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3), t5 ? (t9 ? 3.4028235e+38 : -3.4028235e+38) : max(t7, t8));
-    float t18 = min(t17, t10 ? (t14 ? 3.4028235e+38 : -3.4028235e+38) : max(t12, t13));
-    t_enter = t16;
-    t_exit = t18;
-    return t16 <= t18 && t18 >= 0.0;
+    float t5 = t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3);
+    float t6 = t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3);
+    bool t7 = abs(direction.y) < 1.1754944e-38;
+    float t8 = 1.0 / (t7 ? 1.0 : direction.y);
+    float t9 = (box_min.y - origin.y) * t8;
+    float t10 = (box_max.y - origin.y) * t8;
+    bool t11 = origin.y >= box_min.y && origin.y <= box_max.y;
+    float t12 = t7 ? (t11 ? -3.4028235e+38 : 3.4028235e+38) : min(t9, t10);
+    float t13 = t7 ? (t11 ? 3.4028235e+38 : -3.4028235e+38) : max(t9, t10);
+    bool t14 = abs(direction.z) < 1.1754944e-38;
+    float t15 = 1.0 / (t14 ? 1.0 : direction.z);
+    float t16 = (box_min.z - origin.z) * t15;
+    float t17 = (box_max.z - origin.z) * t15;
+    bool t18 = origin.z >= box_min.z && origin.z <= box_max.z;
+    float t19 = t14 ? (t18 ? -3.4028235e+38 : 3.4028235e+38) : min(t16, t17);
+    float t20 = t14 ? (t18 ? 3.4028235e+38 : -3.4028235e+38) : max(t16, t17);
+    float t21 = max(max(t5, t12), t19);
+    float t22 = min(min(t6, t13), t20);
+    bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
+    t_enter = t21;
+    t_exit = t22;
+    return t23 && t21 <= t22 && t22 >= 0.0;
 }
 
 // Transmittance from position toward a directional light over distance, midpoint rule with
 // steps samples of brume_sigma_t(p): exp(-sum sigma_t(position + to_light (j + 1/2) ds) ds).
 float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, int steps) {
     float t0 = max(distance, 0.0) / float(max(steps, 1));
-    bool t1 = t0 == 0.0;
+    bool t1 = t0 > 0.0;
     float s0 = 0.0;
     for (int i = 0; i < steps; ++i) {
         float t2 = (float(i) + 0.5) * t0;
         float t3 = brume_sigma_t(vec3(position.x + to_light.x * t2, position.y + to_light.y * t2, position.z + to_light.z * t2));
-        s0 = s0 + (t3 == 0.0 || t1 ? 0.0 : t3 * t0);
+        s0 = s0 + (t3 > 0.0 && t1 ? t3 * t0 : 0.0);
     }
     return exp(-s0);
 }
@@ -290,7 +303,7 @@ float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, i
 // Returns vec4(radiance, transmittance): composite as rgb + a * background.
 vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int steps, float offset, float exit_transmittance) {
     float t0 = max(t_max - t_min, 0.0) / float(max(steps, 1));
-    bool t1 = t0 == 0.0;
+    bool t1 = t0 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -306,7 +319,7 @@ vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int step
         vec3 t9 = brume_in_scattering(vec3(t3, t4, t5));
         float t10 = t8 * t0;
         float t11 = exp(-s3) * t0 * brume_one_minus_exp_over_x(t10);
-        float t12 = s3 + (t8 == 0.0 || t1 ? 0.0 : t10);
+        float t12 = s3 + (t8 > 0.0 && t1 ? t10 : 0.0);
         s0 = s0 + (t9.x * t6.y + t7.x * t6.x) * t11;
         s1 = s1 + (t9.y * t6.y + t7.y * t6.x) * t11;
         s2 = s2 + (t9.z * t6.y + t7.z * t6.x) * t11;
@@ -326,67 +339,72 @@ vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box
     float t2 = (box_min.x - origin.x) * t1;
     float t3 = (box_max.x - origin.x) * t1;
     bool t4 = origin.x >= box_min.x && origin.x <= box_max.x;
-    bool t5 = abs(direction.y) < 1.1754944e-38;
-    float t6 = 1.0 / (t5 ? 1.0 : direction.y);
-    float t7 = (box_min.y - origin.y) * t6;
-    float t8 = (box_max.y - origin.y) * t6;
-    bool t9 = origin.y >= box_min.y && origin.y <= box_max.y;
-    bool t10 = abs(direction.z) < 1.1754944e-38;
-    float t11 = 1.0 / (t10 ? 1.0 : direction.z);
-    float t12 = (box_min.z - origin.z) * t11;
-    float t13 = (box_max.z - origin.z) * t11;
-    bool t14 = origin.z >= box_min.z && origin.z <= box_max.z;
-    float t15 = max(t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3), t5 ? (t9 ? -3.4028235e+38 : 3.4028235e+38) : min(t7, t8));
-    float t16 = max(t15, t10 ? (t14 ? -3.4028235e+38 : 3.4028235e+38) : min(t12, t13));
-    float t17 = min(t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3), t5 ? (t9 ? 3.4028235e+38 : -3.4028235e+38) : max(t7, t8));
-    float t18 = min(t17, t10 ? (t14 ? 3.4028235e+38 : -3.4028235e+38) : max(t12, t13));
-    bool t19 = t16 <= t18 && t18 >= 0.0;
-    float t20 = t19 ? max(t16, 0.0) : 0.0;
-    float t21 = brume_hg_phase(to_light.x * direction.x + to_light.y * direction.y + to_light.z * direction.z, hg_g);
-    float t22 = sigma_a + sigma_s;
-    float t23 = max((t19 ? t18 : 0.0) - t20, 0.0) / float(max(steps, 1));
-    bool t24 = abs(to_light.x) < 1.1754944e-38;
-    float t25 = 1.0 / (t24 ? 1.0 : to_light.x);
-    bool t26 = abs(to_light.y) < 1.1754944e-38;
-    float t27 = 1.0 / (t26 ? 1.0 : to_light.y);
-    bool t28 = abs(to_light.z) < 1.1754944e-38;
-    float t29 = 1.0 / (t28 ? 1.0 : to_light.z);
-    float t30 = float(max(shadow_steps, 1));
-    bool t31 = t23 == 0.0;
+    float t5 = t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3);
+    float t6 = t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3);
+    bool t7 = abs(direction.y) < 1.1754944e-38;
+    float t8 = 1.0 / (t7 ? 1.0 : direction.y);
+    float t9 = (box_min.y - origin.y) * t8;
+    float t10 = (box_max.y - origin.y) * t8;
+    bool t11 = origin.y >= box_min.y && origin.y <= box_max.y;
+    float t12 = t7 ? (t11 ? -3.4028235e+38 : 3.4028235e+38) : min(t9, t10);
+    float t13 = t7 ? (t11 ? 3.4028235e+38 : -3.4028235e+38) : max(t9, t10);
+    bool t14 = abs(direction.z) < 1.1754944e-38;
+    float t15 = 1.0 / (t14 ? 1.0 : direction.z);
+    float t16 = (box_min.z - origin.z) * t15;
+    float t17 = (box_max.z - origin.z) * t15;
+    bool t18 = origin.z >= box_min.z && origin.z <= box_max.z;
+    float t19 = t14 ? (t18 ? -3.4028235e+38 : 3.4028235e+38) : min(t16, t17);
+    float t20 = t14 ? (t18 ? 3.4028235e+38 : -3.4028235e+38) : max(t16, t17);
+    float t21 = max(max(t5, t12), t19);
+    float t22 = min(min(t6, t13), t20);
+    bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
+    bool t24 = t23 && t21 <= t22 && t22 >= 0.0;
+    float t25 = t24 ? max(t21, 0.0) : 0.0;
+    float t26 = brume_hg_phase(to_light.x * direction.x + to_light.y * direction.y + to_light.z * direction.z, hg_g);
+    float t27 = sigma_a + sigma_s;
+    float t28 = max((t24 ? t22 : 0.0) - t25, 0.0) / float(max(steps, 1));
+    bool t29 = abs(to_light.x) < 1.1754944e-38;
+    float t30 = 1.0 / (t29 ? 1.0 : to_light.x);
+    bool t31 = abs(to_light.y) < 1.1754944e-38;
+    float t32 = 1.0 / (t31 ? 1.0 : to_light.y);
+    bool t33 = abs(to_light.z) < 1.1754944e-38;
+    float t34 = 1.0 / (t33 ? 1.0 : to_light.z);
+    float t35 = float(max(shadow_steps, 1));
+    bool t36 = t28 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
     float s3 = 0.0;
     for (int i = 0; i < steps; ++i) {
-        float t32 = t20 + (float(i) + offset) * t23;
-        float t33 = origin.x + direction.x * t32;
-        float t34 = origin.y + direction.y * t32;
-        float t35 = origin.z + direction.z * t32;
-        float t36 = brume_density(vec3(t33, t34, t35));
-        float t37 = t36 * sigma_a;
-        float t38 = t36 * sigma_s;
-        float t39 = t37 + t38;
-        float t40 = 0.0 * t37;
-        float t41 = t24 ? (t33 >= box_min.x && t33 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t33) * t25, (box_max.x - t33) * t25);
-        float t42 = t26 ? (t34 >= box_min.y && t34 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t34) * t27, (box_max.y - t34) * t27);
-        float t43 = t28 ? (t35 >= box_min.z && t35 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t35) * t29, (box_max.z - t35) * t29);
-        float t44 = max(min(min(t41, t42), t43), 0.0) / t30;
-        bool t45 = t44 == 0.0;
+        float t37 = t25 + (float(i) + offset) * t28;
+        float t38 = origin.x + direction.x * t37;
+        float t39 = origin.y + direction.y * t37;
+        float t40 = origin.z + direction.z * t37;
+        float t41 = brume_density(vec3(t38, t39, t40));
+        float t42 = t41 * sigma_a;
+        float t43 = t41 * sigma_s;
+        float t44 = t42 + t43;
+        float t45 = 0.0 * t42;
+        float t46 = t29 ? (t38 >= box_min.x && t38 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t38) * t30, (box_max.x - t38) * t30);
+        float t47 = t31 ? (t39 >= box_min.y && t39 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t39) * t32, (box_max.y - t39) * t32);
+        float t48 = t33 ? (t40 >= box_min.z && t40 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t40) * t34, (box_max.z - t40) * t34);
+        float t49 = max(min(min(t46, t47), t48), 0.0) / t35;
+        bool t50 = t49 > 0.0;
         float s4 = 0.0;
         for (int j = 0; j < shadow_steps; ++j) {
-            float t46 = (float(j) + 0.5) * t44;
-            float t47 = brume_density(vec3(t33 + to_light.x * t46, t34 + to_light.y * t46, t35 + to_light.z * t46)) * t22;
-            s4 = s4 + (t47 == 0.0 || t45 ? 0.0 : t47 * t44);
+            float t51 = (float(j) + 0.5) * t49;
+            float t52 = brume_density(vec3(t38 + to_light.x * t51, t39 + to_light.y * t51, t40 + to_light.z * t51)) * t27;
+            s4 = s4 + (t52 > 0.0 && t50 ? t52 * t49 : 0.0);
         }
-        float t48 = t21 * exp(-s4);
-        float t49 = t39 * t23;
-        float t50 = exp(-s3) * t23 * brume_one_minus_exp_over_x(t49);
-        float t51 = s3 + (t39 == 0.0 || t31 ? 0.0 : t49);
-        s0 = s0 + (irradiance.x * t48 * t38 + t40) * t50;
-        s1 = s1 + (irradiance.y * t48 * t38 + t40) * t50;
-        s2 = s2 + (irradiance.z * t48 * t38 + t40) * t50;
-        s3 = t51;
-        if (!(exp(-t51) >= exit_transmittance)) break;
+        float t53 = t26 * exp(-s4);
+        float t54 = t44 * t28;
+        float t55 = exp(-s3) * t28 * brume_one_minus_exp_over_x(t54);
+        float t56 = s3 + (t44 > 0.0 && t36 ? t54 : 0.0);
+        s0 = s0 + (irradiance.x * t53 * t43 + t45) * t55;
+        s1 = s1 + (irradiance.y * t53 * t43 + t45) * t55;
+        s2 = s2 + (irradiance.z * t53 * t43 + t45) * t55;
+        s3 = t56;
+        if (!(exp(-t56) >= exit_transmittance)) break;
     }
     return vec4(s0, s1, s2, exp(-s3));
 }
@@ -414,35 +432,38 @@ float brume_lattice_value(int x, int y, int z) {
 // Value noise in [0, 1) at p [scene units, one lattice cell per unit]: trilinear
 // interpolation of lattice values with the fade f^2 (3 - 2 f). |p| < 2^31 per component.
 float brume_value_noise(vec3 p) {
-    float t0 = floor(p.x);
-    float t1 = floor(p.y);
-    float t2 = floor(p.z);
-    int t3 = int(t0);
-    int t4 = int(t1);
-    int t5 = int(t2);
-    float t6 = p.x - t0;
-    float t7 = p.y - t1;
-    float t8 = p.z - t2;
-    float t9 = t6 * t6 * (3.0 - 2.0 * t6);
-    float t10 = t7 * t7 * (3.0 - 2.0 * t7);
-    float t11 = t8 * t8 * (3.0 - 2.0 * t8);
-    uint t12 = brume_hash_pcg(uint(t5));
-    uint t13 = uint(t4);
-    uint t14 = brume_hash_pcg(t13 + t12);
-    uint t15 = uint(t3);
-    uint t16 = uint(t3 + 1);
-    uint t17 = uint(t4 + 1);
-    uint t18 = brume_hash_pcg(t17 + t12);
-    uint t19 = brume_hash_pcg(uint(t5 + 1));
-    uint t20 = brume_hash_pcg(t13 + t19);
-    uint t21 = brume_hash_pcg(t17 + t19);
-    float t22 = 1.0 - t9;
-    float t23 = float(brume_hash_pcg(t15 + t14) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t14) >> 8u) * 5.9604645e-08 * t9;
-    float t24 = float(brume_hash_pcg(t15 + t18) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t18) >> 8u) * 5.9604645e-08 * t9;
-    float t25 = float(brume_hash_pcg(t15 + t20) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t20) >> 8u) * 5.9604645e-08 * t9;
-    float t26 = float(brume_hash_pcg(t15 + t21) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t21) >> 8u) * 5.9604645e-08 * t9;
-    float t27 = 1.0 - t10;
-    return (t23 * t27 + t24 * t10) * (1.0 - t11) + (t25 * t27 + t26 * t10) * t11;
+    float t0 = p.x > (-1073741824.0) ? min(p.x, 1073741824.0) : -1073741824.0;
+    float t1 = p.y > (-1073741824.0) ? min(p.y, 1073741824.0) : -1073741824.0;
+    float t2 = p.z > (-1073741824.0) ? min(p.z, 1073741824.0) : -1073741824.0;
+    float t3 = floor(t0);
+    float t4 = floor(t1);
+    float t5 = floor(t2);
+    int t6 = int(t3);
+    int t7 = int(t4);
+    int t8 = int(t5);
+    float t9 = t0 - t3;
+    float t10 = t1 - t4;
+    float t11 = t2 - t5;
+    float t12 = t9 * t9 * (3.0 - 2.0 * t9);
+    float t13 = t10 * t10 * (3.0 - 2.0 * t10);
+    float t14 = t11 * t11 * (3.0 - 2.0 * t11);
+    uint t15 = brume_hash_pcg(uint(t8));
+    uint t16 = uint(t7);
+    uint t17 = brume_hash_pcg(t16 + t15);
+    uint t18 = uint(t6);
+    uint t19 = uint(t6 + 1);
+    uint t20 = uint(t7 + 1);
+    uint t21 = brume_hash_pcg(t20 + t15);
+    uint t22 = brume_hash_pcg(uint(t8 + 1));
+    uint t23 = brume_hash_pcg(t16 + t22);
+    uint t24 = brume_hash_pcg(t20 + t22);
+    float t25 = 1.0 - t12;
+    float t26 = float(brume_hash_pcg(t18 + t17) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t17) >> 8u) * 5.9604645e-08 * t12;
+    float t27 = float(brume_hash_pcg(t18 + t21) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t21) >> 8u) * 5.9604645e-08 * t12;
+    float t28 = float(brume_hash_pcg(t18 + t23) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t23) >> 8u) * 5.9604645e-08 * t12;
+    float t29 = float(brume_hash_pcg(t18 + t24) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t24) >> 8u) * 5.9604645e-08 * t12;
+    float t30 = 1.0 - t13;
+    return (t26 * t30 + t27 * t13) * (1.0 - t14) + (t28 * t30 + t29 * t13) * t14;
 }
 
 // Procedural cumulus puff (dimensionless density, multiplies sigma_a and sigma_s):
@@ -460,7 +481,8 @@ float brume_cloud_density(vec3 p) {
     float t8 = t5 * 2.0 + 9.29;
     float t9 = 0.0 + 0.5 * brume_value_noise(vec3(t0, t1, t2)) + 0.25 * brume_value_noise(vec3(t3, t4, t5)) + 0.125 * brume_value_noise(vec3(t6, t7, t8));
     float t10 = (t9 + 0.0625 * brume_value_noise(vec3(t6 * 2.0 + 17.13, t7 * 2.0 - 3.71, t8 * 2.0 + 9.29))) / 0.9375 - 0.3;
-    return max(t10 - 0.9 * (sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - 0.55), 0.0) * 4.0;
+    float t11 = t10 - 0.9 * (sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - 0.55);
+    return (t11 > 0.0 ? t11 : 0.0) * 4.0;
 }
 
 // Unit direction of the pinhole-camera ray through the centre of pixel (x, y) of a
@@ -528,67 +550,72 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
     float t27 = (box_min.x - eye.x) * t26;
     float t28 = (box_max.x - eye.x) * t26;
     bool t29 = eye.x >= box_min.x && eye.x <= box_max.x;
-    bool t30 = abs(t23) < 1.1754944e-38;
-    float t31 = 1.0 / (t30 ? 1.0 : t23);
-    float t32 = (box_min.y - eye.y) * t31;
-    float t33 = (box_max.y - eye.y) * t31;
-    bool t34 = eye.y >= box_min.y && eye.y <= box_max.y;
-    bool t35 = abs(t24) < 1.1754944e-38;
-    float t36 = 1.0 / (t35 ? 1.0 : t24);
-    float t37 = (box_min.z - eye.z) * t36;
-    float t38 = (box_max.z - eye.z) * t36;
-    bool t39 = eye.z >= box_min.z && eye.z <= box_max.z;
-    float t40 = max(t25 ? (t29 ? -3.4028235e+38 : 3.4028235e+38) : min(t27, t28), t30 ? (t34 ? -3.4028235e+38 : 3.4028235e+38) : min(t32, t33));
-    float t41 = max(t40, t35 ? (t39 ? -3.4028235e+38 : 3.4028235e+38) : min(t37, t38));
-    float t42 = min(t25 ? (t29 ? 3.4028235e+38 : -3.4028235e+38) : max(t27, t28), t30 ? (t34 ? 3.4028235e+38 : -3.4028235e+38) : max(t32, t33));
-    float t43 = min(t42, t35 ? (t39 ? 3.4028235e+38 : -3.4028235e+38) : max(t37, t38));
-    bool t44 = t41 <= t43 && t43 >= 0.0;
-    float t45 = t44 ? max(t41, 0.0) : 0.0;
-    float t46 = brume_hg_phase(to_light.x * t22 + to_light.y * t23 + to_light.z * t24, hg_g);
-    float t47 = sigma_a + sigma_s;
-    float t48 = max((t44 ? t43 : 0.0) - t45, 0.0) / float(max(steps, 1));
-    bool t49 = abs(to_light.x) < 1.1754944e-38;
-    float t50 = 1.0 / (t49 ? 1.0 : to_light.x);
-    bool t51 = abs(to_light.y) < 1.1754944e-38;
-    float t52 = 1.0 / (t51 ? 1.0 : to_light.y);
-    bool t53 = abs(to_light.z) < 1.1754944e-38;
-    float t54 = 1.0 / (t53 ? 1.0 : to_light.z);
-    float t55 = float(max(shadow_steps, 1));
-    bool t56 = t48 == 0.0;
+    float t30 = t25 ? (t29 ? -3.4028235e+38 : 3.4028235e+38) : min(t27, t28);
+    float t31 = t25 ? (t29 ? 3.4028235e+38 : -3.4028235e+38) : max(t27, t28);
+    bool t32 = abs(t23) < 1.1754944e-38;
+    float t33 = 1.0 / (t32 ? 1.0 : t23);
+    float t34 = (box_min.y - eye.y) * t33;
+    float t35 = (box_max.y - eye.y) * t33;
+    bool t36 = eye.y >= box_min.y && eye.y <= box_max.y;
+    float t37 = t32 ? (t36 ? -3.4028235e+38 : 3.4028235e+38) : min(t34, t35);
+    float t38 = t32 ? (t36 ? 3.4028235e+38 : -3.4028235e+38) : max(t34, t35);
+    bool t39 = abs(t24) < 1.1754944e-38;
+    float t40 = 1.0 / (t39 ? 1.0 : t24);
+    float t41 = (box_min.z - eye.z) * t40;
+    float t42 = (box_max.z - eye.z) * t40;
+    bool t43 = eye.z >= box_min.z && eye.z <= box_max.z;
+    float t44 = t39 ? (t43 ? -3.4028235e+38 : 3.4028235e+38) : min(t41, t42);
+    float t45 = t39 ? (t43 ? 3.4028235e+38 : -3.4028235e+38) : max(t41, t42);
+    float t46 = max(max(t30, t37), t44);
+    float t47 = min(min(t31, t38), t45);
+    bool t48 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t30 <= t31 && t37 <= t38 && t44 <= t45);
+    bool t49 = t48 && t46 <= t47 && t47 >= 0.0;
+    float t50 = t49 ? max(t46, 0.0) : 0.0;
+    float t51 = brume_hg_phase(to_light.x * t22 + to_light.y * t23 + to_light.z * t24, hg_g);
+    float t52 = sigma_a + sigma_s;
+    float t53 = max((t49 ? t47 : 0.0) - t50, 0.0) / float(max(steps, 1));
+    bool t54 = abs(to_light.x) < 1.1754944e-38;
+    float t55 = 1.0 / (t54 ? 1.0 : to_light.x);
+    bool t56 = abs(to_light.y) < 1.1754944e-38;
+    float t57 = 1.0 / (t56 ? 1.0 : to_light.y);
+    bool t58 = abs(to_light.z) < 1.1754944e-38;
+    float t59 = 1.0 / (t58 ? 1.0 : to_light.z);
+    float t60 = float(max(shadow_steps, 1));
+    bool t61 = t53 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
     float s3 = 0.0;
     for (int i = 0; i < steps; ++i) {
-        float t57 = t45 + (float(i) + offset) * t48;
-        float t58 = eye.x + t22 * t57;
-        float t59 = eye.y + t23 * t57;
-        float t60 = eye.z + t24 * t57;
-        float t61 = brume_cloud_density(vec3(t58, t59, t60));
-        float t62 = t61 * sigma_a;
-        float t63 = t61 * sigma_s;
-        float t64 = t62 + t63;
-        float t65 = 0.0 * t62;
-        float t66 = t49 ? (t58 >= box_min.x && t58 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t58) * t50, (box_max.x - t58) * t50);
-        float t67 = t51 ? (t59 >= box_min.y && t59 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t59) * t52, (box_max.y - t59) * t52);
-        float t68 = t53 ? (t60 >= box_min.z && t60 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t60) * t54, (box_max.z - t60) * t54);
-        float t69 = max(min(min(t66, t67), t68), 0.0) / t55;
-        bool t70 = t69 == 0.0;
+        float t62 = t50 + (float(i) + offset) * t53;
+        float t63 = eye.x + t22 * t62;
+        float t64 = eye.y + t23 * t62;
+        float t65 = eye.z + t24 * t62;
+        float t66 = brume_cloud_density(vec3(t63, t64, t65));
+        float t67 = t66 * sigma_a;
+        float t68 = t66 * sigma_s;
+        float t69 = t67 + t68;
+        float t70 = 0.0 * t67;
+        float t71 = t54 ? (t63 >= box_min.x && t63 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t63) * t55, (box_max.x - t63) * t55);
+        float t72 = t56 ? (t64 >= box_min.y && t64 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t64) * t57, (box_max.y - t64) * t57);
+        float t73 = t58 ? (t65 >= box_min.z && t65 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t65) * t59, (box_max.z - t65) * t59);
+        float t74 = max(min(min(t71, t72), t73), 0.0) / t60;
+        bool t75 = t74 > 0.0;
         float s4 = 0.0;
         for (int j = 0; j < shadow_steps; ++j) {
-            float t71 = (float(j) + 0.5) * t69;
-            float t72 = brume_cloud_density(vec3(t58 + to_light.x * t71, t59 + to_light.y * t71, t60 + to_light.z * t71)) * t47;
-            s4 = s4 + (t72 == 0.0 || t70 ? 0.0 : t72 * t69);
+            float t76 = (float(j) + 0.5) * t74;
+            float t77 = brume_cloud_density(vec3(t63 + to_light.x * t76, t64 + to_light.y * t76, t65 + to_light.z * t76)) * t52;
+            s4 = s4 + (t77 > 0.0 && t75 ? t77 * t74 : 0.0);
         }
-        float t73 = t46 * exp(-s4);
-        float t74 = t64 * t48;
-        float t75 = exp(-s3) * t48 * brume_one_minus_exp_over_x(t74);
-        float t76 = s3 + (t64 == 0.0 || t56 ? 0.0 : t74);
-        s0 = s0 + (irradiance.x * t73 * t63 + t65) * t75;
-        s1 = s1 + (irradiance.y * t73 * t63 + t65) * t75;
-        s2 = s2 + (irradiance.z * t73 * t63 + t65) * t75;
-        s3 = t76;
-        if (!(exp(-t76) >= exit_transmittance)) break;
+        float t78 = t51 * exp(-s4);
+        float t79 = t69 * t53;
+        float t80 = exp(-s3) * t53 * brume_one_minus_exp_over_x(t79);
+        float t81 = s3 + (t69 > 0.0 && t61 ? t79 : 0.0);
+        s0 = s0 + (irradiance.x * t78 * t68 + t70) * t80;
+        s1 = s1 + (irradiance.y * t78 * t68 + t70) * t80;
+        s2 = s2 + (irradiance.z * t78 * t68 + t70) * t80;
+        s3 = t81;
+        if (!(exp(-t81) >= exit_transmittance)) break;
     }
     return vec4(s0, s1, s2, exp(-s3));
 }

@@ -155,8 +155,8 @@ std::vector<Kernel> make_kernels() {
             outputs(e, brume::sample_hg(g, u));
         });
     add("direction_from_cos_theta", "phase.hpp",
-        {"Unit direction at angle acos(cos_theta) from the unit vector axis, azimuth 2 pi u",
-         "(branch-free orthonormal basis of Duff et al. 2017)."},
+        {"Unit direction at angle acos(cos_theta) from the unit vector axis, azimuth",
+         "2 pi (u - 1/2) in [-pi, pi] (branch-free orthonormal basis of Duff et al. 2017)."},
         {}, [](Entry& e) {
             auto [axis, c, u] = inputs<Vec3, Float, Float>(e);
             outputs(e, function(

@@ -19,9 +19,14 @@ struct pinhole_camera {
 /// The unit-direction ray through the centre of pixel (x, y) of a width × height image;
 /// pixel (0, 0) is the top-left corner, x to the right, y down; screen right is
 /// forward × up (right-handed coordinates). Domain: 0 ≤ x < width,
-/// 0 ≤ y < height, eye ≠ target, up not parallel to the view direction.
-/// Float error: 1.7e-7 absolute per direction component against the double instantiation on
-/// the same inputs (`brume check`, native-f32 row).
+/// 0 ≤ y < height, eye ≠ target, up not parallel to the view direction, tan_half_fov_y > 0.
+/// Outside it: pixels outside the image extrapolate the same pinhole projection (a unit
+/// direction); a degenerate camera (eye = target, up parallel to the view direction, zero up,
+/// width or height ≤ 0) has no defined direction, and the result is NaN natively. Cameras come
+/// from the host, which must reject those (no select can repair a camera without a view
+/// direction).
+/// Float error: 6.7e-7 of the largest direction component (11 ulp) against the long-double
+/// instantiation on the same inputs (brume-numerics, docs/numerics.md).
 template <class F>
 ray<F> camera_ray(const pinhole_camera<F>& camera, int_t<F> x, int_t<F> y, int_t<F> width, int_t<F> height) {
     vec3<F> forward = normalize(camera.target - camera.eye);

@@ -6,15 +6,18 @@
 // colour-matching functions and convert to linear sRGB.
 //
 // Constants: SI 2019 (the 26th CGPM redefinition of the SI: h, c, k exact), rounded to 10
-// digits (GUIDE §4; relative rounding 3.3e-10 and 3.5e-10, far below float precision):
+// digits (relative rounding 3.3e-10 and 3.5e-10, far below float precision), from the exact
+// h = 6.62607015e-34 J·s, c = 299792458 m/s, k = 1.380649e-23 J/K (BIPM, The International
+// System of Units, 9th edition, 2019, §2.2):
 //   c1L = 2hc² = 1.191042972e-16 W·m²·sr⁻¹,  c2 = hc/k = 1.438776877e-2 m·K.
 // Units: wavelength in nm, temperature in kelvin, spectral radiance in W·sr⁻¹·m⁻²·nm⁻¹.
 //
 // Kernels. Measured errors: the float instantiation against the same formula evaluated in long
-// double on the same float inputs (test "measured float error of the emission kernels against
-// long double" in tests/test_emission.cpp, which prints these maxima and bounds them; built
-// with g++ 12 -O2 or -O3, x86-64 SSE2; with -march=x86-64-v3 -ffp-contract=fast (FMA) the
-// maxima move by under 5%).
+// double on the same float inputs. "Float error: X" is the figure of brume-numerics
+// (docs/numerics.md, a dense sweep; checked by tests/test_numerics_doc.cpp); the finer
+// breakdowns after it come from the sparser sweep of the test "measured float error of the
+// emission kernels against long double" in tests/test_emission.cpp, which prints and bounds
+// them (g++ 12 -O2 or -O3, x86-64 SSE2).
 //
 //   planck(λ, T) = c1L·1e36 / λ⁵ · e^(−x) / (1 − e^(−x)),  x = c2·1e9 / (λ·T)      [nm, K]
 //     This is 1/(e^x − 1) written with one_minus_exp so that it never overflows: at small T,
@@ -22,14 +25,14 @@
 //     one_minus_exp(x) ≈ x gives Rayleigh–Jeans. e^(−x) is formed as e^(−x/2)·e^(−x/2) with
 //     the prefactor multiplied in between, so the result keeps its relative precision
 //     wherever B itself is a normal float (e^(−x) alone goes subnormal at x > 87).
-//     Domain: λ ∈ [1, 5e7] nm (λ⁵ must stay below FLT_MAX); T ≥ 0. T is clamped below at
-//     1e-30 K, so T = 0 (and T < 0) gives exactly 0, never NaN, and no x/0 is formed.
-//     Result ≥ 0 [W·sr⁻¹·m⁻²·nm⁻¹].
-//     Float error: x carries ~1.5 ulp from its two divisions, which e^(−x) turns into a
-//     relative error of about 1.5·x·2^−24 (x is the condition number); measured over
-//     λ ∈ [100, 20000] nm (120 log-spaced) × T ∈ [1, 1e7] K (400 log-spaced), wherever B is a
-//     normal float: max relative 1.02e-5 (at x ≈ 105), 2.9e-6 where x ≤ 30, 4.6e-7 where
-//     x ≤ 1 (Rayleigh–Jeans side).
+//     Domain: λ ∈ [1, 5e7] nm (λ⁵ must stay below FLT_MAX), T ∈ [0, 1e20] K. Both are
+//     clamped (clamp_to_domain): T to [1e-30, 1e20] K, so T ≤ 0 and NaN T give exactly 0,
+//     no x/0 is formed, and T = +inf gives the finite B(λ, 1e20 K); λ to [1, 5e7] nm (NaN λ
+//     is treated as 1 nm). Result finite and ≥ 0 [W·sr⁻¹·m⁻²·nm⁻¹] for every input.
+//     Float error: 1.2e-5 relative, at x ≈ 110 (λ ≈ 106 nm, T ≈ 1240 K), the largest x at which
+//     B is still a normal float; 3.0e-6 where x ≤ 30, 4.1e-7 where x ≤ 1 (Rayleigh–Jeans
+//     side). x carries ~1.5 ulp from its two divisions, which e^(−x) turns into a relative
+//     error of about 1.5·x·2^−24 (x is the condition number).
 //
 //   blackbody_xyz(T): CIE 1931 XYZ of a blackbody normalised to Y = 1,
 //     (X, Y, Z) ∝ Σᵢ wᵢ·(x̄ᵢ, ȳᵢ, z̄ᵢ) over the 95 bands λᵢ = 360 + 5i nm, with the weights
@@ -41,13 +44,16 @@
 //     w₈₃₀ = 1/one_minus_exp(x₈₃₀) ≥ 1, so Y > 0 always; at 1 K only the 830 nm band
 //     survives, which is the correct T → 0 limit. Y is returned as exactly 1.
 //     Domain: any T; T is clamped to [1e-3, 1e20] K (outside, the result equals the limit to
-//     float precision; at T → ∞ the unclamped weights would be 0·∞). Output finite, ≥ 0,
-//     dimensionless.
-//     Float error: measured over T ∈ [1, 1e7] K (400 log-spaced): chromaticity x, y within
-//     1.6e-7 absolute; X/Y and Z/Y within 8.5e-7 relative (Z/Y where Z/Y > 1e-6).
+//     float precision; at T → ∞ the unclamped weights would be 0·∞); NaN T is treated as
+//     1e-3 K, the T → 0 limit (as T ≤ 0 is). Output finite, ≥ 0, dimensionless.
+//     Float error: 9.8e-7 of the largest component; over the test's 400 log-spaced T in
+//     [1, 1e7] K, chromaticity x, y within 2e-7 absolute and X/Y, Z/Y within 3e-6 relative
+//     (Z/Y where Z/Y > 1e-6).
 //
 //   blackbody_rgb(T): linear sRGB (Rec. 709 primaries, D65 white) of blackbody_xyz(T)
-//     through the XYZ→sRGB matrix of GUIDE §4 (IEC 61966-2-1). Luminance Y = 1.
+//     through the XYZ→sRGB matrix of IEC 61966-2-1 (Rec. 709 primaries, D65), rounded to 7
+//     digits: [3.2409699, −1.5373832, −0.4986108; −0.9692436, 1.8759675, 0.0415551;
+//     0.0556301, −0.2039770, 1.0569715]. Luminance Y = 1.
 //     Out-of-gamut colours (a negative component: every blackbody below ~1900 K; from there
 //     up to at least 1e7 K the locus stays inside the sRGB triangle) are desaturated toward
 //     white (1,1,1), which has Y = 1 in this space, just enough to make the smallest
@@ -56,15 +62,18 @@
 //     This keeps Y = 1 (an affine combination of two Y = 1 colours with weights summing to
 //     1) and the hue around white, and makes every component ≥ 0. At 1 K the result is
 //     (4.56, 0, 0.42). Domain as blackbody_xyz.
-//     Float error: measured over T ∈ [1, 1e7] K: max 2.5e-6 absolute per component
-//     (components reach 4.6 at 1 K); luminance Y_r·R + Y_g·G + Y_b·B (the exact Y row of the
-//     matrix's inverse, ≈ 0.2126, 0.7152, 0.0722) within 1.7e-7 of 1.
+//     Float error: 2.2e-6 of the largest component (components reach 4.6 at 1 K); over the
+//     test's sweep, below 4e-6 absolute per component, and the luminance
+//     Y_r·R + Y_g·G + Y_b·B (the exact Y row of the matrix's inverse, ≈ 0.2126, 0.7152, 0.0722)
+//     within 5e-7 of 1.
 //
 //   blackbody_luminance(T) = Σᵢ B(λᵢ, T)·ȳᵢ·Δλ, Δλ = 5 nm (rectangle rule on the CIE table):
 //     ȳ-weighted radiance in W·sr⁻¹·m⁻² (multiply by K_m = 683 lm/W for cd/m²). Scales a
 //     Y = 1 colour to absolute radiance. Domain: T ≥ 0; in float it is 0 below ~170 K (every
-//     band's B underflows) and subnormal up to ~200 K.
-//     Float error: measured over T ∈ [300, 1e7] K (300 log-spaced): 1.4e-6 relative.
+//     band's B underflows) and subnormal up to ~200 K. T ≤ 0 and NaN give 0 (planck's
+//     clamp); T = +inf gives the finite value at 1e20 K.
+//     Float error: 5.5e-6 relative over [1, 1e7] K (largest near 195 K, where the dominant
+//     bands' x is large); below 5e-6 over the test's [300, 1e7] K.
 //
 //   build_blackbody_lut(entries, T_lo, T_hi, scaling, scale) (host only, float/double):
 //     entries colours at T_k = mix(T_lo, T_hi, k/(entries − 1)), k = 0 … entries − 1
@@ -79,14 +88,18 @@
 //     the nodes: exactly when the node position (T_k − T_lo)/(T_hi − T_lo)·(entries − 1) is
 //     computed exactly (e.g. dyadic spacings, and always at T_lo and T_hi), otherwise to
 //     ~1 ulp. T_hi ≤ T_lo gives a step from the first entry to the last at T_lo; NaN T
-//     gives the first entry; entries = 1 always gives entry 0.
+//     gives the first entry; a NaN T_lo or T_hi gives the last entry; entries = 1 always gives
+//     entry 0. entries ≤ 0 is outside the domain: fetch is then called with k = 0.
+//     Float error: 1.8e-7 of the largest component (2 ulp) against a long-double
+//     interpolation of the same entries.
 //
 //   density_to_temperature(ρ, ρ_lo, ρ_hi, T_lo, T_hi)
 //     = mix(T_lo, T_hi, clamp((ρ − ρ_lo)/(ρ_hi − ρ_lo), 0, 1)) [K]: linear, clamped, exact at
 //     the endpoints; ρ_hi < ρ_lo maps reversed; ρ_hi == ρ_lo gives a step (T_lo below ρ_lo,
 //     T_hi at and above), never NaN (the unused quotient's divisor is replaced by 1). ρ in any
-//     density unit. Float error: one subtraction, one division and mix (a few ulp; not
-//     separately measured).
+//     density unit. NaN ρ gives T_lo; NaN ρ_lo or ρ_hi gives the step's value (T_hi unless
+//     ρ < ρ_lo); NaN T_lo or T_hi passes through mix (NaN natively).
+//     Float error: 2.0e-7 relative (2 ulp): one subtraction, one division and mix.
 #pragma once
 
 #include <cmath>
@@ -151,8 +164,10 @@ F planck(F wavelength_nm, F kelvin) {
         [](auto lambda, auto t) {
             using G = decltype(lambda);
             // Clamping T away from 0 keeps x finite (GLSL ES leaves x/0 unspecified); below
-            // 1e-30 K, e^(−x/2) is 0 for every λ ≤ 5e7 nm, so the result is the exact 0.
-            G temperature = max(t, G(1e-30));
+            // 1e-30 K, e^(−x/2) is 0 for every λ ≤ 5e7 nm, so the result is the exact 0. At
+            // 1e20 K and 1 nm, B = 8.3e32 is still below FLT_MAX.
+            G temperature = clamp_to_domain(t, G(1e-30), G(1e20));
+            lambda = clamp_to_domain(lambda, G(1), G(5e7));
             G x = (detail::planck_c2_nm<G>() / lambda) / temperature;
             G lambda2 = lambda * lambda;
             G lambda5 = lambda2 * lambda2 * lambda;
@@ -170,7 +185,7 @@ vec3<F> blackbody_xyz(F kelvin) {
         "blackbody_xyz", {"kelvin"},
         [](auto kelvin_) {
             using G = decltype(kelvin_);
-            G temperature = clamp(kelvin_, G(1e-3), G(1e20));
+            G temperature = clamp_to_domain(kelvin_, G(1e-3), G(1e20));
             G k = detail::planck_c2_nm<G>() / temperature;  // c2/T in nm
             auto sums = bounded_loop<G>(
                 int_t<G>(detail::cie_bands), std::tuple<G, G, G>(G(0), G(0), G(0)),
@@ -204,7 +219,7 @@ vec3<F> blackbody_rgb(F kelvin) {
         [](auto kelvin_) {
             using G = decltype(kelvin_);
             auto xyz = blackbody_xyz(kelvin_);
-            // XYZ → linear sRGB (GUIDE §4; IEC 61966-2-1 primaries and D65 white).
+            // XYZ → linear sRGB (IEC 61966-2-1 primaries and D65 white; file comment).
             G r = G(3.2409699) * xyz.x + G(-1.5373832) * xyz.y + G(-0.4986108) * xyz.z;
             G g = G(-0.9692436) * xyz.x + G(1.8759675) * xyz.y + G(0.0415551) * xyz.z;
             G b = G(0.0556301) * xyz.x + G(-0.2039770) * xyz.y + G(1.0569715) * xyz.z;

@@ -48,7 +48,9 @@ void slab(F origin, F direction, F lo, F hi, F& t_near, F& t_far) {
 /// [box_min, box_max] for t in [max over axes of t_near, min over axes of t_far].
 /// Domain: box_min ≤ box_max component-wise; any direction, including ±0 components (a zero
 /// direction vector hits iff the origin is inside). Exact up to one division per axis:
-/// 1.5e-7 relative (2 ulp) measured in float (docs/numerics.md).
+/// Float error: 1.6e-7 relative (2 ulp) measured (brume-numerics, docs/numerics.md).
+/// Outside the domain: box_min > box_max on an axis is an empty box, and a NaN component of
+/// the origin, direction or box gives hit = false, with unspecified t_enter and t_exit.
 template <class F>
 box_interval<F> intersect_box(const ray<F>& r, const vec3<F>& box_min, const vec3<F>& box_max) {
     F nx, fx, ny, fy, nz, fz;
@@ -57,7 +59,14 @@ box_interval<F> intersect_box(const ray<F>& r, const vec3<F>& box_min, const vec
     detail::slab(r.origin.z, r.direction.z, box_min.z, box_max.z, nz, fz);
     F t_enter = max(max(nx, ny), nz);
     F t_exit = min(min(fx, fy), fz);
-    return {t_enter, t_exit, t_enter <= t_exit && t_exit >= F(0)};
+    // The slab formula alone would treat an inverted box as the swapped one, and min/max
+    // drop or keep a NaN depending on the operand order (GLSL leaves it undefined). So the box
+    // must be ordered (false for NaN bounds) and each axis's own interval non-empty, which
+    // holds for every finite input that hits and is false where an origin or direction
+    // component is NaN. With a constant box the first three tests fold away in a shader.
+    bool_t<F> ordered = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z;
+    bool_t<F> axes = nx <= fx && ny <= fy && nz <= fz;
+    return {t_enter, t_exit, ordered && axes && t_enter <= t_exit && t_exit >= F(0)};
 }
 
 }  // namespace brume

@@ -17,6 +17,9 @@ struct coefficients {
 };
 
 /// Extinction σt = σa + σs [1/scene unit]. Domain: σa, σs ≥ 0. Exact up to one rounding.
+/// Outside the domain it is the plain sum (negative or NaN coefficients give a negative or NaN
+/// σt); the kernels that take σt (optical_depth, transmittance, single_scatter_albedo) treat
+/// σt ≤ 0 and NaN as an empty medium.
 template <class F>
 F extinction(F sigma_a, F sigma_s) {
     return sigma_a + sigma_s;
@@ -30,21 +33,29 @@ F extinction(const coefficients<F>& c) {
 /// Single-scatter albedo ω = σs/σt, dimensionless; 0 where σt = 0 (a vacuum scatters nothing).
 /// The divisor is replaced by 1 where it is 0, so no 0/0 is ever formed.
 /// Domain: 0 ≤ σs ≤ σt < +inf (for infinite or overflowing coefficients use the
-/// coefficients overload).
+/// coefficients overload). Outside it the result is clamped to [0, 1] (clamp_to_domain):
+/// σs > σt gives 1, σs < 0 gives 0, σt ≤ 0 or NaN gives 0, NaN σs gives 0.
+/// Float error: 6.0e-8 relative (one division, correctly rounded: 0 ulp) measured.
 template <class F>
 F single_scatter_albedo(F sigma_s, F sigma_t) {
     bool_t<F> empty = !(sigma_t > F(0));
-    return select(empty, F(0), sigma_s / select(empty, F(1), sigma_t));
+    return select(empty, F(0),
+                  clamp_to_domain(sigma_s / select(empty, F(1), sigma_t), F(0), F(1)));
 }
 
 /// Albedo from the coefficients themselves, as ω = 1/(1 + σa/σs): the same value, but it never
 /// forms σa + σs, so it stays right where that sum overflows (σa = σs = FLT_MAX gives 0.5) and
 /// for an infinitely dense scatterer (σs = +inf gives 1). 0 where σs = 0.
-/// Domain: σa, σs ≥ 0, not both infinite. Float error: 5.8e-8 relative measured.
+/// Domain: σa, σs ≥ 0, not both infinite. Outside it the result is clamped to [0, 1]:
+/// σs ≤ 0 or NaN gives 0; a negative σa gives 1 (σa ≥ −σs) or 0 (below); NaN σa, or both
+/// infinite, gives 0.
+/// Float error: a division, an addition and a reciprocal, a few ulp (not in the numerics
+/// table, which measures the (σs, σt) overload).
 template <class F>
 F single_scatter_albedo(const coefficients<F>& c) {
     bool_t<F> scatters = c.sigma_s > F(0);
-    return select(scatters, F(1) / (F(1) + c.sigma_a / select(scatters, c.sigma_s, F(1))), F(0));
+    F albedo = F(1) / (F(1) + c.sigma_a / select(scatters, c.sigma_s, F(1)));
+    return select(scatters, clamp_to_domain(albedo, F(0), F(1)), F(0));
 }
 
 /// What a march needs from the medium at one point: coefficients and emitted radiance Le

@@ -15,8 +15,10 @@ namespace brume {
 /// 32-bit integer hash, the PCG output permutation of one LCG step (O'Neill 2014; the "pcg"
 /// hash of Jarzynski & Olano 2020): state = v·747796405 + 2891336453,
 /// word = ((state >> ((state >> 28) + 4)) ^ state)·277803737, result = (word >> 22) ^ word,
-/// all modulo 2^32. A bijection on uint32 with good avalanche.
-template <class F>
+/// all modulo 2^32. A bijection on uint32 with good avalanche. Defined for every uint.
+/// F only selects the uint type; it defaults to float, so `hash_pcg(5u)` compiles natively
+/// (every native F gives the same result).
+template <class F = float>
 uint_t<F> hash_pcg(uint_t<F> v) {
     return call_function<F>("hash_pcg", {"v"}, [](auto v_) {
         using U = decltype(v_);
@@ -26,16 +28,17 @@ uint_t<F> hash_pcg(uint_t<F> v) {
     }, v);
 }
 
-/// Hash of an integer lattice point, nested so that each axis permutes the next.
-template <class F>
+/// Hash of an integer lattice point, nested so that each axis permutes the next. Defined for
+/// every int (the conversion to uint wraps). F defaults to float, as for hash_pcg.
+template <class F = float>
 uint_t<F> hash_lattice(int_t<F> x, int_t<F> y, int_t<F> z) {
     using U = uint_t<F>;
     return hash_pcg<F>(U(x) + hash_pcg<F>(U(y) + hash_pcg<F>(U(z))));
 }
 
 /// The lattice value at an integer point: the hash's top 24 bits scaled to [0, 1), exact in
-/// float (every 24-bit integer is representable).
-template <class F>
+/// float (every 24-bit integer is representable). F defaults to float, as for hash_pcg.
+template <class F = float>
 F lattice_value(int_t<F> x, int_t<F> y, int_t<F> z) {
     using U = uint_t<F>;
     return F(hash_lattice<F>(x, y, z) >> U(8u)) * F(5.9604644775390625e-8);  // 2^-24
@@ -43,12 +46,23 @@ F lattice_value(int_t<F> x, int_t<F> y, int_t<F> z) {
 
 namespace detail {
 
+/// ±2^30: the largest lattice coordinate for which the index and its neighbour fit an int.
+template <class F>
+F noise_coordinate_limit() {
+    return F(1073741824.0);
+}
+
 template <class F>
 F value_noise_body(const vec3<F>& p) {
-    F fx = floor(p.x), fy = floor(p.y), fz = floor(p.z);
+    // Clamped, so that no NaN or out-of-range value reaches the int conversion (undefined
+    // behaviour in C++, an undefined value in GLSL); the identity for |p| ≤ 2^30.
+    const F limit = noise_coordinate_limit<F>();
+    F px = clamp_to_domain(p.x, -limit, limit), py = clamp_to_domain(p.y, -limit, limit),
+      pz = clamp_to_domain(p.z, -limit, limit);
+    F fx = floor(px), fy = floor(py), fz = floor(pz);
     int_t<F> ix = int_t<F>(fx), iy = int_t<F>(fy), iz = int_t<F>(fz);
     int_t<F> one = int_t<F>(1);
-    F ux = p.x - fx, uy = p.y - fy, uz = p.z - fz;
+    F ux = px - fx, uy = py - fy, uz = pz - fz;
     ux = ux * ux * (F(3) - F(2) * ux);
     uy = uy * uy * (F(3) - F(2) * uy);
     uz = uz * uz * (F(3) - F(2) * uz);
@@ -66,16 +80,23 @@ F value_noise_body(const vec3<F>& p) {
 
 /// Value noise in [0, 1): trilinear interpolation of lattice values with the C¹ fade
 /// f²(3 − 2f) (Perlin 1985). Continuous everywhere; p in scene units, one lattice cell per unit.
-/// Domain: |p| < 2^31 per component (the lattice index must fit an int). A named function
+/// Domain: any p; each component is clamped to [−2^30, 2^30] (NaN to −2^30) before the
+/// lattice index is formed, so the index always fits an int. A named function
 /// boundary, so a shader calls it once per octave instead of inlining every octave.
-/// Float error: 1.5e-7 absolute against the double instantiation on the same inputs (the
-/// lattice values are exact; `brume check`, native-f32 row).
+/// Float error: 1.7e-7 absolute (1.5 ulp of 1) against the long-double instantiation on the
+/// same inputs (the lattice values are exact; brume-numerics, docs/numerics.md).
 template <class F>
 F value_noise(const vec3<F>& p) {
     return call_function<F>("value_noise", {"p"}, [](const auto& p_) {
         using G = std::decay_t<decltype(p_.x)>;
         return detail::value_noise_body<G>(p_);
     }, p);
+}
+
+/// value_noise with F deduced from the vector, as GLM deduces: value_noise(glm::vec3{...}).
+template <vec3_of_scalar V>
+component_t<V> value_noise(const V& p) {
+    return value_noise<component_t<V>>(p);
 }
 
 /// Fractal sum of `octaves` value-noise layers (a host constant: the sum is unrolled),
@@ -94,19 +115,33 @@ F fbm_noise(const vec3<F>& p, int octaves) {
     return sum / total;
 }
 
+/// fbm_noise with F deduced from the vector: fbm_noise(glm::vec3{...}, 4).
+template <vec3_of_scalar V>
+component_t<V> fbm_noise(const V& p, int octaves) {
+    return fbm_noise<component_t<V>>(p, octaves);
+}
+
 /// A procedural cumulus-like puff for tests and demos: four octaves of value noise carved by
 /// a soft sphere around the origin (the threshold rises with |p| beyond 0.55),
 ///   ρ(p) = max(0, fbm(2.5·p) − 0.3 − 0.9·(|p| − 0.55)) · 4,
-/// dimensionless density (multiplies σa and σs). Zero outside |p| ≳ 1.
-/// Float error: 5.1e-6 absolute (densities reach ~3) against the double instantiation on the
-/// same inputs (`brume check`, native-f32 row).
+/// dimensionless density (multiplies σa and σs). Zero outside |p| ≳ 1; exactly 0 (not NaN)
+/// for a NaN p, and finite for every p.
+/// Float error: 5.4e-6 absolute (densities reach ~3) against the long-double instantiation on
+/// the same inputs (brume-numerics, docs/numerics.md).
 template <class F>
 F cloud_density(const vec3<F>& p) {
     return call_function<F>("cloud_density", {"p"}, [](const auto& p_) {
         using G = typename std::decay_t<decltype(p_.x)>;
         G shape = fbm_noise<G>(p_ * G(2.5), 4) - G(0.3) - G(0.9) * (length(p_) - G(0.55));
-        return max(shape, G(0)) * G(4);
+        // select rather than max: NaN (a NaN p) gives 0; GLSL's max(NaN, 0) is undefined.
+        return select(shape > G(0), shape, G(0)) * G(4);
     }, p);
+}
+
+/// cloud_density with F deduced from the vector: cloud_density(glm::vec3{...}).
+template <vec3_of_scalar V>
+component_t<V> cloud_density(const V& p) {
+    return cloud_density<component_t<V>>(p);
 }
 
 }  // namespace brume

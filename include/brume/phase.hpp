@@ -7,6 +7,15 @@
 // ray of direction d (from the eye into the scene), cos_theta = dot(l, d).
 // Units: phase functions are probability densities per steradian [1/sr]; they integrate to 1
 // over the sphere.
+//
+// Domains are enforced, not assumed: a cosine computed upstream as the dot product of two
+// normalised float vectors can be 1 + 1 ulp, and at g near 1 HG's base then goes negative (NaN)
+// or several times too small (a peak several times too high). So every kernel here clamps its
+// arguments with clamp_to_domain: cosθ to [−1, 1], |g| to [0, 1 − 2^−p] (the largest value
+// below 1 in F's precision, so g = ±1 gives the narrowest representable lobe, finite),
+// uniform variates u and the blend weight to [0, 1]. Inside the domain the clamps return their
+// argument unchanged (the results are bit-identical to unclamped code). NaN arguments: a NaN
+// cosθ is treated as −1, a NaN g as 0 (isotropic), a NaN u or blend as 0.
 #pragma once
 
 #include "math.hpp"
@@ -25,16 +34,19 @@ F isotropic_phase() {
 /// Stable form: the base 1 + g² − 2g·cosθ cancels catastrophically near g → 1, cosθ → 1
 /// (and g → −1, cosθ → −1). It is rewritten as (1 − |g|)² + 2|g|(1 − s·cosθ), s = sign(g),
 /// a sum of non-negative terms in which 1 − |g| and 1 ∓ cosθ are exact in floating point
-/// (Sterbenz), and 1 − g² as (1 − |g|)(1 + |g|). No clamping of g is needed.
-/// Float error: 4.2e-7 relative (5 ulp) measured for |g| ≤ 0.9999 at every cosθ, including
-/// ±1 and within 1e-7 of ±1; the naive form is 0.1 off at g = 0.999 (docs/numerics.md).
+/// (Sterbenz), and 1 − g² as (1 − |g|)(1 + |g|).
+/// Outside the domain (see the file comment): cosθ is clamped to [−1, 1] and |g| to
+/// [0, 1 − 2^−p], so cosθ = 1 + 1 ulp gives the peak value and g = ±1 a finite, narrowest lobe.
+/// Float error: 4.4e-7 relative (6 ulp) measured for |g| ≤ 0.9999 at every cosθ, including
+/// ±1 and within 1e-9 of ±1; the naive form is 0.1 off at g = 0.999 (docs/numerics.md).
 template <class F>
 F hg_phase(F cos_theta, F g) {
     return call_function<F>("hg_phase", {"cos_theta", "g"}, [](auto cos_theta_, auto g_) {
         using G = decltype(g_);
-        G abs_g = abs(g_);
+        G c = clamp_to_domain(cos_theta_, G(-1), G(1));
+        G abs_g = clamp_to_domain(abs(g_), G(0), largest_below_one<G>());
         // cosθ measured toward the lobe's peak: +cosθ for g ≥ 0, −cosθ for g < 0.
-        G toward_peak = select(g_ < G(0), -cos_theta_, cos_theta_);
+        G toward_peak = select(g_ < G(0), -c, c);
         G one_minus_g = G(1) - abs_g;
         G base = one_minus_g * one_minus_g + G(2) * abs_g * (G(1) - toward_peak);
         return inv_four_pi<G>() * one_minus_g * (G(1) + abs_g) / (base * sqrt(base));
@@ -43,13 +55,16 @@ F hg_phase(F cos_theta, F g) {
 
 /// Dual-lobe Henyey–Greenstein: p = (1 − blend)·HG(cosθ, g1) + blend·HG(cosθ, g2) [1/sr].
 /// Typically g1 > 0 (forward corona) and g2 < 0 (back-scatter). Domain: as hg_phase,
-/// blend ∈ [0, 1]. Float error: 4.0e-7 relative measured (docs/numerics.md).
+/// blend ∈ [0, 1] (clamped; NaN gives 0, the first lobe).
+/// Float error: 4.7e-7 relative (6 ulp) measured (docs/numerics.md).
 template <class F>
 F dual_lobe_hg_phase(F cos_theta, F g1, F g2, F blend) {
     return call_function<F>(
         "dual_lobe_hg_phase", {"cos_theta", "g1", "g2", "blend"},
         [](auto cos_theta_, auto g1_, auto g2_, auto blend_) {
-            return mix(hg_phase(cos_theta_, g1_), hg_phase(cos_theta_, g2_), blend_);
+            using G = decltype(blend_);
+            return mix(hg_phase(cos_theta_, g1_), hg_phase(cos_theta_, g2_),
+                       clamp_to_domain(blend_, G(0), G(1)));
         },
         cos_theta, g1, g2, blend);
 }
@@ -81,29 +96,36 @@ G sample_hg_nonnegative(G g, G v) {
 }  // namespace detail
 
 /// Samples cosθ from HG by inversion: for u uniform in [0, 1), the returned cosθ has density
-/// 2π·hg_phase(cosθ, g) on [−1, 1]; u → 1 gives cosθ → 1. Domain: g ∈ (−1, 1), u ∈ [0, 1].
+/// 2π·hg_phase(cosθ, g) on [−1, 1]; u → 1 gives cosθ → 1. Domain: g ∈ (−1, 1), u ∈ [0, 1];
+/// outside it |g| is clamped to [0, 1 − 2^−p] and u to [0, 1] (NaN g: isotropic; NaN u: 0).
 /// Negative g uses the mirror identity cosθ(g, u) = −cosθ(−g, 1 − u), so only g ≥ 0 needs a
 /// stable form. No branch at small |g|: the rational form is exact at g = 0 (cosθ = 2u − 1).
-/// The result is clamped to [−1, 1] against rounding. Float error: 7.8e-7 absolute in cosθ
-/// (6.5 ulp of 1) measured against the exact inverse CDF (docs/numerics.md).
+/// The result is clamped to [−1, 1] against rounding.
+/// Float error: 1.1e-6 absolute in cosθ (9 ulp of 1), largest for |g| just above ¼, measured
+/// against the exact inverse CDF (docs/numerics.md).
 template <class F>
 F sample_hg(F g, F u) {
     return call_function<F>("sample_hg", {"g", "u"}, [](auto g_, auto u_) {
         using G = decltype(g_);
         bool_t<G> backward = g_ < G(0);
-        G v = select(backward, G(1) - u_, u_);
-        G c = detail::sample_hg_nonnegative(abs(g_), v);
+        G u = clamp_to_domain(u_, G(0), G(1));
+        G v = select(backward, G(1) - u, u);
+        G c = detail::sample_hg_nonnegative(clamp_to_domain(abs(g_), G(0), largest_below_one<G>()), v);
         return clamp(select(backward, -c, c), G(-1), G(1));
     }, g, u);
 }
 
 /// Builds the unit direction at angle θ (given as cos_theta) from the unit `axis` and azimuth
-/// φ = 2π·(u − ½) [rad], for u uniform in [0, 1) (the same uniform distribution of φ as 2π·u,
-/// kept in [−π, π), the range where Vulkan bounds sin/cos error). With axis the incident propagation direction and
+/// φ = 2π·(u − ½) [rad], for u uniform in [0, 1): φ is uniform in [−π, π), the range in which
+/// Vulkan bounds the error of sin and cos. With axis the incident propagation direction and
 /// cos_theta from sample_hg, the result is a scattered propagation direction.
 /// Basis: the branch-free orthonormal basis of Duff et al. (2017), which stays orthonormal for
 /// axis = ±z and signed zeros. sinθ = sqrt((1 − cosθ)(1 + cosθ)), cancellation-free at ±1.
-/// Float error: 5.6e-7 relative to the unit length, measured (docs/numerics.md).
+/// Domain: axis of unit length, cos_theta ∈ [−1, 1], u ∈ [0, 1]. cos_theta and u are clamped
+/// (NaN cos_theta gives −1, NaN u gives 0); the axis is not renormalised: one a few ulp off
+/// unit length gives a result off by as much (no NaN for any finite axis with |axis.z| ≤ 1 +
+/// a few ulp, since the basis divides by sign(z) + z, whose magnitude is ≥ 1).
+/// Float error: 4.5e-7 relative to the unit length (5 ulp), measured (docs/numerics.md).
 template <class F>
 vec3<F> direction_from_cos_theta(const vec3<F>& axis, F cos_theta, F u) {
     F sign = select(axis.z < F(0), F(-1), F(1));
@@ -111,9 +133,11 @@ vec3<F> direction_from_cos_theta(const vec3<F>& axis, F cos_theta, F u) {
     F b = axis.x * axis.y * a;
     vec3<F> tangent(F(1) + sign * axis.x * axis.x * a, sign * b, -sign * axis.x);
     vec3<F> bitangent(b, sign + axis.y * axis.y * a, -axis.y);
-    F sin_theta = sqrt(max((F(1) - cos_theta) * (F(1) + cos_theta), F(0)));
-    F phi = two_pi<F>() * (u - F(0.5));  // in [−π, π): where GPU sin/cos precision is defined
-    return tangent * (sin_theta * cos(phi)) + bitangent * (sin_theta * sin(phi)) + axis * cos_theta;
+    F c = clamp_to_domain(cos_theta, F(-1), F(1));
+    F sin_theta = sqrt((F(1) - c) * (F(1) + c));  // both factors ≥ 0 once c is clamped
+    // In [−π, π]: where GPU sin/cos precision is defined.
+    F phi = two_pi<F>() * (clamp_to_domain(u, F(0), F(1)) - F(0.5));
+    return tangent * (sin_theta * cos(phi)) + bitangent * (sin_theta * sin(phi)) + axis * c;
 }
 
 }  // namespace brume

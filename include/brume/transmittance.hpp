@@ -48,8 +48,10 @@ F one_minus_exp_over_x_series(F x) {
 
 /// 1 − e^(−x), the fraction of light a layer of optical depth x removes.
 /// Domain: x ≥ 0 including +inf (gives 1); also correct for x < 0 (gives 1 − e^|x| < 0).
+/// NaN propagates (natively; GLSL ES leaves NaN results unspecified).
 /// Form: Taylor series (Horner) for |x| < ln 2, direct 1 − exp(−x) above; no expm1 call.
-/// Float error: 2 ulp measured against −expm1 in long double (docs/numerics.md).
+/// Float error: 1.2e-7 relative (2 ulp) measured against −expm1 in long double
+/// (docs/numerics.md).
 template <class F>
 F one_minus_exp(F x) {
     return call_function<F>("one_minus_exp", {"x"}, [](auto x_) {
@@ -61,9 +63,11 @@ F one_minus_exp(F x) {
 }
 
 /// (1 − e^(−x))/x, the mean transmittance across a layer of optical depth x; 1 at x = 0.
-/// Domain: x ≥ 0 including +inf (gives 0). This is the in-step factor of the energy-conserving
+/// Domain: x ≥ 0 including +inf (gives 0); also correct for finite x < 0; NaN and −inf give
+/// NaN (natively). This is the in-step factor of the energy-conserving
 /// march: ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0.
-/// Float error: 1 ulp measured against −expm1(−x)/x in long double (docs/numerics.md).
+/// Float error: 1.3e-7 relative (1 ulp) measured against −expm1(−x)/x in long double
+/// (docs/numerics.md).
 template <class F>
 F one_minus_exp_over_x(F x) {
     return call_function<F>("one_minus_exp_over_x", {"x"}, [](auto x_) {
@@ -78,18 +82,21 @@ F one_minus_exp_over_x(F x) {
 
 /// Optical depth τ = σt·d of a homogeneous segment; exactly 0 when either factor is 0, so a
 /// zero-length step through an infinitely dense medium is transparent instead of NaN.
-/// Domain: σt ≥ 0 [1/scene unit], d ≥ 0 [scene units].
+/// Domain: σt ≥ 0 [1/scene unit], d ≥ 0 [scene units]. Outside it the result is 0: a
+/// negative or NaN σt or d is an empty segment, so τ ≥ 0 and transmittance ≤ 1 always
+/// (a negative coefficient never amplifies light).
 template <class F>
 F optical_depth(F sigma_t, F distance) {
-    return select(sigma_t == F(0) || distance == F(0), F(0), sigma_t * distance);
+    return select(sigma_t > F(0) && distance > F(0), sigma_t * distance, F(0));
 }
 
 /// Beer–Lambert transmittance T = exp(−σt·d) of a homogeneous segment.
 /// Domain: σt ≥ 0 [1/scene unit], d ≥ 0 [scene units]. Exactly 1 when σt = 0 or d = 0;
-/// underflows cleanly to 0 for σt·d ≳ 104 (float) instead of producing a NaN.
-/// Float error: ≤ 1 ulp against exp of the rounded product; against the exact σt·d the
-/// product's rounding is amplified by τ, about ε·(1 + τ)/2 relative (3.7e-6 measured at
-/// τ = 68, docs/numerics.md). Inherent to any evaluation from a float σt·d.
+/// underflows cleanly to 0 for σt·d ≳ 104 (float) instead of producing a NaN. Outside the
+/// domain (σt or d negative or NaN) exactly 1, as optical_depth gives 0: T ∈ [0, 1] always.
+/// Float error: 3.9e-6 relative measured (at τ ≈ 68, docs/numerics.md). It is ≤ 1 ulp against
+/// exp of the rounded product; against the exact σt·d the product's rounding is amplified by
+/// τ, about ε·(1 + τ)/2 relative. Inherent to any evaluation from a float σt·d.
 template <class F>
 F transmittance(F sigma_t, F distance) {
     return call_function<F>("transmittance", {"sigma_t", "distance"}, [](auto sigma_t_, auto distance_) {
@@ -99,7 +106,8 @@ F transmittance(F sigma_t, F distance) {
 
 /// Transmittance of an accumulated optical depth (τ ≥ 0). Marching keeps τ as a running sum
 /// and exponentiates it, rather than multiplying per-step transmittances, so 1e5 steps do not
-/// compound 1e5 rounding errors of exp.
+/// compound 1e5 rounding errors of exp. Not clamped: τ < 0 gives e^|τ| > 1 and NaN gives NaN;
+/// a sum of optical_depth values is never negative.
 template <class F>
 F transmittance_from_optical_depth(F tau) {
     return exp(-tau);
