@@ -191,6 +191,34 @@ std::vector<F> g_grid() {
     return g;
 }
 
+/// A random cosθ: uniform in [−1, 1], or (a quarter each) log-uniformly close to +1 or −1.
+template <class F>
+F random_cos(source& rng) {
+    switch (rng.pick(4)) {
+        case 0: return F(1 - rng.log_uniform(1e-9L, 2));
+        case 1: return F(rng.log_uniform(1e-9L, 2) - 1);
+        default: return F(rng.uniform(-1, 1));
+    }
+}
+
+/// A random asymmetry in [−0.9999, 0.9999]: uniform, or (half) with 1 − |g| log-uniform.
+template <class F>
+F random_g(source& rng) {
+    const ld sign = rng.pick(2) ? 1 : -1;
+    if (rng.pick(2)) return F(sign * (1 - rng.log_uniform(1e-4L, 1)));
+    return F(sign * rng.uniform(0, 0.9999L));
+}
+
+/// A random u in [0, 1]: uniform, or (a quarter each) log-uniformly close to 0 or to 1.
+template <class F>
+F random_u(source& rng) {
+    switch (rng.pick(4)) {
+        case 0: return F(rng.log_uniform(1e-9L, 1));
+        case 1: return F(1 - rng.log_uniform(1e-9L, 1));
+        default: return F(rng.uniform());
+    }
+}
+
 // ---- references in long double ----------------------------------------------------------------
 
 inline constexpr ld inv_four_pi = 0.0795774715459476678844418816862571810L;
@@ -243,7 +271,7 @@ inline ld ref_sample_hg(ld g, ld u) {
     return std::clamp(c, ld(-1), ld(1));
 }
 
-// Planck constants as in brume/emission.hpp (SI 2019, GUIDE §4).
+// Planck constants as in brume/emission.hpp (from the SI 2019 exact h, c and k).
 inline constexpr ld c1_nm = 1.191042972e20L;  // c1L·1e36
 inline constexpr ld c2_nm = 1.438776877e7L;   // c2·1e9
 
@@ -275,7 +303,7 @@ inline glm::vec<3, ld> ref_xyz(ld kelvin) {
     return {X / Y, 1, Z / Y};
 }
 
-/// XYZ → linear sRGB (GUIDE §4), then the kernel's documented desaturation toward white.
+/// XYZ → linear sRGB (the matrix of brume/emission.hpp, IEC 61966-2-1), then the kernel's documented desaturation toward white.
 inline glm::vec<3, ld> ref_rgb(ld kelvin) {
     const glm::vec<3, ld> c = ref_xyz(kelvin);
     ld rgb[3] = {3.2409699L * c.x - 1.5373832L * c.y - 0.4986108L * c.z,
@@ -333,7 +361,7 @@ stats measure_transmittance() {
     dist.push_back(F(0));
     for (F s : sig)
         for (F d : dist) one(s, d);
-    for (int k = 0; k < 4000; ++k)
+    for (int k = 0; k < 100000; ++k)
         one(F(rng.log_uniform(1e-6L, 1e4L)), F(rng.log_uniform(1e-4L, 1e2L)));
     return rec.s;
 }
@@ -353,8 +381,12 @@ std::vector<F> exp_arguments(bool with_negative) {
     }
     source rng(202);
     for (int k = 0; k < 2000; ++k) x.push_back(F(rng.uniform(0, 4)));
-    if (with_negative)
+    for (int k = 0; k < 50000; ++k) x.push_back(F(rng.uniform(0, 4)));
+    for (int k = 0; k < 50000; ++k) x.push_back(F(rng.log_uniform(1e-12L, 1e6L)));
+    if (with_negative) {
         for (F v : log_grid<F>(1e-12L, 50, 1001)) x.push_back(-v);
+        for (int k = 0; k < 50000; ++k) x.push_back(-F(rng.log_uniform(1e-12L, 50)));
+    }
     return x;
 }
 
@@ -372,9 +404,9 @@ template <class F>
 stats measure_one_minus_exp_over_x() {
     recorder<F> rec;
     std::vector<F> xs = exp_arguments<F>(false);
-    // Same count as one_minus_exp: the negative decade block is replaced by more of [0, 4].
+    // Same count as one_minus_exp: the negative block is replaced by more of [0, 4].
     source rng(203);
-    for (int k = 0; k < 1001; ++k) xs.push_back(F(rng.uniform(0, 4)));
+    for (int k = 0; k < 51001; ++k) xs.push_back(F(rng.uniform(0, 4)));
     for (F x : xs)
         rec.scalar(brume::one_minus_exp_over_x(x), ref_one_minus_exp_over_x(ld(x)),
                    [&] { return "x = " + num(x); });
@@ -392,7 +424,7 @@ stats measure_single_scatter_albedo() {
     };
     one(F(0), F(0));
     one(F(0), F(1));
-    for (int k = 0; k < 4999; ++k) {
+    for (int k = 0; k < 49999; ++k) {
         const ld t = rng.log_uniform(1e-6L, 1e6L);
         const ld w = rng.uniform();
         one(F(t * w), F(t));
@@ -405,10 +437,13 @@ stats measure_hg_phase() {
     recorder<F> rec;
     source rng(404);
     const std::vector<F> cs = cos_grid<F>(rng);
+    auto one = [&](F c, F g) {
+        rec.scalar(brume::hg_phase(c, g), ref_hg(ld(c), ld(g)),
+                   [&] { return "cos_theta = " + num(c) + ", g = " + num(g); });
+    };
     for (F g : g_grid<F>())
-        for (F c : cs)
-            rec.scalar(brume::hg_phase(c, g), ref_hg(ld(c), ld(g)),
-                       [&] { return "cos_theta = " + num(c) + ", g = " + num(g); });
+        for (F c : cs) one(c, g);
+    for (int k = 0; k < 400000; ++k) one(random_cos<F>(rng), random_g<F>(rng));
     return rec.s;
 }
 
@@ -428,6 +463,15 @@ stats measure_dual_lobe_hg_phase() {
                        ", blend = " + num(w);
             });
         }
+    }
+    for (int k = 0; k < 100000; ++k) {
+        const F c = random_cos<F>(rng), g1 = F(std::fabs(ld(random_g<F>(rng))));
+        const F g2 = F(-std::fabs(ld(random_g<F>(rng)))), w = F(rng.uniform());
+        const ld ref = (1 - ld(w)) * ref_hg(ld(c), ld(g1)) + ld(w) * ref_hg(ld(c), ld(g2));
+        rec.scalar(brume::dual_lobe_hg_phase(c, g1, g2, w), ref, [&] {
+            return "cos_theta = " + num(c) + ", g1 = " + num(g1) + ", g2 = " + num(g2) +
+                   ", blend = " + num(w);
+        });
     }
     return rec.s;
 }
@@ -449,14 +493,22 @@ stats measure_sample_hg() {
         us.push_back(F(1 - std::ldexp(ld(1), -j)));
     }
     for (int k = 0; k < 100; ++k) us.push_back(F(rng.uniform()));
+    auto one = [&](F g, F u) {
+        const F c = brume::sample_hg(g, u);
+        auto describe = [&] { return "g = " + num(g) + ", u = " + num(u); };
+        if (!(c >= F(-1) && c <= F(1)))
+            rec.flag_bad(describe, "cos_theta " + num(c) + " outside [-1, 1]");
+        rec.scaled(c, ref_sample_hg(ld(g), ld(u)), 1, describe);
+    };
     for (F g : gs)
-        for (F u : us) {
-            const F c = brume::sample_hg(g, u);
-            auto describe = [&] { return "g = " + num(g) + ", u = " + num(u); };
-            if (!(c >= F(-1) && c <= F(1)))
-                rec.flag_bad(describe, "cos_theta " + num(c) + " outside [-1, 1]");
-            rec.scaled(c, ref_sample_hg(ld(g), ld(u)), 1, describe);
-        }
+        for (F u : us) one(g, u);
+    // Random: half of the g in ±[1/4, 0.27], just above the switch to the classic form, whose
+    // error (≈ ε/g) is largest there.
+    for (int k = 0; k < 300000; ++k) {
+        const F g = k % 2 == 0 ? F((rng.pick(2) ? 1 : -1) * rng.uniform(0.25L, 0.27L))
+                               : random_g<F>(rng);
+        one(g, random_u<F>(rng));
+    }
     return rec.s;
 }
 
@@ -478,11 +530,11 @@ stats measure_direction_from_cos_theta() {
         axes.push_back({F(r * 0.6L), F(r * 0.8L), F(-z)});
         axes.push_back({F(r * 0.8L), F(-r * 0.6L), F(z)});
     }
-    while (axes.size() < 200) axes.push_back(random_unit<F>(rng));
+    while (axes.size() < 2000) axes.push_back(random_unit<F>(rng));
     std::vector<F> cs = cos_grid<F>(rng);
     for (const auto& axis : axes)
         for (int k = 0; k < 50; ++k) {
-            const F c = cs[std::size_t(rng.pick(int(cs.size())))];
+            const F c = k % 2 ? cs[std::size_t(rng.pick(int(cs.size())))] : random_cos<F>(rng);
             const F u = F(rng.uniform());
             const auto got = brume::direction_from_cos_theta(axis, c, u);
             const auto ref = brume::direction_from_cos_theta<ld>(up(axis), ld(c), ld(u));
@@ -501,7 +553,7 @@ stats measure_intersect_box() {
     recorder<F> rec;
     source rng(808);
     using V = glm::vec<3, F>;
-    for (int k = 0; k < 20000; ++k) {
+    for (int k = 0; k < 100000; ++k) {
         const ld size = rng.log_uniform(1e-2L, 1e2L);
         const glm::vec<3, ld> centre(rng.uniform(-10, 10), rng.uniform(-10, 10),
                                      rng.uniform(-10, 10));
@@ -553,18 +605,39 @@ stats measure_planck() {
         rec.scalar(brume::planck(lambda, t), ref_planck(ld(lambda), ld(t)),
                    [&] { return "lambda = " + num(lambda) + " nm, T = " + num(t) + " K"; });
     };
-    const std::vector<F> ts = log_grid<F>(1, 1e7L, 301);
-    for (F lambda : log_grid<F>(100, 20000, 60))
+    const std::vector<F> ts = log_grid<F>(1, 1e7L, 601);
+    for (F lambda : log_grid<F>(100, 20000, 120))
         for (F t : ts) one(lambda, t);
     for (F lambda : {F(360), F(550), F(830)})
         for (F t : ts) one(lambda, t);
+    // Random: a third over the whole domain, a third where x = c2/(λT) ∈ [30, 115], the stiff
+    // end where the error (≈ x·ε) grows, and a third at λ ∈ [100, 120] nm, x ∈ [95, 115],
+    // where it peaks: the largest x at which B is still a normal float.
+    source rng(1313);
+    for (int k = 0; k < 300000; ++k) {
+        const int part = k % 3;
+        const F lambda = F(part == 2 ? rng.uniform(100, 120) : rng.log_uniform(100, 20000));
+        const F t = part == 0   ? F(rng.log_uniform(1, 1e7L))
+                    : part == 1 ? F(c2_nm / (ld(lambda) * rng.uniform(30, 115)))
+                                : F(c2_nm / (ld(lambda) * rng.uniform(95, 115)));
+        one(lambda, t);
+    }
     return rec.s;
+}
+
+/// T ∈ [1, 1e7] K: 400 log-spaced and 10000 log-uniform random.
+template <class F>
+std::vector<F> temperature_samples() {
+    std::vector<F> ts = log_grid<F>(1, 1e7L, 400);
+    source rng(1414);
+    for (int k = 0; k < 10000; ++k) ts.push_back(F(rng.log_uniform(1, 1e7L)));
+    return ts;
 }
 
 template <class F>
 stats measure_blackbody_xyz() {
     recorder<F> rec;
-    for (F t : log_grid<F>(1, 1e7L, 400))
+    for (F t : temperature_samples<F>())
         rec.vector(
             brume::blackbody_xyz(t), ref_xyz(ld(t)), [&] { return "T = " + num(t) + " K"; }, true);
     return rec.s;
@@ -573,7 +646,7 @@ stats measure_blackbody_xyz() {
 template <class F>
 stats measure_blackbody_rgb() {
     recorder<F> rec;
-    for (F t : log_grid<F>(1, 1e7L, 400))
+    for (F t : temperature_samples<F>())
         rec.vector(
             brume::blackbody_rgb(t), ref_rgb(ld(t)), [&] { return "T = " + num(t) + " K"; }, true);
     return rec.s;
@@ -582,7 +655,7 @@ stats measure_blackbody_rgb() {
 template <class F>
 stats measure_blackbody_luminance() {
     recorder<F> rec;
-    for (F t : log_grid<F>(1, 1e7L, 400))
+    for (F t : temperature_samples<F>())
         rec.scalar(brume::blackbody_luminance(t), ref_luminance(ld(t)),
                    [&] { return "T = " + num(t) + " K"; });
     return rec.s;
@@ -611,7 +684,7 @@ stats measure_lut_lookup() {
     for (int k = 0; k < entries; ++k) one(brume::lut_node_kelvin(k, entries, lo, hi));
     one(F(0));
     one(F(1e9));
-    for (int k = 0; k < 4934; ++k) one(F(rng.uniform(500, 13000)));
+    for (int k = 0; k < 49934; ++k) one(F(rng.uniform(500, 13000)));
     return rec.s;
 }
 
@@ -619,7 +692,7 @@ template <class F>
 stats measure_density_to_temperature() {
     recorder<F> rec;
     source rng(1010);
-    for (int k = 0; k < 5000; ++k) {
+    for (int k = 0; k < 50000; ++k) {
         const F rho_lo = F(rng.uniform(-1, 1));
         const ld span = rng.log_uniform(1e-3L, 1e3L) * (rng.pick(5) == 0 ? -1 : 1);
         const F rho_hi = k % 500 == 0 ? rho_lo : F(ld(rho_lo) + span);
@@ -642,7 +715,7 @@ stats measure_shadow_transmittance() {
     recorder<F> rec;
     source rng(1111);
     const std::array<int, 7> step_counts{1, 2, 4, 8, 16, 32, 64};
-    for (int k = 0; k < 3000; ++k) {
+    for (int k = 0; k < 10000; ++k) {
         const glm::vec<3, F> p(F(rng.uniform(-1, 1)), F(rng.uniform(-1, 1)), F(rng.uniform(-1, 1)));
         const glm::vec<3, F> l = random_unit<F>(rng);
         const F distance = k == 0 ? F(0) : F(rng.uniform(0, 3.5L));
@@ -708,6 +781,66 @@ stats measure_march() {
         };
         rec.vector(got.radiance, ref.radiance, describe, true);
         rec.scalar(got.transmittance, ref.transmittance, describe, true, false);
+    }
+    return rec.s;
+}
+
+template <class F>
+stats measure_value_noise() {
+    recorder<F> rec;
+    source rng(1515);
+    using V = glm::vec<3, F>;
+    for (int k = 0; k < 50000; ++k) {
+        const ld scale = k % 5 == 0 ? 1e4L : 100;  // a fifth far from the origin
+        const V p(F(rng.uniform(-scale, scale)), F(rng.uniform(-scale, scale)),
+                  F(rng.uniform(-scale, scale)));
+        rec.scaled(brume::value_noise<F>(p), brume::value_noise<ld>(up(p)), 1,
+                   [&] { return "p = " + num(p); });
+    }
+    return rec.s;
+}
+
+template <class F>
+stats measure_cloud_density() {
+    recorder<F> rec;
+    source rng(1616);
+    using V = glm::vec<3, F>;
+    for (int k = 0; k < 20000; ++k) {
+        const V p(F(rng.uniform(-1.2L, 1.2L)), F(rng.uniform(-1.2L, 1.2L)),
+                  F(rng.uniform(-1.2L, 1.2L)));
+        const F got = brume::cloud_density<F>(p);
+        auto describe = [&] { return "p = " + num(p); };
+        if (got < F(0)) rec.flag_bad(describe, "negative " + num(got));
+        rec.scaled(got, brume::cloud_density<ld>(up(p)), 1, describe);
+    }
+    return rec.s;
+}
+
+template <class F>
+stats measure_camera_ray() {
+    recorder<F> rec;
+    source rng(1717);
+    using V = glm::vec<3, F>;
+    for (int k = 0; k < 20000; ++k) {
+        const V eye = random_unit<F>(rng) * F(rng.uniform(1, 10));
+        const V target(F(rng.uniform(-1, 1)), F(rng.uniform(-1, 1)), F(rng.uniform(-1, 1)));
+        const V up_dir = random_unit<F>(rng);
+        const F tan_half = F(rng.log_uniform(0.05L, 3));
+        const int width = 1 + rng.pick(2048), height = 1 + rng.pick(2048);
+        const int x = rng.pick(width), y = rng.pick(height);
+        const brume::pinhole_camera<F> camera{eye, target, up_dir, tan_half};
+        const brume::pinhole_camera<ld> camera_ld{up(eye), up(target), up(up_dir), ld(tan_half)};
+        const auto got = brume::camera_ray(camera, x, y, width, height);
+        const auto ref = brume::camera_ray(camera_ld, x, y, width, height);
+        rec.vector(
+            got.direction, ref.direction,
+            [&] {
+                return "eye = " + num(eye) + ", target = " + num(target) + ", up = " + num(up_dir) +
+                       ", tan_half_fov_y = " + num(tan_half) + ", pixel (" + std::to_string(x) +
+                       ", " + std::to_string(y) + ") of " + std::to_string(width) + " x " +
+                       std::to_string(height);
+            },
+            false);
     }
     return rec.s;
 }
@@ -812,6 +945,18 @@ inline std::vector<kernel_entry> kernels() {
                              "[1e-3, 3], \\|g\\| ≤ 0.95",
                              "energy-conserving step T·S·(1 − e^(−σt·dt))/σt, summed τ",
                              "the kernel in long double", "largest component; \\|ref\\| for T"),
+        BRUME_NUMERICS_ENTRY(value_noise,
+                             "p ∈ [−100, 100]³ (⅘) and [−1e4, 1e4]³ (⅕), uniform",
+                             "exact integer-hash lattice, C¹ fade, trilinear mix",
+                             "the kernel in long double", "1 (absolute)"),
+        BRUME_NUMERICS_ENTRY(cloud_density, "p ∈ [−1.2, 1.2]³, uniform",
+                             "4 octaves of value noise carved by a soft sphere, max(·, 0)",
+                             "the kernel in long double", "1 (absolute)"),
+        BRUME_NUMERICS_ENTRY(camera_ray,
+                             "eye at 1 … 10 from [−1, 1]³ targets, random up, tan(fov/2) ∈ "
+                             "[0.05, 3], images up to 2048², random pixels",
+                             "normalised forward, right = forward × up, pixel-centre offsets",
+                             "the kernel in long double", "largest component"),
     };
 }
 

@@ -26,7 +26,7 @@ namespace {
 
 using LD = long double;
 
-// Same constants as the kernel (GUIDE §4, SI 2019, as rounded there).
+// Same constants as the kernel (SI 2019, rounded to 10 digits as in brume/emission.hpp).
 constexpr LD c1_nm = 1.191042972e20L;  // c1L·1e36
 constexpr LD c2_nm = 1.438776877e7L;   // c2·1e9
 
@@ -78,7 +78,7 @@ void kim_locus(LD T, LD& x, LD& y) {
         y = 3.0817580L * x * x * x - 5.87338670L * x * x + 3.75112997L * x - 0.37001483L;
 }
 
-// XYZ → linear sRGB (GUIDE §4) and the Y row of its exact inverse (computed in long double).
+// XYZ → linear sRGB (IEC 61966-2-1, as in brume/emission.hpp) and the Y row of its exact inverse (computed in long double).
 constexpr LD M[3][3] = {{3.2409699L, -1.5373832L, -0.4986108L},
                         {-0.9692436L, 1.8759675L, 0.0415551L},
                         {0.0556301L, -0.2039770L, 1.0569715L}};
@@ -124,7 +124,7 @@ TEST_CASE_TEMPLATE("planck matches published and long-double spectral radiance",
     // Published: 483 nm at 6000 K = 3.1849e4 W·sr⁻¹·m⁻²·nm⁻¹ (1e-3 relative, as published).
     CHECK(brume::planck(F(483), F(6000)) == doctest::Approx(3.1849e4).epsilon(1e-3));
     // The same from the exact SI 2019 h, c, k in long double: 3.18479658e4 (the 10-digit c1L
-    // of GUIDE §4 differs from exact 2hc² by 3e-10, hence the looser double tolerance).
+    // of brume/emission.hpp differs from exact 2hc² by 3e-10, hence the looser double tolerance).
     CHECK(brume::planck(F(483), F(6000)) ==
           doctest::Approx(3.18479658e4).epsilon(std::max(rel_tol<F>(), F(1e-8))));
     CHECK(brume::planck(F(483), F(6000)) ==

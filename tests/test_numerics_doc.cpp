@@ -16,6 +16,7 @@
 #include "../examples/numerics_measure.hpp"
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -127,110 +128,175 @@ void check_figure(const std::string& kernel, const std::string& what, const std:
         CHECK(quoted <= 2 * measured);
 }
 
+/// The comment blocks of the kernel headers, each with the kernel it documents: a run of
+/// comment lines documents the function defined right after it (the name before the first
+/// `(` of the first line that is not a comment or a template head); inside a run, a line
+/// `//   name(...` starts a section documenting `name` (emission.hpp's file comment).
+std::multimap<std::string, std::string> header_comments() {
+    std::multimap<std::string, std::string> out;
+    for (const auto& entry : std::filesystem::directory_iterator(BRUME_SOURCE_DIR "/include/brume")) {
+        if (entry.path().extension() != ".hpp") continue;
+        std::ifstream in(entry.path());
+        std::string line, block, section, section_name;
+        auto flush_section = [&] {
+            if (!section_name.empty()) out.emplace(section_name, section);
+            section.clear();
+            section_name.clear();
+        };
+        bool pending = false;  // a block waits for its definition line
+        while (std::getline(in, line)) {
+            const std::string t = trim(line);
+            if (t.rfind("//", 0) == 0) {
+                if (!pending) block.clear();
+                pending = true;
+                block += t + "\n";
+                const auto open = t.find('(');
+                if (t.rfind("//   ", 0) == 0 && t.size() > 5 && t[5] != ' ' && open != std::string::npos) {
+                    const std::string name = t.substr(5, open - 5);
+                    if (!name.empty() && name.find_first_not_of(
+                                             "abcdefghijklmnopqrstuvwxyz_0123456789") == std::string::npos) {
+                        flush_section();
+                        section_name = name;
+                    }
+                }
+                if (!section_name.empty()) section += t + "\n";
+                continue;
+            }
+            flush_section();
+            if (!pending || t.empty() || t.rfind("template", 0) == 0 || t.rfind("requires", 0) == 0)
+                continue;
+            pending = false;
+            const auto open = t.find('(');
+            if (open == std::string::npos) continue;
+            auto b = t.find_last_of(" *&>", open);
+            const std::string name = t.substr(b == std::string::npos ? 0 : b + 1, open - (b == std::string::npos ? 0 : b + 1));
+            out.emplace(name, block);
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
-TEST_CASE("docs/numerics.md quotes the brume-numerics table with the command that produced it") {
-    const std::string doc = read_doc();
-    REQUIRE(!doc.empty());
-    CHECK(doc.find("brume-numerics --markdown") != std::string::npos);
-    const quoted_table& t = doc_table();
-    REQUIRE(t.found);
-    // The header is the tool's, verbatim.
-    CHECK(cells(std::string(nm::table_header())
-                    .substr(0, std::string(nm::table_header()).find('\n'))) == t.header);
-}
-
-TEST_CASE("every kernel of brume-numerics has a row and a section in docs/numerics.md") {
-    const quoted_table& t = doc_table();
-    REQUIRE(t.found);
-    const std::string doc = read_doc();
-    std::vector<std::string> names;
-    for (const auto& r : measured()) {
-        names.push_back(r.kernel);
-        INFO("kernel ", r.kernel);
-        CHECK(t.rows.count(r.kernel) == 1);
-        CHECK(doc.find("### `" + std::string(r.kernel) + "`") != std::string::npos);
+// One test case, so that CTest runs the measurement (about 2 s of CPU in Release) once; each
+// check is a subcase of it, reported under its own name.
+TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
+    SUBCASE("docs/numerics.md quotes the brume-numerics table with the command that produced it") {
+        const std::string doc = read_doc();
+        REQUIRE(!doc.empty());
+        CHECK(doc.find("brume-numerics --markdown") != std::string::npos);
+        const quoted_table& t = doc_table();
+        REQUIRE(t.found);
+        // The header is the tool's, verbatim.
+        CHECK(cells(std::string(nm::table_header())
+                        .substr(0, std::string(nm::table_header()).find('\n'))) == t.header);
     }
-    CHECK(t.order == names);  // and no other rows, in the tool's order
-}
-
-TEST_CASE("the descriptive cells of the quoted table are the tool's verbatim") {
-    const quoted_table& t = doc_table();
-    REQUIRE(t.found);
-    const std::string tool = nm::markdown_table(measured());
-    std::istringstream lines(tool);
-    std::string line;
-    std::getline(lines, line);  // header
-    std::getline(lines, line);  // alignment
-    while (std::getline(lines, line)) {
-        const auto c = cells(line);
-        const std::string name = c[0].substr(1, c[0].size() - 2);
-        INFO("kernel ", name);
-        const auto it = t.rows.find(name);
-        if (it == t.rows.end()) continue;  // reported by the test case above
-        REQUIRE(it->second.size() == c.size());
-        for (int k = 0; k <= column(t, "samples"); ++k)
-            CHECK(it->second[std::size_t(k)] == c[std::size_t(k)]);
+    SUBCASE("every kernel of brume-numerics has a row and a section in docs/numerics.md") {
+        const quoted_table& t = doc_table();
+        REQUIRE(t.found);
+        const std::string doc = read_doc();
+        std::vector<std::string> names;
+        for (const auto& r : measured()) {
+            names.push_back(r.kernel);
+            INFO("kernel ", r.kernel);
+            CHECK(t.rows.count(r.kernel) == 1);
+            CHECK(doc.find("### `" + std::string(r.kernel) + "`") != std::string::npos);
+        }
+        CHECK(t.order == names);  // and no other rows, in the tool's order
     }
-}
-
-TEST_CASE(
-    "the quoted float and double errors bound the measured ones and overstate them at most "
-    "twofold") {
-    const quoted_table& t = doc_table();
-    REQUIRE(t.found);
-    const int frel = column(t, "float max rel"), fulp = column(t, "float max ulp");
-    const int drel = column(t, "double max rel"), dulp = column(t, "double max ulp");
-    REQUIRE(frel >= 0);
-    REQUIRE(fulp >= 0);
-    REQUIRE(drel >= 0);
-    REQUIRE(dulp >= 0);
-    for (const auto& r : measured()) {
-        const auto it = t.rows.find(r.kernel);
-        if (it == t.rows.end()) continue;
-        const auto& c = it->second;
-        REQUIRE(c.size() == t.header.size());
-        check_figure(r.kernel, "float max rel", c[std::size_t(frel)], r.as_float.max_rel);
-        check_figure(r.kernel, "float max ulp", c[std::size_t(fulp)], r.as_float.max_ulp);
-        check_figure(r.kernel, "double max rel", c[std::size_t(drel)], r.as_double.max_rel);
-        check_figure(r.kernel, "double max ulp", c[std::size_t(dulp)], r.as_double.max_ulp);
+    SUBCASE("the descriptive cells of the quoted table are the tool's verbatim") {
+        const quoted_table& t = doc_table();
+        REQUIRE(t.found);
+        const std::string tool = nm::markdown_table(measured());
+        std::istringstream lines(tool);
+        std::string line;
+        std::getline(lines, line);  // header
+        std::getline(lines, line);  // alignment
+        while (std::getline(lines, line)) {
+            const auto c = cells(line);
+            const std::string name = c[0].substr(1, c[0].size() - 2);
+            INFO("kernel ", name);
+            const auto it = t.rows.find(name);
+            if (it == t.rows.end()) continue;  // reported by the subcase above
+            REQUIRE(it->second.size() == c.size());
+            for (int k = 0; k <= column(t, "samples"); ++k)
+                CHECK(it->second[std::size_t(k)] == c[std::size_t(k)]);
+        }
     }
-}
-
-TEST_CASE(
-    "no kernel gives a non-finite or negative or out-of-range result on the sampled domains") {
-    for (const auto& r : measured()) {
-        INFO("kernel ", r.kernel, ": float ", r.as_float.first_bad, "; double ",
-             r.as_double.first_bad);
-        CHECK(r.as_float.bad == 0);
-        CHECK(r.as_double.bad == 0);
-        CHECK(r.as_float.samples == r.as_double.samples);
-        CHECK(r.as_float.samples > 0);
+    SUBCASE("the quoted float and double errors bound the measured ones and overstate them at most twofold") {
+        const quoted_table& t = doc_table();
+        REQUIRE(t.found);
+        const int frel = column(t, "float max rel"), fulp = column(t, "float max ulp");
+        const int drel = column(t, "double max rel"), dulp = column(t, "double max ulp");
+        REQUIRE(frel >= 0);
+        REQUIRE(fulp >= 0);
+        REQUIRE(drel >= 0);
+        REQUIRE(dulp >= 0);
+        for (const auto& r : measured()) {
+            const auto it = t.rows.find(r.kernel);
+            if (it == t.rows.end()) continue;
+            const auto& c = it->second;
+            REQUIRE(c.size() == t.header.size());
+            check_figure(r.kernel, "float max rel", c[std::size_t(frel)], r.as_float.max_rel);
+            check_figure(r.kernel, "float max ulp", c[std::size_t(fulp)], r.as_float.max_ulp);
+            check_figure(r.kernel, "double max rel", c[std::size_t(drel)], r.as_double.max_rel);
+            check_figure(r.kernel, "double max ulp", c[std::size_t(dulp)], r.as_double.max_ulp);
+        }
     }
-}
-
-TEST_CASE("each kernel's section quotes the same figures as the table") {
-    // Every section ends with "Measured (from the table): float max rel A, max ulp B; double max
-    // rel C, max ulp D." — the prose must not drift from the table it summarises.
-    const quoted_table& t = doc_table();
-    REQUIRE(t.found);
-    const std::string doc = read_doc();
-    for (const auto& r : measured()) {
-        INFO("kernel ", r.kernel);
-        const auto it = t.rows.find(r.kernel);
-        if (it == t.rows.end()) continue;
-        const auto& c = it->second;
-        const auto at = [&](const char* col) { return c[std::size_t(column(t, col))]; };
-        const std::string expected = "Measured (from the table): float max rel " +
-                                     at("float max rel") + ", max ulp " + at("float max ulp") +
-                                     "; double max rel " + at("double max rel") + ", max ulp " +
-                                     at("double max ulp") + ".";
-        const auto start = doc.find("### `" + std::string(r.kernel) + "`");
-        REQUIRE(start != std::string::npos);
-        const auto next = doc.find("\n#", start + 1);
-        const std::string section =
-            doc.substr(start, next == std::string::npos ? std::string::npos : next - start);
-        INFO("expected the line: ", expected);
-        CHECK(section.find(expected) != std::string::npos);
+    SUBCASE("no kernel gives a non-finite or negative or out-of-range result on the sampled domains") {
+        for (const auto& r : measured()) {
+            INFO("kernel ", r.kernel, ": float ", r.as_float.first_bad, "; double ",
+                 r.as_double.first_bad);
+            CHECK(r.as_float.bad == 0);
+            CHECK(r.as_double.bad == 0);
+            CHECK(r.as_float.samples == r.as_double.samples);
+            CHECK(r.as_float.samples > 0);
+        }
+    }
+    SUBCASE("each kernel's section quotes the same figures as the table") {
+        // Every section ends with "Measured (from the table): float max rel A, max ulp B; double max
+        // rel C, max ulp D." — the prose must not drift from the table it summarises.
+        const quoted_table& t = doc_table();
+        REQUIRE(t.found);
+        const std::string doc = read_doc();
+        for (const auto& r : measured()) {
+            INFO("kernel ", r.kernel);
+            const auto it = t.rows.find(r.kernel);
+            if (it == t.rows.end()) continue;
+            const auto& c = it->second;
+            const auto at = [&](const char* col) { return c[std::size_t(column(t, col))]; };
+            const std::string expected = "Measured (from the table): float max rel " +
+                                         at("float max rel") + ", max ulp " + at("float max ulp") +
+                                         "; double max rel " + at("double max rel") + ", max ulp " +
+                                         at("double max ulp") + ".";
+            const auto start = doc.find("### `" + std::string(r.kernel) + "`");
+            REQUIRE(start != std::string::npos);
+            const auto next = doc.find("\n#", start + 1);
+            const std::string section =
+                doc.substr(start, next == std::string::npos ? std::string::npos : next - start);
+            INFO("expected the line: ", expected);
+            CHECK(section.find(expected) != std::string::npos);
+        }
+    }
+    SUBCASE("each kernel's header comment quotes the table's float figure") {
+        // The comment documenting a kernel says "Float error: X", X the table's float max rel
+        // (march.hpp's kernels included): the header never drifts from the measurement.
+        const quoted_table& t = doc_table();
+        REQUIRE(t.found);
+        const auto comments = header_comments();
+        for (const auto& r : measured()) {
+            const auto it = t.rows.find(r.kernel);
+            if (it == t.rows.end()) continue;
+            const std::string figure =
+                "Float error: " + it->second[std::size_t(column(t, "float max rel"))];
+            const std::string name = r.kernel;
+            INFO("kernel ", name, ": expected \"", figure, "\" in its header comment");
+            bool quoted = false;
+            const auto range = comments.equal_range(name);
+            for (auto c = range.first; c != range.second; ++c)
+                quoted = quoted || c->second.find(figure) != std::string::npos;
+            CHECK(range.first != range.second);
+            CHECK(quoted);
+        }
     }
 }

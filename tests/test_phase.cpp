@@ -1,6 +1,6 @@
 // Phase functions, HG sampling and the scattered-direction frame (brume/phase.hpp).
 //
-// Convention under test (header, GUIDE §3): cos_theta is the cosine between the incident and
+// Convention under test (brume/phase.hpp): cos_theta is the cosine between the incident and
 // the scattered propagation directions; g > 0 peaks at cos_theta = 1 and E[cos_theta] = g.
 //
 // Measured on Debian 12 / g++ 12.2 / glibc 2.36 x86-64, -O2 (asserted bounds leave room):
@@ -304,7 +304,7 @@ std::vector<F> hg_test_cosines() {
 TEST_CASE_TEMPLATE("HG is accurate to 1e-6 relative (float) for |g| up to 0.9999 at every angle", F,
                    float, double) {
     // Reference: long double HG on the same F inputs (naive form for float, exact as argued
-    // at hg_naive_ld; stable form for double). Bound: 1e-6 relative for float (GUIDE: ~1e-7
+    // at hg_naive_ld; stable form for double). Bound: 1e-6 relative for float (about 1e-7
     // achievable; measured 3.1e-7), 4e-15 for double (measured 5.1e-16, ~2.3ε).
     const ld bound = std::is_same_v<F, float> ? 1e-6L : 4e-15L;
     const std::vector<F> cs = hg_test_cosines<F>();
@@ -489,7 +489,7 @@ TEST_CASE_TEMPLATE("sample_hg is continuous in g across its form switch and near
     // Compares g and its F neighbours (nextafter both ways) at 1001 u in [0, 1]; bound 1e-5
     // for float (brief) and the same 84ε for double (1.9e-14); measured 8.3e-7 / 1.6e-15.
     // The switch points: |g| = 0.25 (rational ↔ classic form) and g = ±0 (mirror for g < 0),
-    // plus |g| = 1e-3 where GUIDE's isotropic cut-off would have been.
+    // plus |g| = 1e-3, where the usual isotropic cut-off of HG samplers would have been.
     const ld bound = 84 * eps<F>();
     for (F g0 : {F(0.25), F(-0.25), F(0), F(-0.0), F(1e-3), F(-1e-3)}) {
         for (F toward : {F(-1), F(1)}) {
@@ -594,7 +594,7 @@ TEST_CASE_TEMPLATE("direction_from_cos_theta gives a unit vector at angle theta 
 
 TEST_CASE_TEMPLATE("direction_from_cos_theta spreads the azimuth uniformly around the axis", F,
                    float, double) {
-    // With u on a uniform grid u_k = (k + ½)/K the azimuth φ = 2πu must sweep the circle
+    // With u on a uniform grid u_k = (k + ½)/K the azimuth φ = 2π(u − ½) must sweep the circle
     // perpendicular to the axis at constant speed. Checked three ways, in long double:
     //  - the mean of r is cosθ·axis (the perpendicular parts cancel);
     //  - the second moment of the perpendicular part p = r − cosθ·axis is (sin²θ/2)(I − a aᵀ),

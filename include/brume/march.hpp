@@ -75,7 +75,7 @@ march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>
 /// volume's exit), by the midpoint rule with `steps` samples of sigma_t(vec3<F>) -> F:
 ///   T = exp(−Σ_j σt(position + to_light·(j + ½)·ds)·ds),   ds = distance/steps.
 /// Exact for a homogeneous medium. Domain: to_light unit length, distance ≥ 0, steps ≥ 1.
-/// Float error: 8.2e-6 relative measured, from exp of the rounded summed depth (docs/numerics.md).
+/// Float error: 8.7e-6 relative measured, from exp of the rounded summed depth (docs/numerics.md).
 template <class F, class SigmaT>
 F shadow_transmittance(const vec3<F>& position, const vec3<F>& to_light, F distance,
                        int_t<F> steps, SigmaT&& sigma_t) {

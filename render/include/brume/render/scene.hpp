@@ -19,10 +19,10 @@ inline constexpr int default_height = 64;
 /// core is in its own shadow:
 ///   camera     eye (0, 0.3, 3.2) -> target (0, 0, 0), up +y, tan(fov_y / 2) = 0.42 (~45°)
 ///   march      48 primary steps sampled at mid-step (offset 0.5), stop below T = 0.01
-///   medium     σa = 0.4, σs = 9 per unit density [1/scene unit], Henyey-Greenstein g = 0.5,
+///   medium     σa = 0.2, σs = 6 per unit density [1/scene unit], Henyey-Greenstein g = 0.2,
 ///              6 shadow steps to the box exit
-///   sun        toward (-0.48, 0.8, 0.36) (unit length exactly), irradiance (6, 5.6, 5) [radiance
-///              unit × sr]
+///   sun        toward (-0.48, 0.6, 0.64) (unit length in exact arithmetic), irradiance
+///              (24, 22.8, 21) [radiance unit × sr]
 template <class F>
 cloud_scene<F> default_cloud_scene() {
     cloud_scene<F> s{
