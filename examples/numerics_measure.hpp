@@ -938,12 +938,14 @@ inline std::vector<kernel_entry> kernels() {
                              "the same remap", "\\|ref\\|"),
         BRUME_NUMERICS_ENTRY(shadow_transmittance,
                              "polynomial σt field × [1e-3, 10], distance [0, 3.5], 1 … 64 steps",
-                             "exp of the summed optical depth", "the kernel in long double",
+                             "exp of the compensated sum of optical depths",
+                             "the kernel in long double",
                              "\\|ref\\|"),
         BRUME_NUMERICS_ENTRY(march,
                              "march_density_box: [−1, 1]³, 8 … 256 steps, shadow 1 … 8, σa, σs ∈ "
                              "[1e-3, 3], \\|g\\| ≤ 0.95",
-                             "energy-conserving step T·S·(1 − e^(−σt·dt))/σt, summed τ",
+                             "energy-conserving step T·(1 − e^(−σt·dt))·(ωs·S + ωa·Le), "
+                             "compensated L and τ",
                              "the kernel in long double", "largest component; \\|ref\\| for T"),
         BRUME_NUMERICS_ENTRY(value_noise,
                              "p ∈ [−100, 100]³ (⅘) and [−1e4, 1e4]³ (⅕), uniform",
