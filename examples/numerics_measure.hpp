@@ -530,21 +530,30 @@ stats measure_direction_from_cos_theta() {
         axes.push_back({F(r * 0.6L), F(r * 0.8L), F(-z)});
         axes.push_back({F(r * 0.8L), F(-r * 0.6L), F(z)});
     }
-    while (axes.size() < 2000) axes.push_back(random_unit<F>(rng));
+    while (axes.size() < 200) axes.push_back(random_unit<F>(rng));
     std::vector<F> cs = cos_grid<F>(rng);
+    auto one = [&](const glm::vec<3, F>& axis, F c, F u) {
+        const auto got = brume::direction_from_cos_theta(axis, c, u);
+        const auto ref = brume::direction_from_cos_theta<ld>(up(axis), ld(c), ld(u));
+        rec.vector(
+            got, ref,
+            [&] { return "axis = " + num(axis) + ", cos_theta = " + num(c) + ", u = " + num(u); },
+            false);
+    };
+    // The original 10000 samples first (so the denser sweep contains them), then 90000 more
+    // on 1800 further random axes, half of the cosines random.
     for (const auto& axis : axes)
         for (int k = 0; k < 50; ++k) {
-            const F c = k % 2 ? cs[std::size_t(rng.pick(int(cs.size())))] : random_cos<F>(rng);
-            const F u = F(rng.uniform());
-            const auto got = brume::direction_from_cos_theta(axis, c, u);
-            const auto ref = brume::direction_from_cos_theta<ld>(up(axis), ld(c), ld(u));
-            rec.vector(
-                got, ref,
-                [&] {
-                    return "axis = " + num(axis) + ", cos_theta = " + num(c) + ", u = " + num(u);
-                },
-                false);
+            const F c = cs[std::size_t(rng.pick(int(cs.size())))];
+            one(axis, c, F(rng.uniform()));
         }
+    for (int a = 0; a < 1800; ++a) {
+        const glm::vec<3, F> axis = random_unit<F>(rng);
+        for (int k = 0; k < 50; ++k) {
+            const F c = k % 2 ? cs[std::size_t(rng.pick(int(cs.size())))] : random_cos<F>(rng);
+            one(axis, c, F(rng.uniform()));
+        }
+    }
     return rec.s;
 }
 

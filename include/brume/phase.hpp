@@ -125,7 +125,7 @@ F sample_hg(F g, F u) {
 /// (NaN cos_theta gives −1, NaN u gives 0); the axis is not renormalised: one a few ulp off
 /// unit length gives a result off by as much (no NaN for any finite axis with |axis.z| ≤ 1 +
 /// a few ulp, since the basis divides by sign(z) + z, whose magnitude is ≥ 1).
-/// Float error: 4.5e-7 relative to the unit length (5 ulp), measured (docs/numerics.md).
+/// Float error: 4.3e-7 relative to the unit length (5 ulp), measured (docs/numerics.md).
 template <class F>
 vec3<F> direction_from_cos_theta(const vec3<F>& axis, F cos_theta, F u) {
     F sign = select(axis.z < F(0), F(-1), F(1));
