@@ -81,13 +81,13 @@ float brume_one_minus_exp_over_x(float x) {
 // Optical depth sigma_t * distance of a homogeneous segment [dimensionless]; exactly 0
 // when either factor is 0. sigma_t [1/scene unit] >= 0, distance [scene units] >= 0.
 float brume_optical_depth(float sigma_t, float distance) {
-    return sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance;
+    return sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0;
 }
 
 // Beer-Lambert transmittance exp(-sigma_t * distance) of a homogeneous segment;
 // exactly 1 when sigma_t or distance is 0. sigma_t [1/scene unit], distance [scene units].
 float brume_transmittance(float sigma_t, float distance) {
-    return exp(-(sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance));
+    return exp(-(sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0));
 }
 
 // Transmittance exp(-tau) of an accumulated optical depth tau >= 0.
@@ -97,7 +97,7 @@ float brume_transmittance_from_optical_depth(float tau) {
 
 // tau + optical_depth(sigma_t, distance): adds a homogeneous segment to a running optical depth.
 float brume_accumulate_optical_depth(float tau, float sigma_t, float distance) {
-    return tau + (sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance);
+    return tau + (sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0);
 }
 
 // Isotropic phase function 1/(4 pi) [1/sr].
@@ -110,48 +110,54 @@ float brume_isotropic_phase() {
 // cos_theta: cosine between incident and scattered propagation directions (1 = forward);
 // g in (-1, 1), g > 0 scatters forward.
 float brume_hg_phase(float cos_theta, float g) {
-    float t0 = abs(g);
-    float t1 = 1.0 - t0;
-    float t2 = t1 * t1 + 2.0 * t0 * (1.0 - (g < 0.0 ? -cos_theta : cos_theta));
-    return 0.07957747 * t1 * (1.0 + t0) / (t2 * sqrt(t2));
+    float t0 = cos_theta > (-1.0) ? min(cos_theta, 1.0) : -1.0;
+    float t1 = abs(g);
+    float t2 = t1 > 0.0 ? min(t1, 0.99999994) : 0.0;
+    float t3 = 1.0 - t2;
+    float t4 = t3 * t3 + 2.0 * t2 * (1.0 - (g < 0.0 ? -t0 : t0));
+    return 0.07957747 * t3 * (1.0 + t2) / (t4 * sqrt(t4));
 }
 
 // (1 - blend) * hg_phase(cos_theta, g1) + blend * hg_phase(cos_theta, g2) [1/sr];
 // typically g1 > 0 (forward lobe), g2 < 0 (back-scatter), blend in [0, 1].
 float brume_dual_lobe_hg_phase(float cos_theta, float g1, float g2, float blend) {
-    return brume_hg_phase(cos_theta, g1) * (1.0 - blend) + brume_hg_phase(cos_theta, g2) * blend;
+    float t0 = blend > 0.0 ? min(blend, 1.0) : 0.0;
+    return brume_hg_phase(cos_theta, g1) * (1.0 - t0) + brume_hg_phase(cos_theta, g2) * t0;
 }
 
 // Samples cos_theta from Henyey-Greenstein by inversion: for u uniform in [0, 1] the result
 // has density 2 pi hg_phase(cos_theta, g) on [-1, 1]; stable at g -> 0 and |g| -> 1.
 float brume_sample_hg(float g, float u) {
     bool t0 = g < 0.0;
-    float t1 = t0 ? 1.0 - u : u;
-    float t2 = abs(g);
-    float t3 = 1.0 - t2;
-    float t4 = t3 + 2.0 * t2 * t1;
-    float t5 = t3 * (1.0 + t2) / (t4 > 0.0 ? t4 : 1.0);
-    float t6 = t2 * t2;
-    float t7 = 2.0 * t1 - 1.0;
-    float t8 = t7 * t7;
-    float t9 = 1.0 + t2 * t7;
-    float t10 = 0.5 * t2;
-    float t11 = t2 < 0.25 ? (t7 + t10 * (t8 + 3.0) + t6 * t7 + t10 * t2 * t2 * (t8 - 1.0)) / (t9 * t9) : (1.0 + t6 - t5 * t5) / (2.0 * (t2 > 0.0 ? t2 : 1.0));
-    return clamp(t0 ? -t11 : t11, -1.0, 1.0);
+    float t1 = u > 0.0 ? min(u, 1.0) : 0.0;
+    float t2 = t0 ? 1.0 - t1 : t1;
+    float t3 = abs(g);
+    float t4 = t3 > 0.0 ? min(t3, 0.99999994) : 0.0;
+    float t5 = 1.0 - t4;
+    float t6 = t5 + 2.0 * t4 * t2;
+    float t7 = t5 * (1.0 + t4) / (t6 > 0.0 ? t6 : 1.0);
+    float t8 = t4 * t4;
+    float t9 = 2.0 * t2 - 1.0;
+    float t10 = t9 * t9;
+    float t11 = 1.0 + t4 * t9;
+    float t12 = 0.5 * t4;
+    float t13 = t4 < 0.25 ? (t9 + t12 * (t10 + 3.0) + t8 * t9 + t12 * t4 * t4 * (t10 - 1.0)) / (t11 * t11) : (1.0 + t8 - t7 * t7) / (2.0 * (t4 > 0.0 ? t4 : 1.0));
+    return clamp(t0 ? -t13 : t13, -1.0, 1.0);
 }
 
-// Unit direction at angle acos(cos_theta) from the unit vector axis, azimuth 2 pi u
-// (branch-free orthonormal basis of Duff et al. 2017).
+// Unit direction at angle acos(cos_theta) from the unit vector axis, azimuth
+// 2 pi (u - 1/2) in [-pi, pi] (branch-free orthonormal basis of Duff et al. 2017).
 vec3 brume_direction_from_cos_theta(vec3 axis, float cos_theta, float u) {
     float t0 = axis.z < 0.0 ? -1.0 : 1.0;
     float t1 = -1.0 / (t0 + axis.z);
     float t2 = axis.x * axis.y * t1;
     float t3 = t0 * axis.x;
-    float t4 = sqrt(max((1.0 - cos_theta) * (1.0 + cos_theta), 0.0));
-    float t5 = 6.2831855 * (u - 0.5);
-    float t6 = t4 * sin(t5);
-    float t7 = t4 * cos(t5);
-    return vec3((1.0 + t3 * axis.x * t1) * t7 + t2 * t6 + axis.x * cos_theta, t0 * t2 * t7 + (t0 + axis.y * axis.y * t1) * t6 + axis.y * cos_theta, -(t3 * t7) - axis.y * t6 + axis.z * cos_theta);
+    float t4 = cos_theta > (-1.0) ? min(cos_theta, 1.0) : -1.0;
+    float t5 = sqrt((1.0 - t4) * (1.0 + t4));
+    float t6 = 6.2831855 * ((u > 0.0 ? min(u, 1.0) : 0.0) - 0.5);
+    float t7 = t5 * sin(t6);
+    float t8 = t5 * cos(t6);
+    return vec3((1.0 + t3 * axis.x * t1) * t8 + t2 * t7 + axis.x * t4, t0 * t2 * t8 + (t0 + axis.y * axis.y * t1) * t7 + axis.y * t4, -(t3 * t8) - axis.y * t7 + axis.z * t4);
 }
 
 // Extinction sigma_a + sigma_s [1/scene unit].
@@ -162,22 +168,24 @@ float brume_extinction(float sigma_a, float sigma_s) {
 // Single-scatter albedo sigma_s / sigma_t, 0 where sigma_t is 0 (never 0/0).
 float brume_single_scatter_albedo(float sigma_s, float sigma_t) {
     bool t0 = sigma_t > 0.0;
-    return t0 ? sigma_s / (t0 ? sigma_t : 1.0) : 0.0;
+    float t1 = sigma_s / (t0 ? sigma_t : 1.0);
+    return t0 ? (t1 > 0.0 ? min(t1, 1.0) : 0.0) : 0.0;
 }
 
 // Planck spectral radiance B(wavelength, T) [W sr^-1 m^-2 nm^-1] at wavelength_nm [nm] and
 // kelvin [K]; never overflows (0 at low T, Rayleigh-Jeans at high T). SI 2019 constants.
 float brume_planck(float wavelength_nm, float kelvin) {
-    float t0 = 14387769.0 / wavelength_nm / max(kelvin, 1e-30);
-    float t1 = wavelength_nm * wavelength_nm;
-    float t2 = exp(-(0.5 * t0));
-    return 1.191043e+20 / (t1 * t1 * wavelength_nm) * t2 * t2 / brume_one_minus_exp(t0);
+    float t0 = wavelength_nm > 1.0 ? min(wavelength_nm, 5e+07) : 1.0;
+    float t1 = 14387769.0 / t0 / (kelvin > 1e-30 ? min(kelvin, 1e+20) : 1e-30);
+    float t2 = t0 * t0;
+    float t3 = exp(-(0.5 * t1));
+    return 1.191043e+20 / (t2 * t2 * t0) * t3 * t3 / brume_one_minus_exp(t1);
 }
 
 // CIE 1931 XYZ of a blackbody at kelvin [K], normalised to Y = 1: a 95-band sum over the
 // colour-matching functions (360-830 nm, 5 nm) with weights relative to the 830 nm band.
 vec3 brume_blackbody_xyz(float kelvin) {
-    float t0 = 14387769.0 / clamp(kelvin, 0.001, 1e+20);
+    float t0 = 14387769.0 / (kelvin > 0.001 ? min(kelvin, 1e+20) : 0.001);
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -250,23 +258,28 @@ bool brume_intersect_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max
     float t2 = (box_min.x - origin.x) * t1;
     float t3 = (box_max.x - origin.x) * t1;
     bool t4 = origin.x >= box_min.x && origin.x <= box_max.x;
-    bool t5 = abs(direction.y) < 1.1754944e-38;
-    float t6 = 1.0 / (t5 ? 1.0 : direction.y);
-    float t7 = (box_min.y - origin.y) * t6;
-    float t8 = (box_max.y - origin.y) * t6;
-    bool t9 = origin.y >= box_min.y && origin.y <= box_max.y;
-    bool t10 = abs(direction.z) < 1.1754944e-38;
-    float t11 = 1.0 / (t10 ? 1.0 : direction.z);
-    float t12 = (box_min.z - origin.z) * t11;
-    float t13 = (box_max.z - origin.z) * t11;
-    bool t14 = origin.z >= box_min.z && origin.z <= box_max.z;
-    float t15 = max(t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3), t5 ? (t9 ? -3.4028235e+38 : 3.4028235e+38) : min(t7, t8));
-    float t16 = max(t15, t10 ? (t14 ? -3.4028235e+38 : 3.4028235e+38) : min(t12, t13));
-    float t17 = min(t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3), t5 ? (t9 ? 3.4028235e+38 : -3.4028235e+38) : max(t7, t8));
-    float t18 = min(t17, t10 ? (t14 ? 3.4028235e+38 : -3.4028235e+38) : max(t12, t13));
-    t_enter = t16;
-    t_exit = t18;
-    return t16 <= t18 && t18 >= 0.0;
+    float t5 = t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3);
+    float t6 = t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3);
+    bool t7 = abs(direction.y) < 1.1754944e-38;
+    float t8 = 1.0 / (t7 ? 1.0 : direction.y);
+    float t9 = (box_min.y - origin.y) * t8;
+    float t10 = (box_max.y - origin.y) * t8;
+    bool t11 = origin.y >= box_min.y && origin.y <= box_max.y;
+    float t12 = t7 ? (t11 ? -3.4028235e+38 : 3.4028235e+38) : min(t9, t10);
+    float t13 = t7 ? (t11 ? 3.4028235e+38 : -3.4028235e+38) : max(t9, t10);
+    bool t14 = abs(direction.z) < 1.1754944e-38;
+    float t15 = 1.0 / (t14 ? 1.0 : direction.z);
+    float t16 = (box_min.z - origin.z) * t15;
+    float t17 = (box_max.z - origin.z) * t15;
+    bool t18 = origin.z >= box_min.z && origin.z <= box_max.z;
+    float t19 = t14 ? (t18 ? -3.4028235e+38 : 3.4028235e+38) : min(t16, t17);
+    float t20 = t14 ? (t18 ? 3.4028235e+38 : -3.4028235e+38) : max(t16, t17);
+    float t21 = max(max(t5, t12), t19);
+    float t22 = min(min(t6, t13), t20);
+    bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
+    t_enter = t21;
+    t_exit = t22;
+    return t23 && t21 <= t22 && t22 >= 0.0;
 }
 
 // Transmittance from position toward a directional light over distance, midpoint rule with
@@ -274,13 +287,13 @@ bool brume_intersect_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max
 float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, int steps) {
     int t0 = max(steps, 1);
     float t1 = (distance > 0.0 ? distance : 0.0) / float(t0);
-    bool t2 = t1 == 0.0;
+    bool t2 = t1 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
     for (int i = 0; i < t0; ++i) {
         float t3 = (float(i) + 0.5) * t1;
         float t4 = brume_sigma_t(vec3(position.x + to_light.x * t3, position.y + to_light.y * t3, position.z + to_light.z * t3));
-        float t5 = min(t4 == 0.0 || t2 ? 0.0 : t4 * t1, 65536.0);
+        float t5 = min(t4 > 0.0 && t2 ? t4 * t1 : 0.0, 65536.0);
         float t6 = s0 + t5;
         float t7 = t6 - s0;
         float t8 = s0 - (t6 - t7) + (t5 - t7) + s1;
@@ -302,7 +315,7 @@ vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int step
     float t2 = (t1 > 0.0 ? t1 : 0.0) / float(t0);
     float t3 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
     float t4 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
-    bool t5 = t2 == 0.0;
+    bool t5 = t2 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -320,57 +333,43 @@ vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int step
         vec2 t10 = brume_medium_coefficients(vec3(t7, t8, t9));
         vec3 t11 = brume_medium_emission(vec3(t7, t8, t9));
         float t12 = t10.x + t10.y;
-        float t13 = min(t12 == 0.0 || t5 ? 0.0 : t12 * t2, 65536.0);
-        float s9 = s0;
-        float s10 = s1;
-        float s11 = s2;
-        float s12 = s3;
-        float s13 = s4;
-        float s14 = s5;
-        if (t12 != 0.0) {
-            vec3 t14 = brume_in_scattering(vec3(t7, t8, t9));
-            bool t15 = t10.y >= t10.x;
-            float t16 = t15 ? t10.y : t10.x;
-            float t17 = t15 ? t10.x : t10.y;
-            float t18 = t17 == t16 ? 1.0 : t17 / (t16 > 0.0 ? t16 : 1.0);
-            float t19 = 1.0 / (1.0 + t18);
-            float t20 = t18 * t19;
-            float t21 = t15 ? t19 : t20;
-            float t22 = t15 ? t20 : t19;
-            float t23 = s8 * brume_one_minus_exp(t13);
-            float t24 = (t14.x * t21 + t11.x * t22) * t23;
-            float t25 = (t14.y * t21 + t11.y * t22) * t23;
-            float t26 = (t14.z * t21 + t11.z * t22) * t23;
-            float t27 = s0 + t24;
-            float t28 = s1 + t25;
-            float t29 = s2 + t26;
-            float t30 = t27 - s0;
-            float t31 = t28 - s1;
-            float t32 = t29 - s2;
-            float t33 = s0 - (t27 - t30) + (t24 - t30) + s3;
-            float t34 = s1 - (t28 - t31) + (t25 - t31) + s4;
-            float t35 = s2 - (t29 - t32) + (t26 - t32) + s5;
-            float t36 = t27 + t33;
-            float t37 = t28 + t34;
-            float t38 = t29 + t35;
-            s9 = t36;
-            s10 = t37;
-            s11 = t38;
-            s12 = t33 - (t36 - t27);
-            s13 = t34 - (t37 - t28);
-            s14 = t35 - (t38 - t29);
-        }
+        float t13 = min(t12 > 0.0 && t5 ? t12 * t2 : 0.0, 65536.0);
+        vec3 t14 = brume_in_scattering(vec3(t7, t8, t9));
+        bool t15 = t10.y >= t10.x;
+        float t16 = t15 ? t10.y : t10.x;
+        float t17 = t15 ? t10.x : t10.y;
+        float t18 = t17 == t16 ? 1.0 : t17 / (t16 > 0.0 ? t16 : 1.0);
+        float t19 = 1.0 / (1.0 + t18);
+        float t20 = t18 * t19;
+        float t21 = t15 ? t19 : t20;
+        float t22 = t15 ? t20 : t19;
+        float t23 = s8 * brume_one_minus_exp(t13);
+        float t24 = (t14.x * t21 + t11.x * t22) * t23;
+        float t25 = (t14.y * t21 + t11.y * t22) * t23;
+        float t26 = (t14.z * t21 + t11.z * t22) * t23;
+        float t27 = s0 + t24;
+        float t28 = s1 + t25;
+        float t29 = s2 + t26;
+        float t30 = t27 - s0;
+        float t31 = t28 - s1;
+        float t32 = t29 - s2;
+        float t33 = s0 - (t27 - t30) + (t24 - t30) + s3;
+        float t34 = s1 - (t28 - t31) + (t25 - t31) + s4;
+        float t35 = s2 - (t29 - t32) + (t26 - t32) + s5;
+        float t36 = t27 + t33;
+        float t37 = t28 + t34;
+        float t38 = t29 + t35;
         float t39 = s6 + t13;
         float t40 = t39 - s6;
         float t41 = s6 - (t39 - t40) + (t13 - t40) + s7;
         float t42 = t39 + t41;
         float t43 = exp(-t42);
-        s0 = s9;
-        s1 = s10;
-        s2 = s11;
-        s3 = s12;
-        s4 = s13;
-        s5 = s14;
+        s0 = t36;
+        s1 = t37;
+        s2 = t38;
+        s3 = t33 - (t36 - t27);
+        s4 = t34 - (t37 - t28);
+        s5 = t35 - (t38 - t29);
         s6 = t42;
         s7 = t41 - (t42 - t39);
         s8 = t43;
@@ -389,30 +388,43 @@ vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box
     float t2 = (box_min.x - origin.x) * t1;
     float t3 = (box_max.x - origin.x) * t1;
     bool t4 = origin.x >= box_min.x && origin.x <= box_max.x;
-    bool t5 = abs(direction.y) < 1.1754944e-38;
-    float t6 = 1.0 / (t5 ? 1.0 : direction.y);
-    float t7 = (box_min.y - origin.y) * t6;
-    float t8 = (box_max.y - origin.y) * t6;
-    bool t9 = origin.y >= box_min.y && origin.y <= box_max.y;
-    bool t10 = abs(direction.z) < 1.1754944e-38;
-    float t11 = 1.0 / (t10 ? 1.0 : direction.z);
-    float t12 = (box_min.z - origin.z) * t11;
-    float t13 = (box_max.z - origin.z) * t11;
-    bool t14 = origin.z >= box_min.z && origin.z <= box_max.z;
-    float t15 = max(t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3), t5 ? (t9 ? -3.4028235e+38 : 3.4028235e+38) : min(t7, t8));
-    float t16 = max(t15, t10 ? (t14 ? -3.4028235e+38 : 3.4028235e+38) : min(t12, t13));
-    float t17 = min(t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3), t5 ? (t9 ? 3.4028235e+38 : -3.4028235e+38) : max(t7, t8));
-    float t18 = min(t17, t10 ? (t14 ? 3.4028235e+38 : -3.4028235e+38) : max(t12, t13));
-    bool t19 = t16 <= t18 && t18 >= 0.0;
-    float t20 = t19 ? max(t16, 0.0) : 0.0;
-    float t21 = brume_hg_phase(to_light.x * direction.x + to_light.y * direction.y + to_light.z * direction.z, hg_g);
-    float t22 = sigma_a + sigma_s;
-    int t23 = max(steps, 1);
-    float t24 = (t19 ? t18 : 0.0) - t20;
-    float t25 = (t24 > 0.0 ? t24 : 0.0) / float(t23);
-    float t26 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
-    float t27 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
-    bool t28 = t25 == 0.0;
+    float t5 = t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3);
+    float t6 = t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3);
+    bool t7 = abs(direction.y) < 1.1754944e-38;
+    float t8 = 1.0 / (t7 ? 1.0 : direction.y);
+    float t9 = (box_min.y - origin.y) * t8;
+    float t10 = (box_max.y - origin.y) * t8;
+    bool t11 = origin.y >= box_min.y && origin.y <= box_max.y;
+    float t12 = t7 ? (t11 ? -3.4028235e+38 : 3.4028235e+38) : min(t9, t10);
+    float t13 = t7 ? (t11 ? 3.4028235e+38 : -3.4028235e+38) : max(t9, t10);
+    bool t14 = abs(direction.z) < 1.1754944e-38;
+    float t15 = 1.0 / (t14 ? 1.0 : direction.z);
+    float t16 = (box_min.z - origin.z) * t15;
+    float t17 = (box_max.z - origin.z) * t15;
+    bool t18 = origin.z >= box_min.z && origin.z <= box_max.z;
+    float t19 = t14 ? (t18 ? -3.4028235e+38 : 3.4028235e+38) : min(t16, t17);
+    float t20 = t14 ? (t18 ? 3.4028235e+38 : -3.4028235e+38) : max(t16, t17);
+    float t21 = max(max(t5, t12), t19);
+    float t22 = min(min(t6, t13), t20);
+    bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
+    bool t24 = t23 && t21 <= t22 && t22 >= 0.0;
+    float t25 = t24 ? max(t21, 0.0) : 0.0;
+    float t26 = brume_hg_phase(to_light.x * direction.x + to_light.y * direction.y + to_light.z * direction.z, hg_g);
+    float t27 = sigma_a + sigma_s;
+    int t28 = max(steps, 1);
+    float t29 = (t24 ? t22 : 0.0) - t25;
+    float t30 = (t29 > 0.0 ? t29 : 0.0) / float(t28);
+    float t31 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
+    float t32 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
+    bool t33 = t30 > 0.0;
+    bool t34 = abs(to_light.x) < 1.1754944e-38;
+    float t35 = 1.0 / (t34 ? 1.0 : to_light.x);
+    bool t36 = abs(to_light.y) < 1.1754944e-38;
+    float t37 = 1.0 / (t36 ? 1.0 : to_light.y);
+    bool t38 = abs(to_light.z) < 1.1754944e-38;
+    float t39 = 1.0 / (t38 ? 1.0 : to_light.z);
+    int t40 = max(shadow_steps, 1);
+    float t41 = float(t40);
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -422,98 +434,77 @@ vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box
     float s6 = 0.0;
     float s7 = 0.0;
     float s8 = 1.0;
-    for (int i = 0; i < t23; ++i) {
-        float t29 = t20 + (float(i) + t26) * t25;
-        float t30 = origin.x + direction.x * t29;
-        float t31 = origin.y + direction.y * t29;
-        float t32 = origin.z + direction.z * t29;
-        float t33 = brume_density(vec3(t30, t31, t32));
-        bool t34 = t33 == 0.0;
-        float t35 = t34 ? 0.0 : t33 * sigma_a;
-        float t36 = t34 ? 0.0 : t33 * sigma_s;
-        float t37 = t35 + t36;
-        float t38 = min(t37 == 0.0 || t28 ? 0.0 : t37 * t25, 65536.0);
-        float s9 = s0;
-        float s10 = s1;
-        float s11 = s2;
-        float s12 = s3;
-        float s13 = s4;
-        float s14 = s5;
-        if (t37 != 0.0) {
-            bool t39 = abs(to_light.x) < 1.1754944e-38;
-            float t40 = 1.0 / (t39 ? 1.0 : to_light.x);
-            float t41 = t39 ? (t30 >= box_min.x && t30 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t30) * t40, (box_max.x - t30) * t40);
-            bool t42 = abs(to_light.y) < 1.1754944e-38;
-            float t43 = 1.0 / (t42 ? 1.0 : to_light.y);
-            float t44 = t42 ? (t31 >= box_min.y && t31 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t31) * t43, (box_max.y - t31) * t43);
-            bool t45 = abs(to_light.z) < 1.1754944e-38;
-            float t46 = 1.0 / (t45 ? 1.0 : to_light.z);
-            float t47 = t45 ? (t32 >= box_min.z && t32 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t32) * t46, (box_max.z - t32) * t46);
-            float t48 = max(min(min(t41, t44), t47), 0.0);
-            int t49 = max(shadow_steps, 1);
-            float t50 = (t48 > 0.0 ? t48 : 0.0) / float(t49);
-            bool t51 = t50 == 0.0;
-            float s15 = 0.0;
-            float s16 = 0.0;
-            for (int k = 0; k < t49; ++k) {
-                float t52 = (float(k) + 0.5) * t50;
-                float t53 = brume_density(vec3(t30 + to_light.x * t52, t31 + to_light.y * t52, t32 + to_light.z * t52));
-                float t54 = t53 == 0.0 ? 0.0 : t53 * t22;
-                float t55 = min(t54 == 0.0 || t51 ? 0.0 : t54 * t50, 65536.0);
-                float t56 = s15 + t55;
-                float t57 = t56 - s15;
-                float t58 = s15 - (t56 - t57) + (t55 - t57) + s16;
-                float t59 = t56 + t58;
-                s15 = t59;
-                s16 = t58 - (t59 - t56);
-            }
-            float t60 = t21 * exp(-s15);
-            bool t61 = t36 >= t35;
-            float t62 = t61 ? t36 : t35;
-            float t63 = t61 ? t35 : t36;
-            float t64 = t63 == t62 ? 1.0 : t63 / (t62 > 0.0 ? t62 : 1.0);
-            float t65 = 1.0 / (1.0 + t64);
-            float t66 = t64 * t65;
-            float t67 = t61 ? t65 : t66;
-            float t68 = 0.0 * (t61 ? t66 : t65);
-            float t69 = s8 * brume_one_minus_exp(t38);
-            float t70 = (irradiance.x * t60 * t67 + t68) * t69;
-            float t71 = (irradiance.y * t60 * t67 + t68) * t69;
-            float t72 = (irradiance.z * t60 * t67 + t68) * t69;
-            float t73 = s0 + t70;
-            float t74 = s1 + t71;
-            float t75 = s2 + t72;
-            float t76 = t73 - s0;
-            float t77 = t74 - s1;
-            float t78 = t75 - s2;
-            float t79 = s0 - (t73 - t76) + (t70 - t76) + s3;
-            float t80 = s1 - (t74 - t77) + (t71 - t77) + s4;
-            float t81 = s2 - (t75 - t78) + (t72 - t78) + s5;
-            float t82 = t73 + t79;
-            float t83 = t74 + t80;
-            float t84 = t75 + t81;
-            s9 = t82;
-            s10 = t83;
-            s11 = t84;
-            s12 = t79 - (t82 - t73);
-            s13 = t80 - (t83 - t74);
-            s14 = t81 - (t84 - t75);
+    for (int i = 0; i < t28; ++i) {
+        float t42 = t25 + (float(i) + t31) * t30;
+        float t43 = origin.x + direction.x * t42;
+        float t44 = origin.y + direction.y * t42;
+        float t45 = origin.z + direction.z * t42;
+        float t46 = brume_density(vec3(t43, t44, t45));
+        bool t47 = t46 == 0.0;
+        float t48 = t47 ? 0.0 : t46 * sigma_a;
+        float t49 = t47 ? 0.0 : t46 * sigma_s;
+        float t50 = t48 + t49;
+        float t51 = min(t50 > 0.0 && t33 ? t50 * t30 : 0.0, 65536.0);
+        float t52 = t34 ? (t43 >= box_min.x && t43 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t43) * t35, (box_max.x - t43) * t35);
+        float t53 = t36 ? (t44 >= box_min.y && t44 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t44) * t37, (box_max.y - t44) * t37);
+        float t54 = t38 ? (t45 >= box_min.z && t45 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t45) * t39, (box_max.z - t45) * t39);
+        float t55 = max(min(min(t52, t53), t54), 0.0);
+        float t56 = (t55 > 0.0 ? t55 : 0.0) / t41;
+        bool t57 = t56 > 0.0;
+        float s9 = 0.0;
+        float s10 = 0.0;
+        for (int j = 0; j < t40; ++j) {
+            float t58 = (float(j) + 0.5) * t56;
+            float t59 = brume_density(vec3(t43 + to_light.x * t58, t44 + to_light.y * t58, t45 + to_light.z * t58));
+            float t60 = t59 == 0.0 ? 0.0 : t59 * t27;
+            float t61 = min(t60 > 0.0 && t57 ? t60 * t56 : 0.0, 65536.0);
+            float t62 = s9 + t61;
+            float t63 = t62 - s9;
+            float t64 = s9 - (t62 - t63) + (t61 - t63) + s10;
+            float t65 = t62 + t64;
+            s9 = t65;
+            s10 = t64 - (t65 - t62);
         }
-        float t85 = s6 + t38;
-        float t86 = t85 - s6;
-        float t87 = s6 - (t85 - t86) + (t38 - t86) + s7;
-        float t88 = t85 + t87;
-        float t89 = exp(-t88);
-        s0 = s9;
-        s1 = s10;
-        s2 = s11;
-        s3 = s12;
-        s4 = s13;
-        s5 = s14;
-        s6 = t88;
-        s7 = t87 - (t88 - t85);
-        s8 = t89;
-        if (!(t89 >= t27)) break;
+        float t66 = t26 * exp(-s9);
+        bool t67 = t49 >= t48;
+        float t68 = t67 ? t49 : t48;
+        float t69 = t67 ? t48 : t49;
+        float t70 = t69 == t68 ? 1.0 : t69 / (t68 > 0.0 ? t68 : 1.0);
+        float t71 = 1.0 / (1.0 + t70);
+        float t72 = t70 * t71;
+        float t73 = t67 ? t71 : t72;
+        float t74 = 0.0 * (t67 ? t72 : t71);
+        float t75 = s8 * brume_one_minus_exp(t51);
+        float t76 = (irradiance.x * t66 * t73 + t74) * t75;
+        float t77 = (irradiance.y * t66 * t73 + t74) * t75;
+        float t78 = (irradiance.z * t66 * t73 + t74) * t75;
+        float t79 = s0 + t76;
+        float t80 = s1 + t77;
+        float t81 = s2 + t78;
+        float t82 = t79 - s0;
+        float t83 = t80 - s1;
+        float t84 = t81 - s2;
+        float t85 = s0 - (t79 - t82) + (t76 - t82) + s3;
+        float t86 = s1 - (t80 - t83) + (t77 - t83) + s4;
+        float t87 = s2 - (t81 - t84) + (t78 - t84) + s5;
+        float t88 = t79 + t85;
+        float t89 = t80 + t86;
+        float t90 = t81 + t87;
+        float t91 = s6 + t51;
+        float t92 = t91 - s6;
+        float t93 = s6 - (t91 - t92) + (t51 - t92) + s7;
+        float t94 = t91 + t93;
+        float t95 = exp(-t94);
+        s0 = t88;
+        s1 = t89;
+        s2 = t90;
+        s3 = t85 - (t88 - t79);
+        s4 = t86 - (t89 - t80);
+        s5 = t87 - (t90 - t81);
+        s6 = t94;
+        s7 = t93 - (t94 - t91);
+        s8 = t95;
+        if (!(t95 >= t32)) break;
     }
     return vec4(s0, s1, s2, s8);
 }
@@ -541,35 +532,38 @@ float brume_lattice_value(int x, int y, int z) {
 // Value noise in [0, 1) at p [scene units, one lattice cell per unit]: trilinear
 // interpolation of lattice values with the fade f^2 (3 - 2 f). |p| < 2^31 per component.
 float brume_value_noise(vec3 p) {
-    float t0 = floor(p.x);
-    float t1 = floor(p.y);
-    float t2 = floor(p.z);
-    int t3 = int(t0);
-    int t4 = int(t1);
-    int t5 = int(t2);
-    float t6 = p.x - t0;
-    float t7 = p.y - t1;
-    float t8 = p.z - t2;
-    float t9 = t6 * t6 * (3.0 - 2.0 * t6);
-    float t10 = t7 * t7 * (3.0 - 2.0 * t7);
-    float t11 = t8 * t8 * (3.0 - 2.0 * t8);
-    uint t12 = brume_hash_pcg(uint(t5));
-    uint t13 = uint(t4);
-    uint t14 = brume_hash_pcg(t13 + t12);
-    uint t15 = uint(t3);
-    uint t16 = uint(t3 + 1);
-    uint t17 = uint(t4 + 1);
-    uint t18 = brume_hash_pcg(t17 + t12);
-    uint t19 = brume_hash_pcg(uint(t5 + 1));
-    uint t20 = brume_hash_pcg(t13 + t19);
-    uint t21 = brume_hash_pcg(t17 + t19);
-    float t22 = 1.0 - t9;
-    float t23 = float(brume_hash_pcg(t15 + t14) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t14) >> 8u) * 5.9604645e-08 * t9;
-    float t24 = float(brume_hash_pcg(t15 + t18) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t18) >> 8u) * 5.9604645e-08 * t9;
-    float t25 = float(brume_hash_pcg(t15 + t20) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t20) >> 8u) * 5.9604645e-08 * t9;
-    float t26 = float(brume_hash_pcg(t15 + t21) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t21) >> 8u) * 5.9604645e-08 * t9;
-    float t27 = 1.0 - t10;
-    return (t23 * t27 + t24 * t10) * (1.0 - t11) + (t25 * t27 + t26 * t10) * t11;
+    float t0 = p.x > (-1073741824.0) ? min(p.x, 1073741824.0) : -1073741824.0;
+    float t1 = p.y > (-1073741824.0) ? min(p.y, 1073741824.0) : -1073741824.0;
+    float t2 = p.z > (-1073741824.0) ? min(p.z, 1073741824.0) : -1073741824.0;
+    float t3 = floor(t0);
+    float t4 = floor(t1);
+    float t5 = floor(t2);
+    int t6 = int(t3);
+    int t7 = int(t4);
+    int t8 = int(t5);
+    float t9 = t0 - t3;
+    float t10 = t1 - t4;
+    float t11 = t2 - t5;
+    float t12 = t9 * t9 * (3.0 - 2.0 * t9);
+    float t13 = t10 * t10 * (3.0 - 2.0 * t10);
+    float t14 = t11 * t11 * (3.0 - 2.0 * t11);
+    uint t15 = brume_hash_pcg(uint(t8));
+    uint t16 = uint(t7);
+    uint t17 = brume_hash_pcg(t16 + t15);
+    uint t18 = uint(t6);
+    uint t19 = uint(t6 + 1);
+    uint t20 = uint(t7 + 1);
+    uint t21 = brume_hash_pcg(t20 + t15);
+    uint t22 = brume_hash_pcg(uint(t8 + 1));
+    uint t23 = brume_hash_pcg(t16 + t22);
+    uint t24 = brume_hash_pcg(t20 + t22);
+    float t25 = 1.0 - t12;
+    float t26 = float(brume_hash_pcg(t18 + t17) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t17) >> 8u) * 5.9604645e-08 * t12;
+    float t27 = float(brume_hash_pcg(t18 + t21) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t21) >> 8u) * 5.9604645e-08 * t12;
+    float t28 = float(brume_hash_pcg(t18 + t23) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t23) >> 8u) * 5.9604645e-08 * t12;
+    float t29 = float(brume_hash_pcg(t18 + t24) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t24) >> 8u) * 5.9604645e-08 * t12;
+    float t30 = 1.0 - t13;
+    return (t26 * t30 + t27 * t13) * (1.0 - t14) + (t28 * t30 + t29 * t13) * t14;
 }
 
 // Procedural cumulus puff (dimensionless density, multiplies sigma_a and sigma_s):
@@ -587,7 +581,8 @@ float brume_cloud_density(vec3 p) {
     float t8 = t5 * 2.0 + 9.29;
     float t9 = 0.0 + 0.5 * brume_value_noise(vec3(t0, t1, t2)) + 0.25 * brume_value_noise(vec3(t3, t4, t5)) + 0.125 * brume_value_noise(vec3(t6, t7, t8));
     float t10 = (t9 + 0.0625 * brume_value_noise(vec3(t6 * 2.0 + 17.13, t7 * 2.0 - 3.71, t8 * 2.0 + 9.29))) / 0.9375 - 0.3;
-    return max(t10 - 0.9 * (sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - 0.55), 0.0) * 4.0;
+    float t11 = t10 - 0.9 * (sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - 0.55);
+    return (t11 > 0.0 ? t11 : 0.0) * 4.0;
 }
 
 // Unit direction of the pinhole-camera ray through the centre of pixel (x, y) of a
@@ -655,30 +650,43 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
     float t27 = (box_min.x - eye.x) * t26;
     float t28 = (box_max.x - eye.x) * t26;
     bool t29 = eye.x >= box_min.x && eye.x <= box_max.x;
-    bool t30 = abs(t23) < 1.1754944e-38;
-    float t31 = 1.0 / (t30 ? 1.0 : t23);
-    float t32 = (box_min.y - eye.y) * t31;
-    float t33 = (box_max.y - eye.y) * t31;
-    bool t34 = eye.y >= box_min.y && eye.y <= box_max.y;
-    bool t35 = abs(t24) < 1.1754944e-38;
-    float t36 = 1.0 / (t35 ? 1.0 : t24);
-    float t37 = (box_min.z - eye.z) * t36;
-    float t38 = (box_max.z - eye.z) * t36;
-    bool t39 = eye.z >= box_min.z && eye.z <= box_max.z;
-    float t40 = max(t25 ? (t29 ? -3.4028235e+38 : 3.4028235e+38) : min(t27, t28), t30 ? (t34 ? -3.4028235e+38 : 3.4028235e+38) : min(t32, t33));
-    float t41 = max(t40, t35 ? (t39 ? -3.4028235e+38 : 3.4028235e+38) : min(t37, t38));
-    float t42 = min(t25 ? (t29 ? 3.4028235e+38 : -3.4028235e+38) : max(t27, t28), t30 ? (t34 ? 3.4028235e+38 : -3.4028235e+38) : max(t32, t33));
-    float t43 = min(t42, t35 ? (t39 ? 3.4028235e+38 : -3.4028235e+38) : max(t37, t38));
-    bool t44 = t41 <= t43 && t43 >= 0.0;
-    float t45 = t44 ? max(t41, 0.0) : 0.0;
-    float t46 = brume_hg_phase(to_light.x * t22 + to_light.y * t23 + to_light.z * t24, hg_g);
-    float t47 = sigma_a + sigma_s;
-    int t48 = max(steps, 1);
-    float t49 = (t44 ? t43 : 0.0) - t45;
-    float t50 = (t49 > 0.0 ? t49 : 0.0) / float(t48);
-    float t51 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
-    float t52 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
-    bool t53 = t50 == 0.0;
+    float t30 = t25 ? (t29 ? -3.4028235e+38 : 3.4028235e+38) : min(t27, t28);
+    float t31 = t25 ? (t29 ? 3.4028235e+38 : -3.4028235e+38) : max(t27, t28);
+    bool t32 = abs(t23) < 1.1754944e-38;
+    float t33 = 1.0 / (t32 ? 1.0 : t23);
+    float t34 = (box_min.y - eye.y) * t33;
+    float t35 = (box_max.y - eye.y) * t33;
+    bool t36 = eye.y >= box_min.y && eye.y <= box_max.y;
+    float t37 = t32 ? (t36 ? -3.4028235e+38 : 3.4028235e+38) : min(t34, t35);
+    float t38 = t32 ? (t36 ? 3.4028235e+38 : -3.4028235e+38) : max(t34, t35);
+    bool t39 = abs(t24) < 1.1754944e-38;
+    float t40 = 1.0 / (t39 ? 1.0 : t24);
+    float t41 = (box_min.z - eye.z) * t40;
+    float t42 = (box_max.z - eye.z) * t40;
+    bool t43 = eye.z >= box_min.z && eye.z <= box_max.z;
+    float t44 = t39 ? (t43 ? -3.4028235e+38 : 3.4028235e+38) : min(t41, t42);
+    float t45 = t39 ? (t43 ? 3.4028235e+38 : -3.4028235e+38) : max(t41, t42);
+    float t46 = max(max(t30, t37), t44);
+    float t47 = min(min(t31, t38), t45);
+    bool t48 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t30 <= t31 && t37 <= t38 && t44 <= t45);
+    bool t49 = t48 && t46 <= t47 && t47 >= 0.0;
+    float t50 = t49 ? max(t46, 0.0) : 0.0;
+    float t51 = brume_hg_phase(to_light.x * t22 + to_light.y * t23 + to_light.z * t24, hg_g);
+    float t52 = sigma_a + sigma_s;
+    int t53 = max(steps, 1);
+    float t54 = (t49 ? t47 : 0.0) - t50;
+    float t55 = (t54 > 0.0 ? t54 : 0.0) / float(t53);
+    float t56 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
+    float t57 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
+    bool t58 = t55 > 0.0;
+    bool t59 = abs(to_light.x) < 1.1754944e-38;
+    float t60 = 1.0 / (t59 ? 1.0 : to_light.x);
+    bool t61 = abs(to_light.y) < 1.1754944e-38;
+    float t62 = 1.0 / (t61 ? 1.0 : to_light.y);
+    bool t63 = abs(to_light.z) < 1.1754944e-38;
+    float t64 = 1.0 / (t63 ? 1.0 : to_light.z);
+    int t65 = max(shadow_steps, 1);
+    float t66 = float(t65);
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -688,98 +696,77 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
     float s6 = 0.0;
     float s7 = 0.0;
     float s8 = 1.0;
-    for (int i = 0; i < t48; ++i) {
-        float t54 = t45 + (float(i) + t51) * t50;
-        float t55 = eye.x + t22 * t54;
-        float t56 = eye.y + t23 * t54;
-        float t57 = eye.z + t24 * t54;
-        float t58 = brume_cloud_density(vec3(t55, t56, t57));
-        bool t59 = t58 == 0.0;
-        float t60 = t59 ? 0.0 : t58 * sigma_a;
-        float t61 = t59 ? 0.0 : t58 * sigma_s;
-        float t62 = t60 + t61;
-        float t63 = min(t62 == 0.0 || t53 ? 0.0 : t62 * t50, 65536.0);
-        float s9 = s0;
-        float s10 = s1;
-        float s11 = s2;
-        float s12 = s3;
-        float s13 = s4;
-        float s14 = s5;
-        if (t62 != 0.0) {
-            bool t64 = abs(to_light.x) < 1.1754944e-38;
-            float t65 = 1.0 / (t64 ? 1.0 : to_light.x);
-            float t66 = t64 ? (t55 >= box_min.x && t55 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t55) * t65, (box_max.x - t55) * t65);
-            bool t67 = abs(to_light.y) < 1.1754944e-38;
-            float t68 = 1.0 / (t67 ? 1.0 : to_light.y);
-            float t69 = t67 ? (t56 >= box_min.y && t56 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t56) * t68, (box_max.y - t56) * t68);
-            bool t70 = abs(to_light.z) < 1.1754944e-38;
-            float t71 = 1.0 / (t70 ? 1.0 : to_light.z);
-            float t72 = t70 ? (t57 >= box_min.z && t57 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t57) * t71, (box_max.z - t57) * t71);
-            float t73 = max(min(min(t66, t69), t72), 0.0);
-            int t74 = max(shadow_steps, 1);
-            float t75 = (t73 > 0.0 ? t73 : 0.0) / float(t74);
-            bool t76 = t75 == 0.0;
-            float s15 = 0.0;
-            float s16 = 0.0;
-            for (int k = 0; k < t74; ++k) {
-                float t77 = (float(k) + 0.5) * t75;
-                float t78 = brume_cloud_density(vec3(t55 + to_light.x * t77, t56 + to_light.y * t77, t57 + to_light.z * t77));
-                float t79 = t78 == 0.0 ? 0.0 : t78 * t47;
-                float t80 = min(t79 == 0.0 || t76 ? 0.0 : t79 * t75, 65536.0);
-                float t81 = s15 + t80;
-                float t82 = t81 - s15;
-                float t83 = s15 - (t81 - t82) + (t80 - t82) + s16;
-                float t84 = t81 + t83;
-                s15 = t84;
-                s16 = t83 - (t84 - t81);
-            }
-            float t85 = t46 * exp(-s15);
-            bool t86 = t61 >= t60;
-            float t87 = t86 ? t61 : t60;
-            float t88 = t86 ? t60 : t61;
-            float t89 = t88 == t87 ? 1.0 : t88 / (t87 > 0.0 ? t87 : 1.0);
-            float t90 = 1.0 / (1.0 + t89);
-            float t91 = t89 * t90;
-            float t92 = t86 ? t90 : t91;
-            float t93 = 0.0 * (t86 ? t91 : t90);
-            float t94 = s8 * brume_one_minus_exp(t63);
-            float t95 = (irradiance.x * t85 * t92 + t93) * t94;
-            float t96 = (irradiance.y * t85 * t92 + t93) * t94;
-            float t97 = (irradiance.z * t85 * t92 + t93) * t94;
-            float t98 = s0 + t95;
-            float t99 = s1 + t96;
-            float t100 = s2 + t97;
-            float t101 = t98 - s0;
-            float t102 = t99 - s1;
-            float t103 = t100 - s2;
-            float t104 = s0 - (t98 - t101) + (t95 - t101) + s3;
-            float t105 = s1 - (t99 - t102) + (t96 - t102) + s4;
-            float t106 = s2 - (t100 - t103) + (t97 - t103) + s5;
-            float t107 = t98 + t104;
-            float t108 = t99 + t105;
-            float t109 = t100 + t106;
-            s9 = t107;
-            s10 = t108;
-            s11 = t109;
-            s12 = t104 - (t107 - t98);
-            s13 = t105 - (t108 - t99);
-            s14 = t106 - (t109 - t100);
+    for (int i = 0; i < t53; ++i) {
+        float t67 = t50 + (float(i) + t56) * t55;
+        float t68 = eye.x + t22 * t67;
+        float t69 = eye.y + t23 * t67;
+        float t70 = eye.z + t24 * t67;
+        float t71 = brume_cloud_density(vec3(t68, t69, t70));
+        bool t72 = t71 == 0.0;
+        float t73 = t72 ? 0.0 : t71 * sigma_a;
+        float t74 = t72 ? 0.0 : t71 * sigma_s;
+        float t75 = t73 + t74;
+        float t76 = min(t75 > 0.0 && t58 ? t75 * t55 : 0.0, 65536.0);
+        float t77 = t59 ? (t68 >= box_min.x && t68 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t68) * t60, (box_max.x - t68) * t60);
+        float t78 = t61 ? (t69 >= box_min.y && t69 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t69) * t62, (box_max.y - t69) * t62);
+        float t79 = t63 ? (t70 >= box_min.z && t70 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t70) * t64, (box_max.z - t70) * t64);
+        float t80 = max(min(min(t77, t78), t79), 0.0);
+        float t81 = (t80 > 0.0 ? t80 : 0.0) / t66;
+        bool t82 = t81 > 0.0;
+        float s9 = 0.0;
+        float s10 = 0.0;
+        for (int j = 0; j < t65; ++j) {
+            float t83 = (float(j) + 0.5) * t81;
+            float t84 = brume_cloud_density(vec3(t68 + to_light.x * t83, t69 + to_light.y * t83, t70 + to_light.z * t83));
+            float t85 = t84 == 0.0 ? 0.0 : t84 * t52;
+            float t86 = min(t85 > 0.0 && t82 ? t85 * t81 : 0.0, 65536.0);
+            float t87 = s9 + t86;
+            float t88 = t87 - s9;
+            float t89 = s9 - (t87 - t88) + (t86 - t88) + s10;
+            float t90 = t87 + t89;
+            s9 = t90;
+            s10 = t89 - (t90 - t87);
         }
-        float t110 = s6 + t63;
-        float t111 = t110 - s6;
-        float t112 = s6 - (t110 - t111) + (t63 - t111) + s7;
-        float t113 = t110 + t112;
-        float t114 = exp(-t113);
-        s0 = s9;
-        s1 = s10;
-        s2 = s11;
-        s3 = s12;
-        s4 = s13;
-        s5 = s14;
-        s6 = t113;
-        s7 = t112 - (t113 - t110);
-        s8 = t114;
-        if (!(t114 >= t52)) break;
+        float t91 = t51 * exp(-s9);
+        bool t92 = t74 >= t73;
+        float t93 = t92 ? t74 : t73;
+        float t94 = t92 ? t73 : t74;
+        float t95 = t94 == t93 ? 1.0 : t94 / (t93 > 0.0 ? t93 : 1.0);
+        float t96 = 1.0 / (1.0 + t95);
+        float t97 = t95 * t96;
+        float t98 = t92 ? t96 : t97;
+        float t99 = 0.0 * (t92 ? t97 : t96);
+        float t100 = s8 * brume_one_minus_exp(t76);
+        float t101 = (irradiance.x * t91 * t98 + t99) * t100;
+        float t102 = (irradiance.y * t91 * t98 + t99) * t100;
+        float t103 = (irradiance.z * t91 * t98 + t99) * t100;
+        float t104 = s0 + t101;
+        float t105 = s1 + t102;
+        float t106 = s2 + t103;
+        float t107 = t104 - s0;
+        float t108 = t105 - s1;
+        float t109 = t106 - s2;
+        float t110 = s0 - (t104 - t107) + (t101 - t107) + s3;
+        float t111 = s1 - (t105 - t108) + (t102 - t108) + s4;
+        float t112 = s2 - (t106 - t109) + (t103 - t109) + s5;
+        float t113 = t104 + t110;
+        float t114 = t105 + t111;
+        float t115 = t106 + t112;
+        float t116 = s6 + t76;
+        float t117 = t116 - s6;
+        float t118 = s6 - (t116 - t117) + (t76 - t117) + s7;
+        float t119 = t116 + t118;
+        float t120 = exp(-t119);
+        s0 = t113;
+        s1 = t114;
+        s2 = t115;
+        s3 = t110 - (t113 - t104);
+        s4 = t111 - (t114 - t105);
+        s5 = t112 - (t115 - t106);
+        s6 = t119;
+        s7 = t118 - (t119 - t116);
+        s8 = t120;
+        if (!(t120 >= t57)) break;
     }
     return vec4(s0, s1, s2, s8);
 }
