@@ -1,5 +1,6 @@
 // emit_function.cpp - the function printer: GLSL functions, statements, loops, tables and
 // the snippet library (see emit.hpp for the shape of the output).
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -790,10 +791,16 @@ std::string library_body(const Module& m, const Closure& c, const LibraryOptions
         const Function& fn = *m.functions[f];
         if (fn.entry && skip_entries) continue;
         if (fn.entry) continue;
+        std::string guard;
+        if (opts.guard_externals)
+            for (std::uint32_t x : module_uses(m, reachable_functions(m, {f})).externs)
+                guard += (guard.empty() ? "#if " : " && ") + std::string("defined(") +
+                         extern_guard_macro(m.externs[x].name) + ")";
+        if (!guard.empty()) out += guard + "\n";
         auto it = opts.docs.find(fn.name);
         if (it != opts.docs.end() && !fn.defines_extern) out += comment_block(it->second);
         FnEmitter e(m, fn, names);
-        out += e.definition() + "\n";
+        out += e.definition() + (guard.empty() ? "" : "#endif\n") + "\n";
     }
     return out;
 }
@@ -815,6 +822,12 @@ using emit_detail::closure;
 using emit_detail::Closure;
 using emit_detail::comment_block;
 using emit_detail::library_body;
+
+std::string extern_guard_macro(const std::string& extern_name) {
+    std::string s = "BRUME_HAS_";
+    for (char c : extern_name) s += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return s;
+}
 
 const Function* extern_definition(const Module& m, const std::string& name) {
     for (const auto& fn : m.functions)

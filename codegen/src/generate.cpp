@@ -24,10 +24,11 @@ const std::vector<std::string> library_header = {
     "do not edit. Every function is brume_ + the C++ kernel's name; shaders/README.md documents "
     "each.",
     "No #version, precision, uniforms or main: paste after your own `#version 300 es` (or 310 es,",
-    "450) and `precision highp float;` lines. Kernels that take callables in C++ call the external",
-    "functions declared below, which your shader defines; `brume glsl --kernel NAME ...` emits "
-    "just",
-    "the kernels you use, with only the declarations they need.",
+    "450) and `precision highp float;` lines; it links as it is. Kernels that take callables in",
+    "C++ call the external functions declared below and are left out unless you define, before",
+    "pasting, the macro named in their #if (BRUME_HAS_<NAME>) and, in your shader, the function",
+    "brume_<name>. `brume glsl --kernel NAME ...` emits just the kernels you use, unguarded, with",
+    "only the declarations they need.",
 };
 
 std::vector<std::string> all_kernel_names() {
@@ -111,20 +112,39 @@ Library build_library(const std::vector<std::string>& requested) {
         if (!seen.insert(k).second) continue;
         lib.roots.push_back(trace_kernel(*lib.module, k).function->id);
     }
-    lib.glsl = emit_library(*lib.module, lib.roots, library_options());
+    LibraryOptions opts = library_options();
+    // The whole library guards the kernels that call external functions: a driver's linker
+    // (Mesa's GLES) resolves every call in every defined function, reached from main or not,
+    // so a pasted snippet would otherwise need all the external functions defined. Kernels
+    // asked for by name are what the user wants: emitted unguarded.
+    opts.guard_externals = requested.empty();
+    lib.glsl = emit_library(*lib.module, lib.roots, opts);
     return lib;
+}
+
+std::vector<std::string> extern_guard_defines(const Library& lib) {
+    std::vector<std::string> lines;
+    const Module& m = *lib.module;
+    for (std::uint32_t e : module_uses(m, reachable_functions(m, lib.roots)).externs)
+        lines.push_back("#define " + extern_guard_macro(m.externs[e].name));
+    return lines;
 }
 
 std::string es_validation_shader(const Library& lib) {
     auto [stubs, body] = validation_parts(lib);
-    return "#version 300 es\nprecision highp float;\nprecision highp int;\n\n" + lib.glsl + "\n" +
+    std::string defines;
+    for (const std::string& d : extern_guard_defines(lib)) defines += d + "\n";
+    return "#version 300 es\nprecision highp float;\nprecision highp int;\n" + defines + "\n" +
+           lib.glsl + "\n" +
            stubs + "\nout vec4 brume_validation_color;\n\nvoid main() {\n" + body +
            "    brume_validation_color = vec4(brume_sum);\n}\n";
 }
 
 std::string vulkan_validation_shader(const Library& lib) {
     auto [stubs, body] = validation_parts(lib);
-    return "#version 450\nlayout(local_size_x = 1) in;\n"
+    std::string defines;
+    for (const std::string& d : extern_guard_defines(lib)) defines += d + "\n";
+    return "#version 450\n" + defines + "layout(local_size_x = 1) in;\n"
            "layout(std430, set = 0, binding = 0) writeonly buffer BrumeValidation {\n    float "
            "brume_validation[];\n};\n\n" +
            lib.glsl + "\n" + stubs + "\nvoid main() {\n" + body +
@@ -263,11 +283,22 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
     r += "| `README.md` | this file |\n\n";
 
     r += "## Using `brume.glsl`\n\n";
-    r += "Paste it after your own header; it is valid GLSL ES 3.00 and `#version 450` (glslang "
-         "checks both):\n\n";
-    r += "```glsl\n#version 300 es\nprecision highp float;\n// ... contents of brume.glsl ...\n"
-         "float brume_density(vec3 p) { return texture(u_volume, p).r; }  // if you call "
-         "march_density_box\n```\n\n";
+    r += "Paste it after your own header; it is valid GLSL ES 3.00 and `#version 450`, and links "
+         "as it is\n"
+         "(tested on Mesa's GLES and Vulkan drivers, not only with glslang). The kernels that call "
+         "external\n"
+         "functions are inside `#if defined(BRUME_HAS_<NAME>)` blocks: define the macro before "
+         "pasting and\n"
+         "the function `brume_<name>` in your shader to bring them in:\n\n";
+    r += "```glsl\n#version 300 es\nprecision highp float;\n#define BRUME_HAS_DENSITY  // "
+         "includes march_density_box\n// ... contents of brume.glsl ...\n"
+         "float brume_density(vec3 p) { return texture(u_volume, p).r; }\n```\n\n";
+    r += "The guards exist because a driver's linker resolves every call in every defined "
+         "function, whether\n"
+         "`main` reaches it or not (Mesa: `unresolved reference to function`), while glslang "
+         "prunes\n"
+         "unreachable functions first; unguarded, the whole snippet would need every external "
+         "function.\n";
     r += "`brume glsl --kernel NAME ...` writes just the kernels you name and the functions, "
          "tables and\n"
          "external declarations they need. Every call is pure (no side effects); loops are bounded "
@@ -292,7 +323,11 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
             r += " Calls:";
             for (std::size_t e = 0; e < k->externs.size(); ++e)
                 r += (e ? "," : "") + std::string(" `brume_") + k->externs[e] + "`";
-            r += ".";
+            r += "; in `brume.glsl` only with";
+            for (std::size_t e = 0; e < k->externs.size(); ++e)
+                r += (e ? " and" : "") + std::string(" `") + extern_guard_macro(k->externs[e]) +
+                     "`";
+            r += " defined.";
         }
         r += "\n\n";
     }
@@ -302,11 +337,11 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
         "Kernels that take a callable in C++ (the medium of a march, the table of a lookup) call "
         "a\n"
         "function declared by prototype in `brume.glsl`; define it in your shader with this exact\n"
-        "signature. glslang needs definitions only for the functions reachable from `main`; "
-        "drivers\n"
-        "may ask for more, so emit only the kernels you use (`brume glsl --kernel NAME`),\n"
-        "which declares only the external functions those kernels call.\n\n";
-    r += "| Prototype | Meaning | Used by |\n|---|---|---|\n";
+        "signature, and define its macro before pasting `brume.glsl` (not needed for `brume glsl "
+        "--kernel`,\n"
+        "whose output declares only the external functions the named kernels call, "
+        "unguarded).\n\n";
+    r += "| Prototype | Macro | Meaning | Used by |\n|---|---|---|---|\n";
     for (const ExternInfo& e : extern_functions()) {
         std::string proto;
         for (const ExternDecl& d : m.externs)
@@ -324,7 +359,8 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
                     users += (users.empty() ? "" : ", ") + std::string("`") + k.name + "`";
         std::string doc;
         for (const std::string& l : e.doc) doc += (doc.empty() ? "" : " ") + l;
-        r += "| `" + proto + "` | " + doc + " | " + users + " |\n";
+        r += "| `" + proto + "` | `" + extern_guard_macro(e.name) + "` | " + doc + " | " + users +
+             " |\n";
     }
 
     // The layout is the interface every module shares (ComputeLayout's defaults), read from

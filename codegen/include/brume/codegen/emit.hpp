@@ -46,7 +46,16 @@ struct LibraryOptions {
     std::vector<std::string> externs_header;
     /// Comment lines written before the prototype of the external function `brume_<name>`.
     std::map<std::string, std::vector<std::string>> extern_docs;
+    /// Wrap each function that reaches external functions in
+    /// `#if defined(BRUME_HAS_<NAME>) && ...` / `#endif` (extern_guard_macro), so that the text
+    /// links on drivers that resolve every call of every defined function, reached or not,
+    /// when the user defines none of them; defining a macro and its function brings them in.
+    bool guard_externals = false;
 };
+
+/// The macro a user defines, with the function brume_<name>, to include the guarded functions
+/// that call it: BRUME_HAS_ + the name in upper case ("lut_entry" -> BRUME_HAS_LUT_ENTRY).
+std::string extern_guard_macro(const std::string& extern_name);
 
 /// The GLSL definition of one traced function (no comments).
 std::string emit_function(const Module& m, const Function& fn);

@@ -26,6 +26,10 @@ struct Library {
 /// Traces and emits; throws Error naming the valid kernels for an unknown name.
 Library build_library(const std::vector<std::string>& kernels = {});
 
+/// `#define BRUME_HAS_<NAME>` for every external function the library's kernels call: the
+/// lines that bring every guarded kernel of the whole library in (emit.hpp, guard_externals).
+std::vector<std::string> extern_guard_defines(const Library& lib);
+
 /// A complete shader around the snippet that calls every function once, with stub
 /// definitions of the external functions: `#version 300 es` fragment, or `#version 450`
 /// compute. Used to validate the snippet in each dialect.
