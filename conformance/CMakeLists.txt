@@ -17,7 +17,11 @@ endif()
 add_library(brume_conformance STATIC
     src/adapters.cpp
     src/batch.cpp
-    src/check.cpp)
+    src/measures.cpp
+    src/prepare.cpp
+    src/backends.cpp
+    src/run_check.cpp
+    src/report.cpp)
 add_library(brume::conformance ALIAS brume_conformance)
 target_include_directories(brume_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(brume_conformance

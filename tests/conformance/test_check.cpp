@@ -128,8 +128,9 @@ TEST_CASE("a kernel without an adapter is NOT CHECKED and fails the check") {
     const check_result r = run_check(o);
     REQUIRE(r.rows.size() == 2);
     CHECK(r.rows[0].kernel == "hg_phase");
-    CHECK(r.rows[0].status == "NOT CHECKED");
-    CHECK(r.rows[1].status == "PASS");
+    CHECK(r.rows[0].status == row_status::not_checked);
+    CHECK(std::string(to_string(r.rows[0].status)) == "NOT CHECKED");
+    CHECK(r.rows[1].status == row_status::pass);
     CHECK(r.failed() == 1);
     CHECK(r.exit_code(false) == exit_fail);
     CHECK(r.exit_code(true) == exit_fail);  // a skip never hides a failure

@@ -134,11 +134,22 @@ struct check_options {
     const std::vector<adapter>* adapter_list = nullptr;
 };
 
+/// The outcome of one kernel on one backend.
+enum class row_status {
+    pass,         ///< every judged output within its bound
+    fail,         ///< an output beyond its bound, or none could be judged
+    not_checked,  ///< no adapter or no tolerance entry: counts as a failure
+    skipped,      ///< the backend has no device (with --skip-unavailable: exit 77)
+    error,        ///< preparation or the backend threw
+};
+/// "PASS", "FAIL", "NOT CHECKED", "SKIPPED", "ERROR": the table's and the CSV's words.
+const char* to_string(row_status s);
+
 struct check_row {
     std::string kernel;
     std::string backend;  ///< "native-f32", "vulkan", "gles"
     std::string device;
-    std::string status;  ///< PASS, FAIL, NOT CHECKED, SKIPPED, ERROR
+    row_status status = row_status::error;
     judgement stats;
     std::string tolerance;  ///< summary of the kernel's tolerance entry
     std::string note;       ///< worst input, reason, error message
