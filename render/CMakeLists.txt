@@ -55,20 +55,20 @@ endforeach()
 
 # The skip path, forced: without a Vulkan ICD or an EGL vendor library the GPU comparisons must
 # be reported as skipped (exit 77) with the reason, never as passed.
-if(TARGET brume_render_test_vulkan)
+if(TARGET brume_render_test_gpu)
     brume_expect_test(NAME render/forced/vulkan_without_a_driver_skips
         RC 77 TIMEOUT 600
         REGEX "SKIPPED: brume::gpu \\(vulkan\\): .*\\[unavailable\\]"
         ENV VK_DRIVER_FILES=/nonexistent/brume-no-icd.json
             VK_ICD_FILENAMES=/nonexistent/brume-no-icd.json
-        COMMAND $<TARGET_FILE:brume_render_test_vulkan>
-            "--test-case=vulkan render matches the native float render")
+        COMMAND $<TARGET_FILE:brume_render_test_gpu>
+            "--test-case=render matches the native float render<vulkan>")
 endif()
-if(TARGET brume_render_test_gles)
+if(TARGET brume_render_test_gpu)
     brume_expect_test(NAME render/forced/gles_without_egl_vendor_skips
         RC 77 TIMEOUT 600
         REGEX "SKIPPED: brume::gpu \\(gles\\): .*\\[unavailable\\]"
         ENV __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/brume-no-vendor.json
-        COMMAND $<TARGET_FILE:brume_render_test_gles>
-            "--test-case=gles render matches the native float render")
+        COMMAND $<TARGET_FILE:brume_render_test_gpu>
+            "--test-case=render matches the native float render<gles>")
 endif()
