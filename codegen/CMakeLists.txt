@@ -28,6 +28,18 @@ add_library(brume_codegen STATIC
     src/interp.cpp
     src/library.cpp)
 target_include_directories(brume_codegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Each kernel's doc text is its /// comment in include/brume: the headers are embedded into
+# library.cpp, which prints those comments into shaders/ (cmake/embed_headers.cmake).
+file(GLOB brume_kernel_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/brume/*.hpp)
+set(brume_embedded_headers ${CMAKE_CURRENT_BINARY_DIR}/generated/brume_kernel_headers.inc)
+add_custom_command(
+    OUTPUT ${brume_embedded_headers}
+    COMMAND ${CMAKE_COMMAND} -DHEADER_DIR=${PROJECT_SOURCE_DIR}/include/brume
+            -DOUT=${brume_embedded_headers} -P ${PROJECT_SOURCE_DIR}/cmake/embed_headers.cmake
+    DEPENDS ${brume_kernel_headers} ${PROJECT_SOURCE_DIR}/cmake/embed_headers.cmake
+    COMMENT "Embedding include/brume/*.hpp (kernel doc comments)")
+target_sources(brume_codegen PRIVATE ${brume_embedded_headers})
+target_include_directories(brume_codegen PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(brume_codegen PUBLIC brume::brume PRIVATE brume_warnings)
 target_compile_options(brume_codegen PRIVATE ${BRUME_CODEGEN_FP_FLAGS})
 target_compile_definitions(brume_codegen PUBLIC BRUME_CODEGEN_VERSION="${PROJECT_VERSION}")

@@ -63,52 +63,68 @@ vec3 brume_in_scattering(vec3 p);
 // sigma_a and sigma_s), >= 0.
 float brume_density(vec3 p);
 
-// 1 - exp(-x), the fraction of light a layer of optical depth x removes; accurate for
-// small |x| (Taylor series below ln 2, no expm1 needed). Any x, including +inf (gives 1).
+// 1 − e^(−x), the fraction of light a layer of optical depth x removes.
+// Domain: x ≥ 0 including +inf (gives 1); also correct for x < 0 (gives 1 − e^|x| < 0).
+// Form: Taylor series (Horner) for |x| < ln 2, direct 1 − exp(−x) above; no expm1 call.
+// Float error: 2 ulp measured against −expm1 in long double (docs/numerics.md).
 float brume_one_minus_exp(float x) {
     float t0 = x * (0.0013888889 - x * (0.0001984127 - x * (2.4801588e-05 - x * (2.7557319e-06 - x * 2.755732e-07))));
     return abs(x) < 0.6931472 ? x * (1.0 - x * (0.5 - x * (0.16666667 - x * (0.041666668 - x * (0.008333334 - t0))))) : 1.0 - exp(-x);
 }
 
-// (1 - exp(-x))/x, the mean transmittance across a layer of optical depth x; exactly 1
-// at x = 0, 0 at +inf. The in-step factor of the energy-conserving march.
+// (1 − e^(−x))/x, the mean transmittance across a layer of optical depth x; 1 at x = 0.
+// Domain: x ≥ 0 including +inf (gives 0). This is the in-step factor of the energy-conserving
+// march: ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0.
+// Float error: 1 ulp measured against −expm1(−x)/x in long double (docs/numerics.md).
 float brume_one_minus_exp_over_x(float x) {
     float t0 = x * (0.0013888889 - x * (0.0001984127 - x * (2.4801588e-05 - x * (2.7557319e-06 - x * 2.755732e-07))));
     bool t1 = abs(x) < 0.6931472;
     return t1 ? 1.0 - x * (0.5 - x * (0.16666667 - x * (0.041666668 - x * (0.008333334 - t0)))) : (1.0 - exp(-x)) / (t1 ? 1.0 : x);
 }
 
-// Optical depth sigma_t * distance of a homogeneous segment [dimensionless]; exactly 0
-// when either factor is 0. sigma_t [1/scene unit] >= 0, distance [scene units] >= 0.
+// Optical depth τ = σt·d of a homogeneous segment; exactly 0 when either factor is 0, so a
+// zero-length step through an infinitely dense medium is transparent instead of NaN.
+// Domain: σt ≥ 0 [1/scene unit], d ≥ 0 [scene units].
 float brume_optical_depth(float sigma_t, float distance) {
     return sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance;
 }
 
-// Beer-Lambert transmittance exp(-sigma_t * distance) of a homogeneous segment;
-// exactly 1 when sigma_t or distance is 0. sigma_t [1/scene unit], distance [scene units].
+// Beer–Lambert transmittance T = exp(−σt·d) of a homogeneous segment.
+// Domain: σt ≥ 0 [1/scene unit], d ≥ 0 [scene units]. Exactly 1 when σt = 0 or d = 0;
+// underflows cleanly to 0 for σt·d ≳ 104 (float) instead of producing a NaN.
+// Float error: ≤ 1 ulp against exp of the rounded product; against the exact σt·d the
+// product's rounding is amplified by τ, about ε·(1 + τ)/2 relative (3.7e-6 measured at
+// τ = 68, docs/numerics.md). Inherent to any evaluation from a float σt·d.
 float brume_transmittance(float sigma_t, float distance) {
     return exp(-(sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance));
 }
 
-// Transmittance exp(-tau) of an accumulated optical depth tau >= 0.
+// Transmittance of an accumulated optical depth (τ ≥ 0). Marching keeps τ as a running sum
+// and exponentiates it, rather than multiplying per-step transmittances, so 1e5 steps do not
+// compound 1e5 rounding errors of exp.
 float brume_transmittance_from_optical_depth(float tau) {
     return exp(-tau);
 }
 
-// tau + optical_depth(sigma_t, distance): adds a homogeneous segment to a running optical depth.
+// Adds a homogeneous segment's optical depth to a running total (summed optical depth).
 float brume_accumulate_optical_depth(float tau, float sigma_t, float distance) {
     return tau + (sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance);
 }
 
-// Isotropic phase function 1/(4 pi) [1/sr].
+// Isotropic phase function p = 1/(4π) [1/sr]. Exact to the rounding of 1/(4π).
 float brume_isotropic_phase() {
     return 0.07957747;
 }
 
-// Henyey-Greenstein phase function (1 - g^2) / (4 pi (1 + g^2 - 2 g cos_theta)^1.5) [1/sr],
-// in a cancellation-free form accurate up to |g| = 0.9999 without clamping g.
-// cos_theta: cosine between incident and scattered propagation directions (1 = forward);
-// g in (-1, 1), g > 0 scatters forward.
+// Henyey–Greenstein phase function (Henyey & Greenstein 1941)
+//   p(θ) = (1 − g²) / (4π (1 + g² − 2g·cosθ)^{3/2})   [1/sr]
+// Domain: cos_theta ∈ [−1, 1], g ∈ (−1, 1).
+// Stable form: the base 1 + g² − 2g·cosθ cancels catastrophically near g → 1, cosθ → 1
+// (and g → −1, cosθ → −1). It is rewritten as (1 − |g|)² + 2|g|(1 − s·cosθ), s = sign(g),
+// a sum of non-negative terms in which 1 − |g| and 1 ∓ cosθ are exact in floating point
+// (Sterbenz), and 1 − g² as (1 − |g|)(1 + |g|). No clamping of g is needed.
+// Float error: 4.2e-7 relative (5 ulp) measured for |g| ≤ 0.9999 at every cosθ, including
+// ±1 and within 1e-7 of ±1; the naive form is 0.1 off at g = 0.999 (docs/numerics.md).
 float brume_hg_phase(float cos_theta, float g) {
     float t0 = abs(g);
     float t1 = 1.0 - t0;
@@ -116,14 +132,19 @@ float brume_hg_phase(float cos_theta, float g) {
     return 0.07957747 * t1 * (1.0 + t0) / (t2 * sqrt(t2));
 }
 
-// (1 - blend) * hg_phase(cos_theta, g1) + blend * hg_phase(cos_theta, g2) [1/sr];
-// typically g1 > 0 (forward lobe), g2 < 0 (back-scatter), blend in [0, 1].
+// Dual-lobe Henyey–Greenstein: p = (1 − blend)·HG(cosθ, g1) + blend·HG(cosθ, g2) [1/sr].
+// Typically g1 > 0 (forward corona) and g2 < 0 (back-scatter). Domain: as hg_phase,
+// blend ∈ [0, 1]. Float error: 4.0e-7 relative measured (docs/numerics.md).
 float brume_dual_lobe_hg_phase(float cos_theta, float g1, float g2, float blend) {
     return brume_hg_phase(cos_theta, g1) * (1.0 - blend) + brume_hg_phase(cos_theta, g2) * blend;
 }
 
-// Samples cos_theta from Henyey-Greenstein by inversion: for u uniform in [0, 1] the result
-// has density 2 pi hg_phase(cos_theta, g) on [-1, 1]; stable at g -> 0 and |g| -> 1.
+// Samples cosθ from HG by inversion: for u uniform in [0, 1), the returned cosθ has density
+// 2π·hg_phase(cosθ, g) on [−1, 1]; u → 1 gives cosθ → 1. Domain: g ∈ (−1, 1), u ∈ [0, 1].
+// Negative g uses the mirror identity cosθ(g, u) = −cosθ(−g, 1 − u), so only g ≥ 0 needs a
+// stable form. No branch at small |g|: the rational form is exact at g = 0 (cosθ = 2u − 1).
+// The result is clamped to [−1, 1] against rounding. Float error: 7.8e-7 absolute in cosθ
+// (6.5 ulp of 1) measured against the exact inverse CDF (docs/numerics.md).
 float brume_sample_hg(float g, float u) {
     bool t0 = g < 0.0;
     float t1 = t0 ? 1.0 - u : u;
@@ -140,8 +161,13 @@ float brume_sample_hg(float g, float u) {
     return clamp(t0 ? -t11 : t11, -1.0, 1.0);
 }
 
-// Unit direction at angle acos(cos_theta) from the unit vector axis, azimuth 2 pi u
-// (branch-free orthonormal basis of Duff et al. 2017).
+// Builds the unit direction at angle θ (given as cos_theta) from the unit `axis` and azimuth
+// φ = 2π·(u − ½) [rad], for u uniform in [0, 1) (the same uniform distribution of φ as 2π·u,
+// kept in [−π, π), the range where Vulkan bounds sin/cos error). With axis the incident propagation direction and
+// cos_theta from sample_hg, the result is a scattered propagation direction.
+// Basis: the branch-free orthonormal basis of Duff et al. (2017), which stays orthonormal for
+// axis = ±z and signed zeros. sinθ = sqrt((1 − cosθ)(1 + cosθ)), cancellation-free at ±1.
+// Float error: 5.6e-7 relative to the unit length, measured (docs/numerics.md).
 vec3 brume_direction_from_cos_theta(vec3 axis, float cos_theta, float u) {
     float t0 = axis.z < 0.0 ? -1.0 : 1.0;
     float t1 = -1.0 / (t0 + axis.z);
@@ -154,19 +180,22 @@ vec3 brume_direction_from_cos_theta(vec3 axis, float cos_theta, float u) {
     return vec3((1.0 + t3 * axis.x * t1) * t7 + t2 * t6 + axis.x * cos_theta, t0 * t2 * t7 + (t0 + axis.y * axis.y * t1) * t6 + axis.y * cos_theta, -(t3 * t7) - axis.y * t6 + axis.z * cos_theta);
 }
 
-// Extinction sigma_a + sigma_s [1/scene unit].
+// Extinction σt = σa + σs [1/scene unit]. Domain: σa, σs ≥ 0. Exact up to one rounding.
 float brume_extinction(float sigma_a, float sigma_s) {
     return sigma_a + sigma_s;
 }
 
-// Single-scatter albedo sigma_s / sigma_t, 0 where sigma_t is 0 (never 0/0).
+// Single-scatter albedo ω = σs/σt, dimensionless; 0 where σt = 0 (a vacuum scatters nothing).
+// The divisor is replaced by 1 where it is 0, so no 0/0 is ever formed.
+// Domain: 0 ≤ σs ≤ σt < +inf (for infinite or overflowing coefficients use the
+// coefficients overload).
 float brume_single_scatter_albedo(float sigma_s, float sigma_t) {
     bool t0 = sigma_t > 0.0;
     return t0 ? sigma_s / (t0 ? sigma_t : 1.0) : 0.0;
 }
 
-// Planck spectral radiance B(wavelength, T) [W sr^-1 m^-2 nm^-1] at wavelength_nm [nm] and
-// kelvin [K]; never overflows (0 at low T, Rayleigh-Jeans at high T). SI 2019 constants.
+// Planck spectral radiance B(λ,T) [W·sr⁻¹·m⁻²·nm⁻¹] of a blackbody at `kelvin` [K] and
+// `wavelength_nm` [nm]. See the file comment for the formula, domain and measured error.
 float brume_planck(float wavelength_nm, float kelvin) {
     float t0 = 14387769.0 / wavelength_nm / max(kelvin, 1e-30);
     float t1 = wavelength_nm * wavelength_nm;
@@ -174,8 +203,8 @@ float brume_planck(float wavelength_nm, float kelvin) {
     return 1.191043e+20 / (t1 * t1 * wavelength_nm) * t2 * t2 / brume_one_minus_exp(t0);
 }
 
-// CIE 1931 XYZ of a blackbody at kelvin [K], normalised to Y = 1: a 95-band sum over the
-// colour-matching functions (360-830 nm, 5 nm) with weights relative to the 830 nm band.
+// CIE 1931 XYZ of a blackbody at `kelvin` [K], normalised to Y = 1 (dimensionless).
+// See the file comment for the band weights and why they cannot underflow.
 vec3 brume_blackbody_xyz(float kelvin) {
     float t0 = 14387769.0 / clamp(kelvin, 0.001, 1e+20);
     float s0 = 0.0;
@@ -193,8 +222,8 @@ vec3 brume_blackbody_xyz(float kelvin) {
     return vec3(s0 / s1, 1.0, s2 / s1);
 }
 
-// Linear sRGB (Rec. 709, D65) of a blackbody at kelvin [K], luminance Y = 1, every
-// component >= 0 (out-of-gamut colours desaturated toward white).
+// Linear sRGB (Rec. 709 primaries, D65) of a blackbody at `kelvin` [K], luminance Y = 1,
+// every component ≥ 0 (out-of-gamut colours desaturated toward white; see the file comment).
 vec3 brume_blackbody_rgb(float kelvin) {
     vec3 t0 = brume_blackbody_xyz(kelvin);
     float t1 = 3.24097 * t0.x + -1.5373832 * t0.y + -0.4986108 * t0.z;
@@ -205,8 +234,7 @@ vec3 brume_blackbody_rgb(float kelvin) {
     return vec3((t1 - t4) * t5, (t2 - t4) * t5, (t3 - t4) * t5);
 }
 
-// Integral of B(wavelength, kelvin) * ybar over 360-830 nm [W sr^-1 m^-2] (rectangle rule,
-// 5 nm); multiply by 683 lm/W for cd/m^2.
+// ∫ B(λ,T)·ȳ(λ) dλ over 360–830 nm [W·sr⁻¹·m⁻²] (rectangle rule, 5 nm); ×683 lm/W gives cd/m².
 float brume_blackbody_luminance(float kelvin) {
     float s0 = 0.0;
     for (int i = 0; i < 95; ++i) {
@@ -215,8 +243,8 @@ float brume_blackbody_luminance(float kelvin) {
     return s0 * 5.0;
 }
 
-// Linear, clamped remap of density in [density_lo, density_hi] to a temperature in
-// [kelvin_lo, kelvin_hi] [K]; density_hi == density_lo gives a step, never NaN.
+// Linear, clamped remap of a density in [density_lo, density_hi] to a temperature in
+// [kelvin_lo, kelvin_hi] [K]; density_hi == density_lo gives a step at density_lo.
 float brume_density_to_temperature(float density, float density_lo, float density_hi, float kelvin_lo, float kelvin_hi) {
     float t0 = density_hi - density_lo;
     bool t1 = abs(t0) > 0.0;
@@ -226,7 +254,9 @@ float brume_density_to_temperature(float density, float density_lo, float densit
 }
 
 // Linear interpolation in a table of `entries` colours at evenly spaced temperatures over
-// [kelvin_lo, kelvin_hi], clamped to the end entries; reads entry k through brume_lut_entry(k).
+// [kelvin_lo, kelvin_hi] (as built by build_blackbody_lut), clamped to the end entries.
+// `fetch_entry(int_t<F> k)` returns entry k as vec3<F>; it is only called with
+// 0 ≤ k ≤ entries − 1. Traceable: no host-side branch on F values.
 vec3 brume_lut_lookup(float kelvin, float kelvin_lo, float kelvin_hi, int entries) {
     int t0 = max(entries - 1, 0);
     float t1 = kelvin_hi - kelvin_lo;
@@ -241,9 +271,11 @@ vec3 brume_lut_lookup(float kelvin, float kelvin_lo, float kelvin_hi, int entrie
     return vec3(t7.x * t9 + t8.x * t6, t7.y * t9 + t8.y * t6, t7.z * t9 + t8.z * t6);
 }
 
-// Ray-box intersection (slab method): returns whether the ray origin + t * direction
-// overlaps [box_min, box_max] for some t >= 0, with the parametric interval in t_enter,
-// t_exit (t_enter < 0 when the origin is inside). Handles +-0 direction components.
+// Ray–box intersection by the slab method (Kay & Kajiya 1986): the ray overlaps the box
+// [box_min, box_max] for t in [max over axes of t_near, min over axes of t_far].
+// Domain: box_min ≤ box_max component-wise; any direction, including ±0 components (a zero
+// direction vector hits iff the origin is inside). Exact up to one division per axis:
+// 1.5e-7 relative (2 ulp) measured in float (docs/numerics.md).
 bool brume_intersect_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max, out float t_enter, out float t_exit) {
     bool t0 = abs(direction.x) < 1.1754944e-38;
     float t1 = 1.0 / (t0 ? 1.0 : direction.x);
@@ -269,8 +301,11 @@ bool brume_intersect_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max
     return t16 <= t18 && t18 >= 0.0;
 }
 
-// Transmittance from position toward a directional light over distance, midpoint rule with
-// steps samples of brume_sigma_t(p): exp(-sum sigma_t(position + to_light (j + 1/2) ds) ds).
+// Transmittance from `position` toward a directional light over `distance` (typically to the
+// volume's exit), by the midpoint rule with `steps` samples of sigma_t(vec3<F>) -> F:
+//   T = exp(−Σ_j σt(position + to_light·(j + ½)·ds)·ds),   ds = distance/steps.
+// Exact for a homogeneous medium. Domain: to_light unit length, distance ≥ 0, steps ≥ 1.
+// Float error: 8.2e-6 relative measured, from exp of the rounded summed depth (docs/numerics.md).
 float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, int steps) {
     float t0 = max(distance, 0.0) / float(max(steps, 1));
     bool t1 = t0 == 0.0;
@@ -283,11 +318,14 @@ float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, i
     return exp(-s0);
 }
 
-// Front-to-back ray march of origin + t * direction over [t_min, t_max] in `steps` equal
-// steps sampled at (i + offset) * dt, energy-conserving in-step integration (Hillaire 2015),
-// stopping once transmittance < exit_transmittance. Medium from brume_medium_coefficients
-// (x = sigma_a, y = sigma_s) and brume_medium_emission, source from brume_in_scattering.
-// Returns vec4(radiance, transmittance): composite as rgb + a * background.
+// Marches r from t_min to t_max (r.direction unit length, so t is distance).
+//   medium(vec3<F> position) -> medium_sample<F>   coefficients and emitted radiance there
+//   in_scattering(vec3<F> position) -> vec3<F>     S: radiance scattered toward the eye per unit σs
+// Early exit: after a step leaves the transmittance below settings.exit_transmittance the
+// loop stops; what it skips is at most that transmittance times the largest remaining source
+// radiance (σs·S + σa·Le)/σt. An empty interval (t_max ≤ t_min) returns no light, T = 1.
+// Float error: 3.6e-6 relative for march_density_box against its long-double instantiation,
+// dominated by exp of the rounded optical depth (docs/numerics.md); 1e5 steps stay finite.
 vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int steps, float offset, float exit_transmittance) {
     float t0 = max(t_max - t_min, 0.0) / float(max(steps, 1));
     bool t1 = t0 == 0.0;
@@ -316,10 +354,9 @@ vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int step
     return vec4(s0, s1, s2, exp(-s3));
 }
 
-// The common case in one call: the density field brume_density(p) inside [box_min, box_max]
-// (sigma_a, sigma_s per unit density), lit by a directional light (to_light unit, irradiance)
-// with Henyey-Greenstein phase hg_g and shadow rays of shadow_steps samples to the box exit.
-// Returns vec4(radiance, transmittance); a ray that misses the box gives (0, 0, 0, 1).
+// The common case in one call: a density field `density(vec3<F>) -> F` inside the box
+// [box_min, box_max], lit by a directional light with HG phase and shadow rays marched to the
+// box exit. Returns radiance toward the eye and transmittance (1 where the ray misses).
 vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max, int steps, float offset, float exit_transmittance, float sigma_a, float sigma_s, float hg_g, int shadow_steps, vec3 to_light, vec3 irradiance) {
     bool t0 = abs(direction.x) < 1.1754944e-38;
     float t1 = 1.0 / (t0 ? 1.0 : direction.x);
@@ -391,28 +428,33 @@ vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box
     return vec4(s0, s1, s2, exp(-s3));
 }
 
-// 32-bit integer hash (PCG output permutation of one LCG step, Jarzynski & Olano 2020),
-// a bijection on uint, all arithmetic modulo 2^32: bit-identical on every GPU and natively.
+// 32-bit integer hash, the PCG output permutation of one LCG step (O'Neill 2014; the "pcg"
+// hash of Jarzynski & Olano 2020): state = v·747796405 + 2891336453,
+// word = ((state >> ((state >> 28) + 4)) ^ state)·277803737, result = (word >> 22) ^ word,
+// all modulo 2^32. A bijection on uint32 with good avalanche.
 uint brume_hash_pcg(uint v) {
     uint t0 = v * 747796405u + 2891336453u;
     uint t1 = (t0 >> (t0 >> 28u) + 4u ^ t0) * 277803737u;
     return t1 >> 22u ^ t1;
 }
 
-// Hash of the integer lattice point (x, y, z): hash_pcg(x + hash_pcg(y + hash_pcg(z)))
-// with ints reinterpreted as uint (negative coordinates wrap modulo 2^32).
+// Hash of an integer lattice point, nested so that each axis permutes the next.
 uint brume_hash_lattice(int x, int y, int z) {
     return brume_hash_pcg(uint(x) + brume_hash_pcg(uint(y) + brume_hash_pcg(uint(z))));
 }
 
-// The lattice value in [0, 1) at integer point (x, y, z): the top 24 bits of
-// hash_lattice(x, y, z) times 2^-24, exact in float.
+// The lattice value at an integer point: the hash's top 24 bits scaled to [0, 1), exact in
+// float (every 24-bit integer is representable).
 float brume_lattice_value(int x, int y, int z) {
     return float(brume_hash_pcg(uint(x) + brume_hash_pcg(uint(y) + brume_hash_pcg(uint(z)))) >> 8u) * 5.9604645e-08;
 }
 
-// Value noise in [0, 1) at p [scene units, one lattice cell per unit]: trilinear
-// interpolation of lattice values with the fade f^2 (3 - 2 f). |p| < 2^31 per component.
+// Value noise in [0, 1): trilinear interpolation of lattice values with the C¹ fade
+// f²(3 − 2f) (Perlin 1985). Continuous everywhere; p in scene units, one lattice cell per unit.
+// Domain: |p| < 2^31 per component (the lattice index must fit an int). A named function
+// boundary, so a shader calls it once per octave instead of inlining every octave.
+// Float error: 1.5e-7 absolute against the double instantiation on the same inputs (the
+// lattice values are exact; `brume check`, native-f32 row).
 float brume_value_noise(vec3 p) {
     float t0 = floor(p.x);
     float t1 = floor(p.y);
@@ -445,9 +487,12 @@ float brume_value_noise(vec3 p) {
     return (t23 * t27 + t24 * t10) * (1.0 - t11) + (t25 * t27 + t26 * t10) * t11;
 }
 
-// Procedural cumulus puff (dimensionless density, multiplies sigma_a and sigma_s):
-// max(0, fbm(2.5 p) - 0.3 - 0.9 (|p| - 0.55)) * 4 with 4 octaves of value noise;
-// zero outside |p| of about 1.
+// A procedural cumulus-like puff for tests and demos: four octaves of value noise carved by
+// a soft sphere around the origin (the threshold rises with |p| beyond 0.55),
+//   ρ(p) = max(0, fbm(2.5·p) − 0.3 − 0.9·(|p| − 0.55)) · 4,
+// dimensionless density (multiplies σa and σs). Zero outside |p| ≳ 1.
+// Float error: 5.1e-6 absolute (densities reach ~3) against the double instantiation on the
+// same inputs (`brume check`, native-f32 row).
 float brume_cloud_density(vec3 p) {
     float t0 = p.x * 2.5;
     float t1 = p.y * 2.5;
@@ -463,9 +508,12 @@ float brume_cloud_density(vec3 p) {
     return max(t10 - 0.9 * (sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - 0.55), 0.0) * 4.0;
 }
 
-// Unit direction of the pinhole-camera ray through the centre of pixel (x, y) of a
-// width x height image (pixel (0, 0) top-left, x right, y down); the ray starts at eye.
-// tan_half_fov_y = tan(vertical field of view / 2); up must not be parallel to the view.
+// The unit-direction ray through the centre of pixel (x, y) of a width × height image;
+// pixel (0, 0) is the top-left corner, x to the right, y down; screen right is
+// forward × up (right-handed coordinates). Domain: 0 ≤ x < width,
+// 0 ≤ y < height, eye ≠ target, up not parallel to the view direction.
+// Float error: 1.7e-7 absolute per direction component against the double instantiation on
+// the same inputs (`brume check`, native-f32 row).
 vec3 brume_camera_ray(vec3 eye, vec3 target, vec3 up, float tan_half_fov_y, int x, int y, int width, int height) {
     float t0 = target.x - eye.x;
     float t1 = target.y - eye.y;
@@ -492,11 +540,11 @@ vec3 brume_camera_ray(vec3 eye, vec3 target, vec3 up, float tan_half_fov_y, int 
     return vec3(t18 * t21, t19 * t21, t20 * t21);
 }
 
-// One pixel of a procedural cloud: the camera_ray through pixel (x, y) marched through
-// cloud_density inside [box_min, box_max] as march_density_box does (steps primary steps at
-// offset, exit below exit_transmittance; sigma_a, sigma_s per unit density, HG hg_g,
-// shadow_steps shadow samples toward to_light, sun irradiance). Returns vec4(radiance,
-// transmittance).
+// Radiance toward the eye and transmittance through pixel (x, y) of a width × height image
+// (pixel (0, 0) top-left, as brume::camera_ray): the view ray of the camera marched through
+// the density field brume::cloud_density inside the scene's box, single-scattered sunlight
+// with shadow rays to the box exit. Returns (radiance.rgb, transmittance); composite over a
+// background B as rgb + transmittance·B. Domain: that of camera_ray and march_density_box.
 vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec3 target, vec3 up, float tan_half_fov_y, vec3 box_min, vec3 box_max, int steps, float offset, float exit_transmittance, float sigma_a, float sigma_s, float hg_g, int shadow_steps, vec3 to_light, vec3 irradiance) {
     float t0 = target.x - eye.x;
     float t1 = target.y - eye.y;

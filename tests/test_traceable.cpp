@@ -130,6 +130,11 @@ struct brume::scalar_traits<standin::Real> {
         ++standin::function_calls()[name];
         return fn(args...);
     }
+    template <class K, class Fn, class... Args>
+    static auto call_kernel(Fn&& fn, const Args&... args) {
+        ++standin::function_calls()[K::name];
+        return fn(args...);
+    }
 };
 
 namespace {

@@ -1,9 +1,12 @@
 // library.cpp - brume's public kernels as shader functions (see library.hpp).
+//
+// Nothing here is per kernel: the list is brume::all_kernels (include/brume/kernels.hpp), each
+// kernel's parameters, outputs and boundary flag come from its description (brume/kernel.hpp),
+// its doc text from its own `///` comment in the header (embedded at build time by
+// cmake/embed_headers.cmake), its external functions from tracing it.
 #include "brume/codegen/library.hpp"
 
-#include <functional>
-#include <map>
-#include <tuple>
+#include <algorithm>
 #include <utility>
 
 #include <brume/brume.hpp>
@@ -15,319 +18,260 @@ namespace brume::codegen {
 
 namespace {
 
-using brume::directional_light;
-using brume::march_settings;
-using brume::medium_sample;
-using brume::ray;
+// ---- Doc text: the kernels' own comments ---------------------------------------------------
 
-// ---- helpers ---------------------------------------------------------------------------
-
-/// The entry's inputs, created in order (braced initialisation is sequenced).
-template <class... T, std::size_t... I>
-std::tuple<T...> inputs_in_order(Entry& e, std::index_sequence<I...>) {
-    return std::tuple<T...>{e.input<T>("in" + std::to_string(I))...};
-}
-template <class... T>
-std::tuple<T...> inputs(Entry& e) {
-    return inputs_in_order<T...>(e, std::index_sequence_for<T...>{});
-}
-
-template <class R>
-void outputs(Entry& e, const R& r) {
-    e.output("result", r);
-}
-template <class... Ts>
-void outputs(Entry& e, const std::tuple<Ts...>& t) {
-    int k = 0;
-    std::apply(
-        [&](const auto&... v) {
-            ((e.output(k == 0 ? "result" : "out" + std::to_string(k), v), ++k), ...);
-        },
-        t);
-}
-
-/// The external functions, as the callables the kernels take.
-extern_function<Float(Vec3)> density_fn() { return {"density", {"p"}}; }
-extern_function<Float(Vec3)> sigma_t_fn() { return {"sigma_t", {"p"}}; }
-extern_function<Vec2(Vec3)> medium_coefficients_fn() { return {"medium_coefficients", {"p"}}; }
-extern_function<Vec3(Vec3)> medium_emission_fn() { return {"medium_emission", {"p"}}; }
-extern_function<Vec3(Vec3)> in_scattering_fn() { return {"in_scattering", {"p"}}; }
-extern_function<Vec3(Int)> lut_entry_fn() { return {"lut_entry", {"k"}}; }
-
-Vec4 radiance_and_transmittance(const brume::march_result<Float>& r) {
-    return Vec4(r.radiance.x, r.radiance.y, r.radiance.z, r.transmittance);
-}
-
-struct Kernel {
-    KernelInfo info;
-    std::function<void(Entry&)> trace;
+struct embedded_header {
+    const char* file;
+    const char* text;
 };
 
-void append_render_kernels(std::vector<Kernel>& k);  // noise, camera, cloud render (end of file)
+const embedded_header embedded_headers[] = {
+#include "brume_kernel_headers.inc"
+};
 
-std::vector<Kernel> make_kernels() {
-    std::vector<Kernel> k;
-    auto add = [&](std::string name, std::string header, std::vector<std::string> doc,
-                   std::vector<std::string> externs, std::function<void(Entry&)> trace) {
-        k.push_back(Kernel{
-            KernelInfo{std::move(name), std::move(header), std::move(doc), std::move(externs)},
-            std::move(trace)});
-    };
-
-    // ---- transmittance.hpp ----
-    add("one_minus_exp", "transmittance.hpp",
-        {"1 - exp(-x), the fraction of light a layer of optical depth x removes; accurate for",
-         "small |x| (Taylor series below ln 2, no expm1 needed). Any x, including +inf (gives 1)."},
-        {}, [](Entry& e) {
-            auto [x] = inputs<Float>(e);
-            outputs(e, brume::one_minus_exp(x));
-        });
-    add("one_minus_exp_over_x", "transmittance.hpp",
-        {"(1 - exp(-x))/x, the mean transmittance across a layer of optical depth x; exactly 1",
-         "at x = 0, 0 at +inf. The in-step factor of the energy-conserving march."},
-        {}, [](Entry& e) {
-            auto [x] = inputs<Float>(e);
-            outputs(e, brume::one_minus_exp_over_x(x));
-        });
-    add("optical_depth", "transmittance.hpp",
-        {"Optical depth sigma_t * distance of a homogeneous segment [dimensionless]; exactly 0",
-         "when either factor is 0. sigma_t [1/scene unit] >= 0, distance [scene units] >= 0."},
-        {}, [](Entry& e) {
-            auto [s, d] = inputs<Float, Float>(e);
-            outputs(e, function(
-                           "optical_depth", {"sigma_t", "distance"},
-                           [](Float a, Float b) { return brume::optical_depth(a, b); }, s, d));
-        });
-    add("transmittance", "transmittance.hpp",
-        {"Beer-Lambert transmittance exp(-sigma_t * distance) of a homogeneous segment;",
-         "exactly 1 when sigma_t or distance is 0. sigma_t [1/scene unit], distance [scene "
-         "units]."},
-        {}, [](Entry& e) {
-            auto [s, d] = inputs<Float, Float>(e);
-            outputs(e, brume::transmittance(s, d));
-        });
-    add("transmittance_from_optical_depth", "transmittance.hpp",
-        {"Transmittance exp(-tau) of an accumulated optical depth tau >= 0."}, {}, [](Entry& e) {
-            auto [t] = inputs<Float>(e);
-            outputs(e, function(
-                           "transmittance_from_optical_depth", {"tau"},
-                           [](Float a) { return brume::transmittance_from_optical_depth(a); }, t));
-        });
-    add("accumulate_optical_depth", "transmittance.hpp",
-        {"tau + optical_depth(sigma_t, distance): adds a homogeneous segment to a running optical "
-         "depth."},
-        {}, [](Entry& e) {
-            auto [t, s, d] = inputs<Float, Float, Float>(e);
-            outputs(e, function(
-                           "accumulate_optical_depth", {"tau", "sigma_t", "distance"},
-                           [](Float a, Float b, Float c) {
-                               return brume::accumulate_optical_depth(a, b, c);
-                           },
-                           t, s, d));
-        });
-
-    // ---- phase.hpp ----
-    add("isotropic_phase", "phase.hpp", {"Isotropic phase function 1/(4 pi) [1/sr]."}, {},
-        [](Entry& e) { outputs(e, brume::isotropic_phase<Float>()); });
-    add("hg_phase", "phase.hpp",
-        {"Henyey-Greenstein phase function (1 - g^2) / (4 pi (1 + g^2 - 2 g cos_theta)^1.5) "
-         "[1/sr],",
-         "in a cancellation-free form accurate up to |g| = 0.9999 without clamping g.",
-         "cos_theta: cosine between incident and scattered propagation directions (1 = forward);",
-         "g in (-1, 1), g > 0 scatters forward."},
-        {}, [](Entry& e) {
-            auto [c, g] = inputs<Float, Float>(e);
-            outputs(e, brume::hg_phase(c, g));
-        });
-    add("dual_lobe_hg_phase", "phase.hpp",
-        {"(1 - blend) * hg_phase(cos_theta, g1) + blend * hg_phase(cos_theta, g2) [1/sr];",
-         "typically g1 > 0 (forward lobe), g2 < 0 (back-scatter), blend in [0, 1]."},
-        {}, [](Entry& e) {
-            auto [c, g1, g2, w] = inputs<Float, Float, Float, Float>(e);
-            outputs(e, brume::dual_lobe_hg_phase(c, g1, g2, w));
-        });
-    add("sample_hg", "phase.hpp",
-        {"Samples cos_theta from Henyey-Greenstein by inversion: for u uniform in [0, 1] the "
-         "result",
-         "has density 2 pi hg_phase(cos_theta, g) on [-1, 1]; stable at g -> 0 and |g| -> 1."},
-        {}, [](Entry& e) {
-            auto [g, u] = inputs<Float, Float>(e);
-            outputs(e, brume::sample_hg(g, u));
-        });
-    add("direction_from_cos_theta", "phase.hpp",
-        {"Unit direction at angle acos(cos_theta) from the unit vector axis, azimuth 2 pi u",
-         "(branch-free orthonormal basis of Duff et al. 2017)."},
-        {}, [](Entry& e) {
-            auto [axis, c, u] = inputs<Vec3, Float, Float>(e);
-            outputs(e, function(
-                           "direction_from_cos_theta", {"axis", "cos_theta", "u"},
-                           [](Vec3 a, Float b, Float d) {
-                               return brume::direction_from_cos_theta(a, b, d);
-                           },
-                           axis, c, u));
-        });
-
-    // ---- medium.hpp ----
-    add("extinction", "medium.hpp", {"Extinction sigma_a + sigma_s [1/scene unit]."}, {},
-        [](Entry& e) {
-            auto [a, s] = inputs<Float, Float>(e);
-            outputs(e, function(
-                           "extinction", {"sigma_a", "sigma_s"},
-                           [](Float x, Float y) { return brume::extinction(x, y); }, a, s));
-        });
-    add("single_scatter_albedo", "medium.hpp",
-        {"Single-scatter albedo sigma_s / sigma_t, 0 where sigma_t is 0 (never 0/0)."}, {},
-        [](Entry& e) {
-            auto [s, t] = inputs<Float, Float>(e);
-            outputs(e,
-                    function(
-                        "single_scatter_albedo", {"sigma_s", "sigma_t"},
-                        [](Float x, Float y) { return brume::single_scatter_albedo(x, y); }, s, t));
-        });
-
-    // ---- emission.hpp ----
-    add("planck", "emission.hpp",
-        {"Planck spectral radiance B(wavelength, T) [W sr^-1 m^-2 nm^-1] at wavelength_nm [nm] and",
-         "kelvin [K]; never overflows (0 at low T, Rayleigh-Jeans at high T). SI 2019 constants."},
-        {}, [](Entry& e) {
-            auto [l, t] = inputs<Float, Float>(e);
-            outputs(e, brume::planck(l, t));
-        });
-    add("blackbody_xyz", "emission.hpp",
-        {"CIE 1931 XYZ of a blackbody at kelvin [K], normalised to Y = 1: a 95-band sum over the",
-         "colour-matching functions (360-830 nm, 5 nm) with weights relative to the 830 nm band."},
-        {}, [](Entry& e) {
-            auto [t] = inputs<Float>(e);
-            outputs(e, brume::blackbody_xyz(t));
-        });
-    add("blackbody_rgb", "emission.hpp",
-        {"Linear sRGB (Rec. 709, D65) of a blackbody at kelvin [K], luminance Y = 1, every",
-         "component >= 0 (out-of-gamut colours desaturated toward white)."},
-        {}, [](Entry& e) {
-            auto [t] = inputs<Float>(e);
-            outputs(e, brume::blackbody_rgb(t));
-        });
-    add("blackbody_luminance", "emission.hpp",
-        {"Integral of B(wavelength, kelvin) * ybar over 360-830 nm [W sr^-1 m^-2] (rectangle rule,",
-         "5 nm); multiply by 683 lm/W for cd/m^2."},
-        {}, [](Entry& e) {
-            auto [t] = inputs<Float>(e);
-            outputs(e, brume::blackbody_luminance(t));
-        });
-    add("density_to_temperature", "emission.hpp",
-        {"Linear, clamped remap of density in [density_lo, density_hi] to a temperature in",
-         "[kelvin_lo, kelvin_hi] [K]; density_hi == density_lo gives a step, never NaN."},
-        {}, [](Entry& e) {
-            auto [d, dl, dh, tl, th] = inputs<Float, Float, Float, Float, Float>(e);
-            outputs(e, brume::density_to_temperature(d, dl, dh, tl, th));
-        });
-    add("lut_lookup", "emission.hpp",
-        {"Linear interpolation in a table of `entries` colours at evenly spaced temperatures over",
-         "[kelvin_lo, kelvin_hi], clamped to the end entries; reads entry k through "
-         "brume_lut_entry(k)."},
-        {"lut_entry"}, [](Entry& e) {
-            auto [t, lo, hi, n] = inputs<Float, Float, Float, Int>(e);
-            outputs(e, function(
-                           "lut_lookup", {"kelvin", "kelvin_lo", "kelvin_hi", "entries"},
-                           [](Float a, Float b, Float c, Int d) {
-                               return brume::lut_lookup(a, b, c, d, lut_entry_fn());
-                           },
-                           t, lo, hi, n));
-        });
-
-    // ---- geometry.hpp ----
-    add("intersect_box", "geometry.hpp",
-        {"Ray-box intersection (slab method): returns whether the ray origin + t * direction",
-         "overlaps [box_min, box_max] for some t >= 0, with the parametric interval in t_enter,",
-         "t_exit (t_enter < 0 when the origin is inside). Handles +-0 direction components."},
-        {}, [](Entry& e) {
-            auto [o, d, lo, hi] = inputs<Vec3, Vec3, Vec3, Vec3>(e);
-            outputs(
-                e,
-                function(
-                    "intersect_box",
-                    {"origin", "direction", "box_min", "box_max", "t_enter", "t_exit"},
-                    [](Vec3 a, Vec3 b, Vec3 c, Vec3 f) {
-                        brume::box_interval<Float> s = brume::intersect_box(ray<Float>{a, b}, c, f);
-                        return std::make_tuple(s.hit, s.t_enter, s.t_exit);
-                    },
-                    o, d, lo, hi));
-        });
-
-    // ---- march.hpp ----
-    add("shadow_transmittance", "march.hpp",
-        {"Transmittance from position toward a directional light over distance, midpoint rule with",
-         "steps samples of brume_sigma_t(p): exp(-sum sigma_t(position + to_light (j + 1/2) ds) "
-         "ds)."},
-        {"sigma_t"}, [](Entry& e) {
-            auto [p, l, d, n] = inputs<Vec3, Vec3, Float, Int>(e);
-            outputs(e, function(
-                           "shadow_transmittance", {"position", "to_light", "distance", "steps"},
-                           [](Vec3 a, Vec3 b, Float c, Int f) {
-                               return brume::shadow_transmittance(a, b, c, f, sigma_t_fn());
-                           },
-                           p, l, d, n));
-        });
-    add("march", "march.hpp",
-        {"Front-to-back ray march of origin + t * direction over [t_min, t_max] in `steps` equal",
-         "steps sampled at (i + offset) * dt, energy-conserving in-step integration (Hillaire "
-         "2015),",
-         "stopping once transmittance < exit_transmittance. Medium from brume_medium_coefficients",
-         "(x = sigma_a, y = sigma_s) and brume_medium_emission, source from brume_in_scattering.",
-         "Returns vec4(radiance, transmittance): composite as rgb + a * background."},
-        {"medium_coefficients", "medium_emission", "in_scattering"}, [](Entry& e) {
-            auto [o, d, t0, t1, n, off, ex] =
-                inputs<Vec3, Vec3, Float, Float, Int, Float, Float>(e);
-            outputs(e, function(
-                           "march",
-                           {"origin", "direction", "t_min", "t_max", "steps", "offset",
-                            "exit_transmittance"},
-                           [](Vec3 a, Vec3 b, Float c, Float f, Int g, Float h, Float k) {
-                               auto coefficients = medium_coefficients_fn();
-                               auto emission = medium_emission_fn();
-                               auto medium = [&](const Vec3& p) {
-                                   Vec2 s = coefficients(p);
-                                   return medium_sample<Float>{s.x, s.y, emission(p)};
-                               };
-                               return radiance_and_transmittance(brume::march(
-                                   ray<Float>{a, b}, c, f, march_settings<Float>{g, h, k}, medium,
-                                   in_scattering_fn()));
-                           },
-                           o, d, t0, t1, n, off, ex));
-        });
-    add("march_density_box", "march.hpp",
-        {"The common case in one call: the density field brume_density(p) inside [box_min, "
-         "box_max]",
-         "(sigma_a, sigma_s per unit density), lit by a directional light (to_light unit, "
-         "irradiance)",
-         "with Henyey-Greenstein phase hg_g and shadow rays of shadow_steps samples to the box "
-         "exit.",
-         "Returns vec4(radiance, transmittance); a ray that misses the box gives (0, 0, 0, 1)."},
-        {"density"}, [](Entry& e) {
-            auto [o, d, lo, hi, n, off, ex, sa, ss, g, sn, l, irr] =
-                inputs<Vec3, Vec3, Vec3, Vec3, Int, Float, Float, Float, Float, Float, Int, Vec3,
-                       Vec3>(e);
-            outputs(e, function(
-                           "march_density_box",
-                           {"origin", "direction", "box_min", "box_max", "steps", "offset",
-                            "exit_transmittance", "sigma_a", "sigma_s", "hg_g", "shadow_steps",
-                            "to_light", "irradiance"},
-                           [](Vec3 a, Vec3 b, Vec3 c, Vec3 f, Int h, Float k, Float m, Float p,
-                              Float q, Float r, Int s, Vec3 t, Vec3 u) {
-                               return radiance_and_transmittance(brume::march_density_box(
-                                   ray<Float>{a, b}, c, f, march_settings<Float>{h, k, m},
-                                   brume::density_medium<Float>{p, q, r, s},
-                                   directional_light<Float>{t, u}, density_fn()));
-                           },
-                           o, d, lo, hi, n, off, ex, sa, ss, g, sn, l, irr));
-        });
-    append_render_kernels(k);
-    return k;
+std::vector<std::string> split_lines(const std::string& text) {
+    std::vector<std::string> lines;
+    std::size_t at = 0;
+    while (at <= text.size()) {
+        const std::size_t end = text.find('\n', at);
+        if (end == std::string::npos) {
+            lines.push_back(text.substr(at));
+            break;
+        }
+        lines.push_back(text.substr(at, end - at));
+        at = end + 1;
+    }
+    return lines;
 }
 
-const std::vector<Kernel>& registry() {
-    static const std::vector<Kernel> k = make_kernels();
-    return k;
+bool starts_with(const std::string& s, const char* prefix) { return s.rfind(prefix, 0) == 0; }
+
+struct kernel_doc {
+    std::string header;
+    std::vector<std::string> lines;
+};
+
+/// The `///` comment right above the first namespace-scope template declaration of `name` (a
+/// line without indentation containing " name(", preceded by its `template` line).
+kernel_doc find_doc(const std::string& name) {
+    const std::string call = " " + name + "(";
+    for (const embedded_header& h : embedded_headers) {
+        const std::vector<std::string> lines = split_lines(h.text);
+        for (std::size_t i = 1; i < lines.size(); ++i) {
+            const std::string& l = lines[i];
+            if (l.empty() || l[0] == ' ' || starts_with(l, "//") || l.find(call) == std::string::npos)
+                continue;
+            std::size_t j = i;
+            while (j > 0 && (starts_with(lines[j - 1], "template") || starts_with(lines[j - 1], "requires")))
+                --j;
+            if (j == i) continue;  // not a template declaration
+            std::size_t k = j;
+            while (k > 0 && starts_with(lines[k - 1], "///")) --k;
+            if (k == j) continue;
+            kernel_doc d{h.file, {}};
+            for (; k < j; ++k) {
+                std::string t = lines[k].substr(3);
+                if (!t.empty() && t[0] == ' ') t.erase(0, 1);
+                d.lines.push_back(std::move(t));
+            }
+            return d;
+        }
+    }
+    throw Error("kernel '" + name +
+                "' has no /// doc comment above its declaration in include/brume/*.hpp");
+}
+
+// ---- External functions ---------------------------------------------------------------------
+
+extern_function<Float(Vec3)> symbolic_extern(ext::density) { return {"density", {"p"}}; }
+extern_function<Float(Vec3)> symbolic_extern(ext::sigma_t) { return {"sigma_t", {"p"}}; }
+extern_function<Vec2(Vec3)> symbolic_extern(ext::medium_coefficients) {
+    return {"medium_coefficients", {"p"}};
+}
+extern_function<Vec3(Vec3)> symbolic_extern(ext::medium_emission) {
+    return {"medium_emission", {"p"}};
+}
+extern_function<Vec3(Vec3)> symbolic_extern(ext::in_scattering) {
+    return {"in_scattering", {"p"}};
+}
+extern_function<Vec3(Int)> symbolic_extern(ext::lut_entry) { return {"lut_entry", {"k"}}; }
+
+// ---- Tracing a description -----------------------------------------------------------------
+
+Shape shape_of(kernel::value_type t) {
+    switch (t) {
+        case kernel::value_type::integer:
+            return Shape{Type::Int, 1};
+        case kernel::value_type::unsigned_integer:
+            return Shape{Type::UInt, 1};
+        default:
+            return Shape{Type::Float, static_cast<std::uint8_t>(kernel::width(t))};
+    }
+}
+
+/// The `a` of a description's evaluate for F = Float: parameters read from IR nodes (entry
+/// inputs or function parameters), outputs collected as shapes and nodes.
+class traced_args {
+public:
+    using scalar = Float;
+
+    traced_args(std::string kernel, const kernel::description& d,
+                std::vector<std::vector<std::uint32_t>> nodes)
+        : kernel_(std::move(kernel)), desc_(d), nodes_(std::move(nodes)) {}
+
+    Float f() { return Float::from_node(take(kernel::value_type::real)[0]); }
+    Int i() { return Int::from_node(take(kernel::value_type::integer)[0]); }
+    UInt u() { return UInt::from_node(take(kernel::value_type::unsigned_integer)[0]); }
+    Vec2 v2() { return make<Vec2>(kernel::value_type::vec2); }
+    Vec3 v3() { return make<Vec3>(kernel::value_type::vec3); }
+    Vec4 v4() { return make<Vec4>(kernel::value_type::vec4); }
+    template <class Tag>
+    auto external(Tag tag) const {
+        return symbolic_extern(tag);
+    }
+    template <class T>
+    void out(const T& v) {
+        shapes.push_back(traced<T>::shape());
+        traced<T>::flatten(v, flat);
+    }
+
+    void check_all_read() const {
+        if (at_ != nodes_.size())
+            throw Error("kernel '" + kernel_ + "': evaluate reads " + std::to_string(at_) +
+                        " of its " + std::to_string(nodes_.size()) + " described parameters");
+        if (shapes.size() != desc_.outputs.size() + 1)
+            throw Error("kernel '" + kernel_ + "': evaluate writes " + std::to_string(shapes.size()) +
+                        " outputs, the description names " + std::to_string(desc_.outputs.size()) +
+                        " out parameters after the return value");
+    }
+
+    std::vector<Shape> shapes;
+    std::vector<std::uint32_t> flat;
+
+private:
+    const std::vector<std::uint32_t>& take(kernel::value_type t) {
+        if (at_ >= nodes_.size())
+            throw Error("kernel '" + kernel_ + "': evaluate reads more than the " +
+                        std::to_string(nodes_.size()) + " described parameters");
+        const kernel::param& p = desc_.params[at_];
+        if (p.type != t)
+            throw Error("kernel '" + kernel_ + "': evaluate reads parameter '" + p.name + "' as " +
+                        kernel::type_name(t) + ", the description says " +
+                        kernel::type_name(p.type));
+        return nodes_[at_++];
+    }
+    template <class V>
+    V make(kernel::value_type t) {
+        const std::uint32_t* it = take(t).data();
+        return traced<V>::make(it);
+    }
+
+    std::string kernel_;
+    const kernel::description& desc_;
+    std::vector<std::vector<std::uint32_t>> nodes_;
+    std::size_t at_ = 0;
+};
+
+/// Traces kernel K behind the entry `e`: inputs named and typed by the description, the
+/// kernel as brume_<name> (from its own call_function when it is a boundary, else wrapped
+/// here with the described names), its outputs as the entry's outputs.
+template <class K>
+void trace_described(Module& m, Entry& e) {
+    const kernel::description d = K::describe();
+    Function& entry = e.function();
+    std::vector<std::vector<std::uint32_t>> inputs;
+    std::vector<std::uint32_t> flat_inputs;
+    for (const kernel::param& p : d.params) {
+        const Shape s = shape_of(p.type);
+        const auto idx = static_cast<std::uint32_t>(entry.params.size());
+        entry.params.push_back(Port{p.name, s});
+        std::vector<std::uint32_t> comps;
+        for (std::uint32_t c = 0; c < s.width; ++c)
+            comps.push_back(builder::make(Op::Input, s.type, {}, idx, c));
+        flat_inputs.insert(flat_inputs.end(), comps.begin(), comps.end());
+        inputs.push_back(std::move(comps));
+    }
+
+    std::vector<Shape> shapes;
+    std::vector<std::uint32_t> results;
+    if constexpr (K::boundary) {
+        traced_args a(K::name, d, std::move(inputs));
+        K::evaluate(a);
+        a.check_all_read();
+        shapes = a.shapes;
+        results = a.flat;
+    } else {
+        std::string key = std::string(K::name) + "(";
+        for (const kernel::param& p : d.params) key += detail::shape_key(shape_of(p.type)) + ",";
+        key += ")#description";
+        detail::FunctionScope scope(m, K::name, key, kernel::signature_names<K>());
+        std::vector<std::vector<std::uint32_t>> params;
+        for (const kernel::param& p : d.params) params.push_back(scope.param(shape_of(p.type)));
+        traced_args a(K::name, d, std::move(params));
+        K::evaluate(a);
+        a.check_all_read();
+        Function& callee = scope.finish(a.shapes, a.flat);
+        shapes = a.shapes;
+        results = builder::call(callee, flat_inputs);
+    }
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+        entry.outputs.push_back(Port{k == 0 ? "result" : "out" + std::to_string(k), shapes[k]});
+        entry.results.insert(entry.results.end(), results.begin() + static_cast<std::ptrdiff_t>(at),
+                             results.begin() + static_cast<std::ptrdiff_t>(at + shapes[k].width));
+        at += shapes[k].width;
+    }
+}
+
+struct registered {
+    std::string name;
+    bool boundary = false;
+    void (*trace)(Module&, Entry&) = nullptr;
+};
+
+const std::vector<registered>& registry() {
+    static const std::vector<registered> r = [] {
+        std::vector<registered> v;
+        all_kernels::for_each(
+            [&]<class K>() { v.push_back(registered{K::name, K::boundary, &trace_described<K>}); });
+        return v;
+    }();
+    return r;
+}
+
+TracedKernel trace_registered(Module& m, const registered& k) {
+    const std::string& name = k.name;
+    Entry e(m, name);
+    k.trace(m, e);
+    Function& entry = e.finish();
+    TracedKernel t;
+    t.entry = &entry;
+    for (auto it = m.order.rbegin(); it != m.order.rend(); ++it)
+        if (m.functions[*it]->name == name && !m.functions[*it]->defines_extern) {
+            t.function = m.functions[*it].get();
+            break;
+        }
+    if (t.function == nullptr)
+        throw Error("kernel '" + name + "' is described as a function boundary but did not trace " +
+                    "brume_" + name + ": its body must call call_function<F, describe::" + name +
+                    ">");
+    // The entry's interface carries the function's names.
+    const Function& f = *t.function;
+    if (f.params.size() != entry.params.size() || f.outputs.size() != entry.outputs.size())
+        throw Error("kernel '" + name + "': brume_" + name + " has " +
+                    std::to_string(f.params.size()) + " parameters and " +
+                    std::to_string(f.outputs.size()) + " outputs, the description " +
+                    std::to_string(entry.params.size()) + " and " +
+                    std::to_string(entry.outputs.size()));
+    for (std::size_t k = 0; k < f.params.size(); ++k) {
+        if (!(f.params[k].shape == entry.params[k].shape) || f.params[k].name != entry.params[k].name)
+            throw Error("kernel '" + name + "': parameter " + std::to_string(k) + " of brume_" +
+                        name + " is " + glsl_type(f.params[k].shape) + " " + f.params[k].name +
+                        ", the description says " + glsl_type(entry.params[k].shape) + " " +
+                        entry.params[k].name);
+    }
+    for (std::size_t k = 1; k < f.outputs.size(); ++k) entry.outputs[k].name = f.outputs[k].name;
+    return t;
 }
 
 }  // namespace
@@ -335,7 +279,22 @@ const std::vector<Kernel>& registry() {
 const std::vector<KernelInfo>& kernels() {
     static const std::vector<KernelInfo> infos = [] {
         std::vector<KernelInfo> v;
-        for (const Kernel& k : registry()) v.push_back(k.info);
+        for (const registered& k : registry()) {
+            kernel_doc doc = find_doc(k.name);
+            KernelInfo info;
+            info.name = k.name;
+            info.header = doc.header;
+            info.doc = std::move(doc.lines);
+            info.boundary = k.boundary;
+            // The external functions it calls, in the order of its first calls.
+            Module m;
+            TracedKernel t = trace_registered(m, k);
+            for (const ExternDecl& x : m.externs) info.externs.push_back(x.name);
+            for (const Port& p : t.entry->params) info.params.push_back(p.name);
+            for (std::size_t o = 1; o < t.entry->outputs.size(); ++o)
+                info.outputs.push_back(t.entry->outputs[o].name);
+            v.push_back(std::move(info));
+        }
         return v;
     }();
     return infos;
@@ -369,174 +328,46 @@ const KernelInfo* find_kernel(const std::string& name) {
 
 std::string kernel_list() {
     std::string s;
-    for (const KernelInfo& k : kernels()) s += (s.empty() ? "" : ", ") + k.name;
+    for (const registered& k : registry()) s += (s.empty() ? "" : ", ") + k.name;
     return s;
 }
 
 TracedKernel trace_kernel(Module& m, const std::string& name) {
-    const Kernel* kernel = nullptr;
-    for (const Kernel& k : registry())
-        if (k.info.name == name) kernel = &k;
-    if (kernel == nullptr)
-        throw Error("unknown kernel '" + name + "'; valid kernels: " + kernel_list());
-
-    Entry e(m, name);
-    kernel->trace(e);
-    Function& entry = e.finish();
-    TracedKernel t;
-    t.entry = &entry;
-    for (auto it = m.order.rbegin(); it != m.order.rend(); ++it)
-        if (m.functions[*it]->name == name && !m.functions[*it]->defines_extern) {
-            t.function = m.functions[*it].get();
-            break;
-        }
-    if (t.function == nullptr)
-        throw Error("internal: kernel '" + name + "' did not trace a function brume_" + name);
-    // The entry's interface carries the function's names.
-    const Function& f = *t.function;
-    if (f.params.size() != entry.params.size() || f.outputs.size() != entry.outputs.size())
-        throw Error("internal: entry of '" + name + "' does not match brume_" + name);
-    for (std::size_t k = 0; k < f.params.size(); ++k) {
-        if (!(f.params[k].shape == entry.params[k].shape))
-            throw Error("internal: entry input mismatch for '" + name + "'");
-        entry.params[k].name = f.params[k].name;
-    }
-    for (std::size_t k = 1; k < f.outputs.size(); ++k) entry.outputs[k].name = f.outputs[k].name;
-    return t;
+    for (const registered& k : registry())
+        if (k.name == name) return trace_registered(m, k);
+    throw Error("unknown kernel '" + name + "'; valid kernels: " + kernel_list());
 }
 
 void define_reference_externs(Module& m, const std::vector<std::string>& names) {
     namespace ref = brume::reference_media;
     for (const std::string& n : names) {
         if (n == "density")
-            density_fn().define(m, [](const Vec3& p) { return ref::density<Float>(p); });
+            symbolic_extern(ext::density{}).define(m, [](const Vec3& p) {
+                return ref::density<Float>(p);
+            });
         else if (n == "sigma_t")
-            sigma_t_fn().define(m, [](const Vec3& p) { return ref::sigma_t<Float>(p); });
+            symbolic_extern(ext::sigma_t{}).define(m, [](const Vec3& p) {
+                return ref::sigma_t<Float>(p);
+            });
         else if (n == "medium_coefficients")
-            medium_coefficients_fn().define(
-                m, [](const Vec3& p) { return ref::medium_coefficients<Float>(p); });
+            symbolic_extern(ext::medium_coefficients{}).define(m, [](const Vec3& p) {
+                return ref::medium_coefficients<Float>(p);
+            });
         else if (n == "medium_emission")
-            medium_emission_fn().define(
-                m, [](const Vec3& p) { return ref::medium_emission<Float>(p); });
+            symbolic_extern(ext::medium_emission{}).define(m, [](const Vec3& p) {
+                return ref::medium_emission<Float>(p);
+            });
         else if (n == "in_scattering")
-            in_scattering_fn().define(m,
-                                      [](const Vec3& p) { return ref::in_scattering<Float>(p); });
+            symbolic_extern(ext::in_scattering{}).define(m, [](const Vec3& p) {
+                return ref::in_scattering<Float>(p);
+            });
         else if (n == "lut_entry")
-            lut_entry_fn().define(m, [](const Int& k) { return ref::lut_entry<Float>(k); });
+            symbolic_extern(ext::lut_entry{}).define(m, [](const Int& k) {
+                return ref::lut_entry<Float>(k);
+            });
         else
             throw Error("no reference definition for external function '" + n + "'");
     }
 }
 
-}  // namespace brume::codegen
-
-// =============================================================================================
-// Noise, camera and the cloud render pixel (noise.hpp, camera.hpp, render/). Appended section:
-// these kernels are registered by append_render_kernels(), called at the end of make_kernels().
-// brume_render_cloud_pixel is traced by render/include/brume/render/traced.hpp, shared with
-// the renderer's pixel shaders (render/src/shaders.cpp); its composition is
-// brume::render_cloud_pixel in include/brume/render.hpp.
-// =============================================================================================
-
-#include "../../render/include/brume/render/traced.hpp"
-
-namespace brume::codegen {
-namespace {
-
-void append_render_kernels(std::vector<Kernel>& k) {
-    auto add = [&](std::string name, std::string header, std::vector<std::string> doc,
-                   std::function<void(Entry&)> trace) {
-        k.push_back(Kernel{KernelInfo{std::move(name), std::move(header), std::move(doc), {}},
-                           std::move(trace)});
-    };
-
-    // ---- noise.hpp ----
-    add("hash_pcg", "noise.hpp",
-        {"32-bit integer hash (PCG output permutation of one LCG step, Jarzynski & Olano 2020),",
-         "a bijection on uint, all arithmetic modulo 2^32: bit-identical on every GPU and "
-         "natively."},
-        [](Entry& e) {
-            auto [v] = inputs<UInt>(e);
-            outputs(e, brume::hash_pcg<Float>(v));
-        });
-    add("hash_lattice", "noise.hpp",
-        {"Hash of the integer lattice point (x, y, z): hash_pcg(x + hash_pcg(y + hash_pcg(z)))",
-         "with ints reinterpreted as uint (negative coordinates wrap modulo 2^32)."},
-        [](Entry& e) {
-            auto [x, y, z] = inputs<Int, Int, Int>(e);
-            outputs(e, function(
-                           "hash_lattice", {"x", "y", "z"},
-                           [](Int a, Int b, Int c) { return brume::hash_lattice<Float>(a, b, c); },
-                           x, y, z));
-        });
-    add("lattice_value", "noise.hpp",
-        {"The lattice value in [0, 1) at integer point (x, y, z): the top 24 bits of",
-         "hash_lattice(x, y, z) times 2^-24, exact in float."},
-        [](Entry& e) {
-            auto [x, y, z] = inputs<Int, Int, Int>(e);
-            outputs(e, function(
-                           "lattice_value", {"x", "y", "z"},
-                           [](Int a, Int b, Int c) { return brume::lattice_value<Float>(a, b, c); },
-                           x, y, z));
-        });
-    add("value_noise", "noise.hpp",
-        {"Value noise in [0, 1) at p [scene units, one lattice cell per unit]: trilinear",
-         "interpolation of lattice values with the fade f^2 (3 - 2 f). |p| < 2^31 per component."},
-        [](Entry& e) {
-            auto [p] = inputs<Vec3>(e);
-            outputs(e, brume::value_noise<Float>(p));
-        });
-    add("cloud_density", "noise.hpp",
-        {"Procedural cumulus puff (dimensionless density, multiplies sigma_a and sigma_s):",
-         "max(0, fbm(2.5 p) - 0.3 - 0.9 (|p| - 0.55)) * 4 with 4 octaves of value noise;",
-         "zero outside |p| of about 1."},
-        [](Entry& e) {
-            auto [p] = inputs<Vec3>(e);
-            outputs(e, brume::cloud_density<Float>(p));
-        });
-
-    // ---- camera.hpp ----
-    add("camera_ray", "camera.hpp",
-        {"Unit direction of the pinhole-camera ray through the centre of pixel (x, y) of a",
-         "width x height image (pixel (0, 0) top-left, x right, y down); the ray starts at eye.",
-         "tan_half_fov_y = tan(vertical field of view / 2); up must not be parallel to the view."},
-        [](Entry& e) {
-            auto [eye, target, up, t, x, y, w, h] =
-                inputs<Vec3, Vec3, Vec3, Float, Int, Int, Int, Int>(e);
-            outputs(e, function(
-                           "camera_ray",
-                           {"eye", "target", "up", "tan_half_fov_y", "x", "y", "width", "height"},
-                           [](Vec3 a, Vec3 b, Vec3 c, Float d, Int px, Int py, Int pw, Int ph) {
-                               return brume::camera_ray(brume::pinhole_camera<Float>{a, b, c, d},
-                                                        px, py, pw, ph)
-                                   .direction;
-                           },
-                           eye, target, up, t, x, y, w, h));
-        });
-
-    // ---- render.hpp ----
-    add("render_cloud_pixel", "render.hpp",
-        {"One pixel of a procedural cloud: the camera_ray through pixel (x, y) marched through",
-         "cloud_density inside [box_min, box_max] as march_density_box does (steps primary steps "
-         "at",
-         "offset, exit below exit_transmittance; sigma_a, sigma_s per unit density, HG hg_g,",
-         "shadow_steps shadow samples toward to_light, sun irradiance). Returns vec4(radiance,",
-         "transmittance)."},
-        [](Entry& e) {
-            auto [x, y, w, h, eye, target, up, t, lo, hi, n, off, ex, sa, ss, g, sn, l, irr] =
-                inputs<Int, Int, Int, Int, Vec3, Vec3, Vec3, Float, Vec3, Vec3, Int, Float, Float,
-                       Float, Float, Float, Int, Vec3, Vec3>(e);
-            const brume::cloud_scene<Float> scene{
-                brume::pinhole_camera<Float>{eye, target, up, t},
-                lo,
-                hi,
-                march_settings<Float>{n, off, ex},
-                brume::density_medium<Float>{sa, ss, g, sn},
-                directional_light<Float>{l, irr},
-            };
-            outputs(e, brume::render::render_cloud_pixel_call(x, y, w, h, scene));
-        });
-}
-
-}  // namespace
 }  // namespace brume::codegen

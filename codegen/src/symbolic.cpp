@@ -10,9 +10,8 @@ namespace detail {
 std::string shape_key(Shape s) { return glsl_type(s); }
 
 FunctionScope::FunctionScope(Module& m, const char* name, std::string key,
-                             std::initializer_list<const char*> names)
-    : module_(m), fn_(&m.create(name, std::move(key))) {
-    for (const char* n : names) names_.emplace_back(n);
+                             std::vector<std::string> names)
+    : module_(m), fn_(&m.create(name, std::move(key))), names_(std::move(names)) {
     std::set<std::string> seen;
     for (const std::string& n : names_)
         if (!seen.insert(n).second)

@@ -1,4 +1,4 @@
-// batch.cpp - deterministic draws, parameter descriptions and batches (adapter.hpp).
+// batch.cpp - batches of kernel inputs (adapter.hpp); the draws are brume/kernel.hpp's.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -6,102 +6,6 @@
 #include "brume/conformance/adapter.hpp"
 
 namespace brume::conformance {
-
-rng::rng(std::uint32_t seed) : engine_(seed) {}
-
-std::uint32_t rng::next() { return static_cast<std::uint32_t>(engine_()); }
-
-double rng::uniform01() {
-    const std::uint64_t hi = next() >> 5, lo = next() >> 6;  // 27 + 26 bits
-    return static_cast<double>((hi << 26) | lo) * 0x1p-53;
-}
-
-double rng::log_uniform(double lo, double hi) {
-    return std::exp(uniform(std::log(lo), std::log(hi)));
-}
-
-int rng::integer(int lo, int hi) {
-    const std::uint64_t span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
-    return static_cast<int>(lo + static_cast<std::int64_t>(next() % span));
-}
-
-scalar_draw uniform(double lo, double hi) {
-    return [lo, hi](rng& r) { return static_cast<float>(r.uniform(lo, hi)); };
-}
-scalar_draw log_uniform(double lo, double hi) {
-    return [lo, hi](rng& r) { return static_cast<float>(r.log_uniform(lo, hi)); };
-}
-scalar_draw either(double p, scalar_draw a, scalar_draw b) {
-    return [p, a, b](rng& r) { return r.chance(p) ? a(r) : b(r); };
-}
-scalar_draw signed_log_uniform(double lo, double hi) {
-    return [lo, hi](rng& r) {
-        const bool negative = r.chance(0.5);
-        const float x = static_cast<float>(r.log_uniform(lo, hi));
-        return negative ? -x : x;
-    };
-}
-
-param real(std::string name, scalar_draw draw, std::vector<float> extremes) {
-    param p;
-    p.name = std::move(name);
-    p.draw = [draw](rng& r) { return std::vector<float>{draw(r)}; };
-    for (float x : extremes) p.extremes.push_back({x});
-    return p;
-}
-
-param integer(std::string name, int lo, int hi, std::vector<int> extremes) {
-    param p;
-    p.name = std::move(name);
-    p.kind = value_kind::integer;
-    p.draw = [lo, hi](rng& r) { return std::vector<float>{static_cast<float>(r.integer(lo, hi))}; };
-    for (int x : extremes) p.extremes.push_back({static_cast<float>(x)});
-    return p;
-}
-
-param unsigned_integer(std::string name, std::uint32_t lo, std::uint32_t hi,
-                       std::vector<std::uint32_t> extremes) {
-    param p;
-    p.name = std::move(name);
-    p.kind = value_kind::unsigned_integer;
-    p.draw = [lo, hi](rng& r) {
-        const std::uint64_t span = std::uint64_t(hi) - lo + 1;
-        return std::vector<float>{static_cast<float>(lo + r.next() % span)};
-    };
-    for (std::uint32_t x : extremes) p.extremes.push_back({static_cast<float>(x)});
-    return p;
-}
-
-param vector3(std::string name, vec3_draw draw, std::vector<std::array<float, 3>> extremes) {
-    param p;
-    p.name = std::move(name);
-    p.width = 3;
-    p.draw = [draw](rng& r) {
-        const std::array<float, 3> v = draw(r);
-        return std::vector<float>(v.begin(), v.end());
-    };
-    for (const auto& v : extremes) p.extremes.emplace_back(v.begin(), v.end());
-    return p;
-}
-
-vec3_draw components(scalar_draw x, scalar_draw y, scalar_draw z) {
-    return [x, y, z](rng& r) {
-        const float a = x(r), b = y(r), c = z(r);
-        return std::array<float, 3>{a, b, c};
-    };
-}
-
-vec3_draw unit_vector() {
-    return [](rng& r) {
-        for (;;) {
-            const double x = r.uniform(-1, 1), y = r.uniform(-1, 1), z = r.uniform(-1, 1);
-            const double n = std::sqrt(x * x + y * y + z * z);
-            if (n > 1e-3 && n <= 1)
-                return std::array<float, 3>{static_cast<float>(x / n), static_cast<float>(y / n),
-                                            static_cast<float>(z / n)};
-        }
-    };
-}
 
 std::size_t record_floats(const adapter& a) {
     std::size_t n = 0;

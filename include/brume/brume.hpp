@@ -4,6 +4,8 @@
 #include "camera.hpp"
 #include "emission.hpp"
 #include "geometry.hpp"
+#include "kernel.hpp"
+#include "kernels.hpp"
 #include "march.hpp"
 #include "math.hpp"
 #include "medium.hpp"

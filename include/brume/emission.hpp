@@ -99,10 +99,19 @@
 #include <vector>
 
 #include "detail/cie1931_2deg.hpp"
+#include "kernel.hpp"
 #include "math.hpp"
 #include "transmittance.hpp"
 
 namespace brume {
+
+namespace describe {  // the descriptions, at the end of this header
+struct planck;
+struct blackbody_xyz;
+struct blackbody_rgb;
+struct blackbody_luminance;
+struct density_to_temperature;
+}  // namespace describe
 
 namespace detail {
 
@@ -146,9 +155,8 @@ F saturate_nan_to_zero(F u) {
 /// `wavelength_nm` [nm]. See the file comment for the formula, domain and measured error.
 template <class F>
 F planck(F wavelength_nm, F kelvin) {
-    return call_function<F>(
-        "planck", {"wavelength_nm", "kelvin"},
-        [](auto lambda, auto t) {
+    return call_function<F, describe::planck>(
+        [](F lambda, F t) {
             using G = decltype(lambda);
             // Clamping T away from 0 keeps x finite (GLSL ES leaves x/0 unspecified); below
             // 1e-30 K, e^(−x/2) is 0 for every λ ≤ 5e7 nm, so the result is the exact 0.
@@ -166,9 +174,8 @@ F planck(F wavelength_nm, F kelvin) {
 /// See the file comment for the band weights and why they cannot underflow.
 template <class F>
 vec3<F> blackbody_xyz(F kelvin) {
-    return call_function<F>(
-        "blackbody_xyz", {"kelvin"},
-        [](auto kelvin_) {
+    return call_function<F, describe::blackbody_xyz>(
+        [](F kelvin_) {
             using G = decltype(kelvin_);
             G temperature = clamp(kelvin_, G(1e-3), G(1e20));
             G k = detail::planck_c2_nm<G>() / temperature;  // c2/T in nm
@@ -199,9 +206,8 @@ vec3<F> blackbody_xyz(F kelvin) {
 /// every component ≥ 0 (out-of-gamut colours desaturated toward white; see the file comment).
 template <class F>
 vec3<F> blackbody_rgb(F kelvin) {
-    return call_function<F>(
-        "blackbody_rgb", {"kelvin"},
-        [](auto kelvin_) {
+    return call_function<F, describe::blackbody_rgb>(
+        [](F kelvin_) {
             using G = decltype(kelvin_);
             auto xyz = blackbody_xyz(kelvin_);
             // XYZ → linear sRGB (GUIDE §4; IEC 61966-2-1 primaries and D65 white).
@@ -218,9 +224,8 @@ vec3<F> blackbody_rgb(F kelvin) {
 /// ∫ B(λ,T)·ȳ(λ) dλ over 360–830 nm [W·sr⁻¹·m⁻²] (rectangle rule, 5 nm); ×683 lm/W gives cd/m².
 template <class F>
 F blackbody_luminance(F kelvin) {
-    return call_function<F>(
-        "blackbody_luminance", {"kelvin"},
-        [](auto kelvin_) {
+    return call_function<F, describe::blackbody_luminance>(
+        [](F kelvin_) {
             using G = decltype(kelvin_);
             auto sum = bounded_loop<G>(
                 int_t<G>(detail::cie_bands), std::tuple<G>(G(0)),
@@ -317,9 +322,8 @@ vec3<F> lut_lookup(F kelvin, F kelvin_lo, F kelvin_hi, int_t<F> entries, Fetch&&
 /// [kelvin_lo, kelvin_hi] [K]; density_hi == density_lo gives a step at density_lo.
 template <class F>
 F density_to_temperature(F density, F density_lo, F density_hi, F kelvin_lo, F kelvin_hi) {
-    return call_function<F>(
-        "density_to_temperature", {"density", "density_lo", "density_hi", "kelvin_lo", "kelvin_hi"},
-        [](auto rho, auto rho_lo, auto rho_hi, auto t_lo, auto t_hi) {
+    return call_function<F, describe::density_to_temperature>(
+        [](F rho, F rho_lo, F rho_hi, F t_lo, F t_hi) {
             using G = decltype(rho);
             G span = rho_hi - rho_lo;
             auto valid = abs(span) > G(0);
@@ -330,5 +334,143 @@ F density_to_temperature(F density, F density_lo, F density_hi, F kelvin_lo, F k
         },
         density, density_lo, density_hi, kelvin_lo, kelvin_hi);
 }
+
+// ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
+// Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
+// reference where the reference is a normal float: median / max.
+
+namespace describe {
+
+// x = (c2/λ)/T carries two 2.5-ulp divisions; e^(−x/2)·e^(−x/2) turns them into ~5x ulp
+// relative and adds 2·(3 + x) ulp of exp, then one_minus_exp and a division: the kernel's own
+// conditioning in x (the native float row shows it too).
+struct planck {
+    static constexpr const char* name = "planck";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel;
+        std::vector<float> t = domains::kelvin_extremes();
+        t.push_back(0.0f);
+        return {.params = {real("wavelength_nm", log_uniform(100, 20000),
+                                {360.0f, 830.0f, 100.0f, 1.0f, 5e4f}),
+                           real("kelvin", log_uniform(1, 1e7), t)},
+                .tolerance = {flush_floor, "~(7x + 15) ulp, x = c2/(lambda T): median 29, p90 250"}};
+    }
+    static void evaluate(auto& a) {
+        auto l = a.f();
+        auto t = a.f();
+        a.out(brume::planck(l, t));
+    }
+};
+
+/// Temperatures for the colour kernels: kelvin_extremes, 0, negative, tiny, huge, FLT_MAX.
+inline std::vector<float> colour_kelvin_extremes() {
+    std::vector<float> e = kernel::domains::kelvin_extremes();
+    e.insert(e.end(), {0.0f, -1.0f, 1e-3f, 100.0f, 1e5f, 1e20f, kernel::domains::flt_max});
+    return e;
+}
+
+// 95 exp/one_minus_exp band weights (3 + 2x ulp each, x up to ~20 for the bands that matter)
+// summed and divided by the Y sum.
+struct blackbody_xyz {
+    static constexpr const char* name = "blackbody_xyz";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        return {.params = {kernel::real("kelvin", kernel::log_uniform(1, 1e7),
+                                        colour_kelvin_extremes())},
+                .tolerance = {kernel::flush_floor, "95 weighted bands / Y: median 120 ulp, p90 280"}};
+    }
+    static void evaluate(auto& a) { a.out(brume::blackbody_xyz(a.f())); }
+};
+
+// blackbody_xyz, then the 3x3 matrix, which cancels, and the desaturation toward white.
+struct blackbody_rgb {
+    static constexpr const char* name = "blackbody_rgb";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        return {.params = {kernel::real("kelvin", kernel::log_uniform(1, 1e7),
+                                        colour_kelvin_extremes())},
+                .tolerance = {kernel::flush_floor,
+                              "xyz + cancelling 3x3 matrix + desaturation: median 1.9e3 ulp"}};
+    }
+    static void evaluate(auto& a) { a.out(brume::blackbody_rgb(a.f())); }
+};
+
+struct blackbody_luminance {
+    static constexpr const char* name = "blackbody_luminance";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        return {.params = {kernel::real("kelvin", kernel::log_uniform(1, 1e7),
+                                        {0.0f, 1.0f, 170.0f, 200.0f, 300.0f, 6504.0f, 1e7f})},
+                .tolerance = {kernel::flush_floor, "95 planck terms summed: median 100 ulp, p90 420"}};
+    }
+    static void evaluate(auto& a) { a.out(brume::blackbody_luminance(a.f())); }
+};
+
+struct density_to_temperature {
+    static constexpr const char* name = "density_to_temperature";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {real("density", uniform(-0.5, 2), {0.0f, 1.0f, -0.5f, 2.0f}),
+                           real("density_lo", uniform(0, 0.5), {0.0f}),
+                           real("density_hi", uniform(0.5, 1.5), {1.0f}),
+                           real("kelvin_lo", log_uniform(100, 3000), {300.0f}),
+                           real("kelvin_hi", log_uniform(1000, 1e5), {2000.0f, 1e7f})},
+                .tolerance = {flush_floor,
+                              "subtraction, 2.5-ulp division, clamp, mix: median 6 ulp"},
+                // A step (density_hi == density_lo) below, at and above it; a reversed map.
+                .cases = {{0.4f, 0.5f, 0.5f, 300.0f, 2000.0f},
+                          {0.5f, 0.5f, 0.5f, 300.0f, 2000.0f},
+                          {0.6f, 0.5f, 0.5f, 300.0f, 2000.0f},
+                          {0.25f, 1.0f, 0.0f, 300.0f, 2000.0f}}};
+    }
+    static void evaluate(auto& a) {
+        auto rho = a.f();
+        auto lo = a.f();
+        auto hi = a.f();
+        auto tl = a.f();
+        auto th = a.f();
+        a.out(brume::density_to_temperature(rho, lo, hi, tl, th));
+    }
+};
+
+// (x − lo)/span (2.5 ulp) times (entries − 1); a·(1 − f) + b·f of exact entries. The bound
+// cannot see that (1 − f) + f = 1, so constant components get ~2·(error of f): the price of
+// an interval bound, not of the rules.
+struct lut_lookup {
+    static constexpr const char* name = "lut_lookup";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {real("kelvin", uniform(0, 12000), {0.0f, 1e7f}),
+                           real("kelvin_lo", uniform(500, 2000), {1000.0f}),
+                           real("kelvin_hi", uniform(2000, 1e4), {9000.0f}),
+                           integer("entries", 0, 64, {0, 1, 2, 3, 256})},
+                .tolerance = {flush_floor,
+                              "division, floor, lerp: median 200 ulp (interval bound of (1-f)+f)"},
+                // The end nodes exactly, an empty span (a step at kelvin_lo), one entry.
+                .cases = {{1000.0f, 1000.0f, 9000.0f, 17.0f},
+                          {9000.0f, 1000.0f, 9000.0f, 17.0f},
+                          {5000.0f, 1000.0f, 9000.0f, 17.0f},
+                          {999.0f, 1000.0f, 1000.0f, 8.0f},
+                          {1000.0f, 1000.0f, 1000.0f, 8.0f},
+                          {5000.0f, 1000.0f, 9000.0f, 1.0f}}};
+    }
+    static void evaluate(auto& a) {
+        auto t = a.f();
+        auto lo = a.f();
+        auto hi = a.f();
+        auto n = a.i();
+        a.out(brume::lut_lookup(t, lo, hi, n, a.external(ext::lut_entry{})));
+    }
+};
+
+}  // namespace describe
+
+using emission_kernels =
+    kernel::list<describe::planck, describe::blackbody_xyz, describe::blackbody_rgb,
+                 describe::blackbody_luminance, describe::density_to_temperature,
+                 describe::lut_lookup>;
 
 }  // namespace brume

@@ -1,6 +1,7 @@
 // brume/geometry.hpp - ray–box intersection for bounding a volume.
 #pragma once
 
+#include "kernel.hpp"
 #include "math.hpp"
 
 namespace brume {
@@ -59,5 +60,55 @@ box_interval<F> intersect_box(const ray<F>& r, const vec3<F>& box_min, const vec
     F t_exit = min(min(fx, fy), fz);
     return {t_enter, t_exit, t_enter <= t_exit && t_exit >= F(0)};
 }
+
+// ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
+// Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
+// reference where the reference is a normal float: median / max.
+
+namespace describe {
+
+// Per slab 1/d (2.5 ulp) times (lo − o) (1 ulp + the subtraction's 1 ulp, which cancels when
+// the origin is near a slab plane); ±0 and subnormal components are exact "parallel"
+// selections (a subnormal reads as itself or 0, both below FLT_MIN).
+struct intersect_box {
+    static constexpr const char* name = "intersect_box";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        using namespace kernel::domains;
+        return {.params = {vector3("origin", components(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3)),
+                                   {{0.0f, 0.0f, 0.0f}}),
+                           vector3("direction", unit_vector(), direction_extremes()),
+                           vector3("box_min", components(box_low(), box_low(), box_low())),
+                           vector3("box_max", components(box_high(), box_high(), box_high()))},
+                .outputs = {"t_enter", "t_exit"},
+                .tolerance = {flush_floor,
+                              "per slab (lo - o) / d: median 25 ulp (cancellation near a plane)"},
+                // Origins on the slab planes of [-1, 1]^3 with a direction parallel to them
+                // (boundary included), a degenerate box, the origin on a corner.
+                .cases = {{1, 0, 0, 0, 1, 0, -1, -1, -1, 1, 1, 1},
+                          {-1, 0, 0, 0, 0, -1, -1, -1, -1, 1, 1, 1},
+                          {1.5f, 0, 0, 0, 1, 0, -1, -1, -1, 1, 1, 1},
+                          {0, 0, -3, 0, 0, 1, 0, 0, 0, 0, 0, 0},
+                          {1, 1, 1, -1, -0.0f, 0, -1, -1, -1, 1, 1, 1},
+                          {0, 0, 5, 0, 0, 1, -1, -1, -1, 1, 1, 1}},
+                .constrain = [](std::vector<float>& r) { order_box(r, 6, 9); }};
+    }
+    static void evaluate(auto& a) {
+        using F = kernel::scalar_of<decltype(a)>;
+        auto o = a.v3();
+        auto d = a.v3();
+        auto lo = a.v3();
+        auto hi = a.v3();
+        box_interval<F> s = brume::intersect_box(ray<F>{o, d}, lo, hi);
+        a.out(s.hit);
+        a.out(s.t_enter);
+        a.out(s.t_exit);
+    }
+};
+
+}  // namespace describe
+
+using geometry_kernels = kernel::list<describe::intersect_box>;
 
 }  // namespace brume

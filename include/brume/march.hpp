@@ -19,6 +19,7 @@
 #include <tuple>
 
 #include "geometry.hpp"
+#include "kernel.hpp"
 #include "math.hpp"
 #include "medium.hpp"
 #include "phase.hpp"
@@ -133,5 +134,139 @@ march_result<F> march_density_box(const ray<F>& view, const vec3<F>& box_min, co
     };
     return march(view, t_min, t_max, settings, sample_medium, sun);
 }
+
+// ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
+// Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
+// reference where the reference is a normal float: median / max.
+
+namespace describe {
+
+// Every step's operations, accumulated over `steps` (up to 300 in the batch): two exps of the
+// summed depth (3 + 2τ ulp), one_minus_exp_over_x, the sums.
+struct shadow_transmittance {
+    static constexpr const char* name = "shadow_transmittance";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {vector3("position", components(uniform(-2, 2), uniform(-2, 2), uniform(-2, 2)),
+                                   {{0.0f, 0.0f, 0.0f}}),
+                           vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}}),
+                           real("distance", uniform(0, 10), {0.0f, 1e-6f, 100.0f}),
+                           integer("steps", 0, 300, {0, 1, 2, 300})},
+                .tolerance = {flush_floor, "steps x sigma_t(q) summed, then exp: median 54 ulp, max 530"},
+                .cost = 2};
+    }
+    static void evaluate(auto& a) {
+        auto p = a.v3();
+        auto l = a.v3();
+        auto d = a.f();
+        auto n = a.i();
+        a.out(brume::shadow_transmittance(p, l, d, n, a.external(ext::sigma_t{})));
+    }
+};
+
+struct march {
+    static constexpr const char* name = "march";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        using domains::below_one;
+        return {.params = {vector3("origin", components(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3))),
+                           vector3("direction", unit_vector(), {{0.0f, 0.0f, 1.0f}, {-0.0f, 0.0f, -1.0f}}),
+                           real("t_min", uniform(-1, 1), {0.0f}),
+                           real("t_max", uniform(0, 8), {0.0f, 1e-6f, 20.0f}),
+                           integer("steps", 1, 300, {0, 1, 300}),
+                           real("offset", uniform(0, 1), {0.0f, 0.5f, below_one}),
+                           real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.3)),
+                                {0.0f, 0.01f, 0.5f})},
+                .tolerance = {flush_floor,
+                              "steps x (exp, one_minus_exp_over_x, sums): median 160 ulp, max 2.5e3"},
+                // Through the medium's centre, long and dense enough to reach the early exit.
+                .cases = {{0, 0, -3, 0, 0, 1, 0, 6, 300, 0.5f, 0.0f},
+                          {0, 0, -3, 0, 0, 1, 0, 6, 300, 0.5f, 0.01f},
+                          {0.2f, -0.1f, -3, 0, 0, 1, 0, 6, 1, 0.5f, 0.0f}},
+                .cost = 2};
+    }
+    /// Returns vec4(radiance, transmittance). The medium is the external functions
+    /// medium_coefficients (x = sigma_a, y = sigma_s) and medium_emission.
+    static void evaluate(auto& a) {
+        using F = kernel::scalar_of<decltype(a)>;
+        auto o = a.v3();
+        auto d = a.v3();
+        auto t0 = a.f();
+        auto t1 = a.f();
+        auto n = a.i();
+        auto off = a.f();
+        auto ex = a.f();
+        auto coefficients = a.external(ext::medium_coefficients{});
+        auto emission = a.external(ext::medium_emission{});
+        auto medium = [&](const vec3<F>& p) {
+            vec2<F> c = coefficients(p);
+            return medium_sample<F>{c.x, c.y, emission(p)};
+        };
+        march_result<F> r = brume::march(ray<F>{o, d}, t0, t1, march_settings<F>{n, off, ex},
+                                         medium, a.external(ext::in_scattering{}));
+        a.out(vec4<F>(r.radiance.x, r.radiance.y, r.radiance.z, r.transmittance));
+    }
+};
+
+struct march_density_box {
+    static constexpr const char* name = "march_density_box";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        using namespace kernel::domains;
+        kernel::description d{
+            .params = {vector3("origin", components(uniform(-4, 4), uniform(-4, 4), uniform(-4, 4))),
+                       vector3("direction", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}}),
+                       vector3("box_min", components(box_low(), box_low(), box_low())),
+                       vector3("box_max", components(box_high(), box_high(), box_high())),
+                       integer("steps", 1, 200, {0, 1, 200}),
+                       real("offset", uniform(0, 1), {0.0f, 0.5f}),
+                       real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.3)),
+                            {0.0f, 0.01f}),
+                       real("sigma_a", log_uniform(0.01, 10), {0.0f}),
+                       real("sigma_s", log_uniform(0.01, 20), {0.0f}),
+                       real("hg_g", uniform(-0.9, 0.9), {0.9999f, -0.9999f, 0.0f}),
+                       integer("shadow_steps", 0, 16, {0, 1, 32}),
+                       vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, -1.0f}}),
+                       vector3("irradiance", components(uniform(0, 3), uniform(0, 3), uniform(0, 3)))},
+            .tolerance = {flush_floor, "march + intersect_box + hg_phase + shadow rays: up to 870 ulp"},
+            .constrain = [](std::vector<float>& r) { order_box(r, 6, 9); },
+            .cost = 4};
+        // Straight through the box centre, toward and against the light, at HG's extremes.
+        for (float g : {0.9999f, -0.9999f, 0.3f})
+            for (float lz : {1.0f, -1.0f})
+                d.cases.push_back({0,    0,    -4,   0,    0, 1, -1, -1, -1, 1, 1, 1, 100,
+                                   0.5f, 0.0f, 0.5f, 2.0f, g, 8, 0,  0,  lz, 1, 1, 1});
+        return d;
+    }
+    /// Returns vec4(radiance, transmittance); the density is the external function density.
+    static void evaluate(auto& a) {
+        using F = kernel::scalar_of<decltype(a)>;
+        auto o = a.v3();
+        auto d = a.v3();
+        auto lo = a.v3();
+        auto hi = a.v3();
+        auto n = a.i();
+        auto off = a.f();
+        auto ex = a.f();
+        auto sa = a.f();
+        auto ss = a.f();
+        auto g = a.f();
+        auto sn = a.i();
+        auto l = a.v3();
+        auto irr = a.v3();
+        march_result<F> r = brume::march_density_box(
+            ray<F>{o, d}, lo, hi, march_settings<F>{n, off, ex}, density_medium<F>{sa, ss, g, sn},
+            directional_light<F>{l, irr}, a.external(ext::density{}));
+        a.out(vec4<F>(r.radiance.x, r.radiance.y, r.radiance.z, r.transmittance));
+    }
+};
+
+}  // namespace describe
+
+using march_kernels =
+    kernel::list<describe::shadow_transmittance, describe::march, describe::march_density_box>;
 
 }  // namespace brume

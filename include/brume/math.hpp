@@ -83,6 +83,11 @@ struct scalar_traits<F> {
                      const Args&... args) {
         return fn(args...);
     }
+    /// The function boundary of a described kernel K (brume/kernel.hpp): natively the call.
+    template <class K, class Fn, class... Args>
+    static auto call_kernel(Fn&& fn, const Args&... args) {
+        return fn(args...);
+    }
 };
 
 template <class F> using bool_t = typename scalar_traits<F>::bool_type;

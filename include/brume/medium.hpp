@@ -5,6 +5,7 @@
 // albedo ω = σs/σt ∈ [0, 1] is the fraction of those interactions that scatter.
 #pragma once
 
+#include "kernel.hpp"
 #include "math.hpp"
 
 namespace brume {
@@ -56,5 +57,56 @@ struct medium_sample {
     F sigma_s;
     vec3<F> emission;
 };
+
+// ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
+// Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
+// reference where the reference is a normal float: median / max.
+
+namespace describe {
+
+struct extinction {
+    static constexpr const char* name = "extinction";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel::domains;
+        return {.params = {kernel::real("sigma_a", coefficient_draw(), {0.0f, 1e-30f, 1e30f}),
+                           kernel::real("sigma_s", coefficient_draw(), {0.0f, 1e-30f, 1e30f})},
+                .tolerance = {kernel::flush_floor, "1 ulp: one sum"}};
+    }
+    static void evaluate(auto& a) {
+        auto x = a.f();
+        auto y = a.f();
+        a.out(brume::extinction(x, y));
+    }
+};
+
+struct single_scatter_albedo {
+    static constexpr const char* name = "single_scatter_albedo";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {real("sigma_s", either(0.5, uniform(0, 10), log_uniform(1e-30, 1e30)),
+                                {0.0f}),
+                           real("sigma_t", either(0.5, uniform(0, 10), log_uniform(1e-30, 1e30)),
+                                {0.0f, domains::flt_min, 1e-30f, 1e30f})},
+                .tolerance = {flush_floor, "2.5 ulp: one division"},
+                // Domain 0 ≤ σs ≤ σt: order the two draws (σt = 0 forces σs = 0).
+                .constrain = [](std::vector<float>& r) {
+                    if (r[1] == 0.0f)
+                        r[0] = 0.0f;
+                    else if (r[0] > r[1])
+                        std::swap(r[0], r[1]);
+                }};
+    }
+    static void evaluate(auto& a) {
+        auto x = a.f();
+        auto y = a.f();
+        a.out(brume::single_scatter_albedo(x, y));
+    }
+};
+
+}  // namespace describe
+
+using medium_kernels = kernel::list<describe::extinction, describe::single_scatter_albedo>;
 
 }  // namespace brume

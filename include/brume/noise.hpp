@@ -8,9 +8,16 @@
 
 #include <type_traits>
 
+#include "kernel.hpp"
 #include "math.hpp"
 
 namespace brume {
+
+namespace describe {  // the descriptions, at the end of this header
+struct hash_pcg;
+struct value_noise;
+struct cloud_density;
+}  // namespace describe
 
 /// 32-bit integer hash, the PCG output permutation of one LCG step (O'Neill 2014; the "pcg"
 /// hash of Jarzynski & Olano 2020): state = v·747796405 + 2891336453,
@@ -18,7 +25,7 @@ namespace brume {
 /// all modulo 2^32. A bijection on uint32 with good avalanche.
 template <class F>
 uint_t<F> hash_pcg(uint_t<F> v) {
-    return call_function<F>("hash_pcg", {"v"}, [](auto v_) {
+    return call_function<F, describe::hash_pcg>([](uint_t<F> v_) {
         using U = decltype(v_);
         U state = v_ * U(747796405u) + U(2891336453u);
         U word = ((state >> ((state >> U(28u)) + U(4u))) ^ state) * U(277803737u);
@@ -72,7 +79,7 @@ F value_noise_body(const vec3<F>& p) {
 /// lattice values are exact; `brume check`, native-f32 row).
 template <class F>
 F value_noise(const vec3<F>& p) {
-    return call_function<F>("value_noise", {"p"}, [](const auto& p_) {
+    return call_function<F, describe::value_noise>([](const vec3<F>& p_) {
         using G = std::decay_t<decltype(p_.x)>;
         return detail::value_noise_body<G>(p_);
     }, p);
@@ -102,11 +109,99 @@ F fbm_noise(const vec3<F>& p, int octaves) {
 /// same inputs (`brume check`, native-f32 row).
 template <class F>
 F cloud_density(const vec3<F>& p) {
-    return call_function<F>("cloud_density", {"p"}, [](const auto& p_) {
+    return call_function<F, describe::cloud_density>([](const vec3<F>& p_) {
         using G = typename std::decay_t<decltype(p_.x)>;
         G shape = fbm_noise<G>(p_ * G(2.5), 4) - G(0.3) - G(0.9) * (length(p_) - G(0.55));
         return max(shape, G(0)) * G(4);
     }, p);
 }
+
+// ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
+
+namespace describe {
+
+// Integer inputs and outputs travel through the compute modules' float layout (exact below
+// 2^24), so hash_pcg's v is drawn below 2^24; render/'s hash probe checks all 32 bits on the GPU.
+struct hash_pcg {
+    static constexpr const char* name = "hash_pcg";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        return {.params = {kernel::unsigned_integer("v", 0, 16777215u, {0u, 1u, 2u, 16777215u})},
+                .tolerance = {kernel::flush_floor, "exact (uint arithmetic mod 2^32)"}};
+    }
+    static void evaluate(auto& a) { a.out(brume::hash_pcg<kernel::scalar_of<decltype(a)>>(a.u())); }
+};
+
+inline std::vector<kernel::param> lattice_params() {
+    return {kernel::integer("x", -1000, 1000, {0, -1, 1, -1000}),
+            kernel::integer("y", -1000, 1000, {0, -1, 1, 1000}),
+            kernel::integer("z", -1000, 1000, {0, -1, 1})};
+}
+
+struct hash_lattice {
+    static constexpr const char* name = "hash_lattice";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        return {.params = lattice_params(),
+                .tolerance = {kernel::flush_floor, "exact (uint arithmetic mod 2^32)"}};
+    }
+    static void evaluate(auto& a) {
+        auto x = a.i();
+        auto y = a.i();
+        auto z = a.i();
+        a.out(brume::hash_lattice<kernel::scalar_of<decltype(a)>>(x, y, z));
+    }
+};
+
+struct lattice_value {
+    static constexpr const char* name = "lattice_value";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        return {.params = lattice_params(),
+                .tolerance = {kernel::flush_floor, "exact: 24-bit integer times 2^-24"}};
+    }
+    static void evaluate(auto& a) {
+        auto x = a.i();
+        auto y = a.i();
+        auto z = a.i();
+        a.out(brume::lattice_value<kernel::scalar_of<decltype(a)>>(x, y, z));
+    }
+};
+
+// Lattice points and cell centres among the extremes: floor() of an exact integer.
+struct value_noise {
+    static constexpr const char* name = "value_noise";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {vector3("p", components(uniform(-8, 8), uniform(-8, 8), uniform(-8, 8)),
+                                   {{0.0f, 0.0f, 0.0f},
+                                    {0.5f, 0.5f, 0.5f},
+                                    {-1.0f, 2.0f, -3.0f},
+                                    {-0.25f, 7.75f, 3.5f}})},
+                .tolerance = {flush_floor, "exact lattice values, fade + 7 mix: ~ulp(1) absolute"}};
+    }
+    static void evaluate(auto& a) { a.out(brume::value_noise<kernel::scalar_of<decltype(a)>>(a.v3())); }
+};
+
+struct cloud_density {
+    static constexpr const char* name = "cloud_density";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {vector3("p",
+                                   components(uniform(-1.2, 1.2), uniform(-1.2, 1.2), uniform(-1.2, 1.2)),
+                                   {{0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f}, {0.2f, -0.3f, 0.1f}})},
+                .tolerance = {flush_floor, "4 value_noise octaves, length (sqrt 4.5 ulp), max"}};
+    }
+    static void evaluate(auto& a) {
+        a.out(brume::cloud_density<kernel::scalar_of<decltype(a)>>(a.v3()));
+    }
+};
+
+}  // namespace describe
+
+using noise_kernels = kernel::list<describe::hash_pcg, describe::hash_lattice, describe::lattice_value,
+                                   describe::value_noise, describe::cloud_density>;
 
 }  // namespace brume

@@ -9,14 +9,22 @@
 // over the sphere.
 #pragma once
 
+#include "kernel.hpp"
 #include "math.hpp"
 
 namespace brume {
 
+namespace describe {  // the descriptions, at the end of this header
+struct isotropic_phase;
+struct hg_phase;
+struct dual_lobe_hg_phase;
+struct sample_hg;
+}  // namespace describe
+
 /// Isotropic phase function p = 1/(4π) [1/sr]. Exact to the rounding of 1/(4π).
 template <class F>
 F isotropic_phase() {
-    return call_function<F>("isotropic_phase", {}, []() { return inv_four_pi<F>(); });
+    return call_function<F, describe::isotropic_phase>([]() { return inv_four_pi<F>(); });
 }
 
 /// Henyey–Greenstein phase function (Henyey & Greenstein 1941)
@@ -30,7 +38,7 @@ F isotropic_phase() {
 /// ±1 and within 1e-7 of ±1; the naive form is 0.1 off at g = 0.999 (docs/numerics.md).
 template <class F>
 F hg_phase(F cos_theta, F g) {
-    return call_function<F>("hg_phase", {"cos_theta", "g"}, [](auto cos_theta_, auto g_) {
+    return call_function<F, describe::hg_phase>([](F cos_theta_, F g_) {
         using G = decltype(g_);
         G abs_g = abs(g_);
         // cosθ measured toward the lobe's peak: +cosθ for g ≥ 0, −cosθ for g < 0.
@@ -46,9 +54,8 @@ F hg_phase(F cos_theta, F g) {
 /// blend ∈ [0, 1]. Float error: 4.0e-7 relative measured (docs/numerics.md).
 template <class F>
 F dual_lobe_hg_phase(F cos_theta, F g1, F g2, F blend) {
-    return call_function<F>(
-        "dual_lobe_hg_phase", {"cos_theta", "g1", "g2", "blend"},
-        [](auto cos_theta_, auto g1_, auto g2_, auto blend_) {
+    return call_function<F, describe::dual_lobe_hg_phase>(
+        [](F cos_theta_, F g1_, F g2_, F blend_) {
             return mix(hg_phase(cos_theta_, g1_), hg_phase(cos_theta_, g2_), blend_);
         },
         cos_theta, g1, g2, blend);
@@ -88,7 +95,7 @@ G sample_hg_nonnegative(G g, G v) {
 /// (6.5 ulp of 1) measured against the exact inverse CDF (docs/numerics.md).
 template <class F>
 F sample_hg(F g, F u) {
-    return call_function<F>("sample_hg", {"g", "u"}, [](auto g_, auto u_) {
+    return call_function<F, describe::sample_hg>([](F g_, F u_) {
         using G = decltype(g_);
         bool_t<G> backward = g_ < G(0);
         G v = select(backward, G(1) - u_, u_);
@@ -115,5 +122,130 @@ vec3<F> direction_from_cos_theta(const vec3<F>& axis, F cos_theta, F u) {
     F phi = two_pi<F>() * (u - F(0.5));  // in [−π, π): where GPU sin/cos precision is defined
     return tangent * (sin_theta * cos(phi)) + bitangent * (sin_theta * sin(phi)) + axis * cos_theta;
 }
+
+// ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
+// Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
+// reference where the reference is a normal float: median / max.
+
+namespace describe {
+
+// The float constant 1/(4π): its 0.43-ulp distance from 1/(4π) is the method term; no
+// operation at run time.
+struct isotropic_phase {
+    static constexpr const char* name = "isotropic_phase";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        return {.tolerance = {kernel::flush_floor,
+                              "the float constant 1/(4 pi): 0.43 ulp (method term)"}};
+    }
+    static void evaluate(auto& a) { a.out(brume::isotropic_phase<kernel::scalar_of<decltype(a)>>()); }
+};
+
+// base = (1−|g|)² + 2|g|(1 − s·cosθ), sums of non-negative terms (1 ulp per operation, no
+// cancellation), base·sqrt(base) (sqrt inherited: 2-ulp inversesqrt and 2.5-ulp division), one
+// 2.5-ulp division, three products: 8-26 ulp whatever g.
+struct hg_phase {
+    static constexpr const char* name = "hg_phase";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {real("cos_theta", uniform(-1, 1), domains::cos_theta_extremes()),
+                           real("g", uniform(-0.9999, 0.9999), domains::asymmetry_extremes())},
+                .tolerance = {flush_floor,
+                              "1-ulp ops, sqrt ~4.5, division 2.5, no cancellation: 8-26 ulp "
+                              "(median 16)"}};
+    }
+    static void evaluate(auto& a) {
+        auto c = a.f();
+        auto g = a.f();
+        a.out(brume::hg_phase(c, g));
+    }
+};
+
+// Two hg_phase and a mix.
+struct dual_lobe_hg_phase {
+    static constexpr const char* name = "dual_lobe_hg_phase";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel;
+        using domains::one_minus_1e7;
+        kernel::description d{
+            .params = {real("cos_theta", uniform(-1, 1), domains::cos_theta_extremes()),
+                       real("g1", uniform(-0.9999, 0.9999), domains::asymmetry_extremes()),
+                       real("g2", uniform(-0.9999, 0.9999), domains::asymmetry_extremes()),
+                       real("blend", uniform(0, 1), {0.0f, 1.0f, 0.5f})},
+            .tolerance = {flush_floor, "two hg_phase + mix (x(1-a) + y a): 11-29 ulp (median 18)"}};
+        for (float c : {1.0f, -1.0f, one_minus_1e7, -one_minus_1e7})
+            for (float w : {0.0f, 0.3f, 1.0f}) {
+                d.cases.push_back({c, 0.9999f, -0.9999f, w});
+                d.cases.push_back({c, -0.9999f, 0.9999f, w});
+            }
+        return d;
+    }
+    static void evaluate(auto& a) {
+        auto c = a.f();
+        auto g1 = a.f();
+        auto g2 = a.f();
+        auto w = a.f();
+        a.out(brume::dual_lobe_hg_phase(c, g1, g2, w));
+    }
+};
+
+// The inverse CDF cancels (1 + g² − s² in the classic form, the numerator of the rational one
+// near μ = −1); the bound is absolute-like near cosθ = 0, hence large in ulps of small results.
+struct sample_hg {
+    static constexpr const char* name = "sample_hg";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel;
+        using domains::below_one;
+        return {.params = {real("g", uniform(-0.9999, 0.9999), domains::asymmetry_extremes()),
+                           real("u", uniform(0, 1),
+                                {0.0f, 1.0f, 0.5f, 1e-7f, below_one, 0.25f, 0.75f})},
+                .tolerance = {flush_floor,
+                              "cancelling inverse CDF: median 12 ulp, ~ulp(1) absolute near 0"}};
+    }
+    static void evaluate(auto& a) {
+        auto g = a.f();
+        auto u = a.f();
+        a.out(brume::sample_hg(g, u));
+    }
+};
+
+// sin(2πu) and cos(2πu) at 2^-11 absolute (the assumed rule, precision_rules::sin_cos_abs of
+// conformance/tolerances.hpp) times sinθ dominate: ~8000 ulp of a unit component.
+struct direction_from_cos_theta {
+    static constexpr const char* name = "direction_from_cos_theta";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        using domains::below_one;
+        return {.params = {vector3("axis", unit_vector(),
+                                   {{0.0f, 0.0f, 1.0f},
+                                    {0.0f, 0.0f, -1.0f},
+                                    {0.0f, -0.0f, 1.0f},
+                                    {-0.0f, 0.0f, -1.0f},
+                                    {1.0f, 0.0f, 0.0f},
+                                    {0.0f, 1.0f, 0.0f},
+                                    normalized(1e-4, 0, -1),
+                                    normalized(0.6, 0, 0.8)}),
+                           real("cos_theta", uniform(-1, 1), domains::cos_theta_extremes()),
+                           real("u", uniform(0, 1), {0.0f, 0.25f, 0.5f, 0.75f, below_one})},
+                .tolerance = {flush_floor,
+                              "sin/cos 2^-11 absolute x sin(theta): median 8.2e3 ulp"}};
+    }
+    static void evaluate(auto& a) {
+        auto axis = a.v3();
+        auto c = a.f();
+        auto u = a.f();
+        a.out(brume::direction_from_cos_theta(axis, c, u));
+    }
+};
+
+}  // namespace describe
+
+using phase_kernels =
+    kernel::list<describe::isotropic_phase, describe::hg_phase, describe::dual_lobe_hg_phase,
+                 describe::sample_hg, describe::direction_from_cos_theta>;
 
 }  // namespace brume

@@ -8,6 +8,7 @@
 
 #include "camera.hpp"
 #include "geometry.hpp"
+#include "kernel.hpp"
 #include "march.hpp"
 #include "math.hpp"
 #include "noise.hpp"
@@ -41,5 +42,81 @@ vec4<F> render_cloud_pixel(int_t<F> x, int_t<F> y, int_t<F> width, int_t<F> heig
                           scene.light, [](const vec3<F>& p) { return cloud_density<F>(p); });
     return vec4<F>(m.radiance.x, m.radiance.y, m.radiance.z, m.transmittance);
 }
+
+// ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
+
+namespace describe {
+
+// The render kernel around the default scene of render/include/brume/render/scene.hpp.
+struct render_cloud_pixel {
+    static constexpr const char* name = "render_cloud_pixel";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {integer("x", 0, 95, {0, 48}), integer("y", 0, 63, {0, 32}),
+                           integer("width", 96, 96), integer("height", 64, 64),
+                           vector3("eye", components(uniform(-1, 1), uniform(-1, 1), uniform(2.5, 4)),
+                                   {{0.0f, 0.3f, 3.2f}}),
+                           vector3("target",
+                                   components(uniform(-0.2, 0.2), uniform(-0.2, 0.2), uniform(-0.2, 0.2)),
+                                   {{0.0f, 0.0f, 0.0f}}),
+                           vector3("up", components(uniform(-0.1, 0.1), constant(1.0f), uniform(-0.1, 0.1)),
+                                   {{0.0f, 1.0f, 0.0f}}),
+                           real("tan_half_fov_y", uniform(0.2, 0.6), {0.42f}),
+                           vector3("box_min", components(constant(-1.0f), constant(-1.0f), constant(-1.0f))),
+                           vector3("box_max", components(constant(1.0f), constant(1.0f), constant(1.0f))),
+                           integer("steps", 1, 64, {48}), real("offset", uniform(0, 1), {0.5f}),
+                           real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.1)), {0.01f}),
+                           real("sigma_a", log_uniform(0.01, 1), {0.2f}),
+                           real("sigma_s", log_uniform(0.1, 10), {6.0f}),
+                           real("hg_g", uniform(-0.9, 0.9), {0.2f}),
+                           integer("shadow_steps", 1, 8, {6}),
+                           vector3("to_light", unit_vector(), {{-0.48f, 0.6f, 0.64f}}),
+                           vector3("irradiance", components(uniform(0, 30), uniform(0, 30), uniform(0, 30)),
+                                   {{24.0f, 22.8f, 21.0f}})},
+                .tolerance = {flush_floor, "camera_ray + march_density_box(cloud_density)"},
+                // The default scene's centre pixel and a pixel on the cloud's lit side, exactly.
+                .cases = {{48, 32, 96, 64, 0,    0.3f, 3.2f,  0,    0,    0, 0,
+                           1,  0,  0.42f, -1, -1, -1,  1,    1,    1,    48, 0.5f,
+                           0.01f, 0.2f, 6, 0.2f, 6, -0.48f, 0.6f, 0.64f, 24, 22.8f, 21},
+                          {40, 22, 96, 64, 0,    0.3f, 3.2f,  0,    0,    0, 0,
+                           1,  0,  0.42f, -1, -1, -1,  1,    1,    1,    48, 0.5f,
+                           0.01f, 0.2f, 6, 0.2f, 6, -0.48f, 0.6f, 0.64f, 24, 22.8f, 21}},
+                .cost = 200};
+    }
+    static void evaluate(auto& a) {
+        using F = kernel::scalar_of<decltype(a)>;
+        auto x = a.i();
+        auto y = a.i();
+        auto w = a.i();
+        auto h = a.i();
+        auto eye = a.v3();
+        auto target = a.v3();
+        auto up = a.v3();
+        auto t = a.f();
+        auto lo = a.v3();
+        auto hi = a.v3();
+        auto n = a.i();
+        auto off = a.f();
+        auto ex = a.f();
+        auto sa = a.f();
+        auto ss = a.f();
+        auto g = a.f();
+        auto sn = a.i();
+        auto l = a.v3();
+        auto irr = a.v3();
+        const cloud_scene<F> scene{pinhole_camera<F>{eye, target, up, t},
+                                   lo,
+                                   hi,
+                                   march_settings<F>{n, off, ex},
+                                   density_medium<F>{sa, ss, g, sn},
+                                   directional_light<F>{l, irr}};
+        a.out(brume::render_cloud_pixel<F>(x, y, w, h, scene));
+    }
+};
+
+}  // namespace describe
+
+using render_kernels = kernel::list<describe::render_cloud_pixel>;
 
 }  // namespace brume

@@ -10,9 +10,16 @@
 // so the same expression is accurate natively and in the emitted shader.
 #pragma once
 
+#include "kernel.hpp"
 #include "math.hpp"
 
 namespace brume {
+
+namespace describe {  // the descriptions, at the end of this header
+struct one_minus_exp;
+struct one_minus_exp_over_x;
+struct transmittance;
+}  // namespace describe
 
 namespace detail {
 
@@ -52,7 +59,7 @@ F one_minus_exp_over_x_series(F x) {
 /// Float error: 2 ulp measured against −expm1 in long double (docs/numerics.md).
 template <class F>
 F one_minus_exp(F x) {
-    return call_function<F>("one_minus_exp", {"x"}, [](auto x_) {
+    return call_function<F, describe::one_minus_exp>([](F x_) {
         using G = decltype(x_);
         G small = x_ * detail::one_minus_exp_over_x_series(x_);
         G large = G(1) - exp(-x_);
@@ -66,7 +73,7 @@ F one_minus_exp(F x) {
 /// Float error: 1 ulp measured against −expm1(−x)/x in long double (docs/numerics.md).
 template <class F>
 F one_minus_exp_over_x(F x) {
-    return call_function<F>("one_minus_exp_over_x", {"x"}, [](auto x_) {
+    return call_function<F, describe::one_minus_exp_over_x>([](F x_) {
         using G = decltype(x_);
         G small = detail::one_minus_exp_over_x_series(x_);
         // The divisor is kept away from 0 in the branch that discards it, so no 0/0 is formed.
@@ -92,7 +99,7 @@ F optical_depth(F sigma_t, F distance) {
 /// τ = 68, docs/numerics.md). Inherent to any evaluation from a float σt·d.
 template <class F>
 F transmittance(F sigma_t, F distance) {
-    return call_function<F>("transmittance", {"sigma_t", "distance"}, [](auto sigma_t_, auto distance_) {
+    return call_function<F, describe::transmittance>([](F sigma_t_, F distance_) {
         return exp(-optical_depth(sigma_t_, distance_));
     }, sigma_t, distance);
 }
@@ -110,5 +117,125 @@ template <class F>
 F accumulate_optical_depth(F tau, F sigma_t, F distance) {
     return tau + optical_depth(sigma_t, distance);
 }
+
+// ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
+// Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
+// reference where the reference is a normal float: median / max.
+
+namespace describe {
+
+// Below ln 2 a 10-term Horner series, 2 correctly rounded operations per term (1 ulp each,
+// shrinking geometrically with x): ~2-4 ulp. Above: 1 − exp(−x), exp's 3 + 2x ulp of e^−x ≤ 1/2
+// (so ≤ (3 + 2x)/2 ulp of the result near ln 2, vanishing as e^−x for large x) plus the
+// subtraction's 1 ulp.
+struct one_minus_exp {
+    static constexpr const char* name = "one_minus_exp";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel::domains;
+        std::vector<float> e = optical_depth_extremes();
+        e.insert(e.end(), {-0.0f, flt_min, subnormal, -1e-7f, -1.0f, 1e30f, flt_max});
+        return {.params = {kernel::real("x", optical_depth_draw(), e)},
+                .tolerance = {kernel::flush_floor,
+                              "series ~2-4 ulp; 1 - exp(-x): (3+2x) ulp of e^-x + 1 (median 2, "
+                              "max 26 for normal results)"}};
+    }
+    static void evaluate(auto& a) { a.out(brume::one_minus_exp(a.f())); }
+};
+
+// The same plus one 2.5-ulp division above ln 2.
+struct one_minus_exp_over_x {
+    static constexpr const char* name = "one_minus_exp_over_x";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel::domains;
+        std::vector<float> e = optical_depth_extremes();
+        e.insert(e.end(), {-0.0f, flt_min, subnormal, -1e-7f, -1.0f, 1e30f});
+        return {.params = {kernel::real("x", optical_depth_draw(), e)},
+                .tolerance = {kernel::flush_floor,
+                              "as one_minus_exp + 2.5 ulp division (median 3.7, max 26)"}};
+    }
+    static void evaluate(auto& a) { a.out(brume::one_minus_exp_over_x(a.f())); }
+};
+
+// One product (1 ulp) or an exact 0 (select on exact inputs).
+struct optical_depth {
+    static constexpr const char* name = "optical_depth";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel::domains;
+        return {.params = {kernel::real("sigma_t", coefficient_draw(), {0.0f, 1e-12f, 1e6f, flt_min}),
+                           kernel::real("distance", coefficient_draw(), {0.0f, 1e-6f, 1e3f})},
+                .tolerance = {kernel::flush_floor, "1 ulp: one product"}};
+    }
+    static void evaluate(auto& a) {
+        auto s = a.f();
+        auto d = a.f();
+        a.out(brume::optical_depth(s, d));
+    }
+};
+
+// exp(−τ) with τ = σt·d rounded: below 1 ulp of τ, i.e. ≤ τ·2^-23 absolute, which exp turns
+// into the same relative error of the result, τ to 2τ ulp (an ulp is 2^-24 to 2^-23
+// relative); plus exp's own 3 + 2τ: (3 + 3τ) to (3 + 4τ) ulp in all
+// (tests/conformance/test_bounded.cpp checks both cases). σt or d = 0 gives exp(0) = 1 up to
+// exp's 3 ulp.
+struct transmittance {
+    static constexpr const char* name = "transmittance";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel::domains;
+        return {.params = {kernel::real("sigma_t", coefficient_draw(), {0.0f, 1e-6f, 1.0f, 1e3f}),
+                           kernel::real("distance", coefficient_draw(), {0.0f, 1e-6f, 1.0f, 1e3f})},
+                .tolerance = {kernel::flush_floor,
+                              "exp(-tau): 3 + 2 tau ulp, + tau..2 tau ulp from the product's "
+                              "rounding"},
+                .cases = {{1e-12f, 1.0f}, {1e6f, 1.0f}, {1.0f, 104.0f}, {0.5f, 1.386294f}}};
+    }
+    static void evaluate(auto& a) {
+        auto s = a.f();
+        auto d = a.f();
+        a.out(brume::transmittance(s, d));
+    }
+};
+
+// exp(−τ) of an exact input: 3 + 2τ ulp.
+struct transmittance_from_optical_depth {
+    static constexpr const char* name = "transmittance_from_optical_depth";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {real("tau", either(0.5, uniform(0, 20), log_uniform(1e-12, 1e6)),
+                                domains::optical_depth_extremes())},
+                .tolerance = {flush_floor, "exp(-tau): 3 + 2 tau ulp"}};
+    }
+    static void evaluate(auto& a) { a.out(brume::transmittance_from_optical_depth(a.f())); }
+};
+
+// One product and one sum: 1 ulp each (≤ 2 ulp of the sum).
+struct accumulate_optical_depth {
+    static constexpr const char* name = "accumulate_optical_depth";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel::domains;
+        return {.params = {kernel::real("tau", kernel::uniform(0, 100), {0.0f, 1e6f}),
+                           kernel::real("sigma_t", coefficient_draw(), {0.0f, 1e3f}),
+                           kernel::real("distance", coefficient_draw(), {0.0f, 1e3f})},
+                .tolerance = {kernel::flush_floor, "2 ulp: product, sum"}};
+    }
+    static void evaluate(auto& a) {
+        auto t = a.f();
+        auto s = a.f();
+        auto d = a.f();
+        a.out(brume::accumulate_optical_depth(t, s, d));
+    }
+};
+
+}  // namespace describe
+
+using transmittance_kernels =
+    kernel::list<describe::one_minus_exp, describe::one_minus_exp_over_x, describe::optical_depth,
+                 describe::transmittance, describe::transmittance_from_optical_depth,
+                 describe::accumulate_optical_depth>;
 
 }  // namespace brume

@@ -36,7 +36,7 @@ void put(Entry& e, const std::tuple<Ts...>& t) {
 /// Traces `fn` as the function brume_<name> called from an entry whose inputs have the types
 /// Args...; returns the function.
 template <class... Args, class Fn, std::size_t... I>
-Function& trace_impl(Module& m, const char* name, std::initializer_list<const char*> params, Fn fn,
+Function& trace_impl(Module& m, const char* name, std::vector<std::string> params, Fn fn,
                      std::index_sequence<I...>) {
     Entry e(m, std::string("test_") + name);
     std::tuple<Args...> in{e.input<Args>("in" + std::to_string(I))...};
@@ -51,7 +51,7 @@ Function& trace_impl(Module& m, const char* name, std::initializer_list<const ch
 }
 
 template <class... Args, class Fn>
-Function& trace(Module& m, const char* name, std::initializer_list<const char*> params, Fn fn) {
+Function& trace(Module& m, const char* name, std::vector<std::string> params, Fn fn) {
     return trace_impl<Args...>(m, name, params, fn, std::index_sequence_for<Args...>{});
 }
 

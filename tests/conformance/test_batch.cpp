@@ -7,6 +7,9 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <vector>
+
+#include <brume/kernels.hpp>
 
 #include "brume/codegen/library.hpp"
 #include "brume/conformance/adapter.hpp"
@@ -109,9 +112,13 @@ TEST_CASE("every adapter names a registry kernel, matches its interface and has 
     }
 }
 
-TEST_CASE("registry kernels without an adapter are listed (brume check reports NOT CHECKED)") {
-    std::string missing;
-    for (const brume::codegen::KernelInfo& k : brume::codegen::kernels())
-        if (find_adapter(adapters(), k.name) == nullptr) missing += " " + k.name;
-    MESSAGE("kernels without a conformance adapter:" << (missing.empty() ? " none" : missing));
+TEST_CASE("every described kernel has an adapter and a tolerance, in registry order") {
+    std::vector<std::string> names, tolerances;
+    for (const adapter& a : adapters()) names.push_back(a.kernel);
+    for (const kernel_tolerance& t : kernel_tolerances()) tolerances.push_back(t.kernel);
+    std::vector<std::string> registry;
+    for (const brume::codegen::KernelInfo& k : brume::codegen::kernels()) registry.push_back(k.name);
+    CHECK(names == registry);
+    CHECK(tolerances == registry);
+    CHECK(registry == brume::kernel::names());
 }

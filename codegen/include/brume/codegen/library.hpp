@@ -1,10 +1,10 @@
 // brume/codegen/library.hpp - the registry of brume's public kernels as shader functions.
 //
-// Each entry names a public kernel of include/brume/ and says how to call it with symbolic
-// arguments: kernels that wrap themselves in call_function are called directly; the others
-// (plain helpers, kernels that take callables) are wrapped here in a named function whose
-// callables are external functions (extern_function) the user's shader defines. No formula
-// is written here: every emitted expression comes from tracing the C++ kernel.
+// Driven by the kernel descriptions (brume/kernel.hpp, the list brume::all_kernels): each
+// kernel is traced as brume_<name> with the described parameter names and types, by its own
+// call_function when the description makes it a function boundary, else wrapped here. Doc text
+// is the kernel's `///` comment in its header; the external functions are those its trace
+// calls. No formula and no per-kernel table is written here.
 #pragma once
 
 #include <string>
@@ -17,8 +17,11 @@ namespace brume::codegen {
 struct KernelInfo {
     std::string name;                  ///< C++ name; the GLSL function is brume_<name>
     std::string header;                ///< where the kernel lives, e.g. "phase.hpp"
-    std::vector<std::string> doc;      ///< comment lines (brume.glsl and shaders/README.md)
+    std::vector<std::string> doc;      ///< its /// comment (brume.glsl and shaders/README.md)
     std::vector<std::string> externs;  ///< external functions it calls (without brume_)
+    bool boundary = false;             ///< a function boundary inside other kernels
+    std::vector<std::string> params;   ///< parameter names, in order
+    std::vector<std::string> outputs;  ///< out parameter names after the return value
 };
 
 struct ExternInfo {
@@ -26,7 +29,7 @@ struct ExternInfo {
     std::vector<std::string> doc;  ///< what the user's definition must compute
 };
 
-/// Every public kernel, in library order.
+/// Every public kernel, in library order (brume::all_kernels).
 const std::vector<KernelInfo>& kernels();
 /// Every external function a kernel may call.
 const std::vector<ExternInfo>& extern_functions();

@@ -11,6 +11,7 @@
 // unqualified math finds brume's float overloads and, symbolically, the codegen ones by ADL.
 #pragma once
 
+#include <brume/kernel.hpp>
 #include <brume/math.hpp>
 
 namespace brume::reference_media {
@@ -54,5 +55,34 @@ vec3<F> lut_entry(int_t<F> k) {
     F x = F(k);
     return vec3<F>(x, F(0.5) * x, F(1));
 }
+
+/// The reference media as the external functions of the kernel descriptions
+/// (brume/kernel.hpp): `externals::get<F>(ext::density{})` is a callable evaluating density<F>.
+struct externals {
+    template <class F>
+    static auto get(ext::density) {
+        return [](const vec3<F>& p) { return density<F>(p); };
+    }
+    template <class F>
+    static auto get(ext::sigma_t) {
+        return [](const vec3<F>& p) { return sigma_t<F>(p); };
+    }
+    template <class F>
+    static auto get(ext::medium_coefficients) {
+        return [](const vec3<F>& p) { return medium_coefficients<F>(p); };
+    }
+    template <class F>
+    static auto get(ext::medium_emission) {
+        return [](const vec3<F>& p) { return medium_emission<F>(p); };
+    }
+    template <class F>
+    static auto get(ext::in_scattering) {
+        return [](const vec3<F>& p) { return in_scattering<F>(p); };
+    }
+    template <class F>
+    static auto get(ext::lut_entry) {
+        return [](int_t<F> k) { return lut_entry<F>(k); };
+    }
+};
 
 }  // namespace brume::reference_media

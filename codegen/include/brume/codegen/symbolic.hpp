@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <brume/detail/generic_vec.hpp>
+#include <brume/kernel.hpp>
 #include <brume/math.hpp>
 
 #include "ir.hpp"
@@ -378,8 +379,7 @@ void key_part(std::string& key, const A& a) {
 /// Opens a fresh function for tracing (pushes a frame); finish() registers it.
 class FunctionScope {
 public:
-    FunctionScope(Module& m, const char* name, std::string key,
-                  std::initializer_list<const char*> names);
+    FunctionScope(Module& m, const char* name, std::string key, std::vector<std::string> names);
     ~FunctionScope();
     FunctionScope(const FunctionScope&) = delete;
     FunctionScope& operator=(const FunctionScope&) = delete;
@@ -413,7 +413,7 @@ using result_of_t = std::remove_cvref_t<R>;
 
 /// Traces `fn` as the function `name` (once per signature) and returns it.
 template <class Fn, class... Args>
-Function& trace_function(const char* name, std::initializer_list<const char*> params, Fn&& fn,
+Function& trace_function(const char* name, std::vector<std::string> params, Fn&& fn,
                          const Args&... args) {
     Module& m = *builder::current().module;
     std::string key = std::string(name) + "(";
@@ -427,7 +427,7 @@ Function& trace_function(const char* name, std::initializer_list<const char*> pa
                         "' calls itself (GLSL has no recursion)");
         return *existing;
     }
-    FunctionScope scope(m, name, key, params);
+    FunctionScope scope(m, name, key, std::move(params));
     // Placeholders are created in parameter order (braced initialisation is sequenced).
     auto holders = std::tuple<decltype(placeholder(scope, args))...>{placeholder(scope, args)...};
     using R = result_of_t<decltype(std::apply(fn, holders))>;
@@ -457,9 +457,8 @@ R call_traced(Function& callee, const Args&... args) {
 /// part of the signature by their codegen_key() or type. A std::tuple result becomes the
 /// return value (first element) and `out` parameters named by the names after the inputs.
 template <class Fn, class... Args>
-auto function(const char* name, std::initializer_list<const char*> params, Fn&& fn,
-              const Args&... args) {
-    Function& callee = detail::trace_function(name, params, fn, args...);
+auto function(const char* name, std::vector<std::string> params, Fn&& fn, const Args&... args) {
+    Function& callee = detail::trace_function(name, std::move(params), fn, args...);
     using R = detail::result_of_t<decltype(fn(args...))>;
     return detail::call_traced<R>(callee, args...);
 }
@@ -660,7 +659,16 @@ struct scalar_traits<codegen::Float> {
     template <class Fn, class... Args>
     static auto call(const char* name, std::initializer_list<const char*> params, Fn&& fn,
                      const Args&... args) {
-        return codegen::function(name, params, std::forward<Fn>(fn), args...);
+        return codegen::function(name, std::vector<std::string>(params.begin(), params.end()),
+                                 std::forward<Fn>(fn), args...);
+    }
+
+    /// A described kernel's boundary (brume/kernel.hpp): brume_<K::name> with the parameter and
+    /// output names of K's description.
+    template <class K, class Fn, class... Args>
+    static auto call_kernel(Fn&& fn, const Args&... args) {
+        return codegen::function(K::name, kernel::signature_names<K>(), std::forward<Fn>(fn),
+                                 args...);
     }
 };
 

@@ -1,26 +1,18 @@
 // brume/conformance/adapter.hpp - how the conformance check evaluates one kernel natively and
 // where its inputs come from.
 //
-// An adapter names a kernel of the code generator's registry (codegen::kernels()), describes
-// each of its parameters (domain, extreme values) in the order and layout of the compute
-// entry point (shaders/README.md: parameters in order, vecN as N floats, int/uint as a float
-// holding the value), and calls the brume:: template once, generically, so that the same
-// code runs on float, double and `bounded`:
-//
-//     add(make_adapter("hg_phase",
-//                      {real("cos_theta", uniform(-1, 1), cos_theta_extremes()),
-//                       real("g", uniform(-0.9999, 0.9999), asymmetry_extremes())},
-//                      [](auto& a) {
-//                          auto c = a.f();
-//                          auto g = a.f();
-//                          a.out(brume::hg_phase(c, g));
-//                      }));
+// An adapter is made from a kernel's one description (brume/kernel.hpp): its parameters
+// (domain, extreme values) in the order and layout of the compute entry point
+// (shaders/README.md: parameters in order, vecN as N floats, int/uint as a float holding the
+// value), its cases, constrain and cost, and its generic evaluate, run on float, double and
+// `bounded`. `args<F>` is the `a` that evaluate reads:
 //
 // `a.f()`, `a.i()`, `a.u()`, `a.v2()`, `a.v3()`, `a.v4()` read the next input as F, int_t<F>,
-// uint_t<F>, vecN<F>; `a.out(x)` appends an output (F, vecN<F>, bool_t<F> as 1/0, int_t<F>,
-// uint_t<F>) in the order of the compute module's outputs (return value, then out parameters).
-// `scalar_of<decltype(a)>` is F, for callables such as reference media.
-// conformance/README.md describes the pattern for new kernels.
+// uint_t<F>, vecN<F>; `a.external(ext::density{})` is the reference medium (reference_media.hpp,
+// exactly as in the SPIR-V and fragment modules); `a.out(x)` appends an output (F, vecN<F>,
+// bool_t<F> as 1/0, int_t<F>, uint_t<F>) in the order of the compute module's outputs (return
+// value, then out parameters). There is nothing per kernel in conformance/: a kernel with a
+// description is checked (docs/codegen.md, "Adding a kernel").
 #pragma once
 
 #include <array>
@@ -34,36 +26,18 @@
 
 #include <brume/math.hpp>
 
+#include <brume/kernel.hpp>
+#include <brume/codegen/reference_media.hpp>
+
 #include "bounded.hpp"
 
 namespace brume::conformance {
 
-// ---- Deterministic draws ------------------------------------------------------------------
+// ---- Deterministic draws (brume/kernel.hpp) ------------------------------------------------
 
-/// A deterministic random source: std::mt19937 (its sequence is fully specified by the C++
-/// standard) with brume's own mapping to floats, so that a batch is the same with every
-/// standard library (std::uniform_real_distribution is implementation-defined).
-class rng {
-public:
-    explicit rng(std::uint32_t seed);
-    std::uint32_t next();
-    double uniform01();  ///< [0, 1), 53 random bits
-    double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
-    double log_uniform(double lo, double hi);  ///< lo, hi > 0: uniform in log
-    int integer(int lo, int hi);               ///< uniform in [lo, hi]
-    bool chance(double p) { return uniform01() < p; }
-
-private:
-    std::mt19937 engine_;  // its output sequence is fixed by the standard ([rand.predef])
-};
-
-using scalar_draw = std::function<float(rng&)>;
-scalar_draw uniform(double lo, double hi);
-scalar_draw log_uniform(double lo, double hi);
-/// With probability p the first draw, else the second.
-scalar_draw either(double p, scalar_draw a, scalar_draw b);
-/// Uniform in [lo, hi], negated with probability 1/2.
-scalar_draw signed_log_uniform(double lo, double hi);
+using kernel::rng;
+using kernel::scalar_draw;
+using kernel::vec3_draw;
 
 // ---- Parameters ---------------------------------------------------------------------------
 
@@ -78,16 +52,6 @@ struct param {
     std::vector<std::vector<float>> extremes;      ///< values every batch contains
 };
 
-param real(std::string name, scalar_draw draw, std::vector<float> extremes = {});
-param integer(std::string name, int lo, int hi, std::vector<int> extremes = {});
-param unsigned_integer(std::string name, std::uint32_t lo, std::uint32_t hi,
-                       std::vector<std::uint32_t> extremes = {});
-using vec3_draw = std::function<std::array<float, 3>(rng&)>;
-param vector3(std::string name, vec3_draw draw, std::vector<std::array<float, 3>> extremes = {});
-/// Each component drawn independently.
-vec3_draw components(scalar_draw x, scalar_draw y, scalar_draw z);
-/// A random unit vector (normalised in double, then rounded).
-vec3_draw unit_vector();
 
 // ---- Native evaluation --------------------------------------------------------------------
 
@@ -114,6 +78,11 @@ public:
     vec4<F> v4() {
         F x = f(), y = f(), z = f(), w = f();
         return vec4<F>(x, y, z, w);
+    }
+
+    template <class Tag>
+    auto external(Tag tag) const {
+        return reference_media::externals::get<F>(tag);
     }
 
     void out(const F& x) { outputs.push_back(to_output(x)); }
@@ -170,9 +139,8 @@ private:
     std::size_t at_ = 0;
 };
 
-/// F of an args<F> (for callables inside an adapter's generic lambda).
-template <class A>
-using scalar_of = typename std::decay_t<A>::scalar;
+/// F of an args<F> (for callables inside a generic evaluate).
+using kernel::scalar_of;
 
 template <class F>
 using evaluator = std::function<void(args<F>&)>;
@@ -191,19 +159,34 @@ struct adapter {
     evaluator<bounded> bound;
 };
 
-/// Builds an adapter whose three evaluators are the same generic lambda.
-template <class Fn>
-adapter make_adapter(std::string kernel, std::vector<param> params, Fn fn) {
+/// The adapter of described kernel K: its parameters, cases, constrain and cost, and its
+/// evaluate as the three evaluators.
+template <kernel::kernel_description K>
+adapter make_adapter() {
+    kernel::description d = K::describe();
     adapter a;
-    a.kernel = std::move(kernel);
-    a.params = std::move(params);
-    a.f32 = [fn](args<float>& r) { fn(r); };
-    a.f64 = [fn](args<double>& r) { fn(r); };
-    a.bound = [fn](args<bounded>& r) { fn(r); };
+    a.kernel = K::name;
+    for (kernel::param& p : d.params) {
+        param q;
+        q.name = p.name;
+        q.width = p.width();
+        q.kind = p.type == kernel::value_type::integer            ? value_kind::integer
+                 : p.type == kernel::value_type::unsigned_integer ? value_kind::unsigned_integer
+                                                                  : value_kind::real;
+        q.draw = std::move(p.draw);
+        q.extremes = std::move(p.extremes);
+        a.params.push_back(std::move(q));
+    }
+    a.cases = std::move(d.cases);
+    a.constrain = std::move(d.constrain);
+    a.cost = d.cost;
+    a.f32 = [](args<float>& r) { K::evaluate(r); };
+    a.f64 = [](args<double>& r) { K::evaluate(r); };
+    a.bound = [](args<bounded>& r) { K::evaluate(r); };
     return a;
 }
 
-/// Every adapter (conformance/src/adapters.cpp), in registry order.
+/// Every adapter: one per kernel of brume::all_kernels, in registry order.
 const std::vector<adapter>& adapters();
 const adapter* find_adapter(const std::vector<adapter>& list, const std::string& kernel);
 

@@ -671,4 +671,8 @@ struct brume::scalar_traits<brume::conformance::bounded> {
                      const Args&... args) {
         return fn(args...);
     }
+    template <class K, class Fn, class... Args>
+    static auto call_kernel(Fn&& fn, const Args&... args) {
+        return fn(args...);
+    }
 };

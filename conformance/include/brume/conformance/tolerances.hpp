@@ -1,4 +1,4 @@
-// brume/conformance/tolerances.hpp - the one place where conformance tolerances live.
+// brume/conformance/tolerances.hpp - the precision rules of `brume check`; kernel tolerances.
 //
 // A backend passes a kernel when every output it computes lies within the error that a float32
 // implementation conforming to the GPU precision rules may make, measured against the native
@@ -36,6 +36,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <brume/kernels.hpp>
 
 namespace brume::conformance {
 
@@ -107,115 +109,33 @@ struct precision_rules {
 
 // ---- Per-kernel table ---------------------------------------------------------------------
 //
-// Every kernel the registry lists needs an entry here AND an adapter (adapters.cpp); a kernel
-// without either is reported as NOT CHECKED and fails `brume check`. abs_floor is added to
+// Each kernel's tolerance is part of its one description (brume/kernel.hpp, in the kernel's
+// header, with the long-form justification in a comment beside it): abs_floor is added to
 // every output's bound; `derivation` summarises, for the reader of the report, what the
-// propagated bound amounts to for this kernel (the long form is the comment above the entry).
-// Never raise a floor without writing the reason next to it.
+// propagated bound amounts to for this kernel. Never raise a floor without writing the reason
+// next to it.
 
 struct kernel_tolerance {
-    std::string_view kernel;
-    double abs_floor;             ///< absolute allowance added to every output's bound
-    std::string_view derivation;  ///< one line: how the rules apply to this kernel
+    std::string kernel;
+    double abs_floor;        ///< absolute allowance added to every output's bound
+    std::string derivation;  ///< one line: how the rules apply to this kernel
 };
 
 /// FLT_MIN: any kernel result below it may be flushed to 0 by the final store or conversion
 /// (the per-operation flush allowance covers arithmetic; this covers the kernel's interface).
-inline constexpr double flush_floor = precision_rules::flush_threshold;
+inline constexpr double flush_floor = kernel::flush_floor;
+static_assert(flush_floor == precision_rules::flush_threshold);
 
+/// Every described kernel's tolerance, in registry order.
 inline const std::vector<kernel_tolerance>& kernel_tolerances() {
-    // The numbers quoted are the propagated bound over `brume check`'s default batch (seed 1),
-    // in ulps of the reference, where the reference is a normal float: median / max.
-    static const std::vector<kernel_tolerance> t = {
-        // ---- transmittance.hpp
-        // one_minus_exp: below ln 2 a 10-term Horner series, 2 correctly rounded operations per
-        // term (1 ulp each, shrinking geometrically with x): ~2-4 ulp. Above: 1 − exp(−x), exp's
-        // 3 + 2x ulp of e^−x ≤ 1/2 (so ≤ (3 + 2x)/2 ulp of the result near ln 2, vanishing as
-        // e^−x for large x) plus the subtraction's 1 ulp.
-        {"one_minus_exp", flush_floor,
-         "series ~2-4 ulp; 1 - exp(-x): (3+2x) ulp of e^-x + 1 (median 2, max 26 for normal "
-         "results)"},
-        // one_minus_exp_over_x: the same plus one 2.5-ulp division above ln 2.
-        {"one_minus_exp_over_x", flush_floor,
-         "as one_minus_exp + 2.5 ulp division (median 3.7, max 26)"},
-        // optical_depth: one product (1 ulp) or an exact 0 (select on exact inputs).
-        {"optical_depth", flush_floor, "1 ulp: one product"},
-        // transmittance: exp(−τ) with τ = σt·d rounded: below 1 ulp of τ, i.e. ≤ τ·2^-23
-        // absolute, which exp turns into the same relative error of the result, τ to 2τ ulp
-        // (an ulp is 2^-24 to 2^-23 relative); plus exp's own 3 + 2τ: (3 + 3τ) to (3 + 4τ)
-        // ulp in all (tests/conformance/test_bounded.cpp checks both cases). σt or d = 0 gives
-        // exp(0) = 1 up to exp's 3 ulp.
-        {"transmittance", flush_floor,
-         "exp(-tau): 3 + 2 tau ulp, + tau..2 tau ulp from the product's rounding"},
-        // transmittance_from_optical_depth: exp(−τ) of an exact input: 3 + 2τ ulp.
-        {"transmittance_from_optical_depth", flush_floor, "exp(-tau): 3 + 2 tau ulp"},
-        // accumulate_optical_depth: one product and one sum: 1 ulp each (≤ 2 ulp of the sum).
-        {"accumulate_optical_depth", flush_floor, "2 ulp: product, sum"},
-        // ---- phase.hpp
-        // isotropic_phase: the float constant 1/(4π): its 0.43-ulp distance from 1/(4π) is the
-        // method term; no operation at run time.
-        {"isotropic_phase", flush_floor, "the float constant 1/(4 pi): 0.43 ulp (method term)"},
-        // hg_phase: base = (1−|g|)² + 2|g|(1 − s·cosθ), sums of non-negative terms (1 ulp per
-        // operation, no cancellation), base·sqrt(base) (sqrt inherited: 2-ulp inversesqrt and
-        // 2.5-ulp division), one 2.5-ulp division, three products: 8-26 ulp whatever g.
-        {"hg_phase", flush_floor,
-         "1-ulp ops, sqrt ~4.5, division 2.5, no cancellation: 8-26 ulp (median 16)"},
-        {"dual_lobe_hg_phase", flush_floor,
-         "two hg_phase + mix (x(1-a) + y a): 11-29 ulp (median 18)"},
-        // sample_hg: the inverse CDF cancels (1 + g² − s² in the classic form, the numerator of
-        // the rational one near μ = −1); the bound is absolute-like near cosθ = 0, hence large
-        // in ulps of small results.
-        {"sample_hg", flush_floor,
-         "cancelling inverse CDF: median 12 ulp, ~ulp(1) absolute near 0"},
-        // direction_from_cos_theta: sin(2πu) and cos(2πu) at 2^-11 absolute (the assumed rule,
-        // precision_rules::sin_cos_abs) times sinθ dominate: ~8000 ulp of a unit component.
-        {"direction_from_cos_theta", flush_floor,
-         "sin/cos 2^-11 absolute x sin(theta): median 8.2e3 ulp"},
-        // ---- medium.hpp
-        {"extinction", flush_floor, "1 ulp: one sum"},
-        {"single_scatter_albedo", flush_floor, "2.5 ulp: one division"},
-        // ---- emission.hpp
-        // planck: x = (c2/λ)/T carries two 2.5-ulp divisions; e^(−x/2)·e^(−x/2) turns them into
-        // ~5x ulp relative and adds 2·(3 + x) ulp of exp, then one_minus_exp and a division:
-        // the kernel's own conditioning in x (the native float row shows it too).
-        {"planck", flush_floor, "~(7x + 15) ulp, x = c2/(lambda T): median 29, p90 250"},
-        // blackbody_*: 95 exp/one_minus_exp band weights (3 + 2x ulp each, x up to ~20 for the
-        // bands that matter) summed and divided by the Y sum; rgb adds the 3x3 matrix, which
-        // cancels, and the desaturation toward white.
-        {"blackbody_xyz", flush_floor, "95 weighted bands / Y: median 120 ulp, p90 280"},
-        {"blackbody_rgb", flush_floor,
-         "xyz + cancelling 3x3 matrix + desaturation: median 1.9e3 ulp"},
-        {"blackbody_luminance", flush_floor, "95 planck terms summed: median 100 ulp, p90 420"},
-        {"density_to_temperature", flush_floor,
-         "subtraction, 2.5-ulp division, clamp, mix: median 6 ulp"},
-        // lut_lookup: (x − lo)/span (2.5 ulp) times (entries − 1); a·(1 − f) + b·f of exact
-        // entries. The bound cannot see that (1 − f) + f = 1, so constant components get
-        // ~2·(error of f) — the price of an interval bound, not of the rules.
-        {"lut_lookup", flush_floor,
-         "division, floor, lerp: median 200 ulp (interval bound of (1-f)+f)"},
-        // ---- geometry.hpp: per slab 1/d (2.5 ulp) times (lo − o) (1 ulp + the subtraction's
-        // 1 ulp, which cancels when the origin is near a slab plane); ±0 and subnormal
-        // components are exact "parallel" selections (a subnormal reads as itself or 0, both
-        // below FLT_MIN).
-        {"intersect_box", flush_floor,
-         "per slab (lo - o) / d: median 25 ulp (cancellation near a plane)"},
-        // ---- march.hpp: every step's operations, accumulated over `steps` (up to 300 in the
-        // batch): two exps of the summed depth (3 + 2τ ulp), one_minus_exp_over_x, the sums.
-        {"shadow_transmittance", flush_floor,
-         "steps x sigma_t(q) summed, then exp: median 54 ulp, max 530"},
-        {"march", flush_floor,
-         "steps x (exp, one_minus_exp_over_x, sums): median 160 ulp, max 2.5e3"},
-        {"march_density_box", flush_floor,
-         "march + intersect_box + hg_phase + shadow rays: up to 870 ulp"},
-        // ---- noise.hpp, camera.hpp, render.hpp ----
-        {"hash_pcg", flush_floor, "exact (uint arithmetic mod 2^32)"},
-        {"hash_lattice", flush_floor, "exact (uint arithmetic mod 2^32)"},
-        {"lattice_value", flush_floor, "exact: 24-bit integer times 2^-24"},
-        {"value_noise", flush_floor, "exact lattice values, fade + 7 mix: ~ulp(1) absolute"},
-        {"cloud_density", flush_floor, "4 value_noise octaves, length (sqrt 4.5 ulp), max"},
-        {"camera_ray", flush_floor, "3 normalize (2 ulp inversesqrt), 2 divisions: ~10 ulp"},
-        {"render_cloud_pixel", flush_floor, "camera_ray + march_density_box(cloud_density)"},
-    };
+    static const std::vector<kernel_tolerance> t = [] {
+        std::vector<kernel_tolerance> v;
+        all_kernels::for_each([&]<class K>() {
+            const kernel::description d = K::describe();
+            v.push_back(kernel_tolerance{K::name, d.tolerance.abs_floor, d.tolerance.derivation});
+        });
+        return v;
+    }();
     return t;
 }
 

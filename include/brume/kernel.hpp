@@ -1,0 +1,482 @@
+// brume/kernel.hpp - the one description of each public kernel.
+//
+// Every public kernel of include/brume is described once, in its own header, by a struct in
+// namespace brume::describe named like the kernel:
+//
+//     namespace describe {
+//     struct hg_phase {
+//         static constexpr const char* name = "hg_phase";
+//         static constexpr bool boundary = true;   // traced as the GLSL function brume_hg_phase
+//         static kernel::description describe() {  // parameters in order, with their domain
+//             return {.params = {kernel::real("cos_theta", kernel::uniform(-1, 1), {1, -1}),
+//                                kernel::real("g", kernel::uniform(-0.9999, 0.9999), {0})},
+//                     .tolerance = {kernel::flush_floor, "8-26 ulp (median 16)"}};
+//         }
+//         static void evaluate(auto& a) {            // reads the parameters in order, once
+//             auto c = a.f();
+//             auto g = a.f();
+//             a.out(brume::hg_phase(c, g));
+//         }
+//     };
+//     }
+//
+// and listed in its header's `kernel::list` (for example `phase_kernels`), which
+// include/brume/kernels.hpp concatenates into `all_kernels`. What each field drives:
+//   name       the C++ name; the GLSL function is brume_<name>.
+//   boundary   whether call_function<F, describe::K> in the kernel makes a function boundary
+//              (traced once per signature and called) or inlines the body. Kernels without a
+//              call_function are never boundaries inside other kernels; the generator still
+//              emits each as brume_<name> for the library.
+//   params     name, type (real, integer, unsigned_integer, vec3, ...), the draw that samples
+//              the kernel's domain and the extreme values every batch contains. The names are
+//              the GLSL parameter names and the compute modules' input names; the order is
+//              the kernel's.
+//   outputs    names of the `out` parameters after the return value (kernels that a.out()
+//              more than once).
+//   tolerance  the conformance allowance added to the propagated error bound, with the
+//              one-line derivation `brume check` prints.
+//   cases, constrain, cost   whole records every batch holds, a fix-up keeping draws in the
+//              domain (e.g. box_min <= box_max), the relative cost of one evaluation.
+//   evaluate   the kernel called once, generically: `a.f()`, `a.i()`, `a.u()`, `a.v2()`,
+//              `a.v3()`, `a.v4()` read the next parameter as F, int_t<F>, uint_t<F>, vecN<F>;
+//              `a.external(ext::density{})` is the callable of an external function;
+//              `a.out(x)` appends an output (return value first). The same lambda runs on
+//              float, double, long double (native_args below), conformance's `bounded` and
+//              the code generator's symbolic Float, so no consumer calls the kernel by hand.
+// The doc text of a kernel is its `///` comment in the header, nowhere else: the generator
+// embeds the headers at build time and prints that comment into shaders/README.md.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "math.hpp"
+
+namespace brume {
+
+/// Kernel descriptions (one struct per kernel, defined in the kernel's header).
+namespace describe {}
+
+/// The external functions kernels are given as callables (the medium a march samples, the
+/// table a lookup reads). Each consumer of the descriptions supplies them: the generator as
+/// declarations the user's shader defines, the native checks as reference media.
+namespace ext {
+struct density {             ///< F(vec3<F> p)
+    static constexpr const char* name = "density";
+};
+struct sigma_t {             ///< F(vec3<F> p)
+    static constexpr const char* name = "sigma_t";
+};
+struct medium_coefficients { ///< vec2<F>(vec3<F> p): (sigma_a, sigma_s)
+    static constexpr const char* name = "medium_coefficients";
+};
+struct medium_emission {     ///< vec3<F>(vec3<F> p)
+    static constexpr const char* name = "medium_emission";
+};
+struct in_scattering {       ///< vec3<F>(vec3<F> p)
+    static constexpr const char* name = "in_scattering";
+};
+struct lut_entry {           ///< vec3<F>(int_t<F> k)
+    static constexpr const char* name = "lut_entry";
+};
+}  // namespace ext
+
+namespace kernel {
+
+// ---- Deterministic draws ------------------------------------------------------------------
+
+/// A deterministic random source: std::mt19937 (its sequence is fully specified by the C++
+/// standard) with brume's own mapping to floats, so that draws are the same with every
+/// standard library (std::uniform_real_distribution is implementation-defined).
+class rng {
+public:
+    explicit rng(std::uint32_t seed) : engine_(seed) {}
+    std::uint32_t next() { return static_cast<std::uint32_t>(engine_()); }
+    /// [0, 1), 53 random bits.
+    double uniform01() {
+        const std::uint64_t hi = next() >> 5, lo = next() >> 6;  // 27 + 26 bits
+        return static_cast<double>((hi << 26) | lo) * 0x1p-53;
+    }
+    double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
+    /// lo, hi > 0: uniform in log.
+    double log_uniform(double lo, double hi) {
+        return std::exp(uniform(std::log(lo), std::log(hi)));
+    }
+    /// Uniform in [lo, hi].
+    int integer(int lo, int hi) {
+        const auto span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
+        return static_cast<int>(lo + static_cast<std::int64_t>(next() % span));
+    }
+    bool chance(double p) { return uniform01() < p; }
+
+private:
+    std::mt19937 engine_;  // its output sequence is fixed by the standard ([rand.predef])
+};
+
+using scalar_draw = std::function<float(rng&)>;
+using vec3_draw = std::function<std::array<float, 3>(rng&)>;
+
+inline scalar_draw uniform(double lo, double hi) {
+    return [lo, hi](rng& r) { return static_cast<float>(r.uniform(lo, hi)); };
+}
+inline scalar_draw log_uniform(double lo, double hi) {
+    return [lo, hi](rng& r) { return static_cast<float>(r.log_uniform(lo, hi)); };
+}
+/// With probability p the first draw, else the second.
+inline scalar_draw either(double p, scalar_draw a, scalar_draw b) {
+    return [p, a, b](rng& r) { return r.chance(p) ? a(r) : b(r); };
+}
+/// Uniform in log over [lo, hi], negated with probability 1/2.
+inline scalar_draw signed_log_uniform(double lo, double hi) {
+    return [lo, hi](rng& r) {
+        const bool negative = r.chance(0.5);
+        const float x = static_cast<float>(r.log_uniform(lo, hi));
+        return negative ? -x : x;
+    };
+}
+inline scalar_draw constant(float x) {
+    return [x](rng&) { return x; };
+}
+/// Each component drawn independently.
+inline vec3_draw components(scalar_draw x, scalar_draw y, scalar_draw z) {
+    return [x, y, z](rng& r) {
+        const float a = x(r), b = y(r), c = z(r);
+        return std::array<float, 3>{a, b, c};
+    };
+}
+/// A random unit vector (normalised in double, then rounded).
+inline vec3_draw unit_vector() {
+    return [](rng& r) {
+        for (;;) {
+            const double x = r.uniform(-1, 1), y = r.uniform(-1, 1), z = r.uniform(-1, 1);
+            const double n = std::sqrt(x * x + y * y + z * z);
+            if (n > 1e-3 && n <= 1)
+                return std::array<float, 3>{static_cast<float>(x / n), static_cast<float>(y / n),
+                                            static_cast<float>(z / n)};
+        }
+    };
+}
+/// (x, y, z)/|(x, y, z)| rounded to float, for extreme values.
+inline std::array<float, 3> normalized(double x, double y, double z) {
+    const double n = std::sqrt(x * x + y * y + z * z);
+    return {static_cast<float>(x / n), static_cast<float>(y / n), static_cast<float>(z / n)};
+}
+
+// ---- Parameters ---------------------------------------------------------------------------
+
+/// How a parameter is passed: its C++ type in the kernel's signature, for F.
+enum class value_type { real, integer, unsigned_integer, vec2, vec3, vec4 };
+
+inline int width(value_type t) {
+    switch (t) {
+        case value_type::vec2: return 2;
+        case value_type::vec3: return 3;
+        case value_type::vec4: return 4;
+        default: return 1;
+    }
+}
+inline const char* type_name(value_type t) {
+    switch (t) {
+        case value_type::real: return "float";
+        case value_type::integer: return "int";
+        case value_type::unsigned_integer: return "uint";
+        case value_type::vec2: return "vec2";
+        case value_type::vec3: return "vec3";
+        case value_type::vec4: return "vec4";
+    }
+    return "?";
+}
+
+/// One kernel parameter. Values travel as floats (a vecN as N floats, an int or uint as a
+/// float holding the value, exact below 2^24), the layout of the compute modules.
+struct param {
+    std::string name;  ///< the kernel's parameter name (the GLSL one)
+    value_type type = value_type::real;
+    std::function<std::vector<float>(rng&)> draw;  ///< a value within the kernel's domain
+    std::vector<std::vector<float>> extremes;      ///< values every batch contains
+    int width() const { return kernel::width(type); }
+};
+
+inline param real(std::string name, scalar_draw draw, std::vector<float> extremes = {}) {
+    param p{std::move(name), value_type::real, {}, {}};
+    p.draw = [draw](rng& r) { return std::vector<float>{draw(r)}; };
+    for (float x : extremes) p.extremes.push_back({x});
+    return p;
+}
+inline param integer(std::string name, int lo, int hi, std::vector<int> extremes = {}) {
+    param p{std::move(name), value_type::integer, {}, {}};
+    p.draw = [lo, hi](rng& r) { return std::vector<float>{static_cast<float>(r.integer(lo, hi))}; };
+    for (int x : extremes) p.extremes.push_back({static_cast<float>(x)});
+    return p;
+}
+inline param unsigned_integer(std::string name, std::uint32_t lo, std::uint32_t hi,
+                              std::vector<std::uint32_t> extremes = {}) {
+    param p{std::move(name), value_type::unsigned_integer, {}, {}};
+    p.draw = [lo, hi](rng& r) {
+        const std::uint64_t span = std::uint64_t(hi) - lo + 1;
+        return std::vector<float>{static_cast<float>(lo + r.next() % span)};
+    };
+    for (std::uint32_t x : extremes) p.extremes.push_back({static_cast<float>(x)});
+    return p;
+}
+inline param vector3(std::string name, vec3_draw draw,
+                     std::vector<std::array<float, 3>> extremes = {}) {
+    param p{std::move(name), value_type::vec3, {}, {}};
+    p.draw = [draw](rng& r) {
+        const std::array<float, 3> v = draw(r);
+        return std::vector<float>(v.begin(), v.end());
+    };
+    for (const auto& v : extremes) p.extremes.emplace_back(v.begin(), v.end());
+    return p;
+}
+
+// ---- Domains shared by several kernels ------------------------------------------------------
+
+namespace domains {
+
+inline constexpr float flt_min = std::numeric_limits<float>::min();
+inline constexpr float flt_max = std::numeric_limits<float>::max();
+inline constexpr float subnormal = 1e-40f;
+inline constexpr float below_one = 0.99999994f;      // the largest float below 1
+inline constexpr float one_minus_1e7 = 0.99999988f;  // float(1 − 1e-7): within 1e-7 of 1
+
+/// cosθ: the forward and backward peaks, within 1e-7 of them, and the signed zeros.
+inline std::vector<float> cos_theta_extremes() {
+    return {1.0f, -1.0f, below_one, -below_one, one_minus_1e7, -one_minus_1e7, 0.0f, -0.0f, 0.5f};
+}
+/// g: the most anisotropic values the kernels support, the isotropic limit and its neighbours,
+/// the 0.25 switch of sample_hg.
+inline std::vector<float> asymmetry_extremes() {
+    return {0.9999f, -0.9999f, 0.999f, -0.999f,    0.0f, -0.0f,
+            1e-4f,   -1e-4f,   0.25f,  0.2499999f, -0.5f};
+}
+/// Optical depths from 1e-12 to 1e6, both sides of the series threshold (ln 2), exp's
+/// underflow.
+inline std::vector<float> optical_depth_extremes() {
+    const float ln2 = static_cast<float>(0.6931471805599453);
+    return {0.0f, 1e-12f, 1e-7f, std::nextafter(ln2, 0.0f), ln2, 1.0f, 20.0f, 88.0f, 104.0f, 1e6f};
+}
+/// Temperatures from 1 K to 1e7 K, float exp's overflow region (~450 K at 360 nm), D65.
+inline std::vector<float> kelvin_extremes() {
+    return {1.0f, 1e7f, 450.0f, 1000.0f, 1900.0f, 6504.0f};
+}
+/// x for the 1 − e^−x kernels: mostly x ≥ 0 across 1e-12…1e6, some negative.
+inline scalar_draw optical_depth_draw() {
+    return either(0.1, uniform(-5, 0), either(0.5, uniform(0, 2), log_uniform(1e-12, 1e6)));
+}
+/// A homogeneous coefficient or a distance: products of two span σt·d = 1e-12…1e6.
+inline scalar_draw coefficient_draw() {
+    return either(0.05, constant(0.0f), log_uniform(1e-6, 1e3));
+}
+/// Directions for the slab test: signed zeros, subnormal (treated as parallel) and tiny
+/// normal components, the zero vector, axes.
+inline std::vector<std::array<float, 3>> direction_extremes() {
+    return {{0.0f, 0.0f, 1.0f},    {0.0f, -0.0f, 1.0f},     {-0.0f, 0.0f, -1.0f},
+            {1.0f, 0.0f, 0.0f},    {0.0f, -1.0f, -0.0f},    {0.0f, 0.0f, 0.0f},
+            {-0.0f, -0.0f, -0.0f}, {subnormal, 0.6f, 0.8f}, {-subnormal, -0.6f, 0.8f},
+            {1e-37f, 0.0f, 1.0f},  normalized(1, 1, 1),     normalized(-1, 2, -3)};
+}
+inline scalar_draw box_low() { return uniform(-2, -0.5); }
+inline scalar_draw box_high() { return uniform(0.5, 2); }
+/// Swaps box_min/box_max components (floats lo.., hi.. of a record) where a draw made
+/// min > max (domain: min ≤ max).
+inline void order_box(std::vector<float>& r, std::size_t lo, std::size_t hi) {
+    for (std::size_t c = 0; c < 3; ++c)
+        if (r[lo + c] > r[hi + c]) std::swap(r[lo + c], r[hi + c]);
+}
+
+}  // namespace domains
+
+// ---- Tolerances ---------------------------------------------------------------------------
+
+/// FLT_MIN: any kernel result below it may be flushed to 0 by a GPU's final store or
+/// conversion (the conformance rules' per-operation flush allowance covers the arithmetic;
+/// this covers the kernel's interface). The usual absolute floor.
+inline constexpr double flush_floor = 1.1754943508222875e-38;
+
+/// The conformance allowance of a kernel: |got − ref| ≤ E_spec + |v − ref| + abs_floor
+/// (conformance/include/brume/conformance/tolerances.hpp). Never raise a floor without
+/// writing the reason next to it.
+struct tolerance_rule {
+    double abs_floor = flush_floor;
+    std::string derivation{};  ///< one line: how the precision rules apply to this kernel
+};
+
+// ---- The description ----------------------------------------------------------------------
+
+/// The data part of a kernel's description (its name, boundary flag and evaluation are the
+/// static members of the describe:: struct).
+struct description {
+    std::vector<param> params{};       ///< in the kernel's order
+    std::vector<std::string> outputs{};  ///< names of the out parameters after the return value
+    tolerance_rule tolerance{};
+    /// Whole records every batch contains (the extreme cases that involve several parameters).
+    std::vector<std::vector<float>> cases{};
+    /// Fix-up applied to drawn records (e.g. order box_min <= box_max); may be empty.
+    std::function<void(std::vector<float>&)> constrain{};
+    /// Relative cost of one evaluation (a batch of n has max(n / cost, extremes) records).
+    double cost = 1;
+};
+
+/// A kernel description K: `K::name`, `K::boundary`, `K::describe()`, `K::evaluate(a)`.
+template <class K>
+concept kernel_description = requires {
+    { K::name } -> std::convertible_to<const char*>;
+    { K::boundary } -> std::convertible_to<bool>;
+    { K::describe() } -> std::same_as<description>;
+};
+
+/// Floats per record (the compute modules' N_in).
+inline std::size_t record_floats(const description& d) {
+    std::size_t n = 0;
+    for (const param& p : d.params) n += static_cast<std::size_t>(p.width());
+    return n;
+}
+
+/// One record of inputs: every parameter drawn from its domain, with probability
+/// `extreme_chance` one of its extreme values instead; then the description's constrain.
+inline std::vector<float> draw_record(const description& d, rng& r, double extreme_chance = 0) {
+    std::vector<float> rec;
+    for (const param& p : d.params) {
+        std::vector<float> v = p.draw(r);
+        if (!p.extremes.empty() && extreme_chance > 0 && r.chance(extreme_chance))
+            v = p.extremes[r.next() % p.extremes.size()];
+        if (v.size() != static_cast<std::size_t>(p.width()))
+            throw std::logic_error("parameter " + p.name + " drew the wrong number of floats");
+        rec.insert(rec.end(), v.begin(), v.end());
+    }
+    if (d.constrain) d.constrain(rec);
+    return rec;
+}
+
+/// Parameter names followed by output names: a function boundary's names.
+template <kernel_description K>
+std::vector<std::string> signature_names() {
+    const description d = K::describe();
+    std::vector<std::string> names;
+    for (const param& p : d.params) names.push_back(p.name);
+    names.insert(names.end(), d.outputs.begin(), d.outputs.end());
+    return names;
+}
+
+// ---- Lists of kernels ---------------------------------------------------------------------
+
+template <class... K>
+struct list {
+    static constexpr std::size_t size = sizeof...(K);
+    /// Calls v.template operator()<K>() for each K, in order.
+    template <class V>
+    static void for_each(V&& v) {
+        (v.template operator()<K>(), ...);
+    }
+};
+
+template <class... L>
+struct concat_lists;
+template <class... A>
+struct concat_lists<list<A...>> {
+    using type = list<A...>;
+};
+template <class... A, class... B, class... L>
+struct concat_lists<list<A...>, list<B...>, L...> {
+    using type = typename concat_lists<list<A..., B...>, L...>::type;
+};
+template <class... L>
+using concat = typename concat_lists<L...>::type;
+
+// ---- Native evaluation --------------------------------------------------------------------
+
+/// F of an evaluation's argument reader (for callables inside a generic evaluate).
+template <class A>
+using scalar_of = typename std::decay_t<A>::scalar;
+
+/// Reads a record of inputs (as double: every float input is exact) as F and collects the
+/// outputs as long double, for F = float, double or long double. `Externals` supplies the
+/// external functions: `Externals::template get<F>(tag)` returns the callable.
+template <class F, class Externals>
+class native_args {
+public:
+    using scalar = F;
+
+    explicit native_args(std::vector<double> in) : in_(std::move(in)) {}
+
+    F f() { return static_cast<F>(next()); }
+    int_t<F> i() { return static_cast<int_t<F>>(next()); }
+    uint_t<F> u() { return static_cast<uint_t<F>>(next()); }
+    vec2<F> v2() {
+        F x = f(), y = f();
+        return vec2<F>(x, y);
+    }
+    vec3<F> v3() {
+        F x = f(), y = f(), z = f();
+        return vec3<F>(x, y, z);
+    }
+    vec4<F> v4() {
+        F x = f(), y = f(), z = f(), w = f();
+        return vec4<F>(x, y, z, w);
+    }
+    template <class Tag>
+    auto external(Tag tag) const {
+        return Externals::template get<F>(tag);
+    }
+
+    void out(F x) { outputs.push_back(static_cast<long double>(x)); }
+    void out(bool b) { outputs.push_back(b ? 1.0L : 0.0L); }
+    void out(int x) { outputs.push_back(static_cast<long double>(x)); }
+    void out(std::uint32_t x) { outputs.push_back(static_cast<long double>(x)); }
+    template <int N>
+    void out(const glm::vec<N, F>& v) {
+        for (int c = 0; c < N; ++c) out(v[c]);
+    }
+
+    std::size_t consumed() const { return at_; }
+    std::vector<long double> outputs;
+
+private:
+    double next() {
+        if (at_ >= in_.size()) throw std::out_of_range("native_args: too few inputs");
+        return in_[at_++];
+    }
+    std::vector<double> in_;
+    std::size_t at_ = 0;
+};
+
+/// K evaluated natively in F on one record (floats in the compute modules' layout).
+template <class F, kernel_description K, class Externals>
+std::vector<long double> evaluate(const std::vector<double>& record) {
+    native_args<F, Externals> a(record);
+    K::evaluate(a);
+    if (a.consumed() != record.size())
+        throw std::logic_error(std::string(K::name) + ": evaluate read " +
+                               std::to_string(a.consumed()) + " of " +
+                               std::to_string(record.size()) + " inputs");
+    return std::move(a.outputs);
+}
+
+}  // namespace kernel
+
+/// Marks `fn` as the body of kernel K. When K's description says it is a function boundary,
+/// the scalar type's `call_kernel<K>` runs it (the code generator traces it once per signature
+/// as brume_<K::name>, parameter names from the description); otherwise, and natively, it is
+/// just the call. `fn` must be stateless.
+template <class F, class K, class Fn, class... Args>
+requires kernel::kernel_description<K>
+auto call_function(Fn&& fn, const Args&... args) {
+    if constexpr (K::boundary)
+        return scalar_traits<F>::template call_kernel<K>(std::forward<Fn>(fn), args...);
+    else
+        return fn(args...);
+}
+
+}  // namespace brume
