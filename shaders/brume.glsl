@@ -73,8 +73,9 @@ float brume_one_minus_exp(float x) {
 }
 
 // (1 − e^(−x))/x, the mean transmittance across a layer of optical depth x; 1 at x = 0.
-// Domain: x ≥ 0 including +inf (gives 0). This is the in-step factor of the energy-conserving
-// march: ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0.
+// Domain: x ≥ 0 including +inf (gives 0). The in-step factor of an energy-conserving march:
+// ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0 (brume::march
+// forms it as one_minus_exp times albedo weights instead, so that σs·S cannot overflow).
 // Float error: 1 ulp measured against −expm1(−x)/x in long double (docs/numerics.md).
 float brume_one_minus_exp_over_x(float x) {
     float t0 = x * (0.0013888889 - x * (0.0001984127 - x * (2.4801588e-05 - x * (2.7557319e-06 - x * 2.755732e-07))));
@@ -303,9 +304,13 @@ bool brume_intersect_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max
 
 // Transmittance from `position` toward a directional light over `distance` (typically to the
 // volume's exit), by the midpoint rule with `steps` samples of sigma_t(vec3<F>) -> F:
-//   T = exp(−Σ_j σt(position + to_light·(j + ½)·ds)·ds),   ds = distance/steps.
-// Exact for a homogeneous medium. Domain: to_light unit length, distance ≥ 0, steps ≥ 1.
-// Float error: 8.2e-6 relative measured, from exp of the rounded summed depth (docs/numerics.md).
+//   T = exp(−Σ_j σt(position + to_light·(j + ½)·ds)·ds),   ds = distance/steps,
+// the sum compensated as in march. Exact for a homogeneous medium.
+// Domain: to_light unit length, distance ≥ 0 (negative or NaN counts as 0: T = 1), σt ≥ 0
+// including +inf (T = 0), steps ≥ 1 (fewer count as 1: one midpoint sample, never an
+// unshadowed 1).
+// Float error: 3.9e-6 relative measured (1 … 64 steps), from exp of the rounded summed depth
+// (docs/numerics.md); 3.0e-8 at 1e6 equal steps, where a plain sum gave 2.3 %.
 float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, int steps) {
     int t0 = max(steps, 1);
     float t1 = (distance > 0.0 ? distance : 0.0) / float(t0);
@@ -329,11 +334,21 @@ float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, i
 // Marches r from t_min to t_max (r.direction unit length, so t is distance).
 //   medium(vec3<F> position) -> medium_sample<F>   coefficients and emitted radiance there
 //   in_scattering(vec3<F> position) -> vec3<F>     S: radiance scattered toward the eye per unit σs
+// Per step i, with x = σt·dt:  L += T·(1 − e^(−x))·(ωs·S + ωa·Le),  τ += x,  T = e^(−τ),
+// the same in-step integral as T·(σs·S + σa·Le)·(1 − e^(−σt·dt))/σt, weighted by albedos so that
+// no product σs·S can overflow. L and τ are compensated sums (detail::compensated_add).
+// Domain and edges: σa, σs ≥ 0 including +inf, S and Le finite, t_min, t_max finite. An empty
+// interval (t_max ≤ t_min) returns no light, T = 1. An infinite (or σa + σs overflowing)
+// coefficient makes its sample opaque: it adds T·(ωs·S + ωa·Le) and leaves T = 0. steps < 1
+// marches 1 step; offset and exit threshold as march_settings states.
 // Early exit: after a step leaves the transmittance below settings.exit_transmittance the
 // loop stops; what it skips is at most that transmittance times the largest remaining source
-// radiance (σs·S + σa·Le)/σt. An empty interval (t_max ≤ t_min) returns no light, T = 1.
-// Float error: 3.6e-6 relative for march_density_box against its long-double instantiation,
-// dominated by exp of the rounded optical depth (docs/numerics.md); 1e5 steps stay finite.
+// radiance (σs·S + σa·Le)/σt.
+// Float error: 3.6e-6 relative for march_density_box against its long-double instantiation
+// (8 … 256 steps), dominated by exp of the rounded optical depth (docs/numerics.md); the
+// compensated sums keep it there at any step count: 5.2e-8 (L) and 1.6e-7 (T) at 1e5 and at
+// 1e6 steps through a smooth field, where plain running sums gave 3.0e-6 and 7.7e-6 at 1e5
+// steps and up to 4.6 % (T) at 1e6 equal steps (tests/test_stability.cpp, test_march.cpp).
 vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int steps, float offset, float exit_transmittance) {
     int t0 = max(steps, 1);
     float t1 = t_max - t_min;

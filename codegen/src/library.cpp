@@ -172,6 +172,23 @@ private:
     std::size_t at_ = 0;
 };
 
+/// brume_<name> of a kernel that is not a boundary itself: a function with the described
+/// parameters whose body is evaluate (traced once per module).
+template <class K>
+Function& wrapped_function(Module& m, const kernel::description& d) {
+    std::string key = std::string(K::name) + "(";
+    for (const kernel::param& p : d.params) key += detail::shape_key(shape_of(p.type)) + ",";
+    key += ")#description";
+    if (Function* existing = m.find(key)) return *existing;
+    detail::FunctionScope scope(m, K::name, key, kernel::signature_names<K>());
+    std::vector<std::vector<std::uint32_t>> params;
+    for (const kernel::param& p : d.params) params.push_back(scope.param(shape_of(p.type)));
+    traced_args a(K::name, d, std::move(params));
+    K::evaluate(a);
+    a.check_all_read();
+    return scope.finish(a.shapes, a.flat);
+}
+
 /// Traces kernel K behind the entry `e`: inputs named and typed by the description, the
 /// kernel as brume_<name> (from its own call_function when it is a boundary, else wrapped
 /// here with the described names), its outputs as the entry's outputs.
@@ -201,17 +218,8 @@ void trace_described(Module& m, Entry& e) {
         shapes = a.shapes;
         results = a.flat;
     } else {
-        std::string key = std::string(K::name) + "(";
-        for (const kernel::param& p : d.params) key += detail::shape_key(shape_of(p.type)) + ",";
-        key += ")#description";
-        detail::FunctionScope scope(m, K::name, key, kernel::signature_names<K>());
-        std::vector<std::vector<std::uint32_t>> params;
-        for (const kernel::param& p : d.params) params.push_back(scope.param(shape_of(p.type)));
-        traced_args a(K::name, d, std::move(params));
-        K::evaluate(a);
-        a.check_all_read();
-        Function& callee = scope.finish(a.shapes, a.flat);
-        shapes = a.shapes;
+        Function& callee = wrapped_function<K>(m, d);
+        for (const Port& o : callee.outputs) shapes.push_back(o.shape);
         results = builder::call(callee, flat_inputs);
     }
     std::size_t at = 0;
@@ -227,13 +235,23 @@ struct registered {
     std::string name;
     bool boundary = false;
     void (*trace)(Module&, Entry&) = nullptr;
+    Function& (*wrapped)(Module&) = nullptr;  ///< non-boundary kernels only
 };
+
+template <class K>
+Function& wrapped_in(Module& m) {
+    return wrapped_function<K>(m, K::describe());
+}
 
 const std::vector<registered>& registry() {
     static const std::vector<registered> r = [] {
         std::vector<registered> v;
         all_kernels::for_each(
-            [&]<class K>() { v.push_back(registered{K::name, K::boundary, &trace_described<K>}); });
+            [&]<class K>() {
+                registered r{K::name, K::boundary, &trace_described<K>, nullptr};
+                if constexpr (!K::boundary) r.wrapped = &wrapped_in<K>;
+                v.push_back(r);
+            });
         return v;
     }();
     return r;
@@ -335,6 +353,18 @@ std::string kernel_list() {
 TracedKernel trace_kernel(Module& m, const std::string& name) {
     for (const registered& k : registry())
         if (k.name == name) return trace_registered(m, k);
+    throw Error("unknown kernel '" + name + "'; valid kernels: " + kernel_list());
+}
+
+std::vector<std::uint32_t> call_library_kernel(const std::string& name,
+                                               const std::vector<std::uint32_t>& args) {
+    for (const registered& k : registry())
+        if (k.name == name) {
+            if (k.wrapped == nullptr)
+                throw Error("kernel '" + name +
+                            "' is a function boundary: call brume::" + name + " itself");
+            return builder::call(k.wrapped(*builder::current().module), args);
+        }
     throw Error("unknown kernel '" + name + "'; valid kernels: " + kernel_list());
 }
 

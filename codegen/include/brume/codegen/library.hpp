@@ -46,6 +46,12 @@ struct TracedKernel {
 /// outputs carry the function's parameter and output names (the return value is "result").
 TracedKernel trace_kernel(Module& m, const std::string& name);
 
+/// Calls the library kernel `name` (not a boundary kernel, which is called as itself) as
+/// brume_<name>, traced into the current module once exactly as the registry traces it, on the
+/// flattened traced arguments in the described parameter order; returns the result nodes.
+std::vector<std::uint32_t> call_library_kernel(const std::string& name,
+                                               const std::vector<std::uint32_t>& args);
+
 /// Traces the reference definitions (reference_media.hpp) of the external functions `names`.
 void define_reference_externs(Module& m, const std::vector<std::string>& names);
 

@@ -1,19 +1,20 @@
 // brume/codegen/traced_cloud.hpp - the cloud kernels for the shader generator (F = Float).
 //
 // brume_render_cloud_pixel is brume::render_cloud_pixel (brume/render.hpp) behind a named function
-// boundary, with the scene flattened into parameters (a GLSL function takes no C++ struct):
+// boundary, with the scene flattened into parameters (described in render.hpp):
 //
 //   vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec3 target,
 //       vec3 up, float tan_half_fov_y, vec3 box_min, vec3 box_max, int steps, float offset,
 //       float exit_transmittance, float sigma_a, float sigma_s, float hg_g, int shadow_steps,
 //       vec3 to_light, vec3 irradiance)
 //
-// Used by the library registry (codegen/src/library.cpp, shaders/brume.glsl) and by the
-// renderer's pixel entries (render/src/renderer.cpp), so both trace the same function.
+// Used by the renderer's pixel entries (render/src/renderer.cpp). The function is the library
+// registry's (call_library_kernel), so the renderer and shaders/brume.glsl trace the same one.
 #pragma once
 
 #include <brume/render.hpp>
 
+#include "library.hpp"
 #include "symbolic.hpp"
 
 namespace brume::codegen {
@@ -35,32 +36,21 @@ inline cloud_scene<Float> traced_constant(const cloud_scene<float>& s) {
     };
 }
 
-/// Calls brume_render_cloud_pixel (traced once per module).
+/// Calls brume_render_cloud_pixel (traced once per module, from the kernel's description as
+/// the library registry traces it). The scene travels flattened in the described order.
 inline Vec4 render_cloud_pixel_call(const Int& x, const Int& y, const Int& width, const Int& height,
                                     const cloud_scene<Float>& s) {
-    return function(
-        "render_cloud_pixel",
-        {"x", "y", "width", "height", "eye", "target", "up", "tan_half_fov_y", "box_min", "box_max",
-         "steps", "offset", "exit_transmittance", "sigma_a", "sigma_s", "hg_g", "shadow_steps",
-         "to_light", "irradiance"},
-        [](Int px, Int py, Int w, Int h, Vec3 eye, Vec3 target, Vec3 up, Float tan_half_fov_y,
-           Vec3 box_min, Vec3 box_max, Int steps, Float offset, Float exit_transmittance,
-           Float sigma_a, Float sigma_s, Float hg_g, Int shadow_steps, Vec3 to_light,
-           Vec3 irradiance) {
-            const cloud_scene<Float> scene{
-                pinhole_camera<Float>{eye, target, up, tan_half_fov_y},
-                box_min,
-                box_max,
-                march_settings<Float>{steps, offset, exit_transmittance},
-                density_medium<Float>{sigma_a, sigma_s, hg_g, shadow_steps},
-                directional_light<Float>{to_light, irradiance},
-            };
-            return brume::render_cloud_pixel(px, py, w, h, scene);
-        },
-        x, y, width, height, s.camera.eye, s.camera.target, s.camera.up, s.camera.tan_half_fov_y,
+    std::vector<std::uint32_t> args;
+    auto put = [&](const auto&... v) {
+        (traced<std::remove_cvref_t<decltype(v)>>::flatten(v, args), ...);
+    };
+    put(x, y, width, height, s.camera.eye, s.camera.target, s.camera.up, s.camera.tan_half_fov_y,
         s.box_min, s.box_max, s.settings.steps, s.settings.offset, s.settings.exit_transmittance,
-        s.medium.sigma_a, s.medium.sigma_s, s.medium.hg_g, s.medium.shadow_steps, s.light.to_light,
-        s.light.irradiance);
+        s.medium.sigma_a, s.medium.sigma_s, s.medium.hg_g, s.medium.shadow_steps,
+        s.light.to_light, s.light.irradiance);
+    const std::vector<std::uint32_t> r = call_library_kernel("render_cloud_pixel", args);
+    const std::uint32_t* it = r.data();
+    return traced<Vec4>::make(it);
 }
 
 }  // namespace brume::codegen
