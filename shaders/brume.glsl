@@ -65,18 +65,22 @@ float brume_density(vec3 p);
 
 // 1 − e^(−x), the fraction of light a layer of optical depth x removes.
 // Domain: x ≥ 0 including +inf (gives 1); also correct for x < 0 (gives 1 − e^|x| < 0).
+// NaN propagates (natively; GLSL ES leaves NaN results unspecified).
 // Form: Taylor series (Horner) for |x| < ln 2, direct 1 − exp(−x) above; no expm1 call.
-// Float error: 2 ulp measured against −expm1 in long double (docs/numerics.md).
+// Float error: 1.2e-7 relative (2 ulp) measured against −expm1 in long double
+// (docs/numerics.md).
 float brume_one_minus_exp(float x) {
     float t0 = x * (0.0013888889 - x * (0.0001984127 - x * (2.4801588e-05 - x * (2.7557319e-06 - x * 2.755732e-07))));
     return abs(x) < 0.6931472 ? x * (1.0 - x * (0.5 - x * (0.16666667 - x * (0.041666668 - x * (0.008333334 - t0))))) : 1.0 - exp(-x);
 }
 
 // (1 − e^(−x))/x, the mean transmittance across a layer of optical depth x; 1 at x = 0.
-// Domain: x ≥ 0 including +inf (gives 0). The in-step factor of an energy-conserving march:
+// Domain: x ≥ 0 including +inf (gives 0); also correct for finite x < 0; NaN and −inf give
+// NaN (natively). The in-step factor of an energy-conserving march:
 // ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0 (brume::march
 // forms it as one_minus_exp times albedo weights instead, so that σs·S cannot overflow).
-// Float error: 1 ulp measured against −expm1(−x)/x in long double (docs/numerics.md).
+// Float error: 1.3e-7 relative (1 ulp) measured against −expm1(−x)/x in long double
+// (docs/numerics.md).
 float brume_one_minus_exp_over_x(float x) {
     float t0 = x * (0.0013888889 - x * (0.0001984127 - x * (2.4801588e-05 - x * (2.7557319e-06 - x * 2.755732e-07))));
     bool t1 = abs(x) < 0.6931472;
@@ -85,31 +89,35 @@ float brume_one_minus_exp_over_x(float x) {
 
 // Optical depth τ = σt·d of a homogeneous segment; exactly 0 when either factor is 0, so a
 // zero-length step through an infinitely dense medium is transparent instead of NaN.
-// Domain: σt ≥ 0 [1/scene unit], d ≥ 0 [scene units].
+// Domain: σt ≥ 0 [1/scene unit], d ≥ 0 [scene units]. Outside it the result is 0: a
+// negative or NaN σt or d is an empty segment, so τ ≥ 0 and transmittance ≤ 1 always
+// (a negative coefficient never amplifies light).
 float brume_optical_depth(float sigma_t, float distance) {
-    return sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance;
+    return sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0;
 }
 
 // Beer–Lambert transmittance T = exp(−σt·d) of a homogeneous segment.
 // Domain: σt ≥ 0 [1/scene unit], d ≥ 0 [scene units]. Exactly 1 when σt = 0 or d = 0;
-// underflows cleanly to 0 for σt·d ≳ 104 (float) instead of producing a NaN.
-// Float error: ≤ 1 ulp against exp of the rounded product; against the exact σt·d the
-// product's rounding is amplified by τ, about ε·(1 + τ)/2 relative (3.7e-6 measured at
-// τ = 68, docs/numerics.md). Inherent to any evaluation from a float σt·d.
+// underflows cleanly to 0 for σt·d ≳ 104 (float) instead of producing a NaN. Outside the
+// domain (σt or d negative or NaN) exactly 1, as optical_depth gives 0: T ∈ [0, 1] always.
+// Float error: 3.9e-6 relative measured (at τ ≈ 68, docs/numerics.md). It is ≤ 1 ulp against
+// exp of the rounded product; against the exact σt·d the product's rounding is amplified by
+// τ, about ε·(1 + τ)/2 relative. Inherent to any evaluation from a float σt·d.
 float brume_transmittance(float sigma_t, float distance) {
-    return exp(-(sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance));
+    return exp(-(sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0));
 }
 
 // Transmittance of an accumulated optical depth (τ ≥ 0). Marching keeps τ as a running sum
 // and exponentiates it, rather than multiplying per-step transmittances, so 1e5 steps do not
-// compound 1e5 rounding errors of exp.
+// compound 1e5 rounding errors of exp. Not clamped: τ < 0 gives e^|τ| > 1 and NaN gives NaN;
+// a sum of optical_depth values is never negative.
 float brume_transmittance_from_optical_depth(float tau) {
     return exp(-tau);
 }
 
 // Adds a homogeneous segment's optical depth to a running total (summed optical depth).
 float brume_accumulate_optical_depth(float tau, float sigma_t, float distance) {
-    return tau + (sigma_t == 0.0 || distance == 0.0 ? 0.0 : sigma_t * distance);
+    return tau + (sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0);
 }
 
 // Isotropic phase function p = 1/(4π) [1/sr]. Exact to the rounding of 1/(4π).
@@ -123,65 +131,83 @@ float brume_isotropic_phase() {
 // Stable form: the base 1 + g² − 2g·cosθ cancels catastrophically near g → 1, cosθ → 1
 // (and g → −1, cosθ → −1). It is rewritten as (1 − |g|)² + 2|g|(1 − s·cosθ), s = sign(g),
 // a sum of non-negative terms in which 1 − |g| and 1 ∓ cosθ are exact in floating point
-// (Sterbenz), and 1 − g² as (1 − |g|)(1 + |g|). No clamping of g is needed.
-// Float error: 4.2e-7 relative (5 ulp) measured for |g| ≤ 0.9999 at every cosθ, including
-// ±1 and within 1e-7 of ±1; the naive form is 0.1 off at g = 0.999 (docs/numerics.md).
+// (Sterbenz), and 1 − g² as (1 − |g|)(1 + |g|).
+// Outside the domain (see the file comment): cosθ is clamped to [−1, 1] and |g| to
+// [0, 1 − 2^−p], so cosθ = 1 + 1 ulp gives the peak value and g = ±1 a finite, narrowest lobe.
+// Float error: 4.4e-7 relative (6 ulp) measured for |g| ≤ 0.9999 at every cosθ, including
+// ±1 and within 1e-9 of ±1; the naive form is 0.1 off at g = 0.999 (docs/numerics.md).
 float brume_hg_phase(float cos_theta, float g) {
-    float t0 = abs(g);
-    float t1 = 1.0 - t0;
-    float t2 = t1 * t1 + 2.0 * t0 * (1.0 - (g < 0.0 ? -cos_theta : cos_theta));
-    return 0.07957747 * t1 * (1.0 + t0) / (t2 * sqrt(t2));
+    float t0 = cos_theta > (-1.0) ? min(cos_theta, 1.0) : -1.0;
+    float t1 = abs(g);
+    float t2 = t1 > 0.0 ? min(t1, 0.99999994) : 0.0;
+    float t3 = 1.0 - t2;
+    float t4 = t3 * t3 + 2.0 * t2 * (1.0 - (g < 0.0 ? -t0 : t0));
+    return 0.07957747 * t3 * (1.0 + t2) / (t4 * sqrt(t4));
 }
 
 // Dual-lobe Henyey–Greenstein: p = (1 − blend)·HG(cosθ, g1) + blend·HG(cosθ, g2) [1/sr].
 // Typically g1 > 0 (forward corona) and g2 < 0 (back-scatter). Domain: as hg_phase,
-// blend ∈ [0, 1]. Float error: 4.0e-7 relative measured (docs/numerics.md).
+// blend ∈ [0, 1] (clamped; NaN gives 0, the first lobe).
+// Float error: 4.7e-7 relative (6 ulp) measured (docs/numerics.md).
 float brume_dual_lobe_hg_phase(float cos_theta, float g1, float g2, float blend) {
-    return brume_hg_phase(cos_theta, g1) * (1.0 - blend) + brume_hg_phase(cos_theta, g2) * blend;
+    float t0 = blend > 0.0 ? min(blend, 1.0) : 0.0;
+    return brume_hg_phase(cos_theta, g1) * (1.0 - t0) + brume_hg_phase(cos_theta, g2) * t0;
 }
 
 // Samples cosθ from HG by inversion: for u uniform in [0, 1), the returned cosθ has density
-// 2π·hg_phase(cosθ, g) on [−1, 1]; u → 1 gives cosθ → 1. Domain: g ∈ (−1, 1), u ∈ [0, 1].
+// 2π·hg_phase(cosθ, g) on [−1, 1]; u → 1 gives cosθ → 1. Domain: g ∈ (−1, 1), u ∈ [0, 1];
+// outside it |g| is clamped to [0, 1 − 2^−p] and u to [0, 1] (NaN g: isotropic; NaN u: 0).
 // Negative g uses the mirror identity cosθ(g, u) = −cosθ(−g, 1 − u), so only g ≥ 0 needs a
 // stable form. No branch at small |g|: the rational form is exact at g = 0 (cosθ = 2u − 1).
-// The result is clamped to [−1, 1] against rounding. Float error: 7.8e-7 absolute in cosθ
-// (6.5 ulp of 1) measured against the exact inverse CDF (docs/numerics.md).
+// The result is clamped to [−1, 1] against rounding.
+// Float error: 1.1e-6 absolute in cosθ (9 ulp of 1), largest for |g| just above ¼, measured
+// against the exact inverse CDF (docs/numerics.md).
 float brume_sample_hg(float g, float u) {
     bool t0 = g < 0.0;
-    float t1 = t0 ? 1.0 - u : u;
-    float t2 = abs(g);
-    float t3 = 1.0 - t2;
-    float t4 = t3 + 2.0 * t2 * t1;
-    float t5 = t3 * (1.0 + t2) / (t4 > 0.0 ? t4 : 1.0);
-    float t6 = t2 * t2;
-    float t7 = 2.0 * t1 - 1.0;
-    float t8 = t7 * t7;
-    float t9 = 1.0 + t2 * t7;
-    float t10 = 0.5 * t2;
-    float t11 = t2 < 0.25 ? (t7 + t10 * (t8 + 3.0) + t6 * t7 + t10 * t2 * t2 * (t8 - 1.0)) / (t9 * t9) : (1.0 + t6 - t5 * t5) / (2.0 * (t2 > 0.0 ? t2 : 1.0));
-    return clamp(t0 ? -t11 : t11, -1.0, 1.0);
+    float t1 = u > 0.0 ? min(u, 1.0) : 0.0;
+    float t2 = t0 ? 1.0 - t1 : t1;
+    float t3 = abs(g);
+    float t4 = t3 > 0.0 ? min(t3, 0.99999994) : 0.0;
+    float t5 = 1.0 - t4;
+    float t6 = t5 + 2.0 * t4 * t2;
+    float t7 = t5 * (1.0 + t4) / (t6 > 0.0 ? t6 : 1.0);
+    float t8 = t4 * t4;
+    float t9 = 2.0 * t2 - 1.0;
+    float t10 = t9 * t9;
+    float t11 = 1.0 + t4 * t9;
+    float t12 = 0.5 * t4;
+    float t13 = t4 < 0.25 ? (t9 + t12 * (t10 + 3.0) + t8 * t9 + t12 * t4 * t4 * (t10 - 1.0)) / (t11 * t11) : (1.0 + t8 - t7 * t7) / (2.0 * (t4 > 0.0 ? t4 : 1.0));
+    return clamp(t0 ? -t13 : t13, -1.0, 1.0);
 }
 
 // Builds the unit direction at angle θ (given as cos_theta) from the unit `axis` and azimuth
-// φ = 2π·(u − ½) [rad], for u uniform in [0, 1) (the same uniform distribution of φ as 2π·u,
-// kept in [−π, π), the range where Vulkan bounds sin/cos error). With axis the incident propagation direction and
+// φ = 2π·(u − ½) [rad], for u uniform in [0, 1): φ is uniform in [−π, π), the range in which
+// Vulkan bounds the error of sin and cos. With axis the incident propagation direction and
 // cos_theta from sample_hg, the result is a scattered propagation direction.
 // Basis: the branch-free orthonormal basis of Duff et al. (2017), which stays orthonormal for
 // axis = ±z and signed zeros. sinθ = sqrt((1 − cosθ)(1 + cosθ)), cancellation-free at ±1.
-// Float error: 5.6e-7 relative to the unit length, measured (docs/numerics.md).
+// Domain: axis of unit length, cos_theta ∈ [−1, 1], u ∈ [0, 1]. cos_theta and u are clamped
+// (NaN cos_theta gives −1, NaN u gives 0); the axis is not renormalised: one a few ulp off
+// unit length gives a result off by as much (no NaN for any finite axis with |axis.z| ≤ 1 +
+// a few ulp, since the basis divides by sign(z) + z, whose magnitude is ≥ 1).
+// Float error: 4.3e-7 relative to the unit length (5 ulp), measured (docs/numerics.md).
 vec3 brume_direction_from_cos_theta(vec3 axis, float cos_theta, float u) {
     float t0 = axis.z < 0.0 ? -1.0 : 1.0;
     float t1 = -1.0 / (t0 + axis.z);
     float t2 = axis.x * axis.y * t1;
     float t3 = t0 * axis.x;
-    float t4 = sqrt(max((1.0 - cos_theta) * (1.0 + cos_theta), 0.0));
-    float t5 = 6.2831855 * (u - 0.5);
-    float t6 = t4 * sin(t5);
-    float t7 = t4 * cos(t5);
-    return vec3((1.0 + t3 * axis.x * t1) * t7 + t2 * t6 + axis.x * cos_theta, t0 * t2 * t7 + (t0 + axis.y * axis.y * t1) * t6 + axis.y * cos_theta, -(t3 * t7) - axis.y * t6 + axis.z * cos_theta);
+    float t4 = cos_theta > (-1.0) ? min(cos_theta, 1.0) : -1.0;
+    float t5 = sqrt((1.0 - t4) * (1.0 + t4));
+    float t6 = 6.2831855 * ((u > 0.0 ? min(u, 1.0) : 0.0) - 0.5);
+    float t7 = t5 * sin(t6);
+    float t8 = t5 * cos(t6);
+    return vec3((1.0 + t3 * axis.x * t1) * t8 + t2 * t7 + axis.x * t4, t0 * t2 * t8 + (t0 + axis.y * axis.y * t1) * t7 + axis.y * t4, -(t3 * t8) - axis.y * t7 + axis.z * t4);
 }
 
 // Extinction σt = σa + σs [1/scene unit]. Domain: σa, σs ≥ 0. Exact up to one rounding.
+// Outside the domain it is the plain sum (negative or NaN coefficients give a negative or NaN
+// σt); the kernels that take σt (optical_depth, transmittance, single_scatter_albedo) treat
+// σt ≤ 0 and NaN as an empty medium.
 float brume_extinction(float sigma_a, float sigma_s) {
     return sigma_a + sigma_s;
 }
@@ -189,25 +215,29 @@ float brume_extinction(float sigma_a, float sigma_s) {
 // Single-scatter albedo ω = σs/σt, dimensionless; 0 where σt = 0 (a vacuum scatters nothing).
 // The divisor is replaced by 1 where it is 0, so no 0/0 is ever formed.
 // Domain: 0 ≤ σs ≤ σt < +inf (for infinite or overflowing coefficients use the
-// coefficients overload).
+// coefficients overload). Outside it the result is clamped to [0, 1] (clamp_to_domain):
+// σs > σt gives 1, σs < 0 gives 0, σt ≤ 0 or NaN gives 0, NaN σs gives 0.
+// Float error: 6.0e-8 relative (one division, correctly rounded: 0 ulp) measured.
 float brume_single_scatter_albedo(float sigma_s, float sigma_t) {
     bool t0 = sigma_t > 0.0;
-    return t0 ? sigma_s / (t0 ? sigma_t : 1.0) : 0.0;
+    float t1 = sigma_s / (t0 ? sigma_t : 1.0);
+    return t0 ? (t1 > 0.0 ? min(t1, 1.0) : 0.0) : 0.0;
 }
 
 // Planck spectral radiance B(λ,T) [W·sr⁻¹·m⁻²·nm⁻¹] of a blackbody at `kelvin` [K] and
 // `wavelength_nm` [nm]. See the file comment for the formula, domain and measured error.
 float brume_planck(float wavelength_nm, float kelvin) {
-    float t0 = 14387769.0 / wavelength_nm / max(kelvin, 1e-30);
-    float t1 = wavelength_nm * wavelength_nm;
-    float t2 = exp(-(0.5 * t0));
-    return 1.191043e+20 / (t1 * t1 * wavelength_nm) * t2 * t2 / brume_one_minus_exp(t0);
+    float t0 = wavelength_nm > 1.0 ? min(wavelength_nm, 5e+07) : 1.0;
+    float t1 = 14387769.0 / t0 / (kelvin > 1e-30 ? min(kelvin, 1e+20) : 1e-30);
+    float t2 = t0 * t0;
+    float t3 = exp(-(0.5 * t1));
+    return 1.191043e+20 / (t2 * t2 * t0) * t3 * t3 / brume_one_minus_exp(t1);
 }
 
 // CIE 1931 XYZ of a blackbody at `kelvin` [K], normalised to Y = 1 (dimensionless).
 // See the file comment for the band weights and why they cannot underflow.
 vec3 brume_blackbody_xyz(float kelvin) {
-    float t0 = 14387769.0 / clamp(kelvin, 0.001, 1e+20);
+    float t0 = 14387769.0 / (kelvin > 0.001 ? min(kelvin, 1e+20) : 0.001);
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -276,30 +306,37 @@ vec3 brume_lut_lookup(float kelvin, float kelvin_lo, float kelvin_hi, int entrie
 // [box_min, box_max] for t in [max over axes of t_near, min over axes of t_far].
 // Domain: box_min ≤ box_max component-wise; any direction, including ±0 components (a zero
 // direction vector hits iff the origin is inside). Exact up to one division per axis:
-// 1.5e-7 relative (2 ulp) measured in float (docs/numerics.md).
+// Float error: 1.6e-7 relative (2 ulp) measured (brume-numerics, docs/numerics.md).
+// Outside the domain: box_min > box_max on an axis is an empty box, and a NaN component of
+// the origin, direction or box gives hit = false, with unspecified t_enter and t_exit.
 bool brume_intersect_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max, out float t_enter, out float t_exit) {
     bool t0 = abs(direction.x) < 1.1754944e-38;
     float t1 = 1.0 / (t0 ? 1.0 : direction.x);
     float t2 = (box_min.x - origin.x) * t1;
     float t3 = (box_max.x - origin.x) * t1;
     bool t4 = origin.x >= box_min.x && origin.x <= box_max.x;
-    bool t5 = abs(direction.y) < 1.1754944e-38;
-    float t6 = 1.0 / (t5 ? 1.0 : direction.y);
-    float t7 = (box_min.y - origin.y) * t6;
-    float t8 = (box_max.y - origin.y) * t6;
-    bool t9 = origin.y >= box_min.y && origin.y <= box_max.y;
-    bool t10 = abs(direction.z) < 1.1754944e-38;
-    float t11 = 1.0 / (t10 ? 1.0 : direction.z);
-    float t12 = (box_min.z - origin.z) * t11;
-    float t13 = (box_max.z - origin.z) * t11;
-    bool t14 = origin.z >= box_min.z && origin.z <= box_max.z;
-    float t15 = max(t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3), t5 ? (t9 ? -3.4028235e+38 : 3.4028235e+38) : min(t7, t8));
-    float t16 = max(t15, t10 ? (t14 ? -3.4028235e+38 : 3.4028235e+38) : min(t12, t13));
-    float t17 = min(t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3), t5 ? (t9 ? 3.4028235e+38 : -3.4028235e+38) : max(t7, t8));
-    float t18 = min(t17, t10 ? (t14 ? 3.4028235e+38 : -3.4028235e+38) : max(t12, t13));
-    t_enter = t16;
-    t_exit = t18;
-    return t16 <= t18 && t18 >= 0.0;
+    float t5 = t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3);
+    float t6 = t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3);
+    bool t7 = abs(direction.y) < 1.1754944e-38;
+    float t8 = 1.0 / (t7 ? 1.0 : direction.y);
+    float t9 = (box_min.y - origin.y) * t8;
+    float t10 = (box_max.y - origin.y) * t8;
+    bool t11 = origin.y >= box_min.y && origin.y <= box_max.y;
+    float t12 = t7 ? (t11 ? -3.4028235e+38 : 3.4028235e+38) : min(t9, t10);
+    float t13 = t7 ? (t11 ? 3.4028235e+38 : -3.4028235e+38) : max(t9, t10);
+    bool t14 = abs(direction.z) < 1.1754944e-38;
+    float t15 = 1.0 / (t14 ? 1.0 : direction.z);
+    float t16 = (box_min.z - origin.z) * t15;
+    float t17 = (box_max.z - origin.z) * t15;
+    bool t18 = origin.z >= box_min.z && origin.z <= box_max.z;
+    float t19 = t14 ? (t18 ? -3.4028235e+38 : 3.4028235e+38) : min(t16, t17);
+    float t20 = t14 ? (t18 ? 3.4028235e+38 : -3.4028235e+38) : max(t16, t17);
+    float t21 = max(max(t5, t12), t19);
+    float t22 = min(min(t6, t13), t20);
+    bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
+    t_enter = t21;
+    t_exit = t22;
+    return t23 && t21 <= t22 && t22 >= 0.0;
 }
 
 // Transmittance from `position` toward a directional light over `distance` (typically to the
@@ -309,18 +346,18 @@ bool brume_intersect_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max
 // Domain: to_light unit length, distance ≥ 0 (negative or NaN counts as 0: T = 1), σt ≥ 0
 // including +inf (T = 0), steps ≥ 1 (fewer count as 1: one midpoint sample, never an
 // unshadowed 1).
-// Float error: 3.9e-6 relative measured (1 … 64 steps), from exp of the rounded summed depth
+// Float error: 5.5e-6 relative measured (1 … 64 steps), from exp of the rounded summed depth
 // (docs/numerics.md); 3.0e-8 at 1e6 equal steps, where a plain sum gave 2.3 %.
 float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, int steps) {
     int t0 = max(steps, 1);
     float t1 = (distance > 0.0 ? distance : 0.0) / float(t0);
-    bool t2 = t1 == 0.0;
+    bool t2 = t1 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
     for (int i = 0; i < t0; ++i) {
         float t3 = (float(i) + 0.5) * t1;
         float t4 = brume_sigma_t(vec3(position.x + to_light.x * t3, position.y + to_light.y * t3, position.z + to_light.z * t3));
-        float t5 = min(t4 == 0.0 || t2 ? 0.0 : t4 * t1, 65536.0);
+        float t5 = min(t4 > 0.0 && t2 ? t4 * t1 : 0.0, 65536.0);
         float t6 = s0 + t5;
         float t7 = t6 - s0;
         float t8 = s0 - (t6 - t7) + (t5 - t7) + s1;
@@ -355,7 +392,7 @@ vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int step
     float t2 = (t1 > 0.0 ? t1 : 0.0) / float(t0);
     float t3 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
     float t4 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
-    bool t5 = t2 == 0.0;
+    bool t5 = t2 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -373,7 +410,7 @@ vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int step
         vec2 t10 = brume_medium_coefficients(vec3(t7, t8, t9));
         vec3 t11 = brume_medium_emission(vec3(t7, t8, t9));
         float t12 = t10.x + t10.y;
-        float t13 = min(t12 == 0.0 || t5 ? 0.0 : t12 * t2, 65536.0);
+        float t13 = min(t12 > 0.0 && t5 ? t12 * t2 : 0.0, 65536.0);
         vec3 t14 = brume_in_scattering(vec3(t7, t8, t9));
         bool t15 = t10.y >= t10.x;
         float t16 = t15 ? t10.y : t10.x;
@@ -427,38 +464,43 @@ vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box
     float t2 = (box_min.x - origin.x) * t1;
     float t3 = (box_max.x - origin.x) * t1;
     bool t4 = origin.x >= box_min.x && origin.x <= box_max.x;
-    bool t5 = abs(direction.y) < 1.1754944e-38;
-    float t6 = 1.0 / (t5 ? 1.0 : direction.y);
-    float t7 = (box_min.y - origin.y) * t6;
-    float t8 = (box_max.y - origin.y) * t6;
-    bool t9 = origin.y >= box_min.y && origin.y <= box_max.y;
-    bool t10 = abs(direction.z) < 1.1754944e-38;
-    float t11 = 1.0 / (t10 ? 1.0 : direction.z);
-    float t12 = (box_min.z - origin.z) * t11;
-    float t13 = (box_max.z - origin.z) * t11;
-    bool t14 = origin.z >= box_min.z && origin.z <= box_max.z;
-    float t15 = max(t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3), t5 ? (t9 ? -3.4028235e+38 : 3.4028235e+38) : min(t7, t8));
-    float t16 = max(t15, t10 ? (t14 ? -3.4028235e+38 : 3.4028235e+38) : min(t12, t13));
-    float t17 = min(t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3), t5 ? (t9 ? 3.4028235e+38 : -3.4028235e+38) : max(t7, t8));
-    float t18 = min(t17, t10 ? (t14 ? 3.4028235e+38 : -3.4028235e+38) : max(t12, t13));
-    bool t19 = t16 <= t18 && t18 >= 0.0;
-    float t20 = t19 ? max(t16, 0.0) : 0.0;
-    float t21 = brume_hg_phase(to_light.x * direction.x + to_light.y * direction.y + to_light.z * direction.z, hg_g);
-    float t22 = sigma_a + sigma_s;
-    int t23 = max(steps, 1);
-    float t24 = (t19 ? t18 : 0.0) - t20;
-    float t25 = (t24 > 0.0 ? t24 : 0.0) / float(t23);
-    float t26 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
-    float t27 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
-    bool t28 = t25 == 0.0;
-    bool t29 = abs(to_light.x) < 1.1754944e-38;
-    float t30 = 1.0 / (t29 ? 1.0 : to_light.x);
-    bool t31 = abs(to_light.y) < 1.1754944e-38;
-    float t32 = 1.0 / (t31 ? 1.0 : to_light.y);
-    bool t33 = abs(to_light.z) < 1.1754944e-38;
-    float t34 = 1.0 / (t33 ? 1.0 : to_light.z);
-    int t35 = max(shadow_steps, 1);
-    float t36 = float(t35);
+    float t5 = t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3);
+    float t6 = t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3);
+    bool t7 = abs(direction.y) < 1.1754944e-38;
+    float t8 = 1.0 / (t7 ? 1.0 : direction.y);
+    float t9 = (box_min.y - origin.y) * t8;
+    float t10 = (box_max.y - origin.y) * t8;
+    bool t11 = origin.y >= box_min.y && origin.y <= box_max.y;
+    float t12 = t7 ? (t11 ? -3.4028235e+38 : 3.4028235e+38) : min(t9, t10);
+    float t13 = t7 ? (t11 ? 3.4028235e+38 : -3.4028235e+38) : max(t9, t10);
+    bool t14 = abs(direction.z) < 1.1754944e-38;
+    float t15 = 1.0 / (t14 ? 1.0 : direction.z);
+    float t16 = (box_min.z - origin.z) * t15;
+    float t17 = (box_max.z - origin.z) * t15;
+    bool t18 = origin.z >= box_min.z && origin.z <= box_max.z;
+    float t19 = t14 ? (t18 ? -3.4028235e+38 : 3.4028235e+38) : min(t16, t17);
+    float t20 = t14 ? (t18 ? 3.4028235e+38 : -3.4028235e+38) : max(t16, t17);
+    float t21 = max(max(t5, t12), t19);
+    float t22 = min(min(t6, t13), t20);
+    bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
+    bool t24 = t23 && t21 <= t22 && t22 >= 0.0;
+    float t25 = t24 ? max(t21, 0.0) : 0.0;
+    float t26 = brume_hg_phase(to_light.x * direction.x + to_light.y * direction.y + to_light.z * direction.z, hg_g);
+    float t27 = sigma_a + sigma_s;
+    int t28 = max(steps, 1);
+    float t29 = (t24 ? t22 : 0.0) - t25;
+    float t30 = (t29 > 0.0 ? t29 : 0.0) / float(t28);
+    float t31 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
+    float t32 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
+    bool t33 = t30 > 0.0;
+    bool t34 = abs(to_light.x) < 1.1754944e-38;
+    float t35 = 1.0 / (t34 ? 1.0 : to_light.x);
+    bool t36 = abs(to_light.y) < 1.1754944e-38;
+    float t37 = 1.0 / (t36 ? 1.0 : to_light.y);
+    bool t38 = abs(to_light.z) < 1.1754944e-38;
+    float t39 = 1.0 / (t38 ? 1.0 : to_light.z);
+    int t40 = max(shadow_steps, 1);
+    float t41 = float(t40);
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -468,77 +510,77 @@ vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box
     float s6 = 0.0;
     float s7 = 0.0;
     float s8 = 1.0;
-    for (int i = 0; i < t23; ++i) {
-        float t37 = t20 + (float(i) + t26) * t25;
-        float t38 = origin.x + direction.x * t37;
-        float t39 = origin.y + direction.y * t37;
-        float t40 = origin.z + direction.z * t37;
-        float t41 = brume_density(vec3(t38, t39, t40));
-        bool t42 = t41 == 0.0;
-        float t43 = t42 ? 0.0 : t41 * sigma_a;
-        float t44 = t42 ? 0.0 : t41 * sigma_s;
-        float t45 = t43 + t44;
-        float t46 = min(t45 == 0.0 || t28 ? 0.0 : t45 * t25, 65536.0);
-        float t47 = t29 ? (t38 >= box_min.x && t38 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t38) * t30, (box_max.x - t38) * t30);
-        float t48 = t31 ? (t39 >= box_min.y && t39 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t39) * t32, (box_max.y - t39) * t32);
-        float t49 = t33 ? (t40 >= box_min.z && t40 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t40) * t34, (box_max.z - t40) * t34);
-        float t50 = max(min(min(t47, t48), t49), 0.0);
-        float t51 = (t50 > 0.0 ? t50 : 0.0) / t36;
-        bool t52 = t51 == 0.0;
+    for (int i = 0; i < t28; ++i) {
+        float t42 = t25 + (float(i) + t31) * t30;
+        float t43 = origin.x + direction.x * t42;
+        float t44 = origin.y + direction.y * t42;
+        float t45 = origin.z + direction.z * t42;
+        float t46 = brume_density(vec3(t43, t44, t45));
+        bool t47 = t46 == 0.0;
+        float t48 = t47 ? 0.0 : t46 * sigma_a;
+        float t49 = t47 ? 0.0 : t46 * sigma_s;
+        float t50 = t48 + t49;
+        float t51 = min(t50 > 0.0 && t33 ? t50 * t30 : 0.0, 65536.0);
+        float t52 = t34 ? (t43 >= box_min.x && t43 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t43) * t35, (box_max.x - t43) * t35);
+        float t53 = t36 ? (t44 >= box_min.y && t44 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t44) * t37, (box_max.y - t44) * t37);
+        float t54 = t38 ? (t45 >= box_min.z && t45 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t45) * t39, (box_max.z - t45) * t39);
+        float t55 = max(min(min(t52, t53), t54), 0.0);
+        float t56 = (t55 > 0.0 ? t55 : 0.0) / t41;
+        bool t57 = t56 > 0.0;
         float s9 = 0.0;
         float s10 = 0.0;
-        for (int j = 0; j < t35; ++j) {
-            float t53 = (float(j) + 0.5) * t51;
-            float t54 = brume_density(vec3(t38 + to_light.x * t53, t39 + to_light.y * t53, t40 + to_light.z * t53));
-            float t55 = t54 == 0.0 ? 0.0 : t54 * t22;
-            float t56 = min(t55 == 0.0 || t52 ? 0.0 : t55 * t51, 65536.0);
-            float t57 = s9 + t56;
-            float t58 = t57 - s9;
-            float t59 = s9 - (t57 - t58) + (t56 - t58) + s10;
-            float t60 = t57 + t59;
-            s9 = t60;
-            s10 = t59 - (t60 - t57);
+        for (int j = 0; j < t40; ++j) {
+            float t58 = (float(j) + 0.5) * t56;
+            float t59 = brume_density(vec3(t43 + to_light.x * t58, t44 + to_light.y * t58, t45 + to_light.z * t58));
+            float t60 = t59 == 0.0 ? 0.0 : t59 * t27;
+            float t61 = min(t60 > 0.0 && t57 ? t60 * t56 : 0.0, 65536.0);
+            float t62 = s9 + t61;
+            float t63 = t62 - s9;
+            float t64 = s9 - (t62 - t63) + (t61 - t63) + s10;
+            float t65 = t62 + t64;
+            s9 = t65;
+            s10 = t64 - (t65 - t62);
         }
-        float t61 = t21 * exp(-s9);
-        bool t62 = t44 >= t43;
-        float t63 = t62 ? t44 : t43;
-        float t64 = t62 ? t43 : t44;
-        float t65 = t64 == t63 ? 1.0 : t64 / (t63 > 0.0 ? t63 : 1.0);
-        float t66 = 1.0 / (1.0 + t65);
-        float t67 = t65 * t66;
-        float t68 = t62 ? t66 : t67;
-        float t69 = 0.0 * (t62 ? t67 : t66);
-        float t70 = s8 * brume_one_minus_exp(t46);
-        float t71 = (irradiance.x * t61 * t68 + t69) * t70;
-        float t72 = (irradiance.y * t61 * t68 + t69) * t70;
-        float t73 = (irradiance.z * t61 * t68 + t69) * t70;
-        float t74 = s0 + t71;
-        float t75 = s1 + t72;
-        float t76 = s2 + t73;
-        float t77 = t74 - s0;
-        float t78 = t75 - s1;
-        float t79 = t76 - s2;
-        float t80 = s0 - (t74 - t77) + (t71 - t77) + s3;
-        float t81 = s1 - (t75 - t78) + (t72 - t78) + s4;
-        float t82 = s2 - (t76 - t79) + (t73 - t79) + s5;
-        float t83 = t74 + t80;
-        float t84 = t75 + t81;
-        float t85 = t76 + t82;
-        float t86 = s6 + t46;
-        float t87 = t86 - s6;
-        float t88 = s6 - (t86 - t87) + (t46 - t87) + s7;
-        float t89 = t86 + t88;
-        float t90 = exp(-t89);
-        s0 = t83;
-        s1 = t84;
-        s2 = t85;
-        s3 = t80 - (t83 - t74);
-        s4 = t81 - (t84 - t75);
-        s5 = t82 - (t85 - t76);
-        s6 = t89;
-        s7 = t88 - (t89 - t86);
-        s8 = t90;
-        if (!(t90 >= t27)) break;
+        float t66 = t26 * exp(-s9);
+        bool t67 = t49 >= t48;
+        float t68 = t67 ? t49 : t48;
+        float t69 = t67 ? t48 : t49;
+        float t70 = t69 == t68 ? 1.0 : t69 / (t68 > 0.0 ? t68 : 1.0);
+        float t71 = 1.0 / (1.0 + t70);
+        float t72 = t70 * t71;
+        float t73 = t67 ? t71 : t72;
+        float t74 = 0.0 * (t67 ? t72 : t71);
+        float t75 = s8 * brume_one_minus_exp(t51);
+        float t76 = (irradiance.x * t66 * t73 + t74) * t75;
+        float t77 = (irradiance.y * t66 * t73 + t74) * t75;
+        float t78 = (irradiance.z * t66 * t73 + t74) * t75;
+        float t79 = s0 + t76;
+        float t80 = s1 + t77;
+        float t81 = s2 + t78;
+        float t82 = t79 - s0;
+        float t83 = t80 - s1;
+        float t84 = t81 - s2;
+        float t85 = s0 - (t79 - t82) + (t76 - t82) + s3;
+        float t86 = s1 - (t80 - t83) + (t77 - t83) + s4;
+        float t87 = s2 - (t81 - t84) + (t78 - t84) + s5;
+        float t88 = t79 + t85;
+        float t89 = t80 + t86;
+        float t90 = t81 + t87;
+        float t91 = s6 + t51;
+        float t92 = t91 - s6;
+        float t93 = s6 - (t91 - t92) + (t51 - t92) + s7;
+        float t94 = t91 + t93;
+        float t95 = exp(-t94);
+        s0 = t88;
+        s1 = t89;
+        s2 = t90;
+        s3 = t85 - (t88 - t79);
+        s4 = t86 - (t89 - t80);
+        s5 = t87 - (t90 - t81);
+        s6 = t94;
+        s7 = t93 - (t94 - t91);
+        s8 = t95;
+        if (!(t95 >= t32)) break;
     }
     return vec4(s0, s1, s2, s8);
 }
@@ -546,68 +588,76 @@ vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box
 // 32-bit integer hash, the PCG output permutation of one LCG step (O'Neill 2014; the "pcg"
 // hash of Jarzynski & Olano 2020): state = v·747796405 + 2891336453,
 // word = ((state >> ((state >> 28) + 4)) ^ state)·277803737, result = (word >> 22) ^ word,
-// all modulo 2^32. A bijection on uint32 with good avalanche.
+// all modulo 2^32. A bijection on uint32 with good avalanche. Defined for every uint.
+// F only selects the uint type; it defaults to float, so `hash_pcg(5u)` compiles natively
+// (every native F gives the same result).
 uint brume_hash_pcg(uint v) {
     uint t0 = v * 747796405u + 2891336453u;
     uint t1 = (t0 >> (t0 >> 28u) + 4u ^ t0) * 277803737u;
     return t1 >> 22u ^ t1;
 }
 
-// Hash of an integer lattice point, nested so that each axis permutes the next.
+// Hash of an integer lattice point, nested so that each axis permutes the next. Defined for
+// every int (the conversion to uint wraps). F defaults to float, as for hash_pcg.
 uint brume_hash_lattice(int x, int y, int z) {
     return brume_hash_pcg(uint(x) + brume_hash_pcg(uint(y) + brume_hash_pcg(uint(z))));
 }
 
 // The lattice value at an integer point: the hash's top 24 bits scaled to [0, 1), exact in
-// float (every 24-bit integer is representable).
+// float (every 24-bit integer is representable). F defaults to float, as for hash_pcg.
 float brume_lattice_value(int x, int y, int z) {
     return float(brume_hash_pcg(uint(x) + brume_hash_pcg(uint(y) + brume_hash_pcg(uint(z)))) >> 8u) * 5.9604645e-08;
 }
 
 // Value noise in [0, 1): trilinear interpolation of lattice values with the C¹ fade
 // f²(3 − 2f) (Perlin 1985). Continuous everywhere; p in scene units, one lattice cell per unit.
-// Domain: |p| < 2^31 per component (the lattice index must fit an int). A named function
+// Domain: any p; each component is clamped to [−2^30, 2^30] (NaN to −2^30) before the
+// lattice index is formed, so the index always fits an int. A named function
 // boundary, so a shader calls it once per octave instead of inlining every octave.
-// Float error: 1.5e-7 absolute against the double instantiation on the same inputs (the
-// lattice values are exact; `brume check`, native-f32 row).
+// Float error: 1.7e-7 absolute (1.5 ulp of 1) against the long-double instantiation on the
+// same inputs (the lattice values are exact; brume-numerics, docs/numerics.md).
 float brume_value_noise(vec3 p) {
-    float t0 = floor(p.x);
-    float t1 = floor(p.y);
-    float t2 = floor(p.z);
-    int t3 = int(t0);
-    int t4 = int(t1);
-    int t5 = int(t2);
-    float t6 = p.x - t0;
-    float t7 = p.y - t1;
-    float t8 = p.z - t2;
-    float t9 = t6 * t6 * (3.0 - 2.0 * t6);
-    float t10 = t7 * t7 * (3.0 - 2.0 * t7);
-    float t11 = t8 * t8 * (3.0 - 2.0 * t8);
-    uint t12 = brume_hash_pcg(uint(t5));
-    uint t13 = uint(t4);
-    uint t14 = brume_hash_pcg(t13 + t12);
-    uint t15 = uint(t3);
-    uint t16 = uint(t3 + 1);
-    uint t17 = uint(t4 + 1);
-    uint t18 = brume_hash_pcg(t17 + t12);
-    uint t19 = brume_hash_pcg(uint(t5 + 1));
-    uint t20 = brume_hash_pcg(t13 + t19);
-    uint t21 = brume_hash_pcg(t17 + t19);
-    float t22 = 1.0 - t9;
-    float t23 = float(brume_hash_pcg(t15 + t14) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t14) >> 8u) * 5.9604645e-08 * t9;
-    float t24 = float(brume_hash_pcg(t15 + t18) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t18) >> 8u) * 5.9604645e-08 * t9;
-    float t25 = float(brume_hash_pcg(t15 + t20) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t20) >> 8u) * 5.9604645e-08 * t9;
-    float t26 = float(brume_hash_pcg(t15 + t21) >> 8u) * 5.9604645e-08 * t22 + float(brume_hash_pcg(t16 + t21) >> 8u) * 5.9604645e-08 * t9;
-    float t27 = 1.0 - t10;
-    return (t23 * t27 + t24 * t10) * (1.0 - t11) + (t25 * t27 + t26 * t10) * t11;
+    float t0 = p.x > (-1073741824.0) ? min(p.x, 1073741824.0) : -1073741824.0;
+    float t1 = p.y > (-1073741824.0) ? min(p.y, 1073741824.0) : -1073741824.0;
+    float t2 = p.z > (-1073741824.0) ? min(p.z, 1073741824.0) : -1073741824.0;
+    float t3 = floor(t0);
+    float t4 = floor(t1);
+    float t5 = floor(t2);
+    int t6 = int(t3);
+    int t7 = int(t4);
+    int t8 = int(t5);
+    float t9 = t0 - t3;
+    float t10 = t1 - t4;
+    float t11 = t2 - t5;
+    float t12 = t9 * t9 * (3.0 - 2.0 * t9);
+    float t13 = t10 * t10 * (3.0 - 2.0 * t10);
+    float t14 = t11 * t11 * (3.0 - 2.0 * t11);
+    uint t15 = brume_hash_pcg(uint(t8));
+    uint t16 = uint(t7);
+    uint t17 = brume_hash_pcg(t16 + t15);
+    uint t18 = uint(t6);
+    uint t19 = uint(t6 + 1);
+    uint t20 = uint(t7 + 1);
+    uint t21 = brume_hash_pcg(t20 + t15);
+    uint t22 = brume_hash_pcg(uint(t8 + 1));
+    uint t23 = brume_hash_pcg(t16 + t22);
+    uint t24 = brume_hash_pcg(t20 + t22);
+    float t25 = 1.0 - t12;
+    float t26 = float(brume_hash_pcg(t18 + t17) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t17) >> 8u) * 5.9604645e-08 * t12;
+    float t27 = float(brume_hash_pcg(t18 + t21) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t21) >> 8u) * 5.9604645e-08 * t12;
+    float t28 = float(brume_hash_pcg(t18 + t23) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t23) >> 8u) * 5.9604645e-08 * t12;
+    float t29 = float(brume_hash_pcg(t18 + t24) >> 8u) * 5.9604645e-08 * t25 + float(brume_hash_pcg(t19 + t24) >> 8u) * 5.9604645e-08 * t12;
+    float t30 = 1.0 - t13;
+    return (t26 * t30 + t27 * t13) * (1.0 - t14) + (t28 * t30 + t29 * t13) * t14;
 }
 
 // A procedural cumulus-like puff for tests and demos: four octaves of value noise carved by
 // a soft sphere around the origin (the threshold rises with |p| beyond 0.55),
 //   ρ(p) = max(0, fbm(2.5·p) − 0.3 − 0.9·(|p| − 0.55)) · 4,
-// dimensionless density (multiplies σa and σs). Zero outside |p| ≳ 1.
-// Float error: 5.1e-6 absolute (densities reach ~3) against the double instantiation on the
-// same inputs (`brume check`, native-f32 row).
+// dimensionless density (multiplies σa and σs). Zero outside |p| ≳ 1; exactly 0 (not NaN)
+// for a NaN p, and finite for every p.
+// Float error: 5.4e-6 absolute (densities reach ~3) against the long-double instantiation on
+// the same inputs (brume-numerics, docs/numerics.md).
 float brume_cloud_density(vec3 p) {
     float t0 = p.x * 2.5;
     float t1 = p.y * 2.5;
@@ -620,15 +670,21 @@ float brume_cloud_density(vec3 p) {
     float t8 = t5 * 2.0 + 9.29;
     float t9 = 0.0 + 0.5 * brume_value_noise(vec3(t0, t1, t2)) + 0.25 * brume_value_noise(vec3(t3, t4, t5)) + 0.125 * brume_value_noise(vec3(t6, t7, t8));
     float t10 = (t9 + 0.0625 * brume_value_noise(vec3(t6 * 2.0 + 17.13, t7 * 2.0 - 3.71, t8 * 2.0 + 9.29))) / 0.9375 - 0.3;
-    return max(t10 - 0.9 * (sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - 0.55), 0.0) * 4.0;
+    float t11 = t10 - 0.9 * (sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - 0.55);
+    return (t11 > 0.0 ? t11 : 0.0) * 4.0;
 }
 
 // The unit-direction ray through the centre of pixel (x, y) of a width × height image;
 // pixel (0, 0) is the top-left corner, x to the right, y down; screen right is
 // forward × up (right-handed coordinates). Domain: 0 ≤ x < width,
-// 0 ≤ y < height, eye ≠ target, up not parallel to the view direction.
-// Float error: 1.7e-7 absolute per direction component against the double instantiation on
-// the same inputs (`brume check`, native-f32 row).
+// 0 ≤ y < height, eye ≠ target, up not parallel to the view direction, tan_half_fov_y > 0.
+// Outside it: pixels outside the image extrapolate the same pinhole projection (a unit
+// direction); a degenerate camera (eye = target, up parallel to the view direction, zero up,
+// width or height ≤ 0) has no defined direction, and the result is NaN natively. Cameras come
+// from the host, which must reject those (no select can repair a camera without a view
+// direction).
+// Float error: 6.7e-7 of the largest direction component (11 ulp) against the long-double
+// instantiation on the same inputs (brume-numerics, docs/numerics.md).
 vec3 brume_camera_ray(vec3 eye, vec3 target, vec3 up, float tan_half_fov_y, int x, int y, int width, int height) {
     float t0 = target.x - eye.x;
     float t1 = target.y - eye.y;
@@ -691,38 +747,43 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
     float t27 = (box_min.x - eye.x) * t26;
     float t28 = (box_max.x - eye.x) * t26;
     bool t29 = eye.x >= box_min.x && eye.x <= box_max.x;
-    bool t30 = abs(t23) < 1.1754944e-38;
-    float t31 = 1.0 / (t30 ? 1.0 : t23);
-    float t32 = (box_min.y - eye.y) * t31;
-    float t33 = (box_max.y - eye.y) * t31;
-    bool t34 = eye.y >= box_min.y && eye.y <= box_max.y;
-    bool t35 = abs(t24) < 1.1754944e-38;
-    float t36 = 1.0 / (t35 ? 1.0 : t24);
-    float t37 = (box_min.z - eye.z) * t36;
-    float t38 = (box_max.z - eye.z) * t36;
-    bool t39 = eye.z >= box_min.z && eye.z <= box_max.z;
-    float t40 = max(t25 ? (t29 ? -3.4028235e+38 : 3.4028235e+38) : min(t27, t28), t30 ? (t34 ? -3.4028235e+38 : 3.4028235e+38) : min(t32, t33));
-    float t41 = max(t40, t35 ? (t39 ? -3.4028235e+38 : 3.4028235e+38) : min(t37, t38));
-    float t42 = min(t25 ? (t29 ? 3.4028235e+38 : -3.4028235e+38) : max(t27, t28), t30 ? (t34 ? 3.4028235e+38 : -3.4028235e+38) : max(t32, t33));
-    float t43 = min(t42, t35 ? (t39 ? 3.4028235e+38 : -3.4028235e+38) : max(t37, t38));
-    bool t44 = t41 <= t43 && t43 >= 0.0;
-    float t45 = t44 ? max(t41, 0.0) : 0.0;
-    float t46 = brume_hg_phase(to_light.x * t22 + to_light.y * t23 + to_light.z * t24, hg_g);
-    float t47 = sigma_a + sigma_s;
-    int t48 = max(steps, 1);
-    float t49 = (t44 ? t43 : 0.0) - t45;
-    float t50 = (t49 > 0.0 ? t49 : 0.0) / float(t48);
-    float t51 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
-    float t52 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
-    bool t53 = t50 == 0.0;
-    bool t54 = abs(to_light.x) < 1.1754944e-38;
-    float t55 = 1.0 / (t54 ? 1.0 : to_light.x);
-    bool t56 = abs(to_light.y) < 1.1754944e-38;
-    float t57 = 1.0 / (t56 ? 1.0 : to_light.y);
-    bool t58 = abs(to_light.z) < 1.1754944e-38;
-    float t59 = 1.0 / (t58 ? 1.0 : to_light.z);
-    int t60 = max(shadow_steps, 1);
-    float t61 = float(t60);
+    float t30 = t25 ? (t29 ? -3.4028235e+38 : 3.4028235e+38) : min(t27, t28);
+    float t31 = t25 ? (t29 ? 3.4028235e+38 : -3.4028235e+38) : max(t27, t28);
+    bool t32 = abs(t23) < 1.1754944e-38;
+    float t33 = 1.0 / (t32 ? 1.0 : t23);
+    float t34 = (box_min.y - eye.y) * t33;
+    float t35 = (box_max.y - eye.y) * t33;
+    bool t36 = eye.y >= box_min.y && eye.y <= box_max.y;
+    float t37 = t32 ? (t36 ? -3.4028235e+38 : 3.4028235e+38) : min(t34, t35);
+    float t38 = t32 ? (t36 ? 3.4028235e+38 : -3.4028235e+38) : max(t34, t35);
+    bool t39 = abs(t24) < 1.1754944e-38;
+    float t40 = 1.0 / (t39 ? 1.0 : t24);
+    float t41 = (box_min.z - eye.z) * t40;
+    float t42 = (box_max.z - eye.z) * t40;
+    bool t43 = eye.z >= box_min.z && eye.z <= box_max.z;
+    float t44 = t39 ? (t43 ? -3.4028235e+38 : 3.4028235e+38) : min(t41, t42);
+    float t45 = t39 ? (t43 ? 3.4028235e+38 : -3.4028235e+38) : max(t41, t42);
+    float t46 = max(max(t30, t37), t44);
+    float t47 = min(min(t31, t38), t45);
+    bool t48 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t30 <= t31 && t37 <= t38 && t44 <= t45);
+    bool t49 = t48 && t46 <= t47 && t47 >= 0.0;
+    float t50 = t49 ? max(t46, 0.0) : 0.0;
+    float t51 = brume_hg_phase(to_light.x * t22 + to_light.y * t23 + to_light.z * t24, hg_g);
+    float t52 = sigma_a + sigma_s;
+    int t53 = max(steps, 1);
+    float t54 = (t49 ? t47 : 0.0) - t50;
+    float t55 = (t54 > 0.0 ? t54 : 0.0) / float(t53);
+    float t56 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
+    float t57 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
+    bool t58 = t55 > 0.0;
+    bool t59 = abs(to_light.x) < 1.1754944e-38;
+    float t60 = 1.0 / (t59 ? 1.0 : to_light.x);
+    bool t61 = abs(to_light.y) < 1.1754944e-38;
+    float t62 = 1.0 / (t61 ? 1.0 : to_light.y);
+    bool t63 = abs(to_light.z) < 1.1754944e-38;
+    float t64 = 1.0 / (t63 ? 1.0 : to_light.z);
+    int t65 = max(shadow_steps, 1);
+    float t66 = float(t65);
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -732,77 +793,77 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
     float s6 = 0.0;
     float s7 = 0.0;
     float s8 = 1.0;
-    for (int i = 0; i < t48; ++i) {
-        float t62 = t45 + (float(i) + t51) * t50;
-        float t63 = eye.x + t22 * t62;
-        float t64 = eye.y + t23 * t62;
-        float t65 = eye.z + t24 * t62;
-        float t66 = brume_cloud_density(vec3(t63, t64, t65));
-        bool t67 = t66 == 0.0;
-        float t68 = t67 ? 0.0 : t66 * sigma_a;
-        float t69 = t67 ? 0.0 : t66 * sigma_s;
-        float t70 = t68 + t69;
-        float t71 = min(t70 == 0.0 || t53 ? 0.0 : t70 * t50, 65536.0);
-        float t72 = t54 ? (t63 >= box_min.x && t63 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t63) * t55, (box_max.x - t63) * t55);
-        float t73 = t56 ? (t64 >= box_min.y && t64 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t64) * t57, (box_max.y - t64) * t57);
-        float t74 = t58 ? (t65 >= box_min.z && t65 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t65) * t59, (box_max.z - t65) * t59);
-        float t75 = max(min(min(t72, t73), t74), 0.0);
-        float t76 = (t75 > 0.0 ? t75 : 0.0) / t61;
-        bool t77 = t76 == 0.0;
+    for (int i = 0; i < t53; ++i) {
+        float t67 = t50 + (float(i) + t56) * t55;
+        float t68 = eye.x + t22 * t67;
+        float t69 = eye.y + t23 * t67;
+        float t70 = eye.z + t24 * t67;
+        float t71 = brume_cloud_density(vec3(t68, t69, t70));
+        bool t72 = t71 == 0.0;
+        float t73 = t72 ? 0.0 : t71 * sigma_a;
+        float t74 = t72 ? 0.0 : t71 * sigma_s;
+        float t75 = t73 + t74;
+        float t76 = min(t75 > 0.0 && t58 ? t75 * t55 : 0.0, 65536.0);
+        float t77 = t59 ? (t68 >= box_min.x && t68 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t68) * t60, (box_max.x - t68) * t60);
+        float t78 = t61 ? (t69 >= box_min.y && t69 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t69) * t62, (box_max.y - t69) * t62);
+        float t79 = t63 ? (t70 >= box_min.z && t70 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t70) * t64, (box_max.z - t70) * t64);
+        float t80 = max(min(min(t77, t78), t79), 0.0);
+        float t81 = (t80 > 0.0 ? t80 : 0.0) / t66;
+        bool t82 = t81 > 0.0;
         float s9 = 0.0;
         float s10 = 0.0;
-        for (int j = 0; j < t60; ++j) {
-            float t78 = (float(j) + 0.5) * t76;
-            float t79 = brume_cloud_density(vec3(t63 + to_light.x * t78, t64 + to_light.y * t78, t65 + to_light.z * t78));
-            float t80 = t79 == 0.0 ? 0.0 : t79 * t47;
-            float t81 = min(t80 == 0.0 || t77 ? 0.0 : t80 * t76, 65536.0);
-            float t82 = s9 + t81;
-            float t83 = t82 - s9;
-            float t84 = s9 - (t82 - t83) + (t81 - t83) + s10;
-            float t85 = t82 + t84;
-            s9 = t85;
-            s10 = t84 - (t85 - t82);
+        for (int j = 0; j < t65; ++j) {
+            float t83 = (float(j) + 0.5) * t81;
+            float t84 = brume_cloud_density(vec3(t68 + to_light.x * t83, t69 + to_light.y * t83, t70 + to_light.z * t83));
+            float t85 = t84 == 0.0 ? 0.0 : t84 * t52;
+            float t86 = min(t85 > 0.0 && t82 ? t85 * t81 : 0.0, 65536.0);
+            float t87 = s9 + t86;
+            float t88 = t87 - s9;
+            float t89 = s9 - (t87 - t88) + (t86 - t88) + s10;
+            float t90 = t87 + t89;
+            s9 = t90;
+            s10 = t89 - (t90 - t87);
         }
-        float t86 = t46 * exp(-s9);
-        bool t87 = t69 >= t68;
-        float t88 = t87 ? t69 : t68;
-        float t89 = t87 ? t68 : t69;
-        float t90 = t89 == t88 ? 1.0 : t89 / (t88 > 0.0 ? t88 : 1.0);
-        float t91 = 1.0 / (1.0 + t90);
-        float t92 = t90 * t91;
-        float t93 = t87 ? t91 : t92;
-        float t94 = 0.0 * (t87 ? t92 : t91);
-        float t95 = s8 * brume_one_minus_exp(t71);
-        float t96 = (irradiance.x * t86 * t93 + t94) * t95;
-        float t97 = (irradiance.y * t86 * t93 + t94) * t95;
-        float t98 = (irradiance.z * t86 * t93 + t94) * t95;
-        float t99 = s0 + t96;
-        float t100 = s1 + t97;
-        float t101 = s2 + t98;
-        float t102 = t99 - s0;
-        float t103 = t100 - s1;
-        float t104 = t101 - s2;
-        float t105 = s0 - (t99 - t102) + (t96 - t102) + s3;
-        float t106 = s1 - (t100 - t103) + (t97 - t103) + s4;
-        float t107 = s2 - (t101 - t104) + (t98 - t104) + s5;
-        float t108 = t99 + t105;
-        float t109 = t100 + t106;
-        float t110 = t101 + t107;
-        float t111 = s6 + t71;
-        float t112 = t111 - s6;
-        float t113 = s6 - (t111 - t112) + (t71 - t112) + s7;
-        float t114 = t111 + t113;
-        float t115 = exp(-t114);
-        s0 = t108;
-        s1 = t109;
-        s2 = t110;
-        s3 = t105 - (t108 - t99);
-        s4 = t106 - (t109 - t100);
-        s5 = t107 - (t110 - t101);
-        s6 = t114;
-        s7 = t113 - (t114 - t111);
-        s8 = t115;
-        if (!(t115 >= t52)) break;
+        float t91 = t51 * exp(-s9);
+        bool t92 = t74 >= t73;
+        float t93 = t92 ? t74 : t73;
+        float t94 = t92 ? t73 : t74;
+        float t95 = t94 == t93 ? 1.0 : t94 / (t93 > 0.0 ? t93 : 1.0);
+        float t96 = 1.0 / (1.0 + t95);
+        float t97 = t95 * t96;
+        float t98 = t92 ? t96 : t97;
+        float t99 = 0.0 * (t92 ? t97 : t96);
+        float t100 = s8 * brume_one_minus_exp(t76);
+        float t101 = (irradiance.x * t91 * t98 + t99) * t100;
+        float t102 = (irradiance.y * t91 * t98 + t99) * t100;
+        float t103 = (irradiance.z * t91 * t98 + t99) * t100;
+        float t104 = s0 + t101;
+        float t105 = s1 + t102;
+        float t106 = s2 + t103;
+        float t107 = t104 - s0;
+        float t108 = t105 - s1;
+        float t109 = t106 - s2;
+        float t110 = s0 - (t104 - t107) + (t101 - t107) + s3;
+        float t111 = s1 - (t105 - t108) + (t102 - t108) + s4;
+        float t112 = s2 - (t106 - t109) + (t103 - t109) + s5;
+        float t113 = t104 + t110;
+        float t114 = t105 + t111;
+        float t115 = t106 + t112;
+        float t116 = s6 + t76;
+        float t117 = t116 - s6;
+        float t118 = s6 - (t116 - t117) + (t76 - t117) + s7;
+        float t119 = t116 + t118;
+        float t120 = exp(-t119);
+        s0 = t113;
+        s1 = t114;
+        s2 = t115;
+        s3 = t110 - (t113 - t104);
+        s4 = t111 - (t114 - t105);
+        s5 = t112 - (t115 - t106);
+        s6 = t119;
+        s7 = t118 - (t119 - t116);
+        s8 = t120;
+        if (!(t120 >= t57)) break;
     }
     return vec4(s0, s1, s2, s8);
 }
