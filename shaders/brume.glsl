@@ -7,6 +7,36 @@
 // functions declared below, which your shader defines; `brume glsl --kernel NAME ...` emits just
 // the kernels you use, with only the declarations they need.
 
+struct brume_pinhole_camera {
+    vec3 eye;
+    vec3 target;
+    vec3 up;
+    float tan_half_fov_y;
+};
+struct brume_march_settings {
+    int steps;
+    float offset;
+    float exit_transmittance;
+};
+struct brume_density_medium {
+    float sigma_a;
+    float sigma_s;
+    float hg_g;
+    int shadow_steps;
+};
+struct brume_directional_light {
+    vec3 to_light;
+    vec3 irradiance;
+};
+struct brume_cloud_scene {
+    brume_pinhole_camera camera;
+    vec3 box_min;
+    vec3 box_max;
+    brume_march_settings settings;
+    brume_density_medium medium;
+    brume_directional_light light;
+};
+
 const float brume_cie1931_x[95] = float[95](
     0.0001299, 0.0002321, 0.0004149, 0.0007416, 0.001368, 0.002236, 0.004243, 0.00765,
     0.01431, 0.02319, 0.04351, 0.07763, 0.13438, 0.21477, 0.2839, 0.3285,
@@ -497,25 +527,25 @@ vec3 brume_camera_ray(vec3 eye, vec3 target, vec3 up, float tan_half_fov_y, int 
 // offset, exit below exit_transmittance; sigma_a, sigma_s per unit density, HG hg_g,
 // shadow_steps shadow samples toward to_light, sun irradiance). Returns vec4(radiance,
 // transmittance).
-vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec3 target, vec3 up, float tan_half_fov_y, vec3 box_min, vec3 box_max, int steps, float offset, float exit_transmittance, float sigma_a, float sigma_s, float hg_g, int shadow_steps, vec3 to_light, vec3 irradiance) {
-    float t0 = target.x - eye.x;
-    float t1 = target.y - eye.y;
-    float t2 = target.z - eye.z;
+vec4 brume_render_cloud_pixel(int x, int y, int width, int height, brume_cloud_scene scene) {
+    float t0 = scene.camera.target.x - scene.camera.eye.x;
+    float t1 = scene.camera.target.y - scene.camera.eye.y;
+    float t2 = scene.camera.target.z - scene.camera.eye.z;
     float t3 = inversesqrt(t0 * t0 + t1 * t1 + t2 * t2);
     float t4 = t0 * t3;
     float t5 = t1 * t3;
     float t6 = t2 * t3;
-    float t7 = t5 * up.z - up.y * t6;
-    float t8 = t6 * up.x - up.z * t4;
-    float t9 = t4 * up.y - up.x * t5;
+    float t7 = t5 * scene.camera.up.z - scene.camera.up.y * t6;
+    float t8 = t6 * scene.camera.up.x - scene.camera.up.z * t4;
+    float t9 = t4 * scene.camera.up.y - scene.camera.up.x * t5;
     float t10 = inversesqrt(t7 * t7 + t8 * t8 + t9 * t9);
     float t11 = t7 * t10;
     float t12 = t8 * t10;
     float t13 = t9 * t10;
     float t14 = float(height);
     float t15 = float(width);
-    float t16 = (2.0 * (float(x) + 0.5) / t15 - 1.0) * tan_half_fov_y * (t15 / t14);
-    float t17 = (1.0 - 2.0 * (float(y) + 0.5) / t14) * tan_half_fov_y;
+    float t16 = (2.0 * (float(x) + 0.5) / t15 - 1.0) * scene.camera.tan_half_fov_y * (t15 / t14);
+    float t17 = (1.0 - 2.0 * (float(y) + 0.5) / t14) * scene.camera.tan_half_fov_y;
     float t18 = t4 + t11 * t16 + (t12 * t6 - t5 * t13) * t17;
     float t19 = t5 + t12 * t16 + (t13 * t4 - t6 * t11) * t17;
     float t20 = t6 + t13 * t16 + (t11 * t5 - t4 * t12) * t17;
@@ -525,70 +555,71 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
     float t24 = t20 * t21;
     bool t25 = abs(t22) < 1.1754944e-38;
     float t26 = 1.0 / (t25 ? 1.0 : t22);
-    float t27 = (box_min.x - eye.x) * t26;
-    float t28 = (box_max.x - eye.x) * t26;
-    bool t29 = eye.x >= box_min.x && eye.x <= box_max.x;
+    float t27 = (scene.box_min.x - scene.camera.eye.x) * t26;
+    float t28 = (scene.box_max.x - scene.camera.eye.x) * t26;
+    bool t29 = scene.camera.eye.x >= scene.box_min.x && scene.camera.eye.x <= scene.box_max.x;
     bool t30 = abs(t23) < 1.1754944e-38;
     float t31 = 1.0 / (t30 ? 1.0 : t23);
-    float t32 = (box_min.y - eye.y) * t31;
-    float t33 = (box_max.y - eye.y) * t31;
-    bool t34 = eye.y >= box_min.y && eye.y <= box_max.y;
+    float t32 = (scene.box_min.y - scene.camera.eye.y) * t31;
+    float t33 = (scene.box_max.y - scene.camera.eye.y) * t31;
+    bool t34 = scene.camera.eye.y >= scene.box_min.y && scene.camera.eye.y <= scene.box_max.y;
     bool t35 = abs(t24) < 1.1754944e-38;
     float t36 = 1.0 / (t35 ? 1.0 : t24);
-    float t37 = (box_min.z - eye.z) * t36;
-    float t38 = (box_max.z - eye.z) * t36;
-    bool t39 = eye.z >= box_min.z && eye.z <= box_max.z;
+    float t37 = (scene.box_min.z - scene.camera.eye.z) * t36;
+    float t38 = (scene.box_max.z - scene.camera.eye.z) * t36;
+    bool t39 = scene.camera.eye.z >= scene.box_min.z && scene.camera.eye.z <= scene.box_max.z;
     float t40 = max(t25 ? (t29 ? -3.4028235e+38 : 3.4028235e+38) : min(t27, t28), t30 ? (t34 ? -3.4028235e+38 : 3.4028235e+38) : min(t32, t33));
     float t41 = max(t40, t35 ? (t39 ? -3.4028235e+38 : 3.4028235e+38) : min(t37, t38));
     float t42 = min(t25 ? (t29 ? 3.4028235e+38 : -3.4028235e+38) : max(t27, t28), t30 ? (t34 ? 3.4028235e+38 : -3.4028235e+38) : max(t32, t33));
     float t43 = min(t42, t35 ? (t39 ? 3.4028235e+38 : -3.4028235e+38) : max(t37, t38));
     bool t44 = t41 <= t43 && t43 >= 0.0;
     float t45 = t44 ? max(t41, 0.0) : 0.0;
-    float t46 = brume_hg_phase(to_light.x * t22 + to_light.y * t23 + to_light.z * t24, hg_g);
-    float t47 = sigma_a + sigma_s;
-    float t48 = max((t44 ? t43 : 0.0) - t45, 0.0) / float(max(steps, 1));
-    bool t49 = abs(to_light.x) < 1.1754944e-38;
-    float t50 = 1.0 / (t49 ? 1.0 : to_light.x);
-    bool t51 = abs(to_light.y) < 1.1754944e-38;
-    float t52 = 1.0 / (t51 ? 1.0 : to_light.y);
-    bool t53 = abs(to_light.z) < 1.1754944e-38;
-    float t54 = 1.0 / (t53 ? 1.0 : to_light.z);
-    float t55 = float(max(shadow_steps, 1));
+    float t46 = brume_hg_phase(scene.light.to_light.x * t22 + scene.light.to_light.y * t23 + scene.light.to_light.z * t24, scene.medium.hg_g);
+    float t47 = scene.medium.sigma_a + scene.medium.sigma_s;
+    float t48 = max((t44 ? t43 : 0.0) - t45, 0.0) / float(max(scene.settings.steps, 1));
+    bool t49 = abs(scene.light.to_light.x) < 1.1754944e-38;
+    float t50 = 1.0 / (t49 ? 1.0 : scene.light.to_light.x);
+    bool t51 = abs(scene.light.to_light.y) < 1.1754944e-38;
+    float t52 = 1.0 / (t51 ? 1.0 : scene.light.to_light.y);
+    bool t53 = abs(scene.light.to_light.z) < 1.1754944e-38;
+    float t54 = 1.0 / (t53 ? 1.0 : scene.light.to_light.z);
+    float t55 = float(max(scene.medium.shadow_steps, 1));
     bool t56 = t48 == 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
     float s3 = 0.0;
-    for (int i = 0; i < steps; ++i) {
-        float t57 = t45 + (float(i) + offset) * t48;
-        float t58 = eye.x + t22 * t57;
-        float t59 = eye.y + t23 * t57;
-        float t60 = eye.z + t24 * t57;
+    for (int i = 0; i < scene.settings.steps; ++i) {
+        float t57 = t45 + (float(i) + scene.settings.offset) * t48;
+        float t58 = scene.camera.eye.x + t22 * t57;
+        float t59 = scene.camera.eye.y + t23 * t57;
+        float t60 = scene.camera.eye.z + t24 * t57;
         float t61 = brume_cloud_density(vec3(t58, t59, t60));
-        float t62 = t61 * sigma_a;
-        float t63 = t61 * sigma_s;
+        float t62 = t61 * scene.medium.sigma_a;
+        float t63 = t61 * scene.medium.sigma_s;
         float t64 = t62 + t63;
         float t65 = 0.0 * t62;
-        float t66 = t49 ? (t58 >= box_min.x && t58 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t58) * t50, (box_max.x - t58) * t50);
-        float t67 = t51 ? (t59 >= box_min.y && t59 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t59) * t52, (box_max.y - t59) * t52);
-        float t68 = t53 ? (t60 >= box_min.z && t60 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t60) * t54, (box_max.z - t60) * t54);
+        float t66 = t49 ? (t58 >= scene.box_min.x && t58 <= scene.box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((scene.box_min.x - t58) * t50, (scene.box_max.x - t58) * t50);
+        float t67 = t51 ? (t59 >= scene.box_min.y && t59 <= scene.box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((scene.box_min.y - t59) * t52, (scene.box_max.y - t59) * t52);
+        float t68 = t53 ? (t60 >= scene.box_min.z && t60 <= scene.box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((scene.box_min.z - t60) * t54, (scene.box_max.z - t60) * t54);
         float t69 = max(min(min(t66, t67), t68), 0.0) / t55;
         bool t70 = t69 == 0.0;
         float s4 = 0.0;
-        for (int j = 0; j < shadow_steps; ++j) {
+        for (int j = 0; j < scene.medium.shadow_steps; ++j) {
             float t71 = (float(j) + 0.5) * t69;
-            float t72 = brume_cloud_density(vec3(t58 + to_light.x * t71, t59 + to_light.y * t71, t60 + to_light.z * t71)) * t47;
-            s4 = s4 + (t72 == 0.0 || t70 ? 0.0 : t72 * t69);
+            float t72 = brume_cloud_density(vec3(t58 + scene.light.to_light.x * t71, t59 + scene.light.to_light.y * t71, t60 + scene.light.to_light.z * t71));
+            float t73 = t72 * t47;
+            s4 = s4 + (t73 == 0.0 || t70 ? 0.0 : t73 * t69);
         }
-        float t73 = t46 * exp(-s4);
-        float t74 = t64 * t48;
-        float t75 = exp(-s3) * t48 * brume_one_minus_exp_over_x(t74);
-        float t76 = s3 + (t64 == 0.0 || t56 ? 0.0 : t74);
-        s0 = s0 + (irradiance.x * t73 * t63 + t65) * t75;
-        s1 = s1 + (irradiance.y * t73 * t63 + t65) * t75;
-        s2 = s2 + (irradiance.z * t73 * t63 + t65) * t75;
-        s3 = t76;
-        if (!(exp(-t76) >= exit_transmittance)) break;
+        float t74 = t46 * exp(-s4);
+        float t75 = t64 * t48;
+        float t76 = exp(-s3) * t48 * brume_one_minus_exp_over_x(t75);
+        float t77 = s3 + (t64 == 0.0 || t56 ? 0.0 : t75);
+        s0 = s0 + (scene.light.irradiance.x * t74 * t63 + t65) * t76;
+        s1 = s1 + (scene.light.irradiance.y * t74 * t63 + t65) * t76;
+        s2 = s2 + (scene.light.irradiance.z * t74 * t63 + t65) * t76;
+        s3 = t77;
+        if (!(exp(-t77) >= scene.settings.exit_transmittance)) break;
     }
     return vec4(s0, s1, s2, exp(-s3));
 }

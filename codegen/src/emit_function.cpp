@@ -174,7 +174,7 @@ std::vector<std::string> function_names(const Module& m) {
     std::map<std::string, int> seen;
     auto assign = [&](const Function& fn) {
         std::string sig = fn.name + "(";
-        for (const Port& p : fn.params) sig += glsl_type(p.shape) + ",";
+        for (const Port& p : fn.params) sig += glsl_type(m, p) + ",";
         int& n = seen[sig];
         ++n;
         names[fn.id] = "brume_" + fn.name + (n > 1 ? "_" + std::to_string(n) : "");
@@ -210,14 +210,14 @@ public:
 
     /// `float brume_f(float a, out float b)`.
     std::string signature() const {
-        std::string s = glsl_type(fn_.outputs.at(0).shape) + " " + fnames_[fn_.id] + "(";
+        std::string s = glsl_type(m_, fn_.outputs.at(0)) + " " + fnames_[fn_.id] + "(";
         for (std::size_t k = 0; k < fn_.params.size(); ++k) {
             if (k) s += ", ";
-            s += glsl_type(fn_.params[k].shape) + " " + port_names_[k];
+            s += glsl_type(m_, fn_.params[k]) + " " + port_names_[k];
         }
         for (std::size_t k = 1; k < fn_.outputs.size(); ++k) {
             if (k > 1 || !fn_.params.empty()) s += ", ";
-            s += "out " + glsl_type(fn_.outputs[k].shape) + " " + output_names_[k];
+            s += "out " + glsl_type(m_, fn_.outputs[k]) + " " + output_names_[k];
         }
         return s + ")";
     }
@@ -228,8 +228,8 @@ public:
     /// The expression of output port `k` (vector outputs grouped where possible).
     std::string output_expr(std::size_t k) {
         std::uint32_t off = 0;
-        for (std::size_t j = 0; j < k; ++j) off += fn_.outputs[j].shape.width;
-        return vec_expr(fn_.results.data() + off, fn_.outputs[k].shape).text;
+        for (std::size_t j = 0; j < k; ++j) off += fn_.outputs[j].width();
+        return value_expr(fn_.results.data() + off, fn_.outputs[k]).text;
     }
     /// The expression of flat result component `c` (a scalar).
     std::string result_component(std::uint32_t c) { return expr(fn_.results[c]).text; }
@@ -272,7 +272,9 @@ private:
 
     bool statement_call(std::uint32_t n) const {
         const Node& nd = node(n);
-        if (nd.op == Op::Call) return m_.functions[nd.index]->flat_outputs() != 1;
+        if (nd.op == Op::Call)
+            return m_.functions[nd.index]->flat_outputs() != 1 ||
+                   m_.functions[nd.index]->outputs[0].structure != none;
         if (nd.op == Op::Extern) return m_.externs[nd.index].result.width != 1;
         return false;
     }
@@ -378,34 +380,17 @@ private:
 
     Expr vec_expr(const std::uint32_t* comps, Shape s) {
         if (s.width == 1) return expr(comps[0]);
-        // The whole vector of one parameter, uniform or call output: its name.
-        const Node& first = node(comps[0]);
-        bool group = first.op == Op::Param || first.op == Op::Uniform || first.op == Op::Input ||
-                     (first.op == Op::Result && statement_call(op(comps[0], 0)));
-        for (std::uint32_t c = 0; group && c < s.width; ++c) {
-            const Node& nd = node(comps[c]);
-            if (nd.op != first.op)
-                group = false;
-            else if (nd.op == Op::Result)
-                group = op(comps[c], 0) == op(comps[0], 0) && nd.index == first.index + c;
-            else
-                group = nd.index == first.index && nd.aux == c;
+        // The whole vector of one parameter, uniform or call output (or a field of one): its
+        // name.
+        if (const Node& first = node(comps[0]); first.op == Op::Uniform) {
+            bool group = m_.uniforms[first.index].shape.width == s.width;
+            for (std::uint32_t c = 0; group && c < s.width; ++c)
+                group = node(comps[c]).op == Op::Uniform && node(comps[c]).index == first.index &&
+                        node(comps[c]).aux == c;
+            if (group) return {m_.uniforms[first.index].name, p_atom};
         }
-        if (group) {
-            if (first.op == Op::Param || first.op == Op::Input) {
-                if (fn_.params[first.index].shape.width == s.width)
-                    return {port_names_[first.index], p_atom};
-            } else if (first.op == Op::Uniform) {
-                if (m_.uniforms[first.index].shape.width == s.width)
-                    return {m_.uniforms[first.index].name, p_atom};
-            } else {
-                std::string name;
-                std::uint32_t comp = 0;
-                if (output_component(comps[0], name, comp) && comp == 0 &&
-                    output_width(comps[0]) == s.width)
-                    return {name, p_atom};
-            }
-        }
+        std::string whole;
+        if (source_text(comps, Port{"", s}, whole)) return {whole, p_atom};
         std::string t = glsl_type(s) + "(";
         for (std::uint32_t c = 0; c < s.width; ++c) {
             if (c) t += ", ";
@@ -414,40 +399,134 @@ private:
         return {t + ")", p_atom};
     }
 
-    /// For a Result of a statement call: the output variable and the component within it.
-    bool output_component(std::uint32_t result, std::string& name, std::uint32_t& comp) const {
+    /// A value of a port's type from its components: a named source (see source_text), a
+    /// vector constructor, or for a struct its constructor `brume_<name>(fields...)`.
+    Expr value_expr(const std::uint32_t* comps, const Port& type) {
+        if (type.structure == none) return vec_expr(comps, type.shape);
+        std::string whole;
+        if (source_text(comps, type, whole)) return {whole, p_atom};
+        const StructDecl& d = m_.structs[type.structure];
+        std::string t = "brume_" + d.name + "(";
+        for (std::size_t k = 0; k < d.fields.size(); ++k) {
+            if (k) t += ", ";
+            t += value_expr(comps + d.field_offset[k], field_port(d.fields[k])).text;
+        }
+        return {t + ")", p_atom};
+    }
+
+    static Port field_port(const StructField& f) {
+        Port p{f.name, f.shape, f.structure, 0};
+        return p;
+    }
+    std::uint32_t port_width(const Port& p) const {
+        return p.structure == none ? p.shape.width
+                                   : static_cast<std::uint32_t>(m_.structs[p.structure].types.size());
+    }
+    static bool same_type(const Port& a, const Port& b) {
+        return a.structure == b.structure && (a.structure != none || a.shape == b.shape);
+    }
+
+    /// The access path (".camera.eye") of the part of `container` at component `offset` that
+    /// has `want`'s type; "" for the whole; false when no field starts there with that type.
+    bool subobject_path(const Port& container, std::uint32_t offset, const Port& want,
+                        std::string& path) const {
+        if (offset == 0 && same_type(container, want)) {
+            path.clear();
+            return true;
+        }
+        if (container.structure == none) return false;
+        const StructDecl& d = m_.structs[container.structure];
+        for (std::size_t k = 0; k < d.fields.size(); ++k) {
+            const Port f = field_port(d.fields[k]);
+            const std::uint32_t lo = d.field_offset[k], w = port_width(f);
+            if (offset < lo || offset >= lo + w) continue;
+            std::string sub;
+            if (!subobject_path(f, offset - lo, want, sub)) return false;
+            path = "." + sanitize(f.name) + sub;
+            return true;
+        }
+        return false;
+    }
+
+    /// The path of component `comp` of a value of type `p` (".camera.eye.x", ".x" or "").
+    std::string component_path(const Port& p, std::uint32_t comp) const {
+        if (p.structure == none)
+            return p.shape.width > 1 ? std::string(".") + swizzle_letter(comp) : "";
+        const StructDecl& d = m_.structs[p.structure];
+        for (std::size_t k = d.fields.size(); k-- > 0;) {
+            if (comp < d.field_offset[k]) continue;
+            return "." + sanitize(d.fields[k].name) +
+                   component_path(field_port(d.fields[k]), comp - d.field_offset[k]);
+        }
+        return "";
+    }
+
+    /// A whole value of type `type` held by one parameter or one call output (or one field
+    /// of a struct one): its name, with the field path. False when the components come from
+    /// anywhere else.
+    bool source_text(const std::uint32_t* comps, const Port& type, std::string& text) const {
+        const std::uint32_t w = port_width(type);
+        const Node& first = node(comps[0]);
+        if (first.op == Op::Param || first.op == Op::Input) {
+            for (std::uint32_t c = 0; c < w; ++c) {
+                const Node& nd = node(comps[c]);
+                if (nd.op != first.op || nd.index != first.index || nd.aux != first.aux + c)
+                    return false;
+            }
+            std::string path;
+            if (!subobject_path(fn_.params[first.index], first.aux, type, path)) return false;
+            text = port_names_[first.index] + path;
+            return true;
+        }
+        if (first.op == Op::Result && statement_call(op(comps[0], 0))) {
+            for (std::uint32_t c = 0; c < w; ++c) {
+                const Node& nd = node(comps[c]);
+                if (nd.op != Op::Result || op(comps[c], 0) != op(comps[0], 0) ||
+                    nd.index != first.index + c)
+                    return false;
+            }
+            std::string name;
+            std::uint32_t comp = 0;
+            const Port* out = nullptr;
+            if (!output_component(comps[0], name, comp, out)) return false;
+            std::string path;
+            if (!subobject_path(*out, comp, type, path)) return false;
+            text = name + path;
+            return true;
+        }
+        return false;
+    }
+
+    /// For a Result of a statement call: the output variable, the component within it and
+    /// the output's port.
+    bool output_component(std::uint32_t result, std::string& name, std::uint32_t& comp,
+                          const Port*& port) const {
         const std::uint32_t call = op(result, 0);
         const auto it = call_output_names_.find(call);
         if (it == call_output_names_.end()) return false;
         std::uint32_t flat = node(result).index;
-        const std::vector<Shape>& shapes = call_shapes(call);
-        for (std::size_t k = 0; k < shapes.size(); ++k) {
-            if (flat < shapes[k].width) {
+        const std::vector<Port>& ports = call_ports(call);
+        for (std::size_t k = 0; k < ports.size(); ++k) {
+            if (flat < ports[k].width()) {
                 name = it->second[k];
                 comp = flat;
+                port = &ports[k];
                 return true;
             }
-            flat -= shapes[k].width;
+            flat -= ports[k].width();
         }
         return false;
     }
-    std::uint32_t output_width(std::uint32_t result) const {
-        std::uint32_t flat = node(result).index;
-        for (Shape s : call_shapes(op(result, 0))) {
-            if (flat < s.width) return s.width;
-            flat -= s.width;
-        }
-        return 0;
-    }
-    std::vector<Shape> call_shapes(std::uint32_t call) const {
-        std::vector<Shape> shapes;
+    const std::vector<Port>& call_ports(std::uint32_t call) const {
         const Node& nd = node(call);
-        if (nd.op == Op::Call)
-            for (const Port& p : m_.functions[nd.index]->outputs) shapes.push_back(p.shape);
-        else
-            shapes.push_back(m_.externs[nd.index].result);
-        return shapes;
+        if (nd.op == Op::Call) return m_.functions[nd.index]->outputs;
+        auto it = extern_ports_.find(nd.index);
+        if (it == extern_ports_.end())
+            it = extern_ports_.emplace(nd.index, std::vector<Port>{Port{"", m_.externs[nd.index].result}})
+                     .first;
+        return it->second;
     }
+    mutable std::map<std::uint32_t, std::vector<Port>> extern_ports_;
     std::map<std::uint32_t, std::vector<std::string>> call_output_names_;
 
     std::string call_text(std::uint32_t call, const std::vector<std::string>& out_args) {
@@ -467,8 +546,8 @@ private:
         for (const Port& p : *params) {
             if (!firstarg) t += ", ";
             firstarg = false;
-            t += vec_expr(fn_.operands.data() + nd.first + off, p.shape).text;
-            off += p.shape.width;
+            t += value_expr(fn_.operands.data() + nd.first + off, p).text;
+            off += p.width();
         }
         for (const std::string& o : out_args) {
             if (!firstarg) t += ", ";
@@ -489,12 +568,9 @@ private:
                 return {t, prec};
             }
             case Op::Param:
-            case Op::Input: {
-                const Shape s = fn_.params[nd.index].shape;
-                return {port_names_[nd.index] +
-                            (s.width > 1 ? std::string(".") + swizzle_letter(nd.aux) : ""),
+            case Op::Input:
+                return {port_names_[nd.index] + component_path(fn_.params[nd.index], nd.aux),
                         p_atom};
-            }
             case Op::Uniform: {
                 const UniformDecl& u = m_.uniforms[nd.index];
                 return {
@@ -514,9 +590,10 @@ private:
                 if (!statement_call(call)) return {call_text(call, {}), p_atom};
                 std::string name;
                 std::uint32_t comp = 0;
-                if (!output_component(n, name, comp))
+                const Port* port = nullptr;
+                if (!output_component(n, name, comp, port))
                     throw Error("internal: call output used before the call");
-                return {output_width(n) > 1 ? name + "." + swizzle_letter(comp) : name, p_atom};
+                return {name + component_path(*port, comp), p_atom};
             }
             case Op::Fetch:
                 return {"brume_" + m_.tables[nd.index].name + "[" + sub(0).text + "]", p_atom};
@@ -604,14 +681,14 @@ private:
 
     void emit_call_statement(std::string& out, std::uint32_t call, int indent) {
         const std::string pad = indent_str(indent);
-        const std::vector<Shape> shapes = call_shapes(call);
+        const std::vector<Port>& ports = call_ports(call);
         std::vector<std::string> names;
-        for (std::size_t k = 0; k < shapes.size(); ++k) names.push_back(fresh("t", temp_counter_));
+        for (std::size_t k = 0; k < ports.size(); ++k) names.push_back(fresh("t", temp_counter_));
         std::vector<std::string> outs(names.begin() + 1, names.end());
-        for (std::size_t k = 1; k < shapes.size(); ++k)
-            out += pad + glsl_type(shapes[k]) + " " + names[k] + ";\n";
+        for (std::size_t k = 1; k < ports.size(); ++k)
+            out += pad + glsl_type(m_, ports[k]) + " " + names[k] + ";\n";
         const std::string text = call_text(call, outs);
-        out += pad + glsl_type(shapes[0]) + " " + names[0] + " = " + text + ";\n";
+        out += pad + glsl_type(m_, ports[0]) + " " + names[0] + " = " + text + ";\n";
         call_output_names_[call] = names;
     }
 
@@ -734,6 +811,34 @@ std::string tables_text(const Module& m, const std::vector<std::uint32_t>& table
     return out;
 }
 
+/// `struct brume_<name> { <fields> };` for every struct the functions' interfaces use, each
+/// once and after the structs it contains (module order is dependency order).
+std::string struct_declarations(const Module& m, const std::vector<std::uint32_t>& functions) {
+    std::vector<bool> used(m.structs.size(), false);
+    std::function<void(std::uint32_t)> mark = [&](std::uint32_t sid) {
+        if (sid == none || used[sid]) return;
+        used[sid] = true;
+        for (const StructField& f : m.structs[sid].fields) mark(f.structure);
+    };
+    for (std::uint32_t f : functions) {
+        for (const Port& p : m.functions[f]->params) mark(p.structure);
+        for (const Port& p : m.functions[f]->outputs) mark(p.structure);
+    }
+    std::string out;
+    for (std::uint32_t sid = 0; sid < m.structs.size(); ++sid) {
+        if (!used[sid]) continue;
+        const StructDecl& d = m.structs[sid];
+        out += "struct brume_" + d.name + " {\n";
+        for (const StructField& f : d.fields) {
+            const std::string type =
+                f.structure == none ? glsl_type(f.shape) : "brume_" + m.structs[f.structure].name;
+            out += "    " + type + " " + sanitize(f.name) + ";\n";
+        }
+        out += "};\n";
+    }
+    return out;
+}
+
 std::string prototype(const ExternDecl& d) {
     std::string s = glsl_type(d.result) + " brume_" + d.name + "(";
     for (std::size_t k = 0; k < d.params.size(); ++k) {
@@ -775,6 +880,8 @@ std::string library_body(const Module& m, const Closure& c, const LibraryOptions
                          bool skip_entries) {
     const std::vector<std::string> names = function_names(m);
     std::string out;
+    if (const std::string decls = struct_declarations(m, c.functions); !decls.empty())
+        out += decls + "\n";
     if (!c.uses.tables.empty()) out += tables_text(m, c.uses.tables) + "\n";
     if (!c.uses.externs.empty()) {
         out += comment_block(opts.externs_header);
@@ -820,6 +927,15 @@ const Function* extern_definition(const Module& m, const std::string& name) {
     for (const auto& fn : m.functions)
         if (fn->defines_extern && fn->name == name) return fn.get();
     return nullptr;
+}
+
+std::string glsl_zero_value(const Module& m, const Port& p) {
+    if (p.structure == none) return glsl_type(p.shape) + "(0)";
+    const StructDecl& d = m.structs.at(p.structure);
+    std::string t = "brume_" + d.name + "(";
+    for (std::size_t k = 0; k < d.fields.size(); ++k)
+        t += (k ? ", " : "") + glsl_zero_value(m, Port{"", d.fields[k].shape, d.fields[k].structure, 0});
+    return t + ")";
 }
 
 std::string glsl_function_name(const Module& m, const Function& fn) {

@@ -84,7 +84,7 @@ std::pair<std::string, std::string> validation_parts(const Library& lib) {
         std::string call = glsl_function_name(m, fn) + "(";
         std::string outs;
         for (std::size_t k = 0; k < fn.params.size(); ++k)
-            call += (k ? ", " : "") + zero_value(fn.params[k].shape);
+            call += (k ? ", " : "") + glsl_zero_value(m, fn.params[k]);
         for (std::size_t k = 1; k < fn.outputs.size(); ++k) {
             const std::string v = "brume_out_" + std::to_string(n) + "_" + std::to_string(k);
             body += "    " + glsl_type(fn.outputs[k].shape) + " " + v + ";\n";
@@ -278,12 +278,12 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
     for (std::size_t i = 0; i < lib.roots.size(); ++i) {
         const Function& fn = *m.functions[lib.roots[i]];
         const KernelInfo* k = find_kernel(lib.kernels[i]);
-        std::string sig = glsl_type(fn.outputs[0].shape) + " " + glsl_function_name(m, fn) + "(";
+        std::string sig = glsl_type(m, fn.outputs[0]) + " " + glsl_function_name(m, fn) + "(";
         for (std::size_t p = 0; p < fn.params.size(); ++p)
-            sig += (p ? ", " : "") + glsl_type(fn.params[p].shape) + " " + fn.params[p].name;
+            sig += (p ? ", " : "") + glsl_type(m, fn.params[p]) + " " + fn.params[p].name;
         for (std::size_t p = 1; p < fn.outputs.size(); ++p)
             sig += (p > 1 || !fn.params.empty() ? ", out " : "out ") +
-                   glsl_type(fn.outputs[p].shape) + " " + fn.outputs[p].name;
+                   glsl_type(m, fn.outputs[p]) + " " + fn.outputs[p].name;
         sig += ")";
         r += "### `" + glsl_function_name(m, fn) + "`\n\n```glsl\n" + sig + "\n```\n\n";
         for (const std::string& line : k->doc) r += line + "\n";

@@ -27,7 +27,7 @@ const Interpreter::Prepared& Interpreter::prepare(const Function& fn) {
         std::uint32_t off = 0;
         for (const Port& p : fn.params) {
             slot->param_offset.push_back(off);
-            off += p.shape.width;
+            off += p.width();
         }
     }
     return *slot;

@@ -199,8 +199,13 @@ int op_arity(Op op) {
 
 std::uint32_t flat_size(const std::vector<Port>& ports) {
     std::uint32_t n = 0;
-    for (const Port& p : ports) n += p.shape.width;
+    for (const Port& p : ports) n += p.width();
     return n;
+}
+
+std::string glsl_type(const Module& m, const Port& p) {
+    if (p.structure == none) return glsl_type(p.shape);
+    return "brume_" + m.structs.at(p.structure).name;
 }
 
 std::uint32_t Function::flat_outputs() const { return flat_size(outputs); }
@@ -268,6 +273,39 @@ std::uint32_t Module::extern_decl(const ExternDecl& decl) {
     }
     externs.push_back(decl);
     return static_cast<std::uint32_t>(externs.size() - 1);
+}
+
+std::uint32_t Module::struct_decl(StructDecl decl) {
+    decl.types.clear();
+    decl.field_offset.clear();
+    for (const StructField& f : decl.fields) {
+        decl.field_offset.push_back(static_cast<std::uint32_t>(decl.types.size()));
+        if (f.structure != none) {
+            const StructDecl& inner = structs.at(f.structure);
+            decl.types.insert(decl.types.end(), inner.types.begin(), inner.types.end());
+        } else {
+            decl.types.insert(decl.types.end(), f.shape.width, f.shape.type);
+        }
+    }
+    for (std::uint32_t k = 0; k < structs.size(); ++k) {
+        if (structs[k].name != decl.name) continue;
+        bool same = structs[k].fields.size() == decl.fields.size();
+        for (std::size_t i = 0; same && i < decl.fields.size(); ++i)
+            same = structs[k].fields[i].name == decl.fields[i].name &&
+                   structs[k].fields[i].shape == decl.fields[i].shape &&
+                   structs[k].fields[i].structure == decl.fields[i].structure;
+        if (!same)
+            throw Error("two different structs are both named '" + decl.name +
+                        "' (a GLSL struct has one layout)");
+        return k;
+    }
+    structs.push_back(std::move(decl));
+    return static_cast<std::uint32_t>(structs.size() - 1);
+}
+
+std::vector<Type> Module::component_types(const Port& p) const {
+    if (p.structure != none) return structs.at(p.structure).types;
+    return std::vector<Type>(p.shape.width, p.shape.type);
 }
 
 std::uint32_t Module::uniform(const std::string& name, Shape shape) {
@@ -790,10 +828,10 @@ std::vector<std::uint32_t> close_loop(std::uint32_t count, const std::vector<std
 }
 
 namespace {
-std::vector<Type> flat_types(const std::vector<Port>& ports) {
+std::vector<Type> flat_types(const Module& m, const std::vector<Port>& ports) {
     std::vector<Type> t;
     for (const Port& p : ports)
-        for (int c = 0; c < p.shape.width; ++c) t.push_back(p.shape.type);
+        for (Type c : m.component_types(p)) t.push_back(c);
     return t;
 }
 }  // namespace
@@ -813,7 +851,7 @@ std::vector<std::uint32_t> call(Function& callee, const std::vector<std::uint32_
     Frame& f = current();
     if (args.size() != callee.flat_params())
         throw Error("internal: call of 'brume_" + callee.name + "' with wrong arity");
-    const std::vector<Type> out_types = flat_types(callee.outputs);
+    const std::vector<Type> out_types = flat_types(*f.module, callee.outputs);
     std::vector<std::uint32_t> results(out_types.size());
     if (f.module->options.fold && f.module->options.fold_calls) {
         bool all_const = true;

@@ -2,6 +2,7 @@
 #include "brume/codegen/library.hpp"
 
 #include <functional>
+#include <set>
 #include <map>
 #include <tuple>
 #include <utility>
@@ -392,14 +393,43 @@ TracedKernel trace_kernel(Module& m, const std::string& name) {
         }
     if (t.function == nullptr)
         throw Error("internal: kernel '" + name + "' did not trace a function brume_" + name);
-    // The entry's interface carries the function's names.
+    // The entry's interface carries the function's names. A struct parameter of the function
+    // is the entry's inputs of its leaf fields, in order, each named by its field (`eye`), or
+    // by its path (`scene_camera_eye`) should two leaf names of the entry coincide.
     const Function& f = *t.function;
-    if (f.params.size() != entry.params.size() || f.outputs.size() != entry.outputs.size())
+    if (f.outputs.size() != entry.outputs.size())
         throw Error("internal: entry of '" + name + "' does not match brume_" + name);
-    for (std::size_t k = 0; k < f.params.size(); ++k) {
-        if (!(f.params[k].shape == entry.params[k].shape))
+    std::vector<std::string> short_names, long_names;
+    std::vector<Shape> shapes;
+    std::function<void(const StructDecl&, const std::string&)> leaves =
+        [&](const StructDecl& d, const std::string& path) {
+            for (const StructField& fd : d.fields) {
+                if (fd.structure != none) {
+                    leaves(m.structs[fd.structure], path + "_" + fd.name);
+                    continue;
+                }
+                short_names.push_back(fd.name);
+                long_names.push_back(path + "_" + fd.name);
+                shapes.push_back(fd.shape);
+            }
+        };
+    for (const Port& p : f.params) {
+        if (p.structure != none) {
+            leaves(m.structs[p.structure], p.name);
+            continue;
+        }
+        short_names.push_back(p.name);
+        long_names.push_back(p.name);
+        shapes.push_back(p.shape);
+    }
+    if (shapes.size() != entry.params.size())
+        throw Error("internal: entry of '" + name + "' does not match brume_" + name);
+    const bool unique = std::set<std::string>(short_names.begin(), short_names.end()).size() ==
+                        short_names.size();
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+        if (!(shapes[k] == entry.params[k].shape))
             throw Error("internal: entry input mismatch for '" + name + "'");
-        entry.params[k].name = f.params[k].name;
+        entry.params[k].name = unique ? short_names[k] : long_names[k];
     }
     for (std::size_t k = 1; k < f.outputs.size(); ++k) entry.outputs[k].name = f.outputs[k].name;
     return t;

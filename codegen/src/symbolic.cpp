@@ -8,6 +8,7 @@ namespace brume::codegen {
 namespace detail {
 
 std::string shape_key(Shape s) { return glsl_type(s); }
+std::string port_key(const Module& m, const Port& p) { return glsl_type(m, p); }
 
 FunctionScope::FunctionScope(Module& m, const char* name, std::string key,
                              std::initializer_list<const char*> names)
@@ -25,29 +26,28 @@ FunctionScope::~FunctionScope() {
     if (!done_) builder::pop();
 }
 
-std::vector<std::uint32_t> FunctionScope::param(Shape s) {
+std::vector<std::uint32_t> FunctionScope::param(Port p) {
     const auto k = static_cast<std::uint32_t>(fn_->params.size());
-    std::string name = k < names_.size() ? names_[k] : "arg" + std::to_string(k);
-    fn_->params.push_back(Port{std::move(name), s});
+    p.name = k < names_.size() ? names_[k] : "arg" + std::to_string(k);
+    const std::vector<Type> types = module_.component_types(p);
+    fn_->params.push_back(std::move(p));
     std::vector<std::uint32_t> comps;
-    for (std::uint32_t c = 0; c < s.width; ++c)
-        comps.push_back(builder::make(Op::Param, s.type, {}, k, c));
+    for (std::uint32_t c = 0; c < types.size(); ++c)
+        comps.push_back(builder::make(Op::Param, types[c], {}, k, c));
     return comps;
 }
 
-Function& FunctionScope::finish(const std::vector<Shape>& shapes,
-                                const std::vector<std::uint32_t>& flat) {
-    std::uint32_t total = 0;
-    for (Shape s : shapes) total += s.width;
-    if (total != flat.size())
+Function& FunctionScope::finish(std::vector<Port> ports, const std::vector<std::uint32_t>& flat) {
+    if (flat_size(ports) != flat.size())
         throw Error("internal: result size mismatch in 'brume_" + fn_->name + "'");
     const std::size_t nparams = fn_->params.size();
-    for (std::size_t k = 0; k < shapes.size(); ++k) {
+    for (std::size_t k = 0; k < ports.size(); ++k) {
         std::string name;
         if (k > 0)
             name = nparams + k - 1 < names_.size() ? names_[nparams + k - 1]
                                                    : "out" + std::to_string(k);
-        fn_->outputs.push_back(Port{std::move(name), shapes[k]});
+        ports[k].name = std::move(name);
+        fn_->outputs.push_back(std::move(ports[k]));
     }
     fn_->results = flat;
     builder::pop();

@@ -15,6 +15,7 @@ struct pinhole_camera {
     vec3<F> up;
     F tan_half_fov_y;
 };
+BRUME_STRUCT(pinhole_camera, eye, target, up, tan_half_fov_y)
 
 /// The unit-direction ray through the centre of pixel (x, y) of a width × height image;
 /// pixel (0, 0) is the top-left corner, x to the right, y down; screen right is

@@ -11,6 +11,7 @@ struct ray {
     vec3<F> origin;
     vec3<F> direction;
 };
+BRUME_STRUCT(ray, origin, direction)
 
 /// Parametric interval where a ray overlaps a box. `hit` is true when the interval is
 /// non-empty and not entirely behind the origin (t_exit ≥ 0). t_enter is negative when the
@@ -21,6 +22,7 @@ struct box_interval {
     F t_exit;
     bool_t<F> hit;
 };
+BRUME_STRUCT(box_interval, t_enter, t_exit, hit)
 
 namespace detail {
 

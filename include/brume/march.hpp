@@ -33,6 +33,7 @@ struct march_settings {
     F offset;                 ///< sample position within a step, in [0, 1); 0.5 = midpoint, jitter otherwise
     F exit_transmittance;     ///< stop once transmittance falls below this (0.01 typical; 0 never stops)
 };
+BRUME_STRUCT(march_settings, steps, offset, exit_transmittance)
 
 /// Result of a march: premultiplied colour (radiance toward the eye) and the transmittance of
 /// the whole marched interval; composite as `radiance + transmittance·background`,
@@ -42,6 +43,7 @@ struct march_result {
     vec3<F> radiance;
     F transmittance;
 };
+BRUME_STRUCT(march_result, radiance, transmittance)
 
 /// Marches r from t_min to t_max (r.direction unit length, so t is distance).
 ///   medium(vec3<F> position) -> medium_sample<F>   coefficients and emitted radiance there
@@ -97,6 +99,7 @@ struct directional_light {
     vec3<F> to_light;
     vec3<F> irradiance;
 };
+BRUME_STRUCT(directional_light, to_light, irradiance)
 
 /// A homogeneous-coefficient medium whose density is a field: σa = density·sigma_a,
 /// σs = density·sigma_s at every point (coefficients per unit density).
@@ -107,6 +110,7 @@ struct density_medium {
     F hg_g;            ///< Henyey–Greenstein asymmetry of the scattering
     int_t<F> shadow_steps;
 };
+BRUME_STRUCT(density_medium, sigma_a, sigma_s, hg_g, shadow_steps)
 
 /// The common case in one call: a density field `density(vec3<F>) -> F` inside the box
 /// [box_min, box_max], lit by a directional light with HG phase and shadow rays marched to the

@@ -29,6 +29,7 @@
 #include <glm/vec4.hpp>
 #include <glm/geometric.hpp>
 
+#include "detail/describe.hpp"
 #include "detail/generic_vec.hpp"
 
 namespace brume {

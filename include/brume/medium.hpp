@@ -56,5 +56,6 @@ struct medium_sample {
     F sigma_s;
     vec3<F> emission;
 };
+BRUME_STRUCT(medium_sample, sigma_a, sigma_s, emission)
 
 }  // namespace brume

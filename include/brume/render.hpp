@@ -26,6 +26,7 @@ struct cloud_scene {
     density_medium<F> medium;    ///< σa, σs per unit density [1/scene unit], HG g, shadow steps
     directional_light<F> light;  ///< unit direction toward the sun, irradiance
 };
+BRUME_STRUCT(cloud_scene, camera, box_min, box_max, settings, medium, light)
 
 /// Radiance toward the eye and transmittance through pixel (x, y) of a width × height image
 /// (pixel (0, 0) top-left, as brume::camera_ray): the view ray of the camera marched through

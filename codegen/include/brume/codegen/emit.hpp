@@ -52,7 +52,13 @@ std::string emit_function(const Module& m, const Function& fn);
 /// functions would otherwise share name and parameter types).
 std::string glsl_function_name(const Module& m, const Function& fn);
 
-/// The snippet library for `roots` (function ids) and everything they call.
+/// A GLSL expression of a port's type with every component zero (`vec3(0)`, and for a
+/// struct its constructor of zeros), for validation shaders.
+std::string glsl_zero_value(const Module& m, const Port& p);
+
+/// The snippet library for `roots` (function ids) and everything they call. Described
+/// structs that the functions' interfaces use are declared first, each once, after the
+/// structs it contains: `struct brume_ray { vec3 origin; vec3 direction; };`.
 std::string emit_library(const Module& m, const std::vector<std::uint32_t>& roots,
                          const LibraryOptions& opts = {});
 

@@ -164,7 +164,29 @@ struct Region {
 /// A named value at a function interface.
 struct Port {
     std::string name;
-    Shape shape;
+    Shape shape;                     ///< a scalar or vector port (structure == none)
+    std::uint32_t structure = none;  ///< a struct port: its Module::structs index
+    std::uint32_t components = 0;    ///< a struct port: its scalar component count
+    /// Scalar component count.
+    std::uint32_t width() const { return structure == none ? shape.width : components; }
+};
+
+/// A field of a described struct (BRUME_STRUCT): a scalar, vector or nested struct.
+struct StructField {
+    std::string name;
+    Shape shape;                     ///< when structure == none
+    std::uint32_t structure = none;  ///< a nested struct
+};
+
+/// A described struct crossing the tracer, emitted as `struct brume_<name> { ... };`. Its
+/// scalar components are its fields' components in field order, depth first.
+struct StructDecl {
+    std::string name;  ///< the C++ struct's name (BRUME_STRUCT), without the brume_ prefix
+    std::vector<StructField> fields;
+    // Derived when registered: the type of each scalar component, the first component of
+    // each field.
+    std::vector<Type> types;
+    std::vector<std::uint32_t> field_offset;
 };
 
 class Module;
@@ -235,6 +257,8 @@ public:
     std::vector<Table> tables;
     std::vector<ExternDecl> externs;
     std::vector<UniformDecl> uniforms;
+    /// Described structs, each after the structs it contains.
+    std::vector<StructDecl> structs;
 
     /// Functions (not entries) in completion order: every callee precedes its callers.
     std::vector<std::uint32_t> order;
@@ -247,6 +271,12 @@ public:
     std::uint32_t table(const std::string& name, const double* values, std::size_t n);
     std::uint32_t extern_decl(const ExternDecl& decl);
     std::uint32_t uniform(const std::string& name, Shape shape);
+    /// Registers a struct (once by name; two layouts under one name are an error); its nested
+    /// structs must be registered already. Returns its index.
+    std::uint32_t struct_decl(StructDecl decl);
+
+    /// Scalar component types of a port.
+    std::vector<Type> component_types(const Port& p) const;
 
 private:
     std::unordered_map<std::string, std::uint32_t> by_key_;
@@ -329,5 +359,8 @@ inline float bits_float(std::uint32_t b) { return std::bit_cast<float>(b); }
 
 /// Scalar component count of a list of ports.
 std::uint32_t flat_size(const std::vector<Port>& ports);
+
+/// GLSL spelling of a port's type: a glsl_type(Shape), or brume_<struct name>.
+std::string glsl_type(const Module& m, const Port& p);
 
 }  // namespace brume::codegen

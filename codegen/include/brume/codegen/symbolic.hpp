@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include <brume/detail/describe.hpp>
 #include <brume/detail/generic_vec.hpp>
 #include <brume/math.hpp>
 
@@ -316,6 +317,82 @@ concept Traced = requires {
     traced<std::remove_cvref_t<T>>::width;
 };
 
+namespace detail {
+template <class Fields>
+struct fields_width;
+template <class S, class... M>
+struct fields_width<std::tuple<brume::detail::field_description<S, M>...>> {
+    static constexpr std::size_t value = (std::size_t{0} + ... + traced<M>::width);
+};
+}  // namespace detail
+
+/// The interface port of a traced type (name left empty): its Shape, or for a described
+/// struct its registration in the module being traced.
+template <class T>
+Port port_of() {
+    if constexpr (requires { traced<T>::shape(); })
+        return Port{"", traced<T>::shape()};
+    else
+        return traced<T>::port();
+}
+
+/// The scalar and vector leaves of a traced type, named `name` for a scalar or vector and
+/// `name_field` (recursively `name_field_subfield`) for the fields of a described struct:
+/// the rule by which a struct is flattened into shader-entry inputs, outputs and uniforms.
+template <class T>
+void leaf_ports(const std::string& name, std::vector<Port>& out) {
+    if constexpr (brume::described<T>) {
+        std::apply(
+            [&](const auto&... f) {
+                (leaf_ports<typename std::remove_cvref_t<decltype(f)>::type>(name + "_" + f.name,
+                                                                              out),
+                 ...);
+            },
+            brume::description<T>().fields);
+    } else {
+        out.push_back(Port{name, traced<T>::shape()});
+    }
+}
+
+/// A described struct (BRUME_STRUCT) of traced values: its fields' components in field order;
+/// at function boundaries a GLSL struct `brume_<name>`.
+template <class T>
+requires brume::described<T>
+struct traced<T> {
+    static constexpr std::size_t width =
+        detail::fields_width<decltype(brume::description<T>().fields)>::value;
+    static Port port() {
+        StructDecl d;
+        d.name = brume::struct_name<T>();
+        std::apply(
+            [&](const auto&... f) {
+                (
+                    [&] {
+                        const Port p = port_of<typename std::remove_cvref_t<decltype(f)>::type>();
+                        d.fields.push_back(StructField{f.name, p.shape, p.structure});
+                    }(),
+                    ...);
+            },
+            brume::description<T>().fields);
+        Port p;
+        p.shape = Shape{Type::Float, 0};
+        p.structure = builder::current().module->struct_decl(std::move(d));
+        p.components = static_cast<std::uint32_t>(width);
+        return p;
+    }
+    static void flatten(const T& v, std::vector<std::uint32_t>& out) {
+        brume::for_each_field(v, [&](const char*, const auto& f) {
+            traced<std::remove_cvref_t<decltype(f)>>::flatten(f, out);
+        });
+    }
+    static T make(const std::uint32_t*& it) {
+        T t{};
+        brume::for_each_field(
+            t, [&](const char*, auto& f) { f = traced<std::remove_cvref_t<decltype(f)>>::make(it); });
+        return t;
+    }
+};
+
 /// Loop state and multi-output results: tuples of traced values.
 template <class... Ts>
 struct tuple_traced {
@@ -329,18 +406,18 @@ struct tuple_traced {
     static std::tuple<Ts...> make(const std::uint32_t*& it) {
         return std::tuple<Ts...>{traced<Ts>::make(it)...};
     }
-    static std::vector<Shape> shapes() { return {traced<Ts>::shape()...}; }
+    static std::vector<Port> ports() { return {port_of<Ts>()...}; }
 };
 
 template <class T>
 struct result_traits {
-    static std::vector<Shape> shapes() { return {traced<T>::shape()}; }
+    static std::vector<Port> ports() { return {port_of<T>()}; }
     static void flatten(const T& v, std::vector<std::uint32_t>& out) { traced<T>::flatten(v, out); }
     static T make(const std::uint32_t*& it) { return traced<T>::make(it); }
 };
 template <class... Ts>
 struct result_traits<std::tuple<Ts...>> {
-    static std::vector<Shape> shapes() { return tuple_traced<Ts...>::shapes(); }
+    static std::vector<Port> ports() { return tuple_traced<Ts...>::ports(); }
     static void flatten(const std::tuple<Ts...>& v, std::vector<std::uint32_t>& out) {
         tuple_traced<Ts...>::flatten(v, out);
     }
@@ -354,6 +431,7 @@ struct result_traits<std::tuple<Ts...>> {
 namespace detail {
 
 std::string shape_key(Shape s);
+std::string port_key(const Module& m, const Port& p);
 
 /// A non-traced argument of call_function (a callable): identified by its codegen_key() when
 /// it has one (extern_function does), by its type otherwise.
@@ -369,7 +447,7 @@ std::string opaque_key(const T& v) {
 template <class A>
 void key_part(std::string& key, const A& a) {
     if constexpr (Traced<A>) {
-        key += shape_key(traced<A>::shape());
+        key += port_key(*builder::current().module, port_of<A>());
     } else {
         key += "{" + opaque_key(a) + "}";
     }
@@ -386,9 +464,9 @@ public:
     FunctionScope& operator=(const FunctionScope&) = delete;
 
     /// Declares the next parameter and returns its component nodes.
-    std::vector<std::uint32_t> param(Shape s);
-    /// Sets the outputs and closes the function.
-    Function& finish(const std::vector<Shape>& shapes, const std::vector<std::uint32_t>& flat);
+    std::vector<std::uint32_t> param(Port p);
+    /// Sets the outputs (names are given here) and closes the function.
+    Function& finish(std::vector<Port> ports, const std::vector<std::uint32_t>& flat);
     Function& function() { return *fn_; }
 
 private:
@@ -401,7 +479,7 @@ private:
 template <class A>
 decltype(auto) placeholder(FunctionScope& scope, const A& original) {
     if constexpr (Traced<A>) {
-        std::vector<std::uint32_t> comps = scope.param(traced<A>::shape());
+        std::vector<std::uint32_t> comps = scope.param(port_of<A>());
         const std::uint32_t* it = comps.data();
         return traced<A>::make(it);
     } else {
@@ -435,7 +513,7 @@ Function& trace_function(const char* name, std::initializer_list<const char*> pa
     R r = std::apply(fn, holders);
     std::vector<std::uint32_t> flat;
     result_traits<R>::flatten(r, flat);
-    return scope.finish(result_traits<R>::shapes(), flat);
+    return scope.finish(result_traits<R>::ports(), flat);
 }
 
 template <class R, class... Args>
@@ -514,14 +592,18 @@ private:
 };
 
 /// A uniform of the current module (a tweakable parameter that survives into the shader).
+/// A described struct becomes one uniform per leaf field, named by leaf_ports.
 template <class T>
 T uniform(const std::string& name) {
     Module& m = *builder::current().module;
-    const Shape s = traced<T>::shape();
-    const std::uint32_t u = m.uniform(name, s);
+    std::vector<Port> leaves;
+    leaf_ports<T>(name, leaves);
     std::vector<std::uint32_t> comps;
-    for (std::uint32_t c = 0; c < s.width; ++c)
-        comps.push_back(builder::make(Op::Uniform, s.type, {}, u, c));
+    for (const Port& leaf : leaves) {
+        const std::uint32_t u = m.uniform(leaf.name, leaf.shape);
+        for (std::uint32_t c = 0; c < leaf.shape.width; ++c)
+            comps.push_back(builder::make(Op::Uniform, leaf.shape.type, {}, u, c));
+    }
     const std::uint32_t* it = comps.data();
     return traced<T>::make(it);
 }
@@ -534,23 +616,29 @@ public:
     Entry(const Entry&) = delete;
     Entry& operator=(const Entry&) = delete;
 
-    /// A per-invocation input (in a compute kernel, read from the input buffer).
+    /// A per-invocation input (in a compute kernel, read from the input buffer). A described
+    /// struct is flattened into one input per leaf field, named by leaf_ports
+    /// (`scene_camera_eye`, ...), in field order.
     template <class T>
     T input(const std::string& name) {
-        const Shape s = traced<T>::shape();
-        const auto idx = static_cast<std::uint32_t>(fn_->params.size());
-        fn_->params.push_back(Port{name, s});
+        std::vector<Port> leaves;
+        leaf_ports<T>(name, leaves);
         std::vector<std::uint32_t> comps;
-        for (std::uint32_t c = 0; c < s.width; ++c)
-            comps.push_back(builder::make(Op::Input, s.type, {}, idx, c));
+        for (const Port& leaf : leaves) {
+            const auto idx = static_cast<std::uint32_t>(fn_->params.size());
+            fn_->params.push_back(leaf);
+            for (std::uint32_t c = 0; c < leaf.shape.width; ++c)
+                comps.push_back(builder::make(Op::Input, leaf.shape.type, {}, idx, c));
+        }
         const std::uint32_t* it = comps.data();
         return traced<T>::make(it);
     }
 
-    /// Declares an output (in a compute kernel, written to the output buffer).
+    /// Declares an output (in a compute kernel, written to the output buffer); a described
+    /// struct is flattened as for input().
     template <class T>
     void output(const std::string& name, const T& value) {
-        fn_->outputs.push_back(Port{name, traced<T>::shape()});
+        leaf_ports<T>(name, fn_->outputs);
         std::vector<std::uint32_t> flat;
         traced<T>::flatten(value, flat);
         fn_->results.insert(fn_->results.end(), flat.begin(), flat.end());
@@ -578,7 +666,7 @@ void extern_function<R(A...)>::define(Module& m, Body&& body) const {
     std::size_t k = 0;
     auto make_param = [&](auto tag) {
         using T = typename decltype(tag)::type;
-        std::vector<std::uint32_t> comps = scope.param(traced<T>::shape());
+        std::vector<std::uint32_t> comps = scope.param(Port{"", traced<T>::shape()});
         scope.function().params.back().name = params_[k++];
         const std::uint32_t* it = comps.data();
         return traced<T>::make(it);
@@ -587,8 +675,44 @@ void extern_function<R(A...)>::define(Module& m, Body&& body) const {
     R r = std::apply(body, holders);
     std::vector<std::uint32_t> flat;
     traced<R>::flatten(r, flat);
-    Function& f = scope.finish({traced<R>::shape()}, flat);
+    Function& f = scope.finish({Port{"", traced<R>::shape()}}, flat);
     f.defines_extern = true;
+}
+
+// ---- Traced constants of native values ------------------------------------------------------
+
+/// A native value as traced constants, each float the literal of the shader bit for bit:
+/// float or double -> Float (rounded to float once), int -> Int, unsigned -> UInt,
+/// bool -> Bool, glm vectors -> Vec2/3/4, and a described struct S<float> (or S<double>) ->
+/// S<Float>, field by field (nested structs included).
+inline Float traced_constant(float v) { return Float(v); }
+inline Float traced_constant(double v) { return Float(v); }
+inline Int traced_constant(int v) { return Int(v); }
+inline UInt traced_constant(unsigned v) { return UInt(v); }
+inline Bool traced_constant(bool v) { return Bool(v); }
+template <class T, glm::qualifier Q>
+Vec2 traced_constant(const glm::vec<2, T, Q>& v) {
+    return Vec2(traced_constant(v.x), traced_constant(v.y));
+}
+template <class T, glm::qualifier Q>
+Vec3 traced_constant(const glm::vec<3, T, Q>& v) {
+    return Vec3(traced_constant(v.x), traced_constant(v.y), traced_constant(v.z));
+}
+template <class T, glm::qualifier Q>
+Vec4 traced_constant(const glm::vec<4, T, Q>& v) {
+    return Vec4(traced_constant(v.x), traced_constant(v.y), traced_constant(v.z),
+                traced_constant(v.w));
+}
+template <template <class> class S, class N>
+requires(std::floating_point<N> && brume::described<S<N>> && brume::described<S<Float>>)
+S<Float> traced_constant(const S<N>& v) {
+    S<Float> out{};
+    constexpr auto src = brume::description<S<N>>().fields;
+    constexpr auto dst = brume::description<S<Float>>().fields;
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+        ((out.*(std::get<I>(dst).member) = traced_constant(v.*(std::get<I>(src).member))), ...);
+    }(std::make_index_sequence<std::tuple_size_v<decltype(src)>>{});
+    return out;
 }
 
 }  // namespace brume::codegen
