@@ -297,3 +297,22 @@ TEST_CASE("traced_constant maps every native field to its literal") {
     e.output("x", traced.sigma_a);
     e.finish();
 }
+
+TEST_CASE("a field of a struct parameter passed on whole is written by its path") {
+    Module m;
+    Function& f = trace<Vec3, Vec3>(m, "lit", {"to_light", "irradiance"}, [](Vec3 a, Vec3 b) {
+        return function(
+            "sun_power", {"light"},
+            [](const brume::directional_light<Float>& l) {
+                return function(
+                    "sum3", {"v"}, [](const Vec3& v) { return v.x + v.y + v.z; }, l.irradiance);
+            },
+            brume::directional_light<Float>{a, b});
+    });
+    (void)f;
+    const std::string lib = emit_library(m, m.order);
+    CHECK(lib.find("float brume_sun_power(brume_directional_light light) {\n"
+                   "    return brume_sum3(light.irradiance);\n}\n") != std::string::npos);
+    CHECK(lib.find("return brume_sun_power(brume_directional_light(to_light, irradiance));") !=
+          std::string::npos);
+}

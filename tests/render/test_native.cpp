@@ -257,8 +257,11 @@ TEST_CASE("the pixel shaders are emitted, compile to valid SPIR-V and pass glsla
     CHECK(s.compute_glsl.find("brume_pixels[y * width + x] = vec4(") != std::string::npos);
     CHECK(s.es_fragment.find("int y = int(gl_FragCoord.y);") != std::string::npos);
     CHECK(s.es_fragment.find("brume_pixel = vec4(") != std::string::npos);
-    // The scene's values are the literals of the call, printed shortest round-trip.
-    CHECK(s.compute_glsl.find(", 48, 0.5, 0.01, 0.2, 6.0, 0.2, 6, ") != std::string::npos);
+    // The scene's values are the literals of the call (the scene struct's constructor),
+    // printed shortest round-trip.
+    CHECK(s.compute_glsl.find(
+              "brume_march_settings(48, 0.5, 0.01), brume_density_medium(0.2, 6.0, 0.2, 6), ") !=
+          std::string::npos);
     const pixel_shaders p = hash_probe_shaders();
     CHECK(p.es_fragment.find("uint") != std::string::npos);
 }
