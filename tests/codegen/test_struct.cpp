@@ -122,7 +122,7 @@ TEST_CASE("structs cross a function boundary as GLSL structs and round-trip exac
     CHECK(count_substr(lib, "struct brume_ray {") == 1);
 
     // The caller passes the call's struct result on by name.
-    const std::string main_text = emit_compute_shader(m, entry);
+    const std::string main_text = emit_compute_shader(m, entry).glsl;
     CHECK(main_text.find("brume_span_width(t0)") != std::string::npos);
 
     Interpreter in(m);
@@ -230,14 +230,13 @@ TEST_CASE("nested structs: the cloud pixel takes the scene struct; equals the na
     }
 
     // Valid in both dialects.
-    const std::string es = emit_es_fragment_shader(m, e.function());
+    const std::string es = emit_es_fragment_shader(m, e.function()).glsl;
     const st::Check ces = st::check_glsl_es(es, st::Stage::Fragment);
     CHECK_MESSAGE(ces.ok, ces.log);
     std::vector<std::uint32_t> words;
     std::string log;
-    REQUIRE_MESSAGE(st::compile_spirv(emit_compute_shader(m, e.function()), st::Stage::Compute,
-                                      "main", words, log),
-                    log);
+    const std::string vk = emit_compute_shader(m, e.function()).glsl;
+    REQUIRE_MESSAGE(st::compile_spirv(vk, st::Stage::Compute, "main", words, log), log);
     const st::Check v = st::validate_spirv(words);
     CHECK_MESSAGE(v.ok, v.log);
 }
@@ -262,7 +261,7 @@ TEST_CASE("struct inputs and uniforms are flattened into leaf fields by name") {
     std::vector<float> args(10, 0.0f);
     args[0] = 4, args[1] = 5, args[2] = 6, args[9] = 0.5f;
     CHECK(in.run_floats(f, args).at(0) == 32.5f);
-    const std::string es = emit_es_fragment_shader(m, f);
+    const std::string es = emit_es_fragment_shader(m, f).glsl;
     const st::Check ces = st::check_glsl_es(es, st::Stage::Fragment);
     CHECK_MESSAGE(ces.ok, ces.log);
 }
