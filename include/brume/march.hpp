@@ -170,7 +170,7 @@ march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>
 /// Domain: to_light unit length, distance ≥ 0 (negative or NaN counts as 0: T = 1), σt ≥ 0
 /// including +inf (T = 0), steps ≥ 1 (fewer count as 1: one midpoint sample, never an
 /// unshadowed 1).
-/// Float error: 3.9e-6 relative measured (1 … 64 steps), from exp of the rounded summed depth
+/// Float error: 5.5e-6 relative measured (1 … 64 steps), from exp of the rounded summed depth
 /// (docs/numerics.md); 3.0e-8 at 1e6 equal steps, where a plain sum gave 2.3 %.
 template <class F, class SigmaT>
 F shadow_transmittance(const vec3<F>& position, const vec3<F>& to_light, F distance,
