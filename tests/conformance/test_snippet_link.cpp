@@ -53,8 +53,6 @@ struct Paste {
     bool call_every_root = false;  ///< main calls every kernel present in the text (else none)
 };
 
-std::string zero(cg::Shape s) { return cg::glsl_type(s) + "(0)"; }
-
 /// The user's definitions and the statements of main that add up what the calls return.
 std::pair<std::string, std::string> user_code(const cg::Library& lib, const Paste& p) {
     const cg::Module& m = *lib.module;
@@ -82,7 +80,7 @@ std::pair<std::string, std::string> user_code(const cg::Library& lib, const Past
             std::string call = cg::glsl_function_name(m, fn) + "(";
             std::string outs;
             for (std::size_t k = 0; k < fn.params.size(); ++k)
-                call += (k ? ", " : "") + zero(fn.params[k].shape);
+                call += (k ? ", " : "") + cg::glsl_zero_value(m, fn.params[k]);
             for (std::size_t k = 1; k < fn.outputs.size(); ++k) {
                 const std::string v = "o" + std::to_string(f) + "_" + std::to_string(k);
                 body += "    " + cg::glsl_type(fn.outputs[k].shape) + " " + v + ";\n";
