@@ -182,11 +182,13 @@ Function& wrapped_function(Module& m, const kernel::description& d) {
     if (Function* existing = m.find(key)) return *existing;
     detail::FunctionScope scope(m, K::name, key, kernel::signature_names<K>());
     std::vector<std::vector<std::uint32_t>> params;
-    for (const kernel::param& p : d.params) params.push_back(scope.param(shape_of(p.type)));
+    for (const kernel::param& p : d.params) params.push_back(scope.param(Port{{}, shape_of(p.type)}));
     traced_args a(K::name, d, std::move(params));
     K::evaluate(a);
     a.check_all_read();
-    return scope.finish(a.shapes, a.flat);
+    std::vector<Port> ports;
+    for (const Shape& s : a.shapes) ports.push_back(Port{{}, s});
+    return scope.finish(std::move(ports), a.flat);
 }
 
 /// Traces kernel K behind the entry `e`: inputs named and typed by the description, the

@@ -68,6 +68,7 @@ struct medium_sample {
     F sigma_s;
     vec3<F> emission;
 };
+BRUME_STRUCT(medium_sample, sigma_a, sigma_s, emission)
 
 // ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
 // Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
