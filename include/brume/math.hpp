@@ -30,6 +30,7 @@
 #include <glm/vec4.hpp>
 #include <glm/geometric.hpp>
 
+#include "detail/describe.hpp"
 #include "detail/generic_vec.hpp"
 
 /// BRUME_FLATTEN asks GCC and Clang to inline every call in a function's body, recursively. On
@@ -106,6 +107,11 @@ struct scalar_traits<F> {
     template <class Fn, class... Args>
     static auto call(const char* /*name*/, std::initializer_list<const char*> /*params*/, Fn&& fn,
                      const Args&... args) {
+        return fn(args...);
+    }
+    /// The function boundary of a described kernel K (brume/kernel.hpp): natively the call.
+    template <class K, class Fn, class... Args>
+    static auto call_kernel(Fn&& fn, const Args&... args) {
         return fn(args...);
     }
 };
