@@ -28,7 +28,7 @@ target_link_libraries(brume_conformance
     PUBLIC brume_codegen_glslang brume_runtime
     PRIVATE brume_warnings)
 # The native float row must compute what the kernels say, one rounding per operation, as the
-# code generator's constant folding does (GUIDE §5: GCC contracts multiply-adds by default).
+# code generator's constant folding does (GCC contracts multiply-adds into fma by default).
 target_compile_options(brume_conformance PRIVATE -ffp-contract=off)
 
 # Inputs per kernel for the CTest runs: the default batch (the whole check takes ~1-5 s on

@@ -14,7 +14,7 @@ find_package(PkgConfig REQUIRED)
 
 find_path(BRUME_VULKAN_INCLUDE_DIR vulkan/vulkan.h REQUIRED
           DOC "Vulkan headers (Debian: libvulkan-dev)")
-# Headers only; see the note above. GUIDE.md section 5: CMake 3.25's FindOpenGL has no GLES3.
+# Headers only; see the note above. CMake 3.25's FindOpenGL has no GLES3 component, so pkg-config.
 pkg_check_modules(BRUME_EGL_GLES REQUIRED egl glesv2)
 
 # SPIRV-Tools validates modules before the driver sees them (drivers may crash on invalid

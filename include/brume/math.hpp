@@ -124,8 +124,9 @@ template <class F> using vec3 = typename scalar_traits<F>::vec3;
 template <class F> using vec4 = typename scalar_traits<F>::vec4;
 
 /// Structured loop with loop-carried `state` and early exit (see scalar_traits::loop).
-/// `body` has the signature `bool_t<F>(int_t<F> i, State& state)`; State is a std::tuple of
-/// scalars and vectors so that a tracing type can enumerate the loop-carried values.
+/// `body` has the signature `bool_t<F>(int_t<F> i, State& state)`; State is a traced value, a
+/// std::tuple of them or a described struct (BRUME_STRUCT), so that a tracing type can
+/// enumerate the loop-carried values.
 template <class F, class State, class Body>
 State bounded_loop(int_t<F> count, State state, Body&& body) {
     return scalar_traits<F>::loop(count, std::move(state), std::forward<Body>(body));

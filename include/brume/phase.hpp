@@ -236,7 +236,7 @@ struct sample_hg {
     }
 };
 
-// sin(2πu) and cos(2πu) at 2^-11 absolute (the assumed rule, precision_rules::sin_cos_abs of
+// sin(φ) and cos(φ), φ = 2π(u − ½), at 2^-11 absolute (the assumed rule, precision_rules::sin_cos_abs of
 // conformance/tolerances.hpp) times sinθ dominate: ~8000 ulp of a unit component.
 struct direction_from_cos_theta {
     static constexpr const char* name = "direction_from_cos_theta";

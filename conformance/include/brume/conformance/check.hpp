@@ -37,7 +37,7 @@ inline constexpr int exit_fail = 1;   ///< a kernel left its tolerance, was NOT 
 inline constexpr int exit_usage = 2;  ///< bad arguments, unwritable CSV, unknown device request
 inline constexpr int exit_skip = 77;  ///< --skip-unavailable and a GPU backend has no device
 
-// ---- Error measures (stats.cpp) -----------------------------------------------------------
+// ---- Error measures (measures.cpp) --------------------------------------------------------
 
 /// Distance in float ulps between `got` and `ref` rounded to float, counted in the
 /// flush-to-zero float format (every |x| < FLT_MIN counts as 0, as GPUs may flush them);
