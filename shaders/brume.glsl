@@ -9,6 +9,49 @@
 // brume_<name>. `brume glsl --kernel NAME ...` emits just the kernels you use, unguarded, with
 // only the declarations they need.
 
+struct brume_ray {
+    vec3 origin;
+    vec3 direction;
+};
+struct brume_box_interval {
+    float t_enter;
+    float t_exit;
+    bool hit;
+};
+struct brume_march_settings {
+    int steps;
+    float offset;
+    float exit_transmittance;
+};
+struct brume_march_result {
+    vec3 radiance;
+    float transmittance;
+};
+struct brume_density_medium {
+    float sigma_a;
+    float sigma_s;
+    float hg_g;
+    int shadow_steps;
+};
+struct brume_directional_light {
+    vec3 to_light;
+    vec3 irradiance;
+};
+struct brume_pinhole_camera {
+    vec3 eye;
+    vec3 target;
+    vec3 up;
+    float tan_half_fov_y;
+};
+struct brume_cloud_scene {
+    brume_pinhole_camera camera;
+    vec3 box_min;
+    vec3 box_max;
+    brume_march_settings settings;
+    brume_density_medium medium;
+    brume_directional_light light;
+};
+
 const float brume_cie1931_x[95] = float[95](
     0.0001299, 0.0002321, 0.0004149, 0.0007416, 0.001368, 0.002236, 0.004243, 0.00765,
     0.01431, 0.02319, 0.04351, 0.07763, 0.13438, 0.21477, 0.2839, 0.3285,
@@ -313,34 +356,32 @@ vec3 brume_lut_lookup(float kelvin, float kelvin_lo, float kelvin_hi, int entrie
 // Float error: 1.6e-7 relative (2 ulp) measured (brume-numerics, docs/numerics.md).
 // Outside the domain: box_min > box_max on an axis is an empty box, and a NaN component of
 // the origin, direction or box gives hit = false, with unspecified t_enter and t_exit.
-bool brume_intersect_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max, out float t_enter, out float t_exit) {
-    bool t0 = abs(direction.x) < 1.1754944e-38;
-    float t1 = 1.0 / (t0 ? 1.0 : direction.x);
-    float t2 = (box_min.x - origin.x) * t1;
-    float t3 = (box_max.x - origin.x) * t1;
-    bool t4 = origin.x >= box_min.x && origin.x <= box_max.x;
+brume_box_interval brume_intersect_box(brume_ray view, vec3 box_min, vec3 box_max) {
+    bool t0 = abs(view.direction.x) < 1.1754944e-38;
+    float t1 = 1.0 / (t0 ? 1.0 : view.direction.x);
+    float t2 = (box_min.x - view.origin.x) * t1;
+    float t3 = (box_max.x - view.origin.x) * t1;
+    bool t4 = view.origin.x >= box_min.x && view.origin.x <= box_max.x;
     float t5 = t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3);
     float t6 = t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3);
-    bool t7 = abs(direction.y) < 1.1754944e-38;
-    float t8 = 1.0 / (t7 ? 1.0 : direction.y);
-    float t9 = (box_min.y - origin.y) * t8;
-    float t10 = (box_max.y - origin.y) * t8;
-    bool t11 = origin.y >= box_min.y && origin.y <= box_max.y;
+    bool t7 = abs(view.direction.y) < 1.1754944e-38;
+    float t8 = 1.0 / (t7 ? 1.0 : view.direction.y);
+    float t9 = (box_min.y - view.origin.y) * t8;
+    float t10 = (box_max.y - view.origin.y) * t8;
+    bool t11 = view.origin.y >= box_min.y && view.origin.y <= box_max.y;
     float t12 = t7 ? (t11 ? -3.4028235e+38 : 3.4028235e+38) : min(t9, t10);
     float t13 = t7 ? (t11 ? 3.4028235e+38 : -3.4028235e+38) : max(t9, t10);
-    bool t14 = abs(direction.z) < 1.1754944e-38;
-    float t15 = 1.0 / (t14 ? 1.0 : direction.z);
-    float t16 = (box_min.z - origin.z) * t15;
-    float t17 = (box_max.z - origin.z) * t15;
-    bool t18 = origin.z >= box_min.z && origin.z <= box_max.z;
+    bool t14 = abs(view.direction.z) < 1.1754944e-38;
+    float t15 = 1.0 / (t14 ? 1.0 : view.direction.z);
+    float t16 = (box_min.z - view.origin.z) * t15;
+    float t17 = (box_max.z - view.origin.z) * t15;
+    bool t18 = view.origin.z >= box_min.z && view.origin.z <= box_max.z;
     float t19 = t14 ? (t18 ? -3.4028235e+38 : 3.4028235e+38) : min(t16, t17);
     float t20 = t14 ? (t18 ? 3.4028235e+38 : -3.4028235e+38) : max(t16, t17);
     float t21 = max(max(t5, t12), t19);
     float t22 = min(min(t6, t13), t20);
     bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
-    t_enter = t21;
-    t_exit = t22;
-    return t23 && t21 <= t22 && t22 >= 0.0;
+    return brume_box_interval(t21, t22, t23 && t21 <= t22 && t22 >= 0.0);
 }
 
 #if defined(BRUME_HAS_SIGMA_T)
@@ -393,12 +434,12 @@ float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, i
 // compensated sums keep it there at any step count: 5.2e-8 (L) and 1.6e-7 (T) at 1e5 and at
 // 1e6 steps through a smooth field, where plain running sums gave 3.0e-6 and 7.7e-6 at 1e5
 // steps and up to 4.6 % (T) at 1e6 equal steps (tests/test_stability.cpp, test_march.cpp).
-vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int steps, float offset, float exit_transmittance) {
-    int t0 = max(steps, 1);
+brume_march_result brume_march(brume_ray view, float t_min, float t_max, brume_march_settings settings) {
+    int t0 = max(settings.steps, 1);
     float t1 = t_max - t_min;
     float t2 = (t1 > 0.0 ? t1 : 0.0) / float(t0);
-    float t3 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
-    float t4 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
+    float t3 = settings.offset >= 0.0 ? (settings.offset <= 1.0 ? settings.offset : 1.0) : (settings.offset < 0.0 ? 0.0 : 0.5);
+    float t4 = settings.exit_transmittance > 0.0 ? min(settings.exit_transmittance, 1.0) : 0.0;
     bool t5 = t2 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
@@ -411,9 +452,9 @@ vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int step
     float s8 = 1.0;
     for (int i = 0; i < t0; ++i) {
         float t6 = t_min + (float(i) + t3) * t2;
-        float t7 = origin.x + direction.x * t6;
-        float t8 = origin.y + direction.y * t6;
-        float t9 = origin.z + direction.z * t6;
+        float t7 = view.origin.x + view.direction.x * t6;
+        float t8 = view.origin.y + view.direction.y * t6;
+        float t9 = view.origin.z + view.direction.z * t6;
         vec2 t10 = brume_medium_coefficients(vec3(t7, t8, t9));
         vec3 t11 = brume_medium_emission(vec3(t7, t8, t9));
         float t12 = t10.x + t10.y;
@@ -473,7 +514,7 @@ vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int step
         s8 = t43;
         if (!(t43 >= t4)) break;
     }
-    return vec4(s0, s1, s2, s8);
+    return brume_march_result(vec3(s0, s1, s2), s8);
 }
 #endif
 
@@ -481,26 +522,26 @@ vec4 brume_march(vec3 origin, vec3 direction, float t_min, float t_max, int step
 // The common case in one call: a density field `density(vec3<F>) -> F` inside the box
 // [box_min, box_max], lit by a directional light with HG phase and shadow rays marched to the
 // box exit. Returns radiance toward the eye and transmittance (1 where the ray misses).
-vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box_max, int steps, float offset, float exit_transmittance, float sigma_a, float sigma_s, float hg_g, int shadow_steps, vec3 to_light, vec3 irradiance) {
-    bool t0 = abs(direction.x) < 1.1754944e-38;
-    float t1 = 1.0 / (t0 ? 1.0 : direction.x);
-    float t2 = (box_min.x - origin.x) * t1;
-    float t3 = (box_max.x - origin.x) * t1;
-    bool t4 = origin.x >= box_min.x && origin.x <= box_max.x;
+brume_march_result brume_march_density_box(brume_ray view, vec3 box_min, vec3 box_max, brume_march_settings settings, brume_density_medium medium, brume_directional_light light) {
+    bool t0 = abs(view.direction.x) < 1.1754944e-38;
+    float t1 = 1.0 / (t0 ? 1.0 : view.direction.x);
+    float t2 = (box_min.x - view.origin.x) * t1;
+    float t3 = (box_max.x - view.origin.x) * t1;
+    bool t4 = view.origin.x >= box_min.x && view.origin.x <= box_max.x;
     float t5 = t0 ? (t4 ? -3.4028235e+38 : 3.4028235e+38) : min(t2, t3);
     float t6 = t0 ? (t4 ? 3.4028235e+38 : -3.4028235e+38) : max(t2, t3);
-    bool t7 = abs(direction.y) < 1.1754944e-38;
-    float t8 = 1.0 / (t7 ? 1.0 : direction.y);
-    float t9 = (box_min.y - origin.y) * t8;
-    float t10 = (box_max.y - origin.y) * t8;
-    bool t11 = origin.y >= box_min.y && origin.y <= box_max.y;
+    bool t7 = abs(view.direction.y) < 1.1754944e-38;
+    float t8 = 1.0 / (t7 ? 1.0 : view.direction.y);
+    float t9 = (box_min.y - view.origin.y) * t8;
+    float t10 = (box_max.y - view.origin.y) * t8;
+    bool t11 = view.origin.y >= box_min.y && view.origin.y <= box_max.y;
     float t12 = t7 ? (t11 ? -3.4028235e+38 : 3.4028235e+38) : min(t9, t10);
     float t13 = t7 ? (t11 ? 3.4028235e+38 : -3.4028235e+38) : max(t9, t10);
-    bool t14 = abs(direction.z) < 1.1754944e-38;
-    float t15 = 1.0 / (t14 ? 1.0 : direction.z);
-    float t16 = (box_min.z - origin.z) * t15;
-    float t17 = (box_max.z - origin.z) * t15;
-    bool t18 = origin.z >= box_min.z && origin.z <= box_max.z;
+    bool t14 = abs(view.direction.z) < 1.1754944e-38;
+    float t15 = 1.0 / (t14 ? 1.0 : view.direction.z);
+    float t16 = (box_min.z - view.origin.z) * t15;
+    float t17 = (box_max.z - view.origin.z) * t15;
+    bool t18 = view.origin.z >= box_min.z && view.origin.z <= box_max.z;
     float t19 = t14 ? (t18 ? -3.4028235e+38 : 3.4028235e+38) : min(t16, t17);
     float t20 = t14 ? (t18 ? 3.4028235e+38 : -3.4028235e+38) : max(t16, t17);
     float t21 = max(max(t5, t12), t19);
@@ -508,14 +549,15 @@ vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box
     bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
     bool t24 = t23 && t21 <= t22 && t22 >= 0.0;
     float t25 = t24 ? max(t21, 0.0) : 0.0;
-    float t26 = brume_hg_phase(to_light.x * direction.x + to_light.y * direction.y + to_light.z * direction.z, hg_g);
-    float t27 = sigma_a + sigma_s;
-    int t28 = max(steps, 1);
-    float t29 = (t24 ? t22 : 0.0) - t25;
-    float t30 = (t29 > 0.0 ? t29 : 0.0) / float(t28);
-    float t31 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
-    float t32 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
-    bool t33 = t30 > 0.0;
+    float t26 = light.to_light.x * view.direction.x + light.to_light.y * view.direction.y + light.to_light.z * view.direction.z;
+    float t27 = brume_hg_phase(t26, medium.hg_g);
+    float t28 = medium.sigma_a + medium.sigma_s;
+    int t29 = max(settings.steps, 1);
+    float t30 = (t24 ? t22 : 0.0) - t25;
+    float t31 = (t30 > 0.0 ? t30 : 0.0) / float(t29);
+    float t32 = settings.offset >= 0.0 ? (settings.offset <= 1.0 ? settings.offset : 1.0) : (settings.offset < 0.0 ? 0.0 : 0.5);
+    float t33 = settings.exit_transmittance > 0.0 ? min(settings.exit_transmittance, 1.0) : 0.0;
+    bool t34 = t31 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
@@ -525,100 +567,100 @@ vec4 brume_march_density_box(vec3 origin, vec3 direction, vec3 box_min, vec3 box
     float s6 = 0.0;
     float s7 = 0.0;
     float s8 = 1.0;
-    for (int i = 0; i < t28; ++i) {
-        float t34 = t25 + (float(i) + t31) * t30;
-        float t35 = origin.x + direction.x * t34;
-        float t36 = origin.y + direction.y * t34;
-        float t37 = origin.z + direction.z * t34;
-        float t38 = brume_density(vec3(t35, t36, t37));
-        bool t39 = t38 == 0.0;
-        float t40 = t39 ? 0.0 : t38 * sigma_a;
-        float t41 = t39 ? 0.0 : t38 * sigma_s;
-        float t42 = t40 + t41;
-        float t43 = min(t42 > 0.0 && t33 ? t42 * t30 : 0.0, 65536.0);
+    for (int i = 0; i < t29; ++i) {
+        float t35 = t25 + (float(i) + t32) * t31;
+        float t36 = view.origin.x + view.direction.x * t35;
+        float t37 = view.origin.y + view.direction.y * t35;
+        float t38 = view.origin.z + view.direction.z * t35;
+        float t39 = brume_density(vec3(t36, t37, t38));
+        bool t40 = t39 == 0.0;
+        float t41 = t40 ? 0.0 : t39 * medium.sigma_a;
+        float t42 = t40 ? 0.0 : t39 * medium.sigma_s;
+        float t43 = t41 + t42;
+        float t44 = min(t43 > 0.0 && t34 ? t43 * t31 : 0.0, 65536.0);
         float s9 = s0;
         float s10 = s1;
         float s11 = s2;
         float s12 = s3;
         float s13 = s4;
         float s14 = s5;
-        if (t42 != 0.0) {
-            bool t44 = abs(to_light.x) < 1.1754944e-38;
-            float t45 = 1.0 / (t44 ? 1.0 : to_light.x);
-            float t46 = t44 ? (t35 >= box_min.x && t35 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t35) * t45, (box_max.x - t35) * t45);
-            bool t47 = abs(to_light.y) < 1.1754944e-38;
-            float t48 = 1.0 / (t47 ? 1.0 : to_light.y);
-            float t49 = t47 ? (t36 >= box_min.y && t36 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t36) * t48, (box_max.y - t36) * t48);
-            bool t50 = abs(to_light.z) < 1.1754944e-38;
-            float t51 = 1.0 / (t50 ? 1.0 : to_light.z);
-            float t52 = t50 ? (t37 >= box_min.z && t37 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t37) * t51, (box_max.z - t37) * t51);
-            float t53 = max(min(min(t46, t49), t52), 0.0);
-            int t54 = max(shadow_steps, 1);
-            float t55 = (t53 > 0.0 ? t53 : 0.0) / float(t54);
-            bool t56 = t55 > 0.0;
+        if (t43 != 0.0) {
+            bool t45 = abs(light.to_light.x) < 1.1754944e-38;
+            float t46 = 1.0 / (t45 ? 1.0 : light.to_light.x);
+            float t47 = t45 ? (t36 >= box_min.x && t36 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t36) * t46, (box_max.x - t36) * t46);
+            bool t48 = abs(light.to_light.y) < 1.1754944e-38;
+            float t49 = 1.0 / (t48 ? 1.0 : light.to_light.y);
+            float t50 = t48 ? (t37 >= box_min.y && t37 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t37) * t49, (box_max.y - t37) * t49);
+            bool t51 = abs(light.to_light.z) < 1.1754944e-38;
+            float t52 = 1.0 / (t51 ? 1.0 : light.to_light.z);
+            float t53 = t51 ? (t38 >= box_min.z && t38 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t38) * t52, (box_max.z - t38) * t52);
+            float t54 = max(min(min(t47, t50), t53), 0.0);
+            int t55 = max(medium.shadow_steps, 1);
+            float t56 = (t54 > 0.0 ? t54 : 0.0) / float(t55);
+            bool t57 = t56 > 0.0;
             float s15 = 0.0;
             float s16 = 0.0;
-            for (int k = 0; k < t54; ++k) {
-                float t57 = (float(k) + 0.5) * t55;
-                float t58 = brume_density(vec3(t35 + to_light.x * t57, t36 + to_light.y * t57, t37 + to_light.z * t57));
-                float t59 = t58 == 0.0 ? 0.0 : t58 * t27;
-                float t60 = min(t59 > 0.0 && t56 ? t59 * t55 : 0.0, 65536.0);
-                float t61 = s15 + t60;
-                float t62 = t61 - s15;
-                float t63 = s15 - (t61 - t62) + (t60 - t62) + s16;
-                float t64 = t61 + t63;
-                s15 = t64;
-                s16 = t63 - (t64 - t61);
+            for (int k = 0; k < t55; ++k) {
+                float t58 = (float(k) + 0.5) * t56;
+                float t59 = brume_density(vec3(t36 + light.to_light.x * t58, t37 + light.to_light.y * t58, t38 + light.to_light.z * t58));
+                float t60 = t59 == 0.0 ? 0.0 : t59 * t28;
+                float t61 = min(t60 > 0.0 && t57 ? t60 * t56 : 0.0, 65536.0);
+                float t62 = s15 + t61;
+                float t63 = t62 - s15;
+                float t64 = s15 - (t62 - t63) + (t61 - t63) + s16;
+                float t65 = t62 + t64;
+                s15 = t65;
+                s16 = t64 - (t65 - t62);
             }
-            float t65 = t26 * exp(-s15);
-            bool t66 = t41 >= t40;
-            float t67 = t66 ? t41 : t40;
-            float t68 = t66 ? t40 : t41;
-            float t69 = t68 == t67 ? 1.0 : t68 / (t67 > 0.0 ? t67 : 1.0);
-            float t70 = 1.0 / (1.0 + t69);
-            float t71 = t69 * t70;
-            float t72 = t66 ? t70 : t71;
-            float t73 = 0.0 * (t66 ? t71 : t70);
-            float t74 = s8 * brume_one_minus_exp(t43);
-            float t75 = (irradiance.x * t65 * t72 + t73) * t74;
-            float t76 = (irradiance.y * t65 * t72 + t73) * t74;
-            float t77 = (irradiance.z * t65 * t72 + t73) * t74;
-            float t78 = s0 + t75;
-            float t79 = s1 + t76;
-            float t80 = s2 + t77;
-            float t81 = t78 - s0;
-            float t82 = t79 - s1;
-            float t83 = t80 - s2;
-            float t84 = s0 - (t78 - t81) + (t75 - t81) + s3;
-            float t85 = s1 - (t79 - t82) + (t76 - t82) + s4;
-            float t86 = s2 - (t80 - t83) + (t77 - t83) + s5;
-            float t87 = t78 + t84;
+            float t66 = t27 * exp(-s15);
+            bool t67 = t42 >= t41;
+            float t68 = t67 ? t42 : t41;
+            float t69 = t67 ? t41 : t42;
+            float t70 = t69 == t68 ? 1.0 : t69 / (t68 > 0.0 ? t68 : 1.0);
+            float t71 = 1.0 / (1.0 + t70);
+            float t72 = t70 * t71;
+            float t73 = t67 ? t71 : t72;
+            float t74 = 0.0 * (t67 ? t72 : t71);
+            float t75 = s8 * brume_one_minus_exp(t44);
+            float t76 = (light.irradiance.x * t66 * t73 + t74) * t75;
+            float t77 = (light.irradiance.y * t66 * t73 + t74) * t75;
+            float t78 = (light.irradiance.z * t66 * t73 + t74) * t75;
+            float t79 = s0 + t76;
+            float t80 = s1 + t77;
+            float t81 = s2 + t78;
+            float t82 = t79 - s0;
+            float t83 = t80 - s1;
+            float t84 = t81 - s2;
+            float t85 = s0 - (t79 - t82) + (t76 - t82) + s3;
+            float t86 = s1 - (t80 - t83) + (t77 - t83) + s4;
+            float t87 = s2 - (t81 - t84) + (t78 - t84) + s5;
             float t88 = t79 + t85;
             float t89 = t80 + t86;
-            s9 = t87;
-            s10 = t88;
-            s11 = t89;
-            s12 = t84 - (t87 - t78);
-            s13 = t85 - (t88 - t79);
-            s14 = t86 - (t89 - t80);
+            float t90 = t81 + t87;
+            s9 = t88;
+            s10 = t89;
+            s11 = t90;
+            s12 = t85 - (t88 - t79);
+            s13 = t86 - (t89 - t80);
+            s14 = t87 - (t90 - t81);
         }
-        float t90 = s6 + t43;
-        float t91 = t90 - s6;
-        float t92 = s6 - (t90 - t91) + (t43 - t91) + s7;
-        float t93 = t90 + t92;
-        float t94 = exp(-t93);
+        float t91 = s6 + t44;
+        float t92 = t91 - s6;
+        float t93 = s6 - (t91 - t92) + (t44 - t92) + s7;
+        float t94 = t91 + t93;
+        float t95 = exp(-t94);
         s0 = s9;
         s1 = s10;
         s2 = s11;
         s3 = s12;
         s4 = s13;
         s5 = s14;
-        s6 = t93;
-        s7 = t92 - (t93 - t90);
-        s8 = t94;
-        if (!(t94 >= t32)) break;
+        s6 = t94;
+        s7 = t93 - (t94 - t91);
+        s8 = t95;
+        if (!(t95 >= t33)) break;
     }
-    return vec4(s0, s1, s2, s8);
+    return brume_march_result(vec3(s0, s1, s2), s8);
 }
 #endif
 
@@ -722,30 +764,30 @@ float brume_cloud_density(vec3 p) {
 // direction).
 // Float error: 6.7e-7 of the largest direction component (11 ulp) against the long-double
 // instantiation on the same inputs (brume-numerics, docs/numerics.md).
-vec3 brume_camera_ray(vec3 eye, vec3 target, vec3 up, float tan_half_fov_y, int x, int y, int width, int height) {
-    float t0 = target.x - eye.x;
-    float t1 = target.y - eye.y;
-    float t2 = target.z - eye.z;
+brume_ray brume_camera_ray(brume_pinhole_camera camera, int x, int y, int width, int height) {
+    float t0 = camera.target.x - camera.eye.x;
+    float t1 = camera.target.y - camera.eye.y;
+    float t2 = camera.target.z - camera.eye.z;
     float t3 = inversesqrt(t0 * t0 + t1 * t1 + t2 * t2);
     float t4 = t0 * t3;
     float t5 = t1 * t3;
     float t6 = t2 * t3;
-    float t7 = t5 * up.z - up.y * t6;
-    float t8 = t6 * up.x - up.z * t4;
-    float t9 = t4 * up.y - up.x * t5;
+    float t7 = t5 * camera.up.z - camera.up.y * t6;
+    float t8 = t6 * camera.up.x - camera.up.z * t4;
+    float t9 = t4 * camera.up.y - camera.up.x * t5;
     float t10 = inversesqrt(t7 * t7 + t8 * t8 + t9 * t9);
     float t11 = t7 * t10;
     float t12 = t8 * t10;
     float t13 = t9 * t10;
     float t14 = float(height);
     float t15 = float(width);
-    float t16 = (2.0 * (float(x) + 0.5) / t15 - 1.0) * tan_half_fov_y * (t15 / t14);
-    float t17 = (1.0 - 2.0 * (float(y) + 0.5) / t14) * tan_half_fov_y;
+    float t16 = (2.0 * (float(x) + 0.5) / t15 - 1.0) * camera.tan_half_fov_y * (t15 / t14);
+    float t17 = (1.0 - 2.0 * (float(y) + 0.5) / t14) * camera.tan_half_fov_y;
     float t18 = t4 + t11 * t16 + (t12 * t6 - t5 * t13) * t17;
     float t19 = t5 + t12 * t16 + (t13 * t4 - t6 * t11) * t17;
     float t20 = t6 + t13 * t16 + (t11 * t5 - t4 * t12) * t17;
     float t21 = inversesqrt(t18 * t18 + t19 * t19 + t20 * t20);
-    return vec3(t18 * t21, t19 * t21, t20 * t21);
+    return brume_ray(camera.eye, vec3(t18 * t21, t19 * t21, t20 * t21));
 }
 
 // Radiance toward the eye and transmittance through pixel (x, y) of a width × height image
@@ -753,25 +795,25 @@ vec3 brume_camera_ray(vec3 eye, vec3 target, vec3 up, float tan_half_fov_y, int 
 // the density field brume::cloud_density inside the scene's box, single-scattered sunlight
 // with shadow rays to the box exit. Returns (radiance.rgb, transmittance); composite over a
 // background B as rgb + transmittance·B. Domain: that of camera_ray and march_density_box.
-vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec3 target, vec3 up, float tan_half_fov_y, vec3 box_min, vec3 box_max, int steps, float offset, float exit_transmittance, float sigma_a, float sigma_s, float hg_g, int shadow_steps, vec3 to_light, vec3 irradiance) {
-    float t0 = target.x - eye.x;
-    float t1 = target.y - eye.y;
-    float t2 = target.z - eye.z;
+vec4 brume_render_cloud_pixel(int x, int y, int width, int height, brume_cloud_scene scene) {
+    float t0 = scene.camera.target.x - scene.camera.eye.x;
+    float t1 = scene.camera.target.y - scene.camera.eye.y;
+    float t2 = scene.camera.target.z - scene.camera.eye.z;
     float t3 = inversesqrt(t0 * t0 + t1 * t1 + t2 * t2);
     float t4 = t0 * t3;
     float t5 = t1 * t3;
     float t6 = t2 * t3;
-    float t7 = t5 * up.z - up.y * t6;
-    float t8 = t6 * up.x - up.z * t4;
-    float t9 = t4 * up.y - up.x * t5;
+    float t7 = t5 * scene.camera.up.z - scene.camera.up.y * t6;
+    float t8 = t6 * scene.camera.up.x - scene.camera.up.z * t4;
+    float t9 = t4 * scene.camera.up.y - scene.camera.up.x * t5;
     float t10 = inversesqrt(t7 * t7 + t8 * t8 + t9 * t9);
     float t11 = t7 * t10;
     float t12 = t8 * t10;
     float t13 = t9 * t10;
     float t14 = float(height);
     float t15 = float(width);
-    float t16 = (2.0 * (float(x) + 0.5) / t15 - 1.0) * tan_half_fov_y * (t15 / t14);
-    float t17 = (1.0 - 2.0 * (float(y) + 0.5) / t14) * tan_half_fov_y;
+    float t16 = (2.0 * (float(x) + 0.5) / t15 - 1.0) * scene.camera.tan_half_fov_y * (t15 / t14);
+    float t17 = (1.0 - 2.0 * (float(y) + 0.5) / t14) * scene.camera.tan_half_fov_y;
     float t18 = t4 + t11 * t16 + (t12 * t6 - t5 * t13) * t17;
     float t19 = t5 + t12 * t16 + (t13 * t4 - t6 * t11) * t17;
     float t20 = t6 + t13 * t16 + (t11 * t5 - t4 * t12) * t17;
@@ -781,37 +823,37 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
     float t24 = t20 * t21;
     bool t25 = abs(t22) < 1.1754944e-38;
     float t26 = 1.0 / (t25 ? 1.0 : t22);
-    float t27 = (box_min.x - eye.x) * t26;
-    float t28 = (box_max.x - eye.x) * t26;
-    bool t29 = eye.x >= box_min.x && eye.x <= box_max.x;
+    float t27 = (scene.box_min.x - scene.camera.eye.x) * t26;
+    float t28 = (scene.box_max.x - scene.camera.eye.x) * t26;
+    bool t29 = scene.camera.eye.x >= scene.box_min.x && scene.camera.eye.x <= scene.box_max.x;
     float t30 = t25 ? (t29 ? -3.4028235e+38 : 3.4028235e+38) : min(t27, t28);
     float t31 = t25 ? (t29 ? 3.4028235e+38 : -3.4028235e+38) : max(t27, t28);
     bool t32 = abs(t23) < 1.1754944e-38;
     float t33 = 1.0 / (t32 ? 1.0 : t23);
-    float t34 = (box_min.y - eye.y) * t33;
-    float t35 = (box_max.y - eye.y) * t33;
-    bool t36 = eye.y >= box_min.y && eye.y <= box_max.y;
+    float t34 = (scene.box_min.y - scene.camera.eye.y) * t33;
+    float t35 = (scene.box_max.y - scene.camera.eye.y) * t33;
+    bool t36 = scene.camera.eye.y >= scene.box_min.y && scene.camera.eye.y <= scene.box_max.y;
     float t37 = t32 ? (t36 ? -3.4028235e+38 : 3.4028235e+38) : min(t34, t35);
     float t38 = t32 ? (t36 ? 3.4028235e+38 : -3.4028235e+38) : max(t34, t35);
     bool t39 = abs(t24) < 1.1754944e-38;
     float t40 = 1.0 / (t39 ? 1.0 : t24);
-    float t41 = (box_min.z - eye.z) * t40;
-    float t42 = (box_max.z - eye.z) * t40;
-    bool t43 = eye.z >= box_min.z && eye.z <= box_max.z;
+    float t41 = (scene.box_min.z - scene.camera.eye.z) * t40;
+    float t42 = (scene.box_max.z - scene.camera.eye.z) * t40;
+    bool t43 = scene.camera.eye.z >= scene.box_min.z && scene.camera.eye.z <= scene.box_max.z;
     float t44 = t39 ? (t43 ? -3.4028235e+38 : 3.4028235e+38) : min(t41, t42);
     float t45 = t39 ? (t43 ? 3.4028235e+38 : -3.4028235e+38) : max(t41, t42);
     float t46 = max(max(t30, t37), t44);
     float t47 = min(min(t31, t38), t45);
-    bool t48 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t30 <= t31 && t37 <= t38 && t44 <= t45);
-    bool t49 = t48 && t46 <= t47 && t47 >= 0.0;
+    bool t48 = scene.box_min.x <= scene.box_max.x && scene.box_min.y <= scene.box_max.y && scene.box_min.z <= scene.box_max.z;
+    bool t49 = t48 && (t30 <= t31 && t37 <= t38 && t44 <= t45) && t46 <= t47 && t47 >= 0.0;
     float t50 = t49 ? max(t46, 0.0) : 0.0;
-    float t51 = brume_hg_phase(to_light.x * t22 + to_light.y * t23 + to_light.z * t24, hg_g);
-    float t52 = sigma_a + sigma_s;
-    int t53 = max(steps, 1);
+    float t51 = brume_hg_phase(scene.light.to_light.x * t22 + scene.light.to_light.y * t23 + scene.light.to_light.z * t24, scene.medium.hg_g);
+    float t52 = scene.medium.sigma_a + scene.medium.sigma_s;
+    int t53 = max(scene.settings.steps, 1);
     float t54 = (t49 ? t47 : 0.0) - t50;
     float t55 = (t54 > 0.0 ? t54 : 0.0) / float(t53);
-    float t56 = offset >= 0.0 ? (offset <= 1.0 ? offset : 1.0) : (offset < 0.0 ? 0.0 : 0.5);
-    float t57 = exit_transmittance > 0.0 ? min(exit_transmittance, 1.0) : 0.0;
+    float t56 = scene.settings.offset >= 0.0 ? (scene.settings.offset <= 1.0 ? scene.settings.offset : 1.0) : (scene.settings.offset < 0.0 ? 0.0 : 0.5);
+    float t57 = scene.settings.exit_transmittance > 0.0 ? min(scene.settings.exit_transmittance, 1.0) : 0.0;
     bool t58 = t55 > 0.0;
     float s0 = 0.0;
     float s1 = 0.0;
@@ -824,13 +866,13 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
     float s8 = 1.0;
     for (int i = 0; i < t53; ++i) {
         float t59 = t50 + (float(i) + t56) * t55;
-        float t60 = eye.x + t22 * t59;
-        float t61 = eye.y + t23 * t59;
-        float t62 = eye.z + t24 * t59;
+        float t60 = scene.camera.eye.x + t22 * t59;
+        float t61 = scene.camera.eye.y + t23 * t59;
+        float t62 = scene.camera.eye.z + t24 * t59;
         float t63 = brume_cloud_density(vec3(t60, t61, t62));
         bool t64 = t63 == 0.0;
-        float t65 = t64 ? 0.0 : t63 * sigma_a;
-        float t66 = t64 ? 0.0 : t63 * sigma_s;
+        float t65 = t64 ? 0.0 : t63 * scene.medium.sigma_a;
+        float t66 = t64 ? 0.0 : t63 * scene.medium.sigma_s;
         float t67 = t65 + t66;
         float t68 = min(t67 > 0.0 && t58 ? t67 * t55 : 0.0, 65536.0);
         float s9 = s0;
@@ -840,24 +882,24 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
         float s13 = s4;
         float s14 = s5;
         if (t67 != 0.0) {
-            bool t69 = abs(to_light.x) < 1.1754944e-38;
-            float t70 = 1.0 / (t69 ? 1.0 : to_light.x);
-            float t71 = t69 ? (t60 >= box_min.x && t60 <= box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.x - t60) * t70, (box_max.x - t60) * t70);
-            bool t72 = abs(to_light.y) < 1.1754944e-38;
-            float t73 = 1.0 / (t72 ? 1.0 : to_light.y);
-            float t74 = t72 ? (t61 >= box_min.y && t61 <= box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.y - t61) * t73, (box_max.y - t61) * t73);
-            bool t75 = abs(to_light.z) < 1.1754944e-38;
-            float t76 = 1.0 / (t75 ? 1.0 : to_light.z);
-            float t77 = t75 ? (t62 >= box_min.z && t62 <= box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((box_min.z - t62) * t76, (box_max.z - t62) * t76);
+            bool t69 = abs(scene.light.to_light.x) < 1.1754944e-38;
+            float t70 = 1.0 / (t69 ? 1.0 : scene.light.to_light.x);
+            float t71 = t69 ? (t60 >= scene.box_min.x && t60 <= scene.box_max.x ? 3.4028235e+38 : -3.4028235e+38) : max((scene.box_min.x - t60) * t70, (scene.box_max.x - t60) * t70);
+            bool t72 = abs(scene.light.to_light.y) < 1.1754944e-38;
+            float t73 = 1.0 / (t72 ? 1.0 : scene.light.to_light.y);
+            float t74 = t72 ? (t61 >= scene.box_min.y && t61 <= scene.box_max.y ? 3.4028235e+38 : -3.4028235e+38) : max((scene.box_min.y - t61) * t73, (scene.box_max.y - t61) * t73);
+            bool t75 = abs(scene.light.to_light.z) < 1.1754944e-38;
+            float t76 = 1.0 / (t75 ? 1.0 : scene.light.to_light.z);
+            float t77 = t75 ? (t62 >= scene.box_min.z && t62 <= scene.box_max.z ? 3.4028235e+38 : -3.4028235e+38) : max((scene.box_min.z - t62) * t76, (scene.box_max.z - t62) * t76);
             float t78 = max(min(min(t71, t74), t77), 0.0);
-            int t79 = max(shadow_steps, 1);
+            int t79 = max(scene.medium.shadow_steps, 1);
             float t80 = (t78 > 0.0 ? t78 : 0.0) / float(t79);
             bool t81 = t80 > 0.0;
             float s15 = 0.0;
             float s16 = 0.0;
             for (int k = 0; k < t79; ++k) {
                 float t82 = (float(k) + 0.5) * t80;
-                float t83 = brume_cloud_density(vec3(t60 + to_light.x * t82, t61 + to_light.y * t82, t62 + to_light.z * t82));
+                float t83 = brume_cloud_density(vec3(t60 + scene.light.to_light.x * t82, t61 + scene.light.to_light.y * t82, t62 + scene.light.to_light.z * t82));
                 float t84 = t83 == 0.0 ? 0.0 : t83 * t52;
                 float t85 = min(t84 > 0.0 && t81 ? t84 * t80 : 0.0, 65536.0);
                 float t86 = s15 + t85;
@@ -877,9 +919,9 @@ vec4 brume_render_cloud_pixel(int x, int y, int width, int height, vec3 eye, vec
             float t97 = t91 ? t95 : t96;
             float t98 = 0.0 * (t91 ? t96 : t95);
             float t99 = s8 * brume_one_minus_exp(t68);
-            float t100 = (irradiance.x * t90 * t97 + t98) * t99;
-            float t101 = (irradiance.y * t90 * t97 + t98) * t99;
-            float t102 = (irradiance.z * t90 * t97 + t98) * t99;
+            float t100 = (scene.light.irradiance.x * t90 * t97 + t98) * t99;
+            float t101 = (scene.light.irradiance.y * t90 * t97 + t98) * t99;
+            float t102 = (scene.light.irradiance.z * t90 * t97 + t98) * t99;
             float t103 = s0 + t100;
             float t104 = s1 + t101;
             float t105 = s2 + t102;

@@ -951,6 +951,50 @@ std::string glsl_zero_value(const Module& m, const Port& p) {
     return t + ")";
 }
 
+namespace {
+
+/// `sum += ` each scalar component of the value of port p held in `e`, as float.
+void add_leaves(const Module& m, const Port& p, const std::string& e, const std::string& sum,
+                std::string& out) {
+    if (p.structure != none) {
+        for (const StructField& f : m.structs.at(p.structure).fields)
+            add_leaves(m, Port{f.name, f.shape, f.structure, 0}, e + "." + f.name, sum, out);
+        return;
+    }
+    static const char* const component[] = {"x", "y", "z", "w"};
+    for (std::uint32_t c = 0; c < p.shape.width; ++c) {
+        const std::string v = p.shape.width > 1 ? e + "." + component[c] : e;
+        out += "    " + sum + " += ";
+        switch (p.shape.type) {
+            case Type::Float: out += v; break;
+            case Type::Bool: out += "(" + v + " ? 1.0 : 0.0)"; break;
+            default: out += "float(" + v + ")"; break;
+        }
+        out += ";\n";
+    }
+}
+
+}  // namespace
+
+std::string glsl_call_with_zeros(const Module& m, const Function& fn, const std::string& sum,
+                                 const std::string& prefix) {
+    std::string decls, call = glsl_function_name(m, fn) + "(";
+    for (std::size_t k = 0; k < fn.params.size(); ++k)
+        call += (k ? ", " : "") + glsl_zero_value(m, fn.params[k]);
+    for (std::size_t k = 1; k < fn.outputs.size(); ++k) {
+        const std::string v = prefix + "_" + std::to_string(k);
+        decls += "    " + glsl_type(m, fn.outputs[k]) + " " + v + ";\n";
+        call += (k > 1 || !fn.params.empty() ? ", " : "") + v;
+    }
+    call += ")";
+    const std::string result = prefix + "_0";
+    std::string out = decls + "    " + glsl_type(m, fn.outputs[0]) + " " + result + " = " + call + ";\n";
+    add_leaves(m, fn.outputs[0], result, sum, out);
+    for (std::size_t k = 1; k < fn.outputs.size(); ++k)
+        add_leaves(m, fn.outputs[k], prefix + "_" + std::to_string(k), sum, out);
+    return out;
+}
+
 std::string glsl_function_name(const Module& m, const Function& fn) {
     return function_names(m)[fn.id];
 }

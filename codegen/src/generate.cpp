@@ -49,18 +49,6 @@ LibraryOptions library_options() {
 
 std::string zero_value(Shape s) { return glsl_type(s) + "(0)"; }
 
-std::string as_float(Shape s, const std::string& e) {
-    std::string scalar = s.width > 1 ? e + ".x" : e;
-    switch (s.type) {
-        case Type::Float:
-            return scalar;
-        case Type::Bool:
-            return "(" + scalar + " ? 1.0 : 0.0)";
-        default:
-            return "float(" + scalar + ")";
-    }
-}
-
 /// Stub definitions of the externs and a body that calls every root function once.
 std::pair<std::string, std::string> validation_parts(const Library& lib) {
     const Module& m = *lib.module;
@@ -75,23 +63,8 @@ std::pair<std::string, std::string> validation_parts(const Library& lib) {
         stubs += ") { return " + zero_value(d.result) + "; }\n";
     }
     std::string body = "    float brume_sum = 0.0;\n";
-    int n = 0;
-    for (std::uint32_t f : lib.roots) {
-        const Function& fn = *m.functions[f];
-        std::string call = glsl_function_name(m, fn) + "(";
-        std::string outs;
-        for (std::size_t k = 0; k < fn.params.size(); ++k)
-            call += (k ? ", " : "") + glsl_zero_value(m, fn.params[k]);
-        for (std::size_t k = 1; k < fn.outputs.size(); ++k) {
-            const std::string v = "brume_out_" + std::to_string(n) + "_" + std::to_string(k);
-            body += "    " + glsl_type(fn.outputs[k].shape) + " " + v + ";\n";
-            call += (k > 1 || !fn.params.empty() ? ", " : "") + v;
-            outs += "    brume_sum += " + as_float(fn.outputs[k].shape, v) + ";\n";
-        }
-        call += ")";
-        body += "    brume_sum += " + as_float(fn.outputs[0].shape, call) + ";\n" + outs;
-        ++n;
-    }
+    for (std::uint32_t f : lib.roots)
+        body += glsl_call_with_zeros(m, *m.functions[f], "brume_sum", "brume_v" + std::to_string(f));
     return {stubs, body};
 }
 
@@ -304,6 +277,23 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
          "external declarations they need. Every call is pure (no side effects); loops are bounded "
          "by\n"
          "their `steps` / `entries` arguments.\n\n";
+
+    r += "## Structs\n\n";
+    r += "Kernels whose C++ parameters or results are structs take and return them as GLSL "
+         "structs of the\n"
+         "same name and fields (declared at the top of `brume.glsl`, each once). A compute "
+         "module's inputs\n"
+         "and outputs flatten a struct into its fields, named `<parameter>_<field>` (see the "
+         "table below).\n\n";
+    for (const StructDecl& d : m.structs) {
+        r += "### Struct `brume_" + d.name + "`\n\n```glsl\nstruct brume_" + d.name + " {\n";
+        for (const StructField& f : d.fields)
+            r += "    " + glsl_type(m, Port{f.name, f.shape, f.structure, 0}) + " " + f.name + ";\n";
+        r += "};\n```\n\n";
+        const StructDoc doc = struct_doc(d.name);
+        for (const std::string& line : doc.lines) r += line + "\n";
+        r += "\nC++: `brume::" + d.name + "` in `include/brume/" + doc.header + "`.\n\n";
+    }
 
     r += "## Functions\n\n";
     for (std::size_t i = 0; i < lib.roots.size(); ++i) {

@@ -51,15 +51,14 @@ struct kernel_doc {
     std::vector<std::string> lines;
 };
 
-/// The `///` comment right above the first namespace-scope template declaration of `name` (a
-/// line without indentation containing " name(", preceded by its `template` line).
-kernel_doc find_doc(const std::string& name) {
-    const std::string call = " " + name + "(";
+/// The `///` comment right above the first namespace-scope template declaration whose first
+/// line (without indentation, after its `template` / `requires` lines) contains `needle`.
+bool find_comment(const std::string& needle, kernel_doc& out) {
     for (const embedded_header& h : embedded_headers) {
         const std::vector<std::string> lines = split_lines(h.text);
         for (std::size_t i = 1; i < lines.size(); ++i) {
             const std::string& l = lines[i];
-            if (l.empty() || l[0] == ' ' || starts_with(l, "//") || l.find(call) == std::string::npos)
+            if (l.empty() || l[0] == ' ' || starts_with(l, "//") || l.find(needle) == std::string::npos)
                 continue;
             std::size_t j = i;
             while (j > 0 && (starts_with(lines[j - 1], "template") || starts_with(lines[j - 1], "requires")))
@@ -68,17 +67,25 @@ kernel_doc find_doc(const std::string& name) {
             std::size_t k = j;
             while (k > 0 && starts_with(lines[k - 1], "///")) --k;
             if (k == j) continue;
-            kernel_doc d{h.file, {}};
+            out = kernel_doc{h.file, {}};
             for (; k < j; ++k) {
                 std::string t = lines[k].substr(3);
                 if (!t.empty() && t[0] == ' ') t.erase(0, 1);
-                d.lines.push_back(std::move(t));
+                out.lines.push_back(std::move(t));
             }
-            return d;
+            return true;
         }
     }
-    throw Error("kernel '" + name +
-                "' has no /// doc comment above its declaration in include/brume/*.hpp");
+    return false;
+}
+
+/// A kernel's comment: above its declaration (a line containing " name(").
+kernel_doc find_doc(const std::string& name) {
+    kernel_doc d;
+    if (!find_comment(" " + name + "(", d))
+        throw Error("kernel '" + name +
+                    "' has no /// doc comment above its declaration in include/brume/*.hpp");
+    return d;
 }
 
 // ---- External functions ---------------------------------------------------------------------
@@ -109,8 +116,43 @@ Shape shape_of(kernel::value_type t) {
     }
 }
 
+/// The interface port of a described parameter; a structure<S> registers its struct in `m`
+/// exactly as tracing S<Float> does (the fields were checked against BRUME_STRUCT).
+Port param_port(Module& m, const kernel::param& p) {
+    if (p.type != kernel::value_type::structure) return Port{p.name, shape_of(p.type)};
+    StructDecl d;
+    d.name = p.struct_name;
+    for (const kernel::param& f : p.fields) {
+        const Port q = param_port(m, f);
+        d.fields.push_back(StructField{f.name, q.shape, q.structure});
+    }
+    Port port{p.name, Shape{Type::Float, 0}};
+    port.structure = m.struct_decl(std::move(d));
+    port.components = static_cast<std::uint32_t>(p.width());
+    return port;
+}
+
+/// The scalar and vector leaves of a port, named `name` or `name_field...` (the rule of
+/// kernel::append_leaves and codegen::leaf_ports): shader entries flatten structs.
+void append_leaf_ports(const Module& m, const Port& p, const std::string& name,
+                       std::vector<Port>& out) {
+    if (p.structure == none) {
+        out.push_back(Port{name, p.shape});
+        return;
+    }
+    for (const StructField& f : m.structs.at(p.structure).fields) {
+        Port q{f.name, f.shape};
+        if (f.structure != none) {
+            q.structure = f.structure;
+            q.components = static_cast<std::uint32_t>(m.structs.at(f.structure).types.size());
+        }
+        append_leaf_ports(m, q, name + "_" + f.name, out);
+    }
+}
+
 /// The `a` of a description's evaluate for F = Float: parameters read from IR nodes (entry
-/// inputs or function parameters), outputs collected as shapes and nodes.
+/// inputs or function parameters; a struct parameter's nodes are its components in field
+/// order), outputs collected as ports and nodes.
 class traced_args {
 public:
     using scalar = Float;
@@ -125,13 +167,23 @@ public:
     Vec2 v2() { return make<Vec2>(kernel::value_type::vec2); }
     Vec3 v3() { return make<Vec3>(kernel::value_type::vec3); }
     Vec4 v4() { return make<Vec4>(kernel::value_type::vec4); }
+    /// A structure<S> parameter, whole (kernel::read_value).
+    template <class T>
+    T read_struct() {
+        const kernel::param& p = peek(kernel::value_type::structure);
+        if (p.struct_name != brume::struct_name<T>())
+            throw Error("kernel '" + kernel_ + "': evaluate reads parameter '" + p.name +
+                        "' as struct " + brume::struct_name<T>() + ", the description says " +
+                        p.struct_name);
+        return make<T>(kernel::value_type::structure);
+    }
     template <class Tag>
     auto external(Tag tag) const {
         return symbolic_extern(tag);
     }
     template <class T>
     void out(const T& v) {
-        shapes.push_back(traced<T>::shape());
+        ports.push_back(port_of<T>());
         traced<T>::flatten(v, flat);
     }
 
@@ -139,17 +191,17 @@ public:
         if (at_ != nodes_.size())
             throw Error("kernel '" + kernel_ + "': evaluate reads " + std::to_string(at_) +
                         " of its " + std::to_string(nodes_.size()) + " described parameters");
-        if (shapes.size() != desc_.outputs.size() + 1)
-            throw Error("kernel '" + kernel_ + "': evaluate writes " + std::to_string(shapes.size()) +
+        if (ports.size() != desc_.outputs.size() + 1)
+            throw Error("kernel '" + kernel_ + "': evaluate writes " + std::to_string(ports.size()) +
                         " outputs, the description names " + std::to_string(desc_.outputs.size()) +
                         " out parameters after the return value");
     }
 
-    std::vector<Shape> shapes;
+    std::vector<Port> ports;
     std::vector<std::uint32_t> flat;
 
 private:
-    const std::vector<std::uint32_t>& take(kernel::value_type t) {
+    const kernel::param& peek(kernel::value_type t) const {
         if (at_ >= nodes_.size())
             throw Error("kernel '" + kernel_ + "': evaluate reads more than the " +
                         std::to_string(nodes_.size()) + " described parameters");
@@ -157,7 +209,14 @@ private:
         if (p.type != t)
             throw Error("kernel '" + kernel_ + "': evaluate reads parameter '" + p.name + "' as " +
                         kernel::type_name(t) + ", the description says " +
-                        kernel::type_name(p.type));
+                        kernel::type_name(p.type) +
+                        (p.type == kernel::value_type::structure
+                             ? " (read it with kernel::read<" + p.struct_name + ">(a))"
+                             : std::string()));
+        return p;
+    }
+    const std::vector<std::uint32_t>& take(kernel::value_type t) {
+        peek(t);
         return nodes_[at_++];
     }
     template <class V>
@@ -173,27 +232,34 @@ private:
 };
 
 /// brume_<name> of a kernel that is not a boundary itself: a function with the described
-/// parameters whose body is evaluate (traced once per module).
+/// parameters (structs as GLSL structs) whose body is evaluate (traced once per module).
 template <class K>
 Function& wrapped_function(Module& m, const kernel::description& d) {
+    std::vector<Port> ports;
     std::string key = std::string(K::name) + "(";
-    for (const kernel::param& p : d.params) key += detail::shape_key(shape_of(p.type)) + ",";
+    for (const kernel::param& p : d.params) {
+        ports.push_back(param_port(m, p));
+        key += detail::port_key(m, ports.back()) + ",";
+    }
     key += ")#description";
     if (Function* existing = m.find(key)) return *existing;
     detail::FunctionScope scope(m, K::name, key, kernel::signature_names<K>());
     std::vector<std::vector<std::uint32_t>> params;
-    for (const kernel::param& p : d.params) params.push_back(scope.param(Port{{}, shape_of(p.type)}));
+    for (Port& p : ports) {
+        p.name.clear();
+        params.push_back(scope.param(p));
+    }
     traced_args a(K::name, d, std::move(params));
     K::evaluate(a);
     a.check_all_read();
-    std::vector<Port> ports;
-    for (const Shape& s : a.shapes) ports.push_back(Port{{}, s});
-    return scope.finish(std::move(ports), a.flat);
+    return scope.finish(std::move(a.ports), a.flat);
 }
 
-/// Traces kernel K behind the entry `e`: inputs named and typed by the description, the
-/// kernel as brume_<name> (from its own call_function when it is a boundary, else wrapped
-/// here with the described names), its outputs as the entry's outputs.
+/// Traces kernel K behind the entry `e`: inputs named and typed by the description (a struct
+/// parameter flattened into one input per leaf field, kernel::leaf_params), the kernel as
+/// brume_<name> (from its own call_function when it is a boundary, else wrapped here with the
+/// described names and struct parameters), its outputs as the entry's outputs (a struct
+/// result flattened the same way: result_<field>...).
 template <class K>
 void trace_described(Module& m, Entry& e) {
     const kernel::description d = K::describe();
@@ -201,36 +267,36 @@ void trace_described(Module& m, Entry& e) {
     std::vector<std::vector<std::uint32_t>> inputs;
     std::vector<std::uint32_t> flat_inputs;
     for (const kernel::param& p : d.params) {
-        const Shape s = shape_of(p.type);
-        const auto idx = static_cast<std::uint32_t>(entry.params.size());
-        entry.params.push_back(Port{p.name, s});
+        std::vector<Port> leaves;
+        append_leaf_ports(m, param_port(m, p), p.name, leaves);
         std::vector<std::uint32_t> comps;
-        for (std::uint32_t c = 0; c < s.width; ++c)
-            comps.push_back(builder::make(Op::Input, s.type, {}, idx, c));
+        for (const Port& leaf : leaves) {
+            const auto idx = static_cast<std::uint32_t>(entry.params.size());
+            entry.params.push_back(leaf);
+            for (std::uint32_t c = 0; c < leaf.shape.width; ++c)
+                comps.push_back(builder::make(Op::Input, leaf.shape.type, {}, idx, c));
+        }
         flat_inputs.insert(flat_inputs.end(), comps.begin(), comps.end());
         inputs.push_back(std::move(comps));
     }
 
-    std::vector<Shape> shapes;
+    std::vector<Port> ports;
     std::vector<std::uint32_t> results;
     if constexpr (K::boundary) {
         traced_args a(K::name, d, std::move(inputs));
         K::evaluate(a);
         a.check_all_read();
-        shapes = a.shapes;
+        ports = a.ports;
         results = a.flat;
     } else {
         Function& callee = wrapped_function<K>(m, d);
-        for (const Port& o : callee.outputs) shapes.push_back(o.shape);
+        ports = callee.outputs;
         results = builder::call(callee, flat_inputs);
     }
-    std::size_t at = 0;
-    for (std::size_t k = 0; k < shapes.size(); ++k) {
-        entry.outputs.push_back(Port{k == 0 ? "result" : "out" + std::to_string(k), shapes[k]});
-        entry.results.insert(entry.results.end(), results.begin() + static_cast<std::ptrdiff_t>(at),
-                             results.begin() + static_cast<std::ptrdiff_t>(at + shapes[k].width));
-        at += shapes[k].width;
-    }
+    for (std::size_t k = 0; k < ports.size(); ++k)
+        append_leaf_ports(m, ports[k], k == 0 ? std::string("result") : d.outputs[k - 1],
+                          entry.outputs);
+    entry.results = std::move(results);
 }
 
 struct registered {
@@ -238,6 +304,8 @@ struct registered {
     bool boundary = false;
     void (*trace)(Module&, Entry&) = nullptr;
     Function& (*wrapped)(Module&) = nullptr;  ///< non-boundary kernels only
+    std::vector<std::string> (*signature)() = nullptr;  ///< parameter and out parameter names
+    std::vector<Port> (*ports)(Module&) = nullptr;       ///< the described parameters' ports
 };
 
 template <class K>
@@ -245,12 +313,20 @@ Function& wrapped_in(Module& m) {
     return wrapped_function<K>(m, K::describe());
 }
 
+template <class K>
+std::vector<Port> described_ports(Module& m) {
+    std::vector<Port> ports;
+    for (const kernel::param& p : K::describe().params) ports.push_back(param_port(m, p));
+    return ports;
+}
+
 const std::vector<registered>& registry() {
     static const std::vector<registered> r = [] {
         std::vector<registered> v;
         all_kernels::for_each(
             [&]<class K>() {
-                registered r{K::name, K::boundary, &trace_described<K>, nullptr};
+                registered r{K::name, K::boundary, &trace_described<K>, nullptr,
+                             &kernel::signature_names<K>, &described_ports<K>};
                 if constexpr (!K::boundary) r.wrapped = &wrapped_in<K>;
                 v.push_back(r);
             });
@@ -275,26 +351,39 @@ TracedKernel trace_registered(Module& m, const registered& k) {
         throw Error("kernel '" + name + "' is described as a function boundary but did not trace " +
                     "brume_" + name + ": its body must call call_function<F, describe::" + name +
                     ">");
-    // The entry's interface carries the function's names.
+    // The traced function has the described parameters (structs whole) and outputs.
     const Function& f = *t.function;
-    if (f.params.size() != entry.params.size() || f.outputs.size() != entry.outputs.size())
+    const std::vector<std::string> names = k.signature();
+    if (f.params.size() + f.outputs.size() != names.size() + 1)
         throw Error("kernel '" + name + "': brume_" + name + " has " +
                     std::to_string(f.params.size()) + " parameters and " +
-                    std::to_string(f.outputs.size()) + " outputs, the description " +
-                    std::to_string(entry.params.size()) + " and " +
-                    std::to_string(entry.outputs.size()));
-    for (std::size_t k = 0; k < f.params.size(); ++k) {
-        if (!(f.params[k].shape == entry.params[k].shape) || f.params[k].name != entry.params[k].name)
-            throw Error("kernel '" + name + "': parameter " + std::to_string(k) + " of brume_" +
-                        name + " is " + glsl_type(f.params[k].shape) + " " + f.params[k].name +
-                        ", the description says " + glsl_type(entry.params[k].shape) + " " +
-                        entry.params[k].name);
+                    std::to_string(f.outputs.size()) + " outputs, the description names " +
+                    std::to_string(names.size()) + " parameters and out parameters");
+    const std::vector<Port> described = k.ports(m);
+    for (std::size_t p = 0; p < f.params.size(); ++p) {
+        const bool same = p < described.size() && f.params[p].name == described[p].name &&
+                          f.params[p].shape == described[p].shape &&
+                          f.params[p].structure == described[p].structure;
+        if (!same)
+            throw Error("kernel '" + name + "': parameter " + std::to_string(p) + " of brume_" +
+                        name + " is " + glsl_type(m, f.params[p]) + " " + f.params[p].name +
+                        (p < described.size() ? ", the description says " +
+                                                    glsl_type(m, described[p]) + " " +
+                                                    described[p].name
+                                              : ", the description has no such parameter"));
     }
-    for (std::size_t k = 1; k < f.outputs.size(); ++k) entry.outputs[k].name = f.outputs[k].name;
     return t;
 }
 
 }  // namespace
+
+StructDoc struct_doc(const std::string& name) {
+    kernel_doc d;
+    if (!find_comment("struct " + name + " {", d))
+        throw Error("struct '" + name +
+                    "' has no /// doc comment above its definition in include/brume/*.hpp");
+    return {d.header, d.lines};
+}
 
 const std::vector<KernelInfo>& kernels() {
     static const std::vector<KernelInfo> infos = [] {
@@ -310,9 +399,9 @@ const std::vector<KernelInfo>& kernels() {
             Module m;
             TracedKernel t = trace_registered(m, k);
             for (const ExternDecl& x : m.externs) info.externs.push_back(x.name);
-            for (const Port& p : t.entry->params) info.params.push_back(p.name);
-            for (std::size_t o = 1; o < t.entry->outputs.size(); ++o)
-                info.outputs.push_back(t.entry->outputs[o].name);
+            for (const Port& p : t.function->params) info.params.push_back(p.name);
+            for (std::size_t o = 1; o < t.function->outputs.size(); ++o)
+                info.outputs.push_back(t.function->outputs[o].name);
             v.push_back(std::move(info));
         }
         return v;

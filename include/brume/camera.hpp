@@ -49,30 +49,28 @@ struct camera_ray {
     static constexpr bool boundary = false;
     static kernel::description describe() {
         using namespace kernel;
-        return {.params = {vector3("eye", components(uniform(-4, 4), uniform(-4, 4), uniform(2, 5)),
-                                   {{0.0f, 0.3f, 3.2f}}),
-                           vector3("target",
-                                   components(uniform(-0.5, 0.5), uniform(-0.5, 0.5), uniform(-0.5, 0.5)),
-                                   {{0.0f, 0.0f, 0.0f}}),
-                           vector3("up", components(uniform(-0.2, 0.2), constant(1.0f), uniform(-0.2, 0.2)),
-                                   {{0.0f, 1.0f, 0.0f}}),
-                           real("tan_half_fov_y", uniform(0.1, 1.5), {0.42f}),
+        return {.params = {structure<pinhole_camera>(
+                               "camera",
+                               {vector3("eye", components(uniform(-4, 4), uniform(-4, 4), uniform(2, 5)),
+                                        {{0.0f, 0.3f, 3.2f}}),
+                                vector3("target",
+                                        components(uniform(-0.5, 0.5), uniform(-0.5, 0.5), uniform(-0.5, 0.5)),
+                                        {{0.0f, 0.0f, 0.0f}}),
+                                vector3("up", components(uniform(-0.2, 0.2), constant(1.0f), uniform(-0.2, 0.2)),
+                                        {{0.0f, 1.0f, 0.0f}}),
+                                real("tan_half_fov_y", uniform(0.1, 1.5), {0.42f})}),
                            integer("x", 0, 95, {0, 95}), integer("y", 0, 63, {0, 63}),
                            integer("width", 96, 512, {96}), integer("height", 64, 512, {64})},
                 .tolerance = {flush_floor, "3 normalize (2 ulp inversesqrt), 2 divisions: ~10 ulp"}};
     }
-    /// The ray's unit direction (the origin is the eye).
+    /// The ray: origin (the eye) and unit direction.
     static void evaluate(auto& a) {
-        using F = kernel::scalar_of<decltype(a)>;
-        auto eye = a.v3();
-        auto target = a.v3();
-        auto up = a.v3();
-        auto t = a.f();
+        auto camera = kernel::read<pinhole_camera>(a);
         auto x = a.i();
         auto y = a.i();
         auto w = a.i();
         auto h = a.i();
-        a.out(brume::camera_ray(pinhole_camera<F>{eye, target, up, t}, x, y, w, h).direction);
+        a.out(brume::camera_ray(camera, x, y, w, h));
     }
 };
 

@@ -87,12 +87,13 @@ struct intersect_box {
     static kernel::description describe() {
         using namespace kernel;
         using namespace kernel::domains;
-        return {.params = {vector3("origin", components(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3)),
-                                   {{0.0f, 0.0f, 0.0f}}),
-                           vector3("direction", unit_vector(), direction_extremes()),
+        return {.params = {structure<ray>("view",
+                                              {vector3("origin",
+                                                       components(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3)),
+                                                       {{0.0f, 0.0f, 0.0f}}),
+                                               vector3("direction", unit_vector(), direction_extremes())}),
                            vector3("box_min", components(box_low(), box_low(), box_low())),
                            vector3("box_max", components(box_high(), box_high(), box_high()))},
-                .outputs = {"t_enter", "t_exit"},
                 .tolerance = {flush_floor,
                               "per slab (lo - o) / d: median 25 ulp (cancellation near a plane)"},
                 // Origins on the slab planes of [-1, 1]^3 with a direction parallel to them
@@ -106,15 +107,10 @@ struct intersect_box {
                 .constrain = [](std::vector<float>& r) { order_box(r, 6, 9); }};
     }
     static void evaluate(auto& a) {
-        using F = kernel::scalar_of<decltype(a)>;
-        auto o = a.v3();
-        auto d = a.v3();
+        auto view = kernel::read<ray>(a);
         auto lo = a.v3();
         auto hi = a.v3();
-        box_interval<F> s = brume::intersect_box(ray<F>{o, d}, lo, hi);
-        a.out(s.hit);
-        a.out(s.t_enter);
-        a.out(s.t_exit);
+        a.out(brume::intersect_box(view, lo, hi));
     }
 };
 

@@ -176,13 +176,15 @@ inline std::array<float, 3> normalized(double x, double y, double z) {
 // ---- Parameters ---------------------------------------------------------------------------
 
 /// How a parameter is passed: its C++ type in the kernel's signature, for F.
-enum class value_type { real, integer, unsigned_integer, vec2, vec3, vec4 };
+/// `structure`: a described struct (BRUME_STRUCT), its fields given as parameters of their own.
+enum class value_type { real, integer, unsigned_integer, vec2, vec3, vec4, structure };
 
 inline int width(value_type t) {
     switch (t) {
         case value_type::vec2: return 2;
         case value_type::vec3: return 3;
         case value_type::vec4: return 4;
+        case value_type::structure: return 0;  // the sum of its fields' (param::width)
         default: return 1;
     }
 }
@@ -194,18 +196,28 @@ inline const char* type_name(value_type t) {
         case value_type::vec2: return "vec2";
         case value_type::vec3: return "vec3";
         case value_type::vec4: return "vec4";
+        case value_type::structure: return "struct";
     }
     return "?";
 }
 
 /// One kernel parameter. Values travel as floats (a vecN as N floats, an int or uint as a
-/// float holding the value, exact below 2^24), the layout of the compute modules.
+/// float holding the value, exact below 2^24, a struct as its fields' floats in field order),
+/// the layout of the compute modules.
 struct param {
     std::string name;  ///< the kernel's parameter name (the GLSL one)
     value_type type = value_type::real;
     std::function<std::vector<float>(rng&)> draw;  ///< a value within the kernel's domain
     std::vector<std::vector<float>> extremes;      ///< values every batch contains
-    int width() const { return kernel::width(type); }
+    std::string struct_name{};   ///< structure: the BRUME_STRUCT name (GLSL brume_<struct_name>)
+    std::vector<param> fields{};  ///< structure: one parameter per field, in field order
+    /// Floats of one value.
+    int width() const {
+        if (type != value_type::structure) return kernel::width(type);
+        int n = 0;
+        for (const param& f : fields) n += f.width();
+        return n;
+    }
 };
 
 inline param real(std::string name, scalar_draw draw, std::vector<float> extremes = {}) {
@@ -239,6 +251,76 @@ inline param vector3(std::string name, vec3_draw draw,
     };
     for (const auto& v : extremes) p.extremes.emplace_back(v.begin(), v.end());
     return p;
+}
+
+namespace detail {
+
+/// The value_type of a field of S<float>, or structure for a described struct.
+template <class M>
+constexpr value_type field_type() {
+    if constexpr (described<M>) return value_type::structure;
+    else if constexpr (std::is_same_v<M, float>) return value_type::real;
+    else if constexpr (std::is_same_v<M, int>) return value_type::integer;
+    else if constexpr (std::is_same_v<M, std::uint32_t>) return value_type::unsigned_integer;
+    else if constexpr (std::is_same_v<M, vec2<float>>) return value_type::vec2;
+    else if constexpr (std::is_same_v<M, vec3<float>>) return value_type::vec3;
+    else if constexpr (std::is_same_v<M, vec4<float>>) return value_type::vec4;
+    else static_assert(sizeof(M) == 0, "a kernel parameter's field must be F, int_t<F>, uint_t<F>, vecN<F> or a described struct");
+}
+
+}  // namespace detail
+
+/// A parameter of the described struct type S<F> (BRUME_STRUCT): `fields` are its fields'
+/// parameters (their draws and extremes), one per field in BRUME_STRUCT order and named like
+/// the fields; a nested struct is itself a structure<>. Checked here against BRUME_STRUCT, so
+/// a renamed, reordered or retyped field is an error naming both, not a silent shift of floats.
+template <template <class> class S>
+param structure(std::string name, std::vector<param> fields) {
+    using T = S<float>;
+    param p{std::move(name), value_type::structure, {}, {}};
+    p.struct_name = struct_name<T>();
+    auto fail = [&](const std::string& what) {
+        throw std::logic_error("parameter '" + p.name + "' (struct " + p.struct_name + "): " + what);
+    };
+    if (fields.size() != field_count<T>())
+        fail(std::to_string(fields.size()) + " fields described, BRUME_STRUCT(" + p.struct_name +
+             ") has " + std::to_string(field_count<T>()));
+    std::size_t k = 0;
+    std::apply(
+        [&](const auto&... f) {
+            (
+                [&] {
+                    using M = typename std::remove_cvref_t<decltype(f)>::type;
+                    const param& q = fields[k++];
+                    if (q.name != f.name)
+                        fail("field " + std::to_string(k - 1) + " is '" + q.name +
+                             "' in the description, '" + f.name + "' in BRUME_STRUCT");
+                    if (q.type != detail::field_type<M>())
+                        fail("field '" + q.name + "' is described as " + type_name(q.type) +
+                             ", BRUME_STRUCT's is " + type_name(detail::field_type<M>()));
+                    if constexpr (described<M>)
+                        if (q.struct_name != struct_name<M>())
+                            fail("field '" + q.name + "' is described as struct " + q.struct_name +
+                                 ", BRUME_STRUCT's is " + struct_name<M>());
+                }(),
+                ...);
+        },
+        description<T>().fields);
+    p.fields = std::move(fields);
+    return p;
+}
+
+/// The scalar and vector leaves of a parameter, named `name` for a scalar or vector and
+/// `name_field` (recursively `name_field_subfield`) for a struct's fields: the names of the
+/// compute and fragment modules' inputs, which flatten structs by this rule.
+inline void append_leaves(const param& p, const std::string& name, std::vector<param>& out) {
+    if (p.type != value_type::structure) {
+        param leaf = p;
+        leaf.name = name;
+        out.push_back(std::move(leaf));
+        return;
+    }
+    for (const param& f : p.fields) append_leaves(f, name + "_" + f.name, out);
 }
 
 // ---- Domains shared by several kernels ------------------------------------------------------
@@ -337,6 +419,14 @@ concept kernel_description = requires {
     { K::describe() } -> std::same_as<description>;
 };
 
+/// The description's parameters with every struct flattened into its fields (append_leaves):
+/// the compute modules' inputs, in order.
+inline std::vector<param> leaf_params(const description& d) {
+    std::vector<param> leaves;
+    for (const param& p : d.params) append_leaves(p, p.name, leaves);
+    return leaves;
+}
+
 /// Floats per record (the compute modules' N_in).
 inline std::size_t record_floats(const description& d) {
     std::size_t n = 0;
@@ -346,9 +436,10 @@ inline std::size_t record_floats(const description& d) {
 
 /// One record of inputs: every parameter drawn from its domain, with probability
 /// `extreme_chance` one of its extreme values instead; then the description's constrain.
+/// A struct parameter draws each field in turn.
 inline std::vector<float> draw_record(const description& d, rng& r, double extreme_chance = 0) {
     std::vector<float> rec;
-    for (const param& p : d.params) {
+    for (const param& p : leaf_params(d)) {
         std::vector<float> v = p.draw(r);
         if (!p.extremes.empty() && extreme_chance > 0 && r.chance(extreme_chance))
             v = p.extremes[r.next() % p.extremes.size()];
@@ -401,31 +492,107 @@ using concat = typename concat_lists<L...>::type;
 template <class A>
 using scalar_of = typename std::decay_t<A>::scalar;
 
+/// What every `a` of an evaluate offers on top of its own `f()`, `i()`, `u()` and scalar
+/// `out`s: vectors read and written component by component, described structs field by field
+/// in BRUME_STRUCT order (the record layout). `Derived::scalar` is F.
+template <class Derived>
+class args_base {
+public:
+    auto v2() {
+        auto x = self().f(), y = self().f();
+        return vec2<typename Derived::scalar>(x, y);
+    }
+    auto v3() {
+        auto x = self().f(), y = self().f(), z = self().f();
+        return vec3<typename Derived::scalar>(x, y, z);
+    }
+    auto v4() {
+        auto x = self().f(), y = self().f(), z = self().f(), w = self().f();
+        return vec4<typename Derived::scalar>(x, y, z, w);
+    }
+    template <class V, class D = Derived>
+    requires std::is_same_v<V, vec2<typename D::scalar>>
+    void out(const V& v) {
+        self().out(v.x);
+        self().out(v.y);
+    }
+    template <class V, class D = Derived>
+    requires std::is_same_v<V, vec3<typename D::scalar>>
+    void out(const V& v) {
+        self().out(v.x);
+        self().out(v.y);
+        self().out(v.z);
+    }
+    template <class V, class D = Derived>
+    requires std::is_same_v<V, vec4<typename D::scalar>>
+    void out(const V& v) {
+        self().out(v.x);
+        self().out(v.y);
+        self().out(v.z);
+        self().out(v.w);
+    }
+    template <class T>
+    requires described<T>
+    void out(const T& v) {
+        for_each_field(v, [&](const char*, const auto& f) { self().out(f); });
+    }
+
+private:
+    Derived& self() { return static_cast<Derived&>(*this); }
+};
+
+/// The next value of type T from `a` (F, int_t<F>, uint_t<F>, vecN<F> or a described struct of
+/// those). A reader that passes whole structs (the code generator's, whose struct parameters
+/// are GLSL structs) provides `read_struct<T>()`; others are read field by field.
+template <class T, class A>
+T read_value(A& a) {
+    using F = typename std::decay_t<A>::scalar;
+    if constexpr (described<T>) {
+        if constexpr (requires { a.template read_struct<T>(); }) {
+            return a.template read_struct<T>();
+        } else {
+            T t{};
+            for_each_field(t, [&](const char*, auto& f) { f = read_value<std::remove_cvref_t<decltype(f)>>(a); });
+            return t;
+        }
+    } else if constexpr (std::is_same_v<T, F>) {
+        return a.f();
+    } else if constexpr (std::is_same_v<T, int_t<F>>) {
+        return a.i();
+    } else if constexpr (std::is_same_v<T, uint_t<F>>) {
+        return a.u();
+    } else if constexpr (std::is_same_v<T, vec2<F>>) {
+        return a.v2();
+    } else if constexpr (std::is_same_v<T, vec3<F>>) {
+        return a.v3();
+    } else if constexpr (std::is_same_v<T, vec4<F>>) {
+        return a.v4();
+    } else {
+        static_assert(sizeof(T) == 0, "read_value: not a kernel parameter type");
+    }
+}
+
+/// The next parameter as the described struct S<F>, for a structure<S> parameter:
+/// `auto scene = kernel::read<cloud_scene>(a);`.
+template <template <class> class S, class A>
+S<typename std::decay_t<A>::scalar> read(A& a) {
+    return read_value<S<typename std::decay_t<A>::scalar>>(a);
+}
+
 /// Reads a record of inputs (as double: every float input is exact) as F and collects the
 /// outputs as long double, for F = float, double or long double. `Externals` supplies the
 /// external functions: `Externals::template get<F>(tag)` returns the callable.
 template <class F, class Externals>
-class native_args {
+class native_args : public args_base<native_args<F, Externals>> {
 public:
     using scalar = F;
+    using args_base<native_args>::out;
 
     explicit native_args(std::vector<double> in) : in_(std::move(in)) {}
 
     F f() { return static_cast<F>(next()); }
     int_t<F> i() { return static_cast<int_t<F>>(next()); }
     uint_t<F> u() { return static_cast<uint_t<F>>(next()); }
-    vec2<F> v2() {
-        F x = f(), y = f();
-        return vec2<F>(x, y);
-    }
-    vec3<F> v3() {
-        F x = f(), y = f(), z = f();
-        return vec3<F>(x, y, z);
-    }
-    vec4<F> v4() {
-        F x = f(), y = f(), z = f(), w = f();
-        return vec4<F>(x, y, z, w);
-    }
     template <class Tag>
     auto external(Tag tag) const {
         return Externals::template get<F>(tag);
@@ -435,10 +602,6 @@ public:
     void out(bool b) { outputs.push_back(b ? 1.0L : 0.0L); }
     void out(int x) { outputs.push_back(static_cast<long double>(x)); }
     void out(std::uint32_t x) { outputs.push_back(static_cast<long double>(x)); }
-    template <int N>
-    void out(const glm::vec<N, F>& v) {
-        for (int c = 0; c < N; ++c) out(v[c]);
-    }
 
     std::size_t consumed() const { return at_; }
     std::vector<long double> outputs;

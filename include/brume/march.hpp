@@ -280,14 +280,19 @@ struct march {
     static kernel::description describe() {
         using namespace kernel;
         using domains::below_one;
-        return {.params = {vector3("origin", components(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3))),
-                           vector3("direction", unit_vector(), {{0.0f, 0.0f, 1.0f}, {-0.0f, 0.0f, -1.0f}}),
+        return {.params = {structure<ray>("view",
+                                              {vector3("origin", components(uniform(-3, 3), uniform(-3, 3),
+                                                                            uniform(-3, 3))),
+                                               vector3("direction", unit_vector(),
+                                                       {{0.0f, 0.0f, 1.0f}, {-0.0f, 0.0f, -1.0f}})}),
                            real("t_min", uniform(-1, 1), {0.0f}),
                            real("t_max", uniform(0, 8), {0.0f, 1e-6f, 20.0f}),
-                           integer("steps", 1, 300, {0, 1, 300}),
-                           real("offset", uniform(0, 1), {0.0f, 0.5f, below_one}),
-                           real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.3)),
-                                {0.0f, 0.01f, 0.5f})},
+                           structure<march_settings>(
+                               "settings",
+                               {integer("steps", 1, 300, {0, 1, 300}),
+                                real("offset", uniform(0, 1), {0.0f, 0.5f, below_one}),
+                                real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.3)),
+                                     {0.0f, 0.01f, 0.5f})})},
                 .tolerance = {flush_floor,
                               "steps x (exp, one_minus_exp_over_x, sums): median 160 ulp, max 2.5e3"},
                 // Through the medium's centre, long and dense enough to reach the early exit.
@@ -296,26 +301,21 @@ struct march {
                           {0.2f, -0.1f, -3, 0, 0, 1, 0, 6, 1, 0.5f, 0.0f}},
                 .cost = 2};
     }
-    /// Returns vec4(radiance, transmittance). The medium is the external functions
-    /// medium_coefficients (x = sigma_a, y = sigma_s) and medium_emission.
+    /// The medium is the external functions medium_coefficients (x = sigma_a, y = sigma_s) and
+    /// medium_emission.
     static void evaluate(auto& a) {
         using F = kernel::scalar_of<decltype(a)>;
-        auto o = a.v3();
-        auto d = a.v3();
+        auto view = kernel::read<ray>(a);
         auto t0 = a.f();
         auto t1 = a.f();
-        auto n = a.i();
-        auto off = a.f();
-        auto ex = a.f();
+        auto settings = kernel::read<march_settings>(a);
         auto coefficients = a.external(ext::medium_coefficients{});
         auto emission = a.external(ext::medium_emission{});
         auto medium = [&](const vec3<F>& p) {
             vec2<F> c = coefficients(p);
             return medium_sample<F>{c.x, c.y, emission(p)};
         };
-        march_result<F> r = brume::march(ray<F>{o, d}, t0, t1, march_settings<F>{n, off, ex},
-                                         medium, a.external(ext::in_scattering{}));
-        a.out(vec4<F>(r.radiance.x, r.radiance.y, r.radiance.z, r.transmittance));
+        a.out(brume::march(view, t0, t1, settings, medium, a.external(ext::in_scattering{})));
     }
 };
 
@@ -326,20 +326,26 @@ struct march_density_box {
         using namespace kernel;
         using namespace kernel::domains;
         kernel::description d{
-            .params = {vector3("origin", components(uniform(-4, 4), uniform(-4, 4), uniform(-4, 4))),
-                       vector3("direction", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}}),
+            .params = {structure<ray>("view",
+                                      {vector3("origin", components(uniform(-4, 4), uniform(-4, 4), uniform(-4, 4))),
+                                       vector3("direction", unit_vector(),
+                                               {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}})}),
                        vector3("box_min", components(box_low(), box_low(), box_low())),
                        vector3("box_max", components(box_high(), box_high(), box_high())),
-                       integer("steps", 1, 200, {0, 1, 200}),
-                       real("offset", uniform(0, 1), {0.0f, 0.5f}),
-                       real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.3)),
-                            {0.0f, 0.01f}),
-                       real("sigma_a", log_uniform(0.01, 10), {0.0f}),
-                       real("sigma_s", log_uniform(0.01, 20), {0.0f}),
-                       real("hg_g", uniform(-0.9, 0.9), {0.9999f, -0.9999f, 0.0f}),
-                       integer("shadow_steps", 0, 16, {0, 1, 32}),
-                       vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, -1.0f}}),
-                       vector3("irradiance", components(uniform(0, 3), uniform(0, 3), uniform(0, 3)))},
+                       structure<march_settings>(
+                           "settings", {integer("steps", 1, 200, {0, 1, 200}),
+                                        real("offset", uniform(0, 1), {0.0f, 0.5f}),
+                                        real("exit_transmittance",
+                                             either(0.5, constant(0.0f), uniform(0, 0.3)), {0.0f, 0.01f})}),
+                       structure<density_medium>(
+                           "medium", {real("sigma_a", log_uniform(0.01, 10), {0.0f}),
+                                      real("sigma_s", log_uniform(0.01, 20), {0.0f}),
+                                      real("hg_g", uniform(-0.9, 0.9), {0.9999f, -0.9999f, 0.0f}),
+                                      integer("shadow_steps", 0, 16, {0, 1, 32})}),
+                       structure<directional_light>(
+                           "light",
+                           {vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, -1.0f}}),
+                            vector3("irradiance", components(uniform(0, 3), uniform(0, 3), uniform(0, 3)))})},
             .tolerance = {flush_floor, "march + intersect_box + hg_phase + shadow rays: up to 870 ulp"},
             .constrain = [](std::vector<float>& r) { order_box(r, 6, 9); },
             .cost = 4};
@@ -350,26 +356,16 @@ struct march_density_box {
                                    0.5f, 0.0f, 0.5f, 2.0f, g, 8, 0,  0,  lz, 1, 1, 1});
         return d;
     }
-    /// Returns vec4(radiance, transmittance); the density is the external function density.
+    /// The density is the external function density.
     static void evaluate(auto& a) {
-        using F = kernel::scalar_of<decltype(a)>;
-        auto o = a.v3();
-        auto d = a.v3();
+        auto view = kernel::read<ray>(a);
         auto lo = a.v3();
         auto hi = a.v3();
-        auto n = a.i();
-        auto off = a.f();
-        auto ex = a.f();
-        auto sa = a.f();
-        auto ss = a.f();
-        auto g = a.f();
-        auto sn = a.i();
-        auto l = a.v3();
-        auto irr = a.v3();
-        march_result<F> r = brume::march_density_box(
-            ray<F>{o, d}, lo, hi, march_settings<F>{n, off, ex}, density_medium<F>{sa, ss, g, sn},
-            directional_light<F>{l, irr}, a.external(ext::density{}));
-        a.out(vec4<F>(r.radiance.x, r.radiance.y, r.radiance.z, r.transmittance));
+        auto settings = kernel::read<march_settings>(a);
+        auto medium = kernel::read<density_medium>(a);
+        auto light = kernel::read<directional_light>(a);
+        a.out(brume::march_density_box(view, lo, hi, settings, medium, light,
+                                       a.external(ext::density{})));
     }
 };
 

@@ -56,25 +56,36 @@ struct render_cloud_pixel {
         using namespace kernel;
         return {.params = {integer("x", 0, 95, {0, 48}), integer("y", 0, 63, {0, 32}),
                            integer("width", 96, 96), integer("height", 64, 64),
-                           vector3("eye", components(uniform(-1, 1), uniform(-1, 1), uniform(2.5, 4)),
-                                   {{0.0f, 0.3f, 3.2f}}),
-                           vector3("target",
-                                   components(uniform(-0.2, 0.2), uniform(-0.2, 0.2), uniform(-0.2, 0.2)),
-                                   {{0.0f, 0.0f, 0.0f}}),
-                           vector3("up", components(uniform(-0.1, 0.1), constant(1.0f), uniform(-0.1, 0.1)),
-                                   {{0.0f, 1.0f, 0.0f}}),
-                           real("tan_half_fov_y", uniform(0.2, 0.6), {0.42f}),
-                           vector3("box_min", components(constant(-1.0f), constant(-1.0f), constant(-1.0f))),
-                           vector3("box_max", components(constant(1.0f), constant(1.0f), constant(1.0f))),
-                           integer("steps", 1, 64, {48}), real("offset", uniform(0, 1), {0.5f}),
-                           real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.1)), {0.01f}),
-                           real("sigma_a", log_uniform(0.01, 1), {0.2f}),
-                           real("sigma_s", log_uniform(0.1, 10), {6.0f}),
-                           real("hg_g", uniform(-0.9, 0.9), {0.2f}),
-                           integer("shadow_steps", 1, 8, {6}),
-                           vector3("to_light", unit_vector(), {{-0.48f, 0.6f, 0.64f}}),
-                           vector3("irradiance", components(uniform(0, 30), uniform(0, 30), uniform(0, 30)),
-                                   {{24.0f, 22.8f, 21.0f}})},
+                           structure<cloud_scene>(
+                               "scene",
+                               {structure<pinhole_camera>(
+                                    "camera",
+                                    {vector3("eye", components(uniform(-1, 1), uniform(-1, 1), uniform(2.5, 4)),
+                                             {{0.0f, 0.3f, 3.2f}}),
+                                     vector3("target",
+                                             components(uniform(-0.2, 0.2), uniform(-0.2, 0.2), uniform(-0.2, 0.2)),
+                                             {{0.0f, 0.0f, 0.0f}}),
+                                     vector3("up", components(uniform(-0.1, 0.1), constant(1.0f), uniform(-0.1, 0.1)),
+                                             {{0.0f, 1.0f, 0.0f}}),
+                                     real("tan_half_fov_y", uniform(0.2, 0.6), {0.42f})}),
+                                vector3("box_min", components(constant(-1.0f), constant(-1.0f), constant(-1.0f))),
+                                vector3("box_max", components(constant(1.0f), constant(1.0f), constant(1.0f))),
+                                structure<march_settings>(
+                                    "settings",
+                                    {integer("steps", 1, 64, {48}), real("offset", uniform(0, 1), {0.5f}),
+                                     real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.1)),
+                                          {0.01f})}),
+                                structure<density_medium>(
+                                    "medium", {real("sigma_a", log_uniform(0.01, 1), {0.2f}),
+                                               real("sigma_s", log_uniform(0.1, 10), {6.0f}),
+                                               real("hg_g", uniform(-0.9, 0.9), {0.2f}),
+                                               integer("shadow_steps", 1, 8, {6})}),
+                                structure<directional_light>(
+                                    "light",
+                                    {vector3("to_light", unit_vector(), {{-0.48f, 0.6f, 0.64f}}),
+                                     vector3("irradiance",
+                                             components(uniform(0, 30), uniform(0, 30), uniform(0, 30)),
+                                             {{24.0f, 22.8f, 21.0f}})})})},
                 .tolerance = {flush_floor, "camera_ray + march_density_box(cloud_density)"},
                 // The default scene's centre pixel and a pixel on the cloud's lit side, exactly.
                 .cases = {{48, 32, 96, 64, 0,    0.3f, 3.2f,  0,    0,    0, 0,
@@ -91,27 +102,7 @@ struct render_cloud_pixel {
         auto y = a.i();
         auto w = a.i();
         auto h = a.i();
-        auto eye = a.v3();
-        auto target = a.v3();
-        auto up = a.v3();
-        auto t = a.f();
-        auto lo = a.v3();
-        auto hi = a.v3();
-        auto n = a.i();
-        auto off = a.f();
-        auto ex = a.f();
-        auto sa = a.f();
-        auto ss = a.f();
-        auto g = a.f();
-        auto sn = a.i();
-        auto l = a.v3();
-        auto irr = a.v3();
-        const cloud_scene<F> scene{pinhole_camera<F>{eye, target, up, t},
-                                   lo,
-                                   hi,
-                                   march_settings<F>{n, off, ex},
-                                   density_medium<F>{sa, ss, g, sn},
-                                   directional_light<F>{l, irr}};
+        auto scene = kernel::read<cloud_scene>(a);
         a.out(brume::render_cloud_pixel<F>(x, y, w, h, scene));
     }
 };

@@ -91,6 +91,50 @@ TEST_CASE("shaders/README.md and brume.glsl document every described kernel and 
     CHECK(count_substr(readme, ".spv` | `") == brume::kernel::names().size());  // module rows
 }
 
+TEST_CASE("every struct that brume.glsl declares is documented in shaders/README.md") {
+    const std::string readme = read_source_file("shaders/README.md");
+    const std::string glsl = read_source_file("shaders/brume.glsl");
+    std::size_t structs = 0;
+    for (std::size_t at = glsl.find("\nstruct brume_"); at != std::string::npos;
+         at = glsl.find("\nstruct brume_", at + 1)) {
+        const std::size_t name_at = at + 8, end = glsl.find(' ', name_at);
+        const std::string name = glsl.substr(name_at, end - name_at);  // brume_<name>
+        INFO(name);
+        CHECK(readme.find("### Struct `" + name + "`") != std::string::npos);
+        ++structs;
+    }
+    // ray, box_interval, march_settings, march_result, density_medium, directional_light,
+    // pinhole_camera, cloud_scene: the structs of the kernels' signatures.
+    CHECK(structs == 8);
+    CHECK(count_substr(readme, "### Struct `brume_") == structs);
+}
+
+TEST_CASE("a structure<> parameter that disagrees with BRUME_STRUCT is an error naming both") {
+    using namespace brume::kernel;
+    const param good = structure<brume::ray>(
+        "view", {vector3("origin", components(uniform(0, 1), uniform(0, 1), uniform(0, 1))),
+                 vector3("direction", unit_vector())});
+    CHECK(good.width() == 6);
+    CHECK(good.struct_name == "ray");
+    CHECK_THROWS_WITH(structure<brume::ray>("view", {vector3("origin", unit_vector())}),
+                      doctest::Contains("1 fields described, BRUME_STRUCT(ray) has 2"));
+    CHECK_THROWS_WITH(structure<brume::ray>("view", {vector3("direction", unit_vector()),
+                                                     vector3("origin", unit_vector())}),
+                      doctest::Contains("field 0 is 'direction' in the description, 'origin' in BRUME_STRUCT"));
+    CHECK_THROWS_WITH(structure<brume::march_settings>(
+                          "settings", {real("steps", uniform(1, 2)), real("offset", uniform(0, 1)),
+                                       real("exit_transmittance", uniform(0, 1))}),
+                      doctest::Contains("field 'steps' is described as float, BRUME_STRUCT's is int"));
+    // Leaves are named parameter_field, as the compute modules' inputs.
+    description d{.params = {good, real("t", uniform(0, 1))}};
+    const std::vector<param> leaves = leaf_params(d);
+    REQUIRE(leaves.size() == 3);
+    CHECK(leaves[0].name == "view_origin");
+    CHECK(leaves[1].name == "view_direction");
+    CHECK(leaves[2].name == "t");
+    CHECK(record_floats(d) == 7);
+}
+
 TEST_CASE("every description evaluates natively on float, double and long double") {
     using ext = brume::reference_media::externals;
     brume::all_kernels::for_each([&]<class K>() {

@@ -76,18 +76,7 @@ std::pair<std::string, std::string> user_code(const cg::Library& lib, const Past
                 present = present && std::find(p.externs.begin(), p.externs.end(),
                                                m.externs[e].name) != p.externs.end();
             if (!present) continue;
-            const cg::Function& fn = *m.functions[f];
-            std::string call = cg::glsl_function_name(m, fn) + "(";
-            std::string outs;
-            for (std::size_t k = 0; k < fn.params.size(); ++k)
-                call += (k ? ", " : "") + cg::glsl_zero_value(m, fn.params[k]);
-            for (std::size_t k = 1; k < fn.outputs.size(); ++k) {
-                const std::string v = "o" + std::to_string(f) + "_" + std::to_string(k);
-                body += "    " + cg::glsl_type(fn.outputs[k].shape) + " " + v + ";\n";
-                call += (k > 1 || !fn.params.empty() ? ", " : "") + v;
-            }
-            const std::string value = call + ")" + (fn.outputs[0].shape.width > 1 ? ".x" : "");
-            body += "    sum += float(" + value + ");\n";
+            body += cg::glsl_call_with_zeros(m, *m.functions[f], "sum", "o" + std::to_string(f));
         }
     return {defs, body};
 }

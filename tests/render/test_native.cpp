@@ -266,8 +266,12 @@ TEST_CASE("the pixel shaders are emitted, compile to valid SPIR-V and pass glsla
     REQUIRE(s.es_fragment.interface.targets.size() == 1);
     CHECK(s.es_fragment.glsl.find(s.es_fragment.interface.targets[0].name + " = vec4(") !=
           std::string::npos);
-    // The scene's values are the literals of the call, printed shortest round-trip.
-    CHECK(s.compute.glsl.find(", 48, 0.5, 0.01, 0.2, 6.0, 0.2, 6, ") != std::string::npos);
+    // The scene's values are the literals of the call, printed shortest round-trip, the scene
+    // passed whole as the GLSL struct of its BRUME_STRUCT description.
+    CHECK(s.compute.glsl.find("brume_render_cloud_pixel(x, y, width, height, brume_cloud_scene(") !=
+          std::string::npos);
+    CHECK(s.compute.glsl.find("brume_march_settings(48, 0.5, 0.01), brume_density_medium(0.2, 6.0, 0.2, 6)") !=
+          std::string::npos);
     const pixel_shaders p = hash_probe_shaders();
     CHECK(p.es_fragment.glsl.find("uint") != std::string::npos);
 }

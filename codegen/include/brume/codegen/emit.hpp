@@ -68,6 +68,13 @@ std::string glsl_function_name(const Module& m, const Function& fn);
 /// struct its constructor of zeros), for validation shaders.
 std::string glsl_zero_value(const Module& m, const Port& p);
 
+/// GLSL statements for a validation or link-test `main`: call `fn` with zero arguments (its
+/// out parameters and a struct result held in variables named `prefix`_k) and add every
+/// scalar component of its results, as float, to the float variable `sum`, so that no part
+/// of the function is dead code.
+std::string glsl_call_with_zeros(const Module& m, const Function& fn, const std::string& sum,
+                                 const std::string& prefix);
+
 /// The snippet library for `roots` (function ids) and everything they call. Described
 /// structs that the functions' interfaces use are declared first, each once, after the
 /// structs it contains: `struct brume_ray { vec3 origin; vec3 direction; };`.

@@ -29,6 +29,15 @@ struct ExternInfo {
     std::vector<std::string> doc;  ///< what the user's definition must compute
 };
 
+/// The C++ doc text of a described struct: the `///` comment above `struct <name> {` in
+/// include/brume (embedded at build time), and the header it is in. Throws Error when the
+/// struct has no such comment.
+struct StructDoc {
+    std::string header;
+    std::vector<std::string> lines;
+};
+StructDoc struct_doc(const std::string& name);
+
 /// Every public kernel, in library order (brume::all_kernels).
 const std::vector<KernelInfo>& kernels();
 /// Every external function a kernel may call.

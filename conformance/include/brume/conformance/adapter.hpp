@@ -2,17 +2,18 @@
 // where its inputs come from.
 //
 // An adapter is made from a kernel's one description (brume/kernel.hpp): its parameters
-// (domain, extreme values) in the order and layout of the compute entry point
-// (shaders/README.md: parameters in order, vecN as N floats, int/uint as a float holding the
-// value), its cases, constrain and cost, and its generic evaluate, run on float, double and
-// `bounded`. `args<F>` is the `a` that evaluate reads:
+// (domain, extreme values) flattened into the compute entry point's inputs
+// (kernel::leaf_params: vecN as N floats, int/uint as a float holding the value, a struct as
+// its fields), its cases, constrain and cost, and its generic evaluate, run on float, double
+// and `bounded`. `args<F>` is the `a` that evaluate reads (kernel::args_base):
 //
 // `a.f()`, `a.i()`, `a.u()`, `a.v2()`, `a.v3()`, `a.v4()` read the next input as F, int_t<F>,
-// uint_t<F>, vecN<F>; `a.external(ext::density{})` is the reference medium (reference_media.hpp,
-// exactly as in the SPIR-V and fragment modules); `a.out(x)` appends an output (F, vecN<F>,
-// bool_t<F> as 1/0, int_t<F>, uint_t<F>) in the order of the compute module's outputs (return
-// value, then out parameters). There is nothing per kernel in conformance/: a kernel with a
-// description is checked (docs/codegen.md, "Adding a kernel").
+// uint_t<F>, vecN<F>, and kernel::read<S>(a) a described struct field by field;
+// `a.external(ext::density{})` is the reference medium (reference_media.hpp, exactly as in
+// the SPIR-V and fragment modules); `a.out(x)` appends an output (F, vecN<F>, bool_t<F> as
+// 1/0, int_t<F>, uint_t<F>, a described struct's fields in order) in the order of the compute
+// module's outputs (return value, then out parameters). There is nothing per kernel in
+// conformance/: a kernel with a description is checked (docs/codegen.md, "Adding a kernel").
 #pragma once
 
 #include <array>
@@ -57,28 +58,17 @@ struct param {
 
 /// The inputs of one record, read in order as F, and the outputs appended in order.
 template <class F>
-class args {
+class args : public kernel::args_base<args<F>> {
 public:
     using scalar = F;
     using output = std::conditional_t<std::is_same_v<F, bounded>, bounded, double>;
+    using kernel::args_base<args>::out;
 
     args(const float* in, std::size_t n) : in_(in), n_(n) {}
 
     F f() { return scalar_from(next()); }
     int_t<F> i() { return int_t<F>(static_cast<int>(next())); }
     uint_t<F> u() { return uint_t<F>(static_cast<std::uint32_t>(next())); }
-    vec2<F> v2() {
-        F x = f(), y = f();
-        return vec2<F>(x, y);
-    }
-    vec3<F> v3() {
-        F x = f(), y = f(), z = f();
-        return vec3<F>(x, y, z);
-    }
-    vec4<F> v4() {
-        F x = f(), y = f(), z = f(), w = f();
-        return vec4<F>(x, y, z, w);
-    }
 
     template <class Tag>
     auto external(Tag tag) const {
@@ -86,21 +76,6 @@ public:
     }
 
     void out(const F& x) { outputs.push_back(to_output(x)); }
-    void out(const vec2<F>& x) {
-        out(x.x);
-        out(x.y);
-    }
-    void out(const vec3<F>& x) {
-        out(x.x);
-        out(x.y);
-        out(x.z);
-    }
-    void out(const vec4<F>& x) {
-        out(x.x);
-        out(x.y);
-        out(x.z);
-        out(x.w);
-    }
     template <class B>
     requires std::is_same_v<B, bool_t<F>>
     void out(const B& b) {
@@ -166,7 +141,7 @@ adapter make_adapter() {
     kernel::description d = K::describe();
     adapter a;
     a.kernel = K::name;
-    for (kernel::param& p : d.params) {
+    for (kernel::param& p : kernel::leaf_params(d)) {
         param q;
         q.name = p.name;
         q.width = p.width();
