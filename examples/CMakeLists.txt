@@ -11,10 +11,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/demo.cpp)
 endif()
 
 # brume-numerics: measured float/double error of every kernel against long double; its
-# Markdown table is quoted in docs/numerics.md (checked by tests/test_numerics_doc.cpp).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/numerics.cpp)
+# Markdown table is quoted in docs/numerics.md (checked by tests/test_numerics_doc.cpp). The
+# kernels' external functions are the code generator's reference media (a header of
+# brume_codegen), so it is built with the code generator.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/numerics.cpp AND TARGET brume_codegen)
     add_executable(brume-numerics numerics.cpp)
-    target_link_libraries(brume-numerics PRIVATE brume::brume brume_warnings)
+    target_link_libraries(brume-numerics PRIVATE brume::brume brume_codegen brume_warnings)
 
     if(BRUME_BUILD_TESTS)
         add_test(NAME brume_numerics_runs COMMAND brume-numerics --markdown)

@@ -1,4 +1,5 @@
-// brume-numerics: measured float and double error of every public kernel against long double.
+// brume-numerics: measured float and double error of every kernel of brume::all_kernels
+// against long double.
 //
 // Usage: brume-numerics [--markdown]
 //   (no option)  the table, how the errors are measured, the worst input of each kernel and
@@ -47,12 +48,13 @@ int main(int argc, char** argv) {
         "N the smallest normal; ulp: |f - fl(r)| / ulp(fl(r)), fl(r) the reference rounded to the "
         "type.");
     std::puts(
-        "Vectors: relative to the largest reference component; sample_hg: absolute, ulp of 1.");
+        "Vectors: relative to the largest reference component; sample_hg, value_noise and");
+    std::puts("cloud_density: absolute, ulp of 1; bool, int and uint outputs: exact.");
     std::puts("Figures are rounded up to two digits.\n");
     std::fputs(brume_numerics::markdown_table(rows).c_str(), stdout);
     std::puts("\n## Worst inputs (largest relative error)\n");
     for (const auto& r : rows) {
-        std::printf("- %s\n  - float:  %s\n  - double: %s\n", r.kernel, r.as_float.worst.c_str(),
+        std::printf("- %s\n  - float:  %s\n  - double: %s\n", r.kernel.c_str(), r.as_float.worst.c_str(),
                     r.as_double.worst.c_str());
         if (r.as_float.bad)
             std::printf("  - BAD float samples: %ld, first: %s\n", r.as_float.bad,
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
             std::printf("  - BAD double samples: %ld, first: %s\n", r.as_double.bad,
                         r.as_double.first_bad.c_str());
     }
-    std::printf("\nbad samples (non-finite, negative, cos outside [-1, 1], hit mismatch): %ld\n",
+    std::printf("\nbad samples (non-finite, out of range, exact output mismatch): %ld\n",
                 bad);
     std::printf("measured in %.3f s\n", seconds);
     return bad == 0 ? 0 : 1;

@@ -1,45 +1,68 @@
 // numerics_measure.hpp - the measurement behind brume-numerics and docs/numerics.md.
 //
-// For every public kernel: sample its domain deterministically (log-spaced grids and a
-// fixed-seed mt19937_64 with a hand-made uniform conversion, so every platform draws the same
-// inputs), evaluate the kernel in F = float or double, and compare with a reference evaluated
-// in long double on the same F inputs (cast up exactly). The reference is an independent
-// formula where one exists, otherwise the long-double instantiation of the same kernel; the
-// table says which.
+// The kernels measured are brume::all_kernels (brume/kernels.hpp), in its order, and each is
+// evaluated through its one description (brume/kernel.hpp): kernel::evaluate<F, K, media>
+// runs K::evaluate on a flat record of inputs, in F = float or double, and the result is
+// compared with a reference evaluated in long double on the same F inputs (cast up exactly).
+// No kernel call is written here.
 //
-// Error measures (the `relative to` column of the table):
-//   |ref|      rel = |f − r| / max(|r|, N),  N the smallest normal F (so results that
-//              underflow count by their absolute error against N);
+// Inputs of every kernel: its description's cases, each parameter's extremes (the other
+// parameters drawn), and draws from its domain (a fixed count divided by the description's
+// cost, extremes mixed in), all from kernel::rng seeded by the kernel's name; plus, for the
+// kernels whose worst case needs denser or targeted sampling, an extra sample set keyed by the
+// kernel's name (log-spaced grids and a fixed-seed mt19937_64 with a hand-made uniform
+// conversion, so every platform draws the same inputs), as flat records in the description's
+// parameter order, rounded to F. The reference is an independent long-double formula where one
+// exists (keyed by name, like the extra samples), otherwise the long-double instantiation of the
+// same description; the table says which. The external functions (the medium a march samples,
+// the table a lookup reads) are the code generator's reference media, with the shadow rays'
+// extinction scaled up (see `media`).
+//
+// Error measures (the `relative to` column of the table), chosen per output: the kinds of a
+// kernel's outputs (bool, int, uint, F, vecN<F>) are read off one evaluation.
+//   |ref|      scalar F outputs: rel = |f − r| / max(|r|, N),  N the smallest normal F (so
+//              results that underflow count by their absolute error against N);
 //              ulp = |f − fl(r)| / ulp(fl(r)), fl(r) the reference rounded to F, ulp(y) the
 //              spacing of F at |y| (2^(e−p) for |y| in [2^(e−1), 2^e), p significand bits;
 //              denorm_min below N).
-//   largest component (vectors): rel = max_i |f_i − r_i| / max_j |r_j| and
+//   largest component (vector outputs): rel = max_i |f_i − r_i| / max_j |r_j| and
 //              ulp = max_i |f_i − fl(r_i)| / ulp(max_j |r_j|).
-//   1 (cosθ):  absolute error, and ulp in units of ulp(1) = ε (the result spans [−1, 1] and
-//              crosses 0, where a relative measure says nothing about the sampler).
-// A sample is `bad` when the kernel returns a non-finite value, a negative value where it
-// promises ≥ 0, a cosθ outside [−1, 1], or (intersect_box) a hit flag that disagrees with the
-// reference. The test tests/test_numerics_doc.cpp requires no bad samples.
+//   1 (cosθ), 1 (absolute): absolute error, and ulp in units of ulp(1) = ε (for results that
+//              span [−1, 1] and cross 0, or noise values of order 1).
+//   exact      bool, int and uint outputs must equal the reference.
+// A kernel's figure is the largest over its outputs. A sample is `bad` when the kernel returns
+// a non-finite value where the reference is finite, a value outside the range it promises
+// (≥ 0 unless its entry says otherwise; cosθ in [−1, 1]), or an exact output that differs from
+// the reference (intersect_box's hit flag). The test tests/test_numerics_doc.cpp requires no
+// bad samples.
 //
 // Used by examples/numerics.cpp (the tool) and tests/test_numerics_doc.cpp (which checks the
 // figures quoted in docs/numerics.md against a fresh measurement).
 #pragma once
 
 #include <brume/brume.hpp>
+#include <brume/codegen/reference_media.hpp>
+#include <brume/kernels.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <limits>
+#include <map>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace brume_numerics {
 
 using ld = long double;
+/// A kernel's inputs in the description's flat layout (kernel::record_floats of them), each
+/// value already rounded to the F it is evaluated in.
+using record = std::vector<double>;
 
 // ---- error bookkeeping ------------------------------------------------------------------------
 
@@ -68,68 +91,6 @@ struct stats {
     long bad = 0;
     std::string worst;      ///< inputs of the sample with the largest relative error
     std::string first_bad;  ///< inputs and result of the first bad sample
-};
-
-template <class F>
-struct recorder {
-    stats s;
-
-    template <class Describe>
-    void flag_bad(Describe&& describe, const std::string& why) {
-        if (s.bad++ == 0) s.first_bad = describe() + ": " + why;
-    }
-
-    template <class Describe>
-    void update(ld rel, ld ulp, Describe&& describe) {
-        if (std::isnan(rel) || std::isnan(ulp)) rel = ulp = std::numeric_limits<ld>::infinity();
-        if (ulp > s.max_ulp) s.max_ulp = ulp;
-        if (rel > s.max_rel) {
-            s.max_rel = rel;
-            s.worst = describe();
-        }
-    }
-
-    /// One scalar result, measured relative to |ref| (floored at the smallest normal).
-    template <class Describe>
-    void scalar(F got, ld ref, Describe&& describe, bool non_negative = true, bool count = true) {
-        if (count) ++s.samples;
-        if (!std::isfinite(got) && std::isfinite(ref)) flag_bad(describe, "non-finite " + num(got));
-        if (non_negative && got < F(0)) flag_bad(describe, "negative " + num(got));
-        if (ld(got) == ref) return update(0, 0, describe);
-        const ld rel =
-            std::fabs(ld(got) - ref) / std::max(std::fabs(ref), ld(std::numeric_limits<F>::min()));
-        const F rounded = F(ref);
-        const ld ulp = std::fabs(ld(got) - ld(rounded)) / ulp_of<F>(ld(rounded));
-        update(rel, ulp, describe);
-    }
-
-    /// One scalar result measured against a fixed scale (absolute error / scale).
-    template <class Describe>
-    void scaled(F got, ld ref, ld scale, Describe&& describe, bool count = true) {
-        if (count) ++s.samples;
-        if (!std::isfinite(got)) flag_bad(describe, "non-finite " + num(got));
-        const ld rel = std::fabs(ld(got) - ref) / scale;
-        const ld ulp = std::fabs(ld(got) - ld(F(ref))) / ulp_of<F>(scale);
-        update(rel, ulp, describe);
-    }
-
-    /// A 3-vector result, measured relative to its largest reference component.
-    template <class Describe>
-    void vector(const glm::vec<3, F>& got, const glm::vec<3, ld>& ref, Describe&& describe,
-                bool non_negative, bool count = true) {
-        if (count) ++s.samples;
-        ld scale = std::max({std::fabs(ref.x), std::fabs(ref.y), std::fabs(ref.z)});
-        scale = std::max(scale, ld(std::numeric_limits<F>::min()));
-        ld rel = 0, ulp = 0;
-        for (int i = 0; i < 3; ++i) {
-            if (!std::isfinite(got[i])) flag_bad(describe, "non-finite component " + num(got[i]));
-            if (non_negative && got[i] < F(0))
-                flag_bad(describe, "negative component " + num(got[i]));
-            rel = std::max(rel, std::fabs(ld(got[i]) - ref[i]) / scale);
-            ulp = std::max(ulp, std::fabs(ld(got[i]) - ld(F(ref[i]))) / ulp_of<F>(scale));
-        }
-        update(rel, ulp, describe);
-    }
 };
 
 // ---- deterministic inputs ---------------------------------------------------------------------
@@ -346,30 +307,58 @@ std::string num(const glm::vec<3, F>& v) {
     return "(" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + ")";
 }
 
-// ---- the kernels ------------------------------------------------------------------------------
+
+// ---- the external functions -------------------------------------------------------------------
+
+/// The external functions of the descriptions: the code generator's reference media
+/// (codegen/include/brume/codegen/reference_media.hpp), except that the shadow rays'
+/// extinction is 20/(1 + |p|²), twenty times the reference medium's, so that a shadow ray's
+/// optical depth reaches ~60 (its error grows with the depth: the stiff case is the one to
+/// measure).
+struct media : brume::reference_media::externals {
+    using brume::reference_media::externals::get;
+    template <class F>
+    static auto get(brume::ext::sigma_t) {
+        return [](const brume::vec3<F>& p) { return F(20) * brume::reference_media::sigma_t<F>(p); };
+    }
+};
+
+// ---- extra samples: records in each description's parameter order -----------------------------
+
+inline void put(record& r, double x) { r.push_back(x); }
+template <int N, class G>
+void put(record& r, const glm::vec<N, G>& v) {
+    for (int c = 0; c < N; ++c) r.push_back(double(v[c]));
+}
+/// A record of the values given, in order (a vector as its components).
+template <class... A>
+record make_record(const A&... a) {
+    record r;
+    (put(r, a), ...);
+    return r;
+}
 
 template <class F>
-stats measure_transmittance() {
-    recorder<F> rec;
-    source rng(101);
-    auto one = [&](F sigma_t, F d) {
-        rec.scalar(brume::transmittance(sigma_t, d), std::exp(-(ld(sigma_t) * ld(d))),
-                   [&] { return "sigma_t = " + num(sigma_t) + ", d = " + num(d); });
-    };
+std::vector<record> samples_transmittance() {
+    std::vector<record> out;
     std::vector<F> sig = log_grid<F>(1e-6L, 1e4L, 61), dist = log_grid<F>(1e-4L, 1e2L, 61);
     sig.push_back(F(0));
     dist.push_back(F(0));
     for (F s : sig)
-        for (F d : dist) one(s, d);
-    for (int k = 0; k < 100000; ++k)
-        one(F(rng.log_uniform(1e-6L, 1e4L)), F(rng.log_uniform(1e-4L, 1e2L)));
-    return rec.s;
+        for (F d : dist) out.push_back(make_record(s, d));
+    source rng(101);
+    for (int k = 0; k < 100000; ++k) {
+        const F d = F(rng.log_uniform(1e-4L, 1e2L));
+        const F s = F(rng.log_uniform(1e-6L, 1e4L));
+        out.push_back(make_record(s, d));
+    }
+    return out;
 }
 
 /// x ∈ {0, +inf} ∪ log-spaced [1e-12, 1e6] ∪ the 400 F values either side of ln 2 ∪ uniform
 /// [0, 4]; negative: −log-spaced [1e-12, 50] (only for one_minus_exp).
 template <class F>
-std::vector<F> exp_arguments(bool with_negative) {
+std::vector<record> exp_arguments(bool with_negative) {
     std::vector<F> x{F(0), std::numeric_limits<F>::infinity()};
     for (F v : log_grid<F>(1e-12L, 1e6L, 3601)) x.push_back(v);
     F below = F(0.693147180559945309417232121458176568L), above = below;
@@ -380,105 +369,72 @@ std::vector<F> exp_arguments(bool with_negative) {
         above = std::nextafter(above, F(1));
     }
     source rng(202);
-    for (int k = 0; k < 2000; ++k) x.push_back(F(rng.uniform(0, 4)));
-    for (int k = 0; k < 50000; ++k) x.push_back(F(rng.uniform(0, 4)));
+    for (int k = 0; k < 52000; ++k) x.push_back(F(rng.uniform(0, 4)));
     for (int k = 0; k < 50000; ++k) x.push_back(F(rng.log_uniform(1e-12L, 1e6L)));
     if (with_negative) {
         for (F v : log_grid<F>(1e-12L, 50, 1001)) x.push_back(-v);
         for (int k = 0; k < 50000; ++k) x.push_back(-F(rng.log_uniform(1e-12L, 50)));
+    } else {
+        // Same count as with the negative block: more of [0, 4] instead.
+        source more(203);
+        for (int k = 0; k < 51001; ++k) x.push_back(F(more.uniform(0, 4)));
     }
-    return x;
+    std::vector<record> out;
+    for (F v : x) out.push_back(make_record(v));
+    return out;
 }
 
 template <class F>
-stats measure_one_minus_exp() {
-    recorder<F> rec;
-    for (F x : exp_arguments<F>(true))
-        rec.scalar(
-            brume::one_minus_exp(x), ref_one_minus_exp(ld(x)), [&] { return "x = " + num(x); },
-            x >= F(0));
-    return rec.s;
-}
-
-template <class F>
-stats measure_one_minus_exp_over_x() {
-    recorder<F> rec;
-    std::vector<F> xs = exp_arguments<F>(false);
-    // Same count as one_minus_exp: the negative block is replaced by more of [0, 4].
-    source rng(203);
-    for (int k = 0; k < 51001; ++k) xs.push_back(F(rng.uniform(0, 4)));
-    for (F x : xs)
-        rec.scalar(brume::one_minus_exp_over_x(x), ref_one_minus_exp_over_x(ld(x)),
-                   [&] { return "x = " + num(x); });
-    return rec.s;
-}
-
-template <class F>
-stats measure_single_scatter_albedo() {
-    recorder<F> rec;
+std::vector<record> samples_single_scatter_albedo() {
+    std::vector<record> out{make_record(F(0), F(0)), make_record(F(0), F(1))};
     source rng(303);
-    auto one = [&](F sigma_s, F sigma_t) {
-        const ld ref = sigma_t > F(0) ? ld(sigma_s) / ld(sigma_t) : 0;
-        rec.scalar(brume::single_scatter_albedo(sigma_s, sigma_t), ref,
-                   [&] { return "sigma_s = " + num(sigma_s) + ", sigma_t = " + num(sigma_t); });
-    };
-    one(F(0), F(0));
-    one(F(0), F(1));
     for (int k = 0; k < 49999; ++k) {
         const ld t = rng.log_uniform(1e-6L, 1e6L);
         const ld w = rng.uniform();
-        one(F(t * w), F(t));
+        out.push_back(make_record(F(t * w), F(t)));  // sigma_s, sigma_t
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_hg_phase() {
-    recorder<F> rec;
+std::vector<record> samples_hg_phase() {
+    std::vector<record> out;
     source rng(404);
     const std::vector<F> cs = cos_grid<F>(rng);
-    auto one = [&](F c, F g) {
-        rec.scalar(brume::hg_phase(c, g), ref_hg(ld(c), ld(g)),
-                   [&] { return "cos_theta = " + num(c) + ", g = " + num(g); });
-    };
     for (F g : g_grid<F>())
-        for (F c : cs) one(c, g);
-    for (int k = 0; k < 400000; ++k) one(random_cos<F>(rng), random_g<F>(rng));
-    return rec.s;
+        for (F c : cs) out.push_back(make_record(c, g));
+    for (int k = 0; k < 400000; ++k) {
+        const F g = random_g<F>(rng);
+        const F c = random_cos<F>(rng);
+        out.push_back(make_record(c, g));
+    }
+    return out;
 }
 
 template <class F>
-stats measure_dual_lobe_hg_phase() {
-    recorder<F> rec;
+std::vector<record> samples_dual_lobe_hg_phase() {
+    std::vector<record> out;
     source rng(505);
     const std::vector<F> cs = cos_grid<F>(rng);
     for (int k = 0; k < 60; ++k) {
         const F g1 = F(1 - rng.log_uniform(1e-4L, 1));
         const F g2 = F(-(1 - rng.log_uniform(1e-4L, 1)));
         const F w = k == 0 ? F(0) : k == 1 ? F(1) : F(rng.uniform());
-        for (F c : cs) {
-            const ld ref = (1 - ld(w)) * ref_hg(ld(c), ld(g1)) + ld(w) * ref_hg(ld(c), ld(g2));
-            rec.scalar(brume::dual_lobe_hg_phase(c, g1, g2, w), ref, [&] {
-                return "cos_theta = " + num(c) + ", g1 = " + num(g1) + ", g2 = " + num(g2) +
-                       ", blend = " + num(w);
-            });
-        }
+        for (F c : cs) out.push_back(make_record(c, g1, g2, w));
     }
     for (int k = 0; k < 100000; ++k) {
-        const F c = random_cos<F>(rng), g1 = F(std::fabs(ld(random_g<F>(rng))));
-        const F g2 = F(-std::fabs(ld(random_g<F>(rng)))), w = F(rng.uniform());
-        const ld ref = (1 - ld(w)) * ref_hg(ld(c), ld(g1)) + ld(w) * ref_hg(ld(c), ld(g2));
-        rec.scalar(brume::dual_lobe_hg_phase(c, g1, g2, w), ref, [&] {
-            return "cos_theta = " + num(c) + ", g1 = " + num(g1) + ", g2 = " + num(g2) +
-                   ", blend = " + num(w);
-        });
+        const F c = random_cos<F>(rng);
+        const F g1 = F(std::fabs(ld(random_g<F>(rng))));
+        const F g2 = F(-std::fabs(ld(random_g<F>(rng))));
+        const F w = F(rng.uniform());
+        out.push_back(make_record(c, g1, g2, w));
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_sample_hg() {
-    recorder<F> rec;
+std::vector<record> samples_sample_hg() {
+    std::vector<record> out;
     source rng(606);
     std::vector<F> gs = g_grid<F>();
     // Either side of the switch between the rational and the classic form at |g| = 1/4.
@@ -493,37 +449,31 @@ stats measure_sample_hg() {
         us.push_back(F(1 - std::ldexp(ld(1), -j)));
     }
     for (int k = 0; k < 100; ++k) us.push_back(F(rng.uniform()));
-    auto one = [&](F g, F u) {
-        const F c = brume::sample_hg(g, u);
-        auto describe = [&] { return "g = " + num(g) + ", u = " + num(u); };
-        if (!(c >= F(-1) && c <= F(1)))
-            rec.flag_bad(describe, "cos_theta " + num(c) + " outside [-1, 1]");
-        rec.scaled(c, ref_sample_hg(ld(g), ld(u)), 1, describe);
-    };
     for (F g : gs)
-        for (F u : us) one(g, u);
+        for (F u : us) out.push_back(make_record(g, u));
     // Random: half of the g in ±[1/4, 0.27], just above the switch to the classic form, whose
     // error (≈ ε/g) is largest there.
     for (int k = 0; k < 300000; ++k) {
-        const F g = k % 2 == 0 ? F((rng.pick(2) ? 1 : -1) * rng.uniform(0.25L, 0.27L))
-                               : random_g<F>(rng);
-        one(g, random_u<F>(rng));
+        F g;
+        if (k % 2 == 0) {
+            const ld sign = rng.pick(2) ? 1 : -1;
+            g = F(sign * rng.uniform(0.25L, 0.27L));
+        } else {
+            g = random_g<F>(rng);
+        }
+        const F u = random_u<F>(rng);
+        out.push_back(make_record(g, u));
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_direction_from_cos_theta() {
-    recorder<F> rec;
+std::vector<record> samples_direction_from_cos_theta() {
+    std::vector<record> out;
     source rng(707);
-    std::vector<glm::vec<3, F>> axes{{1, 0, 0},
-                                     {-1, 0, 0},
-                                     {0, 1, 0},
-                                     {0, -1, 0},
-                                     {0, 0, 1},
-                                     {0, 0, -1},
-                                     {F(-0.0), F(-0.0), F(-1)},
-                                     {F(0), F(0), F(-0.0)}};
+    std::vector<glm::vec<3, F>> axes{{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                     {0, -1, 0}, {0, 0, 1},  {0, 0, -1},
+                                     {F(-0.0), F(-0.0), F(-1)}, {F(0), F(0), F(-0.0)}};
     // Near ±z, where a basis built from 1/(1 + z) would fail for z → −1.
     for (int j : near_one_exponents<F>()) {
         const ld z = 1 - std::ldexp(ld(1), -j), r = std::sqrt(1 - z * z);
@@ -531,94 +481,64 @@ stats measure_direction_from_cos_theta() {
         axes.push_back({F(r * 0.8L), F(-r * 0.6L), F(z)});
     }
     while (axes.size() < 200) axes.push_back(random_unit<F>(rng));
-    std::vector<F> cs = cos_grid<F>(rng);
-    auto one = [&](const glm::vec<3, F>& axis, F c, F u) {
-        const auto got = brume::direction_from_cos_theta(axis, c, u);
-        const auto ref = brume::direction_from_cos_theta<ld>(up(axis), ld(c), ld(u));
-        rec.vector(
-            got, ref,
-            [&] { return "axis = " + num(axis) + ", cos_theta = " + num(c) + ", u = " + num(u); },
-            false);
-    };
-    // The original 10000 samples first (so the denser sweep contains them), then 90000 more
-    // on 1800 further random axes, half of the cosines random.
+    const std::vector<F> cs = cos_grid<F>(rng);
     for (const auto& axis : axes)
         for (int k = 0; k < 50; ++k) {
             const F c = cs[std::size_t(rng.pick(int(cs.size())))];
-            one(axis, c, F(rng.uniform()));
+            out.push_back(make_record(axis, c, F(rng.uniform())));
         }
+    // 1800 further random axes, half of the cosines random.
     for (int a = 0; a < 1800; ++a) {
         const glm::vec<3, F> axis = random_unit<F>(rng);
         for (int k = 0; k < 50; ++k) {
             const F c = k % 2 ? cs[std::size_t(rng.pick(int(cs.size())))] : random_cos<F>(rng);
-            one(axis, c, F(rng.uniform()));
+            out.push_back(make_record(axis, c, F(rng.uniform())));
         }
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_intersect_box() {
-    recorder<F> rec;
+std::vector<record> samples_intersect_box() {
+    std::vector<record> out;
     source rng(808);
     using V = glm::vec<3, F>;
+    auto draw3 = [&](ld lo, ld hi) {
+        const ld z = rng.uniform(lo, hi), y = rng.uniform(lo, hi), x = rng.uniform(lo, hi);
+        return glm::vec<3, ld>(x, y, z);
+    };
     for (int k = 0; k < 100000; ++k) {
         const ld size = rng.log_uniform(1e-2L, 1e2L);
-        const glm::vec<3, ld> centre(rng.uniform(-10, 10), rng.uniform(-10, 10),
-                                     rng.uniform(-10, 10));
-        const V lo(F(centre.x - size * rng.uniform(0.2L, 1)),
-                   F(centre.y - size * rng.uniform(0.2L, 1)),
-                   F(centre.z - size * rng.uniform(0.2L, 1)));
-        const V hi(F(centre.x + size * rng.uniform(0.2L, 1)),
-                   F(centre.y + size * rng.uniform(0.2L, 1)),
-                   F(centre.z + size * rng.uniform(0.2L, 1)));
+        const glm::vec<3, ld> centre = draw3(-10, 10);
+        const glm::vec<3, ld> below = draw3(0.2L, 1), above = draw3(0.2L, 1);
+        const V lo(centre - size * below), hi(centre + size * above);
         // Origins inside and around the box, aimed roughly at it; a quarter of the directions
         // get one or two components of +0 or −0 (rays parallel to slabs).
-        const V origin(F(centre.x + 3 * size * rng.uniform(-1, 1)),
-                       F(centre.y + 3 * size * rng.uniform(-1, 1)),
-                       F(centre.z + 3 * size * rng.uniform(-1, 1)));
+        const V origin(centre + 3 * size * draw3(-1, 1));
         V dir = random_unit<F>(rng);
         const glm::vec<3, ld> aim = centre - up(origin);
         if (rng.pick(2) == 0) {
             const ld n = std::sqrt(aim.x * aim.x + aim.y * aim.y + aim.z * aim.z);
-            if (n > 0)
-                dir = V(F(aim.x / n + 0.2L * ld(dir.x)), F(aim.y / n + 0.2L * ld(dir.y)),
-                        F(aim.z / n + 0.2L * ld(dir.z)));
+            if (n > 0) dir = V(aim / n + 0.2L * up(dir));
         }
         if (rng.pick(4) == 0) {
             const int axis = rng.pick(3);
             dir[axis] = rng.pick(2) ? F(0) : F(-0.0);
             if (rng.pick(2)) dir[(axis + 1) % 3] = rng.pick(2) ? F(0) : F(-0.0);
         }
-        const auto got = brume::intersect_box(brume::ray<F>{origin, dir}, lo, hi);
-        const auto ref = brume::intersect_box(brume::ray<ld>{up(origin), up(dir)}, up(lo), up(hi));
-        auto describe = [&] {
-            return "origin = " + num(origin) + ", direction = " + num(dir) + ", box = " + num(lo) +
-                   " .. " + num(hi);
-        };
-        if (got.hit != ref.hit) rec.flag_bad(describe, "hit flag differs from the reference");
-        if (got.hit && ref.hit) {
-            rec.scalar(got.t_enter, ref.t_enter, describe, false);
-            rec.scalar(got.t_exit, ref.t_exit, describe, false, false);
-        } else {
-            ++rec.s.samples;
-        }
+        out.push_back(make_record(origin, dir, lo, hi));
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_planck() {
-    recorder<F> rec;
-    auto one = [&](F lambda, F t) {
-        rec.scalar(brume::planck(lambda, t), ref_planck(ld(lambda), ld(t)),
-                   [&] { return "lambda = " + num(lambda) + " nm, T = " + num(t) + " K"; });
-    };
+std::vector<record> samples_planck() {
+    std::vector<record> out;
     const std::vector<F> ts = log_grid<F>(1, 1e7L, 601);
     for (F lambda : log_grid<F>(100, 20000, 120))
-        for (F t : ts) one(lambda, t);
+        for (F t : ts) out.push_back(make_record(lambda, t));
     for (F lambda : {F(360), F(550), F(830)})
-        for (F t : ts) one(lambda, t);
+        for (F t : ts) out.push_back(make_record(lambda, t));
     // Random: a third over the whole domain, a third where x = c2/(λT) ∈ [30, 115], the stiff
     // end where the error (≈ x·ε) grows, and a third at λ ∈ [100, 120] nm, x ∈ [95, 115],
     // where it peaks: the largest x at which B is still a normal float.
@@ -629,355 +549,685 @@ stats measure_planck() {
         const F t = part == 0   ? F(rng.log_uniform(1, 1e7L))
                     : part == 1 ? F(c2_nm / (ld(lambda) * rng.uniform(30, 115)))
                                 : F(c2_nm / (ld(lambda) * rng.uniform(95, 115)));
-        one(lambda, t);
+        out.push_back(make_record(lambda, t));
     }
-    return rec.s;
+    return out;
 }
 
 /// T ∈ [1, 1e7] K: 400 log-spaced and 10000 log-uniform random.
 template <class F>
-std::vector<F> temperature_samples() {
-    std::vector<F> ts = log_grid<F>(1, 1e7L, 400);
+std::vector<record> samples_temperature() {
+    std::vector<record> out;
+    for (F t : log_grid<F>(1, 1e7L, 400)) out.push_back(make_record(t));
     source rng(1414);
-    for (int k = 0; k < 10000; ++k) ts.push_back(F(rng.log_uniform(1, 1e7L)));
-    return ts;
+    for (int k = 0; k < 10000; ++k) out.push_back(make_record(F(rng.log_uniform(1, 1e7L))));
+    return out;
 }
 
 template <class F>
-stats measure_blackbody_xyz() {
-    recorder<F> rec;
-    for (F t : temperature_samples<F>())
-        rec.vector(
-            brume::blackbody_xyz(t), ref_xyz(ld(t)), [&] { return "T = " + num(t) + " K"; }, true);
-    return rec.s;
-}
-
-template <class F>
-stats measure_blackbody_rgb() {
-    recorder<F> rec;
-    for (F t : temperature_samples<F>())
-        rec.vector(
-            brume::blackbody_rgb(t), ref_rgb(ld(t)), [&] { return "T = " + num(t) + " K"; }, true);
-    return rec.s;
-}
-
-template <class F>
-stats measure_blackbody_luminance() {
-    recorder<F> rec;
-    for (F t : temperature_samples<F>())
-        rec.scalar(brume::blackbody_luminance(t), ref_luminance(ld(t)),
-                   [&] { return "T = " + num(t) + " K"; });
-    return rec.s;
-}
-
-template <class F>
-stats measure_lut_lookup() {
-    recorder<F> rec;
-    source rng(909);
+std::vector<record> samples_lut_lookup() {
+    std::vector<record> out;
     const int entries = 64;
     const F lo = F(1000), hi = F(12000);
-    const auto table = brume::build_blackbody_lut<F>(entries, lo, hi);
-    auto one = [&](F t) {
-        const auto got =
-            brume::lut_lookup(t, lo, hi, entries, [&](int k) { return table[std::size_t(k)]; });
-        // Reference: clamped linear interpolation of the same (F) entries, in long double.
-        const ld pos =
-            std::clamp((ld(t) - ld(lo)) / (ld(hi) - ld(lo)), ld(0), ld(1)) * (entries - 1);
-        const int i0 = std::min(int(std::floor(pos)), entries - 2);
-        const ld f = pos - i0;
-        const glm::vec<3, ld> ref =
-            up(table[std::size_t(i0)]) * (1 - f) + up(table[std::size_t(i0 + 1)]) * f;
-        rec.vector(
-            got, ref, [&] { return "T = " + num(t) + " K"; }, true);
-    };
-    for (int k = 0; k < entries; ++k) one(brume::lut_node_kelvin(k, entries, lo, hi));
+    auto one = [&](F t) { out.push_back(make_record(t, lo, hi, entries)); };
+    // Every node, 0, 1e9 and uniform over [500, 13000] K.
+    for (int k = 0; k < entries; ++k)
+        one(F(ld(lo) + (ld(hi) - ld(lo)) * ld(k) / ld(entries - 1)));
     one(F(0));
     one(F(1e9));
+    source rng(909);
     for (int k = 0; k < 49934; ++k) one(F(rng.uniform(500, 13000)));
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_density_to_temperature() {
-    recorder<F> rec;
+std::vector<record> samples_density_to_temperature() {
+    std::vector<record> out;
     source rng(1010);
     for (int k = 0; k < 50000; ++k) {
         const F rho_lo = F(rng.uniform(-1, 1));
         const ld span = rng.log_uniform(1e-3L, 1e3L) * (rng.pick(5) == 0 ? -1 : 1);
         const F rho_hi = k % 500 == 0 ? rho_lo : F(ld(rho_lo) + span);
         const F rho = F(ld(rho_lo) + span * rng.uniform(-0.5L, 1.5L));
-        const F t_lo = F(rng.uniform(100, 2000)), t_hi = F(ld(t_lo) + rng.uniform(0, 1e4L));
-        const ld s = ld(rho_hi) - ld(rho_lo);
-        const ld u =
-            s != 0 ? std::clamp((ld(rho) - ld(rho_lo)) / s, ld(0), ld(1)) : (rho < rho_lo ? 0 : 1);
-        const ld ref = ld(t_lo) + (ld(t_hi) - ld(t_lo)) * u;
-        rec.scalar(brume::density_to_temperature(rho, rho_lo, rho_hi, t_lo, t_hi), ref, [&] {
-            return "density = " + num(rho) + " in [" + num(rho_lo) + ", " + num(rho_hi) +
-                   "], T in [" + num(t_lo) + ", " + num(t_hi) + "]";
-        });
+        const F t_lo = F(rng.uniform(100, 2000));
+        const F t_hi = F(ld(t_lo) + rng.uniform(0, 1e4L));
+        out.push_back(make_record(rho, rho_lo, rho_hi, t_lo, t_hi));
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_shadow_transmittance() {
-    recorder<F> rec;
+std::vector<record> samples_shadow_transmittance() {
+    std::vector<record> out;
     source rng(1111);
     const std::array<int, 7> step_counts{1, 2, 4, 8, 16, 32, 64};
     for (int k = 0; k < 10000; ++k) {
-        const glm::vec<3, F> p(F(rng.uniform(-1, 1)), F(rng.uniform(-1, 1)), F(rng.uniform(-1, 1)));
+        const ld z = rng.uniform(-1, 1), y = rng.uniform(-1, 1), x = rng.uniform(-1, 1);
+        const glm::vec<3, F> p{F(x), F(y), F(z)};
         const glm::vec<3, F> l = random_unit<F>(rng);
         const F distance = k == 0 ? F(0) : F(rng.uniform(0, 3.5L));
-        const F scale = F(rng.log_uniform(1e-3L, 10));
+        rng.log_uniform(1e-3L, 10);  // the stream of the former σt scale, kept
         const int steps = step_counts[std::size_t(rng.pick(7))];
-        const F got = brume::shadow_transmittance(
-            p, l, distance, steps, [&](const glm::vec<3, F>& q) { return scale * field(q); });
-        const ld ls = ld(scale);
-        const ld ref = brume::shadow_transmittance<ld>(
-            up(p), up(l), ld(distance), steps,
-            [&](const glm::vec<3, ld>& q) { return ls * field(q); });
-        rec.scalar(got, ref, [&] {
-            return "position = " + num(p) + ", to_light = " + num(l) +
-                   ", distance = " + num(distance) + ", steps = " + std::to_string(steps) +
-                   ", sigma_t scale = " + num(scale);
-        });
+        out.push_back(make_record(p, l, distance, steps));
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_march() {
-    recorder<F> rec;
+std::vector<record> samples_march_density_box() {
+    std::vector<record> out;
     source rng(1212);
     using V = glm::vec<3, F>;
-    using L = glm::vec<3, ld>;
     const std::array<int, 4> step_counts{8, 32, 128, 256};
     const std::array<int, 3> shadow_counts{1, 4, 8};
     for (int k = 0; k < 600; ++k) {
         // Origin on a sphere of radius 3 (every fifth inside the box), aimed at a random point
-        // of the box.
-        const V target(F(rng.uniform(-0.9L, 0.9L)), F(rng.uniform(-0.9L, 0.9L)),
-                       F(rng.uniform(-0.9L, 0.9L)));
-        const V origin = k % 5 == 0
-                             ? V(F(rng.uniform(-0.5L, 0.5L)), F(rng.uniform(-0.5L, 0.5L)), F(0))
-                             : V(random_unit<F>(rng) * F(3));
-        const L d = up(target) - up(origin);
-        const ld n = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-        const V dir(F(d.x / n), F(d.y / n), F(d.z / n));
-        const brume::march_settings<F> settings{step_counts[std::size_t(rng.pick(4))],
-                                                F(rng.uniform()), F(0)};
-        const brume::density_medium<F> medium{
-            F(rng.log_uniform(1e-3L, 3)), F(rng.log_uniform(1e-3L, 3)),
-            F(rng.uniform(-0.95L, 0.95L)), shadow_counts[std::size_t(rng.pick(3))]};
-        const brume::directional_light<F> light{random_unit<F>(rng), V(F(1), F(0.9), F(0.7))};
-        const auto got =
-            brume::march_density_box(brume::ray<F>{origin, dir}, V(F(-1)), V(F(1)), settings,
-                                     medium, light, [](const V& p) { return field(p); });
-        const auto ref = brume::march_density_box(
-            brume::ray<ld>{up(origin), up(dir)}, L(-1), L(1),
-            brume::march_settings<ld>{settings.steps, ld(settings.offset), 0},
-            brume::density_medium<ld>{ld(medium.sigma_a), ld(medium.sigma_s), ld(medium.hg_g),
-                                      medium.shadow_steps},
-            brume::directional_light<ld>{up(light.to_light), up(light.irradiance)},
-            [](const L& p) { return field(p); });
-        auto describe = [&] {
-            return "origin = " + num(origin) + ", direction = " + num(dir) +
-                   ", steps = " + std::to_string(settings.steps) +
-                   ", offset = " + num(settings.offset) + ", sigma_a = " + num(medium.sigma_a) +
-                   ", sigma_s = " + num(medium.sigma_s) + ", g = " + num(medium.hg_g) +
-                   ", shadow steps = " + std::to_string(medium.shadow_steps) +
-                   ", to_light = " + num(light.to_light);
-        };
-        rec.vector(got.radiance, ref.radiance, describe, true);
-        rec.scalar(got.transmittance, ref.transmittance, describe, true, false);
+        // of the box [−1, 1]³.
+        const ld tz = rng.uniform(-0.9L, 0.9L), ty = rng.uniform(-0.9L, 0.9L),
+                 tx = rng.uniform(-0.9L, 0.9L);
+        V origin(F(0));
+        if (k % 5 == 0) {
+            const ld oy = rng.uniform(-0.5L, 0.5L), ox = rng.uniform(-0.5L, 0.5L);
+            origin = V(F(ox), F(oy), F(0));
+        } else {
+            origin = random_unit<F>(rng) * F(3);
+        }
+        const glm::vec<3, ld> d = glm::vec<3, ld>(tx, ty, tz) - up(origin);
+        const V dir(d / std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
+        const int steps = step_counts[std::size_t(rng.pick(4))];
+        const F offset = F(rng.uniform());
+        const F sigma_a = F(rng.log_uniform(1e-3L, 3)), sigma_s = F(rng.log_uniform(1e-3L, 3));
+        const F g = F(rng.uniform(-0.95L, 0.95L));
+        const int shadow_steps = shadow_counts[std::size_t(rng.pick(3))];
+        const V to_light = random_unit<F>(rng);
+        // exit_transmittance 0, so that both precisions run every step.
+        out.push_back(make_record(origin, dir, V(F(-1)), V(F(1)), steps, offset, F(0), sigma_a,
+                                  sigma_s, g, shadow_steps, to_light, V(F(1), F(0.9), F(0.7))));
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_value_noise() {
-    recorder<F> rec;
+std::vector<record> samples_value_noise() {
+    std::vector<record> out;
     source rng(1515);
-    using V = glm::vec<3, F>;
     for (int k = 0; k < 50000; ++k) {
         const ld scale = k % 5 == 0 ? 1e4L : 100;  // a fifth far from the origin
-        const V p(F(rng.uniform(-scale, scale)), F(rng.uniform(-scale, scale)),
-                  F(rng.uniform(-scale, scale)));
-        rec.scaled(brume::value_noise<F>(p), brume::value_noise<ld>(up(p)), 1,
-                   [&] { return "p = " + num(p); });
+        const ld z = rng.uniform(-scale, scale), y = rng.uniform(-scale, scale),
+                 x = rng.uniform(-scale, scale);
+        out.push_back(make_record(glm::vec<3, F>(F(x), F(y), F(z))));
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_cloud_density() {
-    recorder<F> rec;
+std::vector<record> samples_cloud_density() {
+    std::vector<record> out;
     source rng(1616);
-    using V = glm::vec<3, F>;
     for (int k = 0; k < 20000; ++k) {
-        const V p(F(rng.uniform(-1.2L, 1.2L)), F(rng.uniform(-1.2L, 1.2L)),
-                  F(rng.uniform(-1.2L, 1.2L)));
-        const F got = brume::cloud_density<F>(p);
-        auto describe = [&] { return "p = " + num(p); };
-        if (got < F(0)) rec.flag_bad(describe, "negative " + num(got));
-        rec.scaled(got, brume::cloud_density<ld>(up(p)), 1, describe);
+        const ld z = rng.uniform(-1.2L, 1.2L), y = rng.uniform(-1.2L, 1.2L),
+                 x = rng.uniform(-1.2L, 1.2L);
+        out.push_back(make_record(glm::vec<3, F>(F(x), F(y), F(z))));
     }
-    return rec.s;
+    return out;
 }
 
 template <class F>
-stats measure_camera_ray() {
-    recorder<F> rec;
+std::vector<record> samples_camera_ray() {
+    std::vector<record> out;
     source rng(1717);
     using V = glm::vec<3, F>;
     for (int k = 0; k < 20000; ++k) {
-        const V eye = random_unit<F>(rng) * F(rng.uniform(1, 10));
-        const V target(F(rng.uniform(-1, 1)), F(rng.uniform(-1, 1)), F(rng.uniform(-1, 1)));
+        const F distance = F(rng.uniform(1, 10));
+        const V eye = random_unit<F>(rng) * distance;
+        const ld z = rng.uniform(-1, 1), y = rng.uniform(-1, 1), x = rng.uniform(-1, 1);
+        const V target{F(x), F(y), F(z)};
         const V up_dir = random_unit<F>(rng);
         const F tan_half = F(rng.log_uniform(0.05L, 3));
         const int width = 1 + rng.pick(2048), height = 1 + rng.pick(2048);
-        const int x = rng.pick(width), y = rng.pick(height);
-        const brume::pinhole_camera<F> camera{eye, target, up_dir, tan_half};
-        const brume::pinhole_camera<ld> camera_ld{up(eye), up(target), up(up_dir), ld(tan_half)};
-        const auto got = brume::camera_ray(camera, x, y, width, height);
-        const auto ref = brume::camera_ray(camera_ld, x, y, width, height);
-        rec.vector(
-            got.direction, ref.direction,
-            [&] {
-                return "eye = " + num(eye) + ", target = " + num(target) + ", up = " + num(up_dir) +
-                       ", tan_half_fov_y = " + num(tan_half) + ", pixel (" + std::to_string(x) +
-                       ", " + std::to_string(y) + ") of " + std::to_string(width) + " x " +
-                       std::to_string(height);
-            },
-            false);
+        const int px = rng.pick(width), py = rng.pick(height);
+        out.push_back(make_record(eye, target, up_dir, tan_half, px, py, width, height));
     }
-    return rec.s;
+    return out;
 }
+
+// ---- what is kept per kernel, keyed by its name --------------------------------------------------
+
+enum class precision { single, twice };  // float, double
+
+/// How the outputs of a kernel are measured (docs: "error relative to").
+enum class measure {
+    relative,  ///< |ref| for a scalar, the largest component for a vector
+    absolute,  ///< absolute error, ulp in units of ε (values of order 1)
+};
+
+/// What a kernel's row needs beyond its description. Every field is optional.
+struct kernel_spec {
+    const char* domain = nullptr;       ///< the extra samples, as the table's domain cell says
+    const char* stable_form = "";       ///< the table's cell (the doc section explains it)
+    const char* reference = nullptr;    ///< the independent reference, as the table names it
+    const char* relative_to = nullptr;  ///< the table's cell, where the default text is not apt
+    /// Extra samples in F (rounded to F), in the description's parameter order.
+    std::function<std::vector<record>(precision)> extra{};
+    /// An independent long-double reference: the flat outputs of one record.
+    std::function<std::vector<ld>(const record&)> ref{};
+    measure how = measure::relative;
+    /// Regroups the real outputs into vectors of these widths (e.g. {3, 1}: radiance as a
+    /// vector, transmittance on its own); empty: as the kernel writes them.
+    std::vector<int> groups{};
+    /// The range every real output must lie in (a value outside is a bad sample).
+    ld lo = 0, hi = std::numeric_limits<ld>::infinity();
+    /// Real outputs are measured only where every exact output of the reference is non-zero
+    /// (intersect_box: t_enter and t_exit only on a hit).
+    bool only_where_flags_set = false;
+};
+
+/// Calls g.template operator()<F>() with F = float or double.
+template <class G>
+std::function<std::vector<record>(precision)> in_both(G g) {
+    return [g](precision p) {
+        return p == precision::single ? g.template operator()<float>()
+                                      : g.template operator()<double>();
+    };
+}
+
+inline std::vector<ld> one(ld x) { return {x}; }
+inline std::vector<ld> three(const glm::vec<3, ld>& v) { return {v.x, v.y, v.z}; }
+
+inline constexpr ld signed_range = std::numeric_limits<ld>::infinity();
+
+inline std::map<std::string, kernel_spec> kernel_specs() {
+    std::map<std::string, kernel_spec> s;
+    s["one_minus_exp"] = {
+        .domain = "x ∈ {0, +∞} ∪ [1e-12, 1e6] ∪ 800 floats at ln 2 ∪ [−50, −1e-12]",
+        .stable_form = "Horner Taylor series for \\|x\\| < ln 2, 1 − e^(−x) above",
+        .reference = "−expm1l(−x)",
+        .extra = in_both([]<class F>() { return exp_arguments<F>(true); }),
+        .ref = [](const record& r) { return one(ref_one_minus_exp(ld(r[0]))); },
+        .lo = -signed_range};
+    s["one_minus_exp_over_x"] = {
+        .domain = "x ∈ {0, +∞} ∪ [1e-12, 1e6] ∪ 800 floats at ln 2 ∪ [0, 4]",
+        .stable_form = "the same series without the factor x; divisor kept ≠ 0 by select",
+        .reference = "−expm1l(−x)/x",
+        .extra = in_both([]<class F>() { return exp_arguments<F>(false); }),
+        .ref = [](const record& r) { return one(ref_one_minus_exp_over_x(ld(r[0]))); }};
+    s["optical_depth"] = {
+        .stable_form = "σt·d, exactly 0 (selected) when σt or d is 0",
+        .reference = "σt·d",
+        .ref = [](const record& r) {
+            return one(r[0] > 0 && r[1] > 0 ? ld(r[0]) * ld(r[1]) : 0);
+        }};
+    s["transmittance"] = {
+        .domain = "σt ∈ {0} ∪ [1e-6, 1e4], d ∈ {0} ∪ [1e-4, 1e2] (τ to 1e6)",
+        .stable_form = "exp(−τ), τ exactly 0 when σt or d is 0",
+        .reference = "expl(−σt·d)",
+        .extra = in_both([]<class F>() { return samples_transmittance<F>(); }),
+        .ref = [](const record& r) {
+            return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
+        },
+        .hi = 1};
+    s["transmittance_from_optical_depth"] = {
+        .stable_form = "exp(−τ) of the summed depth",
+        .reference = "expl(−τ)",
+        .ref = [](const record& r) { return one(std::exp(-ld(r[0]))); },
+        .hi = 1};
+    s["accumulate_optical_depth"] = {
+        .stable_form = "τ + σt·d, the product as optical_depth",
+        .reference = "τ + σt·d",
+        .ref = [](const record& r) {
+            return one(ld(r[0]) + (r[1] > 0 && r[2] > 0 ? ld(r[1]) * ld(r[2]) : 0));
+        }};
+    s["isotropic_phase"] = {.stable_form = "the constant 1/(4π) rounded once",
+                            .reference = "1/(4π)",
+                            .ref = [](const record&) { return one(inv_four_pi); }};
+    s["hg_phase"] = {
+        .domain = "g ∈ ±[0, 0.9999] (81 values of 1 − \\|g\\| log-spaced), cosθ ∈ ±1, ±(1 − 2^−j), "
+                  "100 uniform",
+        .stable_form = "base (1 − \\|g\\|)² + 2\\|g\\|(1 ∓ cosθ), mirrored for g < 0",
+        .reference = "(1 − g)(1 + g)/(4π b^(3/2)), b = (g − cosθ)² + (1 − cosθ)(1 + cosθ)",
+        .extra = in_both([]<class F>() { return samples_hg_phase<F>(); }),
+        .ref = [](const record& r) { return one(ref_hg(ld(r[0]), ld(r[1]))); }};
+    s["dual_lobe_hg_phase"] = {
+        .domain = "g1 ∈ [0, 0.9999], g2 ∈ [−0.9999, 0], blend ∈ [0, 1], cosθ as hg_phase",
+        .stable_form = "mix of two stable HG lobes",
+        .reference = "(1 − w)·HG(g1) + w·HG(g2), HG as above",
+        .extra = in_both([]<class F>() { return samples_dual_lobe_hg_phase<F>(); }),
+        .ref = [](const record& r) {
+            const ld c = ld(r[0]), w = std::clamp(ld(r[3]), ld(0), ld(1));
+            return one((1 - w) * ref_hg(c, ld(r[1])) + w * ref_hg(c, ld(r[2])));
+        }};
+    s["sample_hg"] = {
+        .domain = "g as hg_phase and ±1/4 ± 1 ulp, u ∈ {0, ½, 1, 2^−j, 1 − 2^−j} ∪ 100 uniform",
+        .stable_form =
+            "rational inverse CDF (no 1/g) for \\|g\\| < 1/4, classic above; mirror for g < 0",
+        .reference = "classic inverse CDF, Newton-refined on the closed-form CDF",
+        .relative_to = "1 (cosθ)",
+        .extra = in_both([]<class F>() { return samples_sample_hg<F>(); }),
+        .ref = [](const record& r) { return one(ref_sample_hg(ld(r[0]), ld(r[1]))); },
+        .how = measure::absolute,
+        .lo = -1,
+        .hi = 1};
+    s["direction_from_cos_theta"] = {
+        .domain = "axis: ±x, ±y, ±z, ±0, near ±z, random; cosθ as hg_phase; u ∈ [0, 1)",
+        .stable_form = "Duff et al. branch-free basis; sinθ = √((1 − c)(1 + c))",
+        .extra = in_both([]<class F>() { return samples_direction_from_cos_theta<F>(); }),
+        .lo = -signed_range};
+    s["extinction"] = {.stable_form = "σa + σs",
+                       .reference = "σa + σs",
+                       .ref = [](const record& r) { return one(ld(r[0]) + ld(r[1])); }};
+    s["single_scatter_albedo"] = {
+        .domain = "σt ∈ {0} ∪ [1e-6, 1e6], σs ∈ [0, σt]",
+        .stable_form = "σs/σt with the divisor replaced by 1 where σt = 0",
+        .reference = "σs/σt",
+        .extra = in_both([]<class F>() { return samples_single_scatter_albedo<F>(); }),
+        .ref = [](const record& r) {
+            return one(r[1] > 0 ? std::clamp(ld(r[0]) / ld(r[1]), ld(0), ld(1)) : 0);
+        },
+        .hi = 1};
+    s["planck"] = {
+        .domain = "λ ∈ [100, 20000] nm (120) and 360, 550, 830 nm × T ∈ [1, 1e7] K (601), 3e5 "
+                  "random, ⅔ at the stiff end",
+        .stable_form = "e^(−x/2)·(c1/λ⁵)·e^(−x/2) / (1 − e^(−x)): underflows to 0, never inf/inf",
+        .reference = "c1/λ⁵ / expm1l(c2/(λT))",
+        .extra = in_both([]<class F>() { return samples_planck<F>(); }),
+        .ref = [](const record& r) { return one(ref_planck(ld(r[0]), ld(r[1]))); }};
+    // The colour kernels clamp T to [1e-3, 1e20] K; the references do the same.
+    auto colour_t = [](const record& r) { return std::clamp(ld(r[0]), 1e-3L, 1e20L); };
+    s["blackbody_xyz"] = {
+        .domain = "T ∈ [1, 1e7] K (400 log-spaced, 1e4 random)",
+        .stable_form = "band weights relative to 830 nm (no 0/0 at 1 K)",
+        .reference = "95-band sum with expm1l, weights relative to 830 nm",
+        .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
+        .ref = [colour_t](const record& r) { return three(ref_xyz(colour_t(r))); }};
+    s["blackbody_rgb"] = {
+        .domain = "T ∈ [1, 1e7] K (400 log-spaced, 1e4 random)",
+        .stable_form = "XYZ → sRGB matrix, desaturation toward white",
+        .reference = "matrix and desaturation of the XYZ reference",
+        .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
+        .ref = [colour_t](const record& r) { return three(ref_rgb(colour_t(r))); }};
+    s["blackbody_luminance"] = {
+        .domain = "T ∈ [1, 1e7] K (400 log-spaced, 1e4 random)",
+        .stable_form = "95-band sum of the stable planck",
+        .reference = "Σ B·ȳ·5 nm, B with expm1l",
+        .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
+        .ref = [](const record& r) {
+            return one(r[0] > 0 ? ref_luminance(std::min(ld(r[0]), 1e20L)) : 0);
+        }};
+    s["density_to_temperature"] = {
+        .domain = "ranges 1e-3 … 1e3 (⅕ reversed, 1% empty), ρ ± ½ range outside",
+        .stable_form = "clamped remap, divisor replaced by 1 where the range is empty",
+        .reference = "the same remap",
+        .extra = in_both([]<class F>() { return samples_density_to_temperature<F>(); }),
+        .ref = [](const record& r) {
+            const ld rho = ld(r[0]), lo = ld(r[1]), span = ld(r[2]) - lo;
+            const ld u = span != 0 ? std::clamp((rho - lo) / span, ld(0), ld(1)) : (rho < lo ? 0 : 1);
+            return one(ld(r[3]) + (ld(r[4]) - ld(r[3])) * u);
+        }};
+    s["lut_lookup"] = {
+        .domain = "64 entries on [1000, 12000] K; T at the nodes, 0, 1e9, [500, 13000]",
+        .stable_form = "clamped node position, NaN-safe saturate",
+        .reference = "linear interpolation of the same entries",
+        .extra = in_both([]<class F>() { return samples_lut_lookup<F>(); }),
+        .ref = [](const record& r) {
+            // The kernel's documented map: clamped to the end entries, a step where the span
+            // is empty, entry 0 for a single entry (and for entries ≤ 0).
+            const ld t = ld(r[0]), lo = ld(r[1]), span = ld(r[2]) - lo;
+            const long last = std::max(long(r[3]) - 1, 0L);
+            const ld u = span > 0 ? std::clamp((t - lo) / span, ld(0), ld(1)) : (t >= lo ? 1 : 0);
+            const ld pos = u * ld(last);
+            const long i0 = std::clamp(long(std::floor(pos)), 0L, std::max(last - 1, 0L));
+            const long i1 = std::min(i0 + 1, last);
+            const ld f = pos - ld(i0);
+            const auto entry = media::get<ld>(brume::ext::lut_entry{});
+            return three(entry(int(i0)) * (1 - f) + entry(int(i1)) * f);
+        }};
+    s["intersect_box"] = {
+        .domain = "boxes 1e-2 … 1e2 at ±10, origins in and around, ¼ of directions with ±0 "
+                  "components",
+        .stable_form = "slab test, ±0 direction selected explicitly (no 0·∞)",
+        .relative_to = "\\|ref\\| (t_enter, t_exit, on a hit); hit exact",
+        .extra = in_both([]<class F>() { return samples_intersect_box<F>(); }),
+        .lo = -signed_range,
+        .only_where_flags_set = true};
+    s["shadow_transmittance"] = {
+        .domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps",
+        .stable_form = "exp of the compensated sum of optical depths",
+        .extra = in_both([]<class F>() { return samples_shadow_transmittance<F>(); }),
+        .hi = 1};
+    s["march"] = {.stable_form = "energy-conserving step T·(1 − e^(−σt·dt))·(ωs·S + ωa·Le), "
+                                 "compensated L and τ",
+                  .relative_to = "largest component; \\|ref\\| for T",
+                  .groups = {3, 1}};
+    s["march_density_box"] = {
+        .domain = "[−1, 1]³, 8 … 256 steps, shadow 1 … 8, σa, σs ∈ [1e-3, 3], \\|g\\| ≤ 0.95",
+        .stable_form = "march through intersect_box, hg_phase and shadow rays",
+        .relative_to = "largest component; \\|ref\\| for T",
+        .extra = in_both([]<class F>() { return samples_march_density_box<F>(); }),
+        .groups = {3, 1}};
+    s["hash_pcg"] = {.stable_form = "32-bit uint arithmetic (wraps)"};
+    s["hash_lattice"] = {.stable_form = "nested hash_pcg"};
+    s["lattice_value"] = {.stable_form = "top 24 bits of the hash × 2⁻²⁴"};
+    s["value_noise"] = {
+        .domain = "p ∈ [−100, 100]³ (⅘) and [−1e4, 1e4]³ (⅕), uniform",
+        .stable_form = "exact integer-hash lattice, C¹ fade, trilinear mix",
+        .extra = in_both([]<class F>() { return samples_value_noise<F>(); }),
+        .how = measure::absolute,
+        .hi = 1};
+    s["cloud_density"] = {
+        .domain = "p ∈ [−1.2, 1.2]³, uniform",
+        .stable_form = "4 octaves of value noise carved by a soft sphere, max(·, 0)",
+        .extra = in_both([]<class F>() { return samples_cloud_density<F>(); }),
+        .how = measure::absolute};
+    s["camera_ray"] = {
+        .domain = "eye at 1 … 10 from [−1, 1]³ targets, random up, tan(fov/2) ∈ [0.05, 3], "
+                  "images up to 2048², random pixels",
+        .stable_form = "normalised forward, right = forward × up, pixel-centre offsets",
+        .extra = in_both([]<class F>() { return samples_camera_ray<F>(); }),
+        .lo = -signed_range};
+    s["render_cloud_pixel"] = {.stable_form = "camera_ray, then march_density_box of cloud_density",
+                               .relative_to = "largest component; \\|ref\\| for T",
+                               .groups = {3, 1}};
+    return s;
+}
+
+// ---- the kinds of a kernel's outputs ----------------------------------------------------------
+
+/// A run of outputs measured together: a scalar or a vector, real or exact.
+struct output_group {
+    bool exact = false;  ///< bool, int or uint: must equal the reference
+    int width = 1;
+};
+
+/// Reads a record through native_args (the same reader kernel::evaluate uses) and notes the
+/// type of each output, which kernel::evaluate's long-double outputs no longer carry.
+template <class F, class Externals>
+class output_kinds {
+public:
+    using scalar = F;
+    explicit output_kinds(const record& in) : in_(in) {}
+
+    F f() { return in_.f(); }
+    brume::int_t<F> i() { return in_.i(); }
+    brume::uint_t<F> u() { return in_.u(); }
+    brume::vec2<F> v2() { return in_.v2(); }
+    brume::vec3<F> v3() { return in_.v3(); }
+    brume::vec4<F> v4() { return in_.v4(); }
+    template <class Tag>
+    auto external(Tag tag) const {
+        return in_.external(tag);
+    }
+
+    void out(F) { groups.push_back({false, 1}); }
+    void out(bool) { groups.push_back({true, 1}); }
+    void out(int) { groups.push_back({true, 1}); }
+    void out(std::uint32_t) { groups.push_back({true, 1}); }
+    template <int N>
+    void out(const glm::vec<N, F>&) {
+        groups.push_back({false, N});
+    }
+    template <class T>
+    requires brume::described<T>
+    void out(const T& v) {
+        brume::for_each_field(v, [&](const char*, const auto& field) { out(field); });
+    }
+
+    std::vector<output_group> groups;
+
+private:
+    brume::kernel::native_args<F, Externals> in_;
+};
+
+/// The kernel's output groups, with its real outputs regrouped as the spec says.
+inline std::vector<output_group> regroup(const std::vector<output_group>& order,
+                                         const kernel_spec& spec, const char* name) {
+    if (spec.groups.empty()) return order;
+    int real = 0, wanted = 0;
+    for (const output_group& x : order) real += x.exact ? 0 : x.width;
+    for (int w : spec.groups) wanted += w;
+    if (wanted != real)
+        throw std::logic_error(std::string(name) + ": the numerics entry groups " +
+                               std::to_string(wanted) + " real outputs, the kernel has " +
+                               std::to_string(real));
+    std::vector<output_group> out;
+    for (const output_group& x : order)
+        if (x.exact) out.push_back(x);
+    for (int w : spec.groups) out.push_back({false, w});
+    return out;
+}
+
+// ---- the measurement --------------------------------------------------------------------------
+
+/// FNV-1a of the kernel name: every kernel draws its own stream.
+inline std::uint32_t name_seed(const char* s) {
+    std::uint32_t h = 2166136261u;
+    for (; *s; ++s) h = (h ^ static_cast<unsigned char>(*s)) * 16777619u;
+    return h;
+}
+
+/// Description draws per kernel (divided by the description's cost).
+inline constexpr double description_draws = 4000;
+
+/// The description's inputs: its cases, each parameter's extremes with the other parameters
+/// drawn, then draws with extremes mixed in (one record for a kernel without parameters).
+inline std::vector<record> description_records(const brume::kernel::description& d,
+                                               const char* name) {
+    namespace k = brume::kernel;
+    std::vector<std::vector<float>> recs = d.cases;
+    k::rng r(name_seed(name));
+    std::size_t offset = 0;
+    for (const k::param& p : d.params) {
+        for (const auto& x : p.extremes) {
+            std::vector<float> rec = k::draw_record(d, r);
+            std::copy(x.begin(), x.end(), rec.begin() + std::ptrdiff_t(offset));
+            if (d.constrain) d.constrain(rec);
+            recs.push_back(std::move(rec));
+        }
+        offset += std::size_t(p.width());
+    }
+    if (k::record_floats(d) == 0) {
+        recs.push_back({});
+    } else {
+        const auto n = std::size_t(std::ceil(description_draws / std::max(d.cost, 1.0)));
+        for (std::size_t i = 0; i < n; ++i) recs.push_back(k::draw_record(d, r, 0.08));
+    }
+    std::vector<record> out;
+    for (const auto& rec : recs) {
+        if (rec.size() != k::record_floats(d))
+            throw std::logic_error(std::string(name) + ": a description record has " +
+                                   std::to_string(rec.size()) + " floats, the parameters " +
+                                   std::to_string(k::record_floats(d)));
+        out.emplace_back(rec.begin(), rec.end());
+    }
+    return out;
+}
+
+/// The inputs of a record, named by the description's parameters.
+template <class F>
+std::string show_record(const brume::kernel::description& d, const record& r) {
+    std::string s;
+    std::size_t at = 0;
+    for (const auto& p : d.params) {
+        if (!s.empty()) s += ", ";
+        s += p.name + " = ";
+        const auto w = std::size_t(p.width());
+        if (w != 1) s += "(";
+        for (std::size_t c = 0; c < w && at < r.size(); ++c, ++at)
+            s += (c ? ", " : "") + num(F(r[at]));
+        if (w != 1) s += ")";
+    }
+    return s;
+}
+
+template <class F>
+class recorder {
+public:
+    recorder(const brume::kernel::description& d, const kernel_spec& spec,
+             std::vector<output_group> groups)
+        : d_(d), spec_(spec), groups_(std::move(groups)) {}
+
+    /// One sample: the kernel's outputs in F against the reference's.
+    void sample(const record& in, const std::vector<ld>& got, const std::vector<ld>& ref) {
+        ++s.samples;
+        if (got.size() != ref.size() || got.size() != width())
+            return bad(in, std::to_string(got.size()) + " outputs, the reference " +
+                               std::to_string(ref.size()) + ", the kernel's kinds " +
+                               std::to_string(width()));
+        // Exact outputs first (their positions among the kernel's outputs), then the real ones.
+        std::vector<ld> g, r;
+        bool flags_set = true;
+        std::size_t at = 0;
+        for (const output_group& k : kernel_order_) {
+            for (int c = 0; c < k.width; ++c, ++at) {
+                if (!k.exact) {
+                    g.push_back(got[at]);
+                    r.push_back(ref[at]);
+                } else if (got[at] != ref[at]) {
+                    bad(in, "output " + std::to_string(at) + " is " + num(double(got[at])) +
+                                ", the reference " + num(double(ref[at])));
+                } else if (ref[at] == 0) {
+                    flags_set = false;
+                }
+            }
+        }
+        if (spec_.only_where_flags_set && !flags_set) return;
+        ld rel = 0, ulp = 0;
+        std::size_t k = 0;
+        for (const output_group& grp : groups_) {
+            if (grp.exact) continue;
+            ld scale = 0;
+            for (int c = 0; c < grp.width; ++c) scale = std::max(scale, std::fabs(r[k + std::size_t(c)]));
+            scale = std::max(scale, ld(std::numeric_limits<F>::min()));
+            for (int c = 0; c < grp.width; ++c, ++k) {
+                const ld x = g[k], y = r[k];
+                if (!std::isfinite(x) && std::isfinite(y)) bad(in, "non-finite " + num(double(x)));
+                if (x < spec_.lo || x > spec_.hi) bad(in, "out of range: " + num(double(x)));
+                if (x == y) continue;
+                if (!std::isfinite(y) || !std::isfinite(x)) {
+                    rel = ulp = std::numeric_limits<ld>::infinity();
+                    continue;
+                }
+                const ld rounded = ld(F(y));
+                if (spec_.how == measure::absolute) {
+                    rel = std::max(rel, std::fabs(x - y));
+                    ulp = std::max(ulp, std::fabs(x - rounded) / ulp_of<F>(1));
+                } else if (grp.width == 1) {
+                    rel = std::max(rel, std::fabs(x - y) / scale);
+                    ulp = std::max(ulp, std::fabs(x - rounded) / ulp_of<F>(rounded));
+                } else {
+                    rel = std::max(rel, std::fabs(x - y) / scale);
+                    ulp = std::max(ulp, std::fabs(x - rounded) / ulp_of<F>(scale));
+                }
+            }
+        }
+        if (std::isnan(rel) || std::isnan(ulp)) rel = ulp = std::numeric_limits<ld>::infinity();
+        s.max_ulp = std::max(s.max_ulp, ulp);
+        if (rel > s.max_rel) {
+            s.max_rel = rel;
+            s.worst = show_record<F>(d_, in);
+        }
+    }
+
+    /// The kernel's own output kinds, in its order (before the spec's regrouping).
+    void kernel_order(std::vector<output_group> k) { kernel_order_ = std::move(k); }
+
+    stats s;
+
+private:
+    std::size_t width() const {
+        std::size_t n = 0;
+        for (const output_group& g : kernel_order_) n += std::size_t(g.width);
+        return n;
+    }
+    void bad(const record& in, const std::string& why) {
+        if (s.bad++ == 0) s.first_bad = show_record<F>(d_, in) + ": " + why;
+    }
+
+    const brume::kernel::description& d_;
+    const kernel_spec& spec_;
+    std::vector<output_group> groups_;
+    std::vector<output_group> kernel_order_;
+};
 
 // ---- the table --------------------------------------------------------------------------------
 
 struct kernel_report {
-    const char* kernel;
-    const char* domain;
-    const char* stable_form;
-    const char* reference;
-    const char* relative_to;
+    std::string kernel;
+    std::string domain;
+    std::string stable_form;
+    std::string reference;
+    std::string relative_to;
     stats as_float;
     stats as_double;
 };
 
-struct kernel_entry {
-    const char* kernel;
-    const char* domain;
-    const char* stable_form;
-    const char* reference;
-    const char* relative_to;
-    stats (*as_float)();
-    stats (*as_double)();
-};
-
-#define BRUME_NUMERICS_ENTRY(name, domain, form, reference, relative_to)       \
-    kernel_entry {                                                             \
-#name, domain, form, reference, relative_to, &measure_##name < float>, \
-            &measure_##name < double>                                          \
-    }
-
-inline std::vector<kernel_entry> kernels() {
-    return {
-        BRUME_NUMERICS_ENTRY(transmittance,
-                             "σt ∈ {0} ∪ [1e-6, 1e4], d ∈ {0} ∪ [1e-4, 1e2] (τ to 1e6)",
-                             "exp(−τ), τ exactly 0 when σt or d is 0", "expl(−σt·d)", "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(one_minus_exp,
-                             "x ∈ {0, +∞} ∪ [1e-12, 1e6] ∪ 800 floats at ln 2 ∪ [−50, −1e-12]",
-                             "Horner Taylor series for \\|x\\| < ln 2, 1 − e^(−x) above",
-                             "−expm1l(−x)", "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(one_minus_exp_over_x,
-                             "x ∈ {0, +∞} ∪ [1e-12, 1e6] ∪ 800 floats at ln 2 ∪ [0, 4]",
-                             "the same series without the factor x; divisor kept ≠ 0 by select",
-                             "−expm1l(−x)/x", "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(single_scatter_albedo, "σt ∈ {0} ∪ [1e-6, 1e6], σs ∈ [0, σt]",
-                             "σs/σt with the divisor replaced by 1 where σt = 0", "σs/σt",
-                             "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(hg_phase,
-                             "g ∈ ±[0, 0.9999] (81 values of 1 − \\|g\\| log-spaced), cosθ ∈ ±1, "
-                             "±(1 − 2^−j), 100 uniform",
-                             "base (1 − \\|g\\|)² + 2\\|g\\|(1 ∓ cosθ), mirrored for g < 0",
-                             "(1 − g)(1 + g)/(4π b^(3/2)), b = (g − cosθ)² + (1 − cosθ)(1 + cosθ)",
-                             "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(
-            dual_lobe_hg_phase,
-            "g1 ∈ [0, 0.9999], g2 ∈ [−0.9999, 0], blend ∈ [0, 1], cosθ as hg_phase",
-            "mix of two stable HG lobes", "(1 − w)·HG(g1) + w·HG(g2), HG as above", "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(
-            sample_hg,
-            "g as hg_phase and ±1/4 ± 1 ulp, u ∈ {0, ½, 1, 2^−j, 1 − 2^−j} ∪ 100 uniform",
-            "rational inverse CDF (no 1/g) for \\|g\\| < 1/4, classic above; mirror for g < 0",
-            "classic inverse CDF, Newton-refined on the closed-form CDF", "1 (cosθ)"),
-        BRUME_NUMERICS_ENTRY(direction_from_cos_theta,
-                             "axis: ±x, ±y, ±z, ±0, near ±z, random; cosθ as hg_phase; u ∈ [0, 1)",
-                             "Duff et al. branch-free basis; sinθ = √((1 − c)(1 + c))",
-                             "the kernel in long double", "largest component"),
-        BRUME_NUMERICS_ENTRY(
-            intersect_box,
-            "boxes 1e-2 … 1e2 at ±10, origins in and around, ¼ of directions with ±0 components",
-            "slab test, ±0 direction selected explicitly (no 0·∞)", "the kernel in long double",
-            "\\|ref\\| (t_enter, t_exit)"),
-        BRUME_NUMERICS_ENTRY(
-            planck, "λ ∈ [100, 20000] nm (60) and 360, 550, 830 nm × T ∈ [1, 1e7] K (301)",
-            "e^(−x/2)·(c1/λ⁵)·e^(−x/2) / (1 − e^(−x)): underflows to 0, never inf/inf",
-            "c1/λ⁵ / expm1l(c2/(λT))", "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(blackbody_xyz, "T ∈ [1, 1e7] K (400)",
-                             "band weights relative to 830 nm (no 0/0 at 1 K)",
-                             "95-band sum with expm1l, weights relative to 830 nm",
-                             "largest component"),
-        BRUME_NUMERICS_ENTRY(blackbody_rgb, "T ∈ [1, 1e7] K (400)",
-                             "XYZ → sRGB matrix, desaturation toward white",
-                             "matrix and desaturation of the XYZ reference", "largest component"),
-        BRUME_NUMERICS_ENTRY(blackbody_luminance, "T ∈ [1, 1e7] K (400)",
-                             "95-band sum of the stable planck", "Σ B·ȳ·5 nm, B with expm1l",
-                             "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(
-            lut_lookup,
-            "64-entry chromaticity LUT on [1000, 12000] K; T at nodes, 0, 1e9, [500, 13000]",
-            "clamped node position, NaN-safe saturate", "linear interpolation of the same entries",
-            "largest component"),
-        BRUME_NUMERICS_ENTRY(density_to_temperature,
-                             "ranges 1e-3 … 1e3 (⅕ reversed, 1% empty), ρ ± ½ range outside",
-                             "clamped remap, divisor replaced by 1 where the range is empty",
-                             "the same remap", "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(shadow_transmittance,
-                             "polynomial σt field × [1e-3, 10], distance [0, 3.5], 1 … 64 steps",
-                             "exp of the compensated sum of optical depths",
-                             "the kernel in long double",
-                             "\\|ref\\|"),
-        BRUME_NUMERICS_ENTRY(march,
-                             "march_density_box: [−1, 1]³, 8 … 256 steps, shadow 1 … 8, σa, σs ∈ "
-                             "[1e-3, 3], \\|g\\| ≤ 0.95",
-                             "energy-conserving step T·(1 − e^(−σt·dt))·(ωs·S + ωa·Le), "
-                             "compensated L and τ",
-                             "the kernel in long double", "largest component; \\|ref\\| for T"),
-        BRUME_NUMERICS_ENTRY(value_noise,
-                             "p ∈ [−100, 100]³ (⅘) and [−1e4, 1e4]³ (⅕), uniform",
-                             "exact integer-hash lattice, C¹ fade, trilinear mix",
-                             "the kernel in long double", "1 (absolute)"),
-        BRUME_NUMERICS_ENTRY(cloud_density, "p ∈ [−1.2, 1.2]³, uniform",
-                             "4 octaves of value noise carved by a soft sphere, max(·, 0)",
-                             "the kernel in long double", "1 (absolute)"),
-        BRUME_NUMERICS_ENTRY(camera_ray,
-                             "eye at 1 … 10 from [−1, 1]³ targets, random up, tan(fov/2) ∈ "
-                             "[0.05, 3], images up to 2048², random pixels",
-                             "normalised forward, right = forward × up, pixel-centre offsets",
-                             "the kernel in long double", "largest component"),
+/// The default "error relative to" text of a kernel's outputs.
+inline std::string relative_to_text(const std::vector<output_group>& groups, measure how) {
+    std::vector<std::string> parts;
+    auto add = [&](const std::string& t) {
+        if (std::find(parts.begin(), parts.end(), t) == parts.end()) parts.push_back(t);
     };
+    for (const output_group& g : groups) {
+        if (g.exact) add("exact");
+        else if (how == measure::absolute) add("1 (absolute)");
+        else add(g.width == 1 ? "\\|ref\\|" : "largest component");
+    }
+    std::string t;
+    for (const auto& p : parts) t += (t.empty() ? "" : "; ") + p;
+    return t;
 }
 
-#undef BRUME_NUMERICS_ENTRY
+template <class K>
+kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs) {
+    namespace k = brume::kernel;
+    static const kernel_spec no_spec{};
+    const auto found = specs.find(K::name);
+    const kernel_spec& spec = found == specs.end() ? no_spec : found->second;
+    const k::description d = K::describe();
 
+    const std::vector<record> described = description_records(d, K::name);
+    output_kinds<float, media> probe(described.front());
+    K::evaluate(probe);
+    const std::vector<output_group> order = probe.groups;
+    const std::vector<output_group> groups = regroup(order, spec, K::name);
+
+    auto reference = [&](const record& r) {
+        return spec.ref ? spec.ref(r) : k::evaluate<ld, K, media>(r);
+    };
+    std::vector<std::vector<ld>> described_refs;
+    for (const record& r : described) described_refs.push_back(reference(r));
+
+    auto run = [&]<class F>(precision p) {
+        recorder<F> rec(d, spec, groups);
+        rec.kernel_order(order);
+        for (std::size_t i = 0; i < described.size(); ++i)
+            rec.sample(described[i], k::evaluate<F, K, media>(described[i]), described_refs[i]);
+        if (spec.extra)
+            for (const record& r : spec.extra(p)) {
+                if (r.size() != k::record_floats(d))
+                    throw std::logic_error(std::string(K::name) + ": an extra record has " +
+                                           std::to_string(r.size()) + " values, the parameters " +
+                                           std::to_string(k::record_floats(d)));
+                rec.sample(r, k::evaluate<F, K, media>(r), reference(r));
+            }
+        return rec.s;
+    };
+
+    kernel_report out;
+    out.kernel = K::name;
+    out.domain = spec.domain ? std::string("description ∪ ") + spec.domain : "description";
+    out.stable_form = spec.stable_form;
+    out.reference = spec.reference ? spec.reference : "the kernel in long double";
+    out.relative_to = spec.relative_to ? spec.relative_to : relative_to_text(groups, spec.how);
+    out.as_float = run.template operator()<float>(precision::single);
+    out.as_double = run.template operator()<double>(precision::twice);
+    return out;
+}
+
+/// Every kernel of brume::all_kernels, in its order.
 inline std::vector<kernel_report> measure_all() {
+    const auto specs = kernel_specs();
     std::vector<kernel_report> out;
-    for (const kernel_entry& e : kernels())
-        out.push_back({e.kernel, e.domain, e.stable_form, e.reference, e.relative_to, e.as_float(),
-                       e.as_double()});
+    brume::all_kernels::for_each([&]<class K>() { out.push_back(measure_kernel<K>(specs)); });
     return out;
 }
 
@@ -1020,9 +1270,9 @@ inline const char* table_header() {
 inline std::string markdown_table(const std::vector<kernel_report>& rows) {
     std::string t = table_header();
     for (const kernel_report& r : rows) {
-        t += "| `" + std::string(r.kernel) + "` | " + r.domain + " | " + r.stable_form + " | " +
-             r.reference + " | " + r.relative_to + " | " + std::to_string(r.as_float.samples) +
-             " | " + round_up(r.as_float.max_rel) + " | " + round_up(r.as_float.max_ulp) + " | " +
+        t += "| `" + r.kernel + "` | " + r.domain + " | " + r.stable_form + " | " + r.reference +
+             " | " + r.relative_to + " | " + std::to_string(r.as_float.samples) + " | " +
+             round_up(r.as_float.max_rel) + " | " + round_up(r.as_float.max_ulp) + " | " +
              round_up(r.as_double.max_rel) + " | " + round_up(r.as_double.max_ulp) + " |\n";
     }
     return t;

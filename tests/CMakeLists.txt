@@ -5,6 +5,12 @@
 
 file(GLOB brume_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(SORT brume_test_sources)
+# examples/numerics_measure.hpp (test_numerics_doc, test_stability) evaluates the kernels with
+# the code generator's reference media (brume/codegen/reference_media.hpp).
+if(NOT TARGET brume_codegen)
+    list(REMOVE_ITEM brume_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_numerics_doc.cpp
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/test_stability.cpp)
+endif()
 
 foreach(source IN LISTS brume_test_sources)
     get_filename_component(stem ${source} NAME_WE)
@@ -17,6 +23,10 @@ foreach(source IN LISTS brume_test_sources)
     target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
     target_compile_definitions(${target} PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  BRUME_CMAKE_COMMAND="${CMAKE_COMMAND}")
+
+    if(stem STREQUAL "numerics_doc" OR stem STREQUAL "stability")
+        target_link_libraries(${target} PRIVATE brume_codegen)
+    endif()
 
     brume_discover_tests(${target} PREFIX "${stem}/")
 endforeach()

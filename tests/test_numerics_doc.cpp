@@ -2,8 +2,9 @@
 // brume-numerics (examples/numerics.cpp) between <!-- numerics-table:begin --> and
 // <!-- numerics-table:end -->. This test runs the same measurement (examples/numerics_measure.hpp)
 // and checks that
-//   - every kernel the tool measures has a row in the quoted table and a section in the doc,
-//     and the table has no other rows;
+//   - the tool measures exactly brume::all_kernels, in its order, and every kernel of
+//     all_kernels has a row in the quoted table and a section in the doc, and the table has no
+//     other rows; every per-kernel entry of the measurement names a kernel of all_kernels;
 //   - the descriptive cells (domain, stable form, reference, error measure, samples) are the
 //     tool's, verbatim;
 //   - every quoted error (float and double, relative and ulp) is at least the measured one
@@ -15,6 +16,9 @@
 
 #include "numerics_measure.hpp"  // examples/
 
+#include <brume/kernels.hpp>
+
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -191,18 +195,28 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
         CHECK(cells(std::string(nm::table_header())
                         .substr(0, std::string(nm::table_header()).find('\n'))) == t.header);
     }
-    SUBCASE("every kernel of brume-numerics has a row and a section in docs/numerics.md") {
+    SUBCASE("brume-numerics measures every kernel of brume::all_kernels, in its order") {
+        std::vector<std::string> tool;
+        for (const auto& r : measured()) tool.push_back(r.kernel);
+        CHECK(tool == brume::kernel::names());
+        // A per-kernel entry (extra samples, reference) for a kernel that no longer exists
+        // would silently measure nothing.
+        for (const auto& [name, spec] : nm::kernel_specs()) {
+            INFO("numerics entry ", name);
+            CHECK(std::find(tool.begin(), tool.end(), name) != tool.end());
+        }
+    }
+    SUBCASE("every kernel of brume::all_kernels has a row and a section in docs/numerics.md") {
         const quoted_table& t = doc_table();
         REQUIRE(t.found);
         const std::string doc = read_doc();
-        std::vector<std::string> names;
-        for (const auto& r : measured()) {
-            names.push_back(r.kernel);
-            INFO("kernel ", r.kernel);
-            CHECK(t.rows.count(r.kernel) == 1);
-            CHECK(doc.find("### `" + std::string(r.kernel) + "`") != std::string::npos);
+        const std::vector<std::string> names = brume::kernel::names();
+        for (const std::string& name : names) {
+            INFO("kernel ", name);
+            CHECK(t.rows.count(name) == 1);
+            CHECK(doc.find("### `" + name + "`") != std::string::npos);
         }
-        CHECK(t.order == names);  // and no other rows, in the tool's order
+        CHECK(t.order == names);  // and no other rows, in all_kernels' order
     }
     SUBCASE("the descriptive cells of the quoted table are the tool's verbatim") {
         const quoted_table& t = doc_table();
@@ -251,6 +265,16 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
             CHECK(r.as_double.bad == 0);
             CHECK(r.as_float.samples == r.as_double.samples);
             CHECK(r.as_float.samples > 0);
+            // Every kernel gets its description's cases, extremes and draws.
+            const auto d = [&] {
+                brume::kernel::description out;
+                brume::all_kernels::for_each([&]<class K>() {
+                    if (r.kernel == K::name) out = K::describe();
+                });
+                return out;
+            }();
+            if (brume::kernel::record_floats(d) > 0)
+                CHECK(r.as_float.samples >= long(d.cases.size()) + long(nm::description_draws / std::max(d.cost, 1.0)));
         }
     }
     SUBCASE("each kernel's section quotes the same figures as the table") {
@@ -278,9 +302,15 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
             CHECK(section.find(expected) != std::string::npos);
         }
     }
-    SUBCASE("each kernel's header comment quotes the table's float figure") {
-        // The comment documenting a kernel says "Float error: X", X the table's float max rel
-        // (march.hpp's kernels included): the header never drifts from the measurement.
+    SUBCASE("each kernel's header comment that quotes a float error quotes the table's") {
+        // A comment documenting a kernel that says "Float error: X" has X the table's float max
+        // rel: the header never drifts from the measurement. The kernels that quote one:
+        const std::vector<std::string> quoting = {
+            "one_minus_exp", "one_minus_exp_over_x", "transmittance", "hg_phase",
+            "dual_lobe_hg_phase", "sample_hg", "direction_from_cos_theta", "single_scatter_albedo",
+            "planck", "blackbody_xyz", "blackbody_rgb", "blackbody_luminance",
+            "density_to_temperature", "lut_lookup", "intersect_box", "shadow_transmittance",
+            "march", "value_noise", "cloud_density", "camera_ray"};
         const quoted_table& t = doc_table();
         REQUIRE(t.found);
         const auto comments = header_comments();
@@ -291,12 +321,15 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
                 "Float error: " + it->second[std::size_t(column(t, "float max rel"))];
             const std::string name = r.kernel;
             INFO("kernel ", name, ": expected \"", figure, "\" in its header comment");
-            bool quoted = false;
+            bool any = false, quoted = false;
             const auto range = comments.equal_range(name);
-            for (auto c = range.first; c != range.second; ++c)
+            for (auto c = range.first; c != range.second; ++c) {
+                any = any || c->second.find("Float error: ") != std::string::npos;
                 quoted = quoted || c->second.find(figure) != std::string::npos;
-            CHECK(range.first != range.second);
-            CHECK(quoted);
+            }
+            const bool listed = std::find(quoting.begin(), quoting.end(), name) != quoting.end();
+            CHECK(any == listed);
+            if (any) CHECK(quoted);
         }
     }
 }

@@ -90,7 +90,7 @@
 //     ~1 ulp. T_hi ≤ T_lo gives a step from the first entry to the last at T_lo; NaN T
 //     gives the first entry; a NaN T_lo or T_hi gives the last entry; entries = 1 always gives
 //     entry 0. entries ≤ 0 is outside the domain: fetch is then called with k = 0.
-//     Float error: 1.8e-7 of the largest component (2 ulp) against a long-double
+//     Float error: 2.0e-7 of the largest component (2 ulp) against a long-double
 //     interpolation of the same entries.
 //
 //   density_to_temperature(ρ, ρ_lo, ρ_hi, T_lo, T_hi)

@@ -133,8 +133,8 @@ F clamp_exit(F e) {
 /// Early exit: after a step leaves the transmittance below settings.exit_transmittance the
 /// loop stops; what it skips is at most that transmittance times the largest remaining source
 /// radiance (σs·S + σa·Le)/σt.
-/// Float error: 3.6e-6 relative for march_density_box against its long-double instantiation
-/// (8 … 256 steps), dominated by exp of the rounded optical depth (docs/numerics.md); the
+/// Float error: 8.6e-6 relative (march_density_box 4.2e-6) against the long-double
+/// instantiation, dominated by exp of rounded exponents (docs/numerics.md); the
 /// compensated sums keep it there at any step count: 5.2e-8 (L) and 1.6e-7 (T) at 1e5 and at
 /// 1e6 steps through a smooth field, where plain running sums gave 3.0e-6 and 7.7e-6 at 1e5
 /// steps and up to 4.6 % (T) at 1e6 equal steps (tests/test_stability.cpp, test_march.cpp).

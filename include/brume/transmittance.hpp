@@ -74,7 +74,7 @@ F one_minus_exp(F x) {
 /// NaN (natively). The in-step factor of an energy-conserving march:
 /// ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0 (brume::march
 /// forms it as one_minus_exp times albedo weights instead, so that σs·S cannot overflow).
-/// Float error: 1.3e-7 relative (1 ulp) measured against −expm1(−x)/x in long double
+/// Float error: 1.3e-7 relative (2 ulp) measured against −expm1(−x)/x in long double
 /// (docs/numerics.md).
 template <class F>
 F one_minus_exp_over_x(F x) {
