@@ -28,6 +28,10 @@ endif()
 add_library(brume_runtime STATIC
     src/error.cpp
     src/gles.cpp
+    src/gles_display.cpp
+    src/gles_loader.cpp
+    src/gles_program.cpp
+    src/gles_uniforms.cpp
     src/spirv_interface.cpp
     src/vulkan.cpp)
 add_library(brume::runtime ALIAS brume_runtime)
