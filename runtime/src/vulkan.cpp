@@ -492,9 +492,47 @@ struct vulkan_context::impl {
     }
 
     void validate(const compute_job& job, const std::string& step) const;
+    // A cached pipeline, or one made by the steps below, in order.
     const pipeline& get_pipeline(const compute_job& job, std::uint32_t push_bytes, bool& cached);
+    spirv_interface check_spirv(const compute_job& job) const;
+    void check_interface(const compute_job& job, const spirv_interface& iface,
+                         std::uint32_t push_bytes) const;
+    pipeline create_pipeline(const compute_job& job, std::uint32_t push_bytes);
+
+    // What one run creates, released when the run ends, whatever happens.
+    struct run_resources {
+        impl& self;
+        struct buf {
+            VkBuffer buffer = VK_NULL_HANDLE;
+            VkDeviceMemory memory = VK_NULL_HANDLE;
+            void* mapped = nullptr;
+            bool coherent = true;
+        };
+        std::vector<buf> buffers;
+        VkDescriptorPool pool = VK_NULL_HANDLE;
+        VkCommandBuffer cmd = VK_NULL_HANDLE;
+        VkFence fence = VK_NULL_HANDLE;
+        ~run_resources() {
+            VkDevice d = self.device;
+            if (fence) self.vkDestroyFence(d, fence, nullptr);
+            if (cmd) self.vkFreeCommandBuffers(d, self.pool, 1, &cmd);
+            if (pool) self.vkDestroyDescriptorPool(d, pool, nullptr);
+            for (auto& b : buffers) {
+                if (b.mapped) self.vkUnmapMemory(d, b.memory);
+                if (b.buffer) self.vkDestroyBuffer(d, b.buffer, nullptr);
+                if (b.memory) self.vkFreeMemory(d, b.memory, nullptr);
+            }
+        }
+    };
+    // Steps of run(), in order.
+    void create_buffers(const compute_job& job, run_resources& res);
     std::uint32_t memory_type(std::uint32_t bits, bool read_back, VkDeviceSize size,
                               std::size_t index) const;
+    VkDescriptorSet bind_buffers(const compute_job& job, const pipeline& pipe, run_resources& res);
+    void record_commands(const compute_job& job, const pipeline& pipe, VkDescriptorSet set,
+                         std::uint32_t push_bytes, run_resources& res);
+    void submit_and_wait(run_resources& res);
+    void read_back(const compute_job& job, const run_resources& res);
     compute_stats run(const compute_job& job);
 };
 
@@ -533,8 +571,17 @@ const vulkan_context::impl::pipeline& vulkan_context::impl::get_pipeline(const c
         return it->second;
     }
     cached = false;
+    const spirv_interface iface = check_spirv(job);
+    check_interface(job, iface, push_bytes);
+    if (pipelines.size() >= max_cached_pipelines) clear_pipelines();
+    const pipeline p = create_pipeline(job, push_bytes);
+    return pipelines.emplace(std::move(k), p).first->second;
+}
 
-    // 1. Structure and interface, safe on any input.
+// The module's structure, then (with SPIRV-Tools) its full validation for the Vulkan version in
+// use.
+spirv_interface vulkan_context::impl::check_spirv(const compute_job& job) const {
+    // Structure and interface, safe on any input.
     const std::string vstep = "validate SPIR-V";
     spirv_interface iface;
     if (auto why = read_spirv_interface(job.spirv, iface))
@@ -543,8 +590,8 @@ const vulkan_context::impl::pipeline& vulkan_context::impl::get_pipeline(const c
         throw shader_error(api, vstep,
                            "unknown SPIR-V version word " + std::to_string(iface.version), "", {});
 
-        // 2. Full validation for the Vulkan version in use.
 #ifdef BRUME_HAVE_SPIRV_TOOLS
+    // Full validation for the Vulkan version in use.
     if (validate_spirv) {
         spv_target_env env = SPV_ENV_VULKAN_1_0;
         if (api_version >= VK_API_VERSION_1_3)
@@ -566,8 +613,14 @@ const vulkan_context::impl::pipeline& vulkan_context::impl::get_pipeline(const c
         }
     }
 #endif
+    return iface;
+}
 
-    // 3. The runtime's interface convention.
+// The runtime's interface convention: a GLCompute entry point of the job's name, storage buffers
+// in set 0 that the job provides, push constants that fit what the job gives.
+void vulkan_context::impl::check_interface(const compute_job& job, const spirv_interface& iface,
+                                           std::uint32_t push_bytes) const {
+    const std::string vstep = "validate SPIR-V";
     const auto eps = iface.entry_points;
     const bool has_entry = std::any_of(eps.begin(), eps.end(), [&](const auto& e) {
         return e.execution_model == 5 /* GLCompute */ && e.name == job.entry_point;
@@ -605,9 +658,12 @@ const vulkan_context::impl::pipeline& vulkan_context::impl::get_pipeline(const c
              "the shader's push-constant block needs at least " +
                  std::to_string(iface.push_constant_bytes) + " bytes; the job gives " +
                  std::to_string(job.push_constants.size()));
+}
 
-    // 4. Vulkan objects.
-    if (pipelines.size() >= max_cached_pipelines) clear_pipelines();
+// The shader module, descriptor set layout, pipeline layout and pipeline; on failure, whatever
+// of them was made is destroyed.
+vulkan_context::impl::pipeline vulkan_context::impl::create_pipeline(const compute_job& job,
+                                                                     std::uint32_t push_bytes) {
     pipeline p;
     VkShaderModule module = VK_NULL_HANDLE;
     struct guard {
@@ -663,7 +719,7 @@ const vulkan_context::impl::pipeline& vulkan_context::impl::get_pipeline(const c
           "create compute pipeline", "vkCreateComputePipelines");
 
     g.keep = true;
-    return pipelines.emplace(std::move(k), p).first->second;
+    return p;
 }
 
 std::uint32_t vulkan_context::impl::memory_type(std::uint32_t bits, bool read_back,
@@ -698,35 +754,28 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
     validate(job, "check the job");
     const std::uint32_t push_bytes = std::uint32_t((job.push_constants.size() + 3) / 4 * 4);
     const pipeline& pipe = get_pipeline(job, push_bytes, stats.pipeline_cached);
+    run_resources res{*this, {}};
+    create_buffers(job, res);
+    const VkDescriptorSet set = bind_buffers(job, pipe, res);
+    record_commands(job, pipe, set, push_bytes, res);
+    VkFenceCreateInfo fi{};
+    fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+    check(vkCreateFence(device, &fi, nullptr, &res.fence), "create fence", "vkCreateFence");
+    stats.prepare_s = seconds_since(t0);
 
-    // Everything below is released by `res`, whatever happens.
-    struct resources {
-        impl& self;
-        struct buf {
-            VkBuffer buffer = VK_NULL_HANDLE;
-            VkDeviceMemory memory = VK_NULL_HANDLE;
-            void* mapped = nullptr;
-            bool coherent = true;
-        };
-        std::vector<buf> buffers;
-        VkDescriptorPool pool = VK_NULL_HANDLE;
-        VkCommandBuffer cmd = VK_NULL_HANDLE;
-        VkFence fence = VK_NULL_HANDLE;
-        ~resources() {
-            VkDevice d = self.device;
-            if (fence) self.vkDestroyFence(d, fence, nullptr);
-            if (cmd) self.vkFreeCommandBuffers(d, self.pool, 1, &cmd);
-            if (pool) self.vkDestroyDescriptorPool(d, pool, nullptr);
-            for (auto& b : buffers) {
-                if (b.mapped) self.vkUnmapMemory(d, b.memory);
-                if (b.buffer) self.vkDestroyBuffer(d, b.buffer, nullptr);
-                if (b.memory) self.vkFreeMemory(d, b.memory, nullptr);
-            }
-        }
-    } res{*this, {}};
+    const auto t1 = clock_type::now();
+    submit_and_wait(res);
+    stats.execute_s = seconds_since(t1);
+
+    const auto t2 = clock_type::now();
+    read_back(job, res);
+    stats.read_back_s = seconds_since(t2);
+    return stats;
+}
+
+// A host-visible storage buffer per job buffer, mapped, holding its upload (or zeros).
+void vulkan_context::impl::create_buffers(const compute_job& job, run_resources& res) {
     res.buffers.resize(job.buffers.size());
-
-    // Buffers.
     for (std::size_t i = 0; i < job.buffers.size(); ++i) {
         const buffer& in = job.buffers[i];
         auto& b = res.buffers[i];
@@ -759,41 +808,48 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
             check(vkFlushMappedMemoryRanges(device, 1, &r), step, "vkFlushMappedMemoryRanges");
         }
     }
+}
 
-    // Descriptors.
+// A descriptor set binding buffer i at binding i of set 0; none when the job has no buffers.
+VkDescriptorSet vulkan_context::impl::bind_buffers(const compute_job& job, const pipeline& pipe,
+                                                   run_resources& res) {
     VkDescriptorSet set = VK_NULL_HANDLE;
-    if (!job.buffers.empty()) {
-        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                  std::uint32_t(job.buffers.size())};
-        VkDescriptorPoolCreateInfo pi{};
-        pi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-        pi.maxSets = 1;
-        pi.poolSizeCount = 1;
-        pi.pPoolSizes = &size;
-        check(vkCreateDescriptorPool(device, &pi, nullptr, &res.pool), "create descriptor pool",
-              "vkCreateDescriptorPool");
-        VkDescriptorSetAllocateInfo ai{};
-        ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-        ai.descriptorPool = res.pool;
-        ai.descriptorSetCount = 1;
-        ai.pSetLayouts = &pipe.set_layout;
-        check(vkAllocateDescriptorSets(device, &ai, &set), "allocate descriptor set",
-              "vkAllocateDescriptorSets");
-        std::vector<VkDescriptorBufferInfo> infos(job.buffers.size());
-        std::vector<VkWriteDescriptorSet> writes(job.buffers.size());
-        for (std::uint32_t i = 0; i < infos.size(); ++i) {
-            infos[i] = {res.buffers[i].buffer, 0, VK_WHOLE_SIZE};
-            writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-            writes[i].dstSet = set;
-            writes[i].dstBinding = i;
-            writes[i].descriptorCount = 1;
-            writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-            writes[i].pBufferInfo = &infos[i];
-        }
-        vkUpdateDescriptorSets(device, std::uint32_t(writes.size()), writes.data(), 0, nullptr);
+    if (job.buffers.empty()) return set;
+    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, std::uint32_t(job.buffers.size())};
+    VkDescriptorPoolCreateInfo pi{};
+    pi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+    pi.maxSets = 1;
+    pi.poolSizeCount = 1;
+    pi.pPoolSizes = &size;
+    check(vkCreateDescriptorPool(device, &pi, nullptr, &res.pool), "create descriptor pool",
+          "vkCreateDescriptorPool");
+    VkDescriptorSetAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+    ai.descriptorPool = res.pool;
+    ai.descriptorSetCount = 1;
+    ai.pSetLayouts = &pipe.set_layout;
+    check(vkAllocateDescriptorSets(device, &ai, &set), "allocate descriptor set",
+          "vkAllocateDescriptorSets");
+    std::vector<VkDescriptorBufferInfo> infos(job.buffers.size());
+    std::vector<VkWriteDescriptorSet> writes(job.buffers.size());
+    for (std::uint32_t i = 0; i < infos.size(); ++i) {
+        infos[i] = {res.buffers[i].buffer, 0, VK_WHOLE_SIZE};
+        writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        writes[i].dstSet = set;
+        writes[i].dstBinding = i;
+        writes[i].descriptorCount = 1;
+        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        writes[i].pBufferInfo = &infos[i];
     }
+    vkUpdateDescriptorSets(device, std::uint32_t(writes.size()), writes.data(), 0, nullptr);
+    return set;
+}
 
-    // Commands.
+// One dispatch of the pipeline with the job's push constants (padded to whole words), then a
+// barrier that makes its writes visible to the host.
+void vulkan_context::impl::record_commands(const compute_job& job, const pipeline& pipe,
+                                           VkDescriptorSet set, std::uint32_t push_bytes,
+                                           run_resources& res) {
     const std::string rec = "record commands";
     VkCommandBufferAllocateInfo ci{};
     ci.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
@@ -822,15 +878,11 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
     vkCmdPipelineBarrier(res.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
                          0, 1, &barrier, 0, nullptr, 0, nullptr);
     check(vkEndCommandBuffer(res.cmd), rec, "vkEndCommandBuffer");
+}
 
-    VkFenceCreateInfo fi{};
-    fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
-    check(vkCreateFence(device, &fi, nullptr, &res.fence), "create fence", "vkCreateFence");
-    stats.prepare_s = seconds_since(t0);
-
-    // Submit and wait. Host writes above are visible to the device through vkQueueSubmit's
-    // implicit host-write ordering guarantee.
-    const auto t1 = clock_type::now();
+// Submits the commands and waits for their fence. The host's writes to the mapped buffers are
+// visible to the device through vkQueueSubmit's implicit host-write ordering guarantee.
+void vulkan_context::impl::submit_and_wait(run_resources& res) {
     VkSubmitInfo submit{};
     submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
     submit.commandBufferCount = 1;
@@ -841,10 +893,10 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
     r = vkWaitForFences(device, 1, &res.fence, VK_TRUE, UINT64_MAX);
     if (r == VK_ERROR_DEVICE_LOST) lost = true;
     check(r, "wait for the dispatch", "vkWaitForFences");
-    stats.execute_s = seconds_since(t1);
+}
 
-    // Read back.
-    const auto t2 = clock_type::now();
+// Copies each buffer that has a download target back to the host.
+void vulkan_context::impl::read_back(const compute_job& job, const run_resources& res) {
     for (std::size_t i = 0; i < job.buffers.size(); ++i) {
         const buffer& out = job.buffers[i];
         if (!out.download) continue;
@@ -857,8 +909,6 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
         }
         std::memcpy(out.download, b.mapped, out.size);
     }
-    stats.read_back_s = seconds_since(t2);
-    return stats;
 }
 
 vulkan_context::vulkan_context(const vulkan_options& options) : impl_(std::make_unique<impl>()) {
