@@ -27,15 +27,10 @@ else()
 endif()
 
 if(BRUME_BUILD_TESTS)
-    find_package(doctest CONFIG REQUIRED)
-    include(doctest)
     add_executable(brume_bench_test_handwritten test_handwritten.cpp)
     target_include_directories(brume_bench_test_handwritten PRIVATE ${BRUME_BENCH_SCENE_INCLUDE})
     target_link_libraries(brume_bench_test_handwritten
         PRIVATE brume::brume brume_doctest_main brume_warnings)
     target_compile_options(brume_bench_test_handwritten PRIVATE ${BRUME_BENCH_FP_FLAGS})
-    doctest_discover_tests(brume_bench_test_handwritten
-        TEST_PREFIX "bench/"
-        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-        PROPERTIES TIMEOUT 300)
+    brume_discover_tests(brume_bench_test_handwritten PREFIX "bench/")
 endif()

@@ -6,10 +6,13 @@
 #   BRUME_TEST_ENVIRONMENT             environment of every test (LeakSanitizer suppressions)
 #   brume_discover_tests(<target> PREFIX <p> [TIMEOUT <s>] [SKIP_77])
 #                                      one CTest test per doctest TEST_CASE, named <p><case>
+#   brume_command_test(NAME <n> [SKIP_77] [TIMEOUT <s>] COMMAND <exe> <arg>...)
+#                                      runs a command; it passes when it exits with 0
 #   brume_expect_test(NAME <n> RC <code> REGEX <re> [ENV <VAR=value>...] [TIMEOUT <s>]
 #                     COMMAND <exe> <arg>...)
 #                                      runs a command and checks its exit code and output
 #                                      (cmake/ExpectCommand.cmake)
+# Each gets BRUME_TEST_ENVIRONMENT and a timeout (300 s unless given).
 include_guard(GLOBAL)
 
 find_package(doctest CONFIG REQUIRED)
@@ -49,6 +52,28 @@ function(brume_discover_tests target)
         TEST_PREFIX "${arg_PREFIX}"
         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
         PROPERTIES ${properties})
+endfunction()
+
+# SKIP_77: the command exits with 77 when it finds no GPU API (`brume check --skip-unavailable`,
+# brume-render), which CTest then reports as skipped.
+function(brume_command_test)
+    cmake_parse_arguments(PARSE_ARGV 0 arg "SKIP_77" "NAME;TIMEOUT" "COMMAND")
+    foreach(required NAME COMMAND)
+        if(NOT DEFINED arg_${required})
+            message(FATAL_ERROR "brume_command_test: ${required} is required")
+        endif()
+    endforeach()
+    if(NOT arg_TIMEOUT)
+        set(arg_TIMEOUT 300)
+    endif()
+    add_test(NAME ${arg_NAME} COMMAND ${arg_COMMAND})
+    set_tests_properties(${arg_NAME} PROPERTIES TIMEOUT ${arg_TIMEOUT})
+    if(arg_SKIP_77)
+        set_tests_properties(${arg_NAME} PROPERTIES SKIP_RETURN_CODE 77)
+    endif()
+    if(BRUME_TEST_ENVIRONMENT)
+        set_tests_properties(${arg_NAME} PROPERTIES ENVIRONMENT "${BRUME_TEST_ENVIRONMENT}")
+    endif()
 endfunction()
 
 # The environment (no Vulkan driver, no EGL vendor, a bad device request) is the CTest test's

@@ -5,8 +5,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/demo.cpp)
 
     if(BRUME_BUILD_TESTS)
         # The demo must run to completion (under the sanitizers too, in the asan preset).
-        add_test(NAME brume_demo_runs COMMAND brume-demo)
-        set_tests_properties(brume_demo_runs PROPERTIES TIMEOUT 120)
+        brume_command_test(NAME brume_demo_runs TIMEOUT 120 COMMAND brume-demo)
     endif()
 endif()
 
@@ -17,7 +16,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/numerics.cpp)
     target_link_libraries(brume-numerics PRIVATE brume::brume brume_warnings)
 
     if(BRUME_BUILD_TESTS)
-        add_test(NAME brume_numerics_runs COMMAND brume-numerics --markdown)
-        set_tests_properties(brume_numerics_runs PROPERTIES TIMEOUT 300)
+        brume_command_test(NAME brume_numerics_runs COMMAND brume-numerics --markdown)
     endif()
 endif()

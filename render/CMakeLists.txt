@@ -63,8 +63,6 @@ if(TARGET brume_render_test_gpu)
             VK_ICD_FILENAMES=/nonexistent/brume-no-icd.json
         COMMAND $<TARGET_FILE:brume_render_test_gpu>
             "--test-case=render matches the native float render<vulkan>")
-endif()
-if(TARGET brume_render_test_gpu)
     brume_expect_test(NAME render/forced/gles_without_egl_vendor_skips
         RC 77 TIMEOUT 600
         REGEX "SKIPPED: brume::gpu \\(gles\\): .*\\[unavailable\\]"

@@ -1,7 +1,8 @@
 # Unit tests: every tests/test_<stem>.cpp becomes the executable brume_test_<stem>, and each of
 # its doctest TEST_CASEs becomes one CTest test named "<stem>/<test case name>".
 
-# The test helpers (brume_doctest_main, brume_discover_tests) are in cmake/BrumeTesting.cmake.
+# The test helpers (brume_doctest_main, brume_discover_tests, brume_command_test) are in
+# cmake/BrumeTesting.cmake.
 
 file(GLOB brume_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(SORT brume_test_sources)
@@ -23,7 +24,7 @@ endforeach()
 
 # Installs this build tree to a scratch prefix, then configures, builds and runs the tiny
 # project in tests/consumer against it through find_package(brume CONFIG REQUIRED).
-add_test(NAME install_and_consume
+brume_command_test(NAME install_and_consume
     COMMAND ${CMAKE_COMMAND}
         -D BRUME_BINARY_DIR=${PROJECT_BINARY_DIR}
         -D CONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
@@ -32,4 +33,3 @@ add_test(NAME install_and_consume
         -D GENERATOR=${CMAKE_GENERATOR}
         -D CXX_COMPILER=${CMAKE_CXX_COMPILER}
         -P ${PROJECT_SOURCE_DIR}/cmake/InstallAndConsume.cmake)
-set_tests_properties(install_and_consume PROPERTIES TIMEOUT 300)

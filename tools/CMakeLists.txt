@@ -71,14 +71,12 @@ endif()
 # --skip-unavailable, which CTest reports as Skipped (the reason is in the output: ctest -V).
 # ---------------------------------------------------------------------------------------------
 if(TARGET brume_conformance)
-    add_test(NAME conformance/native
+    brume_command_test(NAME conformance/native SKIP_77 TIMEOUT 600
         COMMAND ${cli} check --backend native --batch ${BRUME_CONFORMANCE_BATCH})
-    add_test(NAME conformance/vulkan
+    brume_command_test(NAME conformance/vulkan SKIP_77 TIMEOUT 600
         COMMAND ${cli} check --backend vulkan --batch ${BRUME_CONFORMANCE_BATCH} --skip-unavailable)
-    add_test(NAME conformance/gles
+    brume_command_test(NAME conformance/gles SKIP_77 TIMEOUT 600
         COMMAND ${cli} check --backend gles --batch ${BRUME_CONFORMANCE_BATCH} --skip-unavailable)
-    set_tests_properties(conformance/native conformance/vulkan conformance/gles PROPERTIES
-        SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "${BRUME_TEST_ENVIRONMENT}")
 
     # The skip and failure paths, forced (each checks the exit code and the output).
     brume_expect_test(NAME conformance/forced/vulkan_without_a_driver_skips
@@ -106,10 +104,9 @@ endif()
 # summary. Exit 77 (skipped) when a GPU API is unavailable, 1 when a backend fails.
 # ---------------------------------------------------------------------------------------------
 if(TARGET brume-render)
-    add_test(NAME render/tool/brume-render_writes_and_compares_all_backends
+    brume_command_test(NAME render/tool/brume-render_writes_and_compares_all_backends
+        SKIP_77 TIMEOUT 600
         COMMAND brume-render --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-render-out)
-    set_tests_properties(render/tool/brume-render_writes_and_compares_all_backends PROPERTIES
-        SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "${BRUME_TEST_ENVIRONMENT}")
 
     # Without a Vulkan driver: the native and GLES backends still run and pass, Vulkan is
     # reported as skipped with the reason, and the exit status is 77 (skipped), not 0.
