@@ -81,7 +81,7 @@ float brume_one_minus_exp(float x) {
 // NaN (natively). The in-step factor of an energy-conserving march:
 // ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0 (brume::march
 // forms it as one_minus_exp times albedo weights instead, so that σs·S cannot overflow).
-// Float error: 1.3e-7 relative (1 ulp) measured against −expm1(−x)/x in long double
+// Float error: 1.3e-7 relative (2 ulp) measured against −expm1(−x)/x in long double
 // (docs/numerics.md).
 float brume_one_minus_exp_over_x(float x) {
     float t0 = x * (0.0013888889 - x * (0.0001984127 - x * (2.4801588e-05 - x * (2.7557319e-06 - x * 2.755732e-07))));
@@ -388,8 +388,8 @@ float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, i
 // Early exit: after a step leaves the transmittance below settings.exit_transmittance the
 // loop stops; what it skips is at most that transmittance times the largest remaining source
 // radiance (σs·S + σa·Le)/σt.
-// Float error: 3.6e-6 relative for march_density_box against its long-double instantiation
-// (8 … 256 steps), dominated by exp of the rounded optical depth (docs/numerics.md); the
+// Float error: 8.6e-6 relative (march_density_box 4.2e-6) against the long-double
+// instantiation, dominated by exp of rounded exponents (docs/numerics.md); the
 // compensated sums keep it there at any step count: 5.2e-8 (L) and 1.6e-7 (T) at 1e5 and at
 // 1e6 steps through a smooth field, where plain running sums gave 3.0e-6 and 7.7e-6 at 1e5
 // steps and up to 4.6 % (T) at 1e6 equal steps (tests/test_stability.cpp, test_march.cpp).
