@@ -18,6 +18,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/numerics.cpp AND TARGET brume_codegen)
     target_link_libraries(brume-numerics PRIVATE brume::brume brume_codegen brume_warnings)
 
     if(BRUME_BUILD_TESTS)
-        brume_command_test(NAME brume_numerics_runs COMMAND brume-numerics --markdown)
+        # Every kernel on its description's inputs; the full measurement (about a minute in
+        # the sanitizer build) runs once, in tests/test_numerics_doc.cpp.
+        brume_command_test(NAME brume_numerics_runs COMMAND brume-numerics --markdown --reduced)
     endif()
 endif()

@@ -1,10 +1,13 @@
 // brume-numerics: measured float and double error of every kernel of brume::all_kernels
 // against long double.
 //
-// Usage: brume-numerics [--markdown]
+// Usage: brume-numerics [--markdown] [--reduced]
 //   (no option)  the table, how the errors are measured, the worst input of each kernel and
 //                the run time;
-//   --markdown   only the Markdown table (docs/numerics.md quotes it verbatim).
+//   --markdown   only the Markdown table (docs/numerics.md quotes it verbatim);
+//   --reduced    every kernel on its description's inputs only, without the extra samples
+//                (a quick check that every kernel runs without a bad sample; its figures are
+//                not the ones docs/numerics.md quotes).
 // The measurement itself lives in numerics_measure.hpp, shared with
 // tests/test_numerics_doc.cpp, which checks the doc's figures against a fresh run.
 #include "numerics_measure.hpp"
@@ -14,18 +17,21 @@
 #include <cstring>
 
 int main(int argc, char** argv) {
-    bool markdown = false;
+    bool markdown = false, reduced = false;
     for (int i = 1; i < argc; ++i) {
         if (std::strcmp(argv[i], "--markdown") == 0) {
             markdown = true;
+        } else if (std::strcmp(argv[i], "--reduced") == 0) {
+            reduced = true;
         } else {
-            std::fprintf(stderr, "usage: %s [--markdown]\n", argv[0]);
+            std::fprintf(stderr, "%s: unknown option '%s'; valid: --markdown, --reduced\n",
+                         argv[0], argv[i]);
             return 2;
         }
     }
 
     const auto start = std::chrono::steady_clock::now();
-    const auto rows = brume_numerics::measure_all();
+    const auto rows = brume_numerics::measure_all(!reduced);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

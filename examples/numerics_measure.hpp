@@ -451,6 +451,11 @@ std::vector<record> samples_sample_hg() {
     for (int k = 0; k < 100; ++k) us.push_back(F(rng.uniform()));
     for (F g : gs)
         for (F u : us) out.push_back(make_record(g, u));
+    // The worst inputs of a denser sweep (2.4e7 samples with |g| in [1/4, 0.32] and u near 0 or
+    // 1, run once offline): the error peaks there at ~10 ulp of 1, which 3e5 random samples miss.
+    for (auto [g, u] : {std::pair{-0.254309356f, 0.999996781f}, std::pair{-0.251699269f, 0.999999583f},
+                        std::pair{0.264333189f, 1.22301908e-05f}})
+        out.push_back(make_record(F(g), F(u)));
     // Random: half of the g in ±[1/4, 0.27], just above the switch to the classic form, whose
     // error (≈ ε/g) is largest there.
     for (int k = 0; k < 300000; ++k) {
@@ -1007,6 +1012,24 @@ inline std::uint32_t name_seed(const char* s) {
 /// Description draws per kernel (divided by the description's cost).
 inline constexpr double description_draws = 4000;
 
+/// The scalar and vector leaves of a parameter (a struct parameter, where a description has
+/// them, contributes its fields) with their offsets in the record.
+struct leaf {
+    std::size_t offset;
+    const brume::kernel::param* param;
+};
+template <class P>
+void collect_leaves(const P& p, std::size_t& offset, std::vector<leaf>& out) {
+    if constexpr (requires { p.fields; }) {
+        if (!p.fields.empty()) {
+            for (const auto& f : p.fields) collect_leaves(f, offset, out);
+            return;
+        }
+    }
+    out.push_back({offset, &p});
+    offset += std::size_t(p.width());
+}
+
 /// The description's inputs: its cases, each parameter's extremes with the other parameters
 /// drawn, then draws with extremes mixed in (one record for a kernel without parameters).
 inline std::vector<record> description_records(const brume::kernel::description& d,
@@ -1015,15 +1038,15 @@ inline std::vector<record> description_records(const brume::kernel::description&
     std::vector<std::vector<float>> recs = d.cases;
     k::rng r(name_seed(name));
     std::size_t offset = 0;
-    for (const k::param& p : d.params) {
-        for (const auto& x : p.extremes) {
+    std::vector<leaf> leaves;
+    for (const k::param& p : d.params) collect_leaves(p, offset, leaves);
+    for (const leaf& l : leaves)
+        for (const auto& x : l.param->extremes) {
             std::vector<float> rec = k::draw_record(d, r);
-            std::copy(x.begin(), x.end(), rec.begin() + std::ptrdiff_t(offset));
+            std::copy(x.begin(), x.end(), rec.begin() + std::ptrdiff_t(l.offset));
             if (d.constrain) d.constrain(rec);
             recs.push_back(std::move(rec));
         }
-        offset += std::size_t(p.width());
-    }
     if (k::record_floats(d) == 0) {
         recs.push_back({});
     } else {
@@ -1176,8 +1199,11 @@ inline std::string relative_to_text(const std::vector<output_group>& groups, mea
     return t;
 }
 
+/// K's row. `with_extra` false: the description's inputs only (brume-numerics --reduced, a
+/// quick run; its figures are not the quoted ones).
 template <class K>
-kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs) {
+kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs,
+                             bool with_extra = true) {
     namespace k = brume::kernel;
     static const kernel_spec no_spec{};
     const auto found = specs.find(K::name);
@@ -1201,7 +1227,7 @@ kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs) {
         rec.kernel_order(order);
         for (std::size_t i = 0; i < described.size(); ++i)
             rec.sample(described[i], k::evaluate<F, K, media>(described[i]), described_refs[i]);
-        if (spec.extra)
+        if (spec.extra && with_extra)
             for (const record& r : spec.extra(p)) {
                 if (r.size() != k::record_floats(d))
                     throw std::logic_error(std::string(K::name) + ": an extra record has " +
@@ -1223,11 +1249,12 @@ kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs) {
     return out;
 }
 
-/// Every kernel of brume::all_kernels, in its order.
-inline std::vector<kernel_report> measure_all() {
+/// Every kernel of brume::all_kernels, in its order (`with_extra` as for measure_kernel).
+inline std::vector<kernel_report> measure_all(bool with_extra = true) {
     const auto specs = kernel_specs();
     std::vector<kernel_report> out;
-    brume::all_kernels::for_each([&]<class K>() { out.push_back(measure_kernel<K>(specs)); });
+    brume::all_kernels::for_each(
+        [&]<class K>() { out.push_back(measure_kernel<K>(specs, with_extra)); });
     return out;
 }
 

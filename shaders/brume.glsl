@@ -162,7 +162,7 @@ float brume_dual_lobe_hg_phase(float cos_theta, float g1, float g2, float blend)
 // Negative g uses the mirror identity cosθ(g, u) = −cosθ(−g, 1 − u), so only g ≥ 0 needs a
 // stable form. No branch at small |g|: the rational form is exact at g = 0 (cosθ = 2u − 1).
 // The result is clamped to [−1, 1] against rounding.
-// Float error: 1.1e-6 absolute in cosθ (9 ulp of 1), largest for |g| just above ¼, measured
+// Float error: 1.2e-6 absolute in cosθ (10 ulp of 1), largest for |g| just above ¼, measured
 // against the exact inverse CDF (docs/numerics.md).
 float brume_sample_hg(float g, float u) {
     bool t0 = g < 0.0;

@@ -108,7 +108,7 @@ G sample_hg_nonnegative(G g, G v) {
 /// Negative g uses the mirror identity cosθ(g, u) = −cosθ(−g, 1 − u), so only g ≥ 0 needs a
 /// stable form. No branch at small |g|: the rational form is exact at g = 0 (cosθ = 2u − 1).
 /// The result is clamped to [−1, 1] against rounding.
-/// Float error: 1.1e-6 absolute in cosθ (9 ulp of 1), largest for |g| just above ¼, measured
+/// Float error: 1.2e-6 absolute in cosθ (10 ulp of 1), largest for |g| just above ¼, measured
 /// against the exact inverse CDF (docs/numerics.md).
 template <class F>
 F sample_hg(F g, F u) {
