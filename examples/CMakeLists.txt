@@ -5,19 +5,21 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/demo.cpp)
 
     if(BRUME_BUILD_TESTS)
         # The demo must run to completion (under the sanitizers too, in the asan preset).
-        add_test(NAME brume_demo_runs COMMAND brume-demo)
-        set_tests_properties(brume_demo_runs PROPERTIES TIMEOUT 120)
+        brume_command_test(NAME brume_demo_runs TIMEOUT 120 COMMAND brume-demo)
     endif()
 endif()
 
 # brume-numerics: measured float/double error of every kernel against long double; its
-# Markdown table is quoted in docs/numerics.md (checked by tests/test_numerics_doc.cpp).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/numerics.cpp)
+# Markdown table is quoted in docs/numerics.md (checked by tests/test_numerics_doc.cpp). The
+# kernels' external functions are the code generator's reference media (a header of
+# brume_codegen), so it is built with the code generator.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/numerics.cpp AND TARGET brume_codegen)
     add_executable(brume-numerics numerics.cpp)
-    target_link_libraries(brume-numerics PRIVATE brume::brume brume_warnings)
+    target_link_libraries(brume-numerics PRIVATE brume::brume brume_codegen brume_warnings)
 
     if(BRUME_BUILD_TESTS)
-        add_test(NAME brume_numerics_runs COMMAND brume-numerics --markdown)
-        set_tests_properties(brume_numerics_runs PROPERTIES TIMEOUT 300)
+        # Every kernel on its description's inputs; the full measurement (about a minute in
+        # the sanitizer build) runs once, in tests/test_numerics_doc.cpp.
+        brume_command_test(NAME brume_numerics_runs COMMAND brume-numerics --markdown --reduced)
     endif()
 endif()

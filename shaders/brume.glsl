@@ -124,7 +124,7 @@ float brume_one_minus_exp(float x) {
 // NaN (natively). The in-step factor of an energy-conserving march:
 // ∫₀^dt e^(−σt·s) ds = dt · one_minus_exp_over_x(σt·dt), finite as σt → 0 (brume::march
 // forms it as one_minus_exp times albedo weights instead, so that σs·S cannot overflow).
-// Float error: 1.3e-7 relative (1 ulp) measured against −expm1(−x)/x in long double
+// Float error: 1.3e-7 relative (2 ulp) measured against −expm1(−x)/x in long double
 // (docs/numerics.md).
 float brume_one_minus_exp_over_x(float x) {
     float t0 = x * (0.0013888889 - x * (0.0001984127 - x * (2.4801588e-05 - x * (2.7557319e-06 - x * 2.755732e-07))));
@@ -205,7 +205,7 @@ float brume_dual_lobe_hg_phase(float cos_theta, float g1, float g2, float blend)
 // Negative g uses the mirror identity cosθ(g, u) = −cosθ(−g, 1 − u), so only g ≥ 0 needs a
 // stable form. No branch at small |g|: the rational form is exact at g = 0 (cosθ = 2u − 1).
 // The result is clamped to [−1, 1] against rounding.
-// Float error: 1.1e-6 absolute in cosθ (9 ulp of 1), largest for |g| just above ¼, measured
+// Float error: 1.2e-6 absolute in cosθ (10 ulp of 1), largest for |g| just above ¼, measured
 // against the exact inverse CDF (docs/numerics.md).
 float brume_sample_hg(float g, float u) {
     bool t0 = g < 0.0;
@@ -429,8 +429,8 @@ float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, i
 // Early exit: after a step leaves the transmittance below settings.exit_transmittance the
 // loop stops; what it skips is at most that transmittance times the largest remaining source
 // radiance (σs·S + σa·Le)/σt.
-// Float error: 3.6e-6 relative for march_density_box against its long-double instantiation
-// (8 … 256 steps), dominated by exp of the rounded optical depth (docs/numerics.md); the
+// Float error: 8.6e-6 relative (march_density_box 4.2e-6) against the long-double
+// instantiation, dominated by exp of rounded exponents (docs/numerics.md); the
 // compensated sums keep it there at any step count: 5.2e-8 (L) and 1.6e-7 (T) at 1e5 and at
 // 1e6 steps through a smooth field, where plain running sums gave 3.0e-6 and 7.7e-6 at 1e5
 // steps and up to 4.6 % (T) at 1e6 equal steps (tests/test_stability.cpp, test_march.cpp).

@@ -1,10 +1,17 @@
 # Unit tests: every tests/test_<stem>.cpp becomes the executable brume_test_<stem>, and each of
 # its doctest TEST_CASEs becomes one CTest test named "<stem>/<test case name>".
 
-# The test helpers (brume_doctest_main, brume_discover_tests) are in cmake/BrumeTesting.cmake.
+# The test helpers (brume_doctest_main, brume_discover_tests, brume_command_test) are in
+# cmake/BrumeTesting.cmake.
 
 file(GLOB brume_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(SORT brume_test_sources)
+# examples/numerics_measure.hpp (test_numerics_doc, test_stability) evaluates the kernels with
+# the code generator's reference media (brume/codegen/reference_media.hpp).
+if(NOT TARGET brume_codegen)
+    list(REMOVE_ITEM brume_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_numerics_doc.cpp
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/test_stability.cpp)
+endif()
 
 foreach(source IN LISTS brume_test_sources)
     get_filename_component(stem ${source} NAME_WE)
@@ -18,12 +25,16 @@ foreach(source IN LISTS brume_test_sources)
     target_compile_definitions(${target} PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  BRUME_CMAKE_COMMAND="${CMAKE_COMMAND}")
 
+    if(stem STREQUAL "numerics_doc" OR stem STREQUAL "stability")
+        target_link_libraries(${target} PRIVATE brume_codegen)
+    endif()
+
     brume_discover_tests(${target} PREFIX "${stem}/")
 endforeach()
 
 # Installs this build tree to a scratch prefix, then configures, builds and runs the tiny
 # project in tests/consumer against it through find_package(brume CONFIG REQUIRED).
-add_test(NAME install_and_consume
+brume_command_test(NAME install_and_consume
     COMMAND ${CMAKE_COMMAND}
         -D BRUME_BINARY_DIR=${PROJECT_BINARY_DIR}
         -D CONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
@@ -32,4 +43,3 @@ add_test(NAME install_and_consume
         -D GENERATOR=${CMAKE_GENERATOR}
         -D CXX_COMPILER=${CMAKE_CXX_COMPILER}
         -P ${PROJECT_SOURCE_DIR}/cmake/InstallAndConsume.cmake)
-set_tests_properties(install_and_consume PROPERTIES TIMEOUT 300)
