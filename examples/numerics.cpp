@@ -59,9 +59,13 @@ int main(int argc, char** argv) {
     std::puts("Figures are rounded up to two digits.\n");
     std::fputs(brume_numerics::markdown_table(rows).c_str(), stdout);
     std::puts("\n## Worst inputs (largest relative error)\n");
+    auto worst = [](const brume_numerics::stats& s) {
+        if (s.max_rel == 0) return std::string("no error on any sample");
+        return s.worst.empty() ? std::string("(no inputs)") : s.worst;
+    };
     for (const auto& r : rows) {
-        std::printf("- %s\n  - float:  %s\n  - double: %s\n", r.kernel.c_str(), r.as_float.worst.c_str(),
-                    r.as_double.worst.c_str());
+        std::printf("- %s\n  - float:  %s\n  - double: %s\n", r.kernel.c_str(),
+                    worst(r.as_float).c_str(), worst(r.as_double).c_str());
         if (r.as_float.bad)
             std::printf("  - BAD float samples: %ld, first: %s\n", r.as_float.bad,
                         r.as_float.first_bad.c_str());
