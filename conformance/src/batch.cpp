@@ -73,22 +73,25 @@ batch make_batch(const adapter& a, std::size_t n, std::uint32_t seed) {
         offset += static_cast<std::size_t>(p.width);
     }
 
-    // 3. Every combination of extremes, when there are few (parameters without extremes drawn).
+    // 3. Every combination of extremes, when there are few. Parameters with one extreme value
+    // are drawn here (step 2 holds that value): pinning them would make every combination,
+    // often the bulk of the batch, share it (σa = σs = 0, say, a march with nothing to march).
+    auto combined = [](const param& p) { return p.extremes.size() >= 2; };
     std::size_t combos = 1;
-    bool any = false;
+    std::size_t varying = 0;
     for (const param& p : a.params)
-        if (!p.extremes.empty()) {
+        if (combined(p)) {
             combos *= p.extremes.size();
-            any = true;
+            ++varying;
             if (combos > 512) break;
         }
-    if (any && combos <= 512 && a.params.size() > 1) {
+    if (varying >= 2 && combos <= 512) {
         for (std::size_t k = 0; k < combos; ++k) {
             std::vector<float> rec = draw_record();
             std::size_t rest = k;
             for (std::size_t i = 0; i < a.params.size(); ++i) {
                 const param& p = a.params[i];
-                if (p.extremes.empty()) continue;
+                if (!combined(p)) continue;
                 const auto& x = p.extremes[rest % p.extremes.size()];
                 rest /= p.extremes.size();
                 std::copy(x.begin(), x.end(),
@@ -98,9 +101,12 @@ batch make_batch(const adapter& a, std::size_t n, std::uint32_t seed) {
         }
     }
 
-    // 4. Draws within the domain.
+    // 4. Draws within the domain: up to n / cost records in all, and at least a quarter of
+    // that however many cases and extremes came before.
     const double scaled = static_cast<double>(n) / (a.cost > 0 ? a.cost : 1.0);
-    const std::size_t target = std::max(b.records, static_cast<std::size_t>(std::ceil(scaled)));
+    const auto wanted = static_cast<std::size_t>(std::ceil(scaled));
+    const std::size_t target = b.records + std::max(wanted > b.records ? wanted - b.records : 0,
+                                                    (wanted + 3) / 4);
     while (b.records < target) push(draw_record(), true);
     if (b.records == 0) push({}, false);  // a kernel without parameters still runs once
     return b;

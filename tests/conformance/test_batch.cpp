@@ -48,6 +48,39 @@ TEST_CASE("batches are deterministic for a seed and differ between seeds") {
     CHECK(x == 4123659995u);
 }
 
+TEST_CASE("no parameter is pinned to its one extreme value in most of a batch") {
+    // Extreme values and their combinations must not crowd out the domain: with σa and σs
+    // pinned to their one extreme (0) in every combination, march_density_box's batch once
+    // held 25 records with anything to march among 457.
+    for (const adapter& a : adapters()) {
+        const batch b = make_batch(a, 2048, 1);
+        std::size_t at = 0;
+        for (const param& p : a.params) {
+            if (p.extremes.size() == 1) {
+                INFO(a.kernel << " " << p.name);
+                const std::vector<float>& x = p.extremes[0];
+                std::size_t pinned = 0;
+                for (std::size_t r = 0; r < b.records; ++r)
+                    if (std::equal(x.begin(), x.end(), b.record(r) + at)) ++pinned;
+                rng draws(3);
+                bool draw_is_extreme = true;  // a parameter whose draw is that value anyway
+                for (int k = 0; k < 16; ++k) draw_is_extreme = draw_is_extreme && p.draw(draws) == x;
+                if (!draw_is_extreme) CHECK(pinned * 2 < b.records);
+            }
+            at += static_cast<std::size_t>(p.width);
+        }
+    }
+}
+
+TEST_CASE("march_density_box's batch marches a medium: most records have sigma_s > 0") {
+    const adapter& a = get("march_density_box");
+    const batch b = make_batch(a, 2048, 1);
+    std::size_t with_medium = 0;
+    for (std::size_t r = 0; r < b.records; ++r)
+        if (b.record(r)[15] > 0 && b.record(r)[16] > 0) ++with_medium;  // medium_sigma_a, _s
+    CHECK(with_medium * 2 > b.records);
+}
+
 TEST_CASE("hg batches hold g = +-0.9999 with cos_theta = +-1 and within 1e-7 of it") {
     const batch b = make_batch(get("hg_phase"), 64, 1);
     for (float g : {0.9999f, -0.9999f})

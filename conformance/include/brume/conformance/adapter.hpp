@@ -178,8 +178,9 @@ struct batch {
 };
 
 /// The batch of one kernel: its explicit cases, every parameter's extremes (the others drawn),
-/// the product of all extremes when it has at most 512 combinations, then draws up to
-/// max(n / cost, what came before) records. Deterministic for a given (adapter, n, seed).
+/// the product of the extremes of parameters with two or more when it has at most 512
+/// combinations (the others drawn), then draws: up to n / cost records in all and at least
+/// n / (4·cost). Deterministic for a given (adapter, n, seed).
 batch make_batch(const adapter& a, std::size_t n, std::uint32_t seed);
 
 }  // namespace brume::conformance
