@@ -18,6 +18,11 @@ struct brume_box_interval {
     float t_exit;
     bool hit;
 };
+struct brume_exponential_fog {
+    float sigma_ref;
+    float ref_height;
+    float scale_height;
+};
 struct brume_march_settings {
     int steps;
     float offset;
@@ -382,6 +387,34 @@ brume_box_interval brume_intersect_box(brume_ray view, vec3 box_min, vec3 box_ma
     float t22 = min(min(t6, t13), t20);
     bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
     return brume_box_interval(t21, t22, t23 && t21 <= t22 && t22 >= 0.0);
+}
+
+// Optical depth τ = ∫_{t_min}^{t_max} σt(y(t)) dt of an exponential height fog along a ray
+// with unit direction (y = component 1 is up), in closed form:
+//     τ = σ_ref · e^(−m) · L,  a = (y(t_min) − h_ref)/H,  x = Δ·d_y/H,  m = a + min(x, 0),
+//     L = Δ·(1 − e^(−|x|))/|x|,  Δ = t_max − t_min,
+// where e^(−m) is the density at the lower end of the segment over σ_ref and L the segment's
+// length weighted by the fall-off (Δ for a level ray). L is (1 − e^(−|x|))·H/|d_y| once
+// |x| ≥ 1, so an unbounded ray (t_max = +inf) looking up gives the finite H/d_y; both forms
+// are free of cancellation (brume::one_minus_exp_over_x, brume::one_minus_exp).
+// Domain: unit direction, scale_height > 0, sigma_ref ≥ 0, t_min finite, t_max finite or
+// +inf. Edge values: Δ ≤ 0 gives 0; sigma_ref = 0 gives 0 (also on an infinite segment);
+// the density is capped at sigma_ref·e^80 (80 scale heights below ref_height), so a ray
+// descending forever gives a large finite τ (transmittance 0), never inf·0; scale_height ≤ 0
+// or NaN is taken as 1e-30 (a fog sheet). Units: τ dimensionless; transmittance e^(−τ).
+// Float error: 1.3e-5 relative (174 ulp) against the closed form in long double, from e^(−m):
+// one ulp of m is |m| ulp of e^(−m), m up to 80 (docs/numerics.md); 9.6e-7 against a
+// long-double quadrature on the rays of tests/test_fog.cpp.
+float brume_exponential_fog_optical_depth(brume_ray view, float t_min, float t_max, brume_exponential_fog fog) {
+    float t0 = t_max - t_min;
+    float t1 = t0 > 0.0 ? t0 : 0.0;
+    float t2 = fog.scale_height > 0.0 ? fog.scale_height : 1e-30;
+    float t3 = (view.origin.y + t_min * view.direction.y - fog.ref_height) / t2;
+    float t4 = abs(view.direction.y) / t2;
+    float t5 = t4 * t1;
+    float t6 = -(view.direction.y < 0.0 ? t3 - t5 : t3);
+    float t7 = fog.sigma_ref * exp(t6 < 80.0 ? t6 : 80.0) * (t5 < 1.0 ? t1 * brume_one_minus_exp_over_x(t5) : brume_one_minus_exp(t5) / (t4 > 0.0 ? t4 : 1.0));
+    return fog.sigma_ref > 0.0 ? t7 : 0.0;
 }
 
 #if defined(BRUME_HAS_SIGMA_T)

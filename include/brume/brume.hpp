@@ -3,6 +3,7 @@
 
 #include "camera.hpp"
 #include "emission.hpp"
+#include "fog.hpp"
 #include "geometry.hpp"
 #include "kernel.hpp"
 #include "kernels.hpp"

@@ -8,6 +8,7 @@
 
 #include "camera.hpp"
 #include "emission.hpp"
+#include "fog.hpp"
 #include "geometry.hpp"
 #include "kernel.hpp"
 #include "march.hpp"
@@ -21,7 +22,7 @@ namespace brume {
 
 using all_kernels =
     kernel::concat<transmittance_kernels, phase_kernels, medium_kernels, emission_kernels,
-                   geometry_kernels, march_kernels, noise_kernels, camera_kernels, render_kernels>;
+                   geometry_kernels, fog_kernels, march_kernels, noise_kernels, camera_kernels, render_kernels>;
 
 namespace kernel {
 

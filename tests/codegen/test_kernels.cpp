@@ -103,9 +103,9 @@ TEST_CASE("every struct that brume.glsl declares is documented in shaders/README
         CHECK(readme.find("### Struct `" + name + "`") != std::string::npos);
         ++structs;
     }
-    // ray, box_interval, march_settings, march_result, density_medium, directional_light,
+    // ray, box_interval, exponential_fog, march_settings, march_result, density_medium, directional_light,
     // pinhole_camera, cloud_scene: the structs of the kernels' signatures.
-    CHECK(structs == 8);
+    CHECK(structs == 9);
     CHECK(count_substr(readme, "### Struct `brume_") == structs);
 }
 
