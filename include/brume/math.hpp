@@ -81,10 +81,15 @@ struct scalar_traits<F> {
     /// a hand-written loop; only this native loop, never the tracing types' instantiations.
     template <class State, class Body>
     BRUME_FLATTEN static State loop(int_type count, State state, Body&& body) {
+        // Iterate on a local copy: GCC 12 keeps a by-value parameter (and an NRVO'd local, the
+        // return slot) in the caller's memory, and since those stores might alias what the
+        // body reads through its captures, it reloaded the march's invariants every step
+        // (float sphere march 8-13 % slower than a hand-written loop, benchmarks/).
+        State s = std::move(state);
         for (int_type i = 0; i < count; ++i) {
-            if (!body(i, state)) break;
+            if (!body(i, s)) break;
         }
-        return state;
+        return State(s);  // a prvalue, so s is not the return slot and stays in registers
     }
 
     /// A real branch: runs `then_body(state)` when `cond` holds, else `else_body(state)`.
