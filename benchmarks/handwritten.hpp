@@ -6,8 +6,12 @@
 // (march.hpp, geometry.hpp, noise.hpp, transmittance.hpp) in the same order, as one would
 // write them without templates: plain loops, std:: math, ternaries for the kernels' select and
 // a real `if` where the kernels have if_stmt (samples with zero extinction skip the shadow
-// ray and the source). The per-pixel set-up outside the march (brume::camera_ray and
-// brume::hg_phase, once per pixel) calls the kernels.
+// ray and the source). That includes the kernels' domain guards, although they never fire in
+// this scene (the ±2^30 clamp of value_noise's coordinates, optical_depth's σt > 0 && d > 0,
+// intersect_box's ordered-box and per-axis tests): without them the baseline does less work.
+// The per-pixel set-up outside the march (brume::camera_ray and brume::hg_phase, once per
+// pixel) calls the kernels. Two baselines: `pixel` as GCC compiles it by default, and
+// `pixel_flattened`, everything inlined, which GCC's inlining limits cannot slow down.
 #pragma once
 
 #include <array>
@@ -40,11 +44,19 @@ F lerp(F a, F b, F t) {
     return a * (F(1) - t) + b * t;
 }
 
+/// x clamped to [−2^30, 2^30], NaN to −2^30 (brume::clamp_to_domain in value_noise).
+template <class F>
+F lattice_coordinate(F x) {
+    const F limit = F(1073741824.0);
+    return x > -limit ? (limit < x ? limit : x) : -limit;
+}
+
 template <class F>
 F value_noise(const vec3<F>& p) {
-    F fx = std::floor(p.x), fy = std::floor(p.y), fz = std::floor(p.z);
+    F px = lattice_coordinate(p.x), py = lattice_coordinate(p.y), pz = lattice_coordinate(p.z);
+    F fx = std::floor(px), fy = std::floor(py), fz = std::floor(pz);
     int ix = int(fx), iy = int(fy), iz = int(fz);
-    F ux = p.x - fx, uy = p.y - fy, uz = p.z - fz;
+    F ux = px - fx, uy = py - fy, uz = pz - fz;
     ux = ux * ux * (F(3) - F(2) * ux);
     uy = uy * uy * (F(3) - F(2) * uy);
     uz = uz * uz * (F(3) - F(2) * uz);
@@ -72,7 +84,7 @@ F cloud_density(const vec3<F>& p) {
         amplitude = amplitude * F(0.5);
     }
     F shape = sum / total - F(0.3) - F(0.9) * (length(p) - F(0.55));
-    return (shape < F(0) ? F(0) : shape) * F(4);
+    return (shape > F(0) ? shape : F(0)) * F(4);
 }
 
 /// A soft sphere: 3·(1 − |p|) inside the unit sphere, 0 outside.
@@ -113,7 +125,9 @@ void box_span(const vec3<F>& o, const vec3<F>& d, const vec3<F>& lo, const vec3<
     t_enter = n01 < near[2] ? near[2] : n01;
     F f01 = far[1] < far[0] ? far[1] : far[0];
     t_exit = far[2] < f01 ? far[2] : f01;
-    hit = t_enter <= t_exit && t_exit >= F(0);
+    const bool ordered = lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2];
+    const bool axes = near[0] <= far[0] && near[1] <= far[1] && near[2] <= far[2];
+    hit = ordered && axes && t_enter <= t_exit && t_exit >= F(0);
 }
 
 /// 1 − e^(−x) as brume::one_minus_exp: both forms evaluated, the series below ln 2.
@@ -148,7 +162,7 @@ void add(T& sum, T& err, const T& x) {
 
 template <class F>
 F depth(F sigma_t, F distance) {
-    F x = sigma_t == F(0) || distance == F(0) ? F(0) : sigma_t * distance;
+    F x = sigma_t > F(0) && distance > F(0) ? sigma_t * distance : F(0);
     return F(65536) < x ? F(65536) : x;
 }
 
@@ -218,6 +232,17 @@ glm::vec<4, F> pixel(int px, int py, int width, int height, const brume::cloud_s
     return {radiance.x, radiance.y, radiance.z, transmittance};
 }
 
+/// pixel with every call in it inlined, recursively (GCC's and Clang's flatten, the attribute
+/// of the kernels' native loop, BRUME_FLATTEN).
+template <class F, class Density>
+#if defined(__GNUC__) || defined(__clang__)
+[[gnu::flatten]]
+#endif
+glm::vec<4, F> pixel_flattened(int px, int py, int width, int height, const brume::cloud_scene<F>& sc,
+                               Density&& density) {
+    return pixel(px, py, width, height, sc, density);
+}
+
 }  // namespace brume_bench::hand
 
 namespace brume_bench {
@@ -260,16 +285,19 @@ image<F> kernel_image(const brume::cloud_scene<F>& scene, field f, int width, in
     });
 }
 
-/// The same image through the hand-written loop.
+/// The same image through the hand-written loop (hand::pixel, or hand::pixel_flattened).
 template <class F>
-image<F> hand_image(const brume::cloud_scene<F>& scene, field f, int width, int height) {
+image<F> hand_image(const brume::cloud_scene<F>& scene, field f, int width, int height, bool flattened = false) {
+    auto cloud = [](const hand::vec3<F>& p) { return hand::cloud_density<F>(p); };
+    auto sphere = [](const hand::vec3<F>& p) { return hand::sphere_density<F>(p); };
+    if (flattened) {
+        if (f == field::cloud)
+            return render<F>(width, height, [&](int x, int y) { return hand::pixel_flattened(x, y, width, height, scene, cloud); });
+        return render<F>(width, height, [&](int x, int y) { return hand::pixel_flattened(x, y, width, height, scene, sphere); });
+    }
     if (f == field::cloud)
-        return render<F>(width, height, [&](int x, int y) {
-            return hand::pixel(x, y, width, height, scene, [](const hand::vec3<F>& p) { return hand::cloud_density<F>(p); });
-        });
-    return render<F>(width, height, [&](int x, int y) {
-        return hand::pixel(x, y, width, height, scene, [](const hand::vec3<F>& p) { return hand::sphere_density<F>(p); });
-    });
+        return render<F>(width, height, [&](int x, int y) { return hand::pixel(x, y, width, height, scene, cloud); });
+    return render<F>(width, height, [&](int x, int y) { return hand::pixel(x, y, width, height, scene, sphere); });
 }
 
 /// The default cloud scene of the renderer (render/include/brume/render/scene.hpp) marched

@@ -1,13 +1,18 @@
 // brume-bench-march - the march kernels against a hand-written loop of the same arithmetic.
 //
 //   brume-bench-march [--size=N] [Google Benchmark flags, e.g. --benchmark_repetitions=5]
+//   brume-bench-march [--size=N] --once=PATH/TYPE/FIELD     e.g. --once=kernel/float/sphere
 //
 // Renders an N × N image (default 128) of the renderer's default cloud scene with 64 primary
 // and 8 shadow steps, single-threaded, through the kernels (brume::render_cloud_pixel, or
-// camera_ray + march_density_box over a soft sphere) and through benchmarks/handwritten.hpp,
-// in float and double. Prints Google Benchmark's table, then per case the ratio
-// kernel CPU time / hand-written CPU time (goal ≤ 1.05; the median with repetitions) and whether the two images are identical bit
-// for bit. Exit status 1 when an image differs.
+// camera_ray + march_density_box over a soft sphere) and through benchmarks/handwritten.hpp
+// (as compiled by default, "hand", and with everything inlined, "hand-flat"), in float and
+// double. Prints Google Benchmark's table, then per case the ratios kernel CPU time /
+// hand-written CPU time (goal ≤ 1.05; medians with repetitions) and whether the images are
+// identical bit for bit. Exit status 1 when an image differs.
+// --once renders one image (PATH kernel, hand or hand-flat) in the function render_once and
+// exits, for instruction counts that do not depend on the machine's load:
+//   valgrind --tool=callgrind --toggle-collect='*render_once*' brume-bench-march --once=...
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -22,15 +27,33 @@ namespace {
 
 int image_size = 128;
 
-template <class F, bool Kernel>
-void bm_render(benchmark::State& state, brume_bench::field f) {
+enum class path { kernel, hand, hand_flat };
+const char* const path_names[] = {"kernel", "hand", "hand-flat"};
+
+template <class F>
+brume_bench::image<F> image_of(path p, const brume::cloud_scene<F>& scene, brume_bench::field f) {
+    if (p == path::kernel) return brume_bench::kernel_image<F>(scene, f, image_size, image_size);
+    return brume_bench::hand_image<F>(scene, f, image_size, image_size, p == path::hand_flat);
+}
+
+template <class F>
+void bm_render(benchmark::State& state, path p, brume_bench::field f) {
     const brume::cloud_scene<F> scene = brume_bench::bench_scene<F>();
     for (auto _ : state) {
-        auto img = Kernel ? brume_bench::kernel_image<F>(scene, f, image_size, image_size)
-                          : brume_bench::hand_image<F>(scene, f, image_size, image_size);
+        auto img = image_of<F>(p, scene, f);
         benchmark::DoNotOptimize(img.data());
         benchmark::ClobberMemory();
     }
+}
+
+/// One image, for callgrind's --toggle-collect (not inlined, so that it keeps its name).
+template <class F>
+[[gnu::noinline]] double render_once(path p, brume_bench::field f) {
+    const brume::cloud_scene<F> scene = brume_bench::bench_scene<F>();
+    const auto img = image_of<F>(p, scene, f);
+    double sum = 0;
+    for (F v : img) sum += double(v);
+    return sum;
 }
 
 /// Remembers each benchmark's CPU time per iteration (the process's own time: steadier than
@@ -53,19 +76,50 @@ public:
     }
 };
 
+/// Whether both hand-written images equal the kernels' bit for bit.
 template <class F>
 bool identical(brume_bench::field f) {
     const brume::cloud_scene<F> scene = brume_bench::bench_scene<F>();
-    const auto a = brume_bench::kernel_image<F>(scene, f, image_size, image_size);
-    const auto b = brume_bench::hand_image<F>(scene, f, image_size, image_size);
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(F)) == 0;
+    const auto a = image_of<F>(path::kernel, scene, f);
+    for (path p : {path::hand, path::hand_flat}) {
+        const auto b = image_of<F>(p, scene, f);
+        if (a.size() != b.size() || std::memcmp(a.data(), b.data(), a.size() * sizeof(F)) != 0) return false;
+    }
+    return true;
+}
+
+/// --once=PATH/TYPE/FIELD: renders that image once; exit status 2 on a bad value.
+int run_once(const std::string& spec) {
+    const std::string usage = "kernel|hand|hand-flat / float|double / cloud|sphere, e.g. kernel/float/sphere";
+    const std::size_t a = spec.find('/'), b = a == std::string::npos ? a : spec.find('/', a + 1);
+    if (b == std::string::npos) {
+        std::fprintf(stderr, "brume-bench-march: --once must be PATH/TYPE/FIELD (%s), got '%s'\n", usage.c_str(), spec.c_str());
+        return 2;
+    }
+    const std::string p = spec.substr(0, a), type = spec.substr(a + 1, b - a - 1), field = spec.substr(b + 1);
+    int pi = -1;
+    for (int k = 0; k < 3; ++k)
+        if (p == path_names[k]) pi = k;
+    if (pi < 0 || (type != "float" && type != "double") || (field != "cloud" && field != "sphere")) {
+        std::fprintf(stderr, "brume-bench-march: --once: unknown case '%s'; allowed: %s\n", spec.c_str(), usage.c_str());
+        return 2;
+    }
+    const auto f = field == "cloud" ? brume_bench::field::cloud : brume_bench::field::sphere;
+    const double sum = type == "float" ? render_once<float>(path(pi), f) : render_once<double>(path(pi), f);
+    std::printf("%s %dx%d: sum of the image %.17g\n", spec.c_str(), image_size, image_size, sum);
+    return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
     std::vector<char*> args;
+    const char* once = nullptr;
     for (int k = 0; k < argc; ++k) {
+        if (std::strncmp(argv[k], "--once=", 7) == 0) {
+            once = argv[k] + 7;
+            continue;
+        }
         if (std::strncmp(argv[k], "--size=", 7) == 0) {
             image_size = std::atoi(argv[k] + 7);
             if (image_size < 1 || image_size > 4096) {
@@ -76,6 +130,7 @@ int main(int argc, char** argv) {
         }
         args.push_back(argv[k]);
     }
+    if (once) return run_once(once);
     int n = static_cast<int>(args.size());
     benchmark::Initialize(&n, args.data());
     if (benchmark::ReportUnrecognizedArguments(n, args.data())) return 2;
@@ -84,10 +139,14 @@ int main(int argc, char** argv) {
     const char* fields[] = {"cloud", "sphere"};
     for (field f : {field::cloud, field::sphere}) {
         const std::string name = fields[static_cast<int>(f)];
-        benchmark::RegisterBenchmark(("kernel/float/" + name).c_str(), bm_render<float, true>, f)->Unit(benchmark::kMillisecond);
-        benchmark::RegisterBenchmark(("hand/float/" + name).c_str(), bm_render<float, false>, f)->Unit(benchmark::kMillisecond);
-        benchmark::RegisterBenchmark(("kernel/double/" + name).c_str(), bm_render<double, true>, f)->Unit(benchmark::kMillisecond);
-        benchmark::RegisterBenchmark(("hand/double/" + name).c_str(), bm_render<double, false>, f)->Unit(benchmark::kMillisecond);
+        for (const char* type : {"float", "double"})
+            for (path p : {path::kernel, path::hand, path::hand_flat}) {
+                const std::string bm = std::string(path_names[static_cast<int>(p)]) + "/" + type + "/" + name;
+                if (std::strcmp(type, "float") == 0)
+                    benchmark::RegisterBenchmark(bm.c_str(), bm_render<float>, p, f)->Unit(benchmark::kMillisecond);
+                else
+                    benchmark::RegisterBenchmark(bm.c_str(), bm_render<double>, p, f)->Unit(benchmark::kMillisecond);
+            }
     }
     recording_reporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
@@ -100,20 +159,26 @@ int main(int argc, char** argv) {
                 ""
 #endif
     );
-    std::printf("%-16s %12s %12s %8s  %s\n", "case", "kernel ms", "hand ms", "ratio", "images");
+    std::printf("%-16s %10s %10s %8s %14s %8s  %s\n", "case", "kernel ms", "hand ms", "ratio", "hand-flat ms",
+                "ratio", "images");
     bool all_identical = true;
     for (const char* type : {"float", "double"})
         for (field f : {field::cloud, field::sphere}) {
             const std::string key = std::string(type) + "/" + fields[static_cast<int>(f)];
             const bool same = std::strcmp(type, "float") == 0 ? identical<float>(f) : identical<double>(f);
             all_identical = all_identical && same;
-            auto k = reporter.seconds.find("kernel/" + key), h = reporter.seconds.find("hand/" + key);
-            if (k == reporter.seconds.end() || h == reporter.seconds.end()) {
-                std::printf("%-16s %12s %12s %8s  %s\n", key.c_str(), "-", "-", "-", same ? "identical" : "DIFFER");
-                continue;
+            const auto k = reporter.seconds.find("kernel/" + key), h = reporter.seconds.find("hand/" + key),
+                       hf = reporter.seconds.find("hand-flat/" + key), none = reporter.seconds.end();
+            std::printf("%-16s", key.c_str());
+            if (k == none) std::printf(" %10s", "-");
+            else std::printf(" %10.2f", k->second * 1e3);
+            for (auto base : {h, hf}) {
+                const int width = base == h ? 10 : 14;
+                if (base == none) std::printf(" %*s %8s", width, "-", "-");
+                else if (k == none) std::printf(" %*.2f %8s", width, base->second * 1e3, "-");
+                else std::printf(" %*.2f %8.3f", width, base->second * 1e3, k->second / base->second);
             }
-            std::printf("%-16s %12.2f %12.2f %8.3f  %s\n", key.c_str(), k->second * 1e3, h->second * 1e3,
-                        k->second / h->second, same ? "identical" : "DIFFER");
+            std::printf("  %s\n", same ? "identical" : "DIFFER");
         }
     return all_identical ? 0 : 1;
 }

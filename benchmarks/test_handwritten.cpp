@@ -24,8 +24,11 @@ TEST_CASE_TEMPLATE("the hand-written march gives the kernels' image bit for bit"
         INFO((f == brume_bench::field::cloud ? "cloud" : "sphere"));
         const auto kernel = brume_bench::kernel_image<F>(scene, f, 24, 16);
         const auto hand = brume_bench::hand_image<F>(scene, f, 24, 16);
+        const auto hand_flat = brume_bench::hand_image<F>(scene, f, 24, 16, true);
         REQUIRE(kernel.size() == hand.size());
+        REQUIRE(kernel.size() == hand_flat.size());
         CHECK(differing(kernel, hand) == 0);
+        CHECK(differing(kernel, hand_flat) == 0);
         // The image is not trivial: some pixels are lit, some opaque, some clear.
         F brightest = F(0), least_t = F(1);
         for (std::size_t k = 0; k < kernel.size(); k += 4) {
@@ -44,5 +47,7 @@ TEST_CASE("the identity check sees a one-ulp change") {
     moved.medium.sigma_s = std::nextafter(scene.medium.sigma_s, 10.0f);
     const auto a = brume_bench::kernel_image<float>(scene, brume_bench::field::cloud, 24, 16);
     const auto b = brume_bench::hand_image<float>(moved, brume_bench::field::cloud, 24, 16);
+    const auto c = brume_bench::hand_image<float>(moved, brume_bench::field::cloud, 24, 16, true);
     CHECK(differing(a, b) > 0);
+    CHECK(differing(a, c) > 0);
 }
