@@ -235,6 +235,10 @@ template <class F> F largest_below_one() {
 /// (GLSL's min, max and clamp are undefined for NaN operands; the comparison is false for NaN
 /// natively and on GPUs whose comparisons follow IEEE 754.)
 template <class F> F clamp_to_domain(F x, F lo, F hi) { return select(x > lo, min(x, hi), lo); }
+/// Natively the same values written as one nested conditional: GCC 12 turned the select of a
+/// min into a compare-and-blend on the critical path of value_noise's lattice index, where this
+/// form gives predictable branches (the cloud density 9 % faster, benchmarks/).
+template <std::floating_point F> F clamp_to_domain(F x, F lo, F hi) { return x > lo ? (hi < x ? hi : x) : lo; }
 
 // ---- The scalar concept ---------------------------------------------------------------------
 
