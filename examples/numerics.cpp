@@ -1,9 +1,13 @@
-// brume-numerics: measured float and double error of every public kernel against long double.
+// brume-numerics: measured float and double error of every kernel of brume::all_kernels
+// against long double.
 //
-// Usage: brume-numerics [--markdown]
+// Usage: brume-numerics [--markdown] [--reduced]
 //   (no option)  the table, how the errors are measured, the worst input of each kernel and
 //                the run time;
-//   --markdown   only the Markdown table (docs/numerics.md quotes it verbatim).
+//   --markdown   only the Markdown table (docs/numerics.md quotes it verbatim);
+//   --reduced    every kernel on its description's inputs only, without the extra samples
+//                (a quick check that every kernel runs without a bad sample; its figures are
+//                not the ones docs/numerics.md quotes).
 // The measurement itself lives in numerics_measure.hpp, shared with
 // tests/test_numerics_doc.cpp, which checks the doc's figures against a fresh run.
 #include "numerics_measure.hpp"
@@ -13,18 +17,21 @@
 #include <cstring>
 
 int main(int argc, char** argv) {
-    bool markdown = false;
+    bool markdown = false, reduced = false;
     for (int i = 1; i < argc; ++i) {
         if (std::strcmp(argv[i], "--markdown") == 0) {
             markdown = true;
+        } else if (std::strcmp(argv[i], "--reduced") == 0) {
+            reduced = true;
         } else {
-            std::fprintf(stderr, "usage: %s [--markdown]\n", argv[0]);
+            std::fprintf(stderr, "%s: unknown option '%s'; valid: --markdown, --reduced\n",
+                         argv[0], argv[i]);
             return 2;
         }
     }
 
     const auto start = std::chrono::steady_clock::now();
-    const auto rows = brume_numerics::measure_all();
+    const auto rows = brume_numerics::measure_all(!reduced);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -47,13 +54,18 @@ int main(int argc, char** argv) {
         "N the smallest normal; ulp: |f - fl(r)| / ulp(fl(r)), fl(r) the reference rounded to the "
         "type.");
     std::puts(
-        "Vectors: relative to the largest reference component; sample_hg: absolute, ulp of 1.");
+        "Vectors: relative to the largest reference component; sample_hg, value_noise and");
+    std::puts("cloud_density: absolute, ulp of 1; bool, int and uint outputs: exact.");
     std::puts("Figures are rounded up to two digits.\n");
     std::fputs(brume_numerics::markdown_table(rows).c_str(), stdout);
     std::puts("\n## Worst inputs (largest relative error)\n");
+    auto worst = [](const brume_numerics::stats& s) {
+        if (s.max_rel == 0) return std::string("no error on any sample");
+        return s.worst.empty() ? std::string("(no inputs)") : s.worst;
+    };
     for (const auto& r : rows) {
-        std::printf("- %s\n  - float:  %s\n  - double: %s\n", r.kernel, r.as_float.worst.c_str(),
-                    r.as_double.worst.c_str());
+        std::printf("- %s\n  - float:  %s\n  - double: %s\n", r.kernel.c_str(),
+                    worst(r.as_float).c_str(), worst(r.as_double).c_str());
         if (r.as_float.bad)
             std::printf("  - BAD float samples: %ld, first: %s\n", r.as_float.bad,
                         r.as_float.first_bad.c_str());
@@ -61,7 +73,7 @@ int main(int argc, char** argv) {
             std::printf("  - BAD double samples: %ld, first: %s\n", r.as_double.bad,
                         r.as_double.first_bad.c_str());
     }
-    std::printf("\nbad samples (non-finite, negative, cos outside [-1, 1], hit mismatch): %ld\n",
+    std::printf("\nbad samples (non-finite, out of range, exact output mismatch): %ld\n",
                 bad);
     std::printf("measured in %.3f s\n", seconds);
     return bad == 0 ? 0 : 1;
