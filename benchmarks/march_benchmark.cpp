@@ -13,10 +13,17 @@
 // --once renders one image (PATH kernel, hand or hand-flat) in the function render_once and
 // exits, for instruction counts that do not depend on the machine's load:
 //   valgrind --tool=callgrind --toggle-collect='*render_once*' brume-bench-march --once=...
+// --paired=N also renders each case's three images in turn N times (the order rotating) and
+// prints the median, min and max of the per-turn ratios, and the ratios of each path's
+// fastest time: on a machine shared with other work the load changes little within a turn,
+// and the fastest time is the least disturbed, so both scatter less than the table's ratios
+// of medians (add --benchmark_filter=NONE for the paired ratios alone).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <string>
 #include <vector>
@@ -88,6 +95,33 @@ bool identical(brume_bench::field f) {
     return true;
 }
 
+/// --paired=N: per case, N turns of the three paths, each timed in process CPU time.
+template <class F>
+void print_paired(brume_bench::field f, int turns, const std::string& key) {
+    const brume::cloud_scene<F> scene = brume_bench::bench_scene<F>();
+    std::vector<double> to_hand, to_flat;
+    double fastest[3] = {1e300, 1e300, 1e300};
+    for (int turn = 0; turn < turns; ++turn) {
+        double seconds[3] = {};
+        for (int k = 0; k < 3; ++k) {
+            const int p = (turn + k) % 3;
+            const std::clock_t start = std::clock();
+            const auto img = image_of<F>(path(p), scene, f);
+            benchmark::DoNotOptimize(img.data());
+            seconds[p] = double(std::clock() - start) / CLOCKS_PER_SEC;
+            fastest[p] = std::min(fastest[p], seconds[p]);
+        }
+        to_hand.push_back(seconds[0] / seconds[1]);
+        to_flat.push_back(seconds[0] / seconds[2]);
+    }
+    std::printf("%-16s", key.c_str());
+    for (std::vector<double>* r : {&to_hand, &to_flat}) {
+        std::sort(r->begin(), r->end());
+        std::printf("   %6.3f (%5.3f-%5.3f)", (*r)[r->size() / 2], r->front(), r->back());
+    }
+    std::printf("   %7.3f %7.3f\n", fastest[0] / fastest[1], fastest[0] / fastest[2]);
+}
+
 /// --once=PATH/TYPE/FIELD: renders that image once; exit status 2 on a bad value.
 int run_once(const std::string& spec) {
     const std::string usage = "kernel|hand|hand-flat / float|double / cloud|sphere, e.g. kernel/float/sphere";
@@ -115,7 +149,16 @@ int run_once(const std::string& spec) {
 int main(int argc, char** argv) {
     std::vector<char*> args;
     const char* once = nullptr;
+    int paired_turns = 0;
     for (int k = 0; k < argc; ++k) {
+        if (std::strncmp(argv[k], "--paired=", 9) == 0) {
+            paired_turns = std::atoi(argv[k] + 9);
+            if (paired_turns < 1 || paired_turns > 10000) {
+                std::fprintf(stderr, "brume-bench-march: --paired must be in [1, 10000], got '%s'\n", argv[k] + 9);
+                return 2;
+            }
+            continue;
+        }
         if (std::strncmp(argv[k], "--once=", 7) == 0) {
             once = argv[k] + 7;
             continue;
@@ -180,5 +223,15 @@ int main(int argc, char** argv) {
             }
             std::printf("  %s\n", same ? "identical" : "DIFFER");
         }
+    if (paired_turns > 0) {
+        std::printf("\npaired, %d turns: kernel / hand and kernel / hand-flat CPU time, per turn: median "
+                    "(min-max); of the fastest turns\n", paired_turns);
+        for (const char* type : {"float", "double"})
+            for (field f : {field::cloud, field::sphere}) {
+                const std::string key = std::string(type) + "/" + fields[static_cast<int>(f)];
+                if (std::strcmp(type, "float") == 0) print_paired<float>(f, paired_turns, key);
+                else print_paired<double>(f, paired_turns, key);
+            }
+    }
     return all_identical ? 0 : 1;
 }
