@@ -7,6 +7,7 @@
 #   brume-bench-march-noinline  the same without forced inlining (BRUME_NO_FORCE_INLINE)
 #   brume_bench_test_handwritten  doctest: the hand-written loop computes the kernels' bits;
 #                               CTest prefix "bench/"
+# count_instructions.sh prints callgrind instruction-count ratios (load-independent).
 
 # The kernel path and the hand-written path must round alike: no fused multiply-adds.
 set(BRUME_BENCH_FP_FLAGS -ffp-contract=off)

@@ -84,7 +84,7 @@ struct scalar_traits<F> {
         // Iterate on a local copy: GCC 12 keeps a by-value parameter (and an NRVO'd local, the
         // return slot) in the caller's memory, and since those stores might alias what the
         // body reads through its captures, it reloaded the march's invariants every step
-        // (float sphere march 8-13 % slower than a hand-written loop, benchmarks/).
+        // (the float sphere march up to 10 % slower than a hand-written one, benchmarks/).
         State s = std::move(state);
         for (int_type i = 0; i < count; ++i) {
             if (!body(i, s)) break;
@@ -237,7 +237,7 @@ template <class F> F largest_below_one() {
 template <class F> F clamp_to_domain(F x, F lo, F hi) { return select(x > lo, min(x, hi), lo); }
 /// Natively the same values written as one nested conditional: GCC 12 turned the select of a
 /// min into a compare-and-blend on the critical path of value_noise's lattice index, where this
-/// form gives predictable branches (the cloud density 9 % faster, benchmarks/).
+/// form gives predictable branches (float cloud_density 9 % faster).
 template <std::floating_point F> F clamp_to_domain(F x, F lo, F hi) { return x > lo ? (hi < x ? hi : x) : lo; }
 
 // ---- The scalar concept ---------------------------------------------------------------------
