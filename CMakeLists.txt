@@ -11,6 +11,7 @@ option(BRUME_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
 option(BRUME_BUILD_EXAMPLES "Build the examples (brume-demo)" ${PROJECT_IS_TOP_LEVEL})
 option(BRUME_BUILD_CODEGEN "Build the shader code generator (codegen/)" ${PROJECT_IS_TOP_LEVEL})
 option(BRUME_BUILD_RUNTIME "Build the GPU runtime (runtime/: Vulkan compute, EGL + GLES)" ${PROJECT_IS_TOP_LEVEL})
+option(BRUME_BUILD_SCENE "Build the scene file loader (scene/: JSON, raw and NRRD grids)" ${PROJECT_IS_TOP_LEVEL})
 set(BRUME_SANITIZE "" CACHE STRING
     "Comma-separated -fsanitize= list for every target built here, e.g. address,undefined")
 
@@ -67,6 +68,7 @@ endif()
 #   runtime/                  Vulkan compute, EGL + GLES; nothing of ours
 #   codegen/                  trace, IR, emit, SPIR-V; include/
 #   conformance/, render/     include/, codegen/, runtime/, io/
+#   scene/                    scene files (JSON, grids); include/, io/
 #   tools/                    the commands (brume, brume-render, brume-gpu-info); everything
 # ---------------------------------------------------------------------------------------------
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
@@ -94,6 +96,10 @@ endif()
 
 if(BRUME_BUILD_CODEGEN AND BRUME_BUILD_RUNTIME AND EXISTS ${PROJECT_SOURCE_DIR}/render/CMakeLists.txt)
     add_subdirectory(render)  # the cloud rendered natively, on Vulkan and on GLES (docs/render.md)
+endif()
+
+if(BRUME_BUILD_SCENE AND EXISTS ${PROJECT_SOURCE_DIR}/scene/CMakeLists.txt)
+    add_subdirectory(scene)  # scene files: the JSON form of brume::scene (docs/scenes.md)
 endif()
 
 if(BRUME_BUILD_CODEGEN)

@@ -163,7 +163,7 @@ bool is_source(const fs::path& p) {
 TEST_CASE("the layer table is read from cmake/BrumeLayers.cmake") {
     const Layers& l = layers();
     CHECK(l.order == std::vector<std::string>{"include", "io", "runtime", "codegen", "conformance",
-                                              "render", "tools"});
+                                              "render", "scene", "tools"});
     CHECK(l.uses.at("runtime").empty());
     CHECK(l.uses.at("io").empty());
     CHECK(l.uses.at("codegen") == std::set<std::string>{"include"});
@@ -171,6 +171,8 @@ TEST_CASE("the layer table is read from cmake/BrumeLayers.cmake") {
     CHECK(l.header_folder_layer.at("gpu") == "runtime");
     CHECK(l.header_folder_layer.at("codegen") == "codegen");
     CHECK(l.header_folder_layer.at("io") == "io");
+    CHECK(l.header_folder_layer.at("scene_io") == "scene");
+    CHECK(l.uses.at("scene") == std::set<std::string>{"include", "io"});
 }
 
 TEST_CASE("the layer checks catch includes and links that point the wrong way") {
@@ -203,6 +205,13 @@ TEST_CASE("the layer checks catch includes and links that point the wrong way") 
         1);
     CHECK(link_violations(l, "x", "target_link_libraries(brume_render PRIVATE brume_cli)").size() ==
           1);
+    CHECK(link_violations(l, "x", "target_link_libraries(brume_render PRIVATE brume::scene)").size() ==
+          1);
+    CHECK(include_violations(l, "codegen", root, file, "#include <brume/scene_io/load.hpp>\n").size() ==
+          1);
+    CHECK(include_violations(l, "scene", source_dir / "scene", source_dir / "scene/src/a.cpp",
+                             "#include <brume/scene.hpp>\n#include <brume/io/file.hpp>\n")
+              .empty());
 }
 
 TEST_CASE("every module includes only the modules below it") {

@@ -1,0 +1,79 @@
+// brume/scene_io/load.hpp - scene files: the JSON form of brume::scene and its grid files.
+//
+// The schema, every key with its unit, default and range, is docs/scenes.md. Reading a file
+// checks everything the header's brume::scenes::validate() checks and more (unknown keys,
+// wrong types, the version, grid files), and every error names the file, the JSON path and
+// what is allowed.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <brume/scene.hpp>
+
+namespace brume::scene_io {
+
+/// The version of the JSON form this build reads (the "brume_scene" key).
+inline constexpr int scene_version = 1;
+
+/// A scene file that cannot be read: what() is "<source>: <json path>: <problem>" (the path
+/// left out where the problem is the whole text, such as a JSON syntax error).
+class load_error : public std::runtime_error {
+public:
+    load_error(std::string source, std::string json_path, const std::string& problem);
+    const std::string& source() const noexcept { return source_; }
+    const std::string& json_path() const noexcept { return json_path_; }
+
+private:
+    std::string source_;
+    std::string json_path_;
+};
+
+/// Reads and validates the scene file at `file`; grid files are found relative to its folder.
+scenes::scene load_scene(const std::filesystem::path& file);
+
+/// Parses and validates the JSON text of a scene; relative grid file paths are taken from
+/// `base_dir`; `source` names the text in errors.
+scenes::scene parse_scene(std::string_view json_text, const std::filesystem::path& base_dir,
+                          const std::string& source = "<scene>");
+
+/// Every key the loader reads, as its path with the section's variant left out
+/// ("brume_scene", "medium.scale_height", "light.sun.shadow_steps", "medium.box.min"), sorted.
+std::vector<std::string> schema_keys();
+
+// ---- Grid files -----------------------------------------------------------------------------
+
+/// A voxel's storage. Integers are normalised: u8 v -> v/255, u16 v -> v/65535; f32 as stored.
+enum class voxel_type { u8, u16, f32 };
+enum class byte_order { little, big };
+
+/// Bytes per voxel of `t`.
+std::size_t voxel_bytes(voxel_type t);
+
+/// A grid read from a file, x fastest.
+struct grid_data {
+    std::array<int, 3> dimensions{};
+    std::vector<float> densities;
+};
+
+/// A grid file that cannot be read: what() names the file and the problem.
+class grid_error : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// The densities of a headerless file of nx·ny·nz voxels, x fastest; its size must be exactly
+/// nx·ny·nz·voxel_bytes(type).
+std::vector<float> read_raw_grid(const std::filesystem::path& file, const std::array<int, 3>& dimensions,
+                                 voxel_type type, byte_order order);
+
+/// A NRRD file (http://teem.sourceforge.net/nrrd/format.html) with its data attached: dimension
+/// 3, type uint8 / uint16 / float, encoding raw; the first axis is x. Other types, encodings,
+/// dimensions and detached data files are rejected by name.
+grid_data read_nrrd_grid(const std::filesystem::path& file);
+
+}  // namespace brume::scene_io

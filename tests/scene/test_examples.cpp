@@ -1,0 +1,133 @@
+// examples/scenes/: every example loads and validates, cloud.json is the renderer's default
+// cloud, the checked-in grid is what its documented formula gives, and docs/scenes.md names
+// every key the loader reads.
+#include "scene_test.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <brume/noise.hpp>
+#include <brume/render/scene.hpp>
+
+using namespace scene_test;
+namespace sc = brume::scenes;
+namespace io = brume::scene_io;
+
+namespace {
+
+const fs::path source_dir = BRUME_SOURCE_DIR;
+const fs::path examples = source_dir / "examples" / "scenes";
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+glm::vec3 to_float(const sc::vec3& v) { return glm::vec3(float(v.x), float(v.y), float(v.z)); }
+
+}  // namespace
+
+TEST_CASE("every example scene loads and validates") {
+    int count = 0;
+    for (const auto& e : fs::directory_iterator(examples)) {
+        if (e.path().extension() != ".json") continue;
+        CAPTURE(e.path().string());
+        ++count;
+        sc::scene s;
+        CHECK_NOTHROW(s = io::load_scene(e.path()));
+        CHECK_NOTHROW(sc::validate(s));
+    }
+    CHECK(count >= 4);
+
+    const sc::scene fog = io::load_scene(examples / "fog.json");
+    CHECK(std::holds_alternative<sc::height_fog>(fog.medium));
+    CHECK(fog.light.sun_light.has_value());
+    CHECK(fog.tweakable == std::set<std::string>{"light.sun.intensity", "medium.scale_height"});
+    const sc::scene box = io::load_scene(examples / "homogeneous.json");
+    CHECK(std::holds_alternative<sc::homogeneous_box>(box.medium));
+    CHECK(std::get<sc::henyey_greenstein>(box.phase).g == 0.5);
+    const sc::scene grid = io::load_scene(examples / "grid.json");
+    const auto& g = std::get<sc::density_grid>(grid.medium);
+    CHECK(g.dimensions == std::array<int, 3>{16, 16, 16});
+    CHECK(std::holds_alternative<sc::blackbody>(grid.emission));
+}
+
+TEST_CASE("cloud.json is the renderer's default cloud") {
+    const sc::scene s = io::load_scene(examples / "cloud.json");
+    const brume::cloud_scene<float> d = brume::render::default_cloud_scene<float>();
+    const auto& n = std::get<sc::noise_cloud>(s.medium);
+    CHECK(to_float(s.camera.eye) == d.camera.eye);
+    CHECK(to_float(s.camera.target) == d.camera.target);
+    CHECK(to_float(s.camera.up) == d.camera.up);
+    CHECK(float(sc::tan_half_fov_y(s.camera)) == d.camera.tan_half_fov_y);
+    CHECK(to_float(n.bounds.min) == d.box_min);
+    CHECK(to_float(n.bounds.max) == d.box_max);
+    CHECK(s.march.steps == d.settings.steps);
+    CHECK(float(std::get<double>(s.march.offset)) == d.settings.offset);
+    CHECK(float(s.march.exit_transmittance) == d.settings.exit_transmittance);
+    CHECK(float(n.sigma_a) == d.medium.sigma_a);
+    CHECK(float(n.sigma_s) == d.medium.sigma_s);
+    CHECK(float(std::get<sc::henyey_greenstein>(s.phase).g) == d.medium.hg_g);
+    REQUIRE(s.light.sun_light);
+    CHECK(s.light.sun_light->shadow_steps == d.medium.shadow_steps);
+    CHECK(to_float(s.light.sun_light->direction) == d.light.to_light);
+    CHECK(to_float(sc::irradiance(*s.light.sun_light)) == d.light.irradiance);
+    CHECK(s.image.width == brume::render::default_width);
+    CHECK(s.image.height == brume::render::default_height);
+    CHECK(std::holds_alternative<sc::no_emission>(s.emission));
+    CHECK(!s.light.ambient);
+
+    // The noise parameters are brume::cloud_density's: the same formula with the scene's
+    // values gives the same float densities.
+    for (const glm::vec3& p : {glm::vec3(0, 0, 0), glm::vec3(0.2f, -0.3f, 0.1f), glm::vec3(-0.5f, 0.4f, 0.3f),
+                               glm::vec3(0.7f, 0.1f, -0.2f), glm::vec3(0.05f, 0.6f, 0.45f)}) {
+        const float shape = brume::fbm_noise(p * float(n.frequency), n.octaves) - float(n.threshold) -
+                            float(n.falloff) * (glm::length(p) - float(n.radius));
+        const float rho = (shape > 0.0f ? shape : 0.0f) * float(n.density_scale);
+        CAPTURE(p.x);
+        CHECK(rho == brume::cloud_density(p));
+    }
+    CHECK(brume::cloud_density(glm::vec3(0)) > 0.5f);  // the comparison saw a non-zero density
+}
+
+TEST_CASE("blob16.nrrd holds the grid its header describes") {
+    const std::string file = slurp(examples / "blob16.nrrd");
+    CHECK(file.size() < 8192);
+    const io::grid_data g = io::read_nrrd_grid(examples / "blob16.nrrd");
+    REQUIRE(g.densities.size() == 16u * 16u * 16u);
+    std::size_t k = 0, nonzero = 0;
+    for (int z = 0; z < 16; ++z)
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 16; ++x, ++k) {
+                const double cx = (x + 0.5) / 16 * 2 - 1, cy = (y + 0.5) / 16 * 2 - 1, cz = (z + 0.5) / 16 * 2 - 1;
+                const double r = std::sqrt(cx * cx + cy * cy + cz * cz);
+                const double d = std::max(0.0, 1.0 - r / 0.9);
+                const double v = std::floor(255.0 * d * d + 0.5);
+                nonzero += v > 0;
+                CHECK(g.densities[k] == float(v) / 255.0f);
+            }
+    CHECK(nonzero > 1000);
+}
+
+TEST_CASE("docs/scenes.md documents every key the loader reads") {
+    const std::string doc = slurp(source_dir / "docs" / "scenes.md");
+    REQUIRE(!doc.empty());
+    const std::vector<std::string> keys = io::schema_keys();
+    CHECK(keys.size() > 40);
+    for (const std::string& key : keys) {
+        CAPTURE(key);
+        CHECK(doc.find("`" + key + "`") != std::string::npos);
+    }
+    // The complete example in the text is examples/scenes/cloud.json, byte for byte.
+    CHECK(doc.find(slurp(examples / "cloud.json")) != std::string::npos);
+    // And every tweakable path of the examples is a documented key.
+    for (const char* name : {"fog.json", "homogeneous.json", "cloud.json", "grid.json"})
+        for (const std::string& path : sc::tweakable_paths(io::load_scene(examples / name))) {
+            CAPTURE(path);
+            CHECK(std::find(keys.begin(), keys.end(), path) != keys.end());
+        }
+}
