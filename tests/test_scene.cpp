@@ -57,29 +57,39 @@ TEST_CASE("validate names the field, the allowed range and the value") {
               f.scale_height = -1;
               s.medium = f;
           }) == "medium.scale_height: must be finite and > 0, got -1");
-    CHECK(problem_with([](sc::scene& s) { std::get<sc::homogeneous_box>(s.medium).sigma_s = -0.5; }) ==
-          "medium.sigma_s: must be finite and >= 0, got -0.5");
-    CHECK(problem_with([](sc::scene& s) { std::get<sc::homogeneous_box>(s.medium).sigma_a = std::numeric_limits<double>::infinity(); }) ==
-          "medium.sigma_a: must be finite and >= 0, got inf");
-    CHECK(problem_with([](sc::scene& s) { std::get<sc::homogeneous_box>(s.medium).bounds.max.y = -2; }) ==
-          "medium.box: min must be below max in every component, got min (-1, -1, -1) and max (1, -2, 1)");
+    CHECK(problem_with([](sc::scene& s) {
+              std::get<sc::homogeneous_box>(s.medium).sigma_s = -0.5;
+          }) == "medium.sigma_s: must be finite and >= 0, got -0.5");
+    CHECK(problem_with([](sc::scene& s) {
+              std::get<sc::homogeneous_box>(s.medium).sigma_a =
+                  std::numeric_limits<double>::infinity();
+          }) == "medium.sigma_a: must be finite and >= 0, got inf");
+    CHECK(problem_with(
+              [](sc::scene& s) { std::get<sc::homogeneous_box>(s.medium).bounds.max.y = -2; }) ==
+          "medium.box: min must be below max in every component, got min (-1, -1, -1) and max (1, "
+          "-2, 1)");
     CHECK(problem_with([](sc::scene& s) { s.phase = sc::henyey_greenstein{1.0}; }) ==
           "phase.g: must be in (-1, 1), got 1");
-    CHECK(problem_with([](sc::scene& s) { s.phase = sc::dual_lobe{0.5, -0.2, 1.5}; }) ==
-          "phase.blend: must be in [0, 1], got 1.5");
-    CHECK(problem_with([](sc::scene& s) { s.phase = sc::dual_lobe{0.5, -1.0, 0.5}; }) ==
-          "phase.g2: must be in (-1, 1), got -1");
+    CHECK(problem_with([](sc::scene& s) {
+              s.phase = sc::dual_lobe{0.5, -0.2, 1.5};
+          }) == "phase.blend: must be in [0, 1], got 1.5");
+    CHECK(problem_with([](sc::scene& s) {
+              s.phase = sc::dual_lobe{0.5, -1.0, 0.5};
+          }) == "phase.g2: must be in (-1, 1), got -1");
     CHECK(problem_with([](sc::scene& s) { s.march.steps = 0; }) ==
           "march.steps: must be an integer in [1, 16384], got 0");
     CHECK(problem_with([](sc::scene& s) { s.march.exit_transmittance = 2; }) ==
           "march.exit_transmittance: must be in [0, 1], got 2");
-    CHECK(problem_with([](sc::scene& s) { s.march.offset = -0.1; }) == "march.offset: must be in [0, 1], got -0.1");
-    CHECK(problem_with([](sc::scene& s) { s.camera.fov_y = 180; }) == "camera.fov_y: must be in (0, 180), got 180");
+    CHECK(problem_with([](sc::scene& s) { s.march.offset = -0.1; }) ==
+          "march.offset: must be in [0, 1], got -0.1");
+    CHECK(problem_with([](sc::scene& s) { s.camera.fov_y = 180; }) ==
+          "camera.fov_y: must be in (0, 180), got 180");
     CHECK(problem_with([](sc::scene& s) { s.camera.target = s.camera.eye; }) ==
           "camera.target: must differ from camera.eye, both are (0, 0, 3)");
     CHECK(problem_with([](sc::scene& s) { s.camera.up = sc::vec3(0, 0, 2); }) ==
           "camera.up: must not be parallel to target - eye (0, 0, -3), got (0, 0, 2)");
-    CHECK(problem_with([](sc::scene& s) { s.camera.up = sc::vec3(0); }) == "camera.up: must be non-zero");
+    CHECK(problem_with([](sc::scene& s) { s.camera.up = sc::vec3(0); }) ==
+          "camera.up: must be non-zero");
     CHECK(problem_with([](sc::scene& s) { s.image.width = 8193; }) ==
           "image.width: must be an integer in [1, 8192], got 8193");
     CHECK(problem_with([](sc::scene& s) { s.image.height = 0; }) ==
@@ -94,8 +104,10 @@ TEST_CASE("validate checks the sun, the emission and the procedural noise") {
     CHECK(problem_with([](sc::scene& s) {
               s.light.sun_light = sc::sun{};
               s.light.sun_light->direction = sc::vec3(0, 2, 0);
-          }) == "light.sun.direction: must have unit length (within 0.0001), got length 2; normalised it is "
-                "(0, 1, 0)");
+          }) ==
+          "light.sun.direction: must have unit length (within 0.0001), got length 2; normalised it "
+          "is "
+          "(0, 1, 0)");
     CHECK(problem_with([](sc::scene& s) {
               s.light.sun_light = sc::sun{};
               s.light.sun_light->direction = sc::vec3(0);
@@ -143,11 +155,14 @@ TEST_CASE("validate checks a grid's dimensions, size and densities") {
         return [g](sc::scene& s) { s.medium = g; };
     };
     CHECK(problem_with(grid({2, 1, 1}, {0, 1})) == "");
-    CHECK(problem_with(grid({2, 0, 1}, {})) == "medium.dimensions[1]: must be an integer in [1, 4096], got 0");
-    CHECK(problem_with(grid({2, 2, 1}, {0, 1, 2})) == "medium.data: must hold nx*ny*nz = 4 densities, got 3");
+    CHECK(problem_with(grid({2, 0, 1}, {})) ==
+          "medium.dimensions[1]: must be an integer in [1, 4096], got 0");
+    CHECK(problem_with(grid({2, 2, 1}, {0, 1, 2})) ==
+          "medium.data: must hold nx*ny*nz = 4 densities, got 3");
     CHECK(problem_with(grid({2, 2, 1}, {0, 1, -2, 0})) ==
           "medium.data[2]: densities must be finite and >= 0, got -2 at voxel (0, 1, 0)");
-    CHECK(problem_with(grid({4096, 4096, 4096}, {})) == "medium.dimensions: at most 268435456 voxels, got 68719476736");
+    CHECK(problem_with(grid({4096, 4096, 4096}, {})) ==
+          "medium.dimensions: at most 268435456 voxels, got 68719476736");
 }
 
 TEST_CASE("tweakable paths are those of the chosen variants, and others are rejected") {
@@ -174,7 +189,9 @@ TEST_CASE("tweakable paths are those of the chosen variants, and others are reje
     CHECK(problem(s) == "");
     s.tweakable.insert("medium.scale_height");
     const std::string e = problem(s);
-    CHECK(e.rfind("tweakable: \"medium.scale_height\" is not a tweakable value of this scene; it offers: ", 0) == 0);
+    CHECK(e.rfind("tweakable: \"medium.scale_height\" is not a tweakable value of this scene; it "
+                  "offers: ",
+                  0) == 0);
     CHECK(e.find("medium.threshold") != std::string::npos);
 }
 

@@ -50,11 +50,11 @@ struct homogeneous_box {
 /// Exponential height fog: σ(p) = σ_ref·exp(−(p.y − reference_height)/scale_height) for both
 /// coefficients, +y up; everywhere, or only inside `bounds` when given.
 struct height_fog {
-    double sigma_a = 0.01;            ///< absorption at reference_height [1/scene unit], ≥ 0
-    double sigma_s = 0.1;             ///< scattering at reference_height [1/scene unit], ≥ 0
-    double reference_height = 0.0;    ///< [scene units], finite
-    double scale_height = 1.0;        ///< e-folding height [scene units], > 0
-    std::optional<box> bounds;        ///< absent: unbounded
+    double sigma_a = 0.01;          ///< absorption at reference_height [1/scene unit], ≥ 0
+    double sigma_s = 0.1;           ///< scattering at reference_height [1/scene unit], ≥ 0
+    double reference_height = 0.0;  ///< [scene units], finite
+    double scale_height = 1.0;      ///< e-folding height [scene units], > 0
+    std::optional<box> bounds;      ///< absent: unbounded
 };
 
 /// A voxel grid of densities (dimensionless) placed by a box, the voxel centres at the
@@ -62,7 +62,7 @@ struct height_fog {
 /// coefficients at a point are density·density_scale·(sigma_a, sigma_s).
 struct density_grid {
     std::array<int, 3> dimensions{1, 1, 1};  ///< nx, ny, nz, each in [1, max_grid_dimension]
-    std::vector<float> densities;            ///< nx·ny·nz values, x fastest, then y, then z; ≥ 0
+    std::vector<float> densities;  ///< nx·ny·nz values, x fastest, then y, then z; ≥ 0
     box bounds;
     double density_scale = 1.0;  ///< multiplies every density, ≥ 0
     double sigma_a = 0.1;        ///< absorption per unit density [1/scene unit], ≥ 0
@@ -143,8 +143,8 @@ using emission = std::variant<no_emission, blackbody>;
 struct jittered {};
 
 struct marching {
-    int steps = 64;                    ///< primary steps, in [1, max_steps]
-    double exit_transmittance = 0.01;  ///< stop below this transmittance, in [0, 1]
+    int steps = 64;                               ///< primary steps, in [1, max_steps]
+    double exit_transmittance = 0.01;             ///< stop below this transmittance, in [0, 1]
     std::variant<double, jittered> offset = 0.5;  ///< sample position within a step, [0, 1]
 };
 
@@ -180,7 +180,7 @@ struct scene {
     marching march;
     scenes::camera camera;
     image_size image;
-    vec3 background{0.0, 0.0, 0.0};  ///< radiance behind the medium, linear RGB ≥ 0
+    vec3 background{0.0, 0.0, 0.0};   ///< radiance behind the medium, linear RGB ≥ 0
     std::set<std::string> tweakable;  ///< paths of values kept as shader uniforms
 };
 
@@ -221,18 +221,22 @@ inline std::string format_vector(const vec3& v) {
 
 namespace detail {
 
-inline void require_finite(const std::string& path, double v, const char* what = "a finite number") {
-    if (!std::isfinite(v)) throw scene_error(path, std::string("must be ") + what + ", got " + format_number(v));
+inline void require_finite(const std::string& path, double v,
+                           const char* what = "a finite number") {
+    if (!std::isfinite(v))
+        throw scene_error(path, std::string("must be ") + what + ", got " + format_number(v));
 }
 
 inline void require_at_least(const std::string& path, double v, double lo) {
     if (!std::isfinite(v) || v < lo)
-        throw scene_error(path, "must be finite and >= " + format_number(lo) + ", got " + format_number(v));
+        throw scene_error(
+            path, "must be finite and >= " + format_number(lo) + ", got " + format_number(v));
 }
 
 inline void require_above(const std::string& path, double v, double lo) {
     if (!std::isfinite(v) || !(v > lo))
-        throw scene_error(path, "must be finite and > " + format_number(lo) + ", got " + format_number(v));
+        throw scene_error(
+            path, "must be finite and > " + format_number(lo) + ", got " + format_number(v));
 }
 
 inline void require_closed(const std::string& path, double v, double lo, double hi) {
@@ -287,8 +291,8 @@ inline void validate_medium(const medium& m) {
     } else if (const auto* g = std::get_if<density_grid>(&m)) {
         std::int64_t voxels = 1;
         for (int i = 0; i < 3; ++i) {
-            require_int("medium.dimensions[" + std::to_string(i) + "]", g->dimensions[std::size_t(i)], 1,
-                        max_grid_dimension);
+            require_int("medium.dimensions[" + std::to_string(i) + "]",
+                        g->dimensions[std::size_t(i)], 1, max_grid_dimension);
             voxels *= g->dimensions[std::size_t(i)];
         }
         if (voxels > max_grid_voxels)
@@ -296,15 +300,18 @@ inline void validate_medium(const medium& m) {
                                                        " voxels, got " + std::to_string(voxels));
         if (std::int64_t(g->densities.size()) != voxels)
             throw scene_error("medium.data", "must hold nx*ny*nz = " + std::to_string(voxels) +
-                                                 " densities, got " + std::to_string(g->densities.size()));
+                                                 " densities, got " +
+                                                 std::to_string(g->densities.size()));
         for (std::size_t k = 0; k < g->densities.size(); ++k) {
             const float d = g->densities[k];
             if (!std::isfinite(d) || d < 0.0f) {
-                const std::size_t nx = std::size_t(g->dimensions[0]), ny = std::size_t(g->dimensions[1]);
+                const std::size_t nx = std::size_t(g->dimensions[0]),
+                                  ny = std::size_t(g->dimensions[1]);
                 throw scene_error("medium.data[" + std::to_string(k) + "]",
-                                  "densities must be finite and >= 0, got " + format_number(double(d)) +
-                                      " at voxel (" + std::to_string(k % nx) + ", " +
-                                      std::to_string(k / nx % ny) + ", " + std::to_string(k / (nx * ny)) + ")");
+                                  "densities must be finite and >= 0, got " +
+                                      format_number(double(d)) + " at voxel (" +
+                                      std::to_string(k % nx) + ", " + std::to_string(k / nx % ny) +
+                                      ", " + std::to_string(k / (nx * ny)) + ")");
             }
         }
         require_box("medium.box", g->bounds);
@@ -338,10 +345,11 @@ inline void validate_light(const lighting& l) {
         require_finite_vector("light.sun.direction", s.direction);
         const double len = glm::length(s.direction);
         if (!(std::abs(len - 1.0) <= unit_tolerance)) {
-            std::string hint = len > 0.0 ? "; normalised it is " + format_vector(s.direction / len) : "";
-            throw scene_error("light.sun.direction", "must have unit length (within " +
-                                                         format_number(unit_tolerance) + "), got length " +
-                                                         format_number(len) + hint);
+            std::string hint =
+                len > 0.0 ? "; normalised it is " + format_vector(s.direction / len) : "";
+            throw scene_error("light.sun.direction",
+                              "must have unit length (within " + format_number(unit_tolerance) +
+                                  "), got length " + format_number(len) + hint);
         }
         require_colour("light.sun.colour", s.colour);
         require_at_least("light.sun.intensity", s.intensity, 0.0);
@@ -366,12 +374,13 @@ inline void validate_camera(const camera& c) {
     require_finite_vector("camera.up", c.up);
     const vec3 forward = c.target - c.eye;
     if (!(glm::length(forward) > 0.0))
-        throw scene_error("camera.target", "must differ from camera.eye, both are " + format_vector(c.eye));
+        throw scene_error("camera.target",
+                          "must differ from camera.eye, both are " + format_vector(c.eye));
     if (!(glm::length(c.up) > 0.0)) throw scene_error("camera.up", "must be non-zero");
     const double sine = glm::length(glm::cross(glm::normalize(forward), glm::normalize(c.up)));
     if (!(sine > 1e-6))
-        throw scene_error("camera.up", "must not be parallel to target - eye " + format_vector(forward) +
-                                           ", got " + format_vector(c.up));
+        throw scene_error("camera.up", "must not be parallel to target - eye " +
+                                           format_vector(forward) + ", got " + format_vector(c.up));
     require_open("camera.fov_y", c.fov_y, 0.0, 180.0);
 }
 
@@ -447,8 +456,9 @@ inline void validate(const scene& s) {
         if (valid.count(t) == 0) {
             std::string list;
             for (const std::string& v : valid) list += (list.empty() ? "" : ", ") + v;
-            throw scene_error("tweakable", "\"" + t + "\" is not a tweakable value of this scene; " +
-                                               "it offers: " + list);
+            throw scene_error(
+                "tweakable",
+                "\"" + t + "\" is not a tweakable value of this scene; " + "it offers: " + list);
         }
 }
 

@@ -17,14 +17,18 @@ namespace {
 std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
 std::vector<unsigned char> read_bytes(std::istream& in) {
-    return std::vector<unsigned char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    return std::vector<unsigned char>(std::istreambuf_iterator<char>(in),
+                                      std::istreambuf_iterator<char>());
 }
 
 std::string type_name(voxel_type t) {
     switch (t) {
-        case voxel_type::u8: return "u8";
-        case voxel_type::u16: return "u16";
-        case voxel_type::f32: return "f32";
+        case voxel_type::u8:
+            return "u8";
+        case voxel_type::u16:
+            return "u16";
+        case voxel_type::f32:
+            return "f32";
     }
     return "?";
 }
@@ -38,16 +42,22 @@ std::uint32_t assemble(const unsigned char* b, std::size_t n, byte_order order) 
     return v;
 }
 
-std::vector<float> decode(const std::vector<unsigned char>& bytes, std::size_t offset, std::int64_t count,
-                          voxel_type type, byte_order order) {
+std::vector<float> decode(const std::vector<unsigned char>& bytes, std::size_t offset,
+                          std::int64_t count, voxel_type type, byte_order order) {
     const std::size_t n = voxel_bytes(type);
     std::vector<float> out(static_cast<std::size_t>(count));
     for (std::size_t k = 0; k < out.size(); ++k) {
         const std::uint32_t v = assemble(bytes.data() + offset + k * n, n, order);
         switch (type) {
-            case voxel_type::u8: out[k] = float(v) / 255.0f; break;
-            case voxel_type::u16: out[k] = float(v) / 65535.0f; break;
-            case voxel_type::f32: out[k] = std::bit_cast<float>(v); break;
+            case voxel_type::u8:
+                out[k] = float(v) / 255.0f;
+                break;
+            case voxel_type::u16:
+                out[k] = float(v) / 65535.0f;
+                break;
+            case voxel_type::f32:
+                out[k] = std::bit_cast<float>(v);
+                break;
         }
     }
     return out;
@@ -68,12 +78,16 @@ std::string lower(std::string s) {
 
 }  // namespace
 
-std::size_t voxel_bytes(voxel_type t) { return t == voxel_type::u8 ? 1 : t == voxel_type::u16 ? 2 : 4; }
+std::size_t voxel_bytes(voxel_type t) {
+    return t == voxel_type::u8 ? 1 : t == voxel_type::u16 ? 2 : 4;
+}
 
-std::vector<float> read_raw_grid(const std::filesystem::path& file, const std::array<int, 3>& dimensions,
-                                 voxel_type type, byte_order order) {
+std::vector<float> read_raw_grid(const std::filesystem::path& file,
+                                 const std::array<int, 3>& dimensions, voxel_type type,
+                                 byte_order order) {
     for (int d : dimensions)
-        if (d < 1) throw grid_error(quoted(file) + ": dimensions must be >= 1, got " + std::to_string(d));
+        if (d < 1)
+            throw grid_error(quoted(file) + ": dimensions must be >= 1, got " + std::to_string(d));
     std::ifstream in(file, std::ios::binary);
     if (!in) throw grid_error(quoted(file) + ": cannot open the grid file");
     const std::vector<unsigned char> bytes = read_bytes(in);
@@ -81,9 +95,9 @@ std::vector<float> read_raw_grid(const std::filesystem::path& file, const std::a
     const std::uint64_t expected = std::uint64_t(count) * voxel_bytes(type);
     if (bytes.size() != expected)
         throw grid_error(quoted(file) + ": holds " + std::to_string(bytes.size()) + " bytes, but " +
-                         std::to_string(dimensions[0]) + " x " + std::to_string(dimensions[1]) + " x " +
-                         std::to_string(dimensions[2]) + " voxels of " + type_name(type) + " need " +
-                         std::to_string(expected));
+                         std::to_string(dimensions[0]) + " x " + std::to_string(dimensions[1]) +
+                         " x " + std::to_string(dimensions[2]) + " voxels of " + type_name(type) +
+                         " need " + std::to_string(expected));
     return decode(bytes, 0, count, type, order);
 }
 
@@ -92,8 +106,8 @@ grid_data read_nrrd_grid(const std::filesystem::path& file) {
     if (!in) throw grid_error(quoted(file) + ": cannot open the grid file");
     const std::string where = quoted(file) + ": ";
     std::string line;
-    if (!std::getline(in, line) || line.size() != 8 || line.rfind("NRRD000", 0) != 0 || line[7] < '1' ||
-        line[7] > '5')
+    if (!std::getline(in, line) || line.size() != 8 || line.rfind("NRRD000", 0) != 0 ||
+        line[7] < '1' || line[7] > '5')
         throw grid_error(where + "not a NRRD file (the first line must be NRRD0001 to NRRD0005)");
 
     std::map<std::string, std::string> fields;
@@ -107,7 +121,8 @@ grid_data read_nrrd_grid(const std::filesystem::path& file) {
         if (line[0] == '#') continue;
         if (line.find(":=") != std::string::npos) continue;  // key/value pairs: free text
         const std::size_t colon = line.find(": ");
-        if (colon == std::string::npos) throw grid_error(where + "malformed header line '" + line + "'");
+        if (colon == std::string::npos)
+            throw grid_error(where + "malformed header line '" + line + "'");
         fields[lower(trim(line.substr(0, colon)))] = trim(line.substr(colon + 2));
     }
     if (!ended) throw grid_error(where + "the header has no blank line before the data");
@@ -149,11 +164,13 @@ grid_data read_nrrd_grid(const std::filesystem::path& file) {
         for (int& d : g.dimensions) {
             long long v = 0;
             if (!(sizes >> v) || v < 1 || v > scenes::max_grid_dimension)
-                throw grid_error(where + "sizes '" + field("sizes") + "' must be 3 integers in [1, " +
+                throw grid_error(where + "sizes '" + field("sizes") +
+                                 "' must be 3 integers in [1, " +
                                  std::to_string(scenes::max_grid_dimension) + "]");
             d = int(v);
         }
-        if (sizes >> extra) throw grid_error(where + "sizes '" + field("sizes") + "' must be 3 integers");
+        if (sizes >> extra)
+            throw grid_error(where + "sizes '" + field("sizes") + "' must be 3 integers");
     }
 
     const std::string encoding = lower(field("encoding"));
@@ -174,12 +191,13 @@ grid_data read_nrrd_grid(const std::filesystem::path& file) {
     const std::vector<unsigned char> bytes = read_bytes(in);
     const std::int64_t count = voxel_count(g.dimensions);
     if (count > scenes::max_grid_voxels)
-        throw grid_error(where + "at most " + std::to_string(scenes::max_grid_voxels) + " voxels, got " +
-                         std::to_string(count));
+        throw grid_error(where + "at most " + std::to_string(scenes::max_grid_voxels) +
+                         " voxels, got " + std::to_string(count));
     const std::uint64_t expected = std::uint64_t(count) * voxel_bytes(vt);
     if (bytes.size() != expected)
-        throw grid_error(where + "holds " + std::to_string(bytes.size()) + " bytes of data, but sizes " +
-                         field("sizes") + " of " + type_name(vt) + " need " + std::to_string(expected));
+        throw grid_error(where + "holds " + std::to_string(bytes.size()) +
+                         " bytes of data, but sizes " + field("sizes") + " of " + type_name(vt) +
+                         " need " + std::to_string(expected));
     g.densities = decode(bytes, 0, count, vt, order);
     return g;
 }

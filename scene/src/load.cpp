@@ -34,14 +34,22 @@ struct section {
 
 const std::vector<section>& sections() {
     static const std::vector<section> s = {
-        {"", "", {"brume_scene", "medium", "phase", "light", "emission", "march", "camera", "image",
-                  "background", "tweakable"}},
+        {"",
+         "",
+         {"brume_scene", "medium", "phase", "light", "emission", "march", "camera", "image",
+          "background", "tweakable"}},
         {"medium", "homogeneous", {"type", "sigma_a", "sigma_s", "box"}},
-        {"medium", "height_fog", {"type", "sigma_a", "sigma_s", "reference_height", "scale_height", "box"}},
-        {"medium", "grid", {"type", "sigma_a", "sigma_s", "density_scale", "box", "dimensions", "data", "file",
-                            "format", "voxel_type", "byte_order"}},
-        {"medium", "noise", {"type", "sigma_a", "sigma_s", "frequency", "octaves", "threshold", "falloff",
-                             "radius", "density_scale", "box"}},
+        {"medium",
+         "height_fog",
+         {"type", "sigma_a", "sigma_s", "reference_height", "scale_height", "box"}},
+        {"medium",
+         "grid",
+         {"type", "sigma_a", "sigma_s", "density_scale", "box", "dimensions", "data", "file",
+          "format", "voxel_type", "byte_order"}},
+        {"medium",
+         "noise",
+         {"type", "sigma_a", "sigma_s", "frequency", "octaves", "threshold", "falloff", "radius",
+          "density_scale", "box"}},
         {"medium.box", "", {"min", "max"}},
         {"phase", "isotropic", {"type"}},
         {"phase", "henyey_greenstein", {"type", "g"}},
@@ -49,7 +57,9 @@ const std::vector<section>& sections() {
         {"light", "", {"sun", "ambient"}},
         {"light.sun", "", {"direction", "colour", "intensity", "shadow_steps"}},
         {"emission", "none", {"type"}},
-        {"emission", "blackbody", {"type", "density_lo", "density_hi", "kelvin_lo", "kelvin_hi", "lut_size"}},
+        {"emission",
+         "blackbody",
+         {"type", "density_lo", "density_hi", "kelvin_lo", "kelvin_hi", "lut_size"}},
         {"march", "", {"steps", "exit_transmittance", "offset"}},
         {"camera", "", {"eye", "target", "up", "fov_y"}},
         {"image", "", {"width", "height"}},
@@ -78,7 +88,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
         row[0] = i;
         for (std::size_t j = 1; j <= b.size(); ++j) {
             const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            row[j] =
+                std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
             diagonal = up;
         }
     }
@@ -116,7 +127,9 @@ std::string join_path(const std::string& parent, const std::string& key) {
     return parent.empty() ? key : parent + "." + key;
 }
 
-std::string index_path(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+std::string index_path(const std::string& path, std::size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+}
 
 /// Reading one scene text: errors carry its source name.
 class reader {
@@ -128,15 +141,16 @@ public:
     }
 
     /// Checks that `j` (at `path`) is an object whose keys are all in its section.
-    void check_object(const json& j, const std::string& path, const section& s, const std::string& what) const {
+    void check_object(const json& j, const std::string& path, const section& s,
+                      const std::string& what) const {
         if (!j.is_object()) fail(path, "expected an object (" + what + "), got " + describe(j));
         for (const auto& [key, value] : j.items()) {
             (void)value;
             if (std::find(s.keys.begin(), s.keys.end(), key) == s.keys.end()) {
                 std::vector<std::string> sorted = s.keys;
                 std::sort(sorted.begin(), sorted.end());
-                fail(join_path(path, key), "unknown key in " + what + "; valid keys: " + join(sorted) +
-                                               suggestion(key, s.keys));
+                fail(join_path(path, key), "unknown key in " + what + "; valid keys: " +
+                                               join(sorted) + suggestion(key, s.keys));
             }
         }
     }
@@ -149,15 +163,18 @@ public:
     int integer(const json& j, const std::string& path) const {
         if (!j.is_number()) fail(path, "expected an integer, got " + describe(j));
         const double v = j.get<double>();
-        if (j.is_number_float() && v != std::floor(v)) fail(path, "expected an integer, got " + describe(j));
+        if (j.is_number_float() && v != std::floor(v))
+            fail(path, "expected an integer, got " + describe(j));
         if (j.is_number_unsigned() ? j.get<std::uint64_t>() > std::uint64_t(INT_MAX)
                                    : !(v >= double(INT_MIN) && v <= double(INT_MAX)))
             fail(path, "expected an integer in the int range, got " + describe(j));
         return j.is_number_float() ? int(v) : j.get<int>();
     }
 
-    std::string string(const json& j, const std::string& path, const std::vector<std::string>& allowed) const {
-        if (!j.is_string()) fail(path, "expected a string (one of: " + join(allowed) + "), got " + describe(j));
+    std::string string(const json& j, const std::string& path,
+                       const std::vector<std::string>& allowed) const {
+        if (!j.is_string())
+            fail(path, "expected a string (one of: " + join(allowed) + "), got " + describe(j));
         std::string s = j.get<std::string>();
         if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end())
             fail(path, "'" + s + "' is not one of: " + join(allowed) + suggestion(s, allowed));
@@ -239,13 +256,15 @@ public:
 
     std::array<int, 3> dimensions(const json& j) const {
         const std::string p = "medium.dimensions";
-        if (!j.is_array() || j.size() != 3) fail(p, "expected an array of 3 integers, got " + describe(j));
+        if (!j.is_array() || j.size() != 3)
+            fail(p, "expected an array of 3 integers, got " + describe(j));
         std::array<int, 3> d{};
         for (std::size_t i = 0; i < 3; ++i) {
             d[i] = integer(j[i], index_path(p, i));
             if (d[i] < 1 || d[i] > scenes::max_grid_dimension)
-                fail(index_path(p, i), "must be an integer in [1, " + std::to_string(scenes::max_grid_dimension) +
-                                           "], got " + std::to_string(d[i]));
+                fail(index_path(p, i), "must be an integer in [1, " +
+                                           std::to_string(scenes::max_grid_dimension) + "], got " +
+                                           std::to_string(d[i]));
         }
         return d;
     }
@@ -262,13 +281,16 @@ public:
 
         const bool has_data = j.contains("data"), has_file = j.contains("file");
         if (has_data == has_file)
-            fail(p, has_data ? "give either 'data' or 'file', not both" : "a grid needs 'data' or 'file'");
+            fail(p, has_data ? "give either 'data' or 'file', not both"
+                             : "a grid needs 'data' or 'file'");
         if (has_data) {
             for (const char* k : {"format", "voxel_type", "byte_order"})
                 if (j.contains(k)) fail(join_path(p, k), "only for a grid read from a file");
-            if (!dims) fail("medium.dimensions", "missing; a grid with 'data' needs its dimensions");
+            if (!dims)
+                fail("medium.dimensions", "missing; a grid with 'data' needs its dimensions");
             const json& data = j["data"];
-            if (!data.is_array()) fail("medium.data", "expected an array of numbers, got " + describe(data));
+            if (!data.is_array())
+                fail("medium.data", "expected an array of numbers, got " + describe(data));
             g.dimensions = *dims;
             g.densities.reserve(data.size());
             for (std::size_t i = 0; i < data.size(); ++i)
@@ -277,7 +299,8 @@ public:
         }
 
         const json& file_json = j["file"];
-        if (!file_json.is_string()) fail("medium.file", "expected a path string, got " + describe(file_json));
+        if (!file_json.is_string())
+            fail("medium.file", "expected a path string, got " + describe(file_json));
         const std::filesystem::path relative = file_json.get<std::string>();
         const std::filesystem::path file = relative.is_absolute() ? relative : base_dir / relative;
         std::string format;
@@ -294,17 +317,23 @@ public:
             else if (ext == ".vdb")
                 fail("medium.file", vdb_unsupported());
             else
-                fail("medium.format", "missing, and the extension of '" + relative.string() +
-                                          "' does not tell it; give \"format\": \"raw\" or \"nrrd\"");
+                fail("medium.format",
+                     "missing, and the extension of '" + relative.string() +
+                         "' does not tell it; give \"format\": \"raw\" or \"nrrd\"");
         }
         if (!std::filesystem::exists(file))
             fail("medium.file", "grid file '" + file.string() + "' does not exist");
         try {
             if (format == "raw") {
-                if (!dims) fail("medium.dimensions", "missing; a raw grid file needs its dimensions");
-                if (!j.contains("voxel_type")) fail("medium.voxel_type", "missing; one of: u8, u16, f32");
-                const std::string t = string(j["voxel_type"], "medium.voxel_type", {"u8", "u16", "f32"});
-                const voxel_type vt = t == "u8" ? voxel_type::u8 : t == "u16" ? voxel_type::u16 : voxel_type::f32;
+                if (!dims)
+                    fail("medium.dimensions", "missing; a raw grid file needs its dimensions");
+                if (!j.contains("voxel_type"))
+                    fail("medium.voxel_type", "missing; one of: u8, u16, f32");
+                const std::string t =
+                    string(j["voxel_type"], "medium.voxel_type", {"u8", "u16", "f32"});
+                const voxel_type vt = t == "u8"    ? voxel_type::u8
+                                      : t == "u16" ? voxel_type::u16
+                                                   : voxel_type::f32;
                 byte_order order = byte_order::little;
                 if (j.contains("byte_order"))
                     order = string(j["byte_order"], "medium.byte_order", {"little", "big"}) == "big"
@@ -314,14 +343,17 @@ public:
                 g.densities = read_raw_grid(file, *dims, vt, order);
             } else {
                 for (const char* k : {"voxel_type", "byte_order"})
-                    if (j.contains(k)) fail(join_path(p, k), "only for format 'raw'; a NRRD header gives it");
+                    if (j.contains(k))
+                        fail(join_path(p, k), "only for format 'raw'; a NRRD header gives it");
                 grid_data data = read_nrrd_grid(file);
                 if (dims && *dims != data.dimensions)
-                    fail("medium.dimensions",
-                         "[" + std::to_string((*dims)[0]) + ", " + std::to_string((*dims)[1]) + ", " +
-                             std::to_string((*dims)[2]) + "] disagrees with the NRRD sizes " +
-                             std::to_string(data.dimensions[0]) + " " + std::to_string(data.dimensions[1]) +
-                             " " + std::to_string(data.dimensions[2]));
+                    fail("medium.dimensions", "[" + std::to_string((*dims)[0]) + ", " +
+                                                  std::to_string((*dims)[1]) + ", " +
+                                                  std::to_string((*dims)[2]) +
+                                                  "] disagrees with the NRRD sizes " +
+                                                  std::to_string(data.dimensions[0]) + " " +
+                                                  std::to_string(data.dimensions[1]) + " " +
+                                                  std::to_string(data.dimensions[2]));
                 g.dimensions = data.dimensions;
                 g.densities = std::move(data.densities);
             }
@@ -393,7 +425,8 @@ public:
             } else if (o.is_number()) {
                 m.offset = o.get<double>();
             } else {
-                fail("march.offset", "expected a number in [0, 1] or the string 'jitter', got " + describe(o));
+                fail("march.offset",
+                     "expected a number in [0, 1] or the string 'jitter', got " + describe(o));
             }
         }
         return m;
@@ -418,7 +451,8 @@ public:
     }
 
     void tweakables(const json& j, scenes::scene& s) const {
-        if (!j.is_array()) fail("tweakable", "expected an array of value paths, got " + describe(j));
+        if (!j.is_array())
+            fail("tweakable", "expected an array of value paths, got " + describe(j));
         const std::set<std::string> valid = scenes::tweakable_paths(s);
         const std::vector<std::string> list(valid.begin(), valid.end());
         for (std::size_t i = 0; i < j.size(); ++i) {
@@ -426,8 +460,8 @@ public:
             if (!j[i].is_string()) fail(p, "expected a value path string, got " + describe(j[i]));
             const std::string t = j[i].get<std::string>();
             if (valid.count(t) == 0)
-                fail(p, "'" + t + "' is not a tweakable value of this scene; it offers: " + join(list) +
-                            suggestion(t, list));
+                fail(p, "'" + t + "' is not a tweakable value of this scene; it offers: " +
+                            join(list) + suggestion(t, list));
             s.tweakable.insert(t);
         }
     }
@@ -439,10 +473,11 @@ public:
                                     std::to_string(scene_version));
         const json& version = root["brume_scene"];
         if (!version.is_number_integer())
-            fail("brume_scene", "expected the version integer " + std::to_string(scene_version) + ", got " +
-                                    describe(version));
+            fail("brume_scene", "expected the version integer " + std::to_string(scene_version) +
+                                    ", got " + describe(version));
         if (version.get<long long>() != scene_version)
-            fail("brume_scene", "version " + version.dump() + " is not supported; this build reads version " +
+            fail("brume_scene", "version " + version.dump() +
+                                    " is not supported; this build reads version " +
                                     std::to_string(scene_version));
         if (!root.contains("medium")) fail("medium", "missing; every scene has a medium");
 

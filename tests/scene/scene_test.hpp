@@ -45,12 +45,15 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 /// The load_error message of parsing `json` (relative files from `dir`), "" when it loads.
-inline std::string load_error_of(const std::string& json, const fs::path& dir = fs::current_path()) {
-    return error_of<brume::scene_io::load_error>([&] { (void)brume::scene_io::parse_scene(json, dir, "t.json"); });
+inline std::string load_error_of(const std::string& json,
+                                 const fs::path& dir = fs::current_path()) {
+    return error_of<brume::scene_io::load_error>(
+        [&] { (void)brume::scene_io::parse_scene(json, dir, "t.json"); });
 }
 
 /// A minimal valid scene with `extra` members added to the top-level object (", ..." text).
-inline std::string minimal(const std::string& extra = "", const std::string& medium = R"({"type": "homogeneous"})") {
+inline std::string minimal(const std::string& extra = "",
+                           const std::string& medium = R"({"type": "homogeneous"})") {
     return R"({"brume_scene": 1, "medium": )" + medium + extra + "}";
 }
 

@@ -83,9 +83,11 @@ TEST_CASE("cloud.json is the renderer's default cloud") {
 
     // The noise parameters are brume::cloud_density's: the same formula with the scene's
     // values gives the same float densities.
-    for (const glm::vec3& p : {glm::vec3(0, 0, 0), glm::vec3(0.2f, -0.3f, 0.1f), glm::vec3(-0.5f, 0.4f, 0.3f),
-                               glm::vec3(0.7f, 0.1f, -0.2f), glm::vec3(0.05f, 0.6f, 0.45f)}) {
-        const float shape = brume::fbm_noise(p * float(n.frequency), n.octaves) - float(n.threshold) -
+    for (const glm::vec3& p :
+         {glm::vec3(0, 0, 0), glm::vec3(0.2f, -0.3f, 0.1f), glm::vec3(-0.5f, 0.4f, 0.3f),
+          glm::vec3(0.7f, 0.1f, -0.2f), glm::vec3(0.05f, 0.6f, 0.45f)}) {
+        const float shape = brume::fbm_noise(p * float(n.frequency), n.octaves) -
+                            float(n.threshold) -
                             float(n.falloff) * (glm::length(p) - float(n.radius));
         const float rho = (shape > 0.0f ? shape : 0.0f) * float(n.density_scale);
         CAPTURE(p.x);
@@ -103,7 +105,8 @@ TEST_CASE("blob16.nrrd holds the grid its header describes") {
     for (int z = 0; z < 16; ++z)
         for (int y = 0; y < 16; ++y)
             for (int x = 0; x < 16; ++x, ++k) {
-                const double cx = (x + 0.5) / 16 * 2 - 1, cy = (y + 0.5) / 16 * 2 - 1, cz = (z + 0.5) / 16 * 2 - 1;
+                const double cx = (x + 0.5) / 16 * 2 - 1, cy = (y + 0.5) / 16 * 2 - 1,
+                             cz = (z + 0.5) / 16 * 2 - 1;
                 const double r = std::sqrt(cx * cx + cy * cy + cz * cz);
                 const double d = std::max(0.0, 1.0 - r / 0.9);
                 const double v = std::floor(255.0 * d * d + 0.5);

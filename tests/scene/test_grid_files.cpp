@@ -83,10 +83,11 @@ TEST_CASE("raw u8, u16 and f32 grids read back in both byte orders") {
                 CHECK(io::read_raw_grid(file, {2, 3, 2}, t, other) != s.densities);
             }
             // The same file through a scene, relative to the scene's folder.
-            const std::string json =
-                minimal("", std::string(R"({"type": "grid", "file": "g.raw", "dimensions": [2, 3, 2],
-                    "voxel_type": ")") + name_of(t) + R"(", "byte_order": ")" +
-                                (order == io::byte_order::little ? "little" : "big") + R"("})");
+            const std::string json = minimal(
+                "", std::string(R"({"type": "grid", "file": "g.raw", "dimensions": [2, 3, 2],
+                    "voxel_type": ")") +
+                        name_of(t) + R"(", "byte_order": ")" +
+                        (order == io::byte_order::little ? "little" : "big") + R"("})");
             const sc::scene scene = io::parse_scene(json, dir);
             const auto& g = std::get<sc::density_grid>(scene.medium);
             CHECK(g.dimensions == std::array<int, 3>{2, 3, 2});
@@ -100,12 +101,14 @@ TEST_CASE("NRRD grids of every supported type and endianness read back") {
         for (io::byte_order order : {io::byte_order::little, io::byte_order::big}) {
             CAPTURE(name_of(t));
             const sample s = make_sample(t);
-            const std::string type = t == io::voxel_type::u8 ? "uchar" : t == io::voxel_type::u16 ? "uint16" : "float";
+            const std::string type = t == io::voxel_type::u8    ? "uchar"
+                                     : t == io::voxel_type::u16 ? "uint16"
+                                                                : "float";
             const std::string endian = order == io::byte_order::little ? "little" : "big";
             const fs::path file = dir / "g.nrrd";
             write_bytes(file, nrrd("NRRD0004\n# comment\ntype: " + type +
-                                       "\ndimension: 3\nsizes: 2 3 2\nspacing: 1 1 1\nendian: " + endian +
-                                       "\nencoding: raw\nkey:=value\n\n",
+                                       "\ndimension: 3\nsizes: 2 3 2\nspacing: 1 1 1\nendian: " +
+                                       endian + "\nencoding: raw\nkey:=value\n\n",
                                    encode(s, t, order)));
             const io::grid_data g = io::read_nrrd_grid(file);
             CHECK(g.dimensions == std::array<int, 3>{2, 3, 2});
@@ -141,20 +144,27 @@ TEST_CASE("bad NRRD headers are refused by name") {
     CHECK(error("NRRD0004\ntype: uint16\n" + tail, std::vector<unsigned char>(16, 1)) ==
           where + "the header has no 'endian' field");
     CHECK(error("NRRD0004\ntype: uint8\ndata file: x.raw\n" + tail, {}) ==
-          where + "detached data files ('data file') are not supported; attach the data to the header");
+          where +
+              "detached data files ('data file') are not supported; attach the data to the header");
     CHECK(error("NRRD0004\ntype: uint8\nbyte skip: 4\n" + tail, data) ==
           where + "'byte skip: 4' is not supported; only 0");
     CHECK(error("NRRD0004\ntype: uint8\n" + tail, std::vector<unsigned char>(7, 1)) ==
           where + "holds 7 bytes of data, but sizes 2 2 2 of u8 need 8");
-    CHECK(error("NRRD0004\ntype uint8\n" + tail, data) == where + "malformed header line 'type uint8'");
-    CHECK(error("NRRD0004\ntype: uint8\ndimension: 3", {}) == where + "the header has no blank line before the data");
+    CHECK(error("NRRD0004\ntype uint8\n" + tail, data) ==
+          where + "malformed header line 'type uint8'");
+    CHECK(error("NRRD0004\ntype: uint8\ndimension: 3", {}) ==
+          where + "the header has no blank line before the data");
 }
 
 TEST_CASE("a scene's grid file errors name the JSON path and the file") {
     const fs::path dir = scratch("grid_scene_errors");
     write_bytes(dir / "g.raw", std::vector<unsigned char>(7, 0));
-    write_bytes(dir / "g.nrrd", nrrd("NRRD0004\ntype: int\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\n", {0, 0, 0, 0}));
-    write_bytes(dir / "ok.nrrd", nrrd("NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 1 1\nencoding: raw\n\n", {0, 255}));
+    write_bytes(
+        dir / "g.nrrd",
+        nrrd("NRRD0004\ntype: int\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\n", {0, 0, 0, 0}));
+    write_bytes(
+        dir / "ok.nrrd",
+        nrrd("NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2 1 1\nencoding: raw\n\n", {0, 255}));
     auto grid = [&](const std::string& keys) {
         return load_error_of(minimal("", R"({"type": "grid", )" + keys + "}"), dir);
     };
@@ -177,15 +187,20 @@ TEST_CASE("a scene's grid file errors name the JSON path and the file") {
     CHECK(grid(R"("file": "ok.nrrd", "voxel_type": "u8")") ==
           "t.json: medium.voxel_type: only for format 'raw'; a NRRD header gives it");
     CHECK(grid(R"("file": "smoke.vdb")") ==
-          "t.json: medium.file: OpenVDB grids (.vdb) are not supported yet; convert the grid to NRRD or raw");
+          "t.json: medium.file: OpenVDB grids (.vdb) are not supported yet; convert the grid to "
+          "NRRD or raw");
     CHECK(grid(R"("file": "g.raw", "format": "vdb")") ==
-          "t.json: medium.format: OpenVDB grids (.vdb) are not supported yet; convert the grid to NRRD or raw");
+          "t.json: medium.format: OpenVDB grids (.vdb) are not supported yet; convert the grid to "
+          "NRRD or raw");
     CHECK(grid(R"("file": "g.bin")") ==
-          "t.json: medium.format: missing, and the extension of 'g.bin' does not tell it; give \"format\": "
+          "t.json: medium.format: missing, and the extension of 'g.bin' does not tell it; give "
+          "\"format\": "
           "\"raw\" or \"nrrd\"");
-    CHECK(grid(R"("data": [1, 2], "file": "g.raw")") == "t.json: medium: give either 'data' or 'file', not both");
+    CHECK(grid(R"("data": [1, 2], "file": "g.raw")") ==
+          "t.json: medium: give either 'data' or 'file', not both");
     CHECK(grid(R"("dimensions": [1, 1, 1])") == "t.json: medium: a grid needs 'data' or 'file'");
-    CHECK(grid(R"("data": [1, 2])") == "t.json: medium.dimensions: missing; a grid with 'data' needs its dimensions");
+    CHECK(grid(R"("data": [1, 2])") ==
+          "t.json: medium.dimensions: missing; a grid with 'data' needs its dimensions");
     CHECK(grid(R"("data": [1, 2, 3], "dimensions": [2, 1, 1])") ==
           "t.json: medium.data: must hold nx*ny*nz = 2 densities, got 3");
     CHECK(grid(R"("data": [1, -2], "dimensions": [2, 1, 1])") ==
@@ -198,13 +213,16 @@ TEST_CASE("a scene's grid file errors name the JSON path and the file") {
     // A format given explicitly overrides the extension; NRRD dimensions may be restated.
     write_bytes(dir / "g.bin", {0, 51});
     const sc::scene s = io::parse_scene(
-        minimal("", R"({"type": "grid", "file": "g.bin", "format": "raw", "voxel_type": "u8", "dimensions": [2, 1, 1]})"),
+        minimal(
+            "",
+            R"({"type": "grid", "file": "g.bin", "format": "raw", "voxel_type": "u8", "dimensions": [2, 1, 1]})"),
         dir);
     CHECK(std::get<sc::density_grid>(s.medium).densities == std::vector<float>{0.0f, 0.2f});
-    const sc::scene n = io::parse_scene(minimal("", R"({"type": "grid", "file": "ok.nrrd", "dimensions": [2, 1, 1]})"), dir);
+    const sc::scene n = io::parse_scene(
+        minimal("", R"({"type": "grid", "file": "ok.nrrd", "dimensions": [2, 1, 1]})"), dir);
     CHECK(std::get<sc::density_grid>(n.medium).densities == std::vector<float>{0.0f, 1.0f});
     // An absolute path is taken as it is.
-    const sc::scene a =
-        io::parse_scene(minimal("", R"({"type": "grid", "file": ")" + (dir / "ok.nrrd").string() + R"("})"), "/");
+    const sc::scene a = io::parse_scene(
+        minimal("", R"({"type": "grid", "file": ")" + (dir / "ok.nrrd").string() + R"("})"), "/");
     CHECK(std::get<sc::density_grid>(a.medium).dimensions == std::array<int, 3>{2, 1, 1});
 }

@@ -10,7 +10,9 @@ using brume::scene_io::parse_scene;
 
 namespace {
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -68,26 +70,32 @@ TEST_CASE("the version field is required and must be 1") {
           "t.json: brume_scene: version 2 is not supported; this build reads version 1");
     CHECK(load_error_of(R"({"brume_scene": "1", "medium": {"type": "homogeneous"}})") ==
           "t.json: brume_scene: expected the version integer 1, got string \"1\"");
-    CHECK(load_error_of(R"({"brume_scene": 1})") == "t.json: medium: missing; every scene has a medium");
+    CHECK(load_error_of(R"({"brume_scene": 1})") ==
+          "t.json: medium: missing; every scene has a medium");
 }
 
 TEST_CASE("an unknown key is named with the valid keys and the nearest one") {
     CHECK(load_error_of(minimal(R"(, "camra": {})")) ==
-          "t.json: camra: unknown key in a brume scene; valid keys: background, brume_scene, camera, emission, "
+          "t.json: camra: unknown key in a brume scene; valid keys: background, brume_scene, "
+          "camera, emission, "
           "image, light, march, medium, phase, tweakable; did you mean 'camera'?");
     CHECK(load_error_of(minimal("", R"({"type": "homogeneous", "sigma": 1})")) ==
-          "t.json: medium.sigma: unknown key in the medium of type 'homogeneous'; valid keys: box, sigma_a, "
+          "t.json: medium.sigma: unknown key in the medium of type 'homogeneous'; valid keys: box, "
+          "sigma_a, "
           "sigma_s, type; did you mean 'sigma_a'?");
     // A key of another variant is unknown in this one.
     CHECK(contains(load_error_of(minimal("", R"({"type": "homogeneous", "scale_height": 1})")),
                    "t.json: medium.scale_height: unknown key in the medium of type 'homogeneous'"));
     CHECK(contains(load_error_of(minimal(R"(, "light": {"sun": {"color": [1, 1, 1]}})")),
-                   "t.json: light.sun.color: unknown key in the sun; valid keys: colour, direction, intensity, "
+                   "t.json: light.sun.color: unknown key in the sun; valid keys: colour, "
+                   "direction, intensity, "
                    "shadow_steps; did you mean 'colour'?"));
     CHECK(load_error_of(minimal(R"(, "march": {"xyzzy": 1})")) ==
-          "t.json: march.xyzzy: unknown key in the march; valid keys: exit_transmittance, offset, steps");
+          "t.json: march.xyzzy: unknown key in the march; valid keys: exit_transmittance, offset, "
+          "steps");
     CHECK(load_error_of(minimal("", R"({"type": "homogenous"})")) ==
-          "t.json: medium.type: 'homogenous' is not one of: homogeneous, height_fog, grid, noise; did you mean "
+          "t.json: medium.type: 'homogenous' is not one of: homogeneous, height_fog, grid, noise; "
+          "did you mean "
           "'homogeneous'?");
     CHECK(load_error_of(minimal("", R"({"sigma_a": 1})")) ==
           "t.json: medium.type: missing; one of: homogeneous, height_fog, grid, noise");
@@ -103,10 +111,12 @@ TEST_CASE("a value of the wrong type is named by its path") {
     CHECK(load_error_of(minimal(R"(, "march": {"steps": 12.5})")) ==
           "t.json: march.steps: expected an integer, got number 12.5");
     CHECK(load_error_of(minimal(R"(, "march": {"offset": [0.5]})")) ==
-          "t.json: march.offset: expected a number in [0, 1] or the string 'jitter', got array [0.5]");
+          "t.json: march.offset: expected a number in [0, 1] or the string 'jitter', got array "
+          "[0.5]");
     CHECK(load_error_of(minimal(R"(, "march": {"offset": "random"})")) ==
           "t.json: march.offset: 'random' is not one of: jitter");
-    CHECK(load_error_of(minimal(R"(, "image": 5)")) == "t.json: image: expected an object (the image), got number 5");
+    CHECK(load_error_of(minimal(R"(, "image": 5)")) ==
+          "t.json: image: expected an object (the image), got number 5");
     CHECK(load_error_of(minimal(R"(, "tweakable": "medium.sigma_a")")) ==
           "t.json: tweakable: expected an array of value paths, got string \"medium.sigma_a\"");
     CHECK(load_error_of(minimal(R"(, "march": {"steps": 1e20})")) ==
@@ -129,25 +139,32 @@ TEST_CASE("a value out of range is named by its path with the allowed range") {
     CHECK(contains(load_error_of(minimal("", R"({"type": "homogeneous", "sigma_s": 1e999})")),
                    "t.json: a number does not fit a double: "));
     CHECK(load_error_of(minimal(R"(, "light": {"sun": {"direction": [1, 1, 0]}})")) ==
-          "t.json: light.sun.direction: must have unit length (within 0.0001), got length 1.4142135623730951; "
+          "t.json: light.sun.direction: must have unit length (within 0.0001), got length "
+          "1.4142135623730951; "
           "normalised it is (0.7071067811865475, 0.7071067811865475, 0)");
 }
 
 TEST_CASE("tweakable entries are checked against the scene's values") {
-    const sc::scene s = parse_scene(minimal(R"(, "tweakable": ["medium.sigma_s", "camera.fov_y"])"), ".");
+    const sc::scene s =
+        parse_scene(minimal(R"(, "tweakable": ["medium.sigma_s", "camera.fov_y"])"), ".");
     CHECK(s.tweakable == std::set<std::string>{"camera.fov_y", "medium.sigma_s"});
-    const std::string e = load_error_of(minimal(R"(, "tweakable": ["medium.sigma_s", "medium.sigma_z"])"));
-    CHECK(contains(e, "t.json: tweakable[1]: 'medium.sigma_z' is not a tweakable value of this scene; it offers: "));
+    const std::string e =
+        load_error_of(minimal(R"(, "tweakable": ["medium.sigma_s", "medium.sigma_z"])"));
+    CHECK(contains(e,
+                   "t.json: tweakable[1]: 'medium.sigma_z' is not a tweakable value of this scene; "
+                   "it offers: "));
     CHECK(contains(e, "did you mean 'medium.sigma_a'?"));
     CHECK(contains(load_error_of(minimal(R"(, "tweakable": ["image.width"])")),
                    "t.json: tweakable[0]: 'image.width' is not a tweakable value"));
-    CHECK(load_error_of(minimal(R"(, "tweakable": [3])")) == "t.json: tweakable[0]: expected a value path string, got number 3");
+    CHECK(load_error_of(minimal(R"(, "tweakable": [3])")) ==
+          "t.json: tweakable[0]: expected a value path string, got number 3");
 }
 
 TEST_CASE("load_scene names the file it cannot open") {
     const fs::path missing = scratch("load_missing") / "nope.json";
-    CHECK(error_of<brume::scene_io::load_error>([&] { (void)brume::scene_io::load_scene(missing); }) ==
-          missing.string() + ": cannot open the scene file");
+    CHECK(error_of<brume::scene_io::load_error>([&] {
+              (void)brume::scene_io::load_scene(missing);
+          }) == missing.string() + ": cannot open the scene file");
     const fs::path bad = missing.parent_path() / "bad.json";
     write_text(bad, minimal(R"(, "march": {"steps": -4})"));
     CHECK(error_of<brume::scene_io::load_error>([&] { (void)brume::scene_io::load_scene(bad); }) ==

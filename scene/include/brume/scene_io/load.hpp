@@ -68,8 +68,9 @@ public:
 
 /// The densities of a headerless file of nx·ny·nz voxels, x fastest; its size must be exactly
 /// nx·ny·nz·voxel_bytes(type).
-std::vector<float> read_raw_grid(const std::filesystem::path& file, const std::array<int, 3>& dimensions,
-                                 voxel_type type, byte_order order);
+std::vector<float> read_raw_grid(const std::filesystem::path& file,
+                                 const std::array<int, 3>& dimensions, voxel_type type,
+                                 byte_order order);
 
 /// A NRRD file (http://teem.sourceforge.net/nrrd/format.html) with its data attached: dimension
 /// 3, type uint8 / uint16 / float, encoding raw; the first axis is x. Other types, encodings,
