@@ -126,7 +126,9 @@ struct lighting {
 struct no_emission {};
 
 /// Blackbody emission: density → temperature by brume::density_to_temperature (linear,
-/// clamped), temperature → colour through a table of lut_size entries.
+/// clamped), temperature → colour through a table of lut_size entries. The density is the
+/// factor of the medium's coefficients at the point: ρ·density_scale for a grid, ρ for the
+/// noise, exp(−(y − reference_height)/scale_height) for a fog, 1 inside a homogeneous box.
 struct blackbody {
     double density_lo = 0.0;    ///< density mapped to kelvin_lo, finite
     double density_hi = 1.0;    ///< density mapped to kelvin_hi, finite

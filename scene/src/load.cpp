@@ -7,6 +7,7 @@
 #include <climits>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -293,8 +294,16 @@ public:
                 fail("medium.data", "expected an array of numbers, got " + describe(data));
             g.dimensions = *dims;
             g.densities.reserve(data.size());
-            for (std::size_t i = 0; i < data.size(); ++i)
-                g.densities.push_back(float(number(data[i], index_path("medium.data", i))));
+            for (std::size_t i = 0; i < data.size(); ++i) {
+                const std::string at = index_path("medium.data", i);
+                const double v = number(data[i], at);
+                // Beyond the float range the conversion is undefined, not infinity.
+                if (!(std::abs(v) <= double(std::numeric_limits<float>::max())))
+                    fail(at, "densities are floats, at most " +
+                                 scenes::format_number(double(std::numeric_limits<float>::max())) +
+                                 ", got " + scenes::format_number(v));
+                g.densities.push_back(float(v));
+            }
             return g;
         }
 

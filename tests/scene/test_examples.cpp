@@ -125,6 +125,19 @@ TEST_CASE("docs/scenes.md documents every key the loader reads") {
         CAPTURE(key);
         CHECK(doc.find("`" + key + "`") != std::string::npos);
     }
+    // And every key a table row documents is one the loader reads.
+    std::istringstream lines(doc);
+    int rows = 0;
+    for (std::string line; std::getline(lines, line);) {
+        if (line.rfind("| `", 0) != 0) continue;
+        const std::size_t end = line.find('`', 3);
+        const std::string key = line.substr(3, end - 3);
+        if (key.find(".json") != std::string::npos) continue;  // the table of example files
+        CAPTURE(line);
+        ++rows;
+        CHECK(std::find(keys.begin(), keys.end(), key) != keys.end());
+    }
+    CHECK(rows > 40);
     // The complete example in the text is examples/scenes/cloud.json, byte for byte.
     CHECK(doc.find(slurp(examples / "cloud.json")) != std::string::npos);
     // And every tweakable path of the examples is a documented key.
