@@ -937,6 +937,10 @@ inline std::map<std::string, kernel_spec> kernel_specs() {
         .extra = in_both([]<class F>() { return samples_value_noise<F>(); }),
         .how = measure::absolute,
         .hi = 1};
+    s["fbm_noise"] = {
+        .stable_form = "Σ 2^−(k+1)·value_noise(q_k) over Σ 2^−(k+1) (exact), a loop over octaves",
+        .how = measure::absolute,
+        .hi = 1};
     s["cloud_density"] = {
         .domain = "p ∈ [−1.2, 1.2]³, uniform",
         .stable_form = "4 octaves of value noise carved by a soft sphere, max(·, 0)",

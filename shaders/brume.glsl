@@ -763,6 +763,33 @@ float brume_value_noise(vec3 p) {
     return (t26 * t30 + t27 * t13) * (1.0 - t14) + (t28 * t30 + t29 * t13) * t14;
 }
 
+// Fractal sum of `octaves` value-noise layers, frequency doubling and amplitude halving per
+// octave, normalised to [0, 1): Σ_k 2^−(k+1)·value_noise(q_k) / Σ_k 2^−(k+1), with
+// q_0 = p, q_(k+1) = 2·q_k + (17.13, −3.71, 9.29) (a fixed shift so the lattices do not align).
+// Domain: octaves ≥ 1; fewer than 1 is taken as 1. A loop over `octaves` (a GLSL `for` in the
+// shaders, which a driver unrolls for a constant count).
+// Float error: 1.4e-6 absolute at up to 8 octaves, |p| ≤ 8, against the long-double
+// instantiation on the same inputs (docs/numerics.md).
+float brume_fbm_noise(vec3 p, int octaves) {
+    int t0 = max(octaves, 1);
+    float s0 = 0.0;
+    float s1 = 0.5;
+    float s2 = 0.0;
+    float s3 = p.x;
+    float s4 = p.y;
+    float s5 = p.z;
+    for (int i = 0; i < t0; ++i) {
+        float t1 = s2 + s1;
+        s0 = s0 + s1 * brume_value_noise(vec3(s3, s4, s5));
+        s1 = s1 * 0.5;
+        s2 = t1;
+        s3 = s3 * 2.0 + 17.13;
+        s4 = s4 * 2.0 - 3.71;
+        s5 = s5 * 2.0 + 9.29;
+    }
+    return s0 / s2;
+}
+
 // A procedural cumulus-like puff for tests and demos: four octaves of value noise carved by
 // a soft sphere around the origin (the threshold rises with |p| beyond 0.55),
 //   ρ(p) = max(0, fbm(2.5·p) − 0.3 − 0.9·(|p| − 0.55)) · 4,
@@ -771,19 +798,23 @@ float brume_value_noise(vec3 p) {
 // Float error: 5.4e-6 absolute (densities reach ~3) against the long-double instantiation on
 // the same inputs (brume-numerics, docs/numerics.md).
 float brume_cloud_density(vec3 p) {
-    float t0 = p.x * 2.5;
-    float t1 = p.y * 2.5;
-    float t2 = p.z * 2.5;
-    float t3 = t0 * 2.0 + 17.13;
-    float t4 = t1 * 2.0 - 3.71;
-    float t5 = t2 * 2.0 + 9.29;
-    float t6 = t3 * 2.0 + 17.13;
-    float t7 = t4 * 2.0 - 3.71;
-    float t8 = t5 * 2.0 + 9.29;
-    float t9 = 0.0 + 0.5 * brume_value_noise(vec3(t0, t1, t2)) + 0.25 * brume_value_noise(vec3(t3, t4, t5)) + 0.125 * brume_value_noise(vec3(t6, t7, t8));
-    float t10 = (t9 + 0.0625 * brume_value_noise(vec3(t6 * 2.0 + 17.13, t7 * 2.0 - 3.71, t8 * 2.0 + 9.29))) / 0.9375 - 0.3;
-    float t11 = t10 - 0.9 * (sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - 0.55);
-    return (t11 > 0.0 ? t11 : 0.0) * 4.0;
+    float s0 = 0.0;
+    float s1 = 0.5;
+    float s2 = 0.0;
+    float s3 = p.x * 2.5;
+    float s4 = p.y * 2.5;
+    float s5 = p.z * 2.5;
+    for (int i = 0; i < 4; ++i) {
+        float t0 = s2 + s1;
+        s0 = s0 + s1 * brume_value_noise(vec3(s3, s4, s5));
+        s1 = s1 * 0.5;
+        s2 = t0;
+        s3 = s3 * 2.0 + 17.13;
+        s4 = s4 * 2.0 - 3.71;
+        s5 = s5 * 2.0 + 9.29;
+    }
+    float t1 = s0 / s2 - 0.3 - 0.9 * (sqrt(p.x * p.x + p.y * p.y + p.z * p.z) - 0.55);
+    return (t1 > 0.0 ? t1 : 0.0) * 4.0;
 }
 
 // The unit-direction ray through the centre of pixel (x, y) of a width × height image;

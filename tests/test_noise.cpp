@@ -101,3 +101,13 @@ TEST_CASE_TEMPLATE("camera rays are unit length and span the field of view symme
     CHECK(double(top_left.direction.y / top_left.direction.z) == doctest::Approx(0.5 * 31.0 / 32.0));
     CHECK(double(top_left.direction.x / top_left.direction.z) == doctest::Approx(0.5 * 2.0 * 63.0 / 64.0));
 }
+
+TEST_CASE_TEMPLATE("fbm_noise takes fewer than one octave as one, and its weights sum exactly", F, float, double) {
+    const brume::vec3<F> p(F(0.3), F(-1.7), F(2.2));
+    CHECK(brume::fbm_noise(p, 0) == brume::fbm_noise(p, 1));
+    CHECK(brume::fbm_noise(p, -5) == brume::fbm_noise(p, 1));
+    CHECK(brume::fbm_noise(p, 1) == brume::value_noise(p));  // one octave: 0.5·v / 0.5
+    // Two octaves by hand: (0.5·v(p) + 0.25·v(2p + shift)) / 0.75.
+    const brume::vec3<F> q = p * F(2) + brume::vec3<F>(F(17.13), F(-3.71), F(9.29));
+    CHECK(brume::fbm_noise(p, 2) == (F(0.5) * brume::value_noise(p) + F(0.25) * brume::value_noise(q)) / F(0.75));
+}

@@ -236,7 +236,7 @@ TEST_CASE("noise and camera kernels trace and match native double bit for bit") 
     for (std::uint32_t v : {0u, 1u, 12345u, 0xffffffffu}) CHECK(brume::hash_pcg<double>(v) == brume::hash_pcg<Real>(standin::UInt(v)).v);
     for (D p : {D(0.1, 0.2, 0.3), D(-1.7, 2.25, 0.5), D(0.0, -0.0, 3.0)}) {
         CHECK(same(brume::value_noise<double>(p), brume::value_noise<Real>(sv(p))));
-        CHECK(same(brume::fbm_noise<double>(p, 3), brume::fbm_noise<Real>(sv(p), 3)));
+        CHECK(same(brume::fbm_noise<double>(p, 3), brume::fbm_noise<Real>(sv(p), standin::Int(3))));
         CHECK(same(brume::cloud_density<double>(p * 0.3), brume::cloud_density<Real>(sv(p * 0.3))));
     }
     brume::pinhole_camera<double> cd{D(0.5, 0.4, -3.0), D(0.0), D(0.0, 1.0, 0.0), 0.6};

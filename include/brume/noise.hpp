@@ -106,20 +106,26 @@ component_t<V> value_noise(const V& p) {
     return value_noise<component_t<V>>(p);
 }
 
-/// Fractal sum of `octaves` value-noise layers (a host constant: the sum is unrolled),
-/// frequency doubling and amplitude halving per octave, normalised to [0, 1).
-/// Each octave is offset by a fixed shift so the lattices do not align.
+/// Fractal sum of `octaves` value-noise layers, frequency doubling and amplitude halving per
+/// octave, normalised to [0, 1): Σ_k 2^−(k+1)·value_noise(q_k) / Σ_k 2^−(k+1), with
+/// q_0 = p, q_(k+1) = 2·q_k + (17.13, −3.71, 9.29) (a fixed shift so the lattices do not align).
+/// Domain: octaves ≥ 1; fewer than 1 is taken as 1. A loop over `octaves` (a GLSL `for` in the
+/// shaders, which a driver unrolls for a constant count).
+/// Float error: 1.4e-6 absolute at up to 8 octaves, |p| ≤ 8, against the long-double
+/// instantiation on the same inputs (docs/numerics.md).
 template <class F>
-F fbm_noise(const vec3<F>& p, int octaves) {
-    F sum = F(0), amplitude = F(0.5), total = F(0);
-    vec3<F> q = p;
-    for (int k = 0; k < octaves; ++k) {  // host loop: `octaves` is not a traced value
+F fbm_noise(const vec3<F>& p, int_t<F> octaves) {
+    int_t<F> n = max(octaves, int_t<F>(1));
+    auto state = std::make_tuple(F(0), F(0.5), F(0), p);  // sum, amplitude, total, q
+    state = bounded_loop<F>(n, state, [](int_t<F>, auto& s) {
+        auto& [sum, amplitude, total, q] = s;
         sum = sum + amplitude * value_noise<F>(q);
         total = total + amplitude;
         q = q * F(2) + vec3<F>(F(17.13), F(-3.71), F(9.29));
         amplitude = amplitude * F(0.5);
-    }
-    return sum / total;
+        return bool_t<F>(true);
+    });
+    return std::get<0>(state) / std::get<2>(state);
 }
 
 /// fbm_noise with F deduced from the vector: fbm_noise(glm::vec3{...}, 4).
@@ -139,7 +145,7 @@ template <class F>
 F cloud_density(const vec3<F>& p) {
     return call_function<F, describe::cloud_density>([](const vec3<F>& p_) {
         using G = typename std::decay_t<decltype(p_.x)>;
-        G shape = fbm_noise<G>(p_ * G(2.5), 4) - G(0.3) - G(0.9) * (length(p_) - G(0.55));
+        G shape = fbm_noise<G>(p_ * G(2.5), int_t<G>(4)) - G(0.3) - G(0.9) * (length(p_) - G(0.55));
         // select rather than max: NaN (a NaN p) gives 0; GLSL's max(NaN, 0) is undefined.
         return select(shape > G(0), shape, G(0)) * G(4);
     }, p);
@@ -219,6 +225,24 @@ struct value_noise {
     static void evaluate(auto& a) { a.out(brume::value_noise<kernel::scalar_of<decltype(a)>>(a.v3())); }
 };
 
+struct fbm_noise {
+    static constexpr const char* name = "fbm_noise";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {vector3("p", components(uniform(-8, 8), uniform(-8, 8), uniform(-8, 8)),
+                                   {{0.0f, 0.0f, 0.0f}, {0.2f, -0.3f, 0.1f}}),
+                           integer("octaves", 1, 8, {0, 1, 4, 8})},
+                .tolerance = {flush_floor, "octaves x value_noise (~ulp(1) absolute), 3 sums, 1 division"},
+                .cost = 4};
+    }
+    static void evaluate(auto& a) {
+        auto p = a.v3();
+        auto octaves = a.i();
+        a.out(brume::fbm_noise<kernel::scalar_of<decltype(a)>>(p, octaves));
+    }
+};
+
 struct cloud_density {
     static constexpr const char* name = "cloud_density";
     static constexpr bool boundary = true;
@@ -237,6 +261,6 @@ struct cloud_density {
 }  // namespace describe
 
 using noise_kernels = kernel::list<describe::hash_pcg, describe::hash_lattice, describe::lattice_value,
-                                   describe::value_noise, describe::cloud_density>;
+                                   describe::value_noise, describe::fbm_noise, describe::cloud_density>;
 
 }  // namespace brume
