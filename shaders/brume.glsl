@@ -397,8 +397,9 @@ brume_box_interval brume_intersect_box(brume_ray view, vec3 box_min, vec3 box_ma
 // length weighted by the fall-off (Δ for a level ray). L is (1 − e^(−|x|))·H/|d_y| once
 // |x| ≥ 1, so an unbounded ray (t_max = +inf) looking up gives the finite H/d_y; both forms
 // are free of cancellation (brume::one_minus_exp_over_x, brume::one_minus_exp).
-// Domain: unit direction, scale_height > 0, sigma_ref ≥ 0, t_min finite, t_max finite or
-// +inf. Edge values: Δ ≤ 0 gives 0; sigma_ref = 0 gives 0 (also on an infinite segment);
+// Domain: unit direction (a length a few ulps off 1, as normalize gives, changes τ by as
+// many ulps: d_y enters linearly, with no singularity), scale_height > 0, sigma_ref ≥ 0,
+// t_min finite, t_max finite or +inf. Edge values: Δ ≤ 0 gives 0; sigma_ref = 0 gives 0 (also on an infinite segment);
 // the density is capped at sigma_ref·e^80 (80 scale heights below ref_height), so a ray
 // descending forever gives a large finite τ (transmittance 0), never inf·0; scale_height ≤ 0
 // or NaN is taken as 1e-30 (a fog sheet). Units: τ dimensionless; transmittance e^(−τ).

@@ -95,3 +95,18 @@ TEST_CASE_TEMPLATE("fog edge values: empty segments, no fog, level and unbounded
         CHECK(t >= F(0));
     }
 }
+
+TEST_CASE_TEMPLATE("a direction one or two ulps off unit length changes the fog's depth by as many ulps", F, float, double) {
+    const F eps = std::numeric_limits<F>::epsilon();
+    const brume::exponential_fog<F> fog{F(0.7), F(0.5), F(1.5)};
+    for (const brume::ray<F>& r : {ray_of<F>(F(0), F(-1), F(0), F(0.6), F(0.8), F(0)),
+                                   ray_of<F>(F(1), F(2), F(0), F(0.3), F(-0.9), F(0.2))}) {
+        const F exact = brume::exponential_fog_optical_depth(r, F(0), F(3), fog);
+        for (F scale : {F(1) + eps, F(1) + 2 * eps, F(1) - eps / 2, F(1) - eps}) {
+            const brume::ray<F> off{r.origin, r.direction * scale};
+            const F got = brume::exponential_fog_optical_depth(off, F(0), F(3), fog);
+            CHECK(std::isfinite(got));
+            CHECK(std::fabs(got - exact) <= 8 * eps * exact);
+        }
+    }
+}
