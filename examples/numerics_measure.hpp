@@ -801,6 +801,9 @@ inline std::map<std::string, kernel_spec> kernel_specs() {
                                                    : -std::expm1(-x) * H / std::fabs(dy);
             return one(sigma * density * weighted);
         }};
+    s["homogeneous_box_sun_integral"] = {
+        .stable_form = "≤ 4 pieces where the light distance switches axes, each ∫ e^(−(c + k·u)) du "
+                       "written from its brighter end with (1 − e^(−x))/x"};
     s["isotropic_phase"] = {.stable_form = "the constant 1/(4π) rounded once",
                             .reference = "1/(4π)",
                             .ref = [](const record&) { return one(inv_four_pi); }};

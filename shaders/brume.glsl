@@ -418,6 +418,94 @@ float brume_exponential_fog_optical_depth(brume_ray view, float t_min, float t_m
     return fog.sigma_ref > 0.0 ? t7 : 0.0;
 }
 
+// I = ∫_{t_min}^{t_max} e^(−σt·(t − t_min)) · e^(−σt·d(t)) dt, the sun-scattering integral of
+// a homogeneous box [box_min, box_max] along the view ray x(t) = origin + t·direction, with
+// d(t) the distance from x(t) to the box's surface along to_light. Multiply by σs·p(θ)·E
+// (scattering coefficient, phase function of the angle between to_light and −direction,
+// sun irradiance) for the single-scattered radiance, and by nothing else: the view's
+// attenuation from t_min is inside I. [I] = scene units.
+// Form: d(t) = min over the axes with to_light_i ≠ 0 of (B_i − x_i(t))/to_light_i (B_i the
+// box's face toward the light), linear in t on at most four pieces split where two axes'
+// distances cross; each piece is ∫ e^(−(c + k·u)) du in closed form (written from its
+// brighter end, with brume::one_minus_exp_over_x). Domain: direction and to_light unit,
+// box_min ≤ box_max, [t_min, t_max] inside the box (as intersect_box gives: max(t_enter, 0)
+// to t_exit), σt ≥ 0. Edge values: t_max ≤ t_min gives 0; σt = 0 gives t_max − t_min;
+// to_light = 0 gives 0; points rounded just outside the box count as on its surface
+// (d clamped to ≥ 0).
+// Float error: 4.5e-6 relative (55 ulp) against the long-double instantiation on the same
+// inputs (docs/numerics.md); tests/test_homogeneous.cpp compares it with a fine march.
+float brume_homogeneous_box_sun_integral(brume_ray view, float t_min, float t_max, vec3 box_min, vec3 box_max, float sigma_t, vec3 to_light) {
+    float t0 = t_max > t_min ? t_max : t_min;
+    bool t1 = to_light.x == 0.0;
+    float t2 = t1 ? 1.0 : to_light.x;
+    float t3 = t1 ? 1e+30 : ((to_light.x > 0.0 ? box_max.x : box_min.x) - view.origin.x) / t2;
+    float t4 = t1 ? 0.0 : -(view.direction.x / t2);
+    bool t5 = to_light.y == 0.0;
+    float t6 = t5 ? 1.0 : to_light.y;
+    float t7 = t5 ? 1e+30 : ((to_light.y > 0.0 ? box_max.y : box_min.y) - view.origin.y) / t6;
+    float t8 = t5 ? 0.0 : -(view.direction.y / t6);
+    bool t9 = to_light.z == 0.0;
+    float t10 = t9 ? 1.0 : to_light.z;
+    float t11 = t9 ? 1e+30 : ((to_light.z > 0.0 ? box_max.z : box_min.z) - view.origin.z) / t10;
+    float t12 = t9 ? 0.0 : -(view.direction.z / t10);
+    float t13 = t4 - t8;
+    bool t14 = t13 == 0.0;
+    float t15 = (t7 - t3) / (t14 ? 1.0 : t13);
+    float t16 = t14 ? t0 : (t15 > t_min ? min(t15, t0) : t_min);
+    float t17 = t4 - t12;
+    bool t18 = t17 == 0.0;
+    float t19 = (t11 - t3) / (t18 ? 1.0 : t17);
+    float t20 = t18 ? t0 : (t19 > t_min ? min(t19, t0) : t_min);
+    float t21 = t8 - t12;
+    bool t22 = t21 == 0.0;
+    float t23 = (t11 - t7) / (t22 ? 1.0 : t21);
+    float t24 = t22 ? t0 : (t23 > t_min ? min(t23, t0) : t_min);
+    float t25 = min(t16, t20);
+    float t26 = max(t16, t20);
+    float t27 = min(t25, t24);
+    float t28 = max(t25, t24);
+    float t29 = min(t28, t26);
+    float t30 = max(t28, t26);
+    float t31 = t27 - t_min;
+    float t32 = t_min + 0.5 * t31;
+    float t33 = t3 + t4 * t32;
+    float t34 = t7 + t8 * t32;
+    bool t35 = t34 < t33;
+    bool t36 = t11 + t12 * t32 < (t35 ? t34 : t33);
+    float t37 = t36 ? t12 : (t35 ? t8 : t4);
+    float t38 = sigma_t * (t_min - t_min + max((t36 ? t11 : (t35 ? t7 : t3)) + t37 * t_min, 0.0));
+    float t39 = sigma_t * (1.0 + t37);
+    float t40 = t29 - t27;
+    float t41 = t27 + 0.5 * t40;
+    float t42 = t3 + t4 * t41;
+    float t43 = t7 + t8 * t41;
+    bool t44 = t43 < t42;
+    bool t45 = t11 + t12 * t41 < (t44 ? t43 : t42);
+    float t46 = t45 ? t12 : (t44 ? t8 : t4);
+    float t47 = sigma_t * (t31 + max((t45 ? t11 : (t44 ? t7 : t3)) + t46 * t27, 0.0));
+    float t48 = sigma_t * (1.0 + t46);
+    float t49 = 0.0 + t31 * exp(-min(t38, t38 + t39 * t31)) * brume_one_minus_exp_over_x(abs(t39) * t31) + t40 * exp(-min(t47, t47 + t48 * t40)) * brume_one_minus_exp_over_x(abs(t48) * t40);
+    float t50 = t30 - t29;
+    float t51 = t29 + 0.5 * t50;
+    float t52 = t3 + t4 * t51;
+    float t53 = t7 + t8 * t51;
+    bool t54 = t53 < t52;
+    bool t55 = t11 + t12 * t51 < (t54 ? t53 : t52);
+    float t56 = t55 ? t12 : (t54 ? t8 : t4);
+    float t57 = sigma_t * (t29 - t_min + max((t55 ? t11 : (t54 ? t7 : t3)) + t56 * t29, 0.0));
+    float t58 = sigma_t * (1.0 + t56);
+    float t59 = t0 - t30;
+    float t60 = t30 + 0.5 * t59;
+    float t61 = t3 + t4 * t60;
+    float t62 = t7 + t8 * t60;
+    bool t63 = t62 < t61;
+    bool t64 = t11 + t12 * t60 < (t63 ? t62 : t61);
+    float t65 = t64 ? t12 : (t63 ? t8 : t4);
+    float t66 = sigma_t * (t30 - t_min + max((t64 ? t11 : (t63 ? t7 : t3)) + t65 * t30, 0.0));
+    float t67 = sigma_t * (1.0 + t65);
+    return t49 + t50 * exp(-min(t57, t57 + t58 * t50)) * brume_one_minus_exp_over_x(abs(t58) * t50) + t59 * exp(-min(t66, t66 + t67 * t59)) * brume_one_minus_exp_over_x(abs(t67) * t59);
+}
+
 #if defined(BRUME_HAS_SIGMA_T)
 // Transmittance from `position` toward a directional light over `distance` (typically to the
 // volume's exit), by the midpoint rule with `steps` samples of sigma_t(vec3<F>) -> F:

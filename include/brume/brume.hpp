@@ -5,6 +5,7 @@
 #include "emission.hpp"
 #include "fog.hpp"
 #include "geometry.hpp"
+#include "homogeneous.hpp"
 #include "kernel.hpp"
 #include "kernels.hpp"
 #include "march.hpp"
