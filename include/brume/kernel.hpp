@@ -29,8 +29,10 @@
 //              emits each as brume_<name> for the library.
 //   params     name, type (real, integer, unsigned_integer, vec3, ...), the draw that samples
 //              the kernel's domain and the extreme values every batch contains. The names are
-//              the GLSL parameter names and the compute modules' input names; the order is
-//              the kernel's.
+//              the GLSL parameter names; the order is the kernel's. A parameter of a described
+//              struct type is structure<S>(name, {one parameter per field}), checked against
+//              BRUME_STRUCT; it is a GLSL struct parameter, and the compute modules' inputs
+//              and records flatten it into name_field leaves (leaf_params).
 //   outputs    names of the `out` parameters after the return value (kernels that a.out()
 //              more than once).
 //   tolerance  the conformance allowance added to the propagated error bound, with the
@@ -38,11 +40,13 @@
 //   cases, constrain, cost   whole records every batch holds, a fix-up keeping draws in the
 //              domain (e.g. box_min <= box_max), the relative cost of one evaluation.
 //   evaluate   the kernel called once, generically: `a.f()`, `a.i()`, `a.u()`, `a.v2()`,
-//              `a.v3()`, `a.v4()` read the next parameter as F, int_t<F>, uint_t<F>, vecN<F>;
+//              `a.v3()`, `a.v4()` read the next parameter as F, int_t<F>, uint_t<F>, vecN<F>,
+//              `kernel::read<S>(a)` a structure<S> parameter as S<F>;
 //              `a.external(ext::density{})` is the callable of an external function;
-//              `a.out(x)` appends an output (return value first). The same lambda runs on
-//              float, double, long double (native_args below), conformance's `bounded` and
-//              the code generator's symbolic Float, so no consumer calls the kernel by hand.
+//              `a.out(x)` appends an output (return value first; a struct result whole).
+//              The same lambda runs on float, double, long double (native_args below),
+//              conformance's `bounded` and the code generator's symbolic Float, so no
+//              consumer calls the kernel by hand.
 // The doc text of a kernel is its `///` comment in the header, nowhere else: the generator
 // embeds the headers at build time and prints that comment into shaders/README.md.
 #pragma once
