@@ -75,7 +75,7 @@ struct density_grid {
 /// with fbm brume::fbm_noise, inside `bounds`; coefficients ρ·(sigma_a, sigma_s).
 struct noise_cloud {
     double frequency = 2.5;      ///< lattice cells per scene unit, > 0
-    int octaves = 4;             ///< fbm octaves, in [1, 8] (a shader unrolls them)
+    int octaves = 4;             ///< fbm octaves, in [1, 8] (brume::fbm_noise's loop count)
     double threshold = 0.3;      ///< subtracted from the fbm value, finite
     double falloff = 0.9;        ///< per scene unit beyond `radius`, ≥ 0
     double radius = 0.55;        ///< radius of the sphere [scene units], ≥ 0
@@ -389,7 +389,7 @@ inline void validate_camera(const camera& c) {
 }  // namespace detail
 
 /// The paths of the numeric values of `s` that may be marked tweakable, sorted. Scalars and
-/// vectors that a shader can take as a uniform; not the values that fix a shader's shape or a
+/// vectors that a shader can take as a uniform; not the values that fix a loop bound or a
 /// resource's size (medium.octaves, medium.dimensions and the grid's data, emission.lut_size,
 /// image.width, image.height), nor the choices (the "type" keys). Only the chosen variant's
 /// values exist: "medium.scale_height" is offered by a height fog alone.
