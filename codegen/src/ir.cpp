@@ -203,6 +203,15 @@ std::uint32_t flat_size(const std::vector<Port>& ports) {
     return n;
 }
 
+void leaf_ports(const Module& m, const Port& p, const std::string& name, std::vector<Port>& out) {
+    if (p.structure == none) {
+        out.push_back(Port{name, p.shape});
+        return;
+    }
+    for (const StructField& f : m.structs.at(p.structure).fields)
+        leaf_ports(m, Port{f.name, f.shape, f.structure, 0}, name + "_" + f.name, out);
+}
+
 std::string glsl_type(const Module& m, const Port& p) {
     if (p.structure == none) return glsl_type(p.shape);
     return "brume_" + m.structs.at(p.structure).name;

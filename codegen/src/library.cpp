@@ -132,24 +132,6 @@ Port param_port(Module& m, const kernel::param& p) {
     return port;
 }
 
-/// The scalar and vector leaves of a port, named `name` or `name_field...` (the rule of
-/// kernel::append_leaves and codegen::leaf_ports): shader entries flatten structs.
-void append_leaf_ports(const Module& m, const Port& p, const std::string& name,
-                       std::vector<Port>& out) {
-    if (p.structure == none) {
-        out.push_back(Port{name, p.shape});
-        return;
-    }
-    for (const StructField& f : m.structs.at(p.structure).fields) {
-        Port q{f.name, f.shape};
-        if (f.structure != none) {
-            q.structure = f.structure;
-            q.components = static_cast<std::uint32_t>(m.structs.at(f.structure).types.size());
-        }
-        append_leaf_ports(m, q, name + "_" + f.name, out);
-    }
-}
-
 /// The `a` of a description's evaluate for F = Float: parameters read from IR nodes (entry
 /// inputs or function parameters; a struct parameter's nodes are its components in field
 /// order), outputs collected as ports and nodes.
@@ -268,7 +250,7 @@ void trace_described(Module& m, Entry& e) {
     std::vector<std::uint32_t> flat_inputs;
     for (const kernel::param& p : d.params) {
         std::vector<Port> leaves;
-        append_leaf_ports(m, param_port(m, p), p.name, leaves);
+        leaf_ports(m, param_port(m, p), p.name, leaves);
         std::vector<std::uint32_t> comps;
         for (const Port& leaf : leaves) {
             const auto idx = static_cast<std::uint32_t>(entry.params.size());
@@ -294,7 +276,7 @@ void trace_described(Module& m, Entry& e) {
         results = builder::call(callee, flat_inputs);
     }
     for (std::size_t k = 0; k < ports.size(); ++k)
-        append_leaf_ports(m, ports[k], k == 0 ? std::string("result") : d.outputs[k - 1],
+        leaf_ports(m, ports[k], k == 0 ? std::string("result") : d.outputs[k - 1],
                           entry.outputs);
     entry.results = std::move(results);
 }

@@ -363,4 +363,10 @@ std::uint32_t flat_size(const std::vector<Port>& ports);
 /// GLSL spelling of a port's type: a glsl_type(Shape), or brume_<struct name>.
 std::string glsl_type(const Module& m, const Port& p);
 
+/// The scalar and vector leaves of a port, named `name` for a scalar or vector and
+/// `name_field` (recursively `name_field_subfield`) for the fields of a struct port: the rule
+/// by which a struct is flattened into shader-entry inputs, outputs and uniforms (and
+/// kernel::append_leaves's for description parameters).
+void leaf_ports(const Module& m, const Port& p, const std::string& name, std::vector<Port>& out);
+
 }  // namespace brume::codegen

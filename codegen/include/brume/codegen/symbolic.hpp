@@ -337,22 +337,10 @@ Port port_of() {
         return traced<T>::port();
 }
 
-/// The scalar and vector leaves of a traced type, named `name` for a scalar or vector and
-/// `name_field` (recursively `name_field_subfield`) for the fields of a described struct:
-/// the rule by which a struct is flattened into shader-entry inputs, outputs and uniforms.
+/// The scalar and vector leaves of a traced type (leaf_ports of its port, ir.hpp).
 template <class T>
 void leaf_ports(const std::string& name, std::vector<Port>& out) {
-    if constexpr (brume::described<T>) {
-        std::apply(
-            [&](const auto&... f) {
-                (leaf_ports<typename std::remove_cvref_t<decltype(f)>::type>(name + "_" + f.name,
-                                                                              out),
-                 ...);
-            },
-            brume::description<T>().fields);
-    } else {
-        out.push_back(Port{name, traced<T>::shape()});
-    }
+    leaf_ports(*builder::current().module, port_of<T>(), name, out);
 }
 
 /// A described struct (BRUME_STRUCT) of traced values: its fields' components in field order;
