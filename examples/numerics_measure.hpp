@@ -585,6 +585,33 @@ std::vector<record> samples_lut_lookup() {
     return out;
 }
 
+/// A 64 × 32 × 16 grid on [−1, 1]³: every x centre on a line, then uniform points in the box
+/// enlarged by ¼ on each side; then the same grid on random boxes.
+template <class F>
+std::vector<record> samples_grid_trilinear() {
+    std::vector<record> out;
+    using v3 = glm::vec<3, F>;
+    const v3 lo(F(-1)), hi(F(1));
+    for (int i = 0; i < 64; ++i)
+        out.push_back(make_record(v3(F(-1 + (2 * i + 1) / 64.0), F(0.1), F(0.2)), lo, hi, 64, 32, 16));
+    source rng(1111);
+    for (int k = 0; k < 25000; ++k) {
+        const v3 p(F(rng.uniform(-1.25L, 1.25L)), F(rng.uniform(-1.25L, 1.25L)),
+                   F(rng.uniform(-1.25L, 1.25L)));
+        out.push_back(make_record(p, lo, hi, 64, 32, 16));
+    }
+    for (int k = 0; k < 25000; ++k) {
+        const v3 a(F(rng.uniform(-3, 0)), F(rng.uniform(-3, 0)), F(rng.uniform(-3, 0)));
+        const v3 b(F(ld(a.x) + rng.log_uniform(1e-2L, 1e2L)), F(ld(a.y) + rng.log_uniform(1e-2L, 1e2L)),
+                   F(ld(a.z) + rng.log_uniform(1e-2L, 1e2L)));
+        const v3 p(F(ld(a.x) + (ld(b.x) - ld(a.x)) * rng.uniform(-0.25L, 1.25L)),
+                   F(ld(a.y) + (ld(b.y) - ld(a.y)) * rng.uniform(-0.25L, 1.25L)),
+                   F(ld(a.z) + (ld(b.z) - ld(a.z)) * rng.uniform(-0.25L, 1.25L)));
+        out.push_back(make_record(p, a, b, 64, 32, 16));
+    }
+    return out;
+}
+
 template <class F>
 std::vector<record> samples_density_to_temperature() {
     std::vector<record> out;
@@ -916,6 +943,12 @@ inline std::map<std::string, kernel_spec> kernel_specs() {
         .extra = in_both([]<class F>() { return samples_intersect_box<F>(); }),
         .lo = -signed_range,
         .only_where_flags_set = true};
+    s["grid_trilinear"] = {
+        .domain = "a 64 × 32 × 16 grid on [−1, 1]³ and on random boxes; p at every x centre, "
+                  "uniform in the box ± ¼",
+        .stable_form = "u = s·n − ½ clamped to [0, n − 1] before floor; lerps exact at t = 0 and "
+                       "for equal neighbours",
+        .extra = in_both([]<class F>() { return samples_grid_trilinear<F>(); })};
     s["shadow_transmittance"] = {
         .domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps",
         .stable_form = "exp of the compensated sum of optical depths",

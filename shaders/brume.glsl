@@ -100,6 +100,9 @@ const float brume_cie1931_z[95] = float[95](
 // External functions: your shader defines those that the kernels it calls reach.
 // Entry k (0 <= k < entries) of the colour table read by lut_lookup.
 vec3 brume_lut_entry(int k);
+// Voxel (i, j, k) of the grid read by grid_trilinear (0 <= i < nx, ...; x fastest in a
+// buffer, or texelFetch(s, ivec3(i, j, k), 0).r of a 3D texture).
+float brume_grid_voxel(int i, int j, int k);
 // Extinction coefficient [1/scene unit] at scene position p, >= 0, for shadow_transmittance.
 float brume_sigma_t(vec3 p);
 // Medium for march at scene position p: vec2(sigma_a, sigma_s) [1/scene unit], >= 0.
@@ -388,6 +391,75 @@ brume_box_interval brume_intersect_box(brume_ray view, vec3 box_min, vec3 box_ma
     bool t23 = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z && (t5 <= t6 && t12 <= t13 && t19 <= t20);
     return brume_box_interval(t21, t22, t23 && t21 <= t22 && t22 >= 0.0);
 }
+
+#if defined(BRUME_HAS_GRID_VOXEL)
+// Trilinear value at p of the nx × ny × nz grid filling [box_min, box_max], clamped to the
+// edge: with s = grid_coordinates(p, box_min, box_max), per axis u = s·n − ½ clamped to
+// [0, n − 1], i0 = floor(u), t = u − i0, i1 = min(i0 + 1, n − 1), the value is the lerp in x,
+// then y, then z of the 8 voxels fetch(i, j, k), i ∈ {i0, i1} etc. (GL's LINEAR /
+// CLAMP_TO_EDGE addressing of a 3D texture: texel centres at (i + ½)/n). `fetch(int_t<F> i,
+// int_t<F> j, int_t<F> k)` returns voxel (i, j, k) as F and is only called with
+// 0 ≤ i < max(nx, 1) (and so on). Each lerp is a + t·(b − a) below t = ½ and
+// b − (1 − t)·(b − a) above: exact at t = 0, so the voxel values are reproduced exactly at
+// their centres (where u is computed exactly, e.g. dyadic boxes), and exact where
+// neighbours are equal. Domain: box_min < box_max, n ≥ 1 (n < 1 reads as 1), any p (NaN
+// reads voxel 0 on that axis). Error: u carries ~2n ulp of s, times the neighbours'
+// difference, plus ~1.5 ulp per lerp level.
+// Float error: 4.3e-7 relative (5 ulp) against the long-double instantiation on the same
+// inputs (docs/numerics.md).
+float brume_grid_trilinear(vec3 p, vec3 box_min, vec3 box_max, int nx, int ny, int nz) {
+    float t0 = box_max.z - box_min.z;
+    bool t1 = t0 > 0.0;
+    float t2 = box_max.y - box_min.y;
+    bool t3 = t2 > 0.0;
+    float t4 = box_max.x - box_min.x;
+    bool t5 = t4 > 0.0;
+    int t6 = max(nx, 1) - 1;
+    float t7 = (t5 ? (p.x - box_min.x) / (t5 ? t4 : 1.0) : 0.5) * float(t6 + 1) - 0.5;
+    float t8 = t7 > 0.0 ? min(t7, float(t6)) : 0.0;
+    int t9 = int(floor(t8));
+    int t10 = min(t9 + 1, t6);
+    float t11 = t8 - float(t9);
+    int t12 = max(ny, 1) - 1;
+    float t13 = (t3 ? (p.y - box_min.y) / (t3 ? t2 : 1.0) : 0.5) * float(t12 + 1) - 0.5;
+    float t14 = t13 > 0.0 ? min(t13, float(t12)) : 0.0;
+    int t15 = int(floor(t14));
+    int t16 = min(t15 + 1, t12);
+    float t17 = t14 - float(t15);
+    int t18 = max(nz, 1) - 1;
+    float t19 = (t1 ? (p.z - box_min.z) / (t1 ? t0 : 1.0) : 0.5) * float(t18 + 1) - 0.5;
+    float t20 = t19 > 0.0 ? min(t19, float(t18)) : 0.0;
+    int t21 = int(floor(t20));
+    int t22 = min(t21 + 1, t18);
+    float t23 = t20 - float(t21);
+    float t24 = brume_grid_voxel(t10, t15, t21);
+    float t25 = brume_grid_voxel(t9, t15, t21);
+    float t26 = t24 - t25;
+    float t27 = 1.0 - t11;
+    bool t28 = t11 < 0.5;
+    float t29 = t28 ? t25 + t11 * t26 : t24 - t27 * t26;
+    float t30 = brume_grid_voxel(t10, t16, t21);
+    float t31 = brume_grid_voxel(t9, t16, t21);
+    float t32 = t30 - t31;
+    float t33 = t28 ? t31 + t11 * t32 : t30 - t27 * t32;
+    float t34 = brume_grid_voxel(t10, t15, t22);
+    float t35 = brume_grid_voxel(t9, t15, t22);
+    float t36 = t34 - t35;
+    float t37 = t28 ? t35 + t11 * t36 : t34 - t27 * t36;
+    float t38 = brume_grid_voxel(t10, t16, t22);
+    float t39 = brume_grid_voxel(t9, t16, t22);
+    float t40 = t38 - t39;
+    float t41 = t28 ? t39 + t11 * t40 : t38 - t27 * t40;
+    float t42 = t41 - t37;
+    float t43 = 1.0 - t17;
+    bool t44 = t17 < 0.5;
+    float t45 = t44 ? t37 + t17 * t42 : t41 - t43 * t42;
+    float t46 = t33 - t29;
+    float t47 = t44 ? t29 + t17 * t46 : t33 - t43 * t46;
+    float t48 = t45 - t47;
+    return t23 < 0.5 ? t47 + t23 * t48 : t45 - (1.0 - t23) * t48;
+}
+#endif
 
 // Optical depth τ = ∫_{t_min}^{t_max} σt(y(t)) dt of an exponential height fog along a ray
 // with unit direction (y = component 1 is up), in closed form:

@@ -102,6 +102,9 @@ extern_function<Vec3(Vec3)> symbolic_extern(ext::in_scattering) {
     return {"in_scattering", {"p"}};
 }
 extern_function<Vec3(Int)> symbolic_extern(ext::lut_entry) { return {"lut_entry", {"k"}}; }
+extern_function<Float(Int, Int, Int)> symbolic_extern(ext::grid_voxel) {
+    return {"grid_voxel", {"i", "j", "k"}};
+}
 
 // ---- Tracing a description -----------------------------------------------------------------
 
@@ -407,6 +410,9 @@ const std::vector<ExternInfo>& extern_functions() {
          {"In-scattered radiance per unit sigma_s at scene position p for march",
           "(phase function times incident radiance)."}},
         {"lut_entry", {"Entry k (0 <= k < entries) of the colour table read by lut_lookup."}},
+        {"grid_voxel",
+         {"Voxel (i, j, k) of the grid read by grid_trilinear (0 <= i < nx, ...; x fastest in a",
+          "buffer, or texelFetch(s, ivec3(i, j, k), 0).r of a 3D texture)."}},
     };
     return e;
 }
@@ -467,6 +473,10 @@ void define_reference_externs(Module& m, const std::vector<std::string>& names) 
         else if (n == "lut_entry")
             symbolic_extern(ext::lut_entry{}).define(m, [](const Int& k) {
                 return ref::lut_entry<Float>(k);
+            });
+        else if (n == "grid_voxel")
+            symbolic_extern(ext::grid_voxel{}).define(m, [](const Int& i, const Int& j, const Int& k) {
+                return ref::grid_voxel<Float>(i, j, k);
             });
         else
             throw Error("no reference definition for external function '" + n + "'");

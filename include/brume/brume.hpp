@@ -5,6 +5,7 @@
 #include "emission.hpp"
 #include "fog.hpp"
 #include "geometry.hpp"
+#include "grid.hpp"
 #include "homogeneous.hpp"
 #include "kernel.hpp"
 #include "kernels.hpp"

@@ -94,6 +94,9 @@ struct in_scattering {       ///< vec3<F>(vec3<F> p)
 struct lut_entry {           ///< vec3<F>(int_t<F> k)
     static constexpr const char* name = "lut_entry";
 };
+struct grid_voxel {          ///< F(int_t<F> i, int_t<F> j, int_t<F> k)
+    static constexpr const char* name = "grid_voxel";
+};
 }  // namespace ext
 
 namespace kernel {

@@ -10,6 +10,7 @@
 #include "emission.hpp"
 #include "fog.hpp"
 #include "geometry.hpp"
+#include "grid.hpp"
 #include "homogeneous.hpp"
 #include "kernel.hpp"
 #include "march.hpp"
@@ -23,7 +24,7 @@ namespace brume {
 
 using all_kernels =
     kernel::concat<transmittance_kernels, phase_kernels, medium_kernels, emission_kernels,
-                   geometry_kernels, fog_kernels, homogeneous_kernels, march_kernels, noise_kernels, camera_kernels, render_kernels>;
+                   geometry_kernels, grid_kernels, fog_kernels, homogeneous_kernels, march_kernels, noise_kernels, camera_kernels, render_kernels>;
 
 namespace kernel {
 

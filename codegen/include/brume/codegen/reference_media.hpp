@@ -56,6 +56,15 @@ vec3<F> lut_entry(int_t<F> k) {
     return vec3<F>(x, F(0.5) * x, F(1));
 }
 
+/// float brume_grid_voxel(int i, int j, int k): voxel (i, j, k) = (1 + i² + 2j + 3k²)/16, exact
+/// in every type for the grids the checks use, positive, and not trilinear (so interpolating
+/// it tests the weights, not just the corners).
+template <class F>
+F grid_voxel(int_t<F> i, int_t<F> j, int_t<F> k) {
+    using I = int_t<F>;
+    return F(I(1) + i * i + I(2) * j + I(3) * (k * k)) * F(0.0625);
+}
+
 /// The reference media as the external functions of the kernel descriptions
 /// (brume/kernel.hpp): `externals::get<F>(ext::density{})` is a callable evaluating density<F>.
 struct externals {
@@ -82,6 +91,10 @@ struct externals {
     template <class F>
     static auto get(ext::lut_entry) {
         return [](int_t<F> k) { return lut_entry<F>(k); };
+    }
+    template <class F>
+    static auto get(ext::grid_voxel) {
+        return [](int_t<F> i, int_t<F> j, int_t<F> k) { return grid_voxel<F>(i, j, k); };
     }
 };
 

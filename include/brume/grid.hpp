@@ -1,0 +1,233 @@
+// brume/grid.hpp - a dense grid of voxel values placed by a box, sampled trilinearly.
+//
+// A grid of nx × ny × nz values fills the box [box_min, box_max]. Value (i, j, k) belongs to
+// its voxel's centre, ((i + ½)/nx, (j + ½)/ny, (k + ½)/nz) in the box's normalised
+// coordinates s ∈ [0, 1]³: the texel centres of a GL / Vulkan 3D texture. Between centres the
+// grid is trilinear; beyond the outermost centres it is constant (clamp to edge). This is what
+// GLSL `texture()` returns for a texture with LINEAR filtering and CLAMP_TO_EDGE wrapping
+// (OpenGL ES 3.0 §3.8.10, Vulkan §16.6), with exact weights instead of the hardware's few
+// bits of sub-texel precision, so a shader reading the grid with texelFetch and this kernel
+// computes what the native instantiation computes, and one sampling the texture is within the
+// filter's weight quantisation of it (dense_grid_view::sample emulates that).
+//
+// Units: p, box_min, box_max in scene units; s dimensionless; the values in the caller's unit
+// (a density multiplier, for march's medium).
+#pragma once
+
+#include <cmath>
+#include <concepts>
+#include <cstddef>
+#include <vector>
+
+#include "kernel.hpp"
+#include "math.hpp"
+
+namespace brume {
+
+namespace detail {
+
+/// a + t·(b − a) for t < ½, b − (1 − t)·(b − a) above: exact at t = 0 and t = 1 and wherever
+/// a = b (a constant region stays exactly constant), within 1.5 ulp of max(|a|, |b|)
+/// otherwise; 1 − t is exact for t ≥ ½ (Sterbenz). a·(1 − t) + b·t, mix's form, is exact at
+/// the ends but not for a = b.
+template <class F>
+F grid_lerp(F a, F b, F t) {
+    F d = b - a;
+    return select(t < F(0.5), a + t * d, b - (F(1) - t) * d);
+}
+
+/// (s − min)/(max − min) of one axis; ½ where the span is not positive (or NaN): a flat box
+/// has one layer of voxels, and ½ is its centre.
+template <class F>
+F grid_axis_coordinate(F p, F lo, F hi) {
+    F span = hi - lo;
+    bool_t<F> valid = span > F(0);
+    return select(valid, (p - lo) / select(valid, span, F(1)), F(0.5));
+}
+
+/// One axis's texel addressing: u = s·n − ½ clamped to [0, n − 1] (NaN → 0), the lower
+/// texel i0 = floor(u) and upper i1 = min(i0 + 1, n − 1), and the weight t = u − i0 of i1
+/// (exact: u and i0 are within a factor 2 of each other or i0 = 0). Clamping u rather than
+/// the indices keeps floor's argument (and the int conversion) in range for any s, and gives
+/// clamp-to-edge: below the first centre u = 0 (t = 0, texel 0), beyond the last u = n − 1.
+template <class F>
+struct grid_axis {
+    int_t<F> i0, i1;
+    F t;
+};
+
+template <class F>
+grid_axis<F> grid_address(F s, int_t<F> n) {
+    using I = int_t<F>;
+    I last = max(n, I(1)) - I(1);
+    F u = clamp_to_domain(s * F(last + I(1)) - F(0.5), F(0), F(last));
+    I i0 = I(floor(u));
+    return {i0, min(i0 + I(1), last), u - F(i0)};
+}
+
+/// Trilinear interpolation at normalised coordinates s: the 8 texels around s, lerped in x,
+/// then y, then z. `weight` maps each axis's exact weight t to the weight used (the identity,
+/// or the hardware filter's quantisation).
+template <class F, class Fetch, class Weight>
+F trilinear_at(const vec3<F>& s, int_t<F> nx, int_t<F> ny, int_t<F> nz, Fetch&& fetch,
+               Weight&& weight) {
+    grid_axis<F> x = grid_address<F>(s.x, nx), y = grid_address<F>(s.y, ny),
+                 z = grid_address<F>(s.z, nz);
+    F tx = weight(x.t), ty = weight(y.t), tz = weight(z.t);
+    F c00 = grid_lerp(fetch(x.i0, y.i0, z.i0), fetch(x.i1, y.i0, z.i0), tx);
+    F c10 = grid_lerp(fetch(x.i0, y.i1, z.i0), fetch(x.i1, y.i1, z.i0), tx);
+    F c01 = grid_lerp(fetch(x.i0, y.i0, z.i1), fetch(x.i1, y.i0, z.i1), tx);
+    F c11 = grid_lerp(fetch(x.i0, y.i1, z.i1), fetch(x.i1, y.i1, z.i1), tx);
+    return grid_lerp(grid_lerp(c00, c10, ty), grid_lerp(c01, c11, ty), tz);
+}
+
+}  // namespace detail
+
+/// The normalised coordinates s = (p − box_min)/(box_max − box_min) of p in the box, per
+/// component (s ∈ [0, 1]³ inside the box, outside it beyond): the texture coordinates of the
+/// grid that fills the box, for grid_trilinear and for a shader's texture(). An axis whose
+/// span is not positive (a flat or inverted box, or NaN) gives s = ½ on that axis.
+template <class F>
+vec3<F> grid_coordinates(const vec3<F>& p, const vec3<F>& box_min, const vec3<F>& box_max) {
+    return vec3<F>(detail::grid_axis_coordinate(p.x, box_min.x, box_max.x),
+                   detail::grid_axis_coordinate(p.y, box_min.y, box_max.y),
+                   detail::grid_axis_coordinate(p.z, box_min.z, box_max.z));
+}
+
+/// Trilinear value at p of the nx × ny × nz grid filling [box_min, box_max], clamped to the
+/// edge: with s = grid_coordinates(p, box_min, box_max), per axis u = s·n − ½ clamped to
+/// [0, n − 1], i0 = floor(u), t = u − i0, i1 = min(i0 + 1, n − 1), the value is the lerp in x,
+/// then y, then z of the 8 voxels fetch(i, j, k), i ∈ {i0, i1} etc. (GL's LINEAR /
+/// CLAMP_TO_EDGE addressing of a 3D texture: texel centres at (i + ½)/n). `fetch(int_t<F> i,
+/// int_t<F> j, int_t<F> k)` returns voxel (i, j, k) as F and is only called with
+/// 0 ≤ i < max(nx, 1) (and so on). Each lerp is a + t·(b − a) below t = ½ and
+/// b − (1 − t)·(b − a) above: exact at t = 0, so the voxel values are reproduced exactly at
+/// their centres (where u is computed exactly, e.g. dyadic boxes), and exact where
+/// neighbours are equal. Domain: box_min < box_max, n ≥ 1 (n < 1 reads as 1), any p (NaN
+/// reads voxel 0 on that axis). Error: u carries ~2n ulp of s, times the neighbours'
+/// difference, plus ~1.5 ulp per lerp level.
+/// Float error: 4.3e-7 relative (5 ulp) against the long-double instantiation on the same
+/// inputs (docs/numerics.md).
+template <class F, class Fetch>
+F grid_trilinear(const vec3<F>& p, const vec3<F>& box_min, const vec3<F>& box_max, int_t<F> nx,
+                 int_t<F> ny, int_t<F> nz, Fetch&& fetch) {
+    return detail::trilinear_at<F>(grid_coordinates<F>(p, box_min, box_max), nx, ny, nz, fetch,
+                                [](F t) { return t; });
+}
+
+/// grid_coordinates and grid_trilinear with F deduced from the vectors, as GLM deduces:
+/// grid_trilinear(glm::vec3{...}, lo, hi, nx, ny, nz, fetch).
+template <vec3_of_scalar V>
+V grid_coordinates(const V& p, const V& box_min, const V& box_max) {
+    return grid_coordinates<component_t<V>>(p, box_min, box_max);
+}
+template <vec3_of_scalar V, class Fetch>
+component_t<V> grid_trilinear(const V& p, const V& box_min, const V& box_max,
+                              int_t<component_t<V>> nx, int_t<component_t<V>> ny,
+                              int_t<component_t<V>> nz, Fetch&& fetch) {
+    return grid_trilinear<component_t<V>>(p, box_min, box_max, nx, ny, nz, fetch);
+}
+
+/// A dense grid in host memory read as a shader reads a 3D texture: `data` holds
+/// nx·ny·nz values, x fastest (voxel (i, j, k) at data[i + nx·(j + ny·k)]); `fetch` is
+/// texelFetch (no bounds check: 0 ≤ i < nx, ...), `sample` is texture() with LINEAR filtering
+/// and CLAMP_TO_EDGE at normalised coordinates s (grid_coordinates). With subtexel_bits = 0
+/// sample is grid_trilinear's formula exactly; with b > 0 each axis's weight is rounded to b
+/// fractional bits first, t → floor(t·2^b + ½)/2^b, as GPU filtering units do (8 bits on
+/// current hardware: the Direct3D 11 functional specification §7.18.16.1 requires at least 8;
+/// the exact rounding is the vendor's, so this emulates the size of the effect, not the bits).
+/// The code generator's sampler (codegen::sampler3d) offers the same fetch and sample, so a
+/// kernel template written against either runs natively and in a shader.
+template <std::floating_point F>
+struct dense_grid_view {
+    const F* data = nullptr;
+    int nx = 0, ny = 0, nz = 0;
+    int subtexel_bits = 0;  ///< 0: exact weights; b in 1..23: weights rounded to b bits
+
+    F fetch(int i, int j, int k) const {
+        return data[static_cast<std::size_t>(i) +
+                    static_cast<std::size_t>(nx) *
+                        (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * k)];
+    }
+    F sample(const vec3<F>& s) const {
+        const int bits = subtexel_bits;
+        return detail::trilinear_at<F>(
+            s, nx, ny, nz, [this](int i, int j, int k) { return fetch(i, j, k); },
+            [bits](F t) {
+                if (bits <= 0) return t;
+                const F scale = F(std::ldexp(1.0, bits));
+                return std::floor(t * scale + F(0.5)) / scale;
+            });
+    }
+};
+
+/// The exact path of a grid read through an object with `fetch(i, j, k)` (dense_grid_view,
+/// or codegen::sampler3d, whose fetch is a shader's texelFetch): grid_trilinear of its voxels.
+template <class F, class Grid>
+F sample_grid_exact(const Grid& grid, const vec3<F>& p, const vec3<F>& box_min,
+                    const vec3<F>& box_max, int_t<F> nx, int_t<F> ny, int_t<F> nz) {
+    return grid_trilinear<F>(p, box_min, box_max, nx, ny, nz,
+                          [&grid](int_t<F> i, int_t<F> j, int_t<F> k) { return grid.fetch(i, j, k); });
+}
+
+/// The filtered path: `grid.sample(grid_coordinates(p, box_min, box_max))` (a shader's
+/// hardware-filtered texture read; natively dense_grid_view::sample). Same addressing as
+/// sample_grid_exact; differs from it by the filter's weight precision only.
+template <class F, class Grid>
+F sample_grid_filtered(const Grid& grid, const vec3<F>& p, const vec3<F>& box_min,
+                       const vec3<F>& box_max) {
+    return grid.sample(grid_coordinates<F>(p, box_min, box_max));
+}
+
+// ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
+
+namespace describe {
+
+// s: subtraction and 2.5-ulp division; u = s·n − ½ (n ≤ 64: ~2n ulp of s in u), floor, and
+// seven lerps of exact voxel values (1/16 steps of the reference grid).
+struct grid_trilinear {
+    static constexpr const char* name = "grid_trilinear";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        auto around = uniform(-2.5, 2.5);
+        auto low = uniform(-2, -0.5), high = uniform(0.5, 2);
+        return {.params = {vector3("p", components(around, around, around),
+                                   {{0.0f, 0.0f, 0.0f}, {-1.0f, -1.0f, -1.0f}, {1.0f, 1.0f, 1.0f}}),
+                           vector3("box_min", components(low, low, low), {{-1.0f, -1.0f, -1.0f}}),
+                           vector3("box_max", components(high, high, high), {{1.0f, 1.0f, 1.0f}}),
+                           integer("nx", 1, 16, {1, 2, 64}),
+                           integer("ny", 1, 16, {1, 3}),
+                           integer("nz", 1, 16, {1, 4})},
+                .tolerance = {flush_floor,
+                              "division, u = s n - 1/2, floor, 7 lerps: ~2n ulp of s times the "
+                              "voxel step"},
+                // Texel centres and edges of a 4 x 2 x 1 grid on [-1, 1]^3 (u exact), a point
+                // far outside, a flat box, grids of one voxel and zero voxels.
+                .cases = {{-0.75f, -0.5f, 0.0f, -1, -1, -1, 1, 1, 1, 4, 2, 1},
+                          {0.25f, 0.5f, 0.0f, -1, -1, -1, 1, 1, 1, 4, 2, 1},
+                          {0.0f, 0.0f, 0.0f, -1, -1, -1, 1, 1, 1, 4, 2, 1},
+                          {-1.0f, -1.0f, -1.0f, -1, -1, -1, 1, 1, 1, 4, 2, 1},
+                          {1.0f, 1.0f, 1.0f, -1, -1, -1, 1, 1, 1, 4, 2, 1},
+                          {1e30f, -1e30f, 0.0f, -1, -1, -1, 1, 1, 1, 4, 2, 1},
+                          {0.3f, 0.2f, 0.1f, -1, 0, -1, 1, 0, 1, 4, 2, 3},
+                          {0.3f, 0.2f, 0.1f, -1, -1, -1, 1, 1, 1, 1, 1, 1},
+                          {0.3f, 0.2f, 0.1f, -1, -1, -1, 1, 1, 1, 0, -1, 0}},
+                .constrain = [](std::vector<float>& r) { kernel::domains::order_box(r, 3, 6); }};
+    }
+    static void evaluate(auto& a) {
+        auto p = a.v3();
+        auto lo = a.v3();
+        auto hi = a.v3();
+        auto nx = a.i();
+        auto ny = a.i();
+        auto nz = a.i();
+        a.out(brume::grid_trilinear(p, lo, hi, nx, ny, nz, a.external(ext::grid_voxel{})));
+    }
+};
+
+}  // namespace describe
+
+using grid_kernels = kernel::list<describe::grid_trilinear>;
+
+}  // namespace brume
