@@ -27,6 +27,7 @@ endif()
 
 add_library(brume_runtime STATIC
     src/error.cpp
+    src/image.cpp
     src/gles.cpp
     src/gles_display.cpp
     src/gles_loader.cpp

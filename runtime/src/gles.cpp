@@ -82,16 +82,23 @@ void gles_context::impl::read_capabilities() {
     GLint extensions = 0;
     l->glGetIntegerv(GL_NUM_EXTENSIONS, &extensions);
     bool cbf = major > 3 || (major == 3 && minor >= 2);  // core in ES 3.2
-    for (GLint i = 0; i < extensions && !cbf; ++i)
-        if (const GLubyte* e = l->glGetStringi(GL_EXTENSIONS, GLuint(i)))
-            cbf = std::string_view(reinterpret_cast<const char*>(e)) == "GL_EXT_color_buffer_float";
+    bool float_linear = false;                           // an extension in every ES version
+    for (GLint i = 0; i < extensions; ++i)
+        if (const GLubyte* e = l->glGetStringi(GL_EXTENSIONS, GLuint(i))) {
+            const std::string_view name(reinterpret_cast<const char*>(e));
+            cbf = cbf || name == "GL_EXT_color_buffer_float";
+            float_linear = float_linear || name == "GL_OES_texture_float_linear";
+        }
     info.color_buffer_float = cbf;
+    info.float_linear = float_linear;
 
     GLint texture_size = 0, renderbuffer_size = 0, viewport[2] = {0, 0};
     l->glGetIntegerv(GL_MAX_TEXTURE_SIZE, &texture_size);
     l->glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer_size);
     l->glGetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport);
     max_size = std::min({texture_size, renderbuffer_size, viewport[0], viewport[1]});
+    max_texture_2d = texture_size;
+    l->glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max_texture_3d);
     l->glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &max_units);
     GLint draw_buffers = 1, attachments = 1;
     l->glGetIntegerv(GL_MAX_DRAW_BUFFERS, &draw_buffers);
@@ -143,22 +150,45 @@ void gles_context::impl::check_job(const fragment_job& job, std::size_t out_floa
         invalid("the output span has " + std::to_string(out_floats) + " floats; " +
                 std::to_string(job.targets) + " x " + std::to_string(job.width) + "x" +
                 std::to_string(job.height) + " RGBA needs " + std::to_string(floats));
-    if (job.textures.size() > std::size_t(max_units))
-        invalid(std::to_string(job.textures.size()) + " textures; " + info.renderer + " has " +
-                std::to_string(max_units) + " fragment texture units");
+    const std::size_t units = job.textures.size() + job.sampled.size();
+    if (units > std::size_t(max_units))
+        invalid(std::to_string(job.textures.size()) + " textures and " +
+                std::to_string(job.sampled.size()) + " sampled textures; " + info.renderer +
+                " has " + std::to_string(max_units) + " fragment texture units");
+    std::set<std::string> samplers;
+    auto once = [&](const std::string& sampler) {
+        if (!samplers.insert(sampler).second)
+            invalid("two textures are bound to the sampler \"" + sampler + "\"");
+    };
     for (const auto& t : job.textures) {
-        if (t.width < 1 || t.height < 1 || t.width > max_size || t.height > max_size)
+        if (t.width < 1 || t.height < 1 || t.width > max_texture_2d || t.height > max_texture_2d)
             invalid("texture \"" + t.sampler + "\" is " + std::to_string(t.width) + "x" +
                     std::to_string(t.height) + "; each side must be in 1.." +
-                    std::to_string(max_size));
+                    std::to_string(max_texture_2d));
         const std::size_t n = std::size_t(t.width) * std::size_t(t.height) * 4;
         if (t.rgba.size() != n)
             invalid("texture \"" + t.sampler + "\" has " + std::to_string(t.rgba.size()) +
                     " floats; " + std::to_string(t.width) + "x" + std::to_string(t.height) +
                     " RGBA needs " + std::to_string(n));
-        if (std::count_if(job.textures.begin(), job.textures.end(),
-                          [&](const texture& o) { return o.sampler == t.sampler; }) > 1)
-            invalid("two textures are bound to the sampler \"" + t.sampler + "\"");
+        once(t.sampler);
+    }
+    for (const auto& s : job.sampled) {
+        const texture_image& t = s.image;
+        const std::string what = "sampled texture \"" + s.sampler + "\"";
+        if (auto why = texture_image_problem(t, what, max_texture_2d, max_texture_3d);
+            !why.empty())
+            invalid(why);
+        once(s.sampler);
+        if (t.filter == texel_filter::linear && is_float32(t.format) &&
+            !(info.float_linear && allow_float_linear))
+            fail(error::kind::unsupported, step,
+                 what + " asks for linear filtering of " + to_string(t.format) + ", which " +
+                     (info.float_linear ? std::string("gles_options::allow_float_linear = false "
+                                                      "forbids (core GLSL ES 3.00 has no "
+                                                      "OES_texture_float_linear)")
+                                        : info.renderer +
+                                              " cannot do: OES_texture_float_linear is missing") +
+                     "; use nearest and interpolate texelFetch results, or r16f or r8");
     }
 }
 
@@ -227,6 +257,7 @@ gles_context::gles_context(const gles_options& options) : impl_(std::make_unique
     if (!l.why.empty()) fail(error::kind::unavailable, "load EGL and OpenGL ES", l.why);
     impl& s = *impl_;
     s.l = &l;
+    s.allow_float_linear = options.allow_float_linear;
     s.open_display(options.platform);
     s.create_context();
     s.read_capabilities();

@@ -3,7 +3,8 @@
 //   gles_loader.cpp    opens libEGL and libGLESv2, fetches the entry points, names their codes
 //   gles_display.cpp   the EGL display (the platform choice) and the ES 3 context on it
 //   gles_program.cpp   compiles and links programs, quotes the info log, caches the programs
-//   gles_uniforms.cpp  checks a job's textures and uniforms against the program and sets them
+//   gles_uniforms.cpp  checks a job's textures and uniforms against the program, uploads the
+//                      textures (RGBA32F and sampled 1D/2D/3D) and sets the uniforms
 //   gles.cpp           the context: its limits, a job's checks, targets, draw, read back, run
 // libEGL and libGLESv2 are opened with dlopen and every entry point fetched by name, so nothing
 // here links against them and a machine without them gets error::kind::unavailable.
@@ -100,6 +101,8 @@ std::string framebuffer_status_name(GLenum s);
     X(PFNGLTEXPARAMETERIPROC, glTexParameteri)                   \
     X(PFNGLTEXSTORAGE2DPROC, glTexStorage2D)                     \
     X(PFNGLTEXSUBIMAGE2DPROC, glTexSubImage2D)                   \
+    X(PFNGLTEXSTORAGE3DPROC, glTexStorage3D)                     \
+    X(PFNGLTEXSUBIMAGE3DPROC, glTexSubImage3D)                   \
     X(PFNGLPIXELSTOREIPROC, glPixelStorei)                       \
     X(PFNGLGENFRAMEBUFFERSPROC, glGenFramebuffers)               \
     X(PFNGLDELETEFRAMEBUFFERSPROC, glDeleteFramebuffers)         \
@@ -153,7 +156,10 @@ struct gles_context::impl {
     EGLDisplay display = EGL_NO_DISPLAY;
     EGLContext context = EGL_NO_CONTEXT;
     EGLSurface surface = EGL_NO_SURFACE;
-    GLint max_size = 0;
+    GLint max_size = 0;        // of the render targets
+    GLint max_texture_2d = 0;  // GL_MAX_TEXTURE_SIZE
+    GLint max_texture_3d = 0;  // GL_MAX_3D_TEXTURE_SIZE
+    bool allow_float_linear = true;
     GLint max_units = 0;
     GLint max_targets = 1;  // min(GL_MAX_DRAW_BUFFERS, GL_MAX_COLOR_ATTACHMENTS)
 
@@ -202,6 +208,9 @@ struct gles_context::impl {
             if (!names.empty()) l->glDeleteTextures(GLsizei(names.size()), names.data());
         }
     };
+    const gles_detail::uniform_slot* sampler_slot(const fragment_job& job, const program& prog,
+                                                  const std::string& name, int dims,
+                                                  const std::string& step) const;
     void bind_textures(const fragment_job& job, const program& prog, texture_list& inputs,
                        name_set& set_names);
     void set_uniforms(const fragment_job& job, const program& prog, name_set& set_names);

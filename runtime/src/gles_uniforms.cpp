@@ -17,8 +17,8 @@ using namespace gles_detail;
 
 namespace {
 
-// Components and scalar kind of a GL uniform type: 'f', 'i', 'u', 'b', or 's' for sampler2D,
-// 'x' for anything this runtime does not set.
+// Components and scalar kind of a GL uniform type: 'f', 'i', 'u', 'b', or 's' for a sampler
+// (2 for sampler2D, 3 for sampler3D), 'x' for anything this runtime does not set.
 std::pair<char, int> type_shape(GLenum t) {
     switch (t) {
         case GL_FLOAT:
@@ -54,14 +54,16 @@ std::pair<char, int> type_shape(GLenum t) {
         case GL_BOOL_VEC4:
             return {'b', 4};
         case GL_SAMPLER_2D:
-            return {'s', 1};
+            return {'s', 2};
+        case GL_SAMPLER_3D:
+            return {'s', 3};
         default:
             return {'x', 0};
     }
 }
 
 std::string glsl_type(char kind, int n) {
-    if (kind == 's') return "sampler2D";
+    if (kind == 's') return n == 3 ? "sampler3D" : "sampler2D";
     if (kind == 'x') return "a type this runtime does not set";
     static const char* scalar[] = {"float", "int", "uint", "bool"};
     static const char* prefix[] = {"vec", "ivec", "uvec", "bvec"};
@@ -94,44 +96,115 @@ std::pair<char, int> value_shape(const uniform_value& v) {
         v);
 }
 
+// The GL internal format, format and type of an upload of `f`.
+struct gl_format {
+    GLenum internal, format, type;
+};
+gl_format gl_format_of(texel_format f) {
+    switch (f) {
+        case texel_format::r8:
+            return {GL_R8, GL_RED, GL_UNSIGNED_BYTE};
+        case texel_format::r16f:
+            return {GL_R16F, GL_RED, GL_HALF_FLOAT};
+        case texel_format::r32f:
+            return {GL_R32F, GL_RED, GL_FLOAT};
+        case texel_format::rgb32f:
+            return {GL_RGB32F, GL_RGB, GL_FLOAT};
+        case texel_format::rgba32f:
+            break;
+    }
+    return {GL_RGBA32F, GL_RGBA, GL_FLOAT};
+}
+
 }  // namespace
+
+// The sampler uniform `name` of `prog`, checked to be a non-array sampler of `dims` (2 or 3);
+// nullptr when the program has no such active uniform and the job is not strict.
+const uniform_slot* gles_context::impl::sampler_slot(const fragment_job& job, const program& prog,
+                                                     const std::string& name, int dims,
+                                                     const std::string& step) const {
+    auto it = prog.uniforms.find(name);
+    if (it == prog.uniforms.end()) {
+        if (job.strict)
+            fail(error::kind::invalid_argument, step,
+                 "the program has no active sampler named \"" + name + "\"");
+        return nullptr;
+    }
+    const auto [kind, n] = type_shape(it->second.type);
+    if (kind != 's' || n != dims || it->second.array)
+        fail(error::kind::invalid_argument, step,
+             "\"" + name + "\" is a " + glsl_type(kind, n) + (it->second.array ? " array" : "") +
+                 " in the shader, not the " + glsl_type('s', dims) + " the job's texture needs");
+    return &it->second;
+}
 
 void gles_context::impl::bind_textures(const fragment_job& job, const program& prog,
                                        texture_list& inputs, name_set& set_names) {
-    // Textures on units 0..N-1 in job order.
+    // RGBA32F textures on units 0..T-1, then sampled textures on T..T+S-1, in job order.
     const std::string tstep = "bind textures";
-    for (std::size_t i = 0; i < job.textures.size(); ++i) {
-        const texture& t = job.textures[i];
-        auto it = prog.uniforms.find(t.sampler);
-        if (it == prog.uniforms.end()) {
-            if (job.strict)
-                fail(error::kind::invalid_argument, tstep,
-                     "the program has no active sampler named \"" + t.sampler + "\"");
-            continue;
-        }
-        if (it->second.type != GL_SAMPLER_2D || it->second.array)
-            fail(error::kind::invalid_argument, tstep,
-                 "\"" + t.sampler + "\" is a " +
-                     glsl_type(type_shape(it->second.type).first,
-                               type_shape(it->second.type).second) +
-                     (it->second.array ? " array" : "") + ", not a sampler2D");
+    l->glPixelStorei(GL_UNPACK_ALIGNMENT, 1);  // rows of any width are tightly packed
+    GLint unit = 0;
+    for (const texture& t : job.textures) {
+        const GLint u = unit++;
+        if (!sampler_slot(job, prog, t.sampler, 2, tstep)) continue;
         GLuint name = 0;
         l->glGenTextures(1, &name);
         inputs.names.push_back(name);
-        l->glActiveTexture(GLenum(GL_TEXTURE0 + i));
+        l->glActiveTexture(GLenum(GL_TEXTURE0 + u));
         l->glBindTexture(GL_TEXTURE_2D, name);
         l->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         l->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
         l->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
         l->glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
         l->glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, t.width, t.height);
-        l->glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
         l->glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, t.width, t.height, GL_RGBA, GL_FLOAT,
                            t.rgba.data());
-        l->glUniform1i(l->glGetUniformLocation(prog.handle, t.sampler.c_str()), GLint(i));
+        l->glUniform1i(l->glGetUniformLocation(prog.handle, t.sampler.c_str()), u);
         check_gl(tstep + " (\"" + t.sampler + "\", " + std::to_string(t.width) + "x" +
                  std::to_string(t.height) + ")");
         set_names.insert(t.sampler);
+    }
+    std::vector<std::uint16_t> halves;
+    for (const sampled_texture& s : job.sampled) {
+        const GLint u = unit++;
+        const texture_image& t = s.image;
+        const int dims = t.dimensions == 3 ? 3 : 2;
+        if (!sampler_slot(job, prog, s.sampler, dims, tstep)) continue;
+        const GLenum target = dims == 3 ? GL_TEXTURE_3D : GL_TEXTURE_2D;
+        const gl_format f = gl_format_of(t.format);
+        const void* data = t.floats.data();
+        if (t.format == texel_format::r8) data = t.unorm8.data();
+        if (t.format == texel_format::r16f) {
+            // Converted here rather than by the driver, so that both GPU paths hold the same
+            // halves (Vulkan cannot convert) and a caller can predict them with to_half().
+            halves.resize(t.floats.size());
+            for (std::size_t k = 0; k < halves.size(); ++k) halves[k] = to_half(t.floats[k]);
+            data = halves.data();
+        }
+        GLuint name = 0;
+        l->glGenTextures(1, &name);
+        inputs.names.push_back(name);
+        l->glActiveTexture(GLenum(GL_TEXTURE0 + u));
+        l->glBindTexture(target, name);
+        const GLint filter = t.filter == texel_filter::linear ? GL_LINEAR : GL_NEAREST;
+        l->glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
+        l->glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
+        l->glTexParameteri(target, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        l->glTexParameteri(target, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        if (dims == 3) {
+            l->glTexParameteri(target, GL_TEXTURE_WRAP_R, GL_CLAMP_TO_EDGE);
+            l->glTexStorage3D(target, 1, f.internal, t.width, t.height, t.depth);
+            l->glTexSubImage3D(target, 0, 0, 0, 0, t.width, t.height, t.depth, f.format, f.type,
+                               data);
+        } else {
+            l->glTexStorage2D(target, 1, f.internal, t.width, t.height);
+            l->glTexSubImage2D(target, 0, 0, 0, t.width, t.height, f.format, f.type, data);
+        }
+        l->glUniform1i(l->glGetUniformLocation(prog.handle, s.sampler.c_str()), u);
+        check_gl(tstep + " (\"" + s.sampler + "\", " + to_string(t.format) + " " +
+                 std::to_string(t.width) + "x" + std::to_string(t.height) + "x" +
+                 std::to_string(t.depth) + ")");
+        set_names.insert(s.sampler);
     }
     l->glActiveTexture(GL_TEXTURE0);
 }
@@ -271,10 +344,13 @@ void gles_context::impl::reset_unset_uniforms(const fragment_job& job, const pro
                      : n == 3 ? l->glUniform3uiv
                               : l->glUniform4uiv)(loc, 1, zu);
                     break;
-                case 's':
-                    if (GLint(job.textures.size()) < max_units)
-                        l->glUniform1i(loc, GLint(job.textures.size()));
+                case 's': {
+                    // Units past the job's textures, one per sampler type: two types on one
+                    // unit are an error at the draw.
+                    const GLint u = GLint(job.textures.size() + job.sampled.size()) + (n == 3);
+                    if (u < max_units) l->glUniform1i(loc, u);
                     break;
+                }
                 default:
                     break;
             }

@@ -6,6 +6,12 @@
 //     job.source = "#version 300 es\n...";            // the whole shader, caller's #version
 //     job.width = 64; job.height = 32;
 //     job.textures = {{"u_input", 64, 32, texels}};   // RGBA32F, read with texelFetch
+//     brume::gpu::texture_image grid;                  // a sampled 3D texture (image.hpp)
+//     grid.width = grid.height = grid.depth = 32;
+//     grid.format = brume::gpu::texel_format::r16f;    // floats, halved on upload
+//     grid.filter = brume::gpu::texel_filter::linear;
+//     grid.floats = density;                          // 32 * 32 * 32 floats, x fastest
+//     job.sampled = {{"u_grid", grid}};                // uniform highp sampler3D u_grid;
 //     job.uniforms = {{"u_scale", 2.0f}, {"u_offset", std::array{1.0f, 2.0f}}};
 //     std::vector<float> rgba = gl.run(job);          // width * height * 4 floats
 //
@@ -30,6 +36,14 @@
 //   * each texture is an RGBA32F 2D texture with NEAREST filtering and no mipmaps, bound to the
 //     `uniform highp sampler2D <name>;` given; read it with texelFetch(name, ivec2(x, y), 0).
 //     Texel (x, y) is rgba[(y * width + x) * 4 + c] of the uploaded data;
+//   * each sampled texture (image.hpp: format, filter, 1D/2D/3D) is bound to the
+//     `uniform highp sampler2D <name>;` (1D and 2D; a 1D image is a 2D texture of height 1,
+//     read at t = 0.5 or texelFetch row 0) or `uniform highp sampler3D <name>;` (3D) given.
+//     Clamp-to-edge on every axis, one mip level, uploaded with GL_UNPACK_ALIGNMENT 1. Linear
+//     filtering of r32f/rgb32f/rgba32f needs OES_texture_float_linear (gles_info::float_linear;
+//     not core in GLSL ES 3.00 / WebGL2) and is refused with error::kind::unsupported without
+//     it, or always with gles_options::allow_float_linear = false. r8 and r16f filter in core.
+//     Units: textures on 0..T-1 in job order, then sampled textures on T..T+S-1;
 //   * uniforms are set by name with the type the shader declares (float, int, uint, bool, and
 //     their 2/3/4-vectors; an array element as "name[2]"). A value of the wrong type is refused.
 // With `strict` (the default) every active sampler must get a texture, every active uniform a
@@ -53,6 +67,7 @@
 #pragma once
 
 #include <brume/gpu/error.hpp>
+#include <brume/gpu/image.hpp>
 
 #include <array>
 #include <memory>
@@ -73,11 +88,15 @@ struct gles_info {
     std::string version;              // GL_VERSION, e.g. "OpenGL ES 3.2 Mesa 22.3.6"
     std::string glsl_version;         // GL_SHADING_LANGUAGE_VERSION
     bool color_buffer_float = false;  // RGBA32F is colour-renderable (extension or ES 3.2)
+    bool float_linear = false;        // OES_texture_float_linear: 32-bit float textures filter
 };
 
 struct gles_options {
     // "" (the default): use BRUME_EGL_PLATFORM when set and non-empty, else "auto".
     std::string platform;
+    // false: refuse linear filtering of 32-bit float textures even where the context has
+    // OES_texture_float_linear, as a core GLSL ES 3.00 / WebGL2 context would.
+    bool allow_float_linear = true;
 };
 
 // An RGBA32F input texture: `rgba` holds width * height * 4 floats, row by row from y = 0.
@@ -86,6 +105,12 @@ struct texture {
     int width = 0;
     int height = 0;
     std::span<const float> rgba;
+};
+
+// A sampled 1D/2D/3D texture (image.hpp) bound to the sampler2D or sampler3D `sampler`.
+struct sampled_texture {
+    std::string sampler;
+    texture_image image;
 };
 
 using uniform_value =
@@ -103,7 +128,8 @@ struct fragment_job {
     std::string source;  // the complete GLSL ES 3.00 fragment shader, "#version 300 es" first
     int width = 0;
     int height = 0;
-    std::vector<texture> textures;
+    std::vector<texture> textures;          // RGBA32F 2D, nearest, units 0..T-1
+    std::vector<sampled_texture> sampled;   // any format and filter, units T..T+S-1
     std::vector<uniform> uniforms;
     bool strict = true;
     int targets = 1;  // render targets (locations 0..targets-1)
