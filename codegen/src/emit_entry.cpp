@@ -1,5 +1,6 @@
 // emit_entry.cpp - the shader-entry wrappers around the function printer: compute, GLSL ES
 // fragment and pixel entries (see emit.hpp for their interfaces).
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -101,6 +102,53 @@ std::string uniform_declarations(const ShaderInterface& i) {
     return out + "\n";
 }
 
+/// Names that an entry wrapper declares itself (globals and main's locals): a sampler must not
+/// take one.
+bool wrapper_name(const std::string& s) {
+    for (const char* prefix : {"brume_in", "brume_out", "brume_pixel", "brume_texel"})
+        if (s.rfind(prefix, 0) == 0) return true;
+    return s == "brume_width" || s == "brume_height" || s == "brume_image" || s == "id";
+}
+
+/// The module samplers the entry reaches, with consecutive bindings from `first` (in
+/// first-use order), after checking that no name clashes with another global of the shader.
+void describe_samplers(const Module& m, const Closure& c, std::uint32_t first,
+                       ShaderInterface& i) {
+    for (std::uint32_t s : c.uses.samplers) {
+        const SamplerDecl& d = m.samplers[s];
+        auto clash = [&](const std::string& what) {
+            throw Error("sampler '" + d.name + "' has the name of " + what +
+                        " in the same shader; choose another name");
+        };
+        if (wrapper_name(d.name)) clash("a variable the shader entry declares");
+        for (std::uint32_t u : c.uses.uniforms)
+            if (m.uniforms[u].name == d.name) clash("a uniform");
+        for (std::uint32_t t : c.uses.tables)
+            if ("brume_" + m.tables[t].name == d.name) clash("a constant table");
+        for (std::uint32_t x : c.uses.externs)
+            if ("brume_" + m.externs[x].name == d.name) clash("an external function");
+        for (std::uint32_t f : c.functions)
+            if (!m.functions[f]->entry && glsl_function_name(m, *m.functions[f]) == d.name)
+                clash("a function");
+        const bool filtered =
+            std::find(c.uses.filtered.begin(), c.uses.filtered.end(), s) != c.uses.filtered.end();
+        i.samplers.push_back({d.name, d.dimension, first++, d.components, filtered});
+    }
+}
+
+/// The declarations of the interface's samplers: `uniform highp sampler3D name;` (GLSL ES) or
+/// `layout(set = 0, binding = B) uniform sampler3D name;` (Vulkan).
+std::string sampler_declarations(const ShaderInterface& i, bool vulkan) {
+    std::string out;
+    for (const ShaderInterface::Sampler& s : i.samplers) {
+        const std::string type = "sampler" + std::to_string(s.dimension) + "D";
+        out += vulkan ? "layout(set = 0, binding = " + std::to_string(s.binding) + ") uniform " +
+                            type + " " + s.name + ";\n"
+                      : "uniform highp " + type + " " + s.name + ";\n";
+    }
+    return out.empty() ? "" : out + "\n";
+}
+
 /// `layout(std430, set = 0, binding = N) readonly buffer Block {\n    float array[];\n};\n`.
 std::string buffer_declaration(const ShaderInterface::Buffer& b) {
     const char* access = b.read && !b.write ? "readonly " : b.write && !b.read ? "writeonly " : "";
@@ -154,6 +202,13 @@ EmittedShader emit_compute_shader(const Module& m, const Function& entry,
     i.buffers.push_back({0, layout.output_binding, "BrumeOutput", "brume_out", Shape{}, false,
                          true, Buffer::Holds::outputs, n_out});
     describe_uniforms(m, c.uses.uniforms, true, layout.uniform_binding, i);
+    if (!c.uses.samplers.empty() &&
+        layout.first_sampler_binding <=
+            std::max({layout.input_binding, layout.output_binding, layout.uniform_binding}))
+        throw Error("emit_compute_shader: first_sampler_binding " +
+                    std::to_string(layout.first_sampler_binding) +
+                    " must lie above the buffer and uniform bindings");
+    describe_samplers(m, c, layout.first_sampler_binding, i);
 
     std::string out = "#version 450\n";
     out += comment_block(header);
@@ -161,6 +216,7 @@ EmittedShader emit_compute_shader(const Module& m, const Function& entry,
     for (const Buffer& b : i.buffers) out += buffer_declaration(b);
     out += "\n";
     out += uniform_declarations(i);
+    out += sampler_declarations(i, true);
     LibraryOptions none_opts;
     out += library_body(m, c, none_opts, true);
 
@@ -200,6 +256,7 @@ EmittedShader emit_es_fragment_shader(const Module& m, const Function& entry,
     for (std::uint32_t k = 0; k < out_tex; ++k)
         i.targets.push_back({k, "brume_out" + std::to_string(k), 4 * k});
     describe_uniforms(m, c.uses.uniforms, false, 0, i);
+    describe_samplers(m, c, in_tex, i);  // texture units after the input textures'
 
     std::string out = "#version 300 es\n";
     out += comment_block(header);
@@ -210,6 +267,7 @@ EmittedShader emit_es_fragment_shader(const Module& m, const Function& entry,
         out += "layout(location = " + std::to_string(tg.location) + ") out vec4 " + tg.name + ";\n";
     out += "\n";
     out += uniform_declarations(i);
+    out += sampler_declarations(i, false);
     LibraryOptions none_opts;
     out += library_body(m, c, none_opts, true);
 
@@ -289,6 +347,11 @@ EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
     i.buffers.push_back({0, layout.output_binding, "BrumePixels", "brume_pixels",
                          Shape{Type::Float, 4}, false, true,
                          ShaderInterface::Buffer::Holds::outputs, 4});
+    if (!c.uses.samplers.empty() && layout.first_sampler_binding <= layout.output_binding)
+        throw Error("emit_pixel_compute_shader: first_sampler_binding " +
+                    std::to_string(layout.first_sampler_binding) +
+                    " must lie above output_binding " + std::to_string(layout.output_binding));
+    describe_samplers(m, c, layout.first_sampler_binding, i);
 
     std::string out = "#version 450\n";
     out += comment_block(header);
@@ -299,6 +362,7 @@ EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
         out += "    " + glsl_type(p.shape) + " " + p.name + ";\n";
     out += "} brume_image;\n";
     out += buffer_declaration(i.buffers[0]) + "\n";
+    out += sampler_declarations(i, true);
     LibraryOptions none_opts;
     out += library_body(m, c, none_opts, true);
 
@@ -333,6 +397,7 @@ EmittedShader emit_pixel_es_fragment_shader(const Module& m, const Function& ent
                   {"brume_height", Shape{Type::Int, 1}, 0, Role::image_height}};
     i.targets.push_back({0, "brume_pixel", 0});
     describe_uniforms(m, c.uses.uniforms, false, 0, i);
+    describe_samplers(m, c, 0, i);
 
     std::string out = "#version 300 es\n";
     out += comment_block(header);
@@ -340,6 +405,7 @@ EmittedShader emit_pixel_es_fragment_shader(const Module& m, const Function& ent
     out += "uniform int " + i.uniforms[0].name + ";\nuniform int " + i.uniforms[1].name + ";\n";
     out += "layout(location = 0) out vec4 " + i.targets[0].name + ";\n\n";
     out += uniform_declarations(i);
+    out += sampler_declarations(i, false);
     LibraryOptions none_opts;
     out += library_body(m, c, none_opts, true);
 

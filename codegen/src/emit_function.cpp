@@ -53,7 +53,7 @@ const std::set<std::string>& reserved_words() {
         // built-ins written by the emitter
         "abs", "sign", "sqrt", "inversesqrt", "exp", "exp2", "log", "log2", "pow", "sin", "cos",
         "tan", "asin", "acos", "atan", "floor", "ceil", "fract", "min", "max", "clamp", "mix",
-        "step", "isnan", "isinf", "uintBitsToFloat", "texelFetch", "ivec2"};
+        "step", "isnan", "isinf", "uintBitsToFloat", "texelFetch", "textureLod", "ivec2"};
     return words;
 }
 
@@ -64,6 +64,14 @@ bool valid_identifier(const std::string& s) {
         if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
     return s.find("__") == std::string::npos && s.rfind("gl_", 0) != 0;
 }
+
+}  // namespace
+
+bool is_glsl_identifier(const std::string& s) {
+    return valid_identifier(s) && reserved_words().count(s) == 0;
+}
+
+namespace {
 
 /// A kernel-given name made safe for GLSL (kept as is whenever it already is).
 std::string sanitize(std::string s) {
@@ -202,6 +210,8 @@ public:
         region_nodes_.resize(fn.regions.size());
         for (std::uint32_t i = 0; i < n; ++i)
             if (lv_.node[i]) region_nodes_[fn.nodes[i].region].push_back(i);
+        // Samplers are globals: no parameter, temporary or counter may hide one.
+        for (const SamplerDecl& s : m.samplers) taken_.insert(s.name);
         count_uses();
         name_ports();
     }
@@ -598,6 +608,19 @@ private:
             }
             case Op::Fetch:
                 return {"brume_" + m_.tables[nd.index].name + "[" + sub(0).text + "]", p_atom};
+            case Op::TexelFetch:
+            case Op::TextureSample: {
+                // Lod 0 explicitly: the grids have one level, and implicit derivatives are
+                // undefined in a march's non-uniform control flow (and absent in compute).
+                const SamplerDecl& s = m_.samplers[nd.index];
+                const bool fetch = nd.op == Op::TexelFetch;
+                const Expr c = vec_expr(fn_.operands.data() + nd.first,
+                                        Shape{fetch ? Type::Int : Type::Float,
+                                              static_cast<std::uint8_t>(nd.count)});
+                return {std::string(op_name(nd.op)) + "(" + s.name + ", " + c.text +
+                            (fetch ? ", 0)." : ", 0.0).") + swizzle_letter(nd.aux),
+                        p_atom};
+            }
             case Op::Convert:
                 return {glsl_type(nd.type) + "(" + sub(0).text + ")", p_atom};
             case Op::Select: {

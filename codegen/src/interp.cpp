@@ -1,6 +1,8 @@
 // interp.cpp - the IR interpreter (see interp.hpp).
 #include "brume/codegen/interp.hpp"
 
+#include <brume/grid.hpp>
+
 #include "brume/codegen/emit.hpp"
 #include "scalar_ops.hpp"
 
@@ -151,6 +153,43 @@ void Interpreter::eval_region(const Function& fn, const Prepared& p, std::uint32
                 v[n] = (k >= 0 && static_cast<std::size_t>(k) < t.values.size())
                            ? float_bits(t.values[k])
                            : 0u;
+                break;
+            }
+            case Op::TexelFetch:
+            case Op::TextureSample: {
+                const SamplerDecl& d = m_.samplers[nd.index];
+                const auto it = textures.find(d.name);
+                if (it == textures.end())
+                    throw Error("interpreter: no texture data for sampler '" + d.name + "'");
+                const Texture& t = it->second;
+                const std::size_t comps = d.components;
+                if (t.width < 1 || t.height < 1 || t.depth < 1 || (d.dimension == 2 && t.depth != 1) ||
+                    t.texels.size() != std::size_t(t.width) * std::size_t(t.height) *
+                                           std::size_t(t.depth) * comps)
+                    throw Error("interpreter: the texture data of sampler '" + d.name +
+                                "' does not hold width x height x depth texels of " +
+                                std::to_string(comps) + " floats");
+                if (nd.op == Op::TexelFetch) {
+                    int c[3] = {0, 0, 0};
+                    for (std::uint32_t k = 0; k < nd.count; ++k)
+                        c[k] = static_cast<std::int32_t>(v[ops[k]]);
+                    if (c[0] < 0 || c[0] >= t.width || c[1] < 0 || c[1] >= t.height || c[2] < 0 ||
+                        c[2] >= t.depth)
+                        throw Error("interpreter: texelFetch of sampler '" + d.name +
+                                    "' out of range at (" + std::to_string(c[0]) + ", " +
+                                    std::to_string(c[1]) + ", " + std::to_string(c[2]) + ")");
+                    const std::size_t at =
+                        std::size_t(c[0]) +
+                        std::size_t(t.width) * (std::size_t(c[1]) + std::size_t(t.height) * std::size_t(c[2]));
+                    v[n] = float_bits(t.texels[at * comps + nd.aux]);
+                } else {
+                    glm::vec3 s(0.5f);
+                    for (std::uint32_t k = 0; k < nd.count; ++k) s[int(k)] = bits_float(v[ops[k]]);
+                    const brume::dense_grid_view<float> view{t.texels.data() + nd.aux, t.width,
+                                                             t.height, t.depth, t.subtexel_bits,
+                                                             static_cast<int>(comps)};
+                    v[n] = float_bits(view.sample(s));
+                }
                 break;
             }
             default: {

@@ -140,6 +140,10 @@ const char* op_name(Op op) {
             return "isnan";
         case Op::IsInf:
             return "isinf";
+        case Op::TexelFetch:
+            return "texelFetch";
+        case Op::TextureSample:
+            return "textureLod";
         default:
             return "";
     }
@@ -158,6 +162,8 @@ int op_arity(Op op) {
         case Op::If:
         case Op::Call:
         case Op::Extern:
+        case Op::TexelFetch:
+        case Op::TextureSample:
             return -1;
         case Op::LoopResult:
         case Op::IfResult:
@@ -326,6 +332,31 @@ std::uint32_t Module::uniform(const std::string& name, Shape shape) {
     }
     uniforms.push_back(UniformDecl{name, shape});
     return static_cast<std::uint32_t>(uniforms.size() - 1);
+}
+
+std::uint32_t Module::sampler(const std::string& name, std::uint32_t dimension,
+                              std::uint32_t components) {
+    if (!is_glsl_identifier(name))
+        throw Error("sampler name '" + name +
+                    "' is not a valid GLSL identifier (letters, digits and '_', not starting with "
+                    "a digit, no '__', no 'gl_' prefix, not a GLSL keyword or built-in)");
+    if (dimension != 2 && dimension != 3)
+        throw Error("sampler '" + name + "': dimension " + std::to_string(dimension) +
+                    " is not supported; allowed: 2 (sampler2D) or 3 (sampler3D)");
+    if (components < 1 || components > 4)
+        throw Error("sampler '" + name + "': " + std::to_string(components) +
+                    " components; allowed: 1 to 4");
+    for (std::uint32_t k = 0; k < samplers.size(); ++k) {
+        if (samplers[k].name != name) continue;
+        if (samplers[k].dimension != dimension || samplers[k].components != components)
+            throw Error("sampler '" + name + "' is declared twice, as " +
+                        std::to_string(samplers[k].dimension) + "D with " +
+                        std::to_string(samplers[k].components) + " components and as " +
+                        std::to_string(dimension) + "D with " + std::to_string(components));
+        return k;
+    }
+    samplers.push_back(SamplerDecl{name, dimension, components});
+    return static_cast<std::uint32_t>(samplers.size() - 1);
 }
 
 // ---- Builder -------------------------------------------------------------------------------
@@ -846,10 +877,12 @@ std::vector<Type> flat_types(const Module& m, const std::vector<Port>& ports) {
 }  // namespace
 
 namespace {
-/// No external calls and no uniforms, here or in any callee: evaluable at trace time.
+/// No external calls, uniforms or textures, here or in any callee: evaluable at trace time.
 bool self_contained(const Module& m, const Function& fn) {
     for (const Node& n : fn.nodes) {
-        if (n.op == Op::Extern || n.op == Op::Uniform || n.op == Op::Input) return false;
+        if (n.op == Op::Extern || n.op == Op::Uniform || n.op == Op::Input ||
+            n.op == Op::TexelFetch || n.op == Op::TextureSample)
+            return false;
         if (n.op == Op::Call && !self_contained(m, *m.functions[n.index])) return false;
     }
     return true;

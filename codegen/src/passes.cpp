@@ -100,7 +100,7 @@ std::vector<std::uint32_t> reachable_functions(const Module& m,
 
 Uses module_uses(const Module& m, const std::vector<std::uint32_t>& functions) {
     Uses u;
-    std::set<std::uint32_t> tables, externs, uniforms;
+    std::set<std::uint32_t> tables, externs, uniforms, samplers, filtered;
     for (std::uint32_t f : functions) {
         const Function& fn = *m.functions[f];
         const Liveness lv = dead_code(fn);
@@ -112,6 +112,11 @@ Uses module_uses(const Module& m, const std::vector<std::uint32_t>& functions) {
                 u.externs.push_back(nd.index);
             if (nd.op == Op::Uniform && uniforms.insert(nd.index).second)
                 u.uniforms.push_back(nd.index);
+            if ((nd.op == Op::TexelFetch || nd.op == Op::TextureSample) &&
+                samplers.insert(nd.index).second)
+                u.samplers.push_back(nd.index);
+            if (nd.op == Op::TextureSample && filtered.insert(nd.index).second)
+                u.filtered.push_back(nd.index);
         }
     }
     return u;

@@ -143,11 +143,15 @@ struct dense_grid_view {
     const F* data = nullptr;
     int nx = 0, ny = 0, nz = 0;
     int subtexel_bits = 0;  ///< 0: exact weights; b in 1..23: weights rounded to b bits
+    /// Values from one voxel to the next: 1, or the channel count of interleaved channels
+    /// (then `data` points at the channel read).
+    int stride = 1;
 
     F fetch(int i, int j, int k) const {
-        return data[static_cast<std::size_t>(i) +
-                    static_cast<std::size_t>(nx) *
-                        (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * k)];
+        return data[static_cast<std::size_t>(stride) *
+                    (static_cast<std::size_t>(i) +
+                     static_cast<std::size_t>(nx) *
+                         (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * k))];
     }
     F sample(const vec3<F>& s) const {
         const int bits = subtexel_bits;

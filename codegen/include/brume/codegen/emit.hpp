@@ -87,6 +87,9 @@ struct ComputeLayout {
     std::uint32_t input_binding = 0;
     std::uint32_t output_binding = 1;
     std::uint32_t uniform_binding = 2;
+    /// The first sampler's binding; the samplers the entry reaches take consecutive bindings
+    /// in first-use order (ShaderInterface::samplers). Must lie above the other three.
+    std::uint32_t first_sampler_binding = 3;
 };
 
 /// Vulkan GLSL compute shader for the entry function `entry`; external functions used are
@@ -113,12 +116,16 @@ EmittedShader emit_es_fragment_shader(const Module& m, const Function& entry,
 ///   push constants at offset 0: `int width; int height;` (8 bytes, std430);
 ///   set 0, binding `output_binding`: `writeonly buffer { vec4 brume_pixels[]; }` of at least
 ///       width * height vec4s; invocations outside the image, or beyond the buffer, write nothing.
-/// Uniforms are refused (the runtime binds storage buffers and push constants only): pass scene
-/// values as constants or inputs.
+/// set 0, bindings from `first_sampler_binding`: the samplers the entry reaches
+///   (ShaderInterface::samplers).
+/// Uniforms are refused (the runtime binds storage buffers, push constants and samplers only):
+/// pass scene values as constants or inputs.
 struct PixelComputeLayout {
     std::uint32_t local_size_x = 8;
     std::uint32_t local_size_y = 8;
     std::uint32_t output_binding = 0;
+    /// The first sampler's binding (as ComputeLayout's); must lie above output_binding.
+    std::uint32_t first_sampler_binding = 1;
 };
 
 /// Vulkan GLSL (#version 450) compute shader for the pixel entry `entry` (see above). Throws

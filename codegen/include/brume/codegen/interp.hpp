@@ -9,7 +9,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -29,6 +31,18 @@ public:
         externs;
     /// Uniform values (bits), per module uniform, per component.
     std::vector<std::vector<std::uint32_t>> uniforms;
+    /// The texels of a module sampler: width × height × depth texels (depth 1 for a 2D
+    /// sampler), x fastest, each `components` floats (the sampler's count). TexelFetch reads
+    /// a texel (out of range is an Error: GLSL leaves it undefined); TextureSample is
+    /// brume::dense_grid_view::sample of the channel (the exact trilinear filter with
+    /// CLAMP_TO_EDGE, or the weights rounded to `subtexel_bits` as a GPU's filter does).
+    struct Texture {
+        int width = 0, height = 1, depth = 1;
+        std::vector<float> texels;
+        int subtexel_bits = 0;
+    };
+    /// By sampler name; a sampler read without an entry here is an Error.
+    std::map<std::string, Texture> textures;
     /// Stops with Error after this many node evaluations (0: no limit). Constant folding of
     /// calls uses a budget so that a huge constant loop count cannot stall tracing.
     std::uint64_t budget = 0;

@@ -50,6 +50,11 @@ struct Shape {
     friend bool operator==(const Shape&, const Shape&) = default;
 };
 
+/// Whether `s` may name a global of an emitted shader: letters, digits and '_', not starting
+/// with a digit, no "__", no "gl_" prefix (GLSL ES 3.00 §3.8), not a keyword, reserved word
+/// or built-in function the emitter writes.
+bool is_glsl_identifier(const std::string& s);
+
 /// GLSL spelling: float, vec3, int, ivec2, uint, bool, ...
 std::string glsl_type(Shape s);
 std::string glsl_type(Type t);
@@ -71,6 +76,11 @@ enum class Op : std::uint8_t {
     Extern,      ///< operands: flattened arguments; index = module extern
     Result,      ///< operand: call or extern; index = flattened result component
     Fetch,       ///< operand: int index; index = module table
+    // Textures (pure: folded never, hash-consed, hoisted and removed like arithmetic).
+    TexelFetch,     ///< operands: int texel coordinates, one per dimension; index = module
+                    ///< sampler, aux = component; texelFetch at lod 0
+    TextureSample,  ///< operands: float normalised coordinates, one per dimension; index =
+                    ///< module sampler, aux = component; filtered read at lod 0
     // Arithmetic (Float, Int, UInt).
     Neg,
     Add,
@@ -238,6 +248,15 @@ struct UniformDecl {
     Shape shape;
 };
 
+/// A texture the shader reads (`uniform highp sampler3D <name>;`), which the runtime binds.
+/// Its texels hold `components` float channels; a kernel reads them with TexelFetch (exact
+/// texels) or TextureSample (the hardware's LINEAR filter, CLAMP_TO_EDGE).
+struct SamplerDecl {
+    std::string name;             ///< the GLSL name, as given (a validated identifier)
+    std::uint32_t dimension = 3;  ///< 2 (sampler2D) or 3 (sampler3D)
+    std::uint32_t components = 1; ///< channels read: 1 (R) to 4 (RGBA)
+};
+
 /// Options for building nodes; the defaults are what the generator uses. Tests switch passes
 /// off to observe each one separately.
 struct BuildOptions {
@@ -257,6 +276,7 @@ public:
     std::vector<Table> tables;
     std::vector<ExternDecl> externs;
     std::vector<UniformDecl> uniforms;
+    std::vector<SamplerDecl> samplers;
     /// Described structs, each after the structs it contains.
     std::vector<StructDecl> structs;
 
@@ -271,6 +291,11 @@ public:
     std::uint32_t table(const std::string& name, const double* values, std::size_t n);
     std::uint32_t extern_decl(const ExternDecl& decl);
     std::uint32_t uniform(const std::string& name, Shape shape);
+    /// Registers a sampler (once by name). Throws Error for a name that is not a GLSL
+    /// identifier (is_glsl_identifier), a dimension other than 2 or 3, components outside
+    /// 1..4, or one name declared twice with different dimension or components.
+    std::uint32_t sampler(const std::string& name, std::uint32_t dimension,
+                          std::uint32_t components);
     /// Registers a struct (once by name; two layouts under one name are an error); its nested
     /// structs must be registered already. Returns its index.
     std::uint32_t struct_decl(StructDecl decl);

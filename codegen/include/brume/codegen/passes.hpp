@@ -30,11 +30,14 @@ Liveness dead_code(const Function& fn);
 std::vector<std::uint32_t> reachable_functions(const Module& m,
                                                const std::vector<std::uint32_t>& roots);
 
-/// Tables and externs that the given functions use (live nodes only), in first-use order.
+/// Tables, externs, uniforms and samplers that the given functions use (live nodes only), in
+/// first-use order; `filtered` lists the samplers read with TextureSample.
 struct Uses {
     std::vector<std::uint32_t> tables;
     std::vector<std::uint32_t> externs;
     std::vector<std::uint32_t> uniforms;
+    std::vector<std::uint32_t> samplers;
+    std::vector<std::uint32_t> filtered;
 };
 Uses module_uses(const Module& m, const std::vector<std::uint32_t>& functions);
 

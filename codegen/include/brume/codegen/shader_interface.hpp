@@ -90,6 +90,24 @@ struct ShaderInterface {
     };
     std::vector<Texture> textures;
 
+    /// A texture the kernel reads (a module sampler it reaches, codegen::sampler3d): in GLSL ES
+    /// `uniform highp sampler2D/sampler3D <name>` on texture unit `binding` (set by name with
+    /// glUniform1i; units after the input textures), in Vulkan GLSL
+    /// `layout(set = 0, binding) uniform sampler3D <name>` (a combined image sampler, after
+    /// the storage buffers and the uniform block). Texel coordinates are (x, y, z) with x
+    /// fastest in the uploaded data; normalised coordinates put texel i's centre at (i + ½)/n.
+    struct Sampler {
+        std::string name;
+        std::uint32_t dimension = 3;   ///< 2 or 3
+        std::uint32_t binding = 0;     ///< Vulkan: binding in set 0; GLES: texture unit
+        std::uint32_t components = 1;  ///< channels the kernel reads (1: R, 4: RGBA)
+        /// The kernel samples it filtered (textureLod): bind with LINEAR min and mag filters
+        /// and CLAMP_TO_EDGE, in a filterable format (R8, R16F; R32F needs
+        /// OES_texture_float_linear on GLES). False: texelFetch only (any format, R32F exact).
+        bool filtered = false;
+    };
+    std::vector<Sampler> samplers;
+
     /// An RGBA32F render target `layout(location) out vec4 <name>`: channel c holds output
     /// slot first_slot + c (unused channels are 0.0).
     struct Target {

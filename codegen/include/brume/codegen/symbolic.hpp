@@ -595,6 +595,69 @@ T uniform(const std::string& name) {
     return traced<T>::make(it);
 }
 
+/// A texture the shader reads, e.g.
+///   codegen::sampler3d density("brume_density");   // uniform highp sampler3D brume_density;
+/// `fetch(i, j, k)` is texelFetch(density, ivec3(i, j, k), 0) (exact texels), `sample(s)` is
+/// the filtered read at normalised coordinates s (textureLod(density, s, 0.0): LINEAR,
+/// CLAMP_TO_EDGE as the runtime binds it), each returning one channel as Float. These are
+/// brume::dense_grid_view's members (brume/grid.hpp), so a kernel template written against
+/// either (brume::sample_grid_exact, sample_grid_filtered) traces to texture reads. The
+/// sampler is declared in the module on first use, so one that no live code reads is never
+/// declared; the shader entries record the ones they declare in ShaderInterface::samplers.
+/// Throws Error for a name that is not a GLSL identifier (Module::sampler's rules) or
+/// components outside 1..4, and for reading a channel it does not have.
+template <std::uint32_t Dim>
+class sampler {
+    static_assert(Dim == 2 || Dim == 3, "codegen::sampler: 2 or 3 dimensions");
+
+public:
+    explicit sampler(std::string name, std::uint32_t components = 1)
+        : name_(std::move(name)), components_(components) {
+        if (!is_glsl_identifier(name_))
+            throw Error("sampler name '" + name_ +
+                        "' is not a valid GLSL identifier (letters, digits and '_', not starting "
+                        "with a digit, no '__', no 'gl_' prefix, not a GLSL keyword or built-in)");
+        if (components_ < 1 || components_ > 4)
+            throw Error("sampler '" + name_ + "': " + std::to_string(components_) +
+                        " components; allowed: 1 to 4");
+    }
+
+    /// Channel `component` of texel (i, j, k) (texelFetch at lod 0; x fastest in the data).
+    Float fetch(const Int& i, const Int& j, const Int& k, std::uint32_t component = 0) const
+        requires(Dim == 3) {
+        return read(Op::TexelFetch, {i.node(), j.node(), k.node()}, component);
+    }
+    Float fetch(const Int& i, const Int& j, std::uint32_t component = 0) const
+        requires(Dim == 2) {
+        return read(Op::TexelFetch, {i.node(), j.node()}, component);
+    }
+    /// Channel `component` filtered at normalised coordinates s (texel i's centre at
+    /// (i + ½)/n).
+    Float sample(const Vec3& s, std::uint32_t component = 0) const requires(Dim == 3) {
+        return read(Op::TextureSample, {s.x.node(), s.y.node(), s.z.node()}, component);
+    }
+    Float sample(const Vec2& s, std::uint32_t component = 0) const requires(Dim == 2) {
+        return read(Op::TextureSample, {s.x.node(), s.y.node()}, component);
+    }
+
+    const std::string& name() const { return name_; }
+    std::uint32_t components() const { return components_; }
+    std::string codegen_key() const { return "sampler:" + name_; }
+
+private:
+    Float read(Op op, std::initializer_list<std::uint32_t> coords, std::uint32_t component) const {
+        if (component >= components_)
+            throw Error("sampler '" + name_ + "': channel " + std::to_string(component) +
+                        " read, it has " + std::to_string(components_));
+        const std::uint32_t s = builder::current().module->sampler(name_, Dim, components_);
+        return Float::from_node(builder::make(op, Type::Float, coords, s, component));
+    }
+    std::string name_;
+    std::uint32_t components_;
+};
+using sampler2d = sampler<2>;
+using sampler3d = sampler<3>;
+
 /// Traces the entry (main) of a shader: its per-invocation inputs and its outputs.
 class Entry {
 public:
