@@ -96,13 +96,11 @@ std::string texture_image_problem(const texture_image& t, std::string_view what,
                "; allowed are r8, r16f, r32f, rgb32f, rgba32f";
     if (t.filter != texel_filter::nearest && t.filter != texel_filter::linear)
         return w + " has filter " + to_string(t.filter) + "; allowed are nearest, linear";
-    const std::string size = std::to_string(t.width) + "x" + std::to_string(t.height) + "x" +
-                             std::to_string(t.depth);
+    const std::string size =
+        std::to_string(t.width) + "x" + std::to_string(t.height) + "x" + std::to_string(t.depth);
     if (t.dimensions < 3 && t.depth != 1)
-        return w + " is " + size + "; a " + std::to_string(t.dimensions) +
-               "D image has depth 1";
-    if (t.dimensions < 2 && t.height != 1)
-        return w + " is " + size + "; a 1D image has height 1";
+        return w + " is " + size + "; a " + std::to_string(t.dimensions) + "D image has depth 1";
+    if (t.dimensions < 2 && t.height != 1) return w + " is " + size + "; a 1D image has height 1";
     const int limit = t.dimensions == 3 ? max_extent_3d : max_extent;
     for (int side : {t.width, t.height, t.depth})
         if (side < 1 || side > limit)
@@ -118,8 +116,8 @@ std::string texture_image_problem(const texture_image& t, std::string_view what,
         return w + " (" + to_string(t.format) + ", " + size + ") has " + std::to_string(have) +
                " values in `" + field + "`; it needs " + std::to_string(need);
     if ((bytes ? t.floats.size() : t.unorm8.size()) != 0)
-        return w + " (" + to_string(t.format) + ") takes its data from `" + field +
-               "`; `" + other + "` must be empty";
+        return w + " (" + to_string(t.format) + ") takes its data from `" + field + "`; `" + other +
+               "` must be empty";
     return {};
 }
 

@@ -20,6 +20,9 @@ enum op : std::uint32_t {
     op_type_float = 22,
     op_type_vector = 23,
     op_type_matrix = 24,
+    op_type_image = 25,
+    op_type_sampler = 26,
+    op_type_sampled_image = 27,
     op_type_array = 28,
     op_type_runtime_array = 29,
     op_type_struct = 30,
@@ -125,6 +128,50 @@ struct reader {
     }
 };
 
+// The GLSL name of a float image type's sampler ("sampler3D"), or "" when there is none.
+std::string sampler_name(const spirv_binding& b) {
+    static const char* dims[] = {"1D", "2D", "3D", "Cube", "2DRect", "Buffer"};
+    if (b.image_dim > 5) return "";
+    std::string s = std::string(b.image_float ? "sampler" : "isampler/usampler") +
+                    dims[b.image_dim] + (b.image_multisampled ? "MS" : "") +
+                    (b.image_arrayed ? "Array" : "") + (b.image_depth ? "Shadow" : "");
+    return s;
+}
+
+// Fills the image fields and `what` of a UniformConstant binding whose type is `id`.
+void describe_opaque(const reader& r, std::uint32_t id, spirv_binding& b) {
+    const type_info* t = r.type(id);
+    const std::uint32_t opcode = t ? t->opcode : 0;
+    const type_info* image = nullptr;
+    if (opcode == op_type_sampled_image && !t->operands.empty())
+        image = r.type(t->operands[0]);
+    else if (opcode == op_type_image)
+        image = t;
+    // OpTypeImage operands: sampled type, Dim, Depth, Arrayed, MS, Sampled, format, ...
+    if (image && image->opcode == op_type_image && image->operands.size() >= 6) {
+        const auto& o = image->operands;
+        const type_info* sampled = r.type(o[0]);
+        b.image_dim = o[1];
+        b.image_depth = o[2] == 1;
+        b.image_arrayed = o[3] != 0;
+        b.image_multisampled = o[4] != 0;
+        b.image_float = sampled && sampled->opcode == op_type_float;
+    }
+    if (opcode == op_type_sampled_image && image) {
+        b.sampled_image = true;
+        const std::string n = sampler_name(b);
+        b.what = "combined image sampler" + (n.empty() ? std::string() : " (" + n + ")");
+    } else if (opcode == op_type_image) {
+        b.what = image && image->operands.size() >= 6 && image->operands[5] == 2
+                     ? "storage image"
+                     : "separate image";
+    } else if (opcode == op_type_sampler) {
+        b.what = "separate sampler";
+    } else {
+        b.what = "opaque resource (image, sampler or acceleration structure)";
+    }
+}
+
 }  // namespace
 
 std::optional<std::string> read_spirv_interface(std::span<const std::uint32_t> words,
@@ -180,6 +227,9 @@ std::optional<std::string> read_spirv_interface(std::span<const std::uint32_t> w
             case op_type_float:
             case op_type_vector:
             case op_type_matrix:
+            case op_type_image:
+            case op_type_sampler:
+            case op_type_sampled_image:
             case op_type_array:
             case op_type_runtime_array:
             case op_type_struct:
@@ -263,7 +313,7 @@ std::optional<std::string> read_spirv_interface(std::span<const std::uint32_t> w
             b.storage_buffer = r.decorated(element, dec_buffer_block);
             b.what = b.storage_buffer ? "storage buffer" : "uniform buffer";
         } else if (v.storage == sc_uniform_constant) {
-            b.what = "image, sampler or acceleration structure";
+            describe_opaque(r, element, b);
         } else {
             b.what = "resource of storage class " + std::to_string(v.storage);
         }

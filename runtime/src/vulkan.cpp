@@ -101,6 +101,7 @@ const loader& vulkan_loader() {
     X(vkGetPhysicalDeviceProperties)            \
     X(vkGetPhysicalDeviceQueueFamilyProperties) \
     X(vkGetPhysicalDeviceMemoryProperties)      \
+    X(vkGetPhysicalDeviceFormatProperties)      \
     X(vkEnumerateDeviceExtensionProperties)     \
     X(vkCreateDevice)                           \
     X(vkGetDeviceProcAddr)
@@ -142,6 +143,15 @@ const loader& vulkan_loader() {
     X(vkCmdPushConstants)             \
     X(vkCmdDispatch)                  \
     X(vkCmdPipelineBarrier)           \
+    X(vkCmdCopyBufferToImage)         \
+    X(vkCreateImage)                  \
+    X(vkDestroyImage)                 \
+    X(vkGetImageMemoryRequirements)   \
+    X(vkBindImageMemory)              \
+    X(vkCreateImageView)              \
+    X(vkDestroyImageView)             \
+    X(vkCreateSampler)                \
+    X(vkDestroySampler)               \
     X(vkCreateFence)                  \
     X(vkDestroyFence)                 \
     X(vkWaitForFences)                \
@@ -276,6 +286,7 @@ std::vector<physical_device> physical_devices(const instance& in) {
         d.info.vendor_id = p.vendorID;
         d.info.device_id = p.deviceID;
         d.info.driver_info = std::to_string(p.driverVersion);
+        d.info.sub_texel_precision_bits = p.limits.subTexelPrecisionBits;
 
         // Driver name: core in 1.2, VK_KHR_driver_properties before; both need
         // vkGetPhysicalDeviceProperties2 (instance 1.1).
@@ -392,6 +403,59 @@ std::string trim(std::string s) {
     return s.substr(b);
 }
 
+// What a texture_image becomes on the device: rgb32f is widened to RGBA (alpha 1), since
+// three-channel formats are rarely sampleable.
+struct image_format {
+    VkFormat format;
+    const char* name;
+    std::size_t texel_bytes;
+};
+image_format vk_format_of(texel_format f) {
+    switch (f) {
+        case texel_format::r8:
+            return {VK_FORMAT_R8_UNORM, "VK_FORMAT_R8_UNORM", 1};
+        case texel_format::r16f:
+            return {VK_FORMAT_R16_SFLOAT, "VK_FORMAT_R16_SFLOAT", 2};
+        case texel_format::r32f:
+            return {VK_FORMAT_R32_SFLOAT, "VK_FORMAT_R32_SFLOAT", 4};
+        case texel_format::rgb32f:
+        case texel_format::rgba32f:
+            break;
+    }
+    return {VK_FORMAT_R32G32B32A32_SFLOAT, "VK_FORMAT_R32G32B32A32_SFLOAT", 16};
+}
+
+// Writes `t`'s texels in the device format (vk_format_of) to `out`.
+void write_texels(const texture_image& t, std::byte* out) {
+    const std::size_t n = std::size_t(t.width) * std::size_t(t.height) * std::size_t(t.depth);
+    switch (t.format) {
+        case texel_format::r8:
+            std::memcpy(out, t.unorm8.data(), n);
+            return;
+        case texel_format::r16f:
+            for (std::size_t k = 0; k < n; ++k) {
+                const std::uint16_t h = to_half(t.floats[k]);
+                std::memcpy(out + 2 * k, &h, 2);
+            }
+            return;
+        case texel_format::rgb32f:
+            for (std::size_t k = 0; k < n; ++k) {
+                const float rgba[4] = {t.floats[3 * k], t.floats[3 * k + 1], t.floats[3 * k + 2],
+                                       1.0f};
+                std::memcpy(out + 16 * k, rgba, 16);
+            }
+            return;
+        case texel_format::r32f:
+        case texel_format::rgba32f:
+            std::memcpy(out, t.floats.data(), t.floats.size_bytes());
+            return;
+    }
+}
+
+std::string image_where(const sampled_image& i) {
+    return "image at binding " + std::to_string(i.binding);
+}
+
 }  // namespace
 
 std::vector<vulkan_device_info> vulkan_devices() {
@@ -425,7 +489,9 @@ struct vulkan_context::impl {
         VkPipelineLayout layout = VK_NULL_HANDLE;
         VkPipeline handle = VK_NULL_HANDLE;
     };
-    using key = std::tuple<std::vector<std::uint32_t>, std::string, std::size_t, std::uint32_t>;
+    // SPIR-V, entry point, buffer count, push-constant bytes, (binding, dimensions) per image.
+    using key = std::tuple<std::vector<std::uint32_t>, std::string, std::size_t, std::uint32_t,
+                           std::vector<std::pair<std::uint32_t, int>>>;
     std::map<key, pipeline> pipelines;
     static constexpr std::size_t max_cached_pipelines = 64;
 
@@ -509,6 +575,14 @@ struct vulkan_context::impl {
             bool coherent = true;
         };
         std::vector<buf> buffers;
+        struct img {
+            buf staging;
+            VkImage image = VK_NULL_HANDLE;
+            VkDeviceMemory memory = VK_NULL_HANDLE;
+            VkImageView view = VK_NULL_HANDLE;
+            VkSampler sampler = VK_NULL_HANDLE;
+        };
+        std::vector<img> images;
         VkDescriptorPool pool = VK_NULL_HANDLE;
         VkCommandBuffer cmd = VK_NULL_HANDLE;
         VkFence fence = VK_NULL_HANDLE;
@@ -517,20 +591,37 @@ struct vulkan_context::impl {
             if (fence) self.vkDestroyFence(d, fence, nullptr);
             if (cmd) self.vkFreeCommandBuffers(d, self.pool, 1, &cmd);
             if (pool) self.vkDestroyDescriptorPool(d, pool, nullptr);
-            for (auto& b : buffers) {
+            auto release = [&](buf& b) {
                 if (b.mapped) self.vkUnmapMemory(d, b.memory);
                 if (b.buffer) self.vkDestroyBuffer(d, b.buffer, nullptr);
                 if (b.memory) self.vkFreeMemory(d, b.memory, nullptr);
+            };
+            for (auto& b : buffers) release(b);
+            for (auto& i : images) {
+                if (i.sampler) self.vkDestroySampler(d, i.sampler, nullptr);
+                if (i.view) self.vkDestroyImageView(d, i.view, nullptr);
+                if (i.image) self.vkDestroyImage(d, i.image, nullptr);
+                if (i.memory) self.vkFreeMemory(d, i.memory, nullptr);
+                release(i.staging);
             }
         }
     };
     // Steps of run(), in order.
     void create_buffers(const compute_job& job, run_resources& res);
+    void create_images(const compute_job& job, run_resources& res);
+    // A host-visible memory type for a buffer (cached when read back, else coherent).
     std::uint32_t memory_type(std::uint32_t bits, bool read_back, VkDeviceSize size,
-                              std::size_t index) const;
+                              const std::string& step) const;
+    // A memory type for an image, device-local when there is one.
+    std::uint32_t image_memory_type(std::uint32_t bits, VkDeviceSize size,
+                                    const std::string& step) const;
+    // A mapped host-visible buffer of `size` bytes with `usage`.
+    void create_host_buffer(run_resources::buf& b, VkDeviceSize size, VkBufferUsageFlags usage,
+                            bool read_back, const std::string& step);
     VkDescriptorSet bind_buffers(const compute_job& job, const pipeline& pipe, run_resources& res);
     void record_commands(const compute_job& job, const pipeline& pipe, VkDescriptorSet set,
                          std::uint32_t push_bytes, run_resources& res);
+    void upload_images(const compute_job& job, run_resources& res);
     void submit_and_wait(run_resources& res);
     void read_back(const compute_job& job, const run_resources& res);
     compute_stats run(const compute_job& job);
@@ -550,6 +641,43 @@ void vulkan_context::impl::validate(const compute_job& job, const std::string& s
                     " bytes; maxStorageBufferRange is " +
                     std::to_string(limits.maxStorageBufferRange));
     }
+    const std::size_t image_limit = std::min(limits.maxPerStageDescriptorSampledImages,
+                                             limits.maxPerStageDescriptorSamplers);
+    if (job.images.size() > image_limit)
+        invalid(std::to_string(job.images.size()) + " sampled images; " + info.name + " allows " +
+                std::to_string(image_limit) + " per stage");
+    for (std::size_t i = 0; i < job.images.size(); ++i) {
+        const sampled_image& im = job.images[i];
+        const std::string where = image_where(im);
+        if (im.binding < job.buffers.size())
+            invalid(where + " collides with buffers[" + std::to_string(im.binding) +
+                    "]: buffers take bindings 0.." + std::to_string(job.buffers.size() - 1) +
+                    ", so images need bindings " + std::to_string(job.buffers.size()) +
+                    " or more");
+        for (std::size_t j = 0; j < i; ++j)
+            if (job.images[j].binding == im.binding)
+                invalid("images[" + std::to_string(j) + "] and images[" + std::to_string(i) +
+                        "] both use binding " + std::to_string(im.binding));
+        const texture_image& t = im.image;
+        const int side = int(std::min<std::uint32_t>(
+            t.dimensions == 1 ? limits.maxImageDimension1D : limits.maxImageDimension2D, 1u << 30));
+        const int side_3d = int(std::min<std::uint32_t>(limits.maxImageDimension3D, 1u << 30));
+        if (auto why = texture_image_problem(t, where, side, side_3d); !why.empty()) invalid(why);
+        const image_format f = vk_format_of(t.format);
+        VkFormatProperties fp{};
+        inst->vkGetPhysicalDeviceFormatProperties(physical, f.format, &fp);
+        if (!(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT))
+            fail(error::kind::unsupported, step,
+                 where + " (" + to_string(t.format) + "): " + info.name + " cannot sample " +
+                     f.name + " images (no VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT)");
+        if (t.filter == texel_filter::linear &&
+            !(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT))
+            fail(error::kind::unsupported, step,
+                 where + " asks for linear filtering of " + to_string(t.format) + ", which " +
+                     info.name + " cannot do for " + f.name +
+                     " (no VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT); use nearest "
+                     "and interpolate texelFetch results, or r16f or r8");
+    }
     if (job.push_constants.size() > limits.maxPushConstantsSize)
         invalid(std::to_string(job.push_constants.size()) + " push-constant bytes; " + info.name +
                 " allows " + std::to_string(limits.maxPushConstantsSize) +
@@ -564,8 +692,10 @@ void vulkan_context::impl::validate(const compute_job& job, const std::string& s
 const vulkan_context::impl::pipeline& vulkan_context::impl::get_pipeline(const compute_job& job,
                                                                          std::uint32_t push_bytes,
                                                                          bool& cached) {
+    std::vector<std::pair<std::uint32_t, int>> images;
+    for (const auto& i : job.images) images.emplace_back(i.binding, i.image.dimensions);
     key k{std::vector<std::uint32_t>(job.spirv.begin(), job.spirv.end()), job.entry_point,
-          job.buffers.size(), push_bytes};
+          job.buffers.size(), push_bytes, std::move(images)};
     if (auto it = pipelines.find(k); it != pipelines.end()) {
         cached = true;
         return it->second;
@@ -617,7 +747,8 @@ spirv_interface vulkan_context::impl::check_spirv(const compute_job& job) const 
 }
 
 // The runtime's interface convention: a GLCompute entry point of the job's name, storage buffers
-// in set 0 that the job provides, push constants that fit what the job gives.
+// and combined image samplers in set 0 where the job provides them, push constants that fit
+// what the job gives.
 void vulkan_context::impl::check_interface(const compute_job& job, const spirv_interface& iface,
                                            std::uint32_t push_bytes) const {
     const std::string vstep = "validate SPIR-V";
@@ -636,22 +767,41 @@ void vulkan_context::impl::check_interface(const compute_job& job, const spirv_i
                            "", {});
     }
     const std::string istep = "match the shader interface";
+    const auto mismatch = [&](std::string why) { fail(error::kind::invalid_argument, istep, why); };
+    std::string given = std::to_string(job.buffers.size()) + " buffer(s)";
+    if (!job.buffers.empty())
+        given += " (bindings 0.." + std::to_string(job.buffers.size() - 1) + ")";
+    if (job.images.empty()) given += " and no images";
+    for (std::size_t i = 0; i < job.images.size(); ++i)
+        given += std::string(i ? ", " : " and images at bindings ") +
+                 std::to_string(job.images[i].binding);
     for (const auto& b : iface.bindings) {
         const std::string where =
             "set " + std::to_string(b.set) + ", binding " + std::to_string(b.binding);
-        if (b.set != 0)
-            fail(error::kind::invalid_argument, istep,
-                 "the shader uses " + where + "; the runtime binds set 0 only");
-        if (!b.storage_buffer)
-            fail(error::kind::invalid_argument, istep,
-                 where + " is a " + b.what + "; the runtime binds storage buffers only");
+        if (b.set != 0) mismatch("the shader uses " + where + "; the runtime binds set 0 only");
+        if (b.binding < job.buffers.size()) {
+            if (!b.storage_buffer)
+                mismatch(where + " is a " + b.what + " in the shader; the job gives buffers[" +
+                         std::to_string(b.binding) + "], a storage buffer, there");
+            if (b.arrayed)
+                mismatch(where + " is an array of buffers; the runtime binds one buffer per binding");
+            continue;
+        }
+        const auto image = std::find_if(job.images.begin(), job.images.end(),
+                                        [&](const auto& i) { return i.binding == b.binding; });
+        if (image == job.images.end())
+            mismatch("the shader uses " + where + " but the job has " + given +
+                     "; the shader declares a " + b.what + " there");
+        const int dims = image->image.dimensions;
+        const std::string sampler = "sampler" + std::to_string(dims) + "D";
+        if (!b.sampled_image || b.image_dim != std::uint32_t(dims - 1) || b.image_arrayed ||
+            b.image_multisampled || b.image_depth || !b.image_float)
+            mismatch(where + " is a " + b.what + " in the shader; the job gives a " +
+                     std::to_string(dims) + "D " + to_string(image->image.format) +
+                     " image there, which needs a combined image sampler (" + sampler + ")");
         if (b.arrayed)
-            fail(error::kind::invalid_argument, istep,
-                 where + " is an array of buffers; the runtime binds one buffer per binding");
-        if (b.binding >= job.buffers.size())
-            fail(error::kind::invalid_argument, istep,
-                 "the shader uses " + where + " but the job has " +
-                     std::to_string(job.buffers.size()) + " buffer(s)");
+            mismatch(where + " is an array of " + sampler +
+                     "; the runtime binds one image per binding");
     }
     if (iface.has_push_constants && push_bytes < iface.push_constant_bytes)
         fail(error::kind::invalid_argument, istep,
@@ -684,10 +834,12 @@ vulkan_context::impl::pipeline vulkan_context::impl::create_pipeline(const compu
     check(vkCreateShaderModule(device, &mi, nullptr, &module), "create shader module",
           "vkCreateShaderModule");
 
-    std::vector<VkDescriptorSetLayoutBinding> bindings(job.buffers.size());
+    std::vector<VkDescriptorSetLayoutBinding> bindings(job.buffers.size() + job.images.size());
     for (std::uint32_t i = 0; i < bindings.size(); ++i) {
-        bindings[i].binding = i;
-        bindings[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        const bool buffer = i < job.buffers.size();
+        bindings[i].binding = buffer ? i : job.images[i - job.buffers.size()].binding;
+        bindings[i].descriptorType =
+            buffer ? VK_DESCRIPTOR_TYPE_STORAGE_BUFFER : VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
         bindings[i].descriptorCount = 1;
         bindings[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
     }
@@ -723,7 +875,7 @@ vulkan_context::impl::pipeline vulkan_context::impl::create_pipeline(const compu
 }
 
 std::uint32_t vulkan_context::impl::memory_type(std::uint32_t bits, bool read_back,
-                                                VkDeviceSize size, std::size_t index) const {
+                                                VkDeviceSize size, const std::string& step) const {
     int best = -1, best_score = -1;
     for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
         if (!(bits & (1u << i))) continue;
@@ -739,8 +891,27 @@ std::uint32_t vulkan_context::impl::memory_type(std::uint32_t bits, bool read_ba
         }
     }
     if (best < 0)
-        fail(error::kind::unsupported, "allocate buffer " + std::to_string(index),
+        fail(error::kind::unsupported, step,
              "no host-visible memory type can hold " + std::to_string(size) + " bytes");
+    return std::uint32_t(best);
+}
+
+std::uint32_t vulkan_context::impl::image_memory_type(std::uint32_t bits, VkDeviceSize size,
+                                                      const std::string& step) const {
+    int best = -1, best_score = -1;
+    for (std::uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
+        if (!(bits & (1u << i))) continue;
+        if (memory.memoryHeaps[memory.memoryTypes[i].heapIndex].size < size) continue;
+        const int score =
+            (memory.memoryTypes[i].propertyFlags & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT) ? 1 : 0;
+        if (score > best_score) {
+            best = int(i);
+            best_score = score;
+        }
+    }
+    if (best < 0)
+        fail(error::kind::unsupported, step,
+             "no memory type can hold an image of " + std::to_string(size) + " bytes");
     return std::uint32_t(best);
 }
 
@@ -754,8 +925,9 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
     validate(job, "check the job");
     const std::uint32_t push_bytes = std::uint32_t((job.push_constants.size() + 3) / 4 * 4);
     const pipeline& pipe = get_pipeline(job, push_bytes, stats.pipeline_cached);
-    run_resources res{*this, {}};
+    run_resources res{*this, {}, {}};
     create_buffers(job, res);
+    create_images(job, res);
     const VkDescriptorSet set = bind_buffers(job, pipe, res);
     record_commands(job, pipe, set, push_bytes, res);
     VkFenceCreateInfo fi{};
@@ -773,6 +945,28 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
     return stats;
 }
 
+void vulkan_context::impl::create_host_buffer(run_resources::buf& b, VkDeviceSize size,
+                                              VkBufferUsageFlags usage, bool read_back,
+                                              const std::string& step) {
+    VkBufferCreateInfo bi{};
+    bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+    bi.size = size;
+    bi.usage = usage;
+    bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    check(vkCreateBuffer(device, &bi, nullptr, &b.buffer), step, "vkCreateBuffer");
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(device, b.buffer, &req);
+    VkMemoryAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+    ai.allocationSize = req.size;
+    ai.memoryTypeIndex = memory_type(req.memoryTypeBits, read_back, req.size, step);
+    b.coherent =
+        memory.memoryTypes[ai.memoryTypeIndex].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    check(vkAllocateMemory(device, &ai, nullptr, &b.memory), step, "vkAllocateMemory");
+    check(vkBindBufferMemory(device, b.buffer, b.memory, 0), step, "vkBindBufferMemory");
+    check(vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), step, "vkMapMemory");
+}
+
 // A host-visible storage buffer per job buffer, mapped, holding its upload (or zeros).
 void vulkan_context::impl::create_buffers(const compute_job& job, run_resources& res) {
     res.buffers.resize(job.buffers.size());
@@ -781,23 +975,8 @@ void vulkan_context::impl::create_buffers(const compute_job& job, run_resources&
         auto& b = res.buffers[i];
         const std::string step =
             "create buffer " + std::to_string(i) + " (" + std::to_string(in.size) + " bytes)";
-        VkBufferCreateInfo bi{};
-        bi.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
-        bi.size = in.size;
-        bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-        bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-        check(vkCreateBuffer(device, &bi, nullptr, &b.buffer), step, "vkCreateBuffer");
-        VkMemoryRequirements req;
-        vkGetBufferMemoryRequirements(device, b.buffer, &req);
-        VkMemoryAllocateInfo ai{};
-        ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-        ai.allocationSize = req.size;
-        ai.memoryTypeIndex = memory_type(req.memoryTypeBits, in.download != nullptr, req.size, i);
-        b.coherent = memory.memoryTypes[ai.memoryTypeIndex].propertyFlags &
-                     VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-        check(vkAllocateMemory(device, &ai, nullptr, &b.memory), step, "vkAllocateMemory");
-        check(vkBindBufferMemory(device, b.buffer, b.memory, 0), step, "vkBindBufferMemory");
-        check(vkMapMemory(device, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), step, "vkMapMemory");
+        create_host_buffer(b, in.size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, in.download != nullptr,
+                           step);
         if (in.upload)
             std::memcpy(b.mapped, in.upload, in.size);
         else
@@ -810,17 +989,94 @@ void vulkan_context::impl::create_buffers(const compute_job& job, run_resources&
     }
 }
 
-// A descriptor set binding buffer i at binding i of set 0; none when the job has no buffers.
+// Per job image: a staging buffer holding its texels in the device format, a device-local
+// optimally tiled image (filled by record_commands), its view and its sampler.
+void vulkan_context::impl::create_images(const compute_job& job, run_resources& res) {
+    res.images.resize(job.images.size());
+    for (std::size_t i = 0; i < job.images.size(); ++i) {
+        const texture_image& t = job.images[i].image;
+        auto& r = res.images[i];
+        const image_format f = vk_format_of(t.format);
+        const VkDeviceSize bytes = VkDeviceSize(t.width) * VkDeviceSize(t.height) *
+                                   VkDeviceSize(t.depth) * f.texel_bytes;
+        const std::string step = "create the " + image_where(job.images[i]) + " (" +
+                                 to_string(t.format) + ", " + std::to_string(t.width) + "x" +
+                                 std::to_string(t.height) + "x" + std::to_string(t.depth) + ")";
+        create_host_buffer(r.staging, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false, step);
+        write_texels(t, static_cast<std::byte*>(r.staging.mapped));
+        if (!r.staging.coherent) {
+            VkMappedMemoryRange mr{VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE, nullptr,
+                                   r.staging.memory, 0, VK_WHOLE_SIZE};
+            check(vkFlushMappedMemoryRanges(device, 1, &mr), step, "vkFlushMappedMemoryRanges");
+        }
+
+        const VkImageType type = t.dimensions == 1   ? VK_IMAGE_TYPE_1D
+                                 : t.dimensions == 2 ? VK_IMAGE_TYPE_2D
+                                                     : VK_IMAGE_TYPE_3D;
+        VkImageCreateInfo ii{};
+        ii.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
+        ii.imageType = type;
+        ii.format = f.format;
+        ii.extent = {std::uint32_t(t.width), std::uint32_t(t.height), std::uint32_t(t.depth)};
+        ii.mipLevels = 1;
+        ii.arrayLayers = 1;
+        ii.samples = VK_SAMPLE_COUNT_1_BIT;
+        ii.tiling = VK_IMAGE_TILING_OPTIMAL;
+        ii.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+        ii.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+        ii.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+        check(vkCreateImage(device, &ii, nullptr, &r.image), step, "vkCreateImage");
+        VkMemoryRequirements req;
+        vkGetImageMemoryRequirements(device, r.image, &req);
+        VkMemoryAllocateInfo ai{};
+        ai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+        ai.allocationSize = req.size;
+        ai.memoryTypeIndex = image_memory_type(req.memoryTypeBits, req.size, step);
+        check(vkAllocateMemory(device, &ai, nullptr, &r.memory), step, "vkAllocateMemory");
+        check(vkBindImageMemory(device, r.image, r.memory, 0), step, "vkBindImageMemory");
+
+        VkImageViewCreateInfo vi{};
+        vi.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
+        vi.image = r.image;
+        vi.viewType = t.dimensions == 1   ? VK_IMAGE_VIEW_TYPE_1D
+                      : t.dimensions == 2 ? VK_IMAGE_VIEW_TYPE_2D
+                                          : VK_IMAGE_VIEW_TYPE_3D;
+        vi.format = f.format;
+        vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        check(vkCreateImageView(device, &vi, nullptr, &r.view), step, "vkCreateImageView");
+
+        const VkFilter filter =
+            t.filter == texel_filter::linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
+        VkSamplerCreateInfo si{};
+        si.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO;
+        si.magFilter = filter;
+        si.minFilter = filter;
+        si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+        si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+        si.minLod = 0.0f;
+        si.maxLod = 0.0f;  // one level
+        si.unnormalizedCoordinates = VK_FALSE;
+        check(vkCreateSampler(device, &si, nullptr, &r.sampler), step, "vkCreateSampler");
+    }
+}
+
+// A descriptor set binding buffer i at binding i of set 0 and each image at its binding; none
+// when the job has neither.
 VkDescriptorSet vulkan_context::impl::bind_buffers(const compute_job& job, const pipeline& pipe,
                                                    run_resources& res) {
     VkDescriptorSet set = VK_NULL_HANDLE;
-    if (job.buffers.empty()) return set;
-    VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, std::uint32_t(job.buffers.size())};
+    if (job.buffers.empty() && job.images.empty()) return set;
+    std::vector<VkDescriptorPoolSize> sizes;
+    if (!job.buffers.empty())
+        sizes.push_back({VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, std::uint32_t(job.buffers.size())});
+    if (!job.images.empty())
+        sizes.push_back(
+            {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, std::uint32_t(job.images.size())});
     VkDescriptorPoolCreateInfo pi{};
     pi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
     pi.maxSets = 1;
-    pi.poolSizeCount = 1;
-    pi.pPoolSizes = &size;
+    pi.poolSizeCount = std::uint32_t(sizes.size());
+    pi.pPoolSizes = sizes.data();
     check(vkCreateDescriptorPool(device, &pi, nullptr, &res.pool), "create descriptor pool",
           "vkCreateDescriptorPool");
     VkDescriptorSetAllocateInfo ai{};
@@ -831,22 +1087,64 @@ VkDescriptorSet vulkan_context::impl::bind_buffers(const compute_job& job, const
     check(vkAllocateDescriptorSets(device, &ai, &set), "allocate descriptor set",
           "vkAllocateDescriptorSets");
     std::vector<VkDescriptorBufferInfo> infos(job.buffers.size());
-    std::vector<VkWriteDescriptorSet> writes(job.buffers.size());
-    for (std::uint32_t i = 0; i < infos.size(); ++i) {
-        infos[i] = {res.buffers[i].buffer, 0, VK_WHOLE_SIZE};
+    std::vector<VkDescriptorImageInfo> image_infos(job.images.size());
+    std::vector<VkWriteDescriptorSet> writes(job.buffers.size() + job.images.size());
+    for (std::uint32_t i = 0; i < writes.size(); ++i) {
         writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
         writes[i].dstSet = set;
-        writes[i].dstBinding = i;
         writes[i].descriptorCount = 1;
-        writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        writes[i].pBufferInfo = &infos[i];
+        if (i < infos.size()) {
+            infos[i] = {res.buffers[i].buffer, 0, VK_WHOLE_SIZE};
+            writes[i].dstBinding = i;
+            writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            writes[i].pBufferInfo = &infos[i];
+        } else {
+            const std::size_t k = i - infos.size();
+            image_infos[k] = {res.images[k].sampler, res.images[k].view,
+                              VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+            writes[i].dstBinding = job.images[k].binding;
+            writes[i].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            writes[i].pImageInfo = &image_infos[k];
+        }
     }
     vkUpdateDescriptorSets(device, std::uint32_t(writes.size()), writes.data(), 0, nullptr);
     return set;
 }
 
-// One dispatch of the pipeline with the job's push constants (padded to whole words), then a
-// barrier that makes its writes visible to the host.
+// Each image: UNDEFINED -> TRANSFER_DST_OPTIMAL, the copy from its staging buffer, then
+// SHADER_READ_ONLY_OPTIMAL with the copy made visible to the compute shader.
+void vulkan_context::impl::upload_images(const compute_job& job, run_resources& res) {
+    for (std::size_t i = 0; i < job.images.size(); ++i) {
+        const texture_image& t = job.images[i].image;
+        VkImageMemoryBarrier b{};
+        b.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER;
+        b.srcAccessMask = 0;
+        b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+        b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+        b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+        b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        b.image = res.images[i].image;
+        b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        vkCmdPipelineBarrier(res.cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
+                             VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.imageExtent = {std::uint32_t(t.width), std::uint32_t(t.height),
+                            std::uint32_t(t.depth)};
+        vkCmdCopyBufferToImage(res.cmd, res.images[i].staging.buffer, res.images[i].image,
+                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+        b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+        b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+        b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+        b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+        vkCmdPipelineBarrier(res.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                             VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 0, nullptr, 0, nullptr, 1,
+                             &b);
+    }
+}
+
+// The image uploads, one dispatch of the pipeline with the job's push constants (padded to
+// whole words), then a barrier that makes its writes visible to the host.
 void vulkan_context::impl::record_commands(const compute_job& job, const pipeline& pipe,
                                            VkDescriptorSet set, std::uint32_t push_bytes,
                                            run_resources& res) {
@@ -861,6 +1159,7 @@ void vulkan_context::impl::record_commands(const compute_job& job, const pipelin
     begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     check(vkBeginCommandBuffer(res.cmd, &begin), rec, "vkBeginCommandBuffer");
+    upload_images(job, res);
     vkCmdBindPipeline(res.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipe.handle);
     if (set)
         vkCmdBindDescriptorSets(res.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipe.layout, 0, 1, &set, 0,

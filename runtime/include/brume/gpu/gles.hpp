@@ -128,8 +128,8 @@ struct fragment_job {
     std::string source;  // the complete GLSL ES 3.00 fragment shader, "#version 300 es" first
     int width = 0;
     int height = 0;
-    std::vector<texture> textures;          // RGBA32F 2D, nearest, units 0..T-1
-    std::vector<sampled_texture> sampled;   // any format and filter, units T..T+S-1
+    std::vector<texture> textures;         // RGBA32F 2D, nearest, units 0..T-1
+    std::vector<sampled_texture> sampled;  // any format and filter, units T..T+S-1
     std::vector<uniform> uniforms;
     bool strict = true;
     int targets = 1;  // render targets (locations 0..targets-1)

@@ -1,5 +1,6 @@
-// brume::gpu::texture_image: a sampled 1D, 2D or 3D texture as the GPU paths take it (GLES
-// fragment_job::sampled), and the float <-> half conversions its R16F upload uses.
+// brume::gpu::texture_image: a sampled 1D, 2D or 3D texture as both GPU paths take it (GLES
+// fragment_job::sampled, Vulkan compute_job::images), and the float <-> half conversions its
+// R16F upload uses.
 //
 // Data layout: texel (x, y, z), channel c is element ((z * height + y) * width + x) *
 // channels(format) + c, tightly packed (x fastest, no row padding). A 1D image has height =

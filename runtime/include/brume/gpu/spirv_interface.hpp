@@ -27,7 +27,14 @@ struct spirv_binding {
     bool has_set = false;
     bool storage_buffer = false;  // StorageBuffer class, or Uniform class + BufferBlock
     bool arrayed = false;         // an array of descriptors
-    std::string what;             // "storage buffer", "uniform buffer", "image or sampler", ...
+    std::string what;  // "storage buffer", "uniform buffer", "combined image sampler (sampler3D)"
+    // A combined image sampler (OpTypeSampledImage) and its image's OpTypeImage operands.
+    bool sampled_image = false;
+    std::uint32_t image_dim = 0;  // Dim: 0 = 1D, 1 = 2D, 2 = 3D, 3 = Cube, 4 = Rect, 5 = Buffer
+    bool image_arrayed = false;   // sampler2DArray and the like
+    bool image_multisampled = false;
+    bool image_float = false;  // the sampled type is a float (sampler*, not isampler*/usampler*)
+    bool image_depth = false;  // a shadow sampler (Depth = 1)
     // The block's members: byte offsets (OpMemberDecorate Offset) in member order, and the
     // ArrayStride of a runtime-array member (0 when there is none).
     std::vector<std::uint32_t> member_offsets;

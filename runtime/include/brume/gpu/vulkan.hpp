@@ -1,4 +1,5 @@
-// brume::gpu::vulkan_context: run a SPIR-V compute shader on storage buffers and read them back.
+// brume::gpu::vulkan_context: run a SPIR-V compute shader on storage buffers and sampled images,
+// and read the buffers back.
 //
 //     brume::gpu::vulkan_context vk;                   // instance + device, created once
 //     std::vector<float> in(n), out(n);
@@ -6,6 +7,11 @@
 //     job.spirv = words;                               // std::span<const std::uint32_t>
 //     job.buffers = {brume::gpu::in(in), brume::gpu::out(out)};
 //     job.push(std::uint32_t(n));                      // push constants, see below
+//     brume::gpu::texture_image grid;                  // a sampled 3D image (image.hpp)
+//     grid.width = grid.height = grid.depth = 32;
+//     grid.format = brume::gpu::texel_format::r32f;
+//     grid.floats = density;                          // 32 * 32 * 32 floats, x fastest
+//     job.images = {{2, grid}};                        // binding 2: after buffers 0 and 1
 //     job.groups = {(n + 255) / 256, 1, 1};
 //     vk.run(job);                                     // waits; `out` now holds the result
 //
@@ -19,8 +25,22 @@
 //
 // Shader interface (the convention this runtime binds; the shader must match it):
 //   * storage buffers: `layout(set = 0, binding = i) buffer ...` is job.buffers[i], for
-//     i = 0..N-1, one buffer per binding (no arrays of buffers, no other descriptor types,
-//     no other sets; the runtime checks this in the SPIR-V and says so when it is violated);
+//     i = 0..N-1, one buffer per binding (no arrays of buffers, no other sets);
+//   * sampled images: `layout(set = 0, binding = b) uniform sampler1D/sampler2D/sampler3D ...`
+//     is the job.images entry whose `binding` is b (a combined image sampler). An image's
+//     binding must be N or more (0..N-1 are the buffers') and unique; gaps are allowed. The
+//     image's `dimensions` must match the sampler's; formats and filters are in image.hpp
+//     (r8 -> R8_UNORM, r16f -> R16_SFLOAT, r32f -> R32_SFLOAT, rgb32f and rgba32f ->
+//     R32G32B32A32_SFLOAT). Each is a device-local, optimally tiled image with one mip level,
+//     filled from a staging buffer and moved to SHADER_READ_ONLY_OPTIMAL before the dispatch;
+//     its sampler clamps to the edge on every axis, uses normalised coordinates and the
+//     image's filter for magnification and minification. A linear filter on a format whose
+//     SAMPLED_IMAGE_FILTER_LINEAR feature the device lacks is error::kind::unsupported.
+//     Compute shaders have no derivatives: sample with textureLod(s, p, 0.0) or texelFetch;
+//   * the runtime checks in the SPIR-V that every binding the shader declares is one the job
+//     gives, of the kind given (a storage buffer at a buffer's binding, a float combined image
+//     sampler of the image's dimensions at an image's), and says which one does not match.
+//     The job may give bindings the shader does not use;
 //   * push constants: `layout(push_constant) uniform P { uint count; ... } p;` starts at byte
 //     offset 0 and receives job.push_constants (at most 128 bytes, the smallest limit that
 //     every Vulkan device guarantees; padded with zero bytes to a multiple of 4). Use std430
@@ -37,13 +57,15 @@
 //
 // SPIR-V is validated with SPIRV-Tools (for the Vulkan version in use) before it reaches the
 // driver, because drivers are allowed to crash on invalid SPIR-V, and lavapipe does. Compiled
-// pipelines are cached per context, keyed by the SPIR-V words, entry point, buffer count and
-// push-constant size, so running the same shader again costs only buffers and a dispatch.
+// pipelines are cached per context, keyed by the SPIR-V words, entry point, buffer count,
+// image bindings and dimensions and push-constant size, so running the same shader again costs
+// only buffers, images and a dispatch.
 //
 // Threads: one context may be used from several threads; run() calls are serialised.
 #pragma once
 
 #include <brume/gpu/error.hpp>
+#include <brume/gpu/image.hpp>
 
 #include <array>
 #include <cstddef>
@@ -69,6 +91,9 @@ struct vulkan_device_info {
     std::uint32_t vendor_id = 0;
     std::uint32_t device_id = 0;
     bool compute = false;  // has a queue family with VK_QUEUE_COMPUTE_BIT
+    // VkPhysicalDeviceLimits::subTexelPrecisionBits: the fractional bits of a linear filter's
+    // weights (4 at the least, 8 on most devices), which bound its error (image.hpp).
+    std::uint32_t sub_texel_precision_bits = 0;
 };
 
 // All physical devices. Throws error::kind::unavailable without a loader or driver.
@@ -128,10 +153,17 @@ requires detail::writable_byte_range<R> buffer inout(R&& data) {
     return {p, p, detail::byte_size(data)};
 }
 
+// A sampled image of a compute_job at `binding` of set 0 (see the interface above).
+struct sampled_image {
+    std::uint32_t binding = 0;
+    texture_image image;
+};
+
 struct compute_job {
     std::span<const std::uint32_t> spirv;  // the module's words (host byte order)
     std::string entry_point = "main";
     std::vector<buffer> buffers;                   // buffers[i] is set 0, binding i
+    std::vector<sampled_image> images;             // at their own bindings, >= buffers.size()
     std::vector<std::byte> push_constants;         // bytes at push-constant offset 0, at most 128
     std::array<std::uint32_t, 3> groups{1, 1, 1};  // vkCmdDispatch(x, y, z) workgroups
 
@@ -146,8 +178,8 @@ struct compute_job {
 
 // Wall-clock seconds of the phases of one run().
 struct compute_stats {
-    double prepare_s = 0;    // validation, pipeline (unless cached), buffers, upload
-    double execute_s = 0;    // vkQueueSubmit until the fence signals
+    double prepare_s = 0;    // validation, pipeline (unless cached), buffers, images, upload
+    double execute_s = 0;    // vkQueueSubmit until the fence signals (image copies included)
     double read_back_s = 0;  // copying `out`/`inout` buffers back, releasing resources
     bool pipeline_cached = false;
 };

@@ -1,0 +1,13 @@
+#version 450
+// Sampled-image plumbing for the runtime tests: dst[i] = the grid's filtered value at the
+// normalised point[i] (textureLod: compute shaders have no derivatives for an implicit level).
+layout(local_size_x = 64) in;
+layout(std430, set = 0, binding = 0) readonly buffer Points { vec4 v[]; } points;
+layout(std430, set = 0, binding = 1) writeonly buffer Dst { vec4 v[]; } dst;
+layout(set = 0, binding = 2) uniform sampler3D grid;
+layout(push_constant) uniform Params { uint count; } params;
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i < params.count) dst.v[i] = textureLod(grid, points.v[i].xyz, 0.0);
+}
