@@ -111,9 +111,11 @@ bool wrapper_name(const std::string& s) {
 }
 
 /// The module samplers the entry reaches, with consecutive bindings from `first` (in
-/// first-use order), after checking that no name clashes with another global of the shader.
+/// first-use order), after checking that no name clashes with another global of the shader
+/// and, in Vulkan (`who` names the emitter), that no binding is a buffer's or the uniform
+/// block's.
 void describe_samplers(const Module& m, const Closure& c, std::uint32_t first,
-                       ShaderInterface& i) {
+                       ShaderInterface& i, const char* who = nullptr) {
     for (std::uint32_t s : c.uses.samplers) {
         const SamplerDecl& d = m.samplers[s];
         auto clash = [&](const std::string& what) {
@@ -132,6 +134,14 @@ void describe_samplers(const Module& m, const Closure& c, std::uint32_t first,
                 clash("a function");
         const bool filtered =
             std::find(c.uses.filtered.begin(), c.uses.filtered.end(), s) != c.uses.filtered.end();
+        if (who != nullptr) {
+            bool taken = i.uniform_block && i.uniform_block_binding == first;
+            for (const ShaderInterface::Buffer& b : i.buffers) taken = taken || b.binding == first;
+            if (taken)
+                throw Error(std::string(who) + ": sampler '" + d.name + "' would take binding " +
+                            std::to_string(first) +
+                            ", which a buffer or the uniform block has; raise first_sampler_binding");
+        }
         i.samplers.push_back({d.name, d.dimension, first++, d.components, filtered});
     }
 }
@@ -208,7 +218,7 @@ EmittedShader emit_compute_shader(const Module& m, const Function& entry,
         throw Error("emit_compute_shader: first_sampler_binding " +
                     std::to_string(layout.first_sampler_binding) +
                     " must lie above the buffer and uniform bindings");
-    describe_samplers(m, c, layout.first_sampler_binding, i);
+    describe_samplers(m, c, layout.first_sampler_binding, i, "emit_compute_shader");
 
     std::string out = "#version 450\n";
     out += comment_block(header);
@@ -347,11 +357,7 @@ EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
     i.buffers.push_back({0, layout.output_binding, "BrumePixels", "brume_pixels",
                          Shape{Type::Float, 4}, false, true,
                          ShaderInterface::Buffer::Holds::outputs, 4});
-    if (!c.uses.samplers.empty() && layout.first_sampler_binding <= layout.output_binding)
-        throw Error("emit_pixel_compute_shader: first_sampler_binding " +
-                    std::to_string(layout.first_sampler_binding) +
-                    " must lie above output_binding " + std::to_string(layout.output_binding));
-    describe_samplers(m, c, layout.first_sampler_binding, i);
+    describe_samplers(m, c, layout.first_sampler_binding, i, "emit_pixel_compute_shader");
 
     std::string out = "#version 450\n";
     out += comment_block(header);

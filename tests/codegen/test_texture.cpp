@@ -153,8 +153,13 @@ TEST_CASE("shaders reading a 3D sampler compile for GLSL ES 3.00 and Vulkan and 
     CHECK(compute.glsl.find("textureLod(brume_density, vec3(") != std::string::npos);
     vulkan(compute);
     const EmittedShader pixel_compute = emit_pixel_compute_shader(m, pixel);
-    CHECK(pixel_compute.glsl.find("layout(set = 0, binding = 1) uniform sampler3D brume_density;\n") !=
+    CHECK(pixel_compute.glsl.find("layout(set = 0, binding = 2) uniform sampler3D brume_density;\n") !=
           std::string::npos);
+    // A sampler binding that a buffer has is refused.
+    PixelComputeLayout taken;
+    taken.first_sampler_binding = taken.output_binding;
+    CHECK_THROWS_WITH_AS(emit_pixel_compute_shader(m, pixel, taken),
+                         doctest::Contains("raise first_sampler_binding"), Error);
     vulkan(pixel_compute);
     es(emit_es_fragment_shader(m, entry));
     es(emit_pixel_es_fragment_shader(m, pixel));

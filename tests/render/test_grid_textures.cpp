@@ -1,8 +1,8 @@
 // A density grid on the GPU, through the generated shader: one pixel entry traces
 // brume::sample_grid_exact (texelFetch of an R32F texture, then grid_trilinear's formula) and
 // brume::sample_grid_filtered (the hardware's LINEAR filter) over a codegen::sampler3d, and
-// GLES runs it with the grid uploaded as R32F (nearest: texelFetch only), R32F, R16F and R8
-// (linear). Each is compared with the native sampler (brume::dense_grid_view) on the texels the
+// GLES (fragment shader) and Vulkan (compute shader) run it with the grid uploaded as R32F
+// (nearest: texelFetch only), R32F, R16F and R8 (linear). Each is compared with the native sampler (brume::dense_grid_view) on the texels the
 // GPU holds (rounded to half or to bytes as uploaded); the measured differences and times are
 // printed (ctest -V).
 #include <doctest/doctest.h>
@@ -18,6 +18,7 @@
 #include <brume/grid.hpp>
 
 #include "brume/codegen/emit.hpp"
+#include "brume/codegen/shader_tools.hpp"
 #include "brume/codegen/symbolic.hpp"
 #include "gpu_test.hpp"
 
@@ -61,8 +62,14 @@ V pixel_point(I x, I y, F w, F h) {
     return V(F(-0.0125) + F(1.025) * fx, F(-0.025) + F(1.05) * fy, F(0.3) + F(0.4) * fx);
 }
 
-const std::string& shader() {
-    static const std::string text = [] {
+/// The pixel entry's shaders: GLSL ES 3.00 fragment and Vulkan compute (SPIR-V).
+struct shaders {
+    cg::EmittedShader es, compute;
+    std::vector<std::uint32_t> spirv;
+};
+
+const shaders& grid_shaders() {
+    static const shaders s = [] {
         cg::Module m;
         cg::Entry e(m, "grid_pixel");
         const cg::Int x = e.input<cg::Int>("x"), y = e.input<cg::Int>("y");
@@ -75,13 +82,56 @@ const std::string& shader() {
                                                               cg::Int(ny), cg::Int(nz)));
         e.output("filtered", brume::sample_grid_filtered<cg::Float>(grid, p, lo, hi));
         cg::Function& f = e.finish();
-        const cg::EmittedShader sh = cg::emit_pixel_es_fragment_shader(m, f);
-        REQUIRE(sh.interface.samplers.size() == 1);
-        CHECK(sh.interface.samplers[0].binding == 0);
-        CHECK(sh.interface.samplers[0].filtered);
-        return sh.glsl;
+        shaders out;
+        out.es = cg::emit_pixel_es_fragment_shader(m, f);
+        out.compute = cg::emit_pixel_compute_shader(m, f);
+        std::string log;
+        REQUIRE_MESSAGE(cg::shader_tools::compile_spirv(out.compute.glsl,
+                                                        cg::shader_tools::Stage::Compute, "main",
+                                                        out.spirv, log),
+                        log);
+        for (const cg::EmittedShader* sh : {&out.es, &out.compute}) {
+            REQUIRE(sh->interface.samplers.size() == 1);
+            CHECK(sh->interface.samplers[0].name == "brume_density");
+            CHECK(sh->interface.samplers[0].filtered);
+        }
+        return out;
     }();
-    return text;
+    return s;
+}
+
+/// Renders W x H pixels of the entry on GLES with `img` bound to the sampler; rgba per pixel.
+std::vector<float> run_gles(const gpu::texture_image& img, double& seconds) {
+    const cg::ShaderInterface& iface = grid_shaders().es.interface;
+    gpu::fragment_job job;
+    job.source = grid_shaders().es.glsl;
+    job.width = W;
+    job.height = H;
+    job.uniforms = {{"brume_width", W}, {"brume_height", H}};
+    job.sampled = {{iface.samplers[0].name, img}};
+    gpu::gles_context& gl = gpu::test::gles();
+    gl.run(job);  // warm up (compile, upload)
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<float> rgba = gl.run(job);
+    seconds = gpu::test::seconds_since(t0);
+    return rgba;
+}
+
+/// The same on Vulkan: the sampler at the binding the interface records.
+std::vector<float> run_vulkan(const gpu::texture_image& img, double& seconds) {
+    const cg::ShaderInterface& iface = grid_shaders().compute.interface;
+    std::vector<float> rgba(std::size_t(W) * H * 4);
+    gpu::compute_job job;
+    job.spirv = grid_shaders().spirv;
+    job.buffers = {gpu::out(rgba)};
+    job.images = {{iface.samplers[0].binding, img}};
+    const std::int32_t size[2] = {W, H};
+    job.push(size);
+    job.groups = {iface.groups_for(W, 0), iface.groups_for(H, 1), 1};
+    gpu::vulkan_context& vk = gpu::test::vulkan();
+    vk.run(job);  // warm up (pipeline)
+    seconds = vk.run(job).execute_s;
+    return rgba;
 }
 
 struct difference {
@@ -94,16 +144,11 @@ struct run_result {
     double seconds = 0;
 };
 
-/// Renders with the grid uploaded as `format` / `filter`; compares with the native sampler on
-/// `texels` (the values as the GPU holds them).
-run_result render(gpu::texel_format format, gpu::texel_filter filter,
+/// Renders on `backend` with the grid uploaded as `format` / `filter`; compares with the native
+/// sampler on `texels` (the values as the GPU holds them).
+run_result render(bool vulkan, gpu::texel_format format, gpu::texel_filter filter,
                   const std::vector<float>& upload, const std::vector<std::uint8_t>& bytes,
                   const std::vector<float>& texels) {
-    gpu::fragment_job job;
-    job.source = shader();
-    job.width = W;
-    job.height = H;
-    job.uniforms = {{"brume_width", W}, {"brume_height", H}};
     gpu::texture_image img;
     img.dimensions = 3;
     img.width = nx;
@@ -115,13 +160,8 @@ run_result render(gpu::texel_format format, gpu::texel_filter filter,
         img.unorm8 = bytes;
     else
         img.floats = upload;
-    job.sampled = {{"brume_density", img}};
-    gpu::gles_context& gl = gpu::test::gles();
-    gl.run(job);  // warm up (compile, upload)
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<float> rgba = gl.run(job);
     run_result r;
-    r.seconds = gpu::test::seconds_since(t0);
+    const std::vector<float> rgba = vulkan ? run_vulkan(img, r.seconds) : run_gles(img, r.seconds);
     const brume::dense_grid_view<float> exact{texels.data(), nx, ny, nz};
     brume::dense_grid_view<float> gpu8 = exact;
     gpu8.subtexel_bits = 8;
@@ -147,11 +187,26 @@ void print(const char* what, const run_result& r) {
 
 }  // namespace
 
-TEST_CASE("a grid on GLES: texelFetch plus the traced trilinear matches native, hardware filtering within its weight precision") {
+struct gles {
+    static constexpr bool is_vulkan = false;
+    static std::string device() { return gpu::test::gles().info().renderer; }
+    static bool float_linear() { return gpu::test::gles().info().float_linear; }
+};
+struct vulkan {
+    static constexpr bool is_vulkan = true;
+    static std::string device() { return gpu::test::vulkan().device().name; }
+    // lavapipe filters R32_SFLOAT linearly; another device without the feature is refused
+    // by the runtime (unsupported) and fails here: say so rather than skip silently.
+    static bool float_linear() { return true; }
+};
+TYPE_TO_STRING(gles);
+TYPE_TO_STRING(vulkan);
+
+TEST_CASE_TEMPLATE("a grid through the generated shader: texelFetch plus the traced trilinear matches native, hardware filtering within its weight precision", B, gles, vulkan) {
     const std::vector<float> v = grid_values();
     const float step = max_step(v);
-    std::printf("gles: %s; grid %dx%dx%d, largest neighbour step %.3g\n",
-                gpu::test::gles().info().renderer.c_str(), nx, ny, nz, step);
+    std::printf("%s on %s; grid %dx%dx%d, largest neighbour step %.3g\n", B::is_vulkan ? "vulkan" : "gles",
+                B::device().c_str(), nx, ny, nz, step);
     // Filtering with weights of b >= 4 bits (Vulkan's minimum subTexelPrecisionBits) moves each
     // axis's weight by at most 2^-(b+1): three axes times the largest step.
     const double weight_bound = 3.0 * step / 32.0;
@@ -161,12 +216,12 @@ TEST_CASE("a grid on GLES: texelFetch plus the traced trilinear matches native, 
     const double exact_bound = 256 * 6e-8 * step + 16 * 6e-8;
 
     {  // R32F read with texelFetch only (nearest is enough), and filtered where allowed.
-        const run_result r = render(gpu::texel_format::r32f, gpu::texel_filter::nearest, v, {}, v);
+        const run_result r = render(B::is_vulkan, gpu::texel_format::r32f, gpu::texel_filter::nearest, v, {}, v);
         print("r32f nearest", r);
         CHECK(r.exact.max_abs <= exact_bound);
     }
-    if (gpu::test::gles().info().float_linear) {
-        const run_result r = render(gpu::texel_format::r32f, gpu::texel_filter::linear, v, {}, v);
+    if (B::float_linear()) {
+        const run_result r = render(B::is_vulkan, gpu::texel_format::r32f, gpu::texel_filter::linear, v, {}, v);
         print("r32f linear", r);
         CHECK(r.exact.max_abs <= exact_bound);
         CHECK(r.filtered.max_abs <= weight_bound);
@@ -174,7 +229,7 @@ TEST_CASE("a grid on GLES: texelFetch plus the traced trilinear matches native, 
     {  // R16F: the native side reads the halves the GPU holds.
         std::vector<float> halves;
         for (float x : v) halves.push_back(gpu::from_half(gpu::to_half(x)));
-        const run_result r = render(gpu::texel_format::r16f, gpu::texel_filter::linear, v, {}, halves);
+        const run_result r = render(B::is_vulkan, gpu::texel_format::r16f, gpu::texel_filter::linear, v, {}, halves);
         print("r16f linear", r);
         CHECK(r.exact.max_abs <= exact_bound);
         CHECK(r.filtered.max_abs <= weight_bound);
@@ -186,7 +241,7 @@ TEST_CASE("a grid on GLES: texelFetch plus the traced trilinear matches native, 
             bytes.push_back(std::uint8_t(std::lround(x * 255.0f)));
             unorm.push_back(float(bytes.back()) / 255.0f);
         }
-        const run_result r = render(gpu::texel_format::r8, gpu::texel_filter::linear, {}, bytes, unorm);
+        const run_result r = render(B::is_vulkan, gpu::texel_format::r8, gpu::texel_filter::linear, {}, bytes, unorm);
         print("r8 linear", r);
         CHECK(r.exact.max_abs <= exact_bound);
         CHECK(r.filtered.max_abs <= weight_bound);

@@ -124,8 +124,9 @@ struct PixelComputeLayout {
     std::uint32_t local_size_x = 8;
     std::uint32_t local_size_y = 8;
     std::uint32_t output_binding = 0;
-    /// The first sampler's binding (as ComputeLayout's); must lie above output_binding.
-    std::uint32_t first_sampler_binding = 1;
+    /// The first sampler's binding (as ComputeLayout's); no sampler may take a buffer's
+    /// binding. 2: binding 1 is left for a buffer of the module's uniforms.
+    std::uint32_t first_sampler_binding = 2;
 };
 
 /// Vulkan GLSL (#version 450) compute shader for the pixel entry `entry` (see above). Throws
