@@ -46,7 +46,7 @@ const std::vector<section>& sections() {
         {"medium",
          "grid",
          {"type", "sigma_a", "sigma_s", "density_scale", "box", "dimensions", "data", "file",
-          "format", "voxel_type", "byte_order"}},
+          "format", "voxel_type", "byte_order", "grid"}},
         {"medium",
          "noise",
          {"type", "sigma_a", "sigma_s", "frequency", "octaves", "threshold", "falloff", "radius",
@@ -285,7 +285,7 @@ public:
             fail(p, has_data ? "give either 'data' or 'file', not both"
                              : "a grid needs 'data' or 'file'");
         if (has_data) {
-            for (const char* k : {"format", "voxel_type", "byte_order"})
+            for (const char* k : {"format", "voxel_type", "byte_order", "grid"})
                 if (j.contains(k)) fail(join_path(p, k), "only for a grid read from a file");
             if (!dims)
                 fail("medium.dimensions", "missing; a grid with 'data' needs its dimensions");
@@ -314,9 +314,7 @@ public:
         const std::filesystem::path file = relative.is_absolute() ? relative : base_dir / relative;
         std::string format;
         if (j.contains("format")) {
-            format = j["format"].is_string() ? j["format"].get<std::string>() : "";
-            if (format == "vdb") fail("medium.format", vdb_unsupported());
-            format = string(j["format"], "medium.format", {"raw", "nrrd"});
+            format = string(j["format"], "medium.format", {"raw", "nrrd", "vdb"});
         } else {
             const std::string ext = file.extension().string();
             if (ext == ".raw")
@@ -324,12 +322,14 @@ public:
             else if (ext == ".nrrd")
                 format = "nrrd";
             else if (ext == ".vdb")
-                fail("medium.file", vdb_unsupported());
+                format = "vdb";
             else
-                fail("medium.format",
-                     "missing, and the extension of '" + relative.string() +
-                         "' does not tell it; give \"format\": \"raw\" or \"nrrd\"");
+                fail("medium.format", "missing, and the extension of '" + relative.string() +
+                                          "' does not tell it; give \"format\": \"raw\", "
+                                          "\"nrrd\" or \"vdb\"");
         }
+        if (format != "vdb" && j.contains("grid"))
+            fail("medium.grid", "only for format 'vdb'; it names the grid of an OpenVDB file");
         if (!std::filesystem::exists(file))
             fail("medium.file", "grid file '" + file.string() + "' does not exist");
         try {
@@ -350,7 +350,7 @@ public:
                                 : byte_order::little;
                 g.dimensions = *dims;
                 g.densities = read_raw_grid(file, *dims, vt, order);
-            } else {
+            } else if (format == "nrrd") {
                 for (const char* k : {"voxel_type", "byte_order"})
                     if (j.contains(k))
                         fail(join_path(p, k), "only for format 'raw'; a NRRD header gives it");
@@ -365,6 +365,32 @@ public:
                                                   std::to_string(data.dimensions[2]));
                 g.dimensions = data.dimensions;
                 g.densities = std::move(data.densities);
+            } else {
+                for (const char* k : {"voxel_type", "byte_order"})
+                    if (j.contains(k))
+                        fail(join_path(p, k),
+                             "only for format 'raw'; an OpenVDB file gives the voxel type");
+                std::optional<std::string> requested;
+                if (j.contains("grid")) {
+                    const json& name = j["grid"];
+                    if (!name.is_string() || name.get<std::string>().empty())
+                        fail("medium.grid", "expected the name of a float grid of the file, got " +
+                                                describe(name));
+                    requested = name.get<std::string>();
+                }
+                std::string name;
+                grid_data data = read_vdb_grid(file, [&](const std::vector<vdb_grid_info>& grids) {
+                    return name = vdb_grid(file, grids, requested);
+                });
+                if (dims && *dims != data.dimensions)
+                    fail("medium.dimensions",
+                         "[" + std::to_string((*dims)[0]) + ", " + std::to_string((*dims)[1]) +
+                             ", " + std::to_string((*dims)[2]) + "] disagrees with grid '" + name +
+                             "', whose active voxels span " + std::to_string(data.dimensions[0]) +
+                             " x " + std::to_string(data.dimensions[1]) + " x " +
+                             std::to_string(data.dimensions[2]));
+                g.dimensions = data.dimensions;
+                g.densities = std::move(data.densities);
             }
         } catch (const grid_error& e) {
             fail("medium.file", e.what());
@@ -372,8 +398,57 @@ public:
         return g;
     }
 
-    static std::string vdb_unsupported() {
-        return "OpenVDB grids (.vdb) are not supported yet; convert the grid to NRRD or raw";
+    /// The grid of an OpenVDB file to read: the one `requested`, else the float grid named
+    /// "density", else the only float grid.
+    std::string vdb_grid(const std::filesystem::path& file, const std::vector<vdb_grid_info>& grids,
+                         const std::optional<std::string>& requested) const {
+        const std::string f = "'" + file.string() + "'";
+        std::vector<std::string> all, floats;
+        for (const vdb_grid_info& g : grids) {
+            all.push_back(g.name + " (" + g.value_type + (g.level_set ? ", level set" : "") + ")");
+            if (g.value_type == "float") floats.push_back(g.name);
+        }
+        const std::string listing = all.empty() ? "none" : join(all);
+        const auto level_set = [&](const std::string& path, const std::string& name) {
+            fail(path, "grid '" + name + "' of " + f +
+                           " is a level set (signed distances, not densities); convert it to a "
+                           "fog volume first");
+        };
+        if (requested) {
+            const auto it = std::find_if(grids.begin(), grids.end(), [&](const vdb_grid_info& g) {
+                return g.name == *requested;
+            });
+            if (it == grids.end()) {
+                std::vector<std::string> names;
+                for (const vdb_grid_info& g : grids) names.push_back(g.name);
+                fail("medium.grid", "no grid named '" + *requested + "' in " + f +
+                                        "; its grids: " + listing + suggestion(*requested, names));
+            }
+            if (it->value_type != "float")
+                fail("medium.grid", "grid '" + *requested + "' of " + f + " holds " +
+                                        it->value_type +
+                                        " values; densities come from a float grid, here: " +
+                                        (floats.empty() ? "none" : join(floats)));
+            if (it->level_set) level_set("medium.grid", *requested);
+            return *requested;
+        }
+        if (floats.empty())
+            fail("medium.file", f +
+                                    " holds no float grid; densities come from a float grid (its "
+                                    "grids: " +
+                                    listing + ")");
+        std::string chosen;
+        if (std::find(floats.begin(), floats.end(), "density") != floats.end())
+            chosen = "density";
+        else if (floats.size() == 1)
+            chosen = floats[0];
+        else
+            fail("medium.grid",
+                 "missing, and " + f + " holds several float grids, none named 'density': " +
+                     join(floats) + "; name one, e.g. \"grid\": \"" + floats[0] + "\"");
+        for (const vdb_grid_info& g : grids)
+            if (g.name == chosen && g.level_set) level_set("medium.file", chosen);
+        return chosen;
     }
 
     scenes::phase phase(const json& j) const {

@@ -35,6 +35,8 @@ TEST_CASE("every example scene loads and validates") {
     int count = 0;
     for (const auto& e : fs::directory_iterator(examples)) {
         if (e.path().extension() != ".json") continue;
+        // smoke.json reads an OpenVDB grid: refused by a build without OpenVDB (test_vdb.cpp).
+        if (e.path().filename() == "smoke.json" && !io::vdb_supported()) continue;
         CAPTURE(e.path().string());
         ++count;
         sc::scene s;

@@ -186,16 +186,13 @@ TEST_CASE("a scene's grid file errors name the JSON path and the file") {
           "t.json: medium.dimensions: [1, 2, 1] disagrees with the NRRD sizes 2 1 1");
     CHECK(grid(R"("file": "ok.nrrd", "voxel_type": "u8")") ==
           "t.json: medium.voxel_type: only for format 'raw'; a NRRD header gives it");
-    CHECK(grid(R"("file": "smoke.vdb")") ==
-          "t.json: medium.file: OpenVDB grids (.vdb) are not supported yet; convert the grid to "
-          "NRRD or raw");
-    CHECK(grid(R"("file": "g.raw", "format": "vdb")") ==
-          "t.json: medium.format: OpenVDB grids (.vdb) are not supported yet; convert the grid to "
-          "NRRD or raw");
+    CHECK(grid(R"("file": "g.raw", "format": "vdb")").rfind(
+              "t.json: medium.file: '" + (dir / "g.raw").string() + "': ", 0) == 0);
+    CHECK(grid(R"("file": "g.raw", "format": "dvb")") ==
+          "t.json: medium.format: 'dvb' is not one of: raw, nrrd, vdb; did you mean 'vdb'?");
     CHECK(grid(R"("file": "g.bin")") ==
           "t.json: medium.format: missing, and the extension of 'g.bin' does not tell it; give "
-          "\"format\": "
-          "\"raw\" or \"nrrd\"");
+          "\"format\": \"raw\", \"nrrd\" or \"vdb\"");
     CHECK(grid(R"("data": [1, 2], "file": "g.raw")") ==
           "t.json: medium: give either 'data' or 'file', not both");
     CHECK(grid(R"("dimensions": [1, 1, 1])") == "t.json: medium: a grid needs 'data' or 'file'");

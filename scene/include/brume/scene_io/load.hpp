@@ -8,6 +8,7 @@
 
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -76,5 +77,33 @@ std::vector<float> read_raw_grid(const std::filesystem::path& file,
 /// 3, type uint8 / uint16 / float, encoding raw; the first axis is x. Other types, encodings,
 /// dimensions and detached data files are rejected by name.
 grid_data read_nrrd_grid(const std::filesystem::path& file);
+
+/// One grid of an OpenVDB file, as its metadata describes it.
+struct vdb_grid_info {
+    std::string name;
+    std::string value_type;  ///< OpenVDB's name of the voxel type: "float", "double", "vec3s", ...
+    bool level_set = false;  ///< grid class level set: signed distances, not densities
+};
+
+/// Whether this build reads OpenVDB files (it was configured with Debian's libopenvdb-dev);
+/// without, the two functions below throw grid_error saying so.
+bool vdb_supported() noexcept;
+
+/// The grids of an OpenVDB file, in file order.
+std::vector<vdb_grid_info> list_vdb_grids(const std::filesystem::path& file);
+
+/// Picks a grid of an OpenVDB file by name, given its grids in file order.
+using vdb_grid_chooser = std::function<std::string(const std::vector<vdb_grid_info>&)>;
+
+/// The float grid `choose` names (or `grid_name`) of an OpenVDB file, read once, as a dense
+/// grid over the bounding box of its active voxels (active tiles included), x fastest: voxel
+/// (i, j, k) is index-space voxel bbox.min + (i, j, k); the grid's transform is ignored.
+/// Inactive voxels inside the box read as the value OpenVDB stores there (the background, or
+/// an inactive tile's value); negative values become 0. Refused: a file that does not open, is
+/// not OpenVDB's or ends early; a grid that is absent, not float, a level set, without active
+/// voxels, larger than scenes::max_grid_dimension per axis or scenes::max_grid_voxels, or
+/// holding NaN or infinity. load_scene's chooser is in docs/scenes.md.
+grid_data read_vdb_grid(const std::filesystem::path& file, const vdb_grid_chooser& choose);
+grid_data read_vdb_grid(const std::filesystem::path& file, const std::string& grid_name);
 
 }  // namespace brume::scene_io
