@@ -108,7 +108,7 @@ TEST_CASE("examples/scenes/smoke.vdb is the smoke brume-make-vdb writes") {
     CHECK(s.light.sun_light.has_value());
 }
 
-TEST_CASE("the active bounding box becomes the grid; background kept, negatives become 0") {
+TEST_CASE("the active bounding box becomes the grid, background kept and negatives made 0") {
     // tiny.vdb: background 0.25; (-2, 3, 5) = 0.5, (1, 3, 5) = -1, (-2, 4, 7) = 2.
     const sc::density_grid g = load(vdb_dir / "tiny.vdb");
     REQUIRE(g.dimensions == std::array<int, 3>{4, 2, 3});
