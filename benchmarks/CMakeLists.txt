@@ -35,3 +35,10 @@ if(BRUME_BUILD_TESTS)
     target_compile_options(brume_bench_test_handwritten PRIVATE ${BRUME_BENCH_FP_FLAGS})
     brume_discover_tests(brume_bench_test_handwritten PREFIX "bench/")
 endif()
+
+# Scenes: specialised against general shaders on both GPU paths (docs/scenes.md).
+if(TARGET brume_render AND BRUME_BUILD_SCENE)
+    add_executable(brume-bench-scenes scene_benchmark.cpp)
+    target_link_libraries(brume-bench-scenes PRIVATE brume_render brume_scene brume_warnings)
+    target_compile_definitions(brume-bench-scenes PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -26,7 +26,8 @@ add_library(brume_codegen STATIC
     src/emit_function.cpp
     src/emit_entry.cpp
     src/interp.cpp
-    src/library.cpp)
+    src/library.cpp
+    src/scene_shader.cpp)
 target_include_directories(brume_codegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Each kernel's doc text is its /// comment in include/brume: the headers are embedded into
 # library.cpp, which prints those comments into shaders/ (cmake/embed_headers.cmake).
@@ -54,6 +55,11 @@ set_source_files_properties(src/glslang_backend.cpp PROPERTIES COMPILE_OPTIONS -
 if(TARGET SPIRV-Tools-link)
     target_link_libraries(brume_codegen_glslang PRIVATE SPIRV-Tools-link)
 endif()
+# spirv-opt -O (shader_tools::optimize_spirv): Debian's libspirv-tools-dev ships it.
+if(NOT TARGET SPIRV-Tools-opt)
+    message(FATAL_ERROR "SPIRV-Tools-opt not found (Debian: spirv-tools)")
+endif()
+target_link_libraries(brume_codegen_glslang PRIVATE SPIRV-Tools-opt)
 
 add_executable(brume_codegen_bench bench/bench.cpp)
 target_link_libraries(brume_codegen_bench PRIVATE brume_codegen_glslang brume_warnings)

@@ -17,7 +17,8 @@ find_path(BRUME_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED
 # generator's constant folding and interpreter do): no fused multiply-adds.
 set(BRUME_RENDER_FP_FLAGS -ffp-contract=off)
 
-add_library(brume_render STATIC src/image.cpp src/renderer.cpp src/stb_write.cpp)
+add_library(brume_render STATIC src/image.cpp src/renderer.cpp src/scene_renderer.cpp
+    src/stb_write.cpp)
 target_include_directories(brume_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(brume_render SYSTEM PRIVATE ${BRUME_STB_INCLUDE_DIR})
 target_link_libraries(brume_render
@@ -47,6 +48,10 @@ foreach(source IN LISTS render_tests)
     target_include_directories(${target} PRIVATE ${test_dir} ${PROJECT_SOURCE_DIR}/tests/runtime)
     target_include_directories(${target} SYSTEM PRIVATE ${BRUME_STB_INCLUDE_DIR})
     target_link_libraries(${target} PRIVATE brume_render brume_io brume_doctest_main brume_warnings)
+    if(BRUME_BUILD_SCENE)  # the example scene files (scene/ is added after render/)
+        target_link_libraries(${target} PRIVATE brume_scene)
+        target_compile_definitions(${target} PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endif()
     target_compile_options(${target} PRIVATE ${BRUME_RENDER_FP_FLAGS})
     target_compile_definitions(${target} PRIVATE
         BRUME_RENDER_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/test-output")

@@ -21,6 +21,14 @@ if(TARGET brume_conformance)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_CONFORMANCE=1)
 endif()
 
+# Scene files (brume glsl/spirv SCENE, brume render): scene/, render/ and the runtime.
+if(BRUME_BUILD_SCENE AND TARGET brume_render)
+    target_sources(brume_cli PRIVATE scene_commands.cpp)
+    target_link_libraries(brume_cli PRIVATE brume_scene brume_render)
+    target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_SCENES=1)
+    target_compile_options(brume_cli PRIVATE -ffp-contract=off)
+endif()
+
 if(TARGET brume_runtime)
     add_executable(brume-gpu-info brume_gpu_info.cpp)
     target_link_libraries(brume-gpu-info PRIVATE brume_runtime brume_warnings)

@@ -1,7 +1,11 @@
 // brume - the command-line tool: shader generation (codegen/) and conformance (conformance/).
 //
 //   brume glsl [--kernel NAME ...] [--target snippet|vulkan-compute|es-fragment] [-o FILE]
+//   brume glsl SCENE.json [--fragment-only] [-o FILE]      (a scene's WebGL2 program)
 //   brume spirv [--kernel NAME ...] -o FILE
+//   brume spirv SCENE.json -o FILE                          (a scene's compute module)
+//   brume render SCENE.json [--backend native|vulkan|gles] -o OUT.png|OUT.pfm
+//                [--width W --height H] [--threads N] [--progress] [--marched]
 //   brume generate [--out-dir DIR] [--check]
 //   brume list
 //   brume check [--backend native,vulkan,gles] [--kernel NAME ...] [--csv FILE] [--batch N]
@@ -40,6 +44,9 @@
 #endif
 
 #include "cli.hpp"
+#if defined(BRUME_HAVE_SCENES)
+#include "scene_commands.hpp"
+#endif
 
 namespace fs = std::filesystem;
 using namespace brume::codegen;
@@ -268,10 +275,21 @@ Command add_glsl(CLI::App& app) {
     struct Args {
         std::vector<std::string> kernels;
         std::string target = "snippet", out = "-";
+        std::string scene;
+        bool fragment_only = false;
     };
     auto a = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand(
-        "glsl", "GLSL: the snippet library (default) or one kernel's full shader");
+        "glsl", "GLSL: the snippet library (default), one kernel's full shader, or a scene "
+                "file's WebGL2 program");
+#if defined(BRUME_HAVE_SCENES)
+    c->add_option("scene", a->scene,
+                  "a scene file (docs/scenes.md): print its WebGL2 program (vertex and fragment "
+                  "shader) instead")
+        ->check(non_empty_path);
+    c->add_flag("--fragment-only", a->fragment_only,
+                "with a scene: the fragment shader alone");
+#endif
     c->add_option("-k,--kernel", a->kernels,
                   "kernel to emit (repeatable; default: the whole library)")
         ->delimiter(',');
@@ -282,23 +300,49 @@ Command add_glsl(CLI::App& app) {
         ->check(CLI::IsMember({"snippet", "vulkan-compute", "es-fragment"}));
     c->add_option("-o,--output", a->out, "output file (default: -, standard output)")
         ->check(non_empty_path);
-    return {c, [a] { return run_glsl(a->kernels, a->target, a->out); }};
+    return {c, [a, c] {
+#if defined(BRUME_HAVE_SCENES)
+        if (!a->scene.empty()) {
+            if (!a->kernels.empty() || c->count("--target") > 0)
+                throw Error("a scene file takes no --kernel or --target (its program is one "
+                            "WebGL2 fragment shader; --fragment-only prints it alone)");
+            return brume::tools::run_glsl_scene({a->scene, a->fragment_only, a->out});
+        }
+        if (a->fragment_only) throw Error("--fragment-only needs a scene file");
+#endif
+        return run_glsl(a->kernels, a->target, a->out);
+    }};
 }
 
 Command add_spirv(CLI::App& app) {
     struct Args {
         std::vector<std::string> kernels;
         std::string out;
+        std::string scene;
     };
     auto a = std::make_shared<Args>();
-    CLI::App* c =
-        app.add_subcommand("spirv", "SPIR-V: compute entry points named after the kernels");
+    CLI::App* c = app.add_subcommand(
+        "spirv", "SPIR-V: compute entry points named after the kernels, or a scene's module");
+#if defined(BRUME_HAVE_SCENES)
+    c->add_option("scene", a->scene,
+                  "a scene file (docs/scenes.md): its Vulkan compute module instead (one "
+                  "invocation per pixel)")
+        ->check(non_empty_path);
+#endif
     c->add_option("-k,--kernel", a->kernels, "kernel to compile (repeatable; default: all, linked)")
         ->delimiter(',');
     c->add_option("-o,--output", a->out, "output .spv file (- for standard output)")
         ->required()
         ->check(non_empty_path);
-    return {c, [a] { return run_spirv(a->kernels, a->out); }};
+    return {c, [a] {
+#if defined(BRUME_HAVE_SCENES)
+        if (!a->scene.empty()) {
+            if (!a->kernels.empty()) throw Error("a scene file takes no --kernel");
+            return brume::tools::run_spirv_scene(a->scene, a->out);
+        }
+#endif
+        return run_spirv(a->kernels, a->out);
+    }};
 }
 
 Command add_generate(CLI::App& app) {
@@ -370,6 +414,12 @@ int main(int argc, char** argv) {
         add_list(app),
 #if defined(BRUME_HAVE_CONFORMANCE)
         add_check(app),
+#endif
+#if defined(BRUME_HAVE_SCENES)
+        [&app] {
+            brume::tools::render_command r = brume::tools::add_render(app);
+            return Command{r.app, r.run};
+        }(),
 #endif
     };
 

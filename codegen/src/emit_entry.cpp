@@ -274,9 +274,9 @@ EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
                                         const std::vector<std::string>& header) {
     check_pixel_entry(entry, "emit_pixel_compute_shader");
     const Closure c = closure(m, {entry.id}, true);
-    if (!c.uses.uniforms.empty())
-        throw Error("emit_pixel_compute_shader: entry '" + entry.name +
-                    "' uses uniforms; a pixel compute shader takes none (pass constants)");
+    if (layout.uniform_binding == layout.output_binding)
+        throw Error("emit_pixel_compute_shader: uniform_binding and output_binding are both " +
+                    std::to_string(layout.output_binding));
     EmittedShader sh;
     ShaderInterface& i = sh.interface;
     i.stage = ShaderInterface::Stage::compute;
@@ -289,6 +289,22 @@ EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
     i.buffers.push_back({0, layout.output_binding, "BrumePixels", "brume_pixels",
                          Shape{Type::Float, 4}, false, true,
                          ShaderInterface::Buffer::Holds::outputs, 4});
+    // Module uniforms: members of a readonly std430 storage buffer (the runtime binds storage
+    // buffers), at std430 offsets; the buffer's stride is its size in floats.
+    if (!c.uses.uniforms.empty()) {
+        std::uint32_t off = 0;
+        for (std::uint32_t u : c.uses.uniforms) {
+            const Shape s = m.uniforms[u].shape;
+            const std::uint32_t align = s.width == 1 ? 4u : s.width == 2 ? 8u : 16u;
+            off = (off + align - 1) / align * align;
+            i.uniforms.push_back({m.uniforms[u].name, s, off, Role::value});
+            off += 4u * s.width;
+        }
+        ShaderInterface::Buffer b{0, layout.uniform_binding, "BrumeUniforms", "", Shape{}, true,
+                                  false, ShaderInterface::Buffer::Holds::uniforms,
+                                  (off + 15u) / 16u * 4u};
+        i.buffers.push_back(b);
+    }
 
     std::string out = "#version 450\n";
     out += comment_block(header);
@@ -299,6 +315,13 @@ EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
         out += "    " + glsl_type(p.shape) + " " + p.name + ";\n";
     out += "} brume_image;\n";
     out += buffer_declaration(i.buffers[0]) + "\n";
+    if (!i.uniforms.empty()) {
+        out += "layout(std430, set = 0, binding = " + std::to_string(layout.uniform_binding) +
+               ") readonly buffer " + i.buffers[1].block + " {\n";
+        for (const ShaderInterface::Uniform& u : i.uniforms)
+            out += "    " + glsl_type(u.shape) + " " + u.name + ";\n";
+        out += "};\n\n";
+    }
     LibraryOptions none_opts;
     out += library_body(m, c, none_opts, true);
 
@@ -321,7 +344,8 @@ EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
 }
 
 EmittedShader emit_pixel_es_fragment_shader(const Module& m, const Function& entry,
-                                            const std::vector<std::string>& header) {
+                                            const std::vector<std::string>& header,
+                                            bool top_row_at_top) {
     check_pixel_entry(entry, "emit_pixel_es_fragment_shader");
     const Closure c = closure(m, {entry.id}, true);
     EmittedShader sh;
@@ -347,9 +371,11 @@ EmittedShader emit_pixel_es_fragment_shader(const Module& m, const Function& ent
     const std::vector<std::string>& in = t.input_names;
     out += "void main() {\n";
     out += "    int " + in[0] + " = int(gl_FragCoord.x);\n";
-    out += "    int " + in[1] + " = int(gl_FragCoord.y);\n";
+    if (!top_row_at_top) out += "    int " + in[1] + " = int(gl_FragCoord.y);\n";
     out += "    int " + in[2] + " = " + i.uniforms[0].name + ";\n";
     out += "    int " + in[3] + " = " + i.uniforms[1].name + ";\n";
+    if (top_row_at_top)
+        out += "    int " + in[1] + " = " + in[3] + " - 1 - int(gl_FragCoord.y);\n";
     out += "    if (" + in[0] + " >= " + in[2] + " || " + in[1] + " >= " + in[3] + ") discard;\n";
     out += t.statements;
     out += "    " + i.targets[0].name + " = " + pixel_value(entry, t) + ";\n";

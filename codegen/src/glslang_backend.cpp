@@ -10,6 +10,7 @@
 #include <glslang/SPIRV/GlslangToSpv.h>
 #include <spirv-tools/libspirv.hpp>
 #include <spirv-tools/linker.hpp>
+#include <spirv-tools/optimizer.hpp>
 
 namespace brume::codegen::shader_tools {
 
@@ -162,6 +163,26 @@ bool link_spirv(const std::vector<std::vector<std::uint32_t>>& modules,
     out.clear();
     spvtools::LinkerOptions options;
     return spvtools::Link(context, modules, &out, options) == SPV_SUCCESS;
+}
+
+bool optimize_spirv(const std::vector<std::uint32_t>& words, std::vector<std::uint32_t>& out,
+                    std::string& log) {
+    spvtools::Optimizer opt(SPV_ENV_VULKAN_1_0);
+    opt.SetMessageConsumer([&](spv_message_level_t, const char*, const spv_position_t&,
+                               const char* msg) { log += std::string(msg) + "\n"; });
+    opt.RegisterPerformancePasses();
+    out.clear();
+    return opt.Run(words.data(), words.size(), &out);
+}
+
+std::size_t instruction_count(const std::vector<std::uint32_t>& words) {
+    std::size_t n = 0;
+    for (std::size_t at = 5; at < words.size(); ++n) {
+        const std::uint32_t length = words[at] >> 16;
+        if (length == 0) break;
+        at += length;
+    }
+    return n;
 }
 
 std::string disassemble(const std::vector<std::uint32_t>& words) {

@@ -187,6 +187,7 @@ template <std::floating_point F> F log2(F x) { return std::log2(x); }
 template <std::floating_point F> F pow(F x, F y) { return std::pow(x, y); }
 template <std::floating_point F> F sin(F x) { return std::sin(x); }
 template <std::floating_point F> F cos(F x) { return std::cos(x); }
+template <std::floating_point F> F tan(F x) { return std::tan(x); }
 template <std::floating_point F> F floor(F x) { return std::floor(x); }
 template <std::floating_point F> F ceil(F x) { return std::ceil(x); }
 /// GLSL fract: x - floor(x).

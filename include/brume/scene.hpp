@@ -390,8 +390,9 @@ inline void validate_camera(const camera& c) {
 
 /// The paths of the numeric values of `s` that may be marked tweakable, sorted. Scalars and
 /// vectors that a shader can take as a uniform; not the values that fix a loop bound or a
-/// resource's size (medium.octaves, medium.dimensions and the grid's data, emission.lut_size,
-/// image.width, image.height), nor the choices (the "type" keys). Only the chosen variant's
+/// resource's size or contents (medium.octaves, medium.dimensions and the grid's data,
+/// emission.lut_size, emission.kelvin_lo and kelvin_hi, image.width, image.height), nor the
+/// choices (the "type" keys). Only the chosen variant's
 /// values exist: "medium.scale_height" is offered by a height fog alone.
 inline std::set<std::string> tweakable_paths(const scene& s) {
     std::set<std::string> p;
@@ -426,9 +427,9 @@ inline std::set<std::string> tweakable_paths(const scene& s) {
         for (const char* k : {"direction", "colour", "intensity", "shadow_steps"})
             p.insert(std::string("light.sun.") + k);
     if (s.light.ambient) p.insert("light.ambient");
+    // kelvin_lo and kelvin_hi fix the emission table's contents (a constant of the shader).
     if (std::holds_alternative<blackbody>(s.emission))
-        for (const char* k : {"density_lo", "density_hi", "kelvin_lo", "kelvin_hi"})
-            p.insert(std::string("emission.") + k);
+        for (const char* k : {"density_lo", "density_hi"}) p.insert(std::string("emission.") + k);
     p.insert("march.steps");
     p.insert("march.exit_transmittance");
     if (std::holds_alternative<double>(s.march.offset)) p.insert("march.offset");

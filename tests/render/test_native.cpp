@@ -321,8 +321,21 @@ TEST_CASE("the pixel emitters refuse entries that are not pixel entries") {
         e.output("r", cg::Float(x) * cg::uniform<cg::Float>("u_scale"));
         with_uniform = &e.finish();
     }
-    CHECK_THROWS_WITH_AS(cg::emit_pixel_compute_shader(m, *with_uniform),
-                         doctest::Contains("uses uniforms"), cg::Error);
+    // Vulkan: the uniform is a member of a readonly storage buffer at uniform_binding.
+    const cg::EmittedShader vk = cg::emit_pixel_compute_shader(m, *with_uniform);
+    CHECK(vk.glsl.find("layout(std430, set = 0, binding = 1) readonly buffer BrumeUniforms {\n"
+                       "    float u_scale;\n};") != std::string::npos);
+    REQUIRE(vk.interface.uniforms.size() == 1);
+    CHECK(vk.interface.uniforms[0].name == "u_scale");
+    CHECK(vk.interface.uniforms[0].offset == 0);
+    REQUIRE(vk.interface.buffers.size() == 2);
+    CHECK(vk.interface.buffers[1].binding == 1);
+    CHECK(vk.interface.buffers[1].holds == cg::ShaderInterface::Buffer::Holds::uniforms);
+    CHECK(vk.interface.buffers[1].stride == 4);
+    cg::PixelComputeLayout clash;
+    clash.uniform_binding = clash.output_binding;
+    CHECK_THROWS_WITH_AS(cg::emit_pixel_compute_shader(m, *with_uniform, clash),
+                         doctest::Contains("both 0"), cg::Error);
     const cg::EmittedShader es = cg::emit_pixel_es_fragment_shader(m, *with_uniform);
     CHECK(es.glsl.find("uniform float u_scale;") != std::string::npos);
     // The interface lists the scene uniform after the image size, by role.

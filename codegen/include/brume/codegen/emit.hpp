@@ -113,16 +113,19 @@ EmittedShader emit_es_fragment_shader(const Module& m, const Function& entry,
 ///   push constants at offset 0: `int width; int height;` (8 bytes, std430);
 ///   set 0, binding `output_binding`: `writeonly buffer { vec4 brume_pixels[]; }` of at least
 ///       width * height vec4s; invocations outside the image, or beyond the buffer, write nothing.
-/// Uniforms are refused (the runtime binds storage buffers and push constants only): pass scene
-/// values as constants or inputs.
+///   module uniforms (when the entry reaches any): members of
+///       `layout(std430, set = 0, binding = uniform_binding) readonly buffer BrumeUniforms`,
+///       named as in the module, at the std430 byte offsets the interface's `uniforms` record
+///       (the runtime binds storage buffers and push constants only, so uniforms travel in one).
 struct PixelComputeLayout {
     std::uint32_t local_size_x = 8;
     std::uint32_t local_size_y = 8;
     std::uint32_t output_binding = 0;
+    std::uint32_t uniform_binding = 1;
 };
 
 /// Vulkan GLSL (#version 450) compute shader for the pixel entry `entry` (see above). Throws
-/// Error when `entry` is not a pixel entry or uses uniforms.
+/// Error when `entry` is not a pixel entry or the two bindings coincide.
 EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
                                         const PixelComputeLayout& layout = {},
                                         const std::vector<std::string>& header = {});
@@ -133,9 +136,12 @@ EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
 /// read-back (glReadPixels) returns row gl_FragCoord.y = 0.5 first, so the floats read back are
 /// in the same order as the Vulkan shader's buffer: pixel (x, y) at vec4 y * width + x, with
 /// y = 0 the first row of the kernel's image (not flipped). Module uniforms are declared as
-/// `uniform` by name.
+/// `uniform` by name. With `top_row_at_top`, y = height − 1 − int(gl_FragCoord.y) instead: on a
+/// canvas or window (WebGL2), whose gl_FragCoord.y = 0.5 row is the bottom one, the image
+/// appears the right way up.
 EmittedShader emit_pixel_es_fragment_shader(const Module& m, const Function& entry,
-                                            const std::vector<std::string>& header = {});
+                                            const std::vector<std::string>& header = {},
+                                            bool top_row_at_top = false);
 
 /// Functions the module defines for external declarations (extern_function::define), by name.
 const Function* extern_definition(const Module& m, const std::string& name);

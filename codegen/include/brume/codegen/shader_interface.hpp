@@ -48,8 +48,11 @@ struct ShaderInterface {
         Shape element;             ///< float, or vec4 for pixels
         bool read = false;         ///< the shader reads it (`readonly` when !write)
         bool write = false;        ///< the shader writes it (`writeonly` when !read)
-        enum class Holds { inputs, outputs } holds = Holds::inputs;
-        std::uint32_t stride = 0;  ///< floats per invocation: its record's length
+        /// inputs / outputs: per-invocation records; uniforms: the module uniforms, once,
+        /// as members named by `uniforms` at their byte offsets (a pixel compute shader).
+        enum class Holds { inputs, outputs, uniforms } holds = Holds::inputs;
+        std::uint32_t stride = 0;  ///< floats per invocation: its record's length (uniforms:
+                                   ///< the block's size in floats, a multiple of 4)
     };
     std::vector<Buffer> buffers;
 
@@ -69,8 +72,9 @@ struct ShaderInterface {
     std::vector<PushConstant> push_constants;
     std::uint32_t push_constant_bytes = 0;  ///< size of the push-constant block
 
-    /// A uniform: a member of a std140 uniform block (Vulkan, `uniform_block_binding`) or a
-    /// default-block `uniform` set by name (GLSL ES), with `offset` 0.
+    /// A uniform: a member of a std140 uniform block (Vulkan, `uniform_block_binding`), a
+    /// member of the readonly storage buffer of Holds::uniforms (a pixel compute shader; std430
+    /// byte `offset`), or a default-block `uniform` set by name (GLSL ES), with `offset` 0.
     struct Uniform {
         std::string name;
         Shape shape;

@@ -5,6 +5,7 @@
 // runs once per process, on first use or through initialize().
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,6 +41,15 @@ Check validate_spirv(const std::vector<std::uint32_t>& words);
 /// Links modules into one (spvtools::Link); each keeps its entry points.
 bool link_spirv(const std::vector<std::vector<std::uint32_t>>& modules,
                 std::vector<std::uint32_t>& out, std::string& log);
+
+/// spirv-opt -O in process: SPIRV-Tools' performance passes (spvtools::Optimizer::
+/// RegisterPerformancePasses, what `spirv-opt -O` runs). Returns false (and the log) on error.
+bool optimize_spirv(const std::vector<std::uint32_t>& words, std::vector<std::uint32_t>& out,
+                    std::string& log);
+
+/// Instructions of a SPIR-V module (after the 5-word header; each instruction's first word
+/// holds its word count in the upper 16 bits).
+std::size_t instruction_count(const std::vector<std::uint32_t>& words);
 
 /// SPIRV-Tools disassembly (for diagnostics and tests).
 std::string disassemble(const std::vector<std::uint32_t>& words);

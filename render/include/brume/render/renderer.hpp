@@ -33,6 +33,13 @@ struct pixel_shaders {
     std::vector<std::uint32_t> spirv;  ///< compiled by glslang, validated by SPIRV-Tools
     codegen::EmittedShader es_fragment;  ///< GLSL ES 3.00 (emit_pixel_es_fragment_shader)
 };
+/// Emits both shaders of the pixel entry `entry` of `m`, compiles the compute one with glslang
+/// and validates both; throws codegen::Error (with glslang's or spirv-val's log) on failure.
+pixel_shaders compile_pixel_shaders(const codegen::Module& m, const codegen::Function& entry,
+                                    const char* name, const codegen::PixelComputeLayout& layout);
+/// The comment lines heading a shader the renderer generates for `what`.
+std::vector<std::string> shader_header(const char* what);
+
 /// Traces brume_render_cloud_pixel for `scene`, emits and compiles both shaders; throws
 /// codegen::Error (with glslang's or spirv-val's log) on failure.
 pixel_shaders cloud_shaders(const cloud_scene<float>& scene,

@@ -1,0 +1,498 @@
+// brume/scene_render.hpp - one pixel of a brume::scene (scene.hpp), from the kernels alone.
+//
+// A composition with no formula of its own beyond the choice of kernels: camera_ray, then per
+// medium either a closed form or a march (brume/march.hpp), the phase function, the sun's
+// shadow and the emission the scene asks for. The scene's choices (which medium, which phase,
+// whether there is a sun, sky light or emission) are host-side C++ branches on the
+// brume::scene; the scene's numbers are `scene_values<F>`, each a literal or, when traced by
+// the code generator, a uniform (codegen/include/brume/codegen/scene_shader.hpp). So the native
+// render (F = float) and the generated shaders (F = codegen::Float) evaluate this template,
+// and a shader holds only the code of the choices its scene made.
+//
+// Closed forms (`form::closed`, the default):
+//   homogeneous box  transmittance e^(−σt·Δ); sun single scattering σs·p(θ)·E·I with I
+//                    brume::homogeneous_box_sun_integral (no primary march, no shadow loop);
+//                    sky light and emission σs·A·J and σa·Le·J, J = Δ·(1 − e^(−σt·Δ))/(σt·Δ)
+//   height fog       transmittance to the background from brume::exponential_fog_optical_depth;
+//                    the sun's shadow from the same closed form along the light ray (no shadow
+//                    loop); the in-scattered light is marched
+//   grid, noise      marched, shadow rays marched to the box exit (as march_density_box)
+// `form::marched` marches every medium the same way (primary march, shadow loop, the march's
+// own transmittance): the reference the closed forms are tested against, and what a general
+// shader without closed forms computes.
+//
+// Light model (single scattering): the sun's in-scattered radiance per unit σs is
+// p(θ)·E·T_sun(x) with cos θ = dot(to_light, view direction) (the convention of
+// brume::hg_phase: g > 0 scatters forward); the sky light is a uniform radiance A from every
+// direction, not shadowed by the medium, so its in-scattered radiance per unit σs is A (every
+// phase function integrates to 1 over the sphere). Emission is σa·Le with Le the blackbody
+// table's colour at density_to_temperature(density factor); the table holds
+// blackbody_rgb(T)·blackbody_luminance(T)/blackbody_luminance(kelvin_hi) (luminance 1 at
+// kelvin_hi, dimmer and redder below it), so a fire's core is the brightest.
+// The result is (radiance + transmittance·background, transmittance).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "camera.hpp"
+#include "emission.hpp"
+#include "fog.hpp"
+#include "geometry.hpp"
+#include "homogeneous.hpp"
+#include "march.hpp"
+#include "math.hpp"
+#include "medium.hpp"
+#include "noise.hpp"
+#include "phase.hpp"
+#include "scene.hpp"
+#include "transmittance.hpp"
+
+namespace brume::scenes {
+
+/// Which way a medium with a closed form is rendered.
+enum class form { closed, marched };
+
+/// The numbers of a scene as F values, named by their scene paths. A value that the scene's
+/// variants do not use holds its default (it is never read).
+template <class F>
+struct scene_values {
+    F sigma_a, sigma_s;                 // medium.sigma_a, medium.sigma_s
+    brume::vec3<F> box_min, box_max;           // medium.box.min, .max
+    F reference_height, scale_height;   // height fog
+    F frequency, threshold, falloff, radius;  // noise
+    F density_scale;                    // grid, noise
+    F g, g1, g2, blend;                 // phase
+    brume::vec3<F> to_light, sun_colour;       // light.sun.direction, .colour
+    F sun_intensity;                    // light.sun.intensity
+    int_t<F> shadow_steps;              // light.sun.shadow_steps
+    brume::vec3<F> ambient;                    // light.ambient
+    F density_lo, density_hi;           // emission
+    int_t<F> steps;                     // march.steps
+    F exit_transmittance, offset;       // march
+    brume::vec3<F> eye, target, up;            // camera
+    F fov_y;                            // camera.fov_y [degrees]
+    brume::vec3<F> background;
+};
+
+/// Fills scene_values from `s` through `src`, which decides what each value becomes:
+///   src.real(path, double) -> F, src.integer(path, int) -> int_t<F>,
+///   src.vector(path, glm::dvec3) -> brume::vec3<F>
+/// (natively a literal; the shader generator makes a tweakable path a uniform). Paths are
+/// those of docs/scenes.md and scenes::tweakable_paths.
+template <class F, class Source>
+scene_values<F> bind_values(const scene& s, Source&& src) {
+    scene_values<F> v{};
+    double sigma_a = 0.0, sigma_s = 0.0, ref = 0.0, scale = 1.0, density_scale = 1.0;
+    box b{};
+    noise_cloud noise{};
+    std::visit(
+        [&](const auto& m) {
+            using M = std::decay_t<decltype(m)>;
+            sigma_a = m.sigma_a;
+            sigma_s = m.sigma_s;
+            if constexpr (std::is_same_v<M, height_fog>) {
+                ref = m.reference_height;
+                scale = m.scale_height;
+                if (m.bounds) b = *m.bounds;
+            } else {
+                b = m.bounds;
+            }
+            if constexpr (std::is_same_v<M, noise_cloud>) noise = m;
+            if constexpr (std::is_same_v<M, density_grid> || std::is_same_v<M, noise_cloud>)
+                density_scale = m.density_scale;
+        },
+        s.medium);
+    v.sigma_a = src.real("medium.sigma_a", sigma_a);
+    v.sigma_s = src.real("medium.sigma_s", sigma_s);
+    v.box_min = src.vector("medium.box.min", b.min);
+    v.box_max = src.vector("medium.box.max", b.max);
+    v.reference_height = src.real("medium.reference_height", ref);
+    v.scale_height = src.real("medium.scale_height", scale);
+    v.frequency = src.real("medium.frequency", noise.frequency);
+    v.threshold = src.real("medium.threshold", noise.threshold);
+    v.falloff = src.real("medium.falloff", noise.falloff);
+    v.radius = src.real("medium.radius", noise.radius);
+    v.density_scale = src.real("medium.density_scale", density_scale);
+
+    henyey_greenstein hg{};
+    dual_lobe dual{};
+    if (const auto* p = std::get_if<henyey_greenstein>(&s.phase)) hg = *p;
+    if (const auto* p = std::get_if<dual_lobe>(&s.phase)) dual = *p;
+    v.g = src.real("phase.g", hg.g);
+    v.g1 = src.real("phase.g1", dual.g1);
+    v.g2 = src.real("phase.g2", dual.g2);
+    v.blend = src.real("phase.blend", dual.blend);
+
+    const sun light = s.light.sun_light.value_or(sun{});
+    v.to_light = src.vector("light.sun.direction", light.direction);
+    v.sun_colour = src.vector("light.sun.colour", light.colour);
+    v.sun_intensity = src.real("light.sun.intensity", light.intensity);
+    v.shadow_steps = src.integer("light.sun.shadow_steps", light.shadow_steps);
+    v.ambient = src.vector("light.ambient", s.light.ambient.value_or(vec3(0.0)));
+
+    blackbody bb{};
+    if (const auto* e = std::get_if<blackbody>(&s.emission)) bb = *e;
+    v.density_lo = src.real("emission.density_lo", bb.density_lo);
+    v.density_hi = src.real("emission.density_hi", bb.density_hi);
+
+    v.steps = src.integer("march.steps", s.march.steps);
+    v.exit_transmittance = src.real("march.exit_transmittance", s.march.exit_transmittance);
+    const double* offset = std::get_if<double>(&s.march.offset);
+    v.offset = src.real("march.offset", offset ? *offset : 0.5);
+    v.eye = src.vector("camera.eye", s.camera.eye);
+    v.target = src.vector("camera.target", s.camera.target);
+    v.up = src.vector("camera.up", s.camera.up);
+    v.fov_y = src.real("camera.fov_y", s.camera.fov_y);
+    v.background = src.vector("background", s.background);
+    return v;
+}
+
+/// Every value a literal: the native binding.
+template <class F>
+struct literal_source {
+    F real(const char*, double x) const { return F(x); }
+    int_t<F> integer(const char*, int x) const { return int_t<F>(x); }
+    brume::vec3<F> vector(const char*, const vec3& x) const { return brume::vec3<F>(F(x.x), F(x.y), F(x.z)); }
+};
+
+/// The blackbody table of a scene's emission (see the file comment), lut_size entries over
+/// [kelvin_lo, kelvin_hi]; empty without emission. Host only: the shader holds it as a
+/// constant table, the native render reads it directly.
+inline std::vector<glm::vec3> emission_table(const scene& s) {
+    const auto* e = std::get_if<blackbody>(&s.emission);
+    if (!e) return {};
+    const double lo = std::min(e->kelvin_lo, e->kelvin_hi), hi = std::max(e->kelvin_lo, e->kelvin_hi);
+    const double top = blackbody_luminance(hi);
+    const std::vector<glm::dvec3> t = build_blackbody_lut<double>(
+        e->lut_size, lo, hi > lo ? hi : lo * (1.0 + 1e-9), lut_scaling::radiance,
+        top > 0.0 ? 1.0 / top : 0.0);
+    std::vector<glm::vec3> out(t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) out[k] = glm::vec3(t[k]);
+    return out;
+}
+
+namespace detail {
+
+/// Distance along `view` from its origin at which a height fog's optical depth reaches `tau`,
+/// the end of an unbounded fog's march (beyond it the transmittance is below e^(−tau)); for a
+/// rising ray that never reaches it, the distance over which the density falls by e^(−30).
+/// Inverts τ(t) = σ e^(−a)·(1 − e^(−k t))/k (rising, k = d_y/H), σ e^(−a)·(e^(k t) − 1)/k
+/// (falling, k = |d_y|/H), σ e^(−a)·t (level); capped at 1e6 scene units. A march range, not
+/// a radiometric value: its rounding moves where samples fall, never what a sample adds.
+template <class F>
+F fog_march_distance(const ray<F>& view, const exponential_fog<F>& fog, F tau) {
+    F scale = max(fog.scale_height, F(1e-30));
+    F a = (view.origin.y - fog.ref_height) / scale;
+    F start = fog.sigma_ref * exp(min(-a, F(80)));  // σt at the origin
+    F c = tau / max(start, F(1e-30));              // level-ray distance
+    F dy = view.direction.y;
+    F k = abs(dy) / scale;
+    F ck = c * k;
+    F k_safe = max(k, F(1e-30));
+    F rising = select(ck < F(1), -log(F(1) - ck) / k_safe, F(30) / k_safe);
+    F falling = log(F(1) + ck) / k_safe;
+    F t = select(ck < F(1e-4), c, select(dy > F(0), rising, falling));
+    return min(t, F(1e6));
+}
+
+template <class F>
+F fog_density_factor(const scene_values<F>& v, const brume::vec3<F>& p) {
+    F scale = max(v.scale_height, F(1e-30));
+    return exp(min(-(p.y - v.reference_height) / scale, F(80)));
+}
+
+}  // namespace detail
+
+/// Radiance and transmittance through pixel (x, y) of a width × height image of scene `s`
+/// (pixel (0, 0) top-left, as brume::camera_ray). `s` supplies the choices, `v` the numbers
+/// (bind_values). `grid(brume::vec3<F> p) -> F` is a density grid's raw density at p (used only by a
+/// grid medium: brume::scenes::native_grid natively, a texture when traced) and
+/// `lut(int_t<F> k) -> brume::vec3<F>` entry k of emission_table(s) (used only with emission).
+/// Returns (radiance + transmittance·background, transmittance).
+template <class F, class Grid, class Lut>
+brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_t<F> x, int_t<F> y,
+                           int_t<F> width, int_t<F> height, const Grid& grid, const Lut& lut,
+                           form f = form::closed) {
+    const bool is_homogeneous = std::holds_alternative<homogeneous_box>(s.medium);
+    const height_fog* fog = std::get_if<height_fog>(&s.medium);
+    const bool is_grid = std::holds_alternative<density_grid>(s.medium);
+    const noise_cloud* noise = std::get_if<noise_cloud>(&s.medium);
+    const bool bounded = !fog || fog->bounds.has_value();
+    const blackbody* fire = std::get_if<blackbody>(&s.emission);
+    const bool has_sun = s.light.sun_light.has_value();
+    const bool has_ambient = s.light.ambient.has_value();
+    const int lut_entries = fire ? fire->lut_size : 0;
+    double lut_lo = 0.0, lut_hi = 1.0;
+    if (fire) {
+        lut_lo = std::min(fire->kelvin_lo, fire->kelvin_hi);
+        lut_hi = std::max(fire->kelvin_lo, fire->kelvin_hi);
+    }
+
+    pinhole_camera<F> cam{v.eye, v.target, v.up, tan(v.fov_y * F(3.14159265358979323846 / 360.0))};
+    ray<F> view = camera_ray(cam, x, y, width, height);
+    exponential_fog<F> fog_k{v.sigma_a + v.sigma_s, v.reference_height, v.scale_height};
+
+    // The marched interval: the box, or [0, far] for an unbounded fog.
+    F t_min = F(0), t_max = F(0);
+    if (bounded) {
+        box_interval<F> span = intersect_box(view, v.box_min, v.box_max);
+        t_min = select(span.hit, max(span.t_enter, F(0)), F(0));
+        t_max = select(span.hit, span.t_exit, F(0));
+    } else {
+        F stop = -log(max(brume::detail::clamp_exit(v.exit_transmittance), F(2e-9)));
+        t_max = detail::fog_march_distance(view, fog_k, stop);
+    }
+
+    F cos_theta = dot(v.to_light, view.direction);
+    F phase = F(0);
+    if (has_sun) {
+        if (const auto* hg = std::get_if<henyey_greenstein>(&s.phase)) {
+            (void)hg;
+            phase = hg_phase(cos_theta, v.g);
+        } else if (std::holds_alternative<dual_lobe>(s.phase)) {
+            phase = dual_lobe_hg_phase(cos_theta, v.g1, v.g2, v.blend);
+        } else {
+            phase = isotropic_phase<F>();
+        }
+    }
+    brume::vec3<F> irradiance = v.sun_colour * v.sun_intensity;
+    brume::vec3<F> sun_radiance = irradiance * phase;  // per unit σs, before the shadow
+
+    // Density factor (multiplies σa, σs) at p.
+    auto density = [&](const brume::vec3<F>& p) -> F {
+        if (is_homogeneous) return F(1);
+        if (fog) return detail::fog_density_factor(v, p);
+        if (is_grid) return grid(p) * v.density_scale;
+        F shape = fbm_noise<F>(p * v.frequency, int_t<F>(noise->octaves)) - v.threshold -
+                  v.falloff * (length(p) - v.radius);
+        return select(shape > F(0), shape, F(0)) * v.density_scale;
+    };
+    auto emitted = [&](F rho) -> brume::vec3<F> {
+        if (!fire) return brume::vec3<F>(F(0));
+        F kelvin = density_to_temperature(rho, v.density_lo, v.density_hi, F(lut_lo), F(lut_hi));
+        return lut_lookup(kelvin, F(lut_lo), F(lut_hi), int_t<F>(lut_entries), lut);
+    };
+    F sigma_t = extinction(v.sigma_a, v.sigma_s);
+    brume::vec3<F> sky = has_ambient ? v.ambient : brume::vec3<F>(F(0));
+
+    brume::vec3<F> radiance(F(0));
+    F transmittance = F(1);
+    if (is_homogeneous && f == form::closed) {
+        F span = max(t_max - t_min, F(0));
+        transmittance = transmittance_from_optical_depth(optical_depth(sigma_t, span));
+        // J = ∫ e^(−σt·u) du over the span.
+        F j = span * one_minus_exp_over_x(sigma_t * span);
+        if (has_sun) {
+            F i = homogeneous_box_sun_integral(view, t_min, t_max, v.box_min, v.box_max, sigma_t,
+                                               v.to_light);
+            radiance = radiance + sun_radiance * (v.sigma_s * i);
+        }
+        if (has_ambient) radiance = radiance + sky * (v.sigma_s * j);
+        if (fire) radiance = radiance + emitted(F(1)) * (v.sigma_a * j);
+    } else {
+        march_settings<F> settings{v.steps, v.offset, v.exit_transmittance};
+        if (std::holds_alternative<jittered>(s.march.offset))
+            settings.offset = lattice_value<F>(x, y, int_t<F>(0));
+        auto sample_medium = [&](const brume::vec3<F>& p) {
+            F rho = density(p);
+            return medium_sample<F>{brume::detail::per_density(rho, v.sigma_a),
+                                    brume::detail::per_density(rho, v.sigma_s), emitted(rho)};
+        };
+        // Distance from p to the medium's far side toward the sun.
+        auto to_exit = [&](const brume::vec3<F>& p) -> F {
+            if (!bounded) return F(1e30);
+            return max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0));
+        };
+        auto in_scattering = [&](const brume::vec3<F>& p) -> brume::vec3<F> {
+            brume::vec3<F> s_total = sky;
+            if (has_sun) {
+                F shadow = F(1);
+                if (fog && f == form::closed) {
+                    shadow = transmittance_from_optical_depth(exponential_fog_optical_depth(
+                        ray<F>{p, v.to_light}, F(0), to_exit(p), fog_k));
+                } else {
+                    shadow = shadow_transmittance(p, v.to_light, min(to_exit(p), F(1e6)),
+                                                  v.shadow_steps, [&](const brume::vec3<F>& q) {
+                                                      return brume::detail::per_density(density(q),
+                                                                                        sigma_t);
+                                                  });
+                }
+                s_total = s_total + sun_radiance * shadow;
+            }
+            return s_total;
+        };
+        march_result<F> m = march(view, t_min, t_max, settings, sample_medium, in_scattering);
+        radiance = m.radiance;
+        transmittance = m.transmittance;
+        if (fog && f == form::closed)
+            transmittance = transmittance_from_optical_depth(
+                exponential_fog_optical_depth(view, t_min, bounded ? t_max : F(INFINITY), fog_k));
+    }
+    brume::vec3<F> colour = radiance + v.background * transmittance;
+    return brume::vec4<F>(colour.x, colour.y, colour.z, transmittance);
+}
+
+// ---- The general pixel: every choice a run-time switch ---------------------------------------
+
+/// The choices of a scene as values, for one general shader that renders any scene: what a
+/// hand-written shader with every feature behind uniforms does. Integers select: medium 0 =
+/// homogeneous, 1 = height fog, 2 = grid, 3 = noise; phase 0 = isotropic, 1 = HG, 2 = dual lobe.
+template <class F>
+struct scene_switches {
+    int_t<F> medium, phase, octaves, lut_entries;
+    bool_t<F> bounded, sun, ambient, emission, jitter;
+    F kelvin_lo, kelvin_hi;  ///< the emission table's range
+};
+
+/// The switches of `s` through `src` (as bind_values): src.integer(name, int) and
+/// src.boolean(name, bool), names "switch.medium", ...
+template <class F, class Source>
+scene_switches<F> bind_switches(const scene& s, Source&& src) {
+    const blackbody* fire = std::get_if<blackbody>(&s.emission);
+    const height_fog* fog = std::get_if<height_fog>(&s.medium);
+    const noise_cloud* noise = std::get_if<noise_cloud>(&s.medium);
+    int phase = std::holds_alternative<isotropic>(s.phase) ? 0
+                : std::holds_alternative<henyey_greenstein>(s.phase) ? 1 : 2;
+    scene_switches<F> w{};
+    w.medium = src.integer("switch.medium", int(s.medium.index()));
+    w.phase = src.integer("switch.phase", phase);
+    w.octaves = src.integer("switch.octaves", noise ? noise->octaves : 1);
+    w.lut_entries = src.integer("switch.lut_entries", fire ? fire->lut_size : 2);
+    w.bounded = src.boolean("switch.bounded", !fog || fog->bounds.has_value());
+    w.sun = src.boolean("switch.sun", s.light.sun_light.has_value());
+    w.ambient = src.boolean("switch.ambient", s.light.ambient.has_value());
+    w.emission = src.boolean("switch.emission", fire != nullptr);
+    w.jitter = src.boolean("switch.jitter", std::holds_alternative<jittered>(s.march.offset));
+    w.kelvin_lo = src.real("switch.kelvin_lo", fire ? std::min(fire->kelvin_lo, fire->kelvin_hi) : 0.0);
+    w.kelvin_hi = src.real("switch.kelvin_hi", fire ? std::max(fire->kelvin_lo, fire->kelvin_hi) : 1.0);
+    return w;
+}
+
+/// The pixel of any scene with its choices in `w` and its numbers in `v`: always marched (a
+/// primary march, a shadow loop to the medium's far side, the march's transmittance; an
+/// unbounded fog to the same distance as render_scene_pixel), so for a scene described by `w`
+/// it computes what render_scene_pixel(..., form::marched) computes, with every branch a run-time
+/// conditional. The baseline the specialised shaders are measured against.
+template <class F, class Grid, class Lut>
+brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_values<F>& v,
+                                    int_t<F> x, int_t<F> y, int_t<F> width, int_t<F> height,
+                                    const Grid& grid, const Lut& lut) {
+    using I = int_t<F>;
+    pinhole_camera<F> cam{v.eye, v.target, v.up, tan(v.fov_y * F(3.14159265358979323846 / 360.0))};
+    ray<F> view = camera_ray(cam, x, y, width, height);
+    exponential_fog<F> fog_k{v.sigma_a + v.sigma_s, v.reference_height, v.scale_height};
+    box_interval<F> span = intersect_box(view, v.box_min, v.box_max);
+    F stop = -log(max(brume::detail::clamp_exit(v.exit_transmittance), F(2e-9)));
+    F t_min = select(w.bounded, select(span.hit, max(span.t_enter, F(0)), F(0)), F(0));
+    F t_max = select(w.bounded, select(span.hit, span.t_exit, F(0)),
+                     detail::fog_march_distance(view, fog_k, stop));
+
+    F cos_theta = dot(v.to_light, view.direction);
+    F phase = isotropic_phase<F>();
+    phase = if_stmt<F>(w.phase == I(1), phase, [&](F& p) { p = hg_phase(cos_theta, v.g); },
+                       [&](F& p) {
+                           p = if_stmt<F>(w.phase == I(2), p, [&](F& q) {
+                               q = dual_lobe_hg_phase(cos_theta, v.g1, v.g2, v.blend);
+                           });
+                       });
+    brume::vec3<F> sun_radiance =
+        v.sun_colour * (v.sun_intensity * select(w.sun, phase, F(0)));
+    brume::vec3<F> sky = select(w.ambient, v.ambient, brume::vec3<F>(F(0)));
+
+    auto density = [&](const brume::vec3<F>& p) -> F {
+        F rho = F(1);
+        rho = if_stmt<F>(w.medium == I(1), rho,
+                         [&](F& r) { r = detail::fog_density_factor(v, p); },
+                         [&](F& r) {
+                             r = if_stmt<F>(w.medium == I(2), r,
+                                            [&](F& q) { q = grid(p) * v.density_scale; },
+                                            [&](F& q) {
+                                                q = if_stmt<F>(w.medium == I(3), q, [&](F& n) {
+                                                    F shape = fbm_noise<F>(p * v.frequency, w.octaves) -
+                                                              v.threshold -
+                                                              v.falloff * (length(p) - v.radius);
+                                                    n = select(shape > F(0), shape, F(0)) *
+                                                        v.density_scale;
+                                                });
+                                            });
+                         });
+        return rho;
+    };
+    auto emitted = [&](F rho) -> brume::vec3<F> {
+        brume::vec3<F> le(F(0));
+        return if_stmt<F>(w.emission, le, [&](brume::vec3<F>& e) {
+            F kelvin = density_to_temperature(rho, v.density_lo, v.density_hi, w.kelvin_lo, w.kelvin_hi);
+            e = lut_lookup(kelvin, w.kelvin_lo, w.kelvin_hi, w.lut_entries, lut);
+        });
+    };
+    F sigma_t = extinction(v.sigma_a, v.sigma_s);
+    march_settings<F> settings{v.steps, select(w.jitter, lattice_value<F>(x, y, I(0)), v.offset),
+                               v.exit_transmittance};
+    auto sample_medium = [&](const brume::vec3<F>& p) {
+        F rho = density(p);
+        return medium_sample<F>{brume::detail::per_density(rho, v.sigma_a),
+                                brume::detail::per_density(rho, v.sigma_s), emitted(rho)};
+    };
+    auto in_scattering = [&](const brume::vec3<F>& p) -> brume::vec3<F> {
+        brume::vec3<F> total = sky;
+        return if_stmt<F>(w.sun, total, [&](brume::vec3<F>& t) {
+            F to_exit = select(w.bounded,
+                               max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0)),
+                               F(1e6));
+            F shadow = shadow_transmittance(p, v.to_light, to_exit, v.shadow_steps,
+                                            [&](const brume::vec3<F>& q) {
+                                                return brume::detail::per_density(density(q), sigma_t);
+                                            });
+            t = t + sun_radiance * shadow;
+        });
+    };
+    march_result<F> m = march(view, t_min, t_max, settings, sample_medium, in_scattering);
+    brume::vec3<F> colour = m.radiance + v.background * m.transmittance;
+    return brume::vec4<F>(colour.x, colour.y, colour.z, m.transmittance);
+}
+
+/// A density grid's raw density at p natively: exact trilinear interpolation between voxel
+/// centres, clamp-to-edge (voxel (i, j, k) is centred at box.min + (i + ½, j + ½, k + ½)·size/n).
+struct native_grid {
+    const density_grid* g = nullptr;
+    float operator()(const glm::vec3& p) const {
+        if (!g) return 0.0f;
+        const glm::vec3 lo(g->bounds.min), hi(g->bounds.max);
+        float c[3];
+        int i0[3], i1[3];
+        for (int a = 0; a < 3; ++a) {
+            const int n = g->dimensions[std::size_t(a)];
+            const float u = (p[a] - lo[a]) / (hi[a] - lo[a]) * float(n) - 0.5f;
+            const float fl = std::floor(u);
+            c[a] = u - fl;
+            const int base = int(std::max(-1.0f, std::min(fl, float(n))));
+            i0[a] = std::clamp(base, 0, n - 1);
+            i1[a] = std::clamp(base + 1, 0, n - 1);
+        }
+        const std::size_t nx = std::size_t(g->dimensions[0]), ny = std::size_t(g->dimensions[1]);
+        auto at = [&](int i, int j, int k) {
+            return g->densities[(std::size_t(k) * ny + std::size_t(j)) * nx + std::size_t(i)];
+        };
+        auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
+        const float x00 = lerp(at(i0[0], i0[1], i0[2]), at(i1[0], i0[1], i0[2]), c[0]);
+        const float x10 = lerp(at(i0[0], i1[1], i0[2]), at(i1[0], i1[1], i0[2]), c[0]);
+        const float x01 = lerp(at(i0[0], i0[1], i1[2]), at(i1[0], i0[1], i1[2]), c[0]);
+        const float x11 = lerp(at(i0[0], i1[1], i1[2]), at(i1[0], i1[1], i1[2]), c[0]);
+        return lerp(lerp(x00, x10, c[1]), lerp(x01, x11, c[1]), c[2]);
+    }
+};
+
+/// The scene's pixel natively in float (the grid and the table read directly).
+inline glm::vec4 render_scene_pixel_native(const scene& s, const scene_values<float>& v,
+                                           const std::vector<glm::vec3>& table, int x, int y,
+                                           form f = form::closed) {
+    native_grid grid{std::get_if<density_grid>(&s.medium)};
+    auto lut = [&](int k) { return table[std::size_t(k)]; };
+    return render_scene_pixel<float>(s, v, x, y, s.image.width, s.image.height, grid, lut, f);
+}
+
+}  // namespace brume::scenes

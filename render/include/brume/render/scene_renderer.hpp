@@ -1,0 +1,67 @@
+// brume/render/scene_renderer.hpp - a brume::scene rendered natively, on Vulkan and on GLES.
+//
+// All three evaluate brume::scenes::render_scene_pixel (brume/scene_render.hpp): natively in
+// float, on the GPU as the pixel shaders traced from it for this one scene
+// (codegen/include/brume/codegen/scene_shader.hpp), holding only the code the scene needs;
+// tweakable values are uniforms (a readonly storage buffer on Vulkan, default-block uniforms
+// on GLES) set from the scene, every other value is a literal.
+//
+// Images hold (radiance + transmittance·background, transmittance) per pixel, top row first
+// (image.hpp); write them with tonemap{.sky = {0, 0, 0}}, the background being in already.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <brume/codegen/scene_shader.hpp>
+#include <brume/gpu/gles.hpp>
+#include <brume/gpu/vulkan.hpp>
+#include <brume/scene.hpp>
+#include <brume/scene_render.hpp>
+
+#include "image.hpp"
+#include "renderer.hpp"
+
+namespace brume::render {
+
+/// Called with the fraction of rows done (0 < f ≤ 1), from the rendering threads, serialised.
+using progress_callback = std::function<void(double fraction)>;
+
+/// Native float render of `s` at s.image's size, rows over `threads` threads (0 = all cores).
+image render_scene_native(const scenes::scene& s, unsigned threads = 0,
+                          const progress_callback& progress = {},
+                          scenes::form f = scenes::form::closed);
+
+/// The scene's pixel shaders (traced, emitted, compiled and validated) and its uniforms.
+struct scene_program {
+    pixel_shaders shaders;
+    std::vector<codegen::scene_uniform_value> uniforms;
+};
+/// Throws codegen::Error when the scene cannot be traced or a shader fails validation.
+scene_program scene_shaders(const scenes::scene& s, scenes::form f = scenes::form::closed,
+                            const codegen::PixelComputeLayout& layout = {});
+
+/// The general shader (codegen::trace_general_scene) with the uniform values of `s`: every
+/// feature behind uniforms and switches, the baseline of the specialised shaders.
+scene_program general_scene_shaders(const scenes::scene& s,
+                                    const codegen::PixelComputeLayout& layout = {});
+
+/// Runs the programs over s.image's pixels; `seconds` receives the GPU time when not null
+/// (Vulkan: vkQueueSubmit to fence; GLES: the draw and read-back). Throws gpu::error.
+image run_scene_vulkan(gpu::vulkan_context& vk, const scene_program& p, const scenes::scene& s,
+                       double* seconds = nullptr);
+image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes::scene& s,
+                     double* seconds = nullptr);
+
+/// A complete WebGL2 program: a GLSL ES 3.00 vertex shader drawing one full-screen triangle
+/// and the scene's fragment shader, which on a canvas shows row 0 of the image at the top.
+struct webgl2_program {
+    std::string vertex;
+    std::string fragment;
+    std::vector<codegen::scene_uniform_value> uniforms;
+};
+webgl2_program scene_webgl2(const scenes::scene& s);
+
+}  // namespace brume::render

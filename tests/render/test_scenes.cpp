@@ -1,0 +1,204 @@
+// Scenes (brume/scene_render.hpp) rendered natively and on both GPU paths from the example
+// files; the homogeneous box against its exact closed form; what a traced scene holds.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <brume/codegen/scene_shader.hpp>
+#include <brume/render/scene_renderer.hpp>
+#include <brume/scene_io/load.hpp>
+
+#include "gpu_test.hpp"
+
+namespace cg = brume::codegen;
+namespace gpu = brume::gpu;
+namespace sc = brume::scenes;
+using namespace brume::render;
+
+namespace {
+
+sc::scene example(const std::string& name) {
+    return brume::scene_io::load_scene(std::filesystem::path(BRUME_SOURCE_DIR) / "examples" /
+                                       "scenes" / (name + ".json"));
+}
+
+/// The scene's pixels in double, closed forms (the exact answer of a homogeneous box).
+image render_double(const sc::scene& s, sc::form f = sc::form::closed) {
+    const auto v = sc::bind_values<double>(s, sc::literal_source<double>{});
+    const std::vector<glm::vec3> table = sc::emission_table(s);
+    image img(s.image.width, s.image.height);
+    auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
+    auto grid = [](const glm::dvec3&) { return 0.0; };
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const glm::dvec4 c = sc::render_scene_pixel<double>(s, v, x, y, img.width, img.height,
+                                                                grid, lut, f);
+            for (int k = 0; k < 4; ++k) img.pixel(x, y)[k] = float(c[k]);
+        }
+    return img;
+}
+
+const char* const gpu_examples[] = {"fog", "homogeneous", "cloud"};
+
+void report(const char* what, const comparison& c) {
+    std::printf("%s: RMSE %.3g, PSNR %.2f dB (peak %.4g), max |diff| %.3g, non-finite %zu\n", what,
+                c.rmse, c.psnr, c.peak, c.max_abs, c.non_finite);
+}
+
+struct vulkan {
+    static constexpr const char* name = "vulkan";
+    static image run(const scene_program& p, const sc::scene& s) {
+        return run_scene_vulkan(gpu::test::vulkan(), p, s);
+    }
+};
+struct gles {
+    static constexpr const char* name = "gles";
+    static image run(const scene_program& p, const sc::scene& s) {
+        return run_scene_gles(gpu::test::gles(), p, s);
+    }
+};
+
+}  // namespace
+
+TYPE_TO_STRING(vulkan);
+TYPE_TO_STRING(gles);
+
+TEST_CASE("every example renders natively to finite pixels with transmittance in [0, 1]") {
+    for (const char* name : {"fog", "homogeneous", "cloud", "grid"}) {
+        CAPTURE(name);
+        const sc::scene s = example(name);
+        const image img = render_scene_native(s);
+        std::size_t bad = 0;
+        double sum = 0;
+        for (std::size_t k = 0; k < img.rgba.size(); ++k) {
+            bad += std::isfinite(img.rgba[k]) ? 0 : 1;
+            if (k % 4 == 3) bad += (img.rgba[k] >= 0.0f && img.rgba[k] <= 1.0f) ? 0 : 1;
+            else sum += img.rgba[k];
+        }
+        CHECK(bad == 0);
+        CHECK(sum > 0.0);  // the medium scatters or the background shows
+    }
+}
+
+TEST_CASE("the native float render agrees with the double instantiation") {
+    for (const char* name : {"fog", "homogeneous", "cloud"}) {
+        CAPTURE(name);
+        const sc::scene s = example(name);
+        const comparison c = compare(render_double(s), render_scene_native(s));
+        report((std::string(name) + " float vs double").c_str(), c);
+        CHECK(c.psnr >= 90.0);
+    }
+}
+
+TEST_CASE("homogeneous box: the closed form matches a fine march, natively") {
+    sc::scene s = example("homogeneous");
+    s.image = {48, 32};
+    const image exact = render_double(s);
+    // The marched form converges to the closed form as the steps grow (midpoint rule, O(dt²)).
+    double previous = 0;
+    for (int steps : {16, 64, 256}) {
+        sc::scene fine = s;
+        fine.march.steps = steps;
+        fine.march.exit_transmittance = 0.0;
+        fine.light.sun_light->shadow_steps = 64;
+        const comparison c = compare(exact, render_double(fine, sc::form::marched));
+        report(("marched, " + std::to_string(steps) + " steps, vs closed form").c_str(), c);
+        if (steps > 16) CHECK(c.rmse < previous / 4.0);
+        previous = c.rmse;
+    }
+    CHECK(previous < 1e-4);
+}
+
+TEST_CASE_TEMPLATE("examples on the GPU path match the native render", B, vulkan, gles) {
+    for (const char* name : gpu_examples) {
+        CAPTURE(name);
+        const sc::scene s = example(name);
+        const scene_program p = scene_shaders(s);
+        const image native = render_scene_native(s);
+        const image gpu_img = B::run(p, s);
+        const comparison c = compare(native, gpu_img);
+        report((std::string(name) + " " + B::name + " vs native").c_str(), c);
+        CHECK(c.non_finite == 0);
+        CHECK(c.psnr >= 90.0);
+        if (std::string(name) == "homogeneous") {
+            const comparison e = compare(render_double(s), gpu_img);
+            report((std::string("homogeneous ") + B::name + " vs exact closed form").c_str(), e);
+            CHECK(e.psnr >= 90.0);
+        }
+    }
+}
+
+TEST_CASE_TEMPLATE("a tweaked uniform changes the GPU render as the native one", B, vulkan, gles) {
+    sc::scene s = example("fog");  // tweakable: medium.scale_height, light.sun.intensity
+    scene_program p = scene_shaders(s);
+    REQUIRE(p.uniforms.size() == 2);
+    // The same program with the intensity doubled through its uniform, not a new shader.
+    for (auto& u : p.uniforms)
+        if (u.path == "light.sun.intensity") u.floats[0] *= 2.0f;
+    sc::scene brighter = s;
+    brighter.light.sun_light->intensity *= 2.0;
+    const image gpu_img = B::run(p, s);
+    const comparison same = compare(render_scene_native(brighter), gpu_img);
+    report("fog, intensity x2 by uniform vs native x2", same);
+    CHECK(same.psnr >= 90.0);
+    CHECK(compare(render_scene_native(s), gpu_img).psnr < 60.0);
+}
+
+TEST_CASE("a traced scene holds only the code its choices need (IR, not text)") {
+    auto summary = [](const sc::scene& s, sc::form f = sc::form::closed) {
+        cg::Module m;
+        const cg::Function& e = cg::trace_scene(m, s, f);
+        return cg::summarize(m, e);
+    };
+    sc::scene cloud = example("cloud");  // noise, HG, sun, no ambient, no emission
+    const cg::ir_summary base = summary(cloud);
+    CHECK(base.functions.count("hg_phase") == 1);
+    CHECK(base.functions.count("isotropic_phase") == 0);
+    CHECK(base.functions.count("density_to_temperature") == 0);
+    CHECK(base.tables == 0);
+    CHECK(base.uniforms.empty());
+
+    sc::scene iso = cloud;
+    iso.phase = sc::isotropic{};
+    const cg::ir_summary i = summary(iso);
+    CHECK(i.functions.count("hg_phase") == 0);
+    CHECK(i.functions.count("dual_lobe_hg_phase") == 0);
+
+    // Without a sun: no phase function and two loops fewer: the shadow march and the fbm
+    // octave loop of the density it samples (fbm_noise is inlined, value_noise is a call).
+    sc::scene dark = cloud;
+    dark.light.sun_light.reset();
+    dark.light.ambient = sc::vec3(0.1, 0.1, 0.1);
+    const cg::ir_summary d = summary(dark);
+    CHECK(d.functions.count("hg_phase") == 0);
+    CHECK(d.loops == base.loops - 2);
+
+    // Ambient light adds code; its absence leaves none.
+    sc::scene sky = cloud;
+    sky.light.ambient = sc::vec3(0.1, 0.2, 0.3);
+    CHECK(summary(sky).nodes > base.nodes);
+
+    // Emission: the table and the temperature remap, only then.
+    sc::scene fire = cloud;
+    fire.emission = sc::blackbody{};
+    const cg::ir_summary fi = summary(fire);
+    CHECK(fi.tables == 3);
+    CHECK(fi.functions.count("density_to_temperature") == 1);
+
+    // The homogeneous box in closed form: no loop at all; marched: the march and the shadow.
+    const sc::scene box = example("homogeneous");
+    CHECK(summary(box).loops == 0);
+    CHECK(summary(box, sc::form::marched).loops == 2);
+    // The fog: the primary march only (transmittance and shadow in closed form).
+    CHECK(summary(example("fog")).loops == 1);
+    CHECK(summary(example("fog"), sc::form::marched).loops == 2);
+
+    // Tweakables are uniforms, named from their paths.
+    const cg::ir_summary fog = summary(example("fog"));
+    CHECK(fog.uniforms == std::set<std::string>{"brume_light_sun_intensity",
+                                                "brume_medium_scale_height"});
+}
