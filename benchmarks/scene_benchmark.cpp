@@ -8,7 +8,7 @@
 //
 //   brume-bench-scenes [--width W] [--height H] [--runs N] [SCENE.json ...]
 //
-// Default scenes: examples/scenes/{fog,homogeneous,cloud}.json of the source tree.
+// Default scenes: examples/scenes/{fog,homogeneous_box,noise}.json of the source tree.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
         } else files.emplace_back(a);
     }
     if (files.empty())
-        for (const char* n : {"fog", "homogeneous", "cloud"})
+        for (const char* n : {"fog", "homogeneous_box", "noise"})
             files.push_back(fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes" / (std::string(n) + ".json"));
 
     brume::gpu::vulkan_context vk;

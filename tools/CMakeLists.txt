@@ -27,6 +27,16 @@ if(BRUME_BUILD_SCENE AND TARGET brume_render)
     target_link_libraries(brume_cli PRIVATE brume_scene brume_render)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_SCENES=1)
     target_compile_options(brume_cli PRIVATE -ffp-contract=off)
+
+    add_executable(brume-bake-noise brume_bake_noise.cpp)
+    target_link_libraries(brume-bake-noise PRIVATE brume_scene brume_io CLI11::CLI11 brume_warnings)
+    target_compile_options(brume-bake-noise PRIVATE -ffp-contract=off)
+
+    add_executable(brume-scenes brume_scenes.cpp)
+    target_link_libraries(brume-scenes PRIVATE brume_scene brume_render brume_io CLI11::CLI11
+                                               brume_warnings)
+    target_compile_definitions(brume-scenes PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_compile_options(brume-scenes PRIVATE -ffp-contract=off)
 endif()
 
 if(TARGET brume_runtime)
@@ -122,4 +132,12 @@ if(TARGET brume-render)
         RC 77 TIMEOUT 600 ENV ${no_icd}
         REGEX "vulkan: SKIPPED \\(brume::gpu \\(vulkan\\): .*\\[unavailable\\]\\).*[0-9] passed, 0 failed, 1 skipped"
         COMMAND $<TARGET_FILE:brume-render> --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-render-no-vulkan)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Scenes: the shipped cloud grid is what brume-bake-noise writes today.
+# ---------------------------------------------------------------------------------------------
+if(TARGET brume-bake-noise)
+    brume_command_test(NAME scene/tool/cloud_nrrd_is_the_baked_noise_scene
+        COMMAND sh -c "$<TARGET_FILE:brume-bake-noise> ${PROJECT_SOURCE_DIR}/examples/scenes/noise.json -o ${CMAKE_CURRENT_BINARY_DIR}/cloud-baked.nrrd && cmp ${CMAKE_CURRENT_BINARY_DIR}/cloud-baked.nrrd ${PROJECT_SOURCE_DIR}/examples/scenes/cloud.nrrd")
 endif()

@@ -135,7 +135,9 @@ Function& trace_scene(Module& m, const scenes::scene& s, scenes::form f) {
     Int w = e.input<Int>("width");
     Int h = e.input<Int>("height");
     const scenes::scene_values<Float> v = scenes::bind_values<Float>(s, traced_source{s});
-    auto grid = [](const Vec3&) -> Float { throw Error("trace_scene: no grid sampler"); };
+    auto grid = [](const Vec3&, const Vec3&, const Vec3&) -> Float {
+        throw Error("trace_scene: no grid sampler");
+    };
     e.output("pixel", scenes::render_scene_pixel<Float>(s, v, x, y, w, h, grid, lut, f));
     return e.finish();
 }
@@ -152,7 +154,7 @@ Function& trace_general_scene(Module& m, const scenes::scene& s) {
     const scenes::scene_values<Float> v = scenes::bind_values<Float>(s, all);
     const scenes::scene_switches<Float> sw = scenes::bind_switches<Float>(s, all);
     // Without a grid the general shader's grid branch reads nothing (density 0).
-    auto grid = [](const Vec3&) { return Float(0.0f); };
+    auto grid = [](const Vec3&, const Vec3&, const Vec3&) { return Float(0.0f); };
     if (std::get_if<scenes::blackbody>(&s.emission) == nullptr) {
         auto no_table = [](const Int&) { return Vec3(Float(0.0f), Float(0.0f), Float(0.0f)); };
         e.output("pixel", scenes::render_general_pixel<Float>(sw, v, x, y, w, h, grid, no_table));

@@ -42,6 +42,7 @@
 #include "emission.hpp"
 #include "fog.hpp"
 #include "geometry.hpp"
+#include "grid.hpp"
 #include "homogeneous.hpp"
 #include "march.hpp"
 #include "math.hpp"
@@ -207,10 +208,26 @@ F fog_density_factor(const scene_values<F>& v, const brume::vec3<F>& p) {
 
 }  // namespace detail
 
+/// The density factor of the scene's medium at p (multiplies σa and σs): 1 in a homogeneous
+/// box (the march only samples inside it), e^(−(y − h)/H) in a height fog (capped at e^80),
+/// grid(p, box_min, box_max)·density_scale for a grid, and for the noise
+/// max(0, fbm(frequency·p, octaves) − threshold − falloff·(|p| − radius))·density_scale.
+template <class F, class Grid>
+F scene_density(const scene& s, const scene_values<F>& v, const brume::vec3<F>& p, const Grid& grid) {
+    if (std::holds_alternative<homogeneous_box>(s.medium)) return F(1);
+    if (std::holds_alternative<height_fog>(s.medium)) return detail::fog_density_factor(v, p);
+    if (std::holds_alternative<density_grid>(s.medium))
+        return grid(p, v.box_min, v.box_max) * v.density_scale;
+    const noise_cloud& noise = std::get<noise_cloud>(s.medium);
+    F shape = fbm_noise<F>(p * v.frequency, int_t<F>(noise.octaves)) - v.threshold -
+              v.falloff * (length(p) - v.radius);
+    return select(shape > F(0), shape, F(0)) * v.density_scale;
+}
+
 /// Radiance and transmittance through pixel (x, y) of a width × height image of scene `s`
 /// (pixel (0, 0) top-left, as brume::camera_ray). `s` supplies the choices, `v` the numbers
 /// (bind_values). `grid(brume::vec3<F> p) -> F` is a density grid's raw density at p (used only by a
-/// grid medium: brume::scenes::native_grid natively, a texture when traced) and
+
 /// `lut(int_t<F> k) -> brume::vec3<F>` entry k of emission_table(s) (used only with emission).
 /// Returns (radiance + transmittance·background, transmittance).
 template <class F, class Grid, class Lut>
@@ -219,8 +236,6 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
                            form f = form::closed) {
     const bool is_homogeneous = std::holds_alternative<homogeneous_box>(s.medium);
     const height_fog* fog = std::get_if<height_fog>(&s.medium);
-    const bool is_grid = std::holds_alternative<density_grid>(s.medium);
-    const noise_cloud* noise = std::get_if<noise_cloud>(&s.medium);
     const bool bounded = !fog || fog->bounds.has_value();
     const blackbody* fire = std::get_if<blackbody>(&s.emission);
     const bool has_sun = s.light.sun_light.has_value();
@@ -262,15 +277,7 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
     brume::vec3<F> irradiance = v.sun_colour * v.sun_intensity;
     brume::vec3<F> sun_radiance = irradiance * phase;  // per unit σs, before the shadow
 
-    // Density factor (multiplies σa, σs) at p.
-    auto density = [&](const brume::vec3<F>& p) -> F {
-        if (is_homogeneous) return F(1);
-        if (fog) return detail::fog_density_factor(v, p);
-        if (is_grid) return grid(p) * v.density_scale;
-        F shape = fbm_noise<F>(p * v.frequency, int_t<F>(noise->octaves)) - v.threshold -
-                  v.falloff * (length(p) - v.radius);
-        return select(shape > F(0), shape, F(0)) * v.density_scale;
-    };
+    auto density = [&](const brume::vec3<F>& p) -> F { return scene_density<F>(s, v, p, grid); };
     auto emitted = [&](F rho) -> brume::vec3<F> {
         if (!fire) return brume::vec3<F>(F(0));
         F kelvin = density_to_temperature(rho, v.density_lo, v.density_hi, F(lut_lo), F(lut_hi));
@@ -409,7 +416,7 @@ brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_valu
                          [&](F& r) { r = detail::fog_density_factor(v, p); },
                          [&](F& r) {
                              r = if_stmt<F>(w.medium == I(2), r,
-                                            [&](F& q) { q = grid(p) * v.density_scale; },
+                                            [&](F& q) { q = grid(p, v.box_min, v.box_max) * v.density_scale; },
                                             [&](F& q) {
                                                 q = if_stmt<F>(w.medium == I(3), q, [&](F& n) {
                                                     F shape = fbm_noise<F>(p * v.frequency, w.octaves) -
@@ -455,42 +462,17 @@ brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_valu
     return brume::vec4<F>(colour.x, colour.y, colour.z, m.transmittance);
 }
 
-/// A density grid's raw density at p natively: exact trilinear interpolation between voxel
-/// centres, clamp-to-edge (voxel (i, j, k) is centred at box.min + (i + ½, j + ½, k + ½)·size/n).
-struct native_grid {
-    const density_grid* g = nullptr;
-    float operator()(const glm::vec3& p) const {
-        if (!g) return 0.0f;
-        const glm::vec3 lo(g->bounds.min), hi(g->bounds.max);
-        float c[3];
-        int i0[3], i1[3];
-        for (int a = 0; a < 3; ++a) {
-            const int n = g->dimensions[std::size_t(a)];
-            const float u = (p[a] - lo[a]) / (hi[a] - lo[a]) * float(n) - 0.5f;
-            const float fl = std::floor(u);
-            c[a] = u - fl;
-            const int base = int(std::max(-1.0f, std::min(fl, float(n))));
-            i0[a] = std::clamp(base, 0, n - 1);
-            i1[a] = std::clamp(base + 1, 0, n - 1);
-        }
-        const std::size_t nx = std::size_t(g->dimensions[0]), ny = std::size_t(g->dimensions[1]);
-        auto at = [&](int i, int j, int k) {
-            return g->densities[(std::size_t(k) * ny + std::size_t(j)) * nx + std::size_t(i)];
-        };
-        auto lerp = [](float a, float b, float t) { return a + (b - a) * t; };
-        const float x00 = lerp(at(i0[0], i0[1], i0[2]), at(i1[0], i0[1], i0[2]), c[0]);
-        const float x10 = lerp(at(i0[0], i1[1], i0[2]), at(i1[0], i1[1], i0[2]), c[0]);
-        const float x01 = lerp(at(i0[0], i0[1], i1[2]), at(i1[0], i0[1], i1[2]), c[0]);
-        const float x11 = lerp(at(i0[0], i1[1], i1[2]), at(i1[0], i1[1], i1[2]), c[0]);
-        return lerp(lerp(x00, x10, c[1]), lerp(x01, x11, c[1]), c[2]);
-    }
-};
-
-/// The scene's pixel natively in float (the grid and the table read directly).
+/// The scene's pixel natively in float: a grid read exactly (brume::sample_grid_exact, the
+/// texelFetch path of the shaders), the table directly.
 inline glm::vec4 render_scene_pixel_native(const scene& s, const scene_values<float>& v,
                                            const std::vector<glm::vec3>& table, int x, int y,
                                            form f = form::closed) {
-    native_grid grid{std::get_if<density_grid>(&s.medium)};
+    const density_grid* g = std::get_if<density_grid>(&s.medium);
+    const dense_grid_view<float> view{g ? g->densities.data() : nullptr, g ? g->dimensions[0] : 1,
+                                      g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
+    auto grid = [&](const glm::vec3& p, const glm::vec3& lo, const glm::vec3& hi) {
+        return sample_grid_exact<float>(view, p, lo, hi, view.nx, view.ny, view.nz);
+    };
     auto lut = [&](int k) { return table[std::size_t(k)]; };
     return render_scene_pixel<float>(s, v, x, y, s.image.width, s.image.height, grid, lut, f);
 }

@@ -75,6 +75,32 @@ image render_scene_native(const scenes::scene& s, unsigned threads,
     return img;
 }
 
+std::optional<image> render_scene_exact(const scenes::scene& s, unsigned threads) {
+    if (!std::holds_alternative<scenes::homogeneous_box>(s.medium)) return std::nullopt;
+    const int width = s.image.width, height = s.image.height;
+    const auto v = scenes::bind_values<double>(s, scenes::literal_source<double>{});
+    const std::vector<glm::vec3> table = scenes::emission_table(s);
+    auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
+    auto no_grid = [](const glm::dvec3&, const glm::dvec3&, const glm::dvec3&) { return 0.0; };
+    image img(width, height);
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max(height, 1)));
+    std::atomic<int> next_row{0};
+    auto work = [&]() {
+        for (int y = next_row++; y < height; y = next_row++)
+            for (int x = 0; x < width; ++x) {
+                const glm::dvec4 c = scenes::render_scene_pixel<double>(
+                    s, v, x, y, width, height, no_grid, lut, scenes::form::closed);
+                for (int k = 0; k < 4; ++k) img.pixel(x, y)[k] = float(c[k]);
+            }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    return img;
+}
+
 scene_program scene_shaders(const scenes::scene& s, scenes::form f,
                             const codegen::PixelComputeLayout& layout) {
     codegen::Module m;
@@ -92,6 +118,7 @@ scene_program general_scene_shaders(const scenes::scene& s,
     scene_program p;
     p.shaders = compile_pixel_shaders(m, entry, "scene_general", layout);
     p.uniforms = codegen::general_uniform_values(s);
+    p.strict_uniforms = false;
     return p;
 }
 
@@ -148,6 +175,7 @@ image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes
     job.width = width;
     job.height = height;
     job.targets = static_cast<int>(iface.targets.size());
+    job.strict = p.strict_uniforms;
     for (const codegen::ShaderInterface::Uniform& u : iface.uniforms) {
         if (u.role == Role::image_width) {
             job.uniforms.push_back({u.name, width});

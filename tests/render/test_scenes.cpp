@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 
 #include <brume/codegen/scene_shader.hpp>
@@ -32,7 +33,7 @@ image render_double(const sc::scene& s, sc::form f = sc::form::closed) {
     const std::vector<glm::vec3> table = sc::emission_table(s);
     image img(s.image.width, s.image.height);
     auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
-    auto grid = [](const glm::dvec3&) { return 0.0; };
+    auto grid = [](const glm::dvec3&, const glm::dvec3&, const glm::dvec3&) { return 0.0; };
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
             const glm::dvec4 c = sc::render_scene_pixel<double>(s, v, x, y, img.width, img.height,
@@ -42,7 +43,7 @@ image render_double(const sc::scene& s, sc::form f = sc::form::closed) {
     return img;
 }
 
-const char* const gpu_examples[] = {"fog", "homogeneous", "cloud"};
+const char* const gpu_examples[] = {"fog", "homogeneous_box", "noise"};
 
 void report(const char* what, const comparison& c) {
     std::printf("%s: RMSE %.3g, PSNR %.2f dB (peak %.4g), max |diff| %.3g, non-finite %zu\n", what,
@@ -68,7 +69,7 @@ TYPE_TO_STRING(vulkan);
 TYPE_TO_STRING(gles);
 
 TEST_CASE("every example renders natively to finite pixels with transmittance in [0, 1]") {
-    for (const char* name : {"fog", "homogeneous", "cloud", "grid"}) {
+    for (const char* name : {"fog", "homogeneous_box", "noise", "cloud", "fire", "smoke"}) {
         CAPTURE(name);
         const sc::scene s = example(name);
         const image img = render_scene_native(s);
@@ -85,7 +86,7 @@ TEST_CASE("every example renders natively to finite pixels with transmittance in
 }
 
 TEST_CASE("the native float render agrees with the double instantiation") {
-    for (const char* name : {"fog", "homogeneous", "cloud"}) {
+    for (const char* name : {"fog", "homogeneous_box", "noise"}) {
         CAPTURE(name);
         const sc::scene s = example(name);
         const comparison c = compare(render_double(s), render_scene_native(s));
@@ -95,7 +96,7 @@ TEST_CASE("the native float render agrees with the double instantiation") {
 }
 
 TEST_CASE("homogeneous box: the closed form matches a fine march, natively") {
-    sc::scene s = example("homogeneous");
+    sc::scene s = example("homogeneous_box");
     s.image = {48, 32};
     const image exact = render_double(s);
     // The marched form converges to the closed form as the steps grow (midpoint rule, O(dt²)).
@@ -124,7 +125,7 @@ TEST_CASE_TEMPLATE("examples on the GPU path match the native render", B, vulkan
         report((std::string(name) + " " + B::name + " vs native").c_str(), c);
         CHECK(c.non_finite == 0);
         CHECK(c.psnr >= 90.0);
-        if (std::string(name) == "homogeneous") {
+        if (std::string(name) == "homogeneous_box") {
             const comparison e = compare(render_double(s), gpu_img);
             report((std::string("homogeneous ") + B::name + " vs exact closed form").c_str(), e);
             CHECK(e.psnr >= 90.0);
@@ -154,7 +155,7 @@ TEST_CASE("a traced scene holds only the code its choices need (IR, not text)") 
         const cg::Function& e = cg::trace_scene(m, s, f);
         return cg::summarize(m, e);
     };
-    sc::scene cloud = example("cloud");  // noise, HG, sun, no ambient, no emission
+    sc::scene cloud = example("noise");  // noise, HG, sun, no ambient, no emission
     const cg::ir_summary base = summary(cloud);
     CHECK(base.functions.count("hg_phase") == 1);
     CHECK(base.functions.count("isotropic_phase") == 0);
@@ -190,7 +191,7 @@ TEST_CASE("a traced scene holds only the code its choices need (IR, not text)") 
     CHECK(fi.functions.count("density_to_temperature") == 1);
 
     // The homogeneous box in closed form: no loop at all; marched: the march and the shadow.
-    const sc::scene box = example("homogeneous");
+    const sc::scene box = example("homogeneous_box");
     CHECK(summary(box).loops == 0);
     CHECK(summary(box, sc::form::marched).loops == 2);
     // The fog: the primary march only (transmittance and shadow in closed form).
@@ -201,4 +202,27 @@ TEST_CASE("a traced scene holds only the code its choices need (IR, not text)") 
     const cg::ir_summary fog = summary(example("fog"));
     CHECK(fog.uniforms == std::set<std::string>{"brume_light_sun_intensity",
                                                 "brume_medium_scale_height"});
+}
+
+TEST_CASE("every tweakable a scene offers becomes a uniform its shader reads") {
+    // Values a closed form does not need are the exceptions, by medium: a homogeneous box is
+    // not marched (no steps, exit threshold, offset or shadow steps) and a fog's shadow is in
+    // closed form (no shadow steps). docs/scenes.md lists them.
+    const std::map<std::string, std::set<std::string>> unused = {
+        {"homogeneous_box",
+         {"march.steps", "march.exit_transmittance", "march.offset", "light.sun.shadow_steps"}},
+        {"fog", {"light.sun.shadow_steps"}},
+        {"noise", {}}};
+    for (const auto& [name, skip] : unused) {
+        const sc::scene base = example(name);
+        for (const std::string& path : sc::tweakable_paths(base)) {
+            CAPTURE(name);
+            CAPTURE(path);
+            sc::scene s = base;
+            s.tweakable = {path};
+            cg::Module m;
+            const cg::ir_summary r = cg::summarize(m, cg::trace_scene(m, s));
+            CHECK(r.uniforms.count(cg::scene_uniform_name(path)) == (skip.count(path) ? 0u : 1u));
+        }
+    }
 }

@@ -1,4 +1,4 @@
-// examples/scenes/: every example loads and validates, cloud.json is the renderer's default
+// examples/scenes/: every example loads and validates, noise.json is the renderer's default
 // cloud, the checked-in grid is what its documented formula gives, and docs/scenes.md names
 // every key the loader reads.
 #include "scene_test.hpp"
@@ -49,17 +49,19 @@ TEST_CASE("every example scene loads and validates") {
     CHECK(std::holds_alternative<sc::height_fog>(fog.medium));
     CHECK(fog.light.sun_light.has_value());
     CHECK(fog.tweakable == std::set<std::string>{"light.sun.intensity", "medium.scale_height"});
-    const sc::scene box = io::load_scene(examples / "homogeneous.json");
+    const sc::scene box = io::load_scene(examples / "homogeneous_box.json");
     CHECK(std::holds_alternative<sc::homogeneous_box>(box.medium));
     CHECK(std::get<sc::henyey_greenstein>(box.phase).g == 0.5);
-    const sc::scene grid = io::load_scene(examples / "grid.json");
-    const auto& g = std::get<sc::density_grid>(grid.medium);
+    const sc::scene fire = io::load_scene(examples / "fire.json");
+    const auto& g = std::get<sc::density_grid>(fire.medium);
     CHECK(g.dimensions == std::array<int, 3>{16, 16, 16});
-    CHECK(std::holds_alternative<sc::blackbody>(grid.emission));
+    CHECK(std::holds_alternative<sc::blackbody>(fire.emission));
+    const sc::scene cloud = io::load_scene(examples / "cloud.json");
+    CHECK(std::get<sc::density_grid>(cloud.medium).dimensions == std::array<int, 3>{40, 40, 40});
 }
 
-TEST_CASE("cloud.json is the renderer's default cloud") {
-    const sc::scene s = io::load_scene(examples / "cloud.json");
+TEST_CASE("noise.json is the renderer's default cloud") {
+    const sc::scene s = io::load_scene(examples / "noise.json");
     const brume::cloud_scene<float> d = brume::render::default_cloud_scene<float>();
     const auto& n = std::get<sc::noise_cloud>(s.medium);
     CHECK(to_float(s.camera.eye) == d.camera.eye);
@@ -140,10 +142,10 @@ TEST_CASE("docs/scenes.md documents every key the loader reads") {
         CHECK(std::find(keys.begin(), keys.end(), key) != keys.end());
     }
     CHECK(rows > 40);
-    // The complete example in the text is examples/scenes/cloud.json, byte for byte.
-    CHECK(doc.find(slurp(examples / "cloud.json")) != std::string::npos);
+    // The complete example in the text is examples/scenes/noise.json, byte for byte.
+    CHECK(doc.find(slurp(examples / "noise.json")) != std::string::npos);
     // And every tweakable path of the examples is a documented key.
-    for (const char* name : {"fog.json", "homogeneous.json", "cloud.json", "grid.json"})
+    for (const char* name : {"fog.json", "homogeneous_box.json", "noise.json", "cloud.json", "fire.json"})
         for (const std::string& path : sc::tweakable_paths(io::load_scene(examples / name))) {
             CAPTURE(path);
             CHECK(std::find(keys.begin(), keys.end(), path) != keys.end());

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,10 +35,17 @@ image render_scene_native(const scenes::scene& s, unsigned threads = 0,
                           const progress_callback& progress = {},
                           scenes::form f = scenes::form::closed);
 
+/// The exact image where the scene has one: a homogeneous box (its single scattering, sky
+/// light, emission and transmittance in closed form) evaluated in double; nullopt otherwise.
+std::optional<image> render_scene_exact(const scenes::scene& s, unsigned threads = 0);
+
 /// The scene's pixel shaders (traced, emitted, compiled and validated) and its uniforms.
 struct scene_program {
     pixel_shaders shaders;
     std::vector<codegen::scene_uniform_value> uniforms;
+    /// GLES: every uniform given must be active. Off for the general shader, whose unused
+    /// features' uniforms a driver may fold away (a zero table makes the emission dead code).
+    bool strict_uniforms = true;
 };
 /// Throws codegen::Error when the scene cannot be traced or a shader fails validation.
 scene_program scene_shaders(const scenes::scene& s, scenes::form f = scenes::form::closed,

@@ -1,0 +1,175 @@
+// brume-scenes - the main job: every example scene generated, rendered on every backend,
+// compared and written, with one table.
+//
+//   brume-scenes [--out-dir DIR] [SCENE.json ...]     (default: examples/scenes/*.json)
+//
+// For each scene: its WebGL2 program (<name>.vert, <name>.frag) and Vulkan compute module
+// (<name>.spv), validated; the native render (all cores), the Vulkan and the GLES render of the
+// scene's specialised shader, each written as <name>/<backend>.png (tonemapped sRGB) and
+// <backend>.pfm (linear). The table: SPIR-V instructions of the specialised shader against the
+// general one (every feature behind uniforms and switches; "—" where the general shader cannot
+// render the scene), native and GPU-path times, PSNR of each GPU render against the native one,
+// and, where the scene has an exact answer (the homogeneous box's closed form in double), the
+// native render's PSNR against it.
+// A GPU render passes at PSNR ≥ 90 dB against native, the bound brume-render and
+// tests/render/test_scenes.cpp use (docs/render.md derives it).
+// Exit status: 1 when a comparison failed, 77 when none failed but a GPU API is unavailable,
+// 2 on a usage, scene or I/O error, 0 otherwise.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include <brume/codegen/generate.hpp>
+#include <brume/codegen/shader_tools.hpp>
+#include <brume/gpu/error.hpp>
+#include <brume/io/file.hpp>
+#include <brume/render/scene_renderer.hpp>
+#include <brume/scene_io/load.hpp>
+
+#include "cli.hpp"
+
+namespace fs = std::filesystem;
+namespace sc = brume::scenes;
+using namespace brume::render;
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+double seconds_since(clock_type::time_point t) {
+    return std::chrono::duration<double>(clock_type::now() - t).count();
+}
+
+constexpr double min_psnr_db = 90.0;
+
+std::string db(double v) {
+    char b[32];
+    if (std::isinf(v)) return "exact";
+    std::snprintf(b, sizeof b, "%.1f dB", v);
+    return b;
+}
+std::string ms(double s) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f ms", s * 1e3);
+    return b;
+}
+
+struct gpu_state {
+    std::unique_ptr<brume::gpu::vulkan_context> vk;
+    std::unique_ptr<brume::gpu::gles_context> gl;
+    std::string vk_skip, gl_skip;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"brume-scenes: every example scene generated, rendered natively, on Vulkan and on "
+                 "GLES, compared and written",
+                 "brume-scenes"};
+    std::string out_dir = "brume-scenes-out";
+    std::vector<std::string> files;
+    app.add_option("-d,--out-dir", out_dir, "output directory (default brume-scenes-out)")
+        ->check(brume::tools::non_empty_path);
+    app.add_option("scenes", files, "scene files (default: examples/scenes/*.json)");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return brume::tools::report_parse_error(app, e);
+    }
+    if (files.empty()) {
+        for (const auto& e : fs::directory_iterator(fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes"))
+            if (e.path().extension() == ".json") files.push_back(e.path().string());
+        std::sort(files.begin(), files.end());
+    }
+
+    gpu_state g;
+    try {
+        g.vk = std::make_unique<brume::gpu::vulkan_context>();
+    } catch (const brume::gpu::error& e) {
+        if (!e.unavailable()) throw;
+        g.vk_skip = e.what();
+    }
+    try {
+        g.gl = std::make_unique<brume::gpu::gles_context>();
+    } catch (const brume::gpu::error& e) {
+        if (!e.unavailable()) throw;
+        g.gl_skip = e.what();
+    }
+    std::printf("Vulkan: %s\nGLES:   %s\n\n", g.vk ? g.vk->device().name.c_str() : ("SKIPPED (" + g.vk_skip + ")").c_str(),
+                g.gl ? g.gl->info().renderer.c_str() : ("SKIPPED (" + g.gl_skip + ")").c_str());
+
+    int failed = 0;
+    std::vector<std::string> rows;
+    try {
+        for (const std::string& file : files) {
+            const sc::scene s = brume::scene_io::load_scene(file);
+            const std::string name = fs::path(file).stem().string();
+            const fs::path dir = fs::path(out_dir) / name;
+            std::error_code ec;
+            fs::create_directories(dir, ec);
+            if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
+            // Shaders: the WebGL2 program and the compute module.
+            const webgl2_program web = scene_webgl2(s);
+            brume::io::write_file(dir / (name + ".vert"), web.vertex);
+            brume::io::write_file(dir / (name + ".frag"), web.fragment);
+            const scene_program spec = scene_shaders(s);
+            brume::io::write_file(dir / (name + ".spv"), brume::codegen::spirv_bytes(spec.shaders.spirv));
+            const std::size_t spec_size = brume::codegen::shader_tools::instruction_count(spec.shaders.spirv);
+            std::string general_size = "—";
+            try {
+                const scene_program gen = general_scene_shaders(s);
+                general_size = std::to_string(brume::codegen::shader_tools::instruction_count(gen.shaders.spirv));
+            } catch (const brume::codegen::Error&) {
+            }
+            tonemap t;
+            t.sky = glm::vec3(0.0f);
+            t.exposure = 1.0f;
+            auto t0 = clock_type::now();
+            const image native = render_scene_native(s);
+            const double native_s = seconds_since(t0);
+            write_image_files(dir, "native", native, t);
+            std::string cells[2];
+            double gpu_s[2] = {0, 0};
+            for (int b = 0; b < 2; ++b) {
+                if ((b == 0 && !g.vk) || (b == 1 && !g.gl)) {
+                    cells[b] = "skipped";
+                    continue;
+                }
+                image img;
+                if (b == 0) img = run_scene_vulkan(*g.vk, spec, s, &gpu_s[b]);
+                else img = run_scene_gles(*g.gl, spec, s, &gpu_s[b]);
+                write_image_files(dir, b == 0 ? "vulkan" : "gles", img, t);
+                const comparison c = compare(native, img);
+                const bool ok = c.non_finite == 0 && c.psnr >= min_psnr_db;
+                failed += ok ? 0 : 1;
+                cells[b] = db(c.psnr) + (ok ? "" : " FAIL");
+            }
+            std::string exact = "—";
+            if (const std::optional<image> e = render_scene_exact(s)) exact = db(compare(*e, native).psnr);
+            char row[512];
+            std::snprintf(row, sizeof row, "| %s | %zu / %s | %s | %s / %s | %s | %s | %s |", name.c_str(),
+                          spec_size, general_size.c_str(), ms(native_s).c_str(),
+                          g.vk ? ms(gpu_s[0]).c_str() : "—", g.gl ? ms(gpu_s[1]).c_str() : "—",
+                          cells[0].c_str(), cells[1].c_str(), exact.c_str());
+            rows.push_back(row);
+            std::fprintf(stderr, "brume-scenes: %s done (%s)\n", name.c_str(), dir.string().c_str());
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "brume-scenes: error: %s\n", e.what());
+        return brume::tools::exit_usage;
+    }
+    std::printf("| scene | SPIR-V instructions, specialised / general | native | Vulkan / GLES time | "
+                "Vulkan vs native | GLES vs native | native vs exact |\n|---|---|---|---|---|---|---|\n");
+    for (const std::string& r : rows) std::printf("%s\n", r.c_str());
+    std::printf("\nbrume-scenes: wrote %s/<scene>/{native,vulkan,gles}.{png,pfm} and the shaders; %d "
+                "comparison(s) failed\n",
+                out_dir.c_str(), failed);
+    if (failed) return 1;
+    return (g.vk && g.gl) ? 0 : 77;
+}
