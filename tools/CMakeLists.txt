@@ -70,7 +70,10 @@ add_executable(brume_tools_tests ${tools_test_sources})
 target_link_libraries(brume_tools_tests PRIVATE
     brume_codegen_glslang brume_io brume_doctest_main brume_warnings)
 target_compile_definitions(brume_tools_tests PRIVATE
-    BRUME_CLI_PATH="${cli}")
+    BRUME_CLI_PATH="${cli}" BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(BRUME_BUILD_SCENE AND TARGET brume_render)
+    target_compile_definitions(brume_tools_tests PRIVATE BRUME_HAVE_SCENES=1)
+endif()
 add_dependencies(brume_tools_tests brume_cli)
 if(TARGET brume-render)
     target_compile_definitions(brume_tools_tests PRIVATE

@@ -12,67 +12,11 @@
 #include <unistd.h>
 
 #include "brume/codegen/generate.hpp"
+#include "run_tool.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-/// A scratch directory for this process, removed at exit.
-struct Scratch {
-    fs::path dir = fs::temp_directory_path() / ("brume_cli_test_" + std::to_string(::getpid()));
-    Scratch() { fs::create_directories(dir); }
-    ~Scratch() {
-        std::error_code ec;
-        fs::remove_all(dir, ec);
-    }
-};
-
-fs::path scratch() {
-    static const Scratch s;
-    return s.dir;
-}
-
-/// Runs `shell` (a command line around the tool, which is $cli) with stdout and stderr
-/// captured in files.
-Run run_shell(const std::string& shell, const std::string& program = BRUME_CLI_PATH) {
-    const fs::path out = scratch() / "stdout", err = scratch() / "stderr";
-    const std::string cmd = "cli='" + program + "'; { " + shell + " ; } >'" + out.string() +
-                            "' 2>'" + err.string() + "'";
-    const int rc = std::system(cmd.c_str());
-    Run r;
-    r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-}
-
-Run run_cli(const std::string& args, const std::string& env = "") {
-    return run_shell(env + " \"$cli\" " + args);
-}
-
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-
-bool contains(const std::string& s, const std::string& part) {
-    return s.find(part) != std::string::npos;
-}
-
-mode_t mode_of(const fs::path& p) {
-    struct stat st {};
-    REQUIRE(::stat(p.c_str(), &st) == 0);
-    return st.st_mode & 07777;
-}
 
 const std::string& hg_phase_glsl() {
     static const std::string s = brume::codegen::build_library({"hg_phase"}).glsl;

@@ -1,0 +1,106 @@
+// `brume glsl/spirv/render SCENE.json` as a user runs them: outputs, exit codes, errors that
+// name the file, the JSON path and what is allowed, and no partial output file.
+#include "run_tool.hpp"
+
+#if defined(BRUME_HAVE_SCENES)
+
+namespace {
+
+const fs::path examples = fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes";
+
+
+fs::path write_scene(const std::string& name, const std::string& json) {
+    const fs::path p = scratch() / name;
+    std::ofstream(p) << json;
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("brume glsl SCENE prints a WebGL2 program: vertex and fragment shader, uniforms listed") {
+    const Run r = run_shell("\"$cli\" glsl " + q(examples / "fog.json"));
+    REQUIRE(r.status == 0);
+    CHECK(contains(r.out, "// ---- vertex shader ----\n#version 300 es\n"));
+    CHECK(contains(r.out, "gl_VertexID"));
+    CHECK(contains(r.out, "// ---- fragment shader ----\n"));
+    CHECK(contains(r.out, "//   brume_light_sun_intensity = 8   (light.sun.intensity)\n"));
+    CHECK(contains(r.out, "uniform float brume_medium_scale_height;"));
+    // A canvas shows row 0 at the top.
+    CHECK(contains(r.out, "int height = brume_height;\n    int y = height - 1 - int(gl_FragCoord.y);"));
+    const Run f = run_shell("\"$cli\" glsl --fragment-only " + q(examples / "fog.json"));
+    REQUIRE(f.status == 0);
+    CHECK(f.out.rfind("#version 300 es\n", 0) == 0);
+    CHECK_FALSE(contains(f.out, "gl_VertexID"));
+}
+
+TEST_CASE("brume spirv SCENE writes the validated compute module") {
+    const fs::path out = scratch() / "box.spv";
+    const Run r = run_shell("\"$cli\" spirv " + q(examples / "homogeneous_box.json") + " -o " + q(out));
+    REQUIRE(r.status == 0);
+    const std::string words = slurp(out);
+    REQUIRE(words.size() > 20);
+    CHECK(static_cast<unsigned char>(words[0]) == 0x03);  // SPIR-V magic 0x07230203, little-endian
+    CHECK(static_cast<unsigned char>(words[3]) == 0x07);
+}
+
+TEST_CASE("brume render SCENE writes PNG and PFM natively and on the GPU path") {
+    for (const char* backend : {"native", "vulkan", "gles"}) {
+        CAPTURE(backend);
+        const fs::path png = scratch() / (std::string("noise-") + backend + ".png");
+        const Run r = run_shell("\"$cli\" render " + q(examples / "noise.json") + " --backend " +
+                                backend + " -o " + q(png) + " --width 40 --height 30");
+        if (r.status == 2 && contains(r.err, "[unavailable]")) continue;  // no device here
+        REQUIRE(r.status == 0);
+        CHECK(slurp(png).rfind("\x89PNG", 0) == 0);
+        CHECK(contains(r.err, "40x30 on " + std::string(backend)));
+    }
+    const fs::path pfm = scratch() / "box.pfm";
+    const Run p = run_shell("\"$cli\" render " + q(examples / "homogeneous_box.json") + " -o " + q(pfm));
+    REQUIRE(p.status == 0);
+    CHECK(slurp(pfm).rfind("PF\n96 64\n", 0) == 0);
+}
+
+TEST_CASE("brume render refuses bad input with exit 2, naming the problem, and writes nothing") {
+    const fs::path out = scratch() / "never.png";
+    struct bad {
+        std::string args, expect;
+    };
+    const fs::path unknown_key = write_scene("unknown_key.json", R"({"brume_scene": 1,
+        "medium": {"type": "homogeneous", "sigma_z": 1}})");
+    const fs::path bad_g = write_scene("bad_g.json", R"({"brume_scene": 1,
+        "medium": {"type": "homogeneous"}, "phase": {"type": "henyey_greenstein", "g": 1.5}})");
+    const fs::path no_grid = write_scene("no_grid.json", R"({"brume_scene": 1,
+        "medium": {"type": "grid", "file": "missing.nrrd"}})");
+    const fs::path bad_steps = write_scene("bad_steps.json", R"({"brume_scene": 1,
+        "medium": {"type": "homogeneous"}, "march": {"steps": 0}})");
+    const bad cases[] = {
+        {q(unknown_key) + " -o " + q(out), "medium.sigma_z: unknown key"},
+        {q(unknown_key) + " -o " + q(out), "did you mean 'sigma_a'?"},
+        {q(bad_g) + " -o " + q(out), "phase.g: must be in (-1, 1), got 1.5"},
+        {q(no_grid) + " -o " + q(out), "medium.file"},
+        {q(bad_steps) + " -o " + q(out), "march.steps"},
+        {q(examples / "noise.json") + " -o " + q(scratch() / "out.jpg"), "must end in .png"},
+        {q(examples / "noise.json") + " -o " + q(out) + " --width 0", "--width"},
+        {q(examples / "noise.json") + " -o " + q(out) + " --backend metal", "--backend"},
+        {q(scratch() / "absent.json") + " -o " + q(out), "absent.json"},
+    };
+    for (const bad& c : cases) {
+        CAPTURE(c.args);
+        const Run r = run_shell("\"$cli\" render " + c.args);
+        CHECK(r.status == 2);
+        CHECK(contains(r.err, c.expect));
+        CHECK_FALSE(fs::exists(out));
+        CHECK_FALSE(fs::exists(scratch() / "out.jpg"));
+    }
+    // The file's name is in a scene error.
+    CHECK(contains(run_shell("\"$cli\" render " + q(bad_g) + " -o " + q(out)).err, "bad_g.json"));
+}
+
+TEST_CASE("a scene's glsl takes no kernel options") {
+    const Run r = run_shell("\"$cli\" glsl " + q(examples / "fog.json") + " --kernel hg_phase");
+    CHECK(r.status == 2);
+    CHECK(contains(r.err, "a scene file takes no --kernel"));
+    CHECK(run_shell("\"$cli\" glsl --fragment-only").status == 2);
+}
+
+#endif
