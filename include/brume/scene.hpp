@@ -57,6 +57,14 @@ struct height_fog {
     std::optional<box> bounds;      ///< absent: unbounded
 };
 
+/// How a GPU shader reads a density grid. exact: an R32F 3D texture read with texelFetch and
+/// interpolated by brume::grid_trilinear, the native render's own arithmetic; linear_r16f and
+/// linear_r8: the texture stored as half floats or 8-bit unsigned normalised values and read
+/// with the hardware's trilinear filter (GLSL ES 3.00 cannot filter 32-bit float textures
+/// without OES_texture_float_linear; a filter keeps only a few bits of sub-texel position),
+/// cheaper and within the quantisation of the exact path. The native render is always exact.
+enum class grid_filter { exact, linear_r16f, linear_r8 };
+
 /// A voxel grid of densities (dimensionless) placed by a box, the voxel centres at the
 /// cells of a dimensions[0] × dimensions[1] × dimensions[2] division of the box; the
 /// coefficients at a point are density·density_scale·(sigma_a, sigma_s).
@@ -67,6 +75,7 @@ struct density_grid {
     double density_scale = 1.0;  ///< multiplies every density, ≥ 0
     double sigma_a = 0.1;        ///< absorption per unit density [1/scene unit], ≥ 0
     double sigma_s = 1.0;        ///< scattering per unit density [1/scene unit], ≥ 0
+    grid_filter filter = grid_filter::exact;  ///< how the GPU shaders sample it
 };
 
 /// Procedural value noise carved by a soft sphere (the parameters of brume::cloud_density,

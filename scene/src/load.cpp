@@ -46,7 +46,7 @@ const std::vector<section>& sections() {
         {"medium",
          "grid",
          {"type", "sigma_a", "sigma_s", "density_scale", "box", "dimensions", "data", "file",
-          "format", "voxel_type", "byte_order", "grid"}},
+          "format", "voxel_type", "byte_order", "grid", "filter"}},
         {"medium",
          "noise",
          {"type", "sigma_a", "sigma_s", "frequency", "octaves", "threshold", "falloff", "radius",
@@ -277,6 +277,12 @@ public:
         get(j, p, "sigma_s", g.sigma_s);
         get(j, p, "density_scale", g.density_scale);
         if (j.contains("box")) g.bounds = box(j["box"], "medium.box");
+        if (j.contains("filter")) {
+            const std::string f = string(j["filter"], "medium.filter", {"exact", "r16f", "r8"});
+            g.filter = f == "r16f" ? scenes::grid_filter::linear_r16f
+                       : f == "r8" ? scenes::grid_filter::linear_r8
+                                   : scenes::grid_filter::exact;
+        }
         std::optional<std::array<int, 3>> dims;
         if (j.contains("dimensions")) dims = dimensions(j["dimensions"]);
 
