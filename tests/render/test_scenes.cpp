@@ -226,3 +226,25 @@ TEST_CASE("every tweakable a scene offers becomes a uniform its shader reads") {
         }
     }
 }
+
+TEST_CASE("the WebGL2 fragment shader draws the image the right way up on a canvas") {
+    const sc::scene s = example("noise");
+    const webgl2_program web = scene_webgl2(s);
+    gpu::fragment_job job;
+    job.source = web.fragment;
+    job.width = s.image.width;
+    job.height = s.image.height;
+    job.uniforms = {{"brume_width", s.image.width}, {"brume_height", s.image.height}};
+    // Read back bottom row first (glReadPixels): with the flip, the last image row comes first.
+    const std::vector<float> rgba = gpu::test::gles().run(job);
+    const image native = render_scene_native(s);
+    image flipped(s.image.width, s.image.height);
+    for (int y = 0; y < s.image.height; ++y)
+        for (int x = 0; x < s.image.width; ++x)
+            for (int c = 0; c < 4; ++c)
+                flipped.pixel(x, s.image.height - 1 - y)[c] =
+                    rgba[(std::size_t(y) * s.image.width + x) * 4 + c];
+    const comparison c = compare(native, flipped);
+    report("noise, WebGL2 fragment shader (flipped read-back) vs native", c);
+    CHECK(c.psnr >= 90.0);
+}

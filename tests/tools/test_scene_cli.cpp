@@ -104,3 +104,16 @@ TEST_CASE("a scene's glsl takes no kernel options") {
 }
 
 #endif
+
+#if defined(BRUME_HAVE_SCENES)
+TEST_CASE("brume render shows its progress bar on request only when stderr is not a terminal") {
+    const fs::path out = scratch() / "progress.png";
+    const std::string args = "\"$cli\" render " + q(examples / "noise.json") + " -o " + q(out);
+    const Run quiet = run_shell(args);
+    REQUIRE(quiet.status == 0);
+    CHECK_FALSE(contains(quiet.err, "%"));
+    const Run shown = run_shell(args + " --progress");
+    REQUIRE(shown.status == 0);
+    CHECK(contains(shown.err, "] 100%"));
+}
+#endif
