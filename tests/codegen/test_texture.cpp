@@ -320,3 +320,28 @@ TEST_CASE("the interpreter refuses texture reads it has no texels for, or outsid
     interp.textures["vox"] = {2, 2, 1, {0.25f, 0.5f}, 0};
     CHECK_THROWS_WITH_AS(interp.run(f, {0u}), doctest::Contains("does not hold"), Error);
 }
+
+TEST_CASE("the interpreter reads the channel asked for of an interleaved multi-channel texture") {
+    Module m;
+    Entry e(m, "rgba");
+    const Int i = e.input<Int>("i");
+    const Vec2 s = e.input<Vec2>("s");
+    const sampler2d lut("lut", 4);
+    e.output("fetched", lut.fetch(i, Int(1), 2));
+    e.output("sampled", lut.sample(s, 3));
+    Function& f = e.finish();
+    // 3 x 2 texels of 4 channels: channel c of texel (x, y) = 10·c + x + 3·y.
+    std::vector<float> texels;
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 3; ++x)
+            for (int c = 0; c < 4; ++c) texels.push_back(float(10 * c + x + 3 * y));
+    Interpreter interp(m);
+    interp.textures["lut"] = {3, 2, 1, texels, 0};
+    auto run = [&](int x, float u, float v) {
+        return interp.run(f, {std::uint32_t(x), float_bits(u), float_bits(v)});
+    };
+    CHECK(bits_float(run(2, 0.5f, 0.25f)[0]) == 20.0f + 2.0f + 3.0f);
+    // Channel 3 at the centre of texel (1, 0) and half way between rows 0 and 1 at x = 2.
+    CHECK(bits_float(run(0, 0.5f, 0.25f)[1]) == 30.0f + 1.0f);
+    CHECK(bits_float(run(0, 5.0f / 6.0f, 0.5f)[1]) == 30.0f + 2.0f + 1.5f);
+}
