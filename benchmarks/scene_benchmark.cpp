@@ -8,7 +8,9 @@
 //
 //   brume-bench-scenes [--width W] [--height H] [--runs N] [SCENE.json ...]
 //
-// Default scenes: examples/scenes/{fog,homogeneous_box,noise}.json of the source tree.
+// Then, for each grid scene, the exact GPU read (R32F, texelFetch) against the hardware filter
+// (R16F, R8): time per frame and PSNR against the native render.
+// Default scenes: every examples/scenes/*.json of the source tree.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -81,9 +83,11 @@ int main(int argc, char** argv) {
             return 2;
         } else files.emplace_back(a);
     }
-    if (files.empty())
-        for (const char* n : {"fog", "homogeneous_box", "noise"})
-            files.push_back(fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes" / (std::string(n) + ".json"));
+    if (files.empty()) {
+        for (const auto& e : fs::directory_iterator(fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes"))
+            if (e.path().extension() == ".json") files.push_back(e.path());
+        std::sort(files.begin(), files.end());
+    }
 
     brume::gpu::vulkan_context vk;
     brume::gpu::gles_context gl;
@@ -122,6 +126,45 @@ int main(int argc, char** argv) {
                     f.stem().string().c_str(), a.generated, b.generated, a.optimized, b.optimized,
                     vs * 1e3, vg * 1e3, vg / vs, gs * 1e3, gg * 1e3, gg / gs, c.psnr);
         std::fflush(stdout);
+    }
+
+    // Grids: the exact path (R32F, texelFetch + grid_trilinear) against the hardware filter
+    // (R16F, R8), each against the native (exact) render.
+    bool header = false;
+    for (const fs::path& f : files) {
+        sc::scene s = brume::scene_io::load_scene(f);
+        auto* g = std::get_if<sc::density_grid>(&s.medium);
+        if (!g) continue;
+        s.image = {width, height};
+        if (!header) {
+            std::printf("\n| grid scene | GPU read | Vulkan ms/frame | GLES ms/frame | PSNR vs native "
+                        "(Vulkan / GLES) | max abs diff |\n|---|---|---|---|---|---|\n");
+            header = true;
+        }
+        const render::image native = render::render_scene_native(s);
+        for (sc::grid_filter filter : {sc::grid_filter::exact, sc::grid_filter::linear_r16f,
+                                       sc::grid_filter::linear_r8}) {
+            g->filter = filter;
+            const render::scene_program p = render::scene_shaders(s);
+            const double tv = time_per_frame(runs, [&] {
+                double t = 0;
+                render::run_scene_vulkan(vk, p, s, &t);
+                return t;
+            });
+            const double tg = time_per_frame(runs, [&] {
+                double t = 0;
+                render::run_scene_gles(gl, p, s, &t);
+                return t;
+            });
+            const render::comparison cv = render::compare(native, render::run_scene_vulkan(vk, p, s));
+            const render::comparison cg = render::compare(native, render::run_scene_gles(gl, p, s));
+            const char* name = filter == sc::grid_filter::exact ? "exact: R32F texelFetch"
+                               : filter == sc::grid_filter::linear_r16f ? "R16F, linear filter"
+                                                                        : "R8, linear filter";
+            std::printf("| %s | %s | %.2f | %.2f | %.1f / %.1f dB | %.2g |\n", f.stem().string().c_str(),
+                        name, tv * 1e3, tg * 1e3, cv.psnr, cg.psnr, std::max(cv.max_abs, cg.max_abs));
+            std::fflush(stdout);
+        }
     }
     return 0;
 }

@@ -144,3 +144,9 @@ if(TARGET brume-bake-noise)
     brume_command_test(NAME scene/tool/cloud_nrrd_is_the_baked_noise_scene
         COMMAND sh -c "$<TARGET_FILE:brume-bake-noise> ${PROJECT_SOURCE_DIR}/examples/scenes/noise.json -o ${CMAKE_CURRENT_BINARY_DIR}/cloud-baked.nrrd && cmp ${CMAKE_CURRENT_BINARY_DIR}/cloud-baked.nrrd ${PROJECT_SOURCE_DIR}/examples/scenes/cloud.nrrd")
 endif()
+if(TARGET brume-scenes)
+    # The main job end to end: every example's shaders, renders on all three backends, compared.
+    brume_command_test(NAME scene/tool/brume-scenes_renders_every_example_on_every_backend
+        SKIP_77 TIMEOUT 900
+        COMMAND brume-scenes --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-scenes-out)
+endif()

@@ -1,6 +1,7 @@
 // scene_shader.cpp - the pixel entry of a scene (scene_shader.hpp).
 #include "brume/codegen/scene_shader.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include "brume/codegen/passes.hpp"
@@ -73,38 +74,35 @@ struct collecting_source {
     }
 };
 
-/// The emission table as three constant tables of `m` (none without emission).
-std::array<std::uint32_t, 3> emission_tables(Module& m, const scenes::scene& s) {
-    const std::vector<glm::vec3> table = scenes::emission_table(s);
-    std::array<std::uint32_t, 3> tables{};
-    if (!table.empty()) {
-        std::vector<double> channel(table.size());
-        const char* names[3] = {"scene_emission_r", "scene_emission_g", "scene_emission_b"};
-        for (int c = 0; c < 3; ++c) {
-            for (std::size_t k = 0; k < table.size(); ++k) channel[k] = table[k][c];
-            tables[std::size_t(c)] = m.table(names[c], channel.data(), channel.size());
-        }
-    }
-    return tables;
-}
-
-/// lut(k): entry k of the tables.
-struct table_lut {
-    std::array<std::uint32_t, 3> tables;
+/// lut(k): entry k of the emission table, texelFetch of the 2D texture (width = entries,
+/// height 1, RGBA) scene_emission_sampler. A texture, not a constant array: a dynamically
+/// indexed constant array is copied per access by glslang's SPIR-V and costs lavapipe 60x.
+struct texture_lut {
     Vec3 operator()(const Int& k) const {
-        auto channel = [&](int c) {
-            return Float::from_node(
-                builder::make(Op::Fetch, Type::Float, {k.node()}, tables[std::size_t(c)]));
-        };
-        return Vec3(channel(0), channel(1), channel(2));
+        const sampler2d tex(scene_emission_sampler, 4);
+        const Int row(0);
+        return Vec3(tex.fetch(k, row, 0), tex.fetch(k, row, 1), tex.fetch(k, row, 2));
     }
 };
 
-void refuse_grid(const scenes::scene& s) {
-    if (std::holds_alternative<scenes::density_grid>(s.medium))
-        throw Error("a density grid medium has no GPU sampler in this build (render it with "
-                    "--backend native)");
-}
+/// grid(p, box_min, box_max): the raw density of the scene's grid from its sampler.
+struct sampled_grid {
+    const scenes::density_grid* g = nullptr;
+    Float operator()(const Vec3& p, const Vec3& lo, const Vec3& hi) const {
+        if (!g) return Float(0.0f);
+        const sampler3d tex(scene_grid_sampler);
+        switch (g->filter) {
+            case scenes::grid_filter::exact:
+                return sample_grid_exact<Float>(tex, p, lo, hi, Int(g->dimensions[0]),
+                                                Int(g->dimensions[1]), Int(g->dimensions[2]));
+            case scenes::grid_filter::linear_r8:
+                return sample_grid_filtered<Float>(tex, p, lo, hi) * Float(r8_grid_scale(*g));
+            case scenes::grid_filter::linear_r16f:
+                break;
+        }
+        return sample_grid_filtered<Float>(tex, p, lo, hi);
+    }
+};
 
 }  // namespace
 
@@ -126,25 +124,27 @@ std::vector<scene_uniform_value> general_uniform_values(const scenes::scene& s) 
     return out;
 }
 
+float r8_grid_scale(const scenes::density_grid& g) {
+    float top = 0.0f;
+    for (float d : g.densities) top = std::max(top, d);
+    return top > 0.0f ? top : 1.0f;
+}
+
 Function& trace_scene(Module& m, const scenes::scene& s, scenes::form f) {
-    refuse_grid(s);
-    const table_lut lut{emission_tables(m, s)};
+    const texture_lut lut;
     Entry e(m, "render_scene");
     Int x = e.input<Int>("x");
     Int y = e.input<Int>("y");
     Int w = e.input<Int>("width");
     Int h = e.input<Int>("height");
     const scenes::scene_values<Float> v = scenes::bind_values<Float>(s, traced_source{s});
-    auto grid = [](const Vec3&, const Vec3&, const Vec3&) -> Float {
-        throw Error("trace_scene: no grid sampler");
-    };
+    const sampled_grid grid{std::get_if<scenes::density_grid>(&s.medium)};
     e.output("pixel", scenes::render_scene_pixel<Float>(s, v, x, y, w, h, grid, lut, f));
     return e.finish();
 }
 
 Function& trace_general_scene(Module& m, const scenes::scene& s) {
-    refuse_grid(s);
-    const table_lut lut{emission_tables(m, s)};
+    const texture_lut lut;
     Entry e(m, "render_general");
     Int x = e.input<Int>("x");
     Int y = e.input<Int>("y");
@@ -153,8 +153,14 @@ Function& trace_general_scene(Module& m, const scenes::scene& s) {
     const uniform_source all;
     const scenes::scene_values<Float> v = scenes::bind_values<Float>(s, all);
     const scenes::scene_switches<Float> sw = scenes::bind_switches<Float>(s, all);
-    // Without a grid the general shader's grid branch reads nothing (density 0).
-    auto grid = [](const Vec3&, const Vec3&, const Vec3&) { return Float(0.0f); };
+    // The grid branch reads the scene's grid exactly (texelFetch) with its dimensions as
+    // uniforms; without a grid it reads nothing (density 0) and declares no sampler.
+    const auto* g = std::get_if<scenes::density_grid>(&s.medium);
+    auto grid = [&](const Vec3& p, const Vec3& lo, const Vec3& hi) {
+        if (!g) return Float(0.0f);
+        const sampler3d tex(scene_grid_sampler);
+        return sample_grid_exact<Float>(tex, p, lo, hi, sw.grid_nx, sw.grid_ny, sw.grid_nz);
+    };
     if (std::get_if<scenes::blackbody>(&s.emission) == nullptr) {
         auto no_table = [](const Int&) { return Vec3(Float(0.0f), Float(0.0f), Float(0.0f)); };
         e.output("pixel", scenes::render_general_pixel<Float>(sw, v, x, y, w, h, grid, no_table));
@@ -183,6 +189,7 @@ ir_summary summarize(const Module& m, const Function& entry) {
     const Uses uses = module_uses(m, all);
     r.tables = uses.tables.size();
     for (std::uint32_t u : uses.uniforms) r.uniforms.insert(m.uniforms[u].name);
+    for (std::uint32_t t : uses.samplers) r.samplers.insert(m.samplers[t].name);
     return r;
 }
 

@@ -351,6 +351,7 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
 template <class F>
 struct scene_switches {
     int_t<F> medium, phase, octaves, lut_entries;
+    int_t<F> grid_nx, grid_ny, grid_nz;  ///< a grid's dimensions (1 without one)
     bool_t<F> bounded, sun, ambient, emission, jitter;
     F kelvin_lo, kelvin_hi;  ///< the emission table's range
 };
@@ -369,6 +370,10 @@ scene_switches<F> bind_switches(const scene& s, Source&& src) {
     w.phase = src.integer("switch.phase", phase);
     w.octaves = src.integer("switch.octaves", noise ? noise->octaves : 1);
     w.lut_entries = src.integer("switch.lut_entries", fire ? fire->lut_size : 2);
+    const density_grid* grid = std::get_if<density_grid>(&s.medium);
+    w.grid_nx = src.integer("switch.grid_nx", grid ? grid->dimensions[0] : 1);
+    w.grid_ny = src.integer("switch.grid_ny", grid ? grid->dimensions[1] : 1);
+    w.grid_nz = src.integer("switch.grid_nz", grid ? grid->dimensions[2] : 1);
     w.bounded = src.boolean("switch.bounded", !fog || fog->bounds.has_value());
     w.sun = src.boolean("switch.sun", s.light.sun_light.has_value());
     w.ambient = src.boolean("switch.ambient", s.light.ambient.has_value());

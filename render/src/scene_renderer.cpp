@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <cstring>
 #include <mutex>
@@ -36,6 +37,66 @@ const char* scene_shader_name(const scenes::scene& s) {
             else return "scene_noise";
         },
         s.medium);
+}
+
+/// The textures the shader declares, in its order: the grid (scene_grid_sampler) in the
+/// format its filter needs, the emission table (scene_emission_sampler); `bytes` and `table`
+/// keep the converted data alive.
+std::vector<gpu::texture_image> scene_textures(const codegen::ShaderInterface& iface,
+                                               const scenes::scene& s,
+                                               std::vector<std::uint8_t>& bytes,
+                                               std::vector<float>& table) {
+    std::vector<gpu::texture_image> out;
+    for (const codegen::ShaderInterface::Sampler& smp : iface.samplers) {
+        if (smp.name == codegen::scene_emission_sampler && smp.dimension == 2) {
+            const std::vector<glm::vec3> lut = scenes::emission_table(s);
+            if (lut.empty())
+                throw codegen::Error("scene shader reads an emission table the scene lacks");
+            table.clear();
+            for (const glm::vec3& c : lut) table.insert(table.end(), {c.x, c.y, c.z, 1.0f});
+            gpu::texture_image t;
+            t.dimensions = 2;
+            t.width = int(lut.size());
+            t.format = gpu::texel_format::rgba32f;
+            t.filter = gpu::texel_filter::nearest;
+            t.floats = table;
+            out.push_back(t);
+            continue;
+        }
+        const auto* g = std::get_if<scenes::density_grid>(&s.medium);
+        if (smp.name != codegen::scene_grid_sampler || !g || smp.dimension != 3)
+            throw codegen::Error("scene shader declares a sampler '" + smp.name +
+                                 "' that the scene does not provide");
+        gpu::texture_image t;
+        t.dimensions = 3;
+        t.width = g->dimensions[0];
+        t.height = g->dimensions[1];
+        t.depth = g->dimensions[2];
+        switch (g->filter) {
+            case scenes::grid_filter::exact:
+                t.format = gpu::texel_format::r32f;
+                t.filter = gpu::texel_filter::nearest;
+                t.floats = g->densities;
+                break;
+            case scenes::grid_filter::linear_r16f:
+                t.format = gpu::texel_format::r16f;
+                t.filter = gpu::texel_filter::linear;
+                t.floats = g->densities;
+                break;
+            case scenes::grid_filter::linear_r8: {
+                const float scale = codegen::r8_grid_scale(*g);
+                bytes.resize(g->densities.size());
+                for (std::size_t k = 0; k < bytes.size(); ++k)
+                    bytes[k] = std::uint8_t(std::lround(255.0 * double(g->densities[k]) / double(scale)));
+                t.format = gpu::texel_format::r8;
+                t.filter = gpu::texel_filter::linear;
+                t.unorm8 = bytes;
+                break;
+            }
+        }
+        out.push_back(t);
+    }
+    return out;
 }
 
 }  // namespace
@@ -150,6 +211,11 @@ image run_scene_vulkan(gpu::vulkan_context& vk, const scene_program& p, const sc
         }
         job.buffers.push_back(gpu::in(uniforms));
     }
+    std::vector<std::uint8_t> bytes;
+    std::vector<float> table;
+    const std::vector<gpu::texture_image> textures = scene_textures(iface, s, bytes, table);
+    for (std::size_t k = 0; k < textures.size(); ++k)
+        job.images.push_back({iface.samplers[k].binding, textures[k]});
     job.push_constants.assign(iface.push_constant_bytes, std::byte{0});
     auto put = [&](Role r, std::int32_t value) {
         const auto* pc = iface.push_constant(r);
@@ -191,6 +257,11 @@ image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes
                 job.uniforms.push_back({u.name, v.floats.at(0)});
         }
     }
+    std::vector<std::uint8_t> bytes;
+    std::vector<float> table;
+    const std::vector<gpu::texture_image> textures = scene_textures(iface, s, bytes, table);
+    for (std::size_t k = 0; k < textures.size(); ++k)
+        job.sampled.push_back({iface.samplers[k].name, textures[k]});
     const auto start = std::chrono::steady_clock::now();
     gl.run(job, img.rgba);
     if (seconds)

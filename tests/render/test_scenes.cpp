@@ -33,7 +33,14 @@ image render_double(const sc::scene& s, sc::form f = sc::form::closed) {
     const std::vector<glm::vec3> table = sc::emission_table(s);
     image img(s.image.width, s.image.height);
     auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
-    auto grid = [](const glm::dvec3&, const glm::dvec3&, const glm::dvec3&) { return 0.0; };
+    const auto* g = std::get_if<sc::density_grid>(&s.medium);
+    const std::vector<double> voxels = g ? std::vector<double>(g->densities.begin(), g->densities.end())
+                                         : std::vector<double>{0.0};
+    const brume::dense_grid_view<double> view{voxels.data(), g ? g->dimensions[0] : 1,
+                                              g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
+    auto grid = [&](const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) {
+        return brume::sample_grid_exact<double>(view, p, lo, hi, view.nx, view.ny, view.nz);
+    };
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
             const glm::dvec4 c = sc::render_scene_pixel<double>(s, v, x, y, img.width, img.height,
@@ -43,7 +50,7 @@ image render_double(const sc::scene& s, sc::form f = sc::form::closed) {
     return img;
 }
 
-const char* const gpu_examples[] = {"fog", "homogeneous_box", "noise"};
+const char* const gpu_examples[] = {"fog", "homogeneous_box", "noise", "cloud", "fire", "smoke"};
 
 void report(const char* what, const comparison& c) {
     std::printf("%s: RMSE %.3g, PSNR %.2f dB (peak %.4g), max |diff| %.3g, non-finite %zu\n", what,
@@ -86,7 +93,7 @@ TEST_CASE("every example renders natively to finite pixels with transmittance in
 }
 
 TEST_CASE("the native float render agrees with the double instantiation") {
-    for (const char* name : {"fog", "homogeneous_box", "noise"}) {
+    for (const char* name : {"fog", "homogeneous_box", "noise", "fire"}) {
         CAPTURE(name);
         const sc::scene s = example(name);
         const comparison c = compare(render_double(s), render_scene_native(s));
@@ -161,6 +168,7 @@ TEST_CASE("a traced scene holds only the code its choices need (IR, not text)") 
     CHECK(base.functions.count("isotropic_phase") == 0);
     CHECK(base.functions.count("density_to_temperature") == 0);
     CHECK(base.tables == 0);
+    CHECK(base.samplers.empty());
     CHECK(base.uniforms.empty());
 
     sc::scene iso = cloud;
@@ -183,11 +191,11 @@ TEST_CASE("a traced scene holds only the code its choices need (IR, not text)") 
     sky.light.ambient = sc::vec3(0.1, 0.2, 0.3);
     CHECK(summary(sky).nodes > base.nodes);
 
-    // Emission: the table and the temperature remap, only then.
+    // Emission: the table (a texture) and the temperature remap, only then.
     sc::scene fire = cloud;
     fire.emission = sc::blackbody{};
     const cg::ir_summary fi = summary(fire);
-    CHECK(fi.tables == 3);
+    CHECK(fi.samplers == std::set<std::string>{"brume_emission"});
     CHECK(fi.functions.count("density_to_temperature") == 1);
 
     // The homogeneous box in closed form: no loop at all; marched: the march and the shadow.
@@ -197,6 +205,11 @@ TEST_CASE("a traced scene holds only the code its choices need (IR, not text)") 
     // The fog: the primary march only (transmittance and shadow in closed form).
     CHECK(summary(example("fog")).loops == 1);
     CHECK(summary(example("fog"), sc::form::marched).loops == 2);
+
+    // A grid: its 3D texture, read by texelFetch (exact) or filtered.
+    CHECK(summary(example("cloud")).samplers == std::set<std::string>{"brume_density"});
+    CHECK(summary(example("fire")).samplers ==
+          std::set<std::string>{"brume_density", "brume_emission"});
 
     // Tweakables are uniforms, named from their paths.
     const cg::ir_summary fog = summary(example("fog"));
@@ -247,4 +260,33 @@ TEST_CASE("the WebGL2 fragment shader draws the image the right way up on a canv
     const comparison c = compare(native, flipped);
     report("noise, WebGL2 fragment shader (flipped read-back) vs native", c);
     CHECK(c.psnr >= 90.0);
+}
+
+TEST_CASE_TEMPLATE("a grid read through the hardware filter stays within its quantisation", B,
+                   vulkan, gles) {
+    // exact: R32F + texelFetch + grid_trilinear, the native arithmetic (the 90 dB of the other
+    // comparisons). R16F keeps 11 significant bits of each voxel and R8 8 bits of the range,
+    // and the filter a few bits of sub-texel position, so their renders sit below: measured
+    // 89–107 dB (R16F) and 62–65 dB (R8) on the three grid examples at their own sizes (93–111
+    // and 65–68 dB at 320×180 in brume-bench-scenes, docs/scenes.md); the floors leave 4–5 dB. A wrong format, an unnormalised R8 or
+    // an off-by-half-texel address costs far more (tens of dB).
+    for (const char* name : {"cloud", "fire", "smoke"}) {
+        CAPTURE(name);
+        sc::scene s = example(name);
+        const image native = render_scene_native(s);
+        auto& g = std::get<sc::density_grid>(s.medium);
+        for (auto [filter, floor] : {std::pair{sc::grid_filter::linear_r16f, 85.0},
+                                     std::pair{sc::grid_filter::linear_r8, 57.0}}) {
+            g.filter = filter;
+            const scene_program p = scene_shaders(s);
+            for (const auto& smp : p.shaders.compute.interface.samplers)
+                CHECK(smp.filtered == (smp.name == cg::scene_grid_sampler));
+            const comparison c = compare(native, B::run(p, s));
+            report((std::string(name) + (filter == sc::grid_filter::linear_r8 ? " R8 " : " R16F ") +
+                    B::name + " vs native exact").c_str(),
+                   c);
+            CHECK(c.psnr >= floor);
+            CHECK(c.psnr < 130.0);  // really filtered: not the exact path's agreement
+        }
+    }
 }

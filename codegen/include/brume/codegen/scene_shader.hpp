@@ -38,28 +38,42 @@ struct scene_uniform_value {
 /// The uniform values of the scene's tweakables, in path order.
 std::vector<scene_uniform_value> scene_uniform_values(const scenes::scene& s);
 
+/// The name of the density grid's sampler in a scene shader (a 3D texture of one channel).
+inline constexpr const char* scene_grid_sampler = "brume_density";
+/// The emission table's sampler: a 2D RGBA32F texture of lut_size × 1 texels, entry k of
+/// scenes::emission_table at texel (k, 0) (alpha unused), read with texelFetch.
+inline constexpr const char* scene_emission_sampler = "brume_emission";
+
+/// The factor a linear_r8 grid's texels are scaled by: the largest density (1 when all are
+/// 0), so that the bytes round(255·ρ/max) span the range; the shader multiplies it back.
+float r8_grid_scale(const scenes::density_grid& g);
+
 /// Traces the pixel entry "render_scene" of `s` into `m` (a validated scene) and returns it.
+/// Emission reads its table from scene_emission_sampler. A grid medium is read from the 3D sampler scene_grid_sampler: texelFetch and
+/// brume::sample_grid_exact for grid_filter::exact (bind an R32F texture), the hardware filter
+/// (brume::sample_grid_filtered, times r8_grid_scale for r8) for the others.
 /// Throws Error for what the GPU path cannot express.
 Function& trace_scene(Module& m, const scenes::scene& s,
                       scenes::form f = scenes::form::closed);
 
 /// The general shader (scenes::render_general_pixel): the pixel entry "render_general" with
 /// every scene value a uniform (scene_uniform_name of its path) and every choice a uniform
-/// switch ("switch.medium" -> brume_switch_medium, booleans as int 0 / 1), so one program renders
-/// any scene of the same emission table; `s` supplies that table (baked in when it has
-/// emission, data rather than code) and is otherwise only the uniforms' values.
+/// switch ("switch.medium" -> brume_switch_medium, booleans as int 0 / 1); a grid and the
+/// emission table are its textures. `s` supplies the uniforms' values and decides whether the
+/// two samplers are declared (a scene without a grid or emission binds no texture for them).
 Function& trace_general_scene(Module& m, const scenes::scene& s);
 /// The values of every uniform of the general shader for `s`, in path order.
 std::vector<scene_uniform_value> general_uniform_values(const scenes::scene& s);
 
 /// What a traced entry holds, from its IR after dead-code elimination (not from the text):
 /// the functions it reaches, its live loops (the entry's and its callees'), the constant
-/// tables and uniforms it reads and its live node count.
+/// tables, uniforms and samplers it reads and its live node count.
 struct ir_summary {
     std::set<std::string> functions;  ///< names of the reachable traced functions
     std::size_t loops = 0;
     std::size_t tables = 0;
     std::set<std::string> uniforms;
+    std::set<std::string> samplers;  ///< textures it reads
     std::size_t nodes = 0;
 };
 ir_summary summarize(const Module& m, const Function& entry);
