@@ -10,6 +10,7 @@
 #include <string>
 
 #include <brume/codegen/scene_shader.hpp>
+#include <brume/kernels.hpp>
 #include <brume/render/scene_renderer.hpp>
 #include <brume/scene_io/load.hpp>
 
@@ -288,5 +289,52 @@ TEST_CASE_TEMPLATE("a grid read through the hardware filter stays within its qua
             CHECK(c.psnr >= floor);
             CHECK(c.psnr < 130.0);  // really filtered: not the exact path's agreement
         }
+    }
+}
+
+TEST_CASE_TEMPLATE("an unbounded height fog renders on the GPU path as natively", B, vulkan, gles) {
+    sc::scene s = example("fog");
+    std::get<sc::height_fog>(s.medium).bounds.reset();  // everywhere: marched to where T ≈ 0
+    s.image = {64, 36};
+    const image native = render_scene_native(s);
+    const comparison c = compare(native, B::run(scene_shaders(s), s));
+    report((std::string("unbounded fog ") + B::name + " vs native").c_str(), c);
+    CHECK(c.non_finite == 0);
+    CHECK(c.psnr >= 90.0);
+    // The fog covers the sky: nowhere is the background seen unattenuated.
+    double transmittance = 0;
+    for (std::size_t k = 3; k < native.rgba.size(); k += 4) transmittance = std::max(transmittance, double(native.rgba[k]));
+    CHECK(transmittance < 0.999);
+}
+
+TEST_CASE("uniform names from scene paths never clash with generated names") {
+    // Every path any scene can offer (each medium, phase, light and emission variant) against
+    // the names a scene shader generates: kernel functions, the image size, the output and the
+    // samplers.
+    std::set<std::string> generated = {"brume_width", "brume_height", "brume_pixel",
+                                       cg::scene_grid_sampler, cg::scene_emission_sampler};
+    for (const std::string& k : brume::kernel::names()) generated.insert("brume_" + k);
+    sc::scene s;
+    s.light.sun_light = sc::sun{};
+    s.light.ambient = sc::vec3(0.1);
+    s.emission = sc::blackbody{};
+    std::set<std::string> uniforms;
+    const sc::medium media[] = {sc::homogeneous_box{}, [] {
+                                    sc::height_fog f;
+                                    f.bounds = sc::box{};
+                                    return f;
+                                }(),
+                                sc::density_grid{}, sc::noise_cloud{}};
+    const sc::phase phases[] = {sc::isotropic{}, sc::henyey_greenstein{}, sc::dual_lobe{}};
+    for (const sc::medium& m : media)
+        for (const sc::phase& p : phases) {
+            s.medium = m;
+            s.phase = p;
+            for (const std::string& path : sc::tweakable_paths(s)) uniforms.insert(cg::scene_uniform_name(path));
+        }
+    CHECK(uniforms.size() >= 30);  // the numeric paths of all variants together
+    for (const std::string& u : uniforms) {
+        CAPTURE(u);
+        CHECK(generated.count(u) == 0);
     }
 }
