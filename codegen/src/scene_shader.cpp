@@ -74,6 +74,15 @@ struct collecting_source {
     }
 };
 
+/// The inputs of a pixel entry (emit.hpp): x, y, width, height.
+std::array<Int, 4> pixel_inputs(Entry& e) {
+    Int x = e.input<Int>("x");
+    Int y = e.input<Int>("y");
+    Int w = e.input<Int>("width");
+    Int h = e.input<Int>("height");
+    return {x, y, w, h};
+}
+
 /// lut(k): entry k of the emission table, texelFetch of the 2D texture (width = entries,
 /// height 1, RGBA) scene_emission_sampler. A texture, not a constant array: a dynamically
 /// indexed constant array is copied per access by glslang's SPIR-V and costs lavapipe 60x.
@@ -133,10 +142,7 @@ float r8_grid_scale(const scenes::density_grid& g) {
 Function& trace_scene(Module& m, const scenes::scene& s, scenes::form f) {
     const texture_lut lut;
     Entry e(m, "render_scene");
-    Int x = e.input<Int>("x");
-    Int y = e.input<Int>("y");
-    Int w = e.input<Int>("width");
-    Int h = e.input<Int>("height");
+    const auto [x, y, w, h] = pixel_inputs(e);
     const scenes::scene_values<Float> v = scenes::bind_values<Float>(s, traced_source{s});
     const sampled_grid grid{std::get_if<scenes::density_grid>(&s.medium)};
     e.output("pixel", scenes::render_scene_pixel<Float>(s, v, x, y, w, h, grid, lut, f));
@@ -146,10 +152,7 @@ Function& trace_scene(Module& m, const scenes::scene& s, scenes::form f) {
 Function& trace_general_scene(Module& m, const scenes::scene& s) {
     const texture_lut lut;
     Entry e(m, "render_general");
-    Int x = e.input<Int>("x");
-    Int y = e.input<Int>("y");
-    Int w = e.input<Int>("width");
-    Int h = e.input<Int>("height");
+    const auto [x, y, w, h] = pixel_inputs(e);
     const uniform_source all;
     const scenes::scene_values<Float> v = scenes::bind_values<Float>(s, all);
     const scenes::scene_switches<Float> sw = scenes::bind_switches<Float>(s, all);

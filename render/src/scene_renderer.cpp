@@ -101,12 +101,13 @@ std::vector<gpu::texture_image> scene_textures(const codegen::ShaderInterface& i
 
 }  // namespace
 
-image render_scene_native(const scenes::scene& s, unsigned threads,
-                          const progress_callback& progress, scenes::form f) {
-    const int width = s.image.width, height = s.image.height;
-    const scenes::scene_values<float> v = scenes::bind_values<float>(s, scenes::literal_source<float>{});
-    const std::vector<glm::vec3> table = scenes::emission_table(s);
-    image img(width, height);
+namespace {
+
+/// Fills img with pixel(x, y) -> vec4-like, rows handed out to `threads` threads (0 = all
+/// cores) one at a time; `progress` (when set) gets the fraction of rows done, serialised.
+template <class Pixel>
+void fill_rows(image& img, unsigned threads, const progress_callback& progress, Pixel&& pixel) {
+    const int width = img.width, height = img.height;
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max(height, 1)));
     std::atomic<int> next_row{0};
@@ -115,12 +116,8 @@ image render_scene_native(const scenes::scene& s, unsigned threads,
     auto work = [&]() {
         for (int y = next_row++; y < height; y = next_row++) {
             for (int x = 0; x < width; ++x) {
-                const glm::vec4 c = scenes::render_scene_pixel_native(s, v, table, x, y, f);
-                float* p = img.pixel(x, y);
-                p[0] = c.x;
-                p[1] = c.y;
-                p[2] = c.z;
-                p[3] = c.w;
+                const auto c = pixel(x, y);
+                for (int k = 0; k < 4; ++k) img.pixel(x, y)[k] = float(c[k]);
             }
             const int done = ++rows_done;
             if (progress) {
@@ -133,32 +130,32 @@ image render_scene_native(const scenes::scene& s, unsigned threads,
     for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
     work();
     for (std::thread& t : pool) t.join();
+}
+
+}  // namespace
+
+image render_scene_native(const scenes::scene& s, unsigned threads,
+                          const progress_callback& progress, scenes::form f) {
+    const scenes::scene_values<float> v = scenes::bind_values<float>(s, scenes::literal_source<float>{});
+    const std::vector<glm::vec3> table = scenes::emission_table(s);
+    image img(s.image.width, s.image.height);
+    fill_rows(img, threads, progress, [&](int x, int y) {
+        return scenes::render_scene_pixel_native(s, v, table, x, y, f);
+    });
     return img;
 }
 
 std::optional<image> render_scene_exact(const scenes::scene& s, unsigned threads) {
     if (!std::holds_alternative<scenes::homogeneous_box>(s.medium)) return std::nullopt;
-    const int width = s.image.width, height = s.image.height;
     const auto v = scenes::bind_values<double>(s, scenes::literal_source<double>{});
     const std::vector<glm::vec3> table = scenes::emission_table(s);
     auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
     auto no_grid = [](const glm::dvec3&, const glm::dvec3&, const glm::dvec3&) { return 0.0; };
-    image img(width, height);
-    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-    threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max(height, 1)));
-    std::atomic<int> next_row{0};
-    auto work = [&]() {
-        for (int y = next_row++; y < height; y = next_row++)
-            for (int x = 0; x < width; ++x) {
-                const glm::dvec4 c = scenes::render_scene_pixel<double>(
-                    s, v, x, y, width, height, no_grid, lut, scenes::form::closed);
-                for (int k = 0; k < 4; ++k) img.pixel(x, y)[k] = float(c[k]);
-            }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    image img(s.image.width, s.image.height);
+    fill_rows(img, threads, {}, [&](int x, int y) {
+        return scenes::render_scene_pixel<double>(s, v, x, y, img.width, img.height, no_grid, lut,
+                                                  scenes::form::closed);
+    });
     return img;
 }
 
