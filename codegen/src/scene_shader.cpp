@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "brume/codegen/passes.hpp"
 #include "brume/codegen/symbolic.hpp"
@@ -31,6 +32,12 @@ struct traced_source {
         return tweak(path) ? uniform<Vec3>(scene_uniform_name(path))
                            : Vec3(Float(x.x), Float(x.y), Float(x.z));
     }
+    Float tan_half_angle(const char* path, double degrees) const {
+        if (tweak(path))
+            return tan(uniform<Float>(scene_uniform_name(path)) *
+                       Float(3.14159265358979323846 / 360.0));
+        return Float(std::tan(degrees * (3.14159265358979323846 / 360.0)));
+    }
 };
 
 /// Every value a uniform: the general shader.
@@ -42,6 +49,9 @@ struct uniform_source {
     }
     Bool boolean(const char* path, bool) const {
         return uniform<Int>(scene_uniform_name(path)) != Int(0);
+    }
+    Float tan_half_angle(const char* path, double) const {
+        return tan(uniform<Float>(scene_uniform_name(path)) * Float(3.14159265358979323846 / 360.0));
     }
 };
 
@@ -71,6 +81,9 @@ struct collecting_source {
     bool boolean(const char* path, bool x) const {
         add(path, {"", "", true, x ? 1 : 0, {}});
         return x;
+    }
+    float tan_half_angle(const char* path, double degrees) const {
+        return real(path, degrees);  // the uniform holds the angle; the shader takes its tan
     }
 };
 

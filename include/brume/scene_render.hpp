@@ -75,7 +75,7 @@ struct scene_values {
     int_t<F> steps;                     // march.steps
     F exit_transmittance, offset;       // march
     brume::vec3<F> eye, target, up;            // camera
-    F fov_y;                            // camera.fov_y [degrees]
+    F tan_half_fov_y;                   // tan(camera.fov_y / 2)
     brume::vec3<F> background;
 };
 
@@ -147,7 +147,7 @@ scene_values<F> bind_values(const scene& s, Source&& src) {
     v.eye = src.vector("camera.eye", s.camera.eye);
     v.target = src.vector("camera.target", s.camera.target);
     v.up = src.vector("camera.up", s.camera.up);
-    v.fov_y = src.real("camera.fov_y", s.camera.fov_y);
+    v.tan_half_fov_y = src.tan_half_angle("camera.fov_y", s.camera.fov_y);
     v.background = src.vector("background", s.background);
     return v;
 }
@@ -158,6 +158,9 @@ struct literal_source {
     F real(const char*, double x) const { return F(x); }
     int_t<F> integer(const char*, int x) const { return int_t<F>(x); }
     brume::vec3<F> vector(const char*, const vec3& x) const { return brume::vec3<F>(F(x.x), F(x.y), F(x.z)); }
+    F tan_half_angle(const char*, double degrees) const {
+        return F(std::tan(degrees * (3.14159265358979323846 / 360.0)));
+    }
 };
 
 /// The blackbody table of a scene's emission (see the file comment), lut_size entries over
@@ -247,7 +250,7 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
         lut_hi = std::max(fire->kelvin_lo, fire->kelvin_hi);
     }
 
-    pinhole_camera<F> cam{v.eye, v.target, v.up, tan(v.fov_y * F(3.14159265358979323846 / 360.0))};
+    pinhole_camera<F> cam{v.eye, v.target, v.up, v.tan_half_fov_y};
     ray<F> view = camera_ray(cam, x, y, width, height);
     exponential_fog<F> fog_k{v.sigma_a + v.sigma_s, v.reference_height, v.scale_height};
 
@@ -394,7 +397,7 @@ brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_valu
                                     int_t<F> x, int_t<F> y, int_t<F> width, int_t<F> height,
                                     const Grid& grid, const Lut& lut) {
     using I = int_t<F>;
-    pinhole_camera<F> cam{v.eye, v.target, v.up, tan(v.fov_y * F(3.14159265358979323846 / 360.0))};
+    pinhole_camera<F> cam{v.eye, v.target, v.up, v.tan_half_fov_y};
     ray<F> view = camera_ray(cam, x, y, width, height);
     exponential_fog<F> fog_k{v.sigma_a + v.sigma_s, v.reference_height, v.scale_height};
     box_interval<F> span = intersect_box(view, v.box_min, v.box_max);

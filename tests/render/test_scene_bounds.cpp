@@ -1,0 +1,153 @@
+// Scene renders on the GPU judged pixel by pixel as `brume check` judges a kernel
+// (docs/conformance.md): the template evaluated on conformance::bounded gives, per pixel and
+// channel, the value v of its float formulation in real arithmetic and the error bound E_spec a
+// conforming float32 GPU may reach; a GPU pixel passes when
+//     |gpu − ref| ≤ E_spec + |v − ref| + FLT_MIN,   ref = the double instantiation.
+// Pixels whose evaluation the precision rules leave open (an early exit or floor() that may go
+// either way, an index that may land on two texels) are not judged, as in brume check; their
+// share is printed and bounded.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <brume/conformance/bounded.hpp>
+#include <brume/render/scene_renderer.hpp>
+#include <brume/scene_io/load.hpp>
+
+#include "gpu_test.hpp"
+
+namespace bc = brume::conformance;
+namespace gpu = brume::gpu;
+namespace sc = brume::scenes;
+using namespace brume::render;
+using B = bc::bounded;
+
+namespace {
+
+sc::scene example(const std::string& name) {
+    return brume::scene_io::load_scene(std::filesystem::path(BRUME_SOURCE_DIR) / "examples" /
+                                       "scenes" / (name + ".json"));
+}
+
+/// Per pixel and channel: the bound (E_spec + |v − ref| + FLT_MIN) and the reference; a
+/// negative bound marks a pixel left unjudged.
+struct pixel_bounds {
+    image ref;
+    std::vector<double> allowed;
+    std::size_t open = 0;
+    std::string reason;  ///< why the first open pixel is open
+};
+
+pixel_bounds bounds_of(const sc::scene& s) {
+    const int w = s.image.width, h = s.image.height;
+    const auto vd = sc::bind_values<double>(s, sc::literal_source<double>{});
+    const auto vb = sc::bind_values<B>(s, sc::literal_source<B>{});
+    const std::vector<glm::vec3> table = sc::emission_table(s);
+    const auto* g = std::get_if<sc::density_grid>(&s.medium);
+    const std::vector<double> voxels =
+        g ? std::vector<double>(g->densities.begin(), g->densities.end()) : std::vector<double>{0};
+    const brume::dense_grid_view<double> dview{voxels.data(), g ? g->dimensions[0] : 1,
+                                               g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
+    auto grid_d = [&](const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) {
+        return brume::sample_grid_exact<double>(dview, p, lo, hi, dview.nx, dview.ny, dview.nz);
+    };
+    auto lut_d = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
+    // The texel reads on bounded: the stored float exactly (texelFetch returns it), an index
+    // that may land on two texels left open.
+    struct fetcher {
+        const std::vector<float>* data;
+        int nx, ny;
+        B fetch(const bc::bounded_int& i, const bc::bounded_int& j, const bc::bounded_int& k) const {
+            if (!i.certain() || !j.certain() || !k.certain()) bc::diagnostics().flag("grid texel index");
+            return B((*data)[std::size_t(i.v) + std::size_t(nx) * (std::size_t(j.v) + std::size_t(ny) * k.v)]);
+        }
+    };
+    const fetcher texels{g ? &g->densities : nullptr, g ? g->dimensions[0] : 1, g ? g->dimensions[1] : 1};
+    auto grid_b = [&](const brume::vec3<B>& p, const brume::vec3<B>& lo, const brume::vec3<B>& hi) {
+        return brume::sample_grid_exact<B>(texels, p, lo, hi, bc::bounded_int(g->dimensions[0]),
+                                           bc::bounded_int(g->dimensions[1]),
+                                           bc::bounded_int(g->dimensions[2]));
+    };
+    auto lut_b = [&](const bc::bounded_int& k) {
+        if (!k.certain()) bc::diagnostics().flag("emission table index");
+        const glm::vec3 c = table[std::size_t(k.v)];
+        return brume::vec3<B>(B(c.x), B(c.y), B(c.z));
+    };
+    pixel_bounds r;
+    r.ref = image(w, h);
+    r.allowed.assign(std::size_t(w) * h * 4, 0.0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const glm::dvec4 ref =
+                sc::render_scene_pixel<double>(s, vd, x, y, w, h, grid_d, lut_d);
+            bc::diagnostics().reset();
+            const brume::vec4<B> b = sc::render_scene_pixel<B>(
+                s, vb, bc::bounded_int(x), bc::bounded_int(y), bc::bounded_int(w),
+                bc::bounded_int(h), grid_b, lut_b);
+            const B comps[4] = {b.x, b.y, b.z, b.w};
+            bool open = bc::diagnostics().ambiguous > 0;
+            for (const B& c : comps) open = open || !std::isfinite(c.e);
+            r.open += open ? 1 : 0;
+            if (open && r.reason.empty())
+                r.reason = bc::diagnostics().ambiguous > 0 ? bc::diagnostics().ambiguity
+                                                            : "an unbounded result";
+            for (int c = 0; c < 4; ++c) {
+                r.ref.pixel(x, y)[c] = float(ref[c]);
+                r.allowed[(std::size_t(y) * w + x) * 4 + c] =
+                    open ? -1.0 : comps[c].e + std::fabs(comps[c].v - ref[c]) + 1.1754943508222875e-38;
+            }
+        }
+    return r;
+}
+
+struct vulkan {
+    static constexpr const char* name = "vulkan";
+    static image run(const scene_program& p, const sc::scene& s) {
+        return run_scene_vulkan(gpu::test::vulkan(), p, s);
+    }
+};
+struct gles {
+    static constexpr const char* name = "gles";
+    static image run(const scene_program& p, const sc::scene& s) {
+        return run_scene_gles(gpu::test::gles(), p, s);
+    }
+};
+
+}  // namespace
+
+TYPE_TO_STRING(vulkan);
+TYPE_TO_STRING(gles);
+
+TEST_CASE_TEMPLATE("every judged pixel of every example is within its derived GPU bound", Bk,
+                   vulkan, gles) {
+    for (const char* name : {"homogeneous_box", "fog", "noise", "cloud", "fire", "smoke"}) {
+        CAPTURE(name);
+        sc::scene s = example(name);
+        s.image = {32, 24};  // bounded evaluation is slow; every pixel of a small image
+        const pixel_bounds pb = bounds_of(s);
+        const image got = Bk::run(scene_shaders(s), s);
+        std::size_t judged = 0, failed = 0;
+        double worst = 0;  // largest |gpu − ref| / allowed
+        for (std::size_t k = 0; k < got.rgba.size(); ++k) {
+            if (pb.allowed[k] < 0) continue;
+            ++judged;
+            const double err = std::fabs(double(got.rgba[k]) - double(pb.ref.rgba[k]));
+            failed += err <= pb.allowed[k] ? 0 : 1;
+            worst = std::max(worst, err / pb.allowed[k]);
+        }
+        const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
+        std::printf("%s on %s: %zu of %zu pixels judged (%zu left open by the rules%s%s), %zu "
+                    "channel values outside their bound, worst %.1f %% of the bound used\n",
+                    name, Bk::name, judged / 4, pixels, pb.open, pb.open ? ", e.g. " : "",
+                    pb.reason.c_str(), failed, worst * 100);
+        CHECK(failed == 0);
+        // The closed form decides nearly every pixel; a march's early exit and a grid's texel
+        // index are structural decisions the rules leave open on most marched pixels, as brume
+        // check leaves such inputs out (docs/conformance.md).
+        if (std::string(name) == "homogeneous_box") CHECK(judged / 4 >= pixels * 9 / 10);
+    }
+}
