@@ -12,6 +12,9 @@ option(BRUME_BUILD_EXAMPLES "Build the examples (brume-demo)" ${PROJECT_IS_TOP_L
 option(BRUME_BUILD_CODEGEN "Build the shader code generator (codegen/)" ${PROJECT_IS_TOP_LEVEL})
 option(BRUME_BUILD_RUNTIME "Build the GPU runtime (runtime/: Vulkan compute, EGL + GLES)" ${PROJECT_IS_TOP_LEVEL})
 option(BRUME_BUILD_SCENE "Build the scene file loader (scene/: JSON, raw and NRRD grids)" ${PROJECT_IS_TOP_LEVEL})
+# The benchmark programs (not their tests): off in the sanitizer preset, where timings mean
+# nothing, to keep that CI pass lean.
+option(BRUME_BUILD_BENCHMARK_PROGRAMS "Build brume-bench-march and brume-bench-scenes" ${PROJECT_IS_TOP_LEVEL})
 set(BRUME_SANITIZE "" CACHE STRING
     "Comma-separated -fsanitize= list for every target built here, e.g. address,undefined")
 

@@ -14,7 +14,9 @@ set(BRUME_BENCH_FP_FLAGS -ffp-contract=off)
 set(BRUME_BENCH_SCENE_INCLUDE $<TARGET_PROPERTY:brume_render,INTERFACE_INCLUDE_DIRECTORIES>)
 
 find_package(benchmark CONFIG QUIET)
-if(benchmark_FOUND)
+if(NOT BRUME_BUILD_BENCHMARK_PROGRAMS)
+    # The sanitizer preset: only the tests below.
+elseif(benchmark_FOUND)
     foreach(variant IN ITEMS brume-bench-march brume-bench-march-noinline)
         add_executable(${variant} march_benchmark.cpp)
         target_include_directories(${variant} PRIVATE ${BRUME_BENCH_SCENE_INCLUDE})
@@ -37,7 +39,7 @@ if(BRUME_BUILD_TESTS)
 endif()
 
 # Scenes: specialised against general shaders on both GPU paths (docs/scenes.md).
-if(TARGET brume_render AND BRUME_BUILD_SCENE)
+if(BRUME_BUILD_BENCHMARK_PROGRAMS AND TARGET brume_render AND BRUME_BUILD_SCENE)
     add_executable(brume-bench-scenes scene_benchmark.cpp)
     target_link_libraries(brume-bench-scenes PRIVATE brume_render brume_scene brume_warnings)
     target_compile_definitions(brume-bench-scenes PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
