@@ -18,20 +18,16 @@
 #include <brume/render/scene_renderer.hpp>
 #include <brume/scene_io/load.hpp>
 
-#include "gpu_test.hpp"
+#include "scene_test.hpp"
 
 namespace bc = brume::conformance;
 namespace gpu = brume::gpu;
 namespace sc = brume::scenes;
 using namespace brume::render;
+using namespace scene_test;
 using B = bc::bounded;
 
 namespace {
-
-sc::scene example(const std::string& name) {
-    return brume::scene_io::load_scene(std::filesystem::path(BRUME_SOURCE_DIR) / "examples" /
-                                       "scenes" / (name + ".json"));
-}
 
 /// Per pixel and channel: the bound (E_spec + |v − ref| + FLT_MIN) and the reference; a
 /// negative bound marks a pixel left unjudged.
@@ -48,13 +44,7 @@ pixel_bounds bounds_of(const sc::scene& s) {
     const auto vb = sc::bind_values<B>(s, sc::literal_source<B>{});
     const std::vector<glm::vec3> table = sc::emission_table(s);
     const auto* g = std::get_if<sc::density_grid>(&s.medium);
-    const std::vector<double> voxels =
-        g ? std::vector<double>(g->densities.begin(), g->densities.end()) : std::vector<double>{0};
-    const brume::dense_grid_view<double> dview{voxels.data(), g ? g->dimensions[0] : 1,
-                                               g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
-    auto grid_d = [&](const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) {
-        return brume::sample_grid_exact<double>(dview, p, lo, hi, dview.nx, dview.ny, dview.nz);
-    };
+    const double_grid grid_d(s);
     auto lut_d = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
     // The texel reads on bounded: the stored float exactly (texelFetch returns it), an index
     // that may land on two texels left open.
@@ -104,23 +94,7 @@ pixel_bounds bounds_of(const sc::scene& s) {
     return r;
 }
 
-struct vulkan {
-    static constexpr const char* name = "vulkan";
-    static image run(const scene_program& p, const sc::scene& s) {
-        return run_scene_vulkan(gpu::test::vulkan(), p, s);
-    }
-};
-struct gles {
-    static constexpr const char* name = "gles";
-    static image run(const scene_program& p, const sc::scene& s) {
-        return run_scene_gles(gpu::test::gles(), p, s);
-    }
-};
-
 }  // namespace
-
-TYPE_TO_STRING(vulkan);
-TYPE_TO_STRING(gles);
 
 TEST_CASE_TEMPLATE("every judged pixel of every example is within its derived GPU bound", Bk,
                    vulkan, gles) {

@@ -14,19 +14,15 @@
 #include <brume/render/scene_renderer.hpp>
 #include <brume/scene_io/load.hpp>
 
-#include "gpu_test.hpp"
+#include "scene_test.hpp"
 
 namespace cg = brume::codegen;
 namespace gpu = brume::gpu;
 namespace sc = brume::scenes;
 using namespace brume::render;
+using namespace scene_test;
 
 namespace {
-
-sc::scene example(const std::string& name) {
-    return brume::scene_io::load_scene(std::filesystem::path(BRUME_SOURCE_DIR) / "examples" /
-                                       "scenes" / (name + ".json"));
-}
 
 /// The scene's pixels in double, closed forms (the exact answer of a homogeneous box).
 image render_double(const sc::scene& s, sc::form f = sc::form::closed) {
@@ -34,14 +30,7 @@ image render_double(const sc::scene& s, sc::form f = sc::form::closed) {
     const std::vector<glm::vec3> table = sc::emission_table(s);
     image img(s.image.width, s.image.height);
     auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
-    const auto* g = std::get_if<sc::density_grid>(&s.medium);
-    const std::vector<double> voxels = g ? std::vector<double>(g->densities.begin(), g->densities.end())
-                                         : std::vector<double>{0.0};
-    const brume::dense_grid_view<double> view{voxels.data(), g ? g->dimensions[0] : 1,
-                                              g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
-    auto grid = [&](const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) {
-        return brume::sample_grid_exact<double>(view, p, lo, hi, view.nx, view.ny, view.nz);
-    };
+    const double_grid grid(s);
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
             const glm::dvec4 c = sc::render_scene_pixel<double>(s, v, x, y, img.width, img.height,
@@ -58,23 +47,7 @@ void report(const char* what, const comparison& c) {
                 c.rmse, c.psnr, c.peak, c.max_abs, c.non_finite);
 }
 
-struct vulkan {
-    static constexpr const char* name = "vulkan";
-    static image run(const scene_program& p, const sc::scene& s) {
-        return run_scene_vulkan(gpu::test::vulkan(), p, s);
-    }
-};
-struct gles {
-    static constexpr const char* name = "gles";
-    static image run(const scene_program& p, const sc::scene& s) {
-        return run_scene_gles(gpu::test::gles(), p, s);
-    }
-};
-
 }  // namespace
-
-TYPE_TO_STRING(vulkan);
-TYPE_TO_STRING(gles);
 
 TEST_CASE("every example renders natively to finite pixels with transmittance in [0, 1]") {
     for (const char* name : {"fog", "homogeneous_box", "noise", "cloud", "fire", "smoke"}) {
