@@ -45,7 +45,7 @@ target_link_libraries(brume_codegen PUBLIC brume::brume PRIVATE brume_warnings)
 target_compile_options(brume_codegen PRIVATE ${BRUME_CODEGEN_FP_FLAGS})
 target_compile_definitions(brume_codegen PUBLIC BRUME_CODEGEN_VERSION="${PROJECT_VERSION}")
 
-add_library(brume_codegen_glslang STATIC src/glslang_backend.cpp src/generate.cpp)
+add_library(brume_codegen_glslang STATIC src/glslang_backend.cpp src/generate.cpp src/embed.cpp)
 target_link_libraries(brume_codegen_glslang
     PUBLIC brume_codegen
     PRIVATE brume_warnings glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits

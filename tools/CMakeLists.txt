@@ -13,7 +13,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 
 # The executable is named `brume`; the target is brume_cli because `brume` is the library.
-add_executable(brume_cli brume.cpp)
+add_executable(brume_cli brume.cpp embed_command.cpp)
 set_target_properties(brume_cli PROPERTIES OUTPUT_NAME brume)
 target_link_libraries(brume_cli PRIVATE brume_codegen_glslang brume_io CLI11::CLI11 brume_warnings)
 if(TARGET brume_conformance)

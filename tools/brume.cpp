@@ -7,6 +7,8 @@
 //   brume render SCENE.json [--backend native|vulkan|gles] -o OUT.png|OUT.pfm
 //                [--width W --height H] [--threads N] [--progress] [--marched]
 //   brume generate [--out-dir DIR] [--check]
+//   brume embed --out-dir D --header H --namespace NS [--format F]... [--scene S]...
+//               [--set NAME --kernel K...]             (brume_add_shaders; embed_command.cpp)
 //   brume list
 //   brume check [--backend native,vulkan,gles] [--kernel NAME ...] [--csv FILE] [--batch N]
 //               [--seed S] [--vulkan-device D] [--egl-platform P] [--skip-unavailable]
@@ -44,6 +46,7 @@
 #endif
 
 #include "cli.hpp"
+#include "embed_command.hpp"
 #if defined(BRUME_HAVE_SCENES)
 #include "scene_commands.hpp"
 #endif
@@ -415,6 +418,10 @@ int main(int argc, char** argv) {
 #if defined(BRUME_HAVE_CONFORMANCE)
         add_check(app),
 #endif
+        [&app] {
+            brume::tools::embed_command e = brume::tools::add_embed(app);
+            return Command{e.app, e.run};
+        }(),
 #if defined(BRUME_HAVE_SCENES)
         [&app] {
             brume::tools::render_command r = brume::tools::add_render(app);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <set>
 
+#include "brume/codegen/describe_trace.hpp"
 #include "brume/codegen/emit.hpp"
 #include "brume/codegen/library.hpp"
 #include "brume/codegen/passes.hpp"
@@ -57,6 +58,7 @@ std::pair<std::string, std::string> validation_parts(const Library& lib) {
     const Uses uses = module_uses(m, reachable_functions(m, lib.roots));
     for (std::uint32_t e : uses.externs) {
         const ExternDecl& d = m.externs[e];
+        if (extern_definition(m, d.name) != nullptr) continue;  // defined in the snippet
         stubs += glsl_type(d.result) + " brume_" + d.name + "(";
         for (std::size_t k = 0; k < d.params.size(); ++k)
             stubs += (k ? ", " : "") + glsl_type(d.params[k].shape) + " " + d.params[k].name;
@@ -91,7 +93,12 @@ Library build_library(const std::vector<std::string>& requested) {
     // so a pasted snippet would otherwise need all the external functions defined. Kernels
     // asked for by name are what the user wants: emitted unguarded.
     opts.guard_externals = requested.empty();
-    lib.glsl = emit_library(*lib.module, lib.roots, opts);
+    // Registered definitions of external functions (a user's medium) are part of the snippet.
+    std::vector<std::uint32_t> roots = lib.roots;
+    define_registered_externs(*lib.module);
+    for (const ExternDecl& x : lib.module->externs)
+        if (const Function* def = extern_definition(*lib.module, x.name)) roots.push_back(def->id);
+    lib.glsl = emit_library(*lib.module, roots, opts);
     return lib;
 }
 
@@ -161,7 +168,8 @@ KernelShader trace_kernel_shader(const std::string& kernel) {
         throw Error("unknown kernel '" + kernel + "'; valid kernels: " + kernel_list());
     k.module = std::make_unique<Module>();
     k.traced = trace_kernel(*k.module, kernel);
-    define_reference_externs(*k.module, k.info->externs);
+    // Registered definitions (a user's) first, reference media for the other externals.
+    define_reference_externs(*k.module, define_registered_externs(*k.module));
     return k;
 }
 

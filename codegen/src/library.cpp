@@ -7,10 +7,14 @@
 #include "brume/codegen/library.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <cstddef>
+#include <set>
 #include <utility>
 
 #include <brume/brume.hpp>
 
+#include "brume/codegen/describe_trace.hpp"
 #include "brume/codegen/reference_media.hpp"
 #include "brume/codegen/symbolic.hpp"
 
@@ -88,237 +92,29 @@ kernel_doc find_doc(const std::string& name) {
     return d;
 }
 
-// ---- External functions ---------------------------------------------------------------------
+using described::registered_kernel;
+using registered = registered_kernel;
 
-extern_function<Float(Vec3)> symbolic_extern(ext::density) { return {"density", {"p"}}; }
-extern_function<Float(Vec3)> symbolic_extern(ext::sigma_t) { return {"sigma_t", {"p"}}; }
-extern_function<Vec2(Vec3)> symbolic_extern(ext::medium_coefficients) {
-    return {"medium_coefficients", {"p"}};
-}
-extern_function<Vec3(Vec3)> symbolic_extern(ext::medium_emission) {
-    return {"medium_emission", {"p"}};
-}
-extern_function<Vec3(Vec3)> symbolic_extern(ext::in_scattering) {
-    return {"in_scattering", {"p"}};
-}
-extern_function<Vec3(Int)> symbolic_extern(ext::lut_entry) { return {"lut_entry", {"k"}}; }
-extern_function<Float(Int, Int, Int)> symbolic_extern(ext::grid_voxel) {
-    return {"grid_voxel", {"i", "j", "k"}};
-}
-
-// ---- Tracing a description -----------------------------------------------------------------
-
-Shape shape_of(kernel::value_type t) {
-    switch (t) {
-        case kernel::value_type::integer:
-            return Shape{Type::Int, 1};
-        case kernel::value_type::unsigned_integer:
-            return Shape{Type::UInt, 1};
-        default:
-            return Shape{Type::Float, static_cast<std::uint8_t>(kernel::width(t))};
-    }
-}
-
-/// The interface port of a described parameter; a structure<S> registers its struct in `m`
-/// exactly as tracing S<Float> does (the fields were checked against BRUME_STRUCT).
-Port param_port(Module& m, const kernel::param& p) {
-    if (p.type != kernel::value_type::structure) return Port{p.name, shape_of(p.type)};
-    StructDecl d;
-    d.name = p.struct_name;
-    for (const kernel::param& f : p.fields) {
-        const Port q = param_port(m, f);
-        d.fields.push_back(StructField{f.name, q.shape, q.structure});
-    }
-    Port port{p.name, Shape{Type::Float, 0}};
-    port.structure = m.struct_decl(std::move(d));
-    port.components = static_cast<std::uint32_t>(p.width());
-    return port;
-}
-
-/// The `a` of a description's evaluate for F = Float: parameters read from IR nodes (entry
-/// inputs or function parameters; a struct parameter's nodes are its components in field
-/// order), outputs collected as ports and nodes.
-class traced_args {
-public:
-    using scalar = Float;
-
-    traced_args(std::string kernel, const kernel::description& d,
-                std::vector<std::vector<std::uint32_t>> nodes)
-        : kernel_(std::move(kernel)), desc_(d), nodes_(std::move(nodes)) {}
-
-    Float f() { return Float::from_node(take(kernel::value_type::real)[0]); }
-    Int i() { return Int::from_node(take(kernel::value_type::integer)[0]); }
-    UInt u() { return UInt::from_node(take(kernel::value_type::unsigned_integer)[0]); }
-    Vec2 v2() { return make<Vec2>(kernel::value_type::vec2); }
-    Vec3 v3() { return make<Vec3>(kernel::value_type::vec3); }
-    Vec4 v4() { return make<Vec4>(kernel::value_type::vec4); }
-    /// A structure<S> parameter, whole (kernel::read_value).
-    template <class T>
-    T read_struct() {
-        const kernel::param& p = peek(kernel::value_type::structure);
-        if (p.struct_name != brume::struct_name<T>())
-            throw Error("kernel '" + kernel_ + "': evaluate reads parameter '" + p.name +
-                        "' as struct " + brume::struct_name<T>() + ", the description says " +
-                        p.struct_name);
-        return make<T>(kernel::value_type::structure);
-    }
-    template <class Tag>
-    auto external(Tag tag) const {
-        return symbolic_extern(tag);
-    }
-    template <class T>
-    void out(const T& v) {
-        ports.push_back(port_of<T>());
-        traced<T>::flatten(v, flat);
-    }
-
-    void check_all_read() const {
-        if (at_ != nodes_.size())
-            throw Error("kernel '" + kernel_ + "': evaluate reads " + std::to_string(at_) +
-                        " of its " + std::to_string(nodes_.size()) + " described parameters");
-        if (ports.size() != desc_.outputs.size() + 1)
-            throw Error("kernel '" + kernel_ + "': evaluate writes " + std::to_string(ports.size()) +
-                        " outputs, the description names " + std::to_string(desc_.outputs.size()) +
-                        " out parameters after the return value");
-    }
-
-    std::vector<Port> ports;
-    std::vector<std::uint32_t> flat;
-
-private:
-    const kernel::param& peek(kernel::value_type t) const {
-        if (at_ >= nodes_.size())
-            throw Error("kernel '" + kernel_ + "': evaluate reads more than the " +
-                        std::to_string(nodes_.size()) + " described parameters");
-        const kernel::param& p = desc_.params[at_];
-        if (p.type != t)
-            throw Error("kernel '" + kernel_ + "': evaluate reads parameter '" + p.name + "' as " +
-                        kernel::type_name(t) + ", the description says " +
-                        kernel::type_name(p.type) +
-                        (p.type == kernel::value_type::structure
-                             ? " (read it with kernel::read<" + p.struct_name + ">(a))"
-                             : std::string()));
-        return p;
-    }
-    const std::vector<std::uint32_t>& take(kernel::value_type t) {
-        peek(t);
-        return nodes_[at_++];
-    }
-    template <class V>
-    V make(kernel::value_type t) {
-        const std::uint32_t* it = take(t).data();
-        return traced<V>::make(it);
-    }
-
-    std::string kernel_;
-    const kernel::description& desc_;
-    std::vector<std::vector<std::uint32_t>> nodes_;
-    std::size_t at_ = 0;
+/// brume::all_kernels, then the kernels registered by register_kernel (a user's), with the
+/// doc text those were registered with.
+struct kernel_registry {
+    std::vector<registered> kernels;
+    std::size_t builtin = 0;
+    std::vector<std::vector<std::string>> user_docs;
+    std::vector<extern_definition_entry> definitions;
 };
 
-/// brume_<name> of a kernel that is not a boundary itself: a function with the described
-/// parameters (structs as GLSL structs) whose body is evaluate (traced once per module).
-template <class K>
-Function& wrapped_function(Module& m, const kernel::description& d) {
-    std::vector<Port> ports;
-    std::string key = std::string(K::name) + "(";
-    for (const kernel::param& p : d.params) {
-        ports.push_back(param_port(m, p));
-        key += detail::port_key(m, ports.back()) + ",";
-    }
-    key += ")#description";
-    if (Function* existing = m.find(key)) return *existing;
-    detail::FunctionScope scope(m, K::name, key, kernel::signature_names<K>());
-    std::vector<std::vector<std::uint32_t>> params;
-    for (Port& p : ports) {
-        p.name.clear();
-        params.push_back(scope.param(p));
-    }
-    traced_args a(K::name, d, std::move(params));
-    K::evaluate(a);
-    a.check_all_read();
-    return scope.finish(std::move(a.ports), a.flat);
-}
-
-/// Traces kernel K behind the entry `e`: inputs named and typed by the description (a struct
-/// parameter flattened into one input per leaf field, kernel::leaf_params), the kernel as
-/// brume_<name> (from its own call_function when it is a boundary, else wrapped here with the
-/// described names and struct parameters), its outputs as the entry's outputs (a struct
-/// result flattened the same way: result_<field>...).
-template <class K>
-void trace_described(Module& m, Entry& e) {
-    const kernel::description d = K::describe();
-    Function& entry = e.function();
-    std::vector<std::vector<std::uint32_t>> inputs;
-    std::vector<std::uint32_t> flat_inputs;
-    for (const kernel::param& p : d.params) {
-        std::vector<Port> leaves;
-        leaf_ports(m, param_port(m, p), p.name, leaves);
-        std::vector<std::uint32_t> comps;
-        for (const Port& leaf : leaves) {
-            const auto idx = static_cast<std::uint32_t>(entry.params.size());
-            entry.params.push_back(leaf);
-            for (std::uint32_t c = 0; c < leaf.shape.width; ++c)
-                comps.push_back(builder::make(Op::Input, leaf.shape.type, {}, idx, c));
-        }
-        flat_inputs.insert(flat_inputs.end(), comps.begin(), comps.end());
-        inputs.push_back(std::move(comps));
-    }
-
-    std::vector<Port> ports;
-    std::vector<std::uint32_t> results;
-    if constexpr (K::boundary) {
-        traced_args a(K::name, d, std::move(inputs));
-        K::evaluate(a);
-        a.check_all_read();
-        ports = a.ports;
-        results = a.flat;
-    } else {
-        Function& callee = wrapped_function<K>(m, d);
-        ports = callee.outputs;
-        results = builder::call(callee, flat_inputs);
-    }
-    for (std::size_t k = 0; k < ports.size(); ++k)
-        leaf_ports(m, ports[k], k == 0 ? std::string("result") : d.outputs[k - 1],
-                          entry.outputs);
-    entry.results = std::move(results);
-}
-
-struct registered {
-    std::string name;
-    bool boundary = false;
-    void (*trace)(Module&, Entry&) = nullptr;
-    Function& (*wrapped)(Module&) = nullptr;  ///< non-boundary kernels only
-    std::vector<std::string> (*signature)() = nullptr;  ///< parameter and out parameter names
-    std::vector<Port> (*ports)(Module&) = nullptr;       ///< the described parameters' ports
-};
-
-template <class K>
-Function& wrapped_in(Module& m) {
-    return wrapped_function<K>(m, K::describe());
-}
-
-template <class K>
-std::vector<Port> described_ports(Module& m) {
-    std::vector<Port> ports;
-    for (const kernel::param& p : K::describe().params) ports.push_back(param_port(m, p));
-    return ports;
-}
-
-const std::vector<registered>& registry() {
-    static const std::vector<registered> r = [] {
-        std::vector<registered> v;
-        all_kernels::for_each(
-            [&]<class K>() {
-                registered r{K::name, K::boundary, &trace_described<K>, nullptr,
-                             &kernel::signature_names<K>, &described_ports<K>};
-                if constexpr (!K::boundary) r.wrapped = &wrapped_in<K>;
-                v.push_back(r);
-            });
-        return v;
+kernel_registry& registry_storage() {
+    static kernel_registry r = [] {
+        kernel_registry k;
+        all_kernels::for_each([&]<class K>() { k.kernels.push_back(described::registration<K>()); });
+        k.builtin = k.kernels.size();
+        return k;
     }();
     return r;
 }
+
+const std::vector<registered>& registry() { return registry_storage().kernels; }
 
 TracedKernel trace_registered(Module& m, const registered& k) {
     const std::string& name = k.name;
@@ -371,10 +167,16 @@ StructDoc struct_doc(const std::string& name) {
 }
 
 const std::vector<KernelInfo>& kernels() {
-    static const std::vector<KernelInfo> infos = [] {
-        std::vector<KernelInfo> v;
-        for (const registered& k : registry()) {
-            kernel_doc doc = find_doc(k.name);
+    // Extended when kernels were registered since the last call.
+    static std::vector<KernelInfo> infos;
+    const kernel_registry& reg = registry_storage();
+    if (infos.size() < reg.kernels.size()) {
+        std::vector<KernelInfo>& v = infos;
+        for (std::size_t at = v.size(); at < reg.kernels.size(); ++at) {
+            const registered& k = reg.kernels[at];
+            kernel_doc doc;
+            if (at < reg.builtin) doc = find_doc(k.name);
+            else doc = kernel_doc{"", reg.user_docs[at - reg.builtin]};
             KernelInfo info;
             info.name = k.name;
             info.header = doc.header;
@@ -389,8 +191,7 @@ const std::vector<KernelInfo>& kernels() {
                 info.outputs.push_back(t.function->outputs[o].name);
             v.push_back(std::move(info));
         }
-        return v;
-    }();
+    }
     return infos;
 }
 
@@ -445,6 +246,61 @@ std::vector<std::uint32_t> call_library_kernel(const std::string& name,
             return builder::call(k.wrapped(*builder::current().module), args);
         }
     throw Error("unknown kernel '" + name + "'; valid kernels: " + kernel_list());
+}
+
+void register_kernel(described::registered_kernel k, std::vector<std::string> doc) {
+    kernel_registry& reg = registry_storage();
+    for (const registered& r : reg.kernels)
+        if (r.name == k.name)
+            throw Error("kernel '" + k.name + "' is registered twice" +
+                        (&r - reg.kernels.data() < std::ptrdiff_t(reg.builtin)
+                             ? " (brume has a kernel of that name; rename yours)"
+                             : ""));
+    if (k.name.empty() || !(std::isalpha(static_cast<unsigned char>(k.name[0])) || k.name[0] == '_'))
+        throw Error("kernel name '" + k.name + "' is not a GLSL identifier");
+    for (char c : k.name)
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
+            throw Error("kernel name '" + k.name + "' is not a GLSL identifier");
+    reg.kernels.push_back(std::move(k));
+    reg.user_docs.push_back(std::move(doc));
+}
+
+void register_extern_definition(extern_definition_entry d) {
+    bool known = false;
+    for (const ExternInfo& e : extern_functions()) known = known || e.name == d.name;
+    if (!known) {
+        std::string names;
+        for (const ExternInfo& e : extern_functions()) names += (names.empty() ? "" : ", ") + e.name;
+        throw Error("no external function '" + d.name + "' to define; the externals are: " + names);
+    }
+    if (registered_extern_definition(d.name) != nullptr)
+        throw Error("external function '" + d.name + "' has two registered definitions");
+    registry_storage().definitions.push_back(std::move(d));
+}
+
+const extern_definition_entry* registered_extern_definition(const std::string& name) {
+    for (const extern_definition_entry& d : registry_storage().definitions)
+        if (d.name == name) return &d;
+    return nullptr;
+}
+
+std::vector<std::string> define_registered_externs(Module& m) {
+    // A definition may call other externals: repeat until no declaration gains one.
+    std::set<std::string> defined;
+    for (bool added = true; added;) {
+        added = false;
+        for (std::size_t e = 0; e < m.externs.size(); ++e) {
+            const std::string name = m.externs[e].name;
+            const extern_definition_entry* d = registered_extern_definition(name);
+            if (d == nullptr || !defined.insert(name).second) continue;
+            d->define(m);
+            added = true;
+        }
+    }
+    std::vector<std::string> missing;
+    for (const ExternDecl& x : m.externs)
+        if (defined.count(x.name) == 0) missing.push_back(x.name);
+    return missing;
 }
 
 void define_reference_externs(Module& m, const std::vector<std::string>& names) {
