@@ -75,6 +75,9 @@ endif()
 #   tools/                    the commands (brume, brume-render, brume-gpu-info); everything
 # ---------------------------------------------------------------------------------------------
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+# The installed package: brumeConfig.cmake and the export sets of the modules that install.
+set(BRUME_INSTALL_CMAKEDIR ${CMAKE_INSTALL_DATADIR}/cmake/brume
+    CACHE STRING "Where brumeConfig.cmake is installed, relative to the prefix")
 if(BRUME_BUILD_TESTS)
     enable_testing()
     include(BrumeTesting)
@@ -126,10 +129,9 @@ include(BrumeLayers)
 brume_check_layers()
 
 # ---------------------------------------------------------------------------------------------
-# Installation and package config: find_package(brume CONFIG) + brume::brume
+# Installation and package config: find_package(brume CONFIG [COMPONENTS codegen]):
+# brume::brume, brume::codegen, brume::brume-cli and brume_add_shaders (docs/codegen.md)
 # ---------------------------------------------------------------------------------------------
-set(BRUME_INSTALL_CMAKEDIR ${CMAKE_INSTALL_DATADIR}/cmake/brume
-    CACHE STRING "Where brumeConfig.cmake is installed, relative to the prefix")
 
 install(DIRECTORY include/brume DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS brume EXPORT brumeTargets)
@@ -146,4 +148,6 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/brumeConfigVersion.cmake
 install(FILES
     ${PROJECT_BINARY_DIR}/brumeConfig.cmake
     ${PROJECT_BINARY_DIR}/brumeConfigVersion.cmake
+    cmake/BrumeShaders.cmake
+    cmake/brume_shader_driver.cpp
     DESTINATION ${BRUME_INSTALL_CMAKEDIR})

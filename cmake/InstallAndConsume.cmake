@@ -6,7 +6,8 @@
 #
 # 1. installs the brume build tree to WORK_DIR/prefix (cmake --install);
 # 2. configures tests/consumer against that prefix only (CMAKE_PREFIX_PATH) and builds it;
-# 3. checks that the package was found under the prefix and runs the consumer program.
+# 3. checks that the package was found under the prefix and runs the consumer program, whose
+#    build generated shaders with brume_add_shaders (tests/consumer/CMakeLists.txt).
 # Any failing step ends the script with FATAL_ERROR, which fails the test.
 cmake_minimum_required(VERSION 3.25)
 
@@ -66,5 +67,13 @@ if(EXISTS ${consumer_build}/${CONFIG}/brume_consumer)
 else()
     set(consumer_exe ${consumer_build}/brume_consumer)
 endif()
-run_step("run consumer" ${consumer_exe})
+# 77: the consumer found no EGL/GLES 3 context for its GPU checks (the test reports SKIPPED).
+message(STATUS "install_and_consume: run consumer")
+execute_process(COMMAND ${consumer_exe} RESULT_VARIABLE rc)
+if(rc EQUAL 77)
+    message(STATUS "install_and_consume: SKIPPED (no GLES for the embedded shaders)")
+    return()
+elseif(NOT rc EQUAL 0)
+    message(FATAL_ERROR "install_and_consume: 'run consumer' failed (${rc})")
+endif()
 message(STATUS "install_and_consume: passed")

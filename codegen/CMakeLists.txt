@@ -28,7 +28,9 @@ add_library(brume_codegen STATIC
     src/interp.cpp
     src/library.cpp
     src/scene_shader.cpp)
-target_include_directories(brume_codegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(brume_codegen PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Each kernel's doc text is its /// comment in include/brume: the headers are embedded into
 # library.cpp, which prints those comments into shaders/ (cmake/embed_headers.cmake).
 file(GLOB brume_kernel_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/brume/*.hpp)
@@ -41,15 +43,15 @@ add_custom_command(
     COMMENT "Embedding include/brume/*.hpp (kernel doc comments)")
 target_sources(brume_codegen PRIVATE ${brume_embedded_headers})
 target_include_directories(brume_codegen PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(brume_codegen PUBLIC brume::brume PRIVATE brume_warnings)
+target_link_libraries(brume_codegen PUBLIC brume::brume PRIVATE $<BUILD_INTERFACE:brume_warnings>)
 target_compile_options(brume_codegen PRIVATE ${BRUME_CODEGEN_FP_FLAGS})
 target_compile_definitions(brume_codegen PUBLIC BRUME_CODEGEN_VERSION="${PROJECT_VERSION}")
 
 add_library(brume_codegen_glslang STATIC src/glslang_backend.cpp src/generate.cpp src/embed.cpp)
 target_link_libraries(brume_codegen_glslang
     PUBLIC brume_codegen
-    PRIVATE brume_warnings glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
-            SPIRV-Tools-static)
+    PRIVATE $<BUILD_INTERFACE:brume_warnings> glslang::glslang glslang::SPIRV
+            glslang::glslang-default-resource-limits SPIRV-Tools-static)
 # glslang is built without RTTI: UBSan's vptr check would need typeinfo for glslang::TShader.
 set_source_files_properties(src/glslang_backend.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 if(TARGET SPIRV-Tools-link)
@@ -60,6 +62,20 @@ if(NOT TARGET SPIRV-Tools-opt)
     message(FATAL_ERROR "SPIRV-Tools-opt not found (Debian: spirv-tools)")
 endif()
 target_link_libraries(brume_codegen_glslang PRIVATE SPIRV-Tools-opt)
+
+# Installed as the package component `codegen` (cmake/brumeConfig.cmake.in): brume::codegen is
+# the generator with glslang, brume::codegen_core the part without it. The static libraries'
+# private dependencies (glslang, SPIRV-Tools) are link-only in the export; the package config
+# finds them again.
+add_library(brume::codegen ALIAS brume_codegen_glslang)
+set_target_properties(brume_codegen PROPERTIES EXPORT_NAME codegen_core)
+set_target_properties(brume_codegen_glslang PROPERTIES EXPORT_NAME codegen)
+install(TARGETS brume_codegen brume_codegen_glslang EXPORT brumeCodegenTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/brume/codegen DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/brume)
+install(EXPORT brumeCodegenTargets
+    NAMESPACE brume::
+    DESTINATION ${BRUME_INSTALL_CMAKEDIR})
 
 add_executable(brume_codegen_bench bench/bench.cpp)
 target_link_libraries(brume_codegen_bench PRIVATE brume_codegen_glslang brume_warnings)

@@ -43,3 +43,28 @@ brume_command_test(NAME install_and_consume
         -D GENERATOR=${CMAKE_GENERATOR}
         -D CXX_COMPILER=${CMAKE_CXX_COMPILER}
         -P ${PROJECT_SOURCE_DIR}/cmake/InstallAndConsume.cmake)
+set_tests_properties(install_and_consume PROPERTIES
+    SKIP_REGULAR_EXPRESSION "install_and_consume: SKIPPED")
+
+# brume_add_shaders' bad arguments stop the configure step with a message naming the problem
+# (tests/shaders_errors: one configure per case, no compiler).
+foreach(case_and_regex IN ITEMS
+        "missing_scene|scene file '[^']*no_such_scene.json' does not exist"
+        "unknown_format|unknown FORMATS value 'hlsl'; the formats are: glsl, spirv"
+        "not_a_target|'no_such_target' is not a target"
+        "unknown_keyword|unexpected arguments 'SCENE.*the keywords are SCENES"
+        "nothing_to_generate|nothing to generate; give SCENES, KERNELS or ENTRIES"
+        "missing_header|kernel header '[^']*no_such_media.hpp' does not exist"
+        "bad_kernel_word|KERNELS 'hg-phase' is neither a kernel name nor a header"
+        "entries_without_header|ENTRIES names kernels of your own headers"
+        "header_without_codegen|find_package\\(brume CONFIG REQUIRED COMPONENTS codegen\\)"
+        "same_scene_name|two scenes are named 'fog'")
+    string(REPLACE "|" ";" parts "${case_and_regex}")
+    list(GET parts 0 case)
+    list(GET parts 1 regex)
+    string(REPLACE " " "[ \t]+" regex "${regex}")  # CMake wraps long messages
+    brume_expect_test(NAME brume_add_shaders/errors/${case} RC 1 REGEX "${regex}"
+        COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/shaders_errors
+            -B ${CMAKE_CURRENT_BINARY_DIR}/shaders_errors/${case}
+            -D BRUME_SOURCE_DIR=${PROJECT_SOURCE_DIR} -D CASE=${case})
+endforeach()
