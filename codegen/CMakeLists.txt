@@ -70,6 +70,11 @@ target_link_libraries(brume_codegen_glslang PRIVATE SPIRV-Tools-opt)
 add_library(brume::codegen ALIAS brume_codegen_glslang)
 set_target_properties(brume_codegen PROPERTIES EXPORT_NAME codegen_core)
 set_target_properties(brume_codegen_glslang PROPERTIES EXPORT_NAME codegen)
+# A sanitized build installs instrumented static libraries: whoever links them (the generator
+# brume_add_shaders builds) needs the sanitizer runtime too.
+if(BRUME_SANITIZE)
+    target_link_options(brume_codegen INTERFACE $<INSTALL_INTERFACE:-fsanitize=${BRUME_SANITIZE}>)
+endif()
 install(TARGETS brume_codegen brume_codegen_glslang EXPORT brumeCodegenTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/brume/codegen DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/brume)
