@@ -798,6 +798,15 @@ inline std::map<std::string, kernel_spec> kernel_specs() {
             return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
         },
         .hi = 1};
+    s["transmittance_exp2"] = {
+        .domain = "as transmittance",
+        .stable_form = "exp2(−log2(e)·τ), τ exactly 0 when σt or d is 0",
+        .reference = "expl(−σt·d)",
+        .extra = in_both([]<class F>() { return samples_transmittance<F>(); }),
+        .ref = [](const record& r) {
+            return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
+        },
+        .hi = 1};
     s["transmittance_from_optical_depth"] = {
         .stable_form = "exp(−τ) of the summed depth",
         .reference = "expl(−τ)",
@@ -850,6 +859,10 @@ inline std::map<std::string, kernel_spec> kernel_specs() {
             const ld c = ld(r[0]), w = std::clamp(ld(r[3]), ld(0), ld(1));
             return one((1 - w) * ref_hg(c, ld(r[1])) + w * ref_hg(c, ld(r[2])));
         }};
+    s["hg_phase_schlick"] = {
+        .domain = "g and cosθ as hg_phase (\\|g\\| > 0.9 clamped)",
+        .stable_form = "1 − k = (1 − \\|g\\|)(1 − 0.55\\|g\\|(1 + \\|g\\|)), base (1 − \\|k\\|) + \\|k\\|(1 ∓ cosθ)",
+        .extra = in_both([]<class F>() { return samples_hg_phase<F>(); })};
     s["sample_hg"] = {
         .domain = "g as hg_phase and ±1/4 ± 1 ulp, u ∈ {0, ½, 1, 2^−j, 1 − 2^−j} ∪ 100 uniform",
         .stable_form =

@@ -160,6 +160,18 @@ float brume_transmittance(float sigma_t, float distance) {
     return exp(-(sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0));
 }
 
+// Beer–Lambert transmittance through exp2, the cheaper variant shader authors reach for:
+//   T = 2^(−log2(e)·σt·d)
+// Domain and behaviour outside it as transmittance (τ exactly 0 when σt or d is 0, T ∈ [0, 1]).
+// GPUs evaluate exp as exp2 of a scaled argument anyway (Mesa's lavapipe does), so the
+// saving is natively at most one multiply and exp2f's cheaper reduction; the cost is a second
+// rounded product: the argument's relative error ε·(1 + τ)/2 becomes about ε·(1 + 2τ)/2
+// relative in T, twice transmittance's amplification at large τ.
+// Float error: 7.3e-6 relative measured, against transmittance's 3.9e-6 (docs/numerics.md).
+float brume_transmittance_exp2(float sigma_t, float distance) {
+    return exp2(-(1.442695 * (sigma_t > 0.0 && distance > 0.0 ? sigma_t * distance : 0.0)));
+}
+
 // Transmittance of an accumulated optical depth (τ ≥ 0). Marching keeps τ as a running sum
 // and exponentiates it, rather than multiplying per-step transmittances, so 1e5 steps do not
 // compound 1e5 rounding errors of exp. Not clamped: τ < 0 gives e^|τ| > 1 and NaN gives NaN;
@@ -205,6 +217,31 @@ float brume_hg_phase(float cos_theta, float g) {
 float brume_dual_lobe_hg_phase(float cos_theta, float g1, float g2, float blend) {
     float t0 = blend > 0.0 ? min(blend, 1.0) : 0.0;
     return brume_hg_phase(cos_theta, g1) * (1.0 - t0) + brume_hg_phase(cos_theta, g2) * t0;
+}
+
+// Schlick's approximation of Henyey–Greenstein (Blasi, Le Saëc & Schlick 1993), a cheaper
+// variant without the 3/2 power:
+//   p(θ) = (1 − k²) / (4π (1 − k·cosθ)²)   [1/sr],   k = 1.55g − 0.55g³
+// with the usual fit of k to HG's g (not an exact match: Schlick's mean cosine is then 0.53
+// at g = 0.5, 0.97 at g = 0.9). It integrates to 1 for every |k| < 1.
+// Domain: cos_theta ∈ [−1, 1], g ∈ [−0.9, 0.9]. The fit is ill-conditioned toward |g| ≈ 0.938,
+// where k reaches 1 (above it k > 1 and the density is negative), and its peak is 66× HG's at
+// g = 15/16, so |g| is clamped to 0.9 (k = 0.994); use hg_phase for narrower lobes.
+// Stable form: 1 − |k| = (1 − |g|)(1 − 0.55|g|(1 + |g|)) (the fit's exact factorisation),
+// 1 − k·cosθ = (1 − |k|) + |k|(1 ∓ cosθ), a sum of non-negative terms as in hg_phase,
+// mirrored for g < 0. cosθ clamped to [−1, 1] (NaN → −1), NaN g → 0.
+// Against hg_phase (the approximation, not rounding): largest in the backward tail, 1.5 %
+// relative at g = 0.1, 23 % at 0.5, 89 % at 0.9 (`brume report --kernels`, docs/report.md).
+// Float error: 1.8e-6 relative (24 ulp) measured (docs/numerics.md).
+float brume_hg_phase_schlick(float cos_theta, float g) {
+    float t0 = cos_theta > (-1.0) ? min(cos_theta, 1.0) : -1.0;
+    float t1 = abs(g);
+    float t2 = t1 > 0.0 ? min(t1, 0.9) : 0.0;
+    float t3 = 0.55 * t2;
+    float t4 = t2 * (1.55 - t3 * t2);
+    float t5 = (1.0 - t2) * (1.0 - t3 * (1.0 + t2));
+    float t6 = t5 + t4 * (1.0 - (g < 0.0 ? -t0 : t0));
+    return 0.07957747 * t5 * (1.0 + t4) / (t6 * t6);
 }
 
 // Samples cosθ from HG by inversion: for u uniform in [0, 1), the returned cosθ has density

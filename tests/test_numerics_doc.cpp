@@ -311,7 +311,8 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
             "planck", "blackbody_xyz", "blackbody_rgb", "blackbody_luminance",
             "density_to_temperature", "lut_lookup", "intersect_box", "shadow_transmittance",
             "march", "value_noise", "cloud_density", "camera_ray", "exponential_fog_optical_depth", "fbm_noise",
-            "homogeneous_box_sun_integral", "grid_trilinear"};
+            "homogeneous_box_sun_integral", "grid_trilinear", "transmittance_exp2",
+            "hg_phase_schlick"};
         const quoted_table& t = doc_table();
         REQUIRE(t.found);
         const auto comments = header_comments();

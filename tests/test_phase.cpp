@@ -660,3 +660,66 @@ TEST_CASE_TEMPLATE("direction_from_cos_theta returns the axis itself at cos thet
         }
     }
 }
+
+// ---- Schlick's approximation (hg_phase_schlick) ------------------------------------------------
+
+/// Schlick's formula with the fitted k, naively in long double (exact enough for float and
+/// double inputs with |g| ≤ 0.9: 1 − k·cosθ ≥ 0.006, so its cancellation costs ≤ 8 bits of 64).
+ld schlick_ld(ld c, ld g) {
+    const ld k = ld(1.55L) * g - ld(0.55L) * g * g * g;
+    return (1 - k * k) / (4 * pi_ld * (1 - k * c) * (1 - k * c));
+}
+
+TEST_CASE_TEMPLATE("Schlick's phase function integrates to one for g from -0.9 to 0.9", F, float,
+                   double) {
+    const double tol = std::is_same_v<F, float> ? 1e-6 : 1e-10;
+    for (double gd : {-0.9, -0.5, -0.1, 0.0, 0.001, 0.1, 0.5, 0.8, 0.9}) {
+        const F g = F(gd);
+        const double s = g < F(0) ? -1 : 1;
+        const double integral =
+            integrate_sphere<F>(s, [&](F c) { return double(brume::hg_phase_schlick(c, g)); });
+        INFO("g = ", g, ", integral - 1 = ", integral - 1);
+        CHECK(std::fabs(integral - 1) < tol);
+    }
+}
+
+TEST_CASE_TEMPLATE("Schlick's phase function is the formula with k = 1.55g - 0.55g^3", F, float,
+                   double) {
+    // Relative to the naive long-double formula: float within 2e-5 (the fit's factor
+    // 1 − 0.55|g|(1 + |g|) is 0.06 at |g| = 0.9), double within 1e-13.
+    const ld tol = std::is_same_v<F, float> ? 2e-5L : 1e-13L;
+    ld worst = 0;
+    for (double gd : {-0.9, -0.7, -0.3, 0.0, 0.2, 0.5, 0.75, 0.9})
+        for (int j = 0; j <= 200; ++j) {
+            const F g = F(gd), c = F(-1 + j / 100.0);
+            const ld want = schlick_ld(ld(c), ld(g));
+            worst = std::max(worst, std::fabs(ld(brume::hg_phase_schlick(c, g)) - want) / want);
+        }
+    INFO("max relative error ", double(worst));
+    CHECK(worst < tol);
+    // g = 0 is isotropic; the lobe mirrors with g; |g| above 0.9 is the 0.9 lobe.
+    CHECK(brume::hg_phase_schlick(F(0.3), F(0)) == brume::isotropic_phase<F>());
+    CHECK(brume::hg_phase_schlick(F(0.3), F(-0.6)) == brume::hg_phase_schlick(F(-0.3), F(0.6)));
+    CHECK(brume::hg_phase_schlick(F(0.8), F(0.99)) == brume::hg_phase_schlick(F(0.8), F(0.9)));
+    CHECK(brume::hg_phase_schlick(F(1), F(0.9)) > brume::hg_phase_schlick(F(0.99), F(0.9)));
+}
+
+TEST_CASE_TEMPLATE("Schlick's approximation departs from HG as g grows, most in the backward tail",
+                   F, float, double) {
+    // Not rounding but the approximation (brume report --kernels measures it): the largest
+    // relative difference over cosθ is 1.5 % at g = 0.1, 23 % at 0.5, 89 % at 0.9, at cosθ = −1.
+    auto worst = [](double gd) {
+        double w = 0;
+        for (int j = 0; j <= 200; ++j) {
+            const F g = F(gd), c = F(-1 + j / 100.0);
+            w = std::max(w, std::fabs(double(brume::hg_phase_schlick(c, g)) /
+                                          double(brume::hg_phase(c, g)) -
+                                      1));
+        }
+        return w;
+    };
+    CHECK(worst(0.1) == doctest::Approx(0.0153).epsilon(0.02));
+    CHECK(worst(0.5) == doctest::Approx(0.2253).epsilon(0.02));
+    CHECK(worst(0.9) == doctest::Approx(0.8923).epsilon(0.02));
+    CHECK(worst(-0.5) == doctest::Approx(worst(0.5)).epsilon(1e-4));
+}

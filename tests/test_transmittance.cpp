@@ -313,3 +313,25 @@ TEST_CASE_TEMPLATE("accumulate_optical_depth adds sigma_t*d and skips empty step
     CHECK(brume::accumulate_optical_depth(F(1.5), F(1), inf) == inf);
     CHECK(brume::optical_depth(F(3), F(0.5)) == F(1.5));
 }
+
+TEST_CASE_TEMPLATE("transmittance_exp2 is exp(-sigma_t*d) within the second product's rounding", F,
+                   float, double) {
+    // exp2(−log2(e)·τ): two rounded products, so the relative error against the exact e^(−σt·d)
+    // is about ε·(1 + 2τ)/2 plus exp2's own ulp; asserted as ε·(2 + 2τ).
+    const ld e = ld(std::numeric_limits<F>::epsilon());
+    for (double s : {1e-6, 1e-3, 0.5, 1.0, 3.0, 17.0}) {
+        for (double d : {1e-4, 0.1, 1.0, 2.5, 5.0}) {
+            const F sf = F(s), df = F(d);
+            const ld tau = ld(sf) * ld(df);
+            if (tau > 80) continue;
+            const ld want = std::exp(-tau);
+            const ld got = ld(brume::transmittance_exp2(sf, df));
+            INFO("sigma_t = ", s, ", d = ", d);
+            CHECK(std::fabs(got - want) / want <= e * (2 + 2 * tau));
+        }
+    }
+    CHECK(brume::transmittance_exp2(F(0), F(1e30)) == F(1));
+    CHECK(brume::transmittance_exp2(F(1e30), F(0)) == F(1));
+    CHECK(brume::transmittance_exp2(F(-1), F(2)) == F(1));
+    CHECK(brume::transmittance_exp2(F(1), F(1e6)) == F(0));
+}

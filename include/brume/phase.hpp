@@ -27,6 +27,7 @@ namespace describe {  // the descriptions, at the end of this header
 struct isotropic_phase;
 struct hg_phase;
 struct dual_lobe_hg_phase;
+struct hg_phase_schlick;
 struct sample_hg;
 }  // namespace describe
 
@@ -74,6 +75,34 @@ F dual_lobe_hg_phase(F cos_theta, F g1, F g2, F blend) {
                        clamp_to_domain(blend_, G(0), G(1)));
         },
         cos_theta, g1, g2, blend);
+}
+
+/// Schlick's approximation of Henyey–Greenstein (Blasi, Le Saëc & Schlick 1993), a cheaper
+/// variant without the 3/2 power:
+///   p(θ) = (1 − k²) / (4π (1 − k·cosθ)²)   [1/sr],   k = 1.55g − 0.55g³
+/// with the usual fit of k to HG's g (not an exact match: Schlick's mean cosine is then 0.53
+/// at g = 0.5, 0.97 at g = 0.9). It integrates to 1 for every |k| < 1.
+/// Domain: cos_theta ∈ [−1, 1], g ∈ [−0.9, 0.9]. The fit is ill-conditioned toward |g| ≈ 0.938,
+/// where k reaches 1 (above it k > 1 and the density is negative), and its peak is 66× HG's at
+/// g = 15/16, so |g| is clamped to 0.9 (k = 0.994); use hg_phase for narrower lobes.
+/// Stable form: 1 − |k| = (1 − |g|)(1 − 0.55|g|(1 + |g|)) (the fit's exact factorisation),
+/// 1 − k·cosθ = (1 − |k|) + |k|(1 ∓ cosθ), a sum of non-negative terms as in hg_phase,
+/// mirrored for g < 0. cosθ clamped to [−1, 1] (NaN → −1), NaN g → 0.
+/// Against hg_phase (the approximation, not rounding): largest in the backward tail, 1.5 %
+/// relative at g = 0.1, 23 % at 0.5, 89 % at 0.9 (`brume report --kernels`, docs/report.md).
+/// Float error: 1.8e-6 relative (24 ulp) measured (docs/numerics.md).
+template <class F>
+F hg_phase_schlick(F cos_theta, F g) {
+    return call_function<F, describe::hg_phase_schlick>([](F cos_theta_, F g_) {
+        using G = decltype(g_);
+        G c = clamp_to_domain(cos_theta_, G(-1), G(1));
+        G abs_g = clamp_to_domain(abs(g_), G(0), G(0.9));
+        G toward_peak = select(g_ < G(0), -c, c);
+        G k = abs_g * (G(1.55) - G(0.55) * abs_g * abs_g);
+        G one_minus_k = (G(1) - abs_g) * (G(1) - G(0.55) * abs_g * (G(1) + abs_g));
+        G base = one_minus_k + k * (G(1) - toward_peak);
+        return inv_four_pi<G>() * one_minus_k * (G(1) + k) / (base * base);
+    }, cos_theta, g);
 }
 
 namespace detail {
@@ -215,6 +244,27 @@ struct dual_lobe_hg_phase {
     }
 };
 
+// One sum of non-negative terms, a square, a 2.5-ulp division and a few products; the fit's
+// factor 1 − 0.55|g|(1 + |g|) cancels toward |g| = 0.9 (where it is 0.0595).
+struct hg_phase_schlick {
+    static constexpr const char* name = "hg_phase_schlick";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {real("cos_theta", uniform(-1, 1), domains::cos_theta_extremes()),
+                           real("g", uniform(-0.9, 0.9),
+                                {0.9f, -0.9f, 0.5f, -0.5f, 0.0f, -0.0f, 1e-4f, -1e-4f})},
+                .tolerance = {flush_floor,
+                              "1-ulp ops, square, division 2.5; 1 - 0.55|g|(1+|g|) cancels "
+                              "toward |g| = 0.9"}};
+    }
+    static void evaluate(auto& a) {
+        auto c = a.f();
+        auto g = a.f();
+        a.out(brume::hg_phase_schlick(c, g));
+    }
+};
+
 // The inverse CDF cancels (1 + g² − s² in the classic form, the numerator of the rational one
 // near μ = −1); the bound is absolute-like near cosθ = 0, hence large in ulps of small results.
 struct sample_hg {
@@ -270,6 +320,7 @@ struct direction_from_cos_theta {
 
 using phase_kernels =
     kernel::list<describe::isotropic_phase, describe::hg_phase, describe::dual_lobe_hg_phase,
-                 describe::sample_hg, describe::direction_from_cos_theta>;
+                 describe::hg_phase_schlick, describe::sample_hg,
+                 describe::direction_from_cos_theta>;
 
 }  // namespace brume

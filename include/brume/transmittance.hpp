@@ -19,6 +19,7 @@ namespace describe {  // the descriptions, at the end of this header
 struct one_minus_exp;
 struct one_minus_exp_over_x;
 struct transmittance;
+struct transmittance_exp2;
 }  // namespace describe
 
 namespace detail {
@@ -109,6 +110,22 @@ template <class F>
 F transmittance(F sigma_t, F distance) {
     return call_function<F, describe::transmittance>([](F sigma_t_, F distance_) {
         return exp(-optical_depth(sigma_t_, distance_));
+    }, sigma_t, distance);
+}
+
+/// Beer–Lambert transmittance through exp2, the cheaper variant shader authors reach for:
+///   T = 2^(−log2(e)·σt·d)
+/// Domain and behaviour outside it as transmittance (τ exactly 0 when σt or d is 0, T ∈ [0, 1]).
+/// GPUs evaluate exp as exp2 of a scaled argument anyway (Mesa's lavapipe does), so the
+/// saving is natively at most one multiply and exp2f's cheaper reduction; the cost is a second
+/// rounded product: the argument's relative error ε·(1 + τ)/2 becomes about ε·(1 + 2τ)/2
+/// relative in T, twice transmittance's amplification at large τ.
+/// Float error: 7.3e-6 relative measured, against transmittance's 3.9e-6 (docs/numerics.md).
+template <class F>
+F transmittance_exp2(F sigma_t, F distance) {
+    return call_function<F, describe::transmittance_exp2>([](F sigma_t_, F distance_) {
+        using G = decltype(sigma_t_);
+        return exp2(-(G(1.44269504088896340735992468100189214) * optical_depth(sigma_t_, distance_)));
     }, sigma_t, distance);
 }
 
@@ -208,6 +225,24 @@ struct transmittance {
     }
 };
 
+// As transmittance, one more product (1 ulp of the argument: a further τ·1.44 ulp), exp2's
+// 3 + 2|x| ulp with x = 1.44τ.
+struct transmittance_exp2 {
+    static constexpr const char* name = "transmittance_exp2";
+    static constexpr bool boundary = true;
+    static kernel::description describe() {
+        kernel::description d = transmittance::describe();
+        d.tolerance.derivation = "exp2(-1.44 tau): 3 + 2.9 tau ulp, + 2.4..4.3 tau ulp from the "
+                                 "two products' rounding";
+        return d;
+    }
+    static void evaluate(auto& a) {
+        auto s = a.f();
+        auto d = a.f();
+        a.out(brume::transmittance_exp2(s, d));
+    }
+};
+
 // exp(−τ) of an exact input: 3 + 2τ ulp.
 struct transmittance_from_optical_depth {
     static constexpr const char* name = "transmittance_from_optical_depth";
@@ -244,7 +279,8 @@ struct accumulate_optical_depth {
 
 using transmittance_kernels =
     kernel::list<describe::one_minus_exp, describe::one_minus_exp_over_x, describe::optical_depth,
-                 describe::transmittance, describe::transmittance_from_optical_depth,
+                 describe::transmittance, describe::transmittance_exp2,
+                 describe::transmittance_from_optical_depth,
                  describe::accumulate_optical_depth>;
 
 }  // namespace brume
