@@ -161,13 +161,13 @@ struct KernelShader {
     const KernelInfo* info = nullptr;
 };
 
-KernelShader trace_kernel_shader(const std::string& kernel) {
+KernelShader trace_kernel_shader(const std::string& kernel, int calls = 1) {
     KernelShader k;
     k.info = find_kernel(kernel);
     if (k.info == nullptr)
         throw Error("unknown kernel '" + kernel + "'; valid kernels: " + kernel_list());
     k.module = std::make_unique<Module>();
-    k.traced = trace_kernel(*k.module, kernel);
+    k.traced = trace_kernel(*k.module, kernel, calls);
     // Registered definitions (a user's) first, reference media for the other externals.
     define_reference_externs(*k.module, define_registered_externs(*k.module));
     return k;
@@ -197,7 +197,12 @@ std::string kernel_es_fragment_glsl(const std::string& kernel) {
 }
 
 KernelModule build_kernel_module(const std::string& kernel, const ComputeLayout& layout) {
-    KernelShader k = trace_kernel_shader(kernel);
+    return build_cost_module(kernel, 1, layout);
+}
+
+KernelModule build_cost_module(const std::string& kernel, int calls, const ComputeLayout& layout) {
+    if (calls < 1) throw Error("build_cost_module: calls = " + std::to_string(calls) + "; need >= 1");
+    KernelShader k = trace_kernel_shader(kernel, calls);
     KernelModule out;
     out.kernel = kernel;
     out.compute = emit_compute_shader(*k.module, *k.traced.entry, layout,

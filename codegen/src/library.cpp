@@ -116,10 +116,10 @@ kernel_registry& registry_storage() {
 
 const std::vector<registered>& registry() { return registry_storage().kernels; }
 
-TracedKernel trace_registered(Module& m, const registered& k) {
+TracedKernel trace_registered(Module& m, const registered& k, int calls = 1) {
     const std::string& name = k.name;
     Entry e(m, name);
-    k.trace(m, e);
+    k.trace(m, e, calls);
     Function& entry = e.finish();
     TracedKernel t;
     t.entry = &entry;
@@ -230,9 +230,9 @@ std::string kernel_list() {
     return s;
 }
 
-TracedKernel trace_kernel(Module& m, const std::string& name) {
+TracedKernel trace_kernel(Module& m, const std::string& name, int calls) {
     for (const registered& k : registry())
-        if (k.name == name) return trace_registered(m, k);
+        if (k.name == name) return trace_registered(m, k, calls);
     throw Error("unknown kernel '" + name + "'; valid kernels: " + kernel_list());
 }
 

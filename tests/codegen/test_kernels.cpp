@@ -13,6 +13,8 @@
 
 #include <brume/brume.hpp>
 
+#include "brume/codegen/generate.hpp"
+#include "brume/codegen/interp.hpp"
 #include "brume/codegen/library.hpp"
 #include "brume/codegen/reference_media.hpp"
 #include "helpers.hpp"
@@ -155,4 +157,35 @@ TEST_CASE("every description evaluates natively on float, double and long double
             CHECK_THROWS(brume::kernel::evaluate<float, K, ext>(fewer));
         }
     });
+}
+
+TEST_CASE("a cost module calls the kernel the asked number of times, chained, with its interface") {
+    // brume report --kernels times calls = 1 and 1 + C and takes the difference: the two must
+    // have the same interface, and the chain must leave normal inputs' results unchanged.
+    for (const char* name : {"hg_phase", "shadow_transmittance", "hash_pcg"}) {
+        INFO(name);
+        const KernelModule one = build_kernel_module(name);
+        const KernelModule five = build_cost_module(name, 5);
+        CHECK(five.compute.interface.input_floats == one.compute.interface.input_floats);
+        CHECK(five.compute.interface.output_floats == one.compute.interface.output_floats);
+        CHECK(five.es_fragment.interface.textures.size() == one.es_fragment.interface.textures.size());
+        CHECK(build_cost_module(name, 1).compute.glsl == one.compute.glsl);
+        // The loop holds the first four calls; the last is after it.
+        const bool loops_itself = std::string(name) == "shadow_transmittance";
+        CHECK((one.compute.glsl.find("for (") == std::string::npos || loops_itself));
+        CHECK(five.compute.glsl.find("for (int") != std::string::npos);
+    }
+    CHECK_THROWS_AS(build_cost_module("hg_phase", 0), Error);
+
+    // Interpreted: 5 chained calls of hg_phase give the one call's value at normal inputs.
+    Module m1, m5;
+    const TracedKernel t1 = trace_kernel(m1, "hg_phase");
+    const TracedKernel t5 = trace_kernel(m5, "hg_phase", 5);
+    Interpreter i1(m1), i5(m5);
+    for (float c : {-1.0f, -0.3f, 0.5f, 0.99f})
+        for (float g : {-0.9f, 0.2f, 0.7f}) {
+            const float a = i1.run_floats(*t1.entry, {c, g}).at(0);
+            const float b = i5.run_floats(*t5.entry, {c, g}).at(0);
+            CHECK(a == b);
+        }
 }

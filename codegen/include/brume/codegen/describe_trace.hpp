@@ -179,12 +179,20 @@ Function& wrapped_function(Module& m, const kernel::description& d) {
 /// brume_<name> (from its own call_function when it is a boundary, else wrapped here with the
 /// described names and struct parameters), its outputs as the entry's outputs (a struct
 /// result flattened the same way: result_<field>...).
+///
+/// `calls` > 1 (cost modules, build_cost_module): the kernel is called `calls` times, the
+/// first calls − 1 in a loop; before each call the first input component gets the previous
+/// call's outputs, summed and clamped to [−1, 1], times 2^−100 added (an int or uint input:
+/// that sum clamped to [0, 1], as an integer), so every call depends on the one before and
+/// none can be hoisted or dropped; a normal float input above ~1e-23 is left unchanged by the
+/// sum. The entry's outputs are the last call's.
 template <class K>
-void trace_described(Module& m, Entry& e) {
+void trace_described(Module& m, Entry& e, int calls = 1) {
     const kernel::description d = K::describe();
     Function& entry = e.function();
     std::vector<std::vector<std::uint32_t>> inputs;
     std::vector<std::uint32_t> flat_inputs;
+    Type first_type = Type::Float;
     for (const kernel::param& p : d.params) {
         std::vector<Port> leaves;
         leaf_ports(m, param_port(m, p), p.name, leaves);
@@ -192,6 +200,7 @@ void trace_described(Module& m, Entry& e) {
         for (const Port& leaf : leaves) {
             const auto idx = static_cast<std::uint32_t>(entry.params.size());
             entry.params.push_back(leaf);
+            if (idx == 0) first_type = leaf.shape.type;
             for (std::uint32_t c = 0; c < leaf.shape.width; ++c)
                 comps.push_back(builder::make(Op::Input, leaf.shape.type, {}, idx, c));
         }
@@ -199,18 +208,70 @@ void trace_described(Module& m, Entry& e) {
         inputs.push_back(std::move(comps));
     }
 
+    auto call_once = [&](std::vector<std::vector<std::uint32_t>> in,
+                         const std::vector<std::uint32_t>& flat_in, std::vector<Port>& ports_out) {
+        if constexpr (K::boundary) {
+            traced_args a(K::name, d, std::move(in));
+            K::evaluate(a);
+            a.check_all_read();
+            ports_out = a.ports;
+            return a.flat;
+        } else {
+            Function& callee = wrapped_function<K>(m, d);
+            ports_out = callee.outputs;
+            return builder::call(callee, flat_in);
+        }
+    };
     std::vector<Port> ports;
     std::vector<std::uint32_t> results;
-    if constexpr (K::boundary) {
-        traced_args a(K::name, d, std::move(inputs));
-        K::evaluate(a);
-        a.check_all_read();
-        ports = a.ports;
-        results = a.flat;
+    if (calls <= 1) {
+        results = call_once(inputs, flat_inputs, ports);
     } else {
-        Function& callee = wrapped_function<K>(m, d);
-        ports = callee.outputs;
-        results = builder::call(callee, flat_inputs);
+        // The inputs with the first component moved by the running sum s (see above).
+        auto perturbed = [&](const Float& s, std::vector<std::vector<std::uint32_t>>& in,
+                             std::vector<std::uint32_t>& flat) {
+            in = inputs;
+            flat = flat_inputs;
+            if (flat.empty()) return;
+            const std::uint32_t x = flat[0];
+            std::uint32_t y = 0;
+            if (first_type == Type::Float)
+                y = (Float::from_node(x) + clamp(s, Float(-1), Float(1)) * Float(0x1p-100)).node();
+            else if (first_type == Type::Int)
+                y = (Int::from_node(x) + Int(clamp(s, Float(0), Float(1)))).node();
+            else
+                y = (UInt::from_node(x) + UInt(clamp(s, Float(0), Float(1)))).node();
+            flat[0] = y;
+            in[0][0] = y;
+        };
+        // The outputs summed as floats (ints converted, bools as 0 or 1).
+        auto summed = [&](const std::vector<Port>& out_ports, const std::vector<std::uint32_t>& r) {
+            std::vector<Port> leaves;
+            for (const Port& p : out_ports) leaf_ports(m, p, "r", leaves);
+            Float sum(0.0f);
+            std::size_t at = 0;
+            for (const Port& leaf : leaves)
+                for (std::uint32_t c = 0; c < leaf.shape.width && at < r.size(); ++c, ++at) {
+                    if (leaf.shape.type == Type::Float) sum = sum + Float::from_node(r[at]);
+                    else if (leaf.shape.type == Type::Int) sum = sum + Float(Int::from_node(r[at]));
+                    else if (leaf.shape.type == Type::UInt) sum = sum + Float(UInt::from_node(r[at]));
+                    else sum = sum + select(Bool::from_node(r[at]), Float(1), Float(0));
+                }
+            return sum;
+        };
+        const Float acc = bounded_loop<Float>(Int(calls - 1), Float(0.0f), [&](Int, Float& s) {
+            std::vector<std::vector<std::uint32_t>> in;
+            std::vector<std::uint32_t> flat;
+            perturbed(s, in, flat);
+            std::vector<Port> p;
+            const std::vector<std::uint32_t> r = call_once(std::move(in), flat, p);
+            s = summed(p, r);
+            return Bool(true);
+        });
+        std::vector<std::vector<std::uint32_t>> in;
+        std::vector<std::uint32_t> flat;
+        perturbed(acc, in, flat);
+        results = call_once(std::move(in), flat, ports);
     }
     for (std::size_t k = 0; k < ports.size(); ++k)
         leaf_ports(m, ports[k], k == 0 ? std::string("result") : d.outputs[k - 1],
@@ -221,7 +282,7 @@ void trace_described(Module& m, Entry& e) {
 struct registered_kernel {
     std::string name;
     bool boundary = false;
-    void (*trace)(Module&, Entry&) = nullptr;
+    void (*trace)(Module&, Entry&, int calls) = nullptr;  ///< trace_described<K>
     Function& (*wrapped)(Module&) = nullptr;  ///< non-boundary kernels only
     std::vector<std::string> (*signature)() = nullptr;  ///< parameter and out parameter names
     std::vector<Port> (*ports)(Module&) = nullptr;       ///< the described parameters' ports

@@ -59,6 +59,12 @@ std::string kernel_es_fragment_glsl(const std::string& kernel);
 /// shaders/ uses the default layout; another one changes only the module's interface.
 KernelModule build_kernel_module(const std::string& kernel, const ComputeLayout& layout = {});
 
+/// The same module with the kernel called `calls` (>= 1) times per invocation in a dependent
+/// chain (trace_kernel's `calls`): the same interface, for measuring the cost of one call as
+/// the difference between two call counts (brume report --kernels). calls = 1 is
+/// build_kernel_module.
+KernelModule build_cost_module(const std::string& kernel, int calls, const ComputeLayout& layout = {});
+
 /// One SPIR-V module with a compute entry point per kernel (all when empty): the kernel's own
 /// module for one kernel, the modules linked (spvtools::Link) for several. Validated.
 std::vector<std::uint32_t> build_spirv(const std::vector<std::string>& kernels);

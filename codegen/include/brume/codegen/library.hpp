@@ -53,7 +53,9 @@ struct TracedKernel {
 
 /// Traces kernel `name` into `m` (throws Error for an unknown name). The entry's inputs and
 /// outputs carry the function's parameter and output names (the return value is "result").
-TracedKernel trace_kernel(Module& m, const std::string& name);
+/// `calls` > 1: the entry calls the kernel that many times, each call's first input moved by
+/// the previous call's outputs (a dependency chain, for cost measurement; build_cost_module).
+TracedKernel trace_kernel(Module& m, const std::string& name, int calls = 1);
 
 /// Calls the library kernel `name` (not a boundary kernel, which is called as itself) as
 /// brume_<name>, traced into the current module once exactly as the registry traces it, on the
