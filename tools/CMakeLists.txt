@@ -23,6 +23,10 @@ install(EXPORT brumeToolsTargets NAMESPACE brume:: DESTINATION ${BRUME_INSTALL_C
 if(TARGET brume_conformance)
     target_link_libraries(brume_cli PRIVATE brume_conformance)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_CONFORMANCE=1)
+    # brume report --kernels: the numerics measurement (examples/numerics_measure.hpp) and
+    # conformance's batches and GPU runs.
+    target_sources(brume_cli PRIVATE kernel_report.cpp)
+    target_include_directories(brume_cli PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 endif()
 
 # Scene files (brume glsl/spirv SCENE, brume render): scene/, render/ and the runtime.
@@ -70,11 +74,17 @@ set(no_egl __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/brume-no-vendor.json)
 # ---------------------------------------------------------------------------------------------
 file(GLOB tools_test_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/tools/test_*.cpp)
 list(SORT tools_test_sources)
+if(NOT TARGET brume_conformance)  # brume report --kernels is built with conformance/
+    list(REMOVE_ITEM tools_test_sources ${PROJECT_SOURCE_DIR}/tests/tools/test_report_kernels.cpp)
+endif()
 add_executable(brume_tools_tests ${tools_test_sources})
 target_link_libraries(brume_tools_tests PRIVATE
     brume_codegen_glslang brume_io brume_doctest_main brume_warnings)
 target_compile_definitions(brume_tools_tests PRIVATE
     BRUME_CLI_PATH="${cli}" BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# test_report_kernels.cpp runs the report's measurements on descriptions of its own.
+target_include_directories(brume_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools
+                                                     ${PROJECT_SOURCE_DIR}/examples)
 if(BRUME_BUILD_SCENE AND TARGET brume_render)
     target_compile_definitions(brume_tools_tests PRIVATE BRUME_HAVE_SCENES=1)
 endif()

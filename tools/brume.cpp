@@ -13,6 +13,8 @@
 //   brume check [--backend native,vulkan,gles] [--kernel NAME ...] [--csv FILE] [--batch N]
 //               [--seed S] [--vulkan-device D] [--egl-platform P] [--skip-unavailable]
 //               [--verbose]                          (when built with conformance/)
+//   brume report --kernels [--backend native,vulkan,gles|all] [--kernel NAME ...] [--csv FILE]
+//                [--quick]                             (when built with conformance/)
 //   brume --help | --version
 //
 // Every output is validated in-process before it is written (glslang for GLSL, SPIRV-Tools
@@ -43,6 +45,8 @@
 #include <brume/io/file.hpp>
 #if defined(BRUME_HAVE_CONFORMANCE)
 #include <brume/conformance/check.hpp>
+
+#include "kernel_report.hpp"
 #endif
 
 #include "cli.hpp"
@@ -401,6 +405,53 @@ Command add_check(CLI::App& app) {
     c->add_flag("-v,--verbose", a->verbose, "worst input of every row, progress on stderr");
     return {c, [a] { return run_check(*a); }};
 }
+
+/// brume report: error against run time (docs/report.md). --kernels: every kernel and its
+/// cheaper variants (tools/kernel_report.cpp).
+Command add_report(CLI::App& app) {
+    struct Args {
+        bool kernel_report = false;
+        bool quick = false;
+        std::vector<std::string> backends{"all"};
+        std::vector<std::string> kernels;
+        std::string csv;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand(
+        "report", "error against run time: --kernels for every kernel and its cheaper variants "
+                  "(float error, ns per call natively and on each GPU path; docs/report.md)");
+    c->add_flag("--kernels", a->kernel_report, "the kernel report");
+    c->add_option("-b,--backend", a->backends,
+                  "cost columns to measure (comma-separated: native, vulkan, gles, all; "
+                  "default: all)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"native", "vulkan", "gles", "all"}));
+    c->add_option("--csv", a->csv,
+                  "also write the table as CSV here (- for standard output), replaced whole "
+                  "or not at all; checked for writability before measuring")
+        ->check(non_empty_path);
+    c->add_option("-k,--kernel", a->kernels,
+                  "only this kernel and its variants (repeatable; default: every kernel)")
+        ->delimiter(',');
+    c->add_flag("--quick", a->quick,
+                "few samples and short timings (a smoke test; not the documented figures)");
+    return {c, [a] {
+        if (!a->kernel_report)
+            throw Error("brume report needs --kernels (the kernel report: every kernel's float "
+                        "error and cost)");
+        brume::tools::kernel_report_options o;
+        o.native = o.vulkan = o.gles = false;
+        for (const std::string& b : a->backends) {
+            o.native = o.native || b == "native" || b == "all";
+            o.vulkan = o.vulkan || b == "vulkan" || b == "all";
+            o.gles = o.gles || b == "gles" || b == "all";
+        }
+        o.quick = a->quick;
+        o.csv = a->csv;
+        o.kernels = a->kernels;
+        return brume::tools::run_kernel_report(o);
+    }};
+}
 #endif
 
 }  // namespace
@@ -417,6 +468,7 @@ int main(int argc, char** argv) {
         add_list(app),
 #if defined(BRUME_HAVE_CONFORMANCE)
         add_check(app),
+        add_report(app),
 #endif
         [&app] {
             brume::tools::embed_command e = brume::tools::add_embed(app);

@@ -1,0 +1,451 @@
+// kernel_report.cpp - `brume report --kernels` (kernel_report.hpp; docs/report.md).
+#include "kernel_report.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include <brume/codegen/generate.hpp>
+#include <brume/codegen/library.hpp>
+#include <brume/conformance/check.hpp>
+#include <brume/gpu/error.hpp>
+#include <brume/gpu/gles.hpp>
+#include <brume/gpu/vulkan.hpp>
+#include <brume/io/file.hpp>
+
+#include "cli.hpp"
+#include "kernel_report_measure.hpp"
+
+namespace brume::tools {
+
+namespace {
+
+namespace nm = brume_numerics;
+namespace kc = kernel_cost;
+namespace bc = brume::conformance;
+using record = nm::record;
+using ld = long double;
+
+struct settings {
+    kc::cost_settings native;
+    std::size_t gpu_batch = 4096;  ///< invocations (divided by the kernel's cost)
+    /// Extra calls per invocation (divided by the cost). A 1-ns kernel then adds ~33 µs to a
+    /// run, near the spread of the wall time: the GPU figures below a few ns are noise.
+    int gpu_calls = 8;
+    int gpu_repeats = 5;
+};
+
+settings settings_for(bool quick) {
+    settings s;
+    if (quick) {
+        s.native = {2e-4, 3};
+        s.gpu_batch = 256;
+        s.gpu_calls = 2;
+        s.gpu_repeats = 3;
+    }
+    return s;
+}
+
+// ---- the GPU cost ---------------------------------------------------------------------------
+
+struct gpu_contexts {
+    std::unique_ptr<gpu::vulkan_context> vk;
+    std::unique_ptr<gpu::gles_context> gl;
+};
+
+/// Seconds of one run of `module` over the batch on `backend` ("vulkan" or "gles"): wall time
+/// around the conformance check's run (upload, dispatch or draw, finished, read back).
+double gpu_run_seconds(gpu_contexts& g, const std::string& backend, const bc::adapter& a,
+                       const codegen::KernelModule& module, const bc::batch& b) {
+    bc::prepared_kernel k;
+    k.source = &a;
+    k.module = module;
+    k.inputs = b;
+    k.n_out = module.compute.interface.output_floats;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (backend == "vulkan")
+        bc::run_vulkan(*g.vk, k);
+    else
+        bc::run_gles(*g.gl, k);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+}
+
+/// ns per call on a GPU path: the kernel's cost module with 1 call and with 1 + C calls per
+/// invocation (C = gpu_calls / cost, at least 1), each run once to warm up, then alternately;
+/// (median(t_{1+C}) − median(t_1)) / (C · invocations). The 1-call module is the baseline:
+/// it holds everything but the C calls (reading inputs, writing outputs, the dispatch).
+double gpu_ns_per_call(gpu_contexts& g, const std::string& backend, const bc::adapter& a,
+                       const bc::batch& b, const settings& s) {
+    const int extra = std::max(1, int(std::lround(s.gpu_calls / std::max(a.cost, 1.0))));
+    const codegen::KernelModule one = codegen::build_cost_module(a.kernel, 1);
+    const codegen::KernelModule more = codegen::build_cost_module(a.kernel, 1 + extra);
+    gpu_run_seconds(g, backend, a, one, b);
+    gpu_run_seconds(g, backend, a, more, b);
+    std::vector<double> t1, tn;
+    for (int r = 0; r < s.gpu_repeats; ++r) {
+        t1.push_back(gpu_run_seconds(g, backend, a, one, b));
+        tn.push_back(gpu_run_seconds(g, backend, a, more, b));
+    }
+    const double per = (median(tn) - median(t1)) / (double(extra) * double(b.records));
+    return std::max(0.0, per * 1e9);
+}
+
+// ---- inputs ---------------------------------------------------------------------------------
+
+/// The float offset of parameter `name` in a record of description d (leaf order).
+std::size_t offset_of(const kernel::description& d, const std::string& name) {
+    std::size_t at = 0;
+    for (const kernel::param& p : kernel::leaf_params(d)) {
+        if (p.name == name) return at;
+        at += std::size_t(p.width());
+    }
+    throw std::logic_error("no parameter '" + name + "'");
+}
+
+/// The batch with parameter `name` set to `value` in every record.
+bc::batch pinned(bc::batch b, std::size_t offset, float value) {
+    for (std::size_t r = 0; r < b.records; ++r) b.inputs[r * b.n_in + offset] = value;
+    return b;
+}
+
+std::vector<record> pinned(std::vector<record> rs, std::size_t offset, double value) {
+    for (record& r : rs) r[offset] = value;
+    return rs;
+}
+
+/// The numerics measurement's float inputs of K: its description's, plus the extra sample set
+/// of its numerics entry unless quick.
+template <class K>
+std::vector<record> numerics_records(const std::map<std::string, nm::kernel_spec>& specs,
+                                     bool quick) {
+    std::vector<record> rs = nm::description_records(K::describe(), K::name);
+    const auto it = specs.find(K::name);
+    if (!quick && it != specs.end() && it->second.extra) {
+        std::vector<record> extra = it->second.extra(nm::precision::single);
+        rs.insert(rs.end(), extra.begin(), extra.end());
+    }
+    return rs;
+}
+
+// ---- the blackbody table as an external function ---------------------------------------------
+
+/// lut_entry reads the table `entries` (set before each use): a blackbody colour table
+/// (build_blackbody_lut) instead of the reference media's k ↦ (k, k/2, 1).
+struct blackbody_table {
+    static inline const std::vector<glm::vec3>* entries = nullptr;
+    template <class F, class Tag>
+    static auto get(Tag t) {
+        return brume::reference_media::externals::get<F>(t);
+    }
+    template <class F>
+    static auto get(ext::lut_entry) {
+        return [](int_t<F> k) {
+            const glm::vec3& e = (*entries)[std::size_t(k)];
+            return vec3<F>(F(e.x), F(e.y), F(e.z));
+        };
+    }
+};
+
+/// lut_lookup(T, 1000 K, 12000 K, n, table) stands in for blackbody_rgb(T): inputs of the
+/// record are lut_lookup's (T, T_lo, T_hi, entries); the exact kernel reads T alone.
+constexpr float lut_lo = 1000, lut_hi = 12000;
+
+std::vector<record> lut_records(int entries, bool quick) {
+    std::vector<record> rs;
+    const int random = quick ? 200 : 20000;
+    nm::source src(20260);
+    for (int k = 0; k < random; ++k)
+        rs.push_back({double(float(src.uniform(lut_lo, lut_hi))), lut_lo, lut_hi, double(entries)});
+    // The nodes and the midpoints between them.
+    for (int k = 0; k + 1 < entries; ++k)
+        for (double f : {0.0, 0.5}) {
+            const double t = lut_lo + (lut_hi - lut_lo) * (k + f) / (entries - 1);
+            rs.push_back({double(float(t)), lut_lo, lut_hi, double(entries)});
+        }
+    return rs;
+}
+
+// ---- the rows -------------------------------------------------------------------------------
+
+class measurer {
+public:
+    measurer(const kernel_report_options& o, std::ostream* progress)
+        : o_(o), s_(settings_for(o.quick)), progress_(progress), specs_(nm::kernel_specs()) {
+        open_gpus();
+    }
+
+    kernel_report run() {
+        all_kernels::for_each([&]<class K>() { kernel_rows<K>(); });
+        return std::move(r_);
+    }
+
+private:
+    void open_gpus() {
+        if (o_.native) r_.devices["native"] = "host CPU, float, one thread";
+        auto failed = [&](const char* backend, const gpu::error& e) {
+            r_.devices[backend] = std::string("unavailable: ") + e.what();
+        };
+        if (o_.vulkan) {
+            try {
+                g_.vk = std::make_unique<gpu::vulkan_context>();
+                const gpu::vulkan_device_info& d = g_.vk->device();
+                r_.devices["vulkan"] = d.name + " [" + d.driver_name + " " + d.driver_info + "]";
+            } catch (const gpu::error& e) {
+                failed("vulkan", e);
+            }
+        }
+        if (o_.gles) {
+            try {
+                g_.gl = std::make_unique<gpu::gles_context>();
+                r_.devices["gles"] = g_.gl->info().renderer + " [" + g_.gl->info().version + "]";
+            } catch (const gpu::error& e) {
+                failed("gles", e);
+            }
+        }
+    }
+
+    const bc::adapter& adapter_of(const char* name) {
+        const bc::adapter* a = bc::find_adapter(bc::adapters(), name);
+        if (a == nullptr) throw std::logic_error(std::string("no conformance adapter for ") + name);
+        return *a;
+    }
+
+    /// The cost columns of K on the batch b.
+    template <class K>
+    void costs(kernel_report_row& row, const bc::adapter& a, const bc::batch& b) {
+        if (o_.native) row.native_ns = kc::native_ns_per_call<K>(b.inputs, b.n_in, s_.native);
+        if (g_.vk) row.vulkan_ns = gpu_ns_per_call(g_, "vulkan", a, b, s_);
+        if (g_.gl) row.gles_ns = gpu_ns_per_call(g_, "gles", a, b, s_);
+    }
+
+    template <class K>
+    void kernel_rows() {
+        if (!o_.kernels.empty() &&
+            std::find(o_.kernels.begin(), o_.kernels.end(), K::name) == o_.kernels.end())
+            return;
+        if (progress_) *progress_ << "brume report: " << K::name << "\n";
+        const bc::adapter& a = adapter_of(K::name);
+        const bc::batch b = bc::make_batch(a, s_.gpu_batch, 1);
+
+        kernel_report_row row;
+        row.kernel = K::name;
+        const nm::kernel_report m = nm::measure_kernel<K>(specs_, !o_.quick);
+        row.samples = m.as_float.samples;
+        row.float_max_rel = double(m.as_float.max_rel);
+        row.float_max_ulp = double(m.as_float.max_ulp);
+        costs<K>(row, a, b);
+        const std::string name = K::name;
+        if (name == "hg_phase_schlick") {
+            // HG's inputs in Schlick's domain (|g| ≤ 0.9).
+            std::vector<record> rs;
+            for (const record& r : numerics_records<describe::hg_phase>(specs_, o_.quick))
+                if (std::fabs(r[1]) <= 0.9) rs.push_back(r);
+            exact<K, describe::hg_phase>(row, "hg_phase", rs, false);
+        } else if (name == "transmittance_exp2") {
+            exact<K, describe::transmittance>(
+                row, "transmittance", numerics_records<describe::transmittance>(specs_, o_.quick),
+                false);
+        }
+        r_.rows.push_back(row);
+
+        if (name == "lut_lookup") lut_rows<K>(a, b);
+        if (name == "shadow_transmittance") parameter_rows<K>(a, b, "steps", {1, 2, 4, 8, 16, 32}, 4096, true);
+        if (name == "fbm_noise") parameter_rows<K>(a, b, "octaves", {1, 2, 3, 4, 6, 8}, 16, true);
+    }
+
+    template <class V, class E, class ExtV = brume::reference_media::externals>
+    void exact(kernel_report_row& row, const std::string& what, const std::vector<record>& rs,
+               bool absolute, const std::function<record(const record&)>& to_exact = {}) {
+        const kc::approximation x = kc::approximation_error<V, E, ExtV>(rs, absolute, to_exact);
+        row.exact = what;
+        row.measure = absolute ? "abs" : "rel";
+        row.exact_error = x.max_error;
+        row.exact_samples = x.samples;
+    }
+
+    /// K with parameter `param` pinned to each value, against the same kernel in long double
+    /// with `reference` for it.
+    template <class K>
+    void parameter_rows(const bc::adapter& a, const bc::batch& b, const std::string& param,
+                        const std::vector<int>& values, int reference, bool absolute) {
+        const kernel::description d = K::describe();
+        const std::size_t at = offset_of(d, param);
+        for (int v : values) {
+            kernel_report_row row;
+            row.kernel = K::name;
+            row.variant = param + " = " + std::to_string(v);
+            const std::vector<record> rs = pinned(numerics_records<K>(specs_, o_.quick), at, v);
+            exact<K, K>(row, std::string(K::name) + ", " + param + " = " + std::to_string(reference),
+                        rs, absolute, [at, reference](const record& r) {
+                            record e = r;
+                            e[at] = reference;
+                            return e;
+                        });
+            costs<K>(row, a, pinned(b, at, float(v)));
+            r_.rows.push_back(row);
+        }
+    }
+
+    /// lut_lookup on a blackbody table of n entries over [1000, 12000] K against blackbody_rgb.
+    template <class K>
+    void lut_rows(const bc::adapter& a, const bc::batch& b) {
+        const kernel::description d = K::describe();
+        for (int n : {16, 64, 256, 1024}) {
+            const std::vector<glm::dvec3> exact_table = build_blackbody_lut<double>(n, lut_lo, lut_hi);
+            std::vector<glm::vec3> table(exact_table.begin(), exact_table.end());
+            blackbody_table::entries = &table;
+            kernel_report_row row;
+            row.kernel = K::name;
+            row.variant = "blackbody table, entries = " + std::to_string(n);
+            exact<K, describe::blackbody_rgb, blackbody_table>(
+                row, "blackbody_rgb (1000 ... 12000 K)", lut_records(n, o_.quick), false,
+                [](const record& r) { return record{r[0]}; });
+            blackbody_table::entries = nullptr;
+            // The cost of the lookup (the GPU modules' lut_entry is the reference media's
+            // formula, not a texture read), with n entries.
+            bc::batch c = pinned(b, offset_of(d, "kelvin_lo"), lut_lo);
+            c = pinned(c, offset_of(d, "kelvin_hi"), lut_hi);
+            c = pinned(c, offset_of(d, "entries"), float(n));
+            costs<K>(row, a, c);
+            r_.rows.push_back(row);
+        }
+    }
+
+    const kernel_report_options& o_;
+    settings s_;
+    std::ostream* progress_;
+    std::map<std::string, nm::kernel_spec> specs_;
+    gpu_contexts g_;
+    kernel_report r_;
+};
+
+// ---- output ---------------------------------------------------------------------------------
+
+std::string figure(double x) {
+    if (std::isnan(x)) return "";
+    if (std::isinf(x)) return "inf";
+    return nm::round_up(ld(x));
+}
+
+std::string ns(double x) {
+    if (std::isnan(x)) return "";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, x < 10 ? "%.2f" : x < 1000 ? "%.1f" : "%.0f", x);
+    return buf;
+}
+
+}  // namespace
+
+kernel_report measure_kernel_report(const kernel_report_options& o, std::ostream* progress) {
+    measurer m(o, progress);
+    return m.run();
+}
+
+std::string kernel_report_table(const kernel_report& r) {
+    struct col {
+        const char* head;
+        bool left;
+    };
+    const std::vector<col> cols = {{"kernel", true},        {"variant", true},
+                                   {"float max rel", false}, {"float max ulp", false},
+                                   {"vs exact", true},       {"error vs exact", false},
+                                   {"native ns", false},     {"vulkan ns", false},
+                                   {"gles ns", false}};
+    std::vector<std::vector<std::string>> cells;
+    for (const kernel_report_row& x : r.rows)
+        cells.push_back({x.kernel, x.variant, figure(x.float_max_rel), figure(x.float_max_ulp),
+                         x.exact, x.exact.empty() ? "" : figure(x.exact_error) + " " + x.measure,
+                         ns(x.native_ns), ns(x.vulkan_ns), ns(x.gles_ns)});
+    std::vector<std::size_t> w;
+    for (const col& c : cols) w.push_back(std::string(c.head).size());
+    for (const auto& row : cells)
+        for (std::size_t k = 0; k < row.size(); ++k) w[k] = std::max(w[k], row[k].size());
+    auto line = [&](const std::vector<std::string>& v) {
+        std::string s;
+        for (std::size_t k = 0; k < v.size(); ++k) {
+            const std::string pad(w[k] - v[k].size(), ' ');
+            s += (k ? " | " : "") + (cols[k].left ? v[k] + pad : pad + v[k]);
+        }
+        while (!s.empty() && s.back() == ' ') s.pop_back();
+        return s + "\n";
+    };
+    std::vector<std::string> head;
+    for (const col& c : cols) head.push_back(c.head);
+    std::string t = line(head);
+    for (const auto& row : cells) t += line(row);
+    t += "\nDevices:\n";
+    for (const auto& [backend, device] : r.devices) t += "  " + backend + ": " + device + "\n";
+    t += "\nfloat max rel / ulp: the numerics measurement (docs/numerics.md), against long double.\n"
+         "error vs exact: the variant in float against the kernel it stands in for, in long double\n"
+         "(rel: to the largest reference component; abs: absolute).\n"
+         "ns: per call natively (median pass of chained calls minus an empty-kernel loop) and per\n"
+         "invocation on each GPU path ((t(1 + C calls) - t(1 call)) / (C x invocations), wall time\n"
+         "around finished runs, medians); see docs/report.md.\n";
+    return t;
+}
+
+std::string kernel_report_csv(const kernel_report& r) {
+    std::string t = "kernel,variant,samples,float_max_rel,float_max_ulp,exact,exact_measure,"
+                    "exact_max_error,exact_samples,native_ns,vulkan_ns,gles_ns\n";
+    auto num = [](double x) {
+        if (std::isnan(x)) return std::string();
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", x);
+        return std::string(buf);
+    };
+    auto quoted = [](const std::string& s) {
+        return s.find_first_of(",\"") == std::string::npos ? s : "\"" + s + "\"";
+    };
+    for (const kernel_report_row& x : r.rows)
+        t += x.kernel + "," + quoted(x.variant) + "," + std::to_string(x.samples) + "," +
+             num(x.float_max_rel) + "," + num(x.float_max_ulp) + "," + quoted(x.exact) + "," +
+             x.measure + "," + (x.exact.empty() ? "" : num(x.exact_error)) + "," +
+             (x.exact.empty() ? "" : std::to_string(x.exact_samples)) + "," + num(x.native_ns) +
+             "," + num(x.vulkan_ns) + "," + num(x.gles_ns) + "\n";
+    return t;
+}
+
+int run_kernel_report(const kernel_report_options& o) {
+    for (const std::string& k : o.kernels)
+        if (codegen::find_kernel(k) == nullptr) {
+            std::cerr << "brume: error: unknown kernel '" << k
+                      << "'; valid kernels: " << codegen::kernel_list() << "\n";
+            return exit_usage;
+        }
+    if (!o.csv.empty() && o.csv != "-") {
+        // Before measuring, which takes seconds: an unwritable --csv fails now, writing nothing.
+        try {
+            io::check_writable(o.csv);
+        } catch (const std::exception& e) {
+            std::cerr << "brume: error: --csv: " << e.what() << "\n";
+            return exit_usage;
+        }
+    }
+    const kernel_report r = measure_kernel_report(o, &std::cerr);
+    std::cout << kernel_report_table(r);
+    std::cout.flush();
+    if (!o.csv.empty()) {
+        try {
+            if (o.csv == "-")
+                std::cout << kernel_report_csv(r);
+            else
+                io::write_file(o.csv, kernel_report_csv(r));
+        } catch (const std::exception& e) {
+            std::cerr << "brume: error: --csv: " << e.what() << "\n";
+            return exit_usage;
+        }
+    }
+    return 0;
+}
+
+}  // namespace brume::tools
