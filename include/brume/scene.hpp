@@ -153,10 +153,29 @@ using emission = std::variant<no_emission, blackbody>;
 /// The start offset drawn per pixel (a hash of the pixel), instead of a fixed value.
 struct jittered {};
 
+/// How the view ray's light is summed (brume/march.hpp, brume/recipe.hpp):
+///   brume                  brume::march, shadow rays marched to the medium's far side
+///   recipe                 the common shader recipe as a baseline (brume::recipe_march):
+///                          per-step exp products, a density cut-off, a one-sample shadow at
+///                          march.shadow_distance toward the light
+///   recipe_marched_shadow  the same recipe with the shadow marched to the far side
+enum class integrator { brume, recipe, recipe_marched_shadow };
+
+inline const char* integrator_name(integrator i) {
+    switch (i) {
+        case integrator::recipe: return "recipe";
+        case integrator::recipe_marched_shadow: return "recipe_marched_shadow";
+        default: return "brume";
+    }
+}
+
 struct marching {
     int steps = 64;                               ///< primary steps, in [1, max_steps]
     double exit_transmittance = 0.01;             ///< stop below this transmittance, in [0, 1]
     std::variant<double, jittered> offset = 0.5;  ///< sample position within a step, [0, 1]
+    scenes::integrator integrator = scenes::integrator::brume;
+    double density_cutoff = 0.001;   ///< recipes: samples of lower density are skipped, >= 0
+    double shadow_distance = 0.3;    ///< recipe: the one shadow sample's distance, > 0 [scene units]
 };
 
 /// A pinhole camera; fov_y is the full vertical field of view.
@@ -458,6 +477,8 @@ inline void validate(const scene& s) {
     detail::require_closed("march.exit_transmittance", s.march.exit_transmittance, 0.0, 1.0);
     if (const double* offset = std::get_if<double>(&s.march.offset))
         detail::require_closed("march.offset", *offset, 0.0, 1.0);
+    detail::require_at_least("march.density_cutoff", s.march.density_cutoff, 0.0);
+    detail::require_above("march.shadow_distance", s.march.shadow_distance, 0.0);
     detail::validate_camera(s.camera);
     detail::require_int("image.width", s.image.width, 1, max_image_size);
     detail::require_int("image.height", s.image.height, 1, max_image_size);

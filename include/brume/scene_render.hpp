@@ -49,6 +49,7 @@
 #include "medium.hpp"
 #include "noise.hpp"
 #include "phase.hpp"
+#include "recipe.hpp"
 #include "scene.hpp"
 #include "transmittance.hpp"
 
@@ -74,6 +75,7 @@ struct scene_values {
     F density_lo, density_hi;           // emission
     int_t<F> steps;                     // march.steps
     F exit_transmittance, offset;       // march
+    F density_cutoff, shadow_distance;  // march, the recipe integrators
     brume::vec3<F> eye, target, up;            // camera
     F tan_half_fov_y;                   // tan(camera.fov_y / 2)
     brume::vec3<F> background;
@@ -144,6 +146,8 @@ scene_values<F> bind_values(const scene& s, Source&& src) {
     v.exit_transmittance = src.real("march.exit_transmittance", s.march.exit_transmittance);
     const double* offset = std::get_if<double>(&s.march.offset);
     v.offset = src.real("march.offset", offset ? *offset : 0.5);
+    v.density_cutoff = src.real("march.density_cutoff", s.march.density_cutoff);
+    v.shadow_distance = src.real("march.shadow_distance", s.march.shadow_distance);
     v.eye = src.vector("camera.eye", s.camera.eye);
     v.target = src.vector("camera.target", s.camera.target);
     v.up = src.vector("camera.up", s.camera.up);
@@ -291,7 +295,10 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
 
     brume::vec3<F> radiance(F(0));
     F transmittance = F(1);
-    if (is_homogeneous && f == form::closed) {
+    // The recipes are marched baselines: no closed form replaces any part of them.
+    const bool recipe = s.march.integrator != integrator::brume;
+    const bool closed = f == form::closed && !recipe;
+    if (is_homogeneous && closed) {
         F span = max(t_max - t_min, F(0));
         transmittance = transmittance_from_optical_depth(optical_depth(sigma_t, span));
         // J = ∫ e^(−σt·u) du over the span.
@@ -321,7 +328,7 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
             brume::vec3<F> s_total = sky;
             if (has_sun) {
                 F shadow = F(1);
-                if (fog && f == form::closed) {
+                if (fog && closed) {
                     shadow = transmittance_from_optical_depth(exponential_fog_optical_depth(
                         ray<F>{p, v.to_light}, F(0), to_exit(p), fog_k));
                 } else {
@@ -335,10 +342,32 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
             }
             return s_total;
         };
-        march_result<F> m = march(view, t_min, t_max, settings, sample_medium, in_scattering);
+        auto integrate = [&]() -> march_result<F> {
+            if (!recipe) return march(view, t_min, t_max, settings, sample_medium, in_scattering);
+            // The recipe's source per unit extinction: ωs·(sky + sun·shadow) + ωa·Le, the
+            // shadow one sample at march.shadow_distance or marched to the far side.
+            auto sigma_t_at = [&](const brume::vec3<F>& q) {
+                return brume::detail::per_density(density(q), sigma_t);
+            };
+            auto source = [&](const brume::vec3<F>& p, F rho) -> brume::vec3<F> {
+                brume::vec3<F> s_total = sky;
+                if (has_sun) {
+                    F shadow = s.march.integrator == integrator::recipe
+                                   ? one_sample_shadow(p, v.to_light, v.shadow_distance, sigma_t_at)
+                                   : shadow_transmittance(p, v.to_light, min(to_exit(p), F(1e6)),
+                                                          v.shadow_steps, sigma_t_at);
+                    s_total = s_total + sun_radiance * shadow;
+                }
+                return brume::detail::source_per_extinction(
+                    brume::detail::per_density(rho, v.sigma_a), brume::detail::per_density(rho, v.sigma_s),
+                    s_total, emitted(rho));
+            };
+            return recipe_march(view, t_min, t_max, settings, sigma_t, v.density_cutoff, density, source);
+        };
+        march_result<F> m = integrate();
         radiance = m.radiance;
         transmittance = m.transmittance;
-        if (fog && f == form::closed)
+        if (fog && closed)
             transmittance = transmittance_from_optical_depth(
                 exponential_fog_optical_depth(view, t_min, bounded ? t_max : F(INFINITY), fog_k));
     }

@@ -61,7 +61,9 @@ const std::vector<section>& sections() {
         {"emission",
          "blackbody",
          {"type", "density_lo", "density_hi", "kelvin_lo", "kelvin_hi", "lut_size"}},
-        {"march", "", {"steps", "exit_transmittance", "offset"}},
+        {"march", "",
+         {"steps", "exit_transmittance", "offset", "integrator", "density_cutoff",
+          "shadow_distance"}},
         {"camera", "", {"eye", "target", "up", "fov_y"}},
         {"image", "", {"width", "height"}},
     };
@@ -507,6 +509,15 @@ public:
         scenes::marching m;
         get(j, "march", "steps", m.steps);
         get(j, "march", "exit_transmittance", m.exit_transmittance);
+        get(j, "march", "density_cutoff", m.density_cutoff);
+        get(j, "march", "shadow_distance", m.shadow_distance);
+        if (j.contains("integrator")) {
+            const std::string name = string(j["integrator"], "march.integrator",
+                                            {"brume", "recipe", "recipe_marched_shadow"});
+            m.integrator = name == "recipe"                  ? scenes::integrator::recipe
+                           : name == "recipe_marched_shadow" ? scenes::integrator::recipe_marched_shadow
+                                                             : scenes::integrator::brume;
+        }
         if (j.contains("offset")) {
             const json& o = j["offset"];
             if (o.is_string()) {

@@ -91,8 +91,8 @@ TEST_CASE("an unknown key is named with the valid keys and the nearest one") {
                    "direction, intensity, "
                    "shadow_steps; did you mean 'colour'?"));
     CHECK(load_error_of(minimal(R"(, "march": {"xyzzy": 1})")) ==
-          "t.json: march.xyzzy: unknown key in the march; valid keys: exit_transmittance, offset, "
-          "steps");
+          "t.json: march.xyzzy: unknown key in the march; valid keys: density_cutoff, "
+          "exit_transmittance, integrator, offset, shadow_distance, steps");
     CHECK(load_error_of(minimal("", R"({"type": "homogenous"})")) ==
           "t.json: medium.type: 'homogenous' is not one of: homogeneous, height_fog, grid, noise; "
           "did you mean "
@@ -169,4 +169,24 @@ TEST_CASE("load_scene names the file it cannot open") {
     write_text(bad, minimal(R"(, "march": {"steps": -4})"));
     CHECK(error_of<brume::scene_io::load_error>([&] { (void)brume::scene_io::load_scene(bad); }) ==
           bad.string() + ": march.steps: must be an integer in [1, 16384], got -4");
+}
+
+TEST_CASE("march.integrator picks brume's march or a recipe baseline; other names are refused") {
+    const sc::scene d = parse_scene(minimal(), ".");
+    CHECK(d.march.integrator == sc::integrator::brume);
+    CHECK(d.march.density_cutoff == 0.001);
+    CHECK(d.march.shadow_distance == 0.3);
+    const sc::scene r = parse_scene(
+        minimal(R"(, "march": {"integrator": "recipe", "density_cutoff": 0.01, "shadow_distance": 0.5})"), ".");
+    CHECK(r.march.integrator == sc::integrator::recipe);
+    CHECK(r.march.density_cutoff == 0.01);
+    CHECK(r.march.shadow_distance == 0.5);
+    CHECK(parse_scene(minimal(R"(, "march": {"integrator": "recipe_marched_shadow"})"), ".").march.integrator ==
+          sc::integrator::recipe_marched_shadow);
+    CHECK(load_error_of(minimal(R"(, "march": {"integrator": "seed"})")) ==
+          "t.json: march.integrator: 'seed' is not one of: brume, recipe, recipe_marched_shadow");
+    CHECK(contains(load_error_of(minimal(R"(, "march": {"shadow_distance": 0})")),
+                   "march.shadow_distance: must be finite and > 0, got 0"));
+    CHECK(contains(load_error_of(minimal(R"(, "march": {"density_cutoff": -1})")),
+                   "march.density_cutoff: must be finite and >= 0, got -1"));
 }
