@@ -18,7 +18,7 @@ find_path(BRUME_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED
 set(BRUME_RENDER_FP_FLAGS -ffp-contract=off)
 
 add_library(brume_render STATIC src/image.cpp src/renderer.cpp src/scene_renderer.cpp
-    src/stb_write.cpp)
+    src/report.cpp src/report_estimate.cpp src/report_svg.cpp src/stb_write.cpp)
 target_include_directories(brume_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(brume_render SYSTEM PRIVATE ${BRUME_STB_INCLUDE_DIR})
 target_link_libraries(brume_render

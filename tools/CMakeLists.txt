@@ -23,7 +23,12 @@ endif()
 
 # Scene files (brume glsl/spirv SCENE, brume render): scene/, render/ and the runtime.
 if(BRUME_BUILD_SCENE AND TARGET brume_render)
-    target_sources(brume_cli PRIVATE scene_commands.cpp)
+    target_sources(brume_cli PRIVATE scene_commands.cpp report_command.cpp)
+    # `brume report --kernels`, where its source is present.
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernel_report.cpp)
+        target_sources(brume_cli PRIVATE kernel_report.cpp)
+        target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_KERNEL_REPORT=1)
+    endif()
     target_link_libraries(brume_cli PRIVATE brume_scene brume_render)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_SCENES=1)
     target_compile_options(brume_cli PRIVATE -ffp-contract=off)

@@ -6,6 +6,8 @@
 //   brume spirv SCENE.json -o FILE                          (a scene's compute module)
 //   brume render SCENE.json [--backend native|vulkan|gles] -o OUT.png|OUT.pfm
 //                [--width W --height H] [--threads N] [--progress] [--marched]
+//   brume report SCENE.json ... [--backend native|vulkan|gles|all] [--csv F] [--svg F]
+//                [--budget-ms T | --target-error E] [--estimate-only]   (docs/report.md)
 //   brume generate [--out-dir DIR] [--check]
 //   brume list
 //   brume check [--backend native,vulkan,gles] [--kernel NAME ...] [--csv FILE] [--batch N]
@@ -45,6 +47,7 @@
 
 #include "cli.hpp"
 #if defined(BRUME_HAVE_SCENES)
+#include "report_command.hpp"
 #include "scene_commands.hpp"
 #endif
 
@@ -418,6 +421,10 @@ int main(int argc, char** argv) {
 #if defined(BRUME_HAVE_SCENES)
         [&app] {
             brume::tools::render_command r = brume::tools::add_render(app);
+            return Command{r.app, r.run};
+        }(),
+        [&app] {
+            brume::tools::report_command r = brume::tools::add_report(app);
             return Command{r.app, r.run};
         }(),
 #endif

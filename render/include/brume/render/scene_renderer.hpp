@@ -39,6 +39,12 @@ image render_scene_native(const scenes::scene& s, unsigned threads = 0,
 /// light, emission and transmittance in closed form) evaluated in double; nullopt otherwise.
 std::optional<image> render_scene_exact(const scenes::scene& s, unsigned threads = 0);
 
+/// `s` rendered natively in double (a grid's densities widened to double and read exactly, the
+/// emission table in double), stored as float: the converged reference of `brume report`.
+image render_scene_double(const scenes::scene& s, unsigned threads = 0,
+                          scenes::form f = scenes::form::closed,
+                          const progress_callback& progress = {});
+
 /// The scene's pixel shaders (traced, emitted, compiled and validated) and its uniforms.
 struct scene_program {
     pixel_shaders shaders;

@@ -1,0 +1,176 @@
+// brume/render/report.hpp - error against run time for the settings of a scene (`brume report`,
+// docs/report.md).
+//
+// A sweep renders the scene once per setting (integrator, primary steps, shadow steps, fixed or
+// jittered offset, early-exit threshold, emission table size), every setting a marched render
+// (no closed forms) of the scene's own pixel template, natively and on the GPU paths, and
+// measures each against a reference:
+//   - the closed form where the scene has one (homogeneous box; a height fog's transmittance),
+//   - otherwise brume's march in double with the steps and shadow steps doubled until two
+//     successive renders differ by less than a tolerance (relative RMSE), the remaining error
+//     estimated from the observed order (Richardson), and cached by the scene's content.
+// Errors are over every pixel and channel of the composited image (radiance + T·background):
+// RMSE relative to the reference's mean, max absolute, transmittance RMSE, PSNR.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <brume/scene.hpp>
+
+#include "image.hpp"
+
+namespace brume::report {
+
+/// A request that cannot be met (bad ranges, a budget no setting meets, ...): the CLI prints
+/// what() and exits 2.
+class report_error : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+enum class backend { native, vulkan, gles };
+const char* backend_name(backend b);
+inline constexpr double not_measured = std::numeric_limits<double>::quiet_NaN();
+
+/// One point of the sweep.
+struct setting {
+    scenes::integrator method = scenes::integrator::brume;
+    int steps = 64;
+    int shadow_steps = 8;             ///< unused by the one-sample recipe (reported as 1)
+    bool jitter = false;
+    double exit_transmittance = 0.01;
+    int lut_size = 0;                 ///< 0: the scene has no emission
+    bool operator==(const setting&) const = default;
+};
+
+/// `base` with the setting applied (march, shadow steps, emission table); the offset of a fixed
+/// setting is base's fixed offset, else 0.5.
+scenes::scene apply(const scenes::scene& base, const setting& s);
+/// "brume N=64 S=8 fixed exit=0.01" (and "lut=256" with emission).
+std::string label(const setting& s);
+/// The scene JSON keys that select the setting (march, light.sun.shadow_steps, emission.lut_size).
+std::string json_fragment(const scenes::scene& base, const setting& s);
+
+/// What is swept. Steps and shadow steps are crossed with the integrators and offsets; the exit
+/// thresholds and table sizes are swept one at a time at base_steps / base_shadow_steps.
+struct sweep {
+    std::vector<scenes::integrator> integrators{scenes::integrator::recipe,
+                                                scenes::integrator::recipe_marched_shadow,
+                                                scenes::integrator::brume};
+    std::vector<int> steps{8, 16, 32, 64, 128, 256, 512};
+    std::vector<int> shadow_steps{1, 2, 4, 8, 16, 32};
+    std::vector<bool> jitter{false, true};
+    std::vector<double> exit_transmittance{0.0, 0.001, 0.05};  ///< besides the scene's own
+    std::vector<int> lut_sizes{16, 64, 256, 1024};             ///< emission scenes only
+};
+/// Inclusive powers of two from lo to hi ("8..512"), or a comma list ("8,24,96"); throws
+/// report_error naming `what` for an empty or inverted range or a value outside [min, max].
+std::vector<int> parse_int_range(const std::string& text, const std::string& what, int min, int max);
+/// The settings of a sweep for `base`, in a fixed order, without duplicates.
+std::vector<setting> settings_of(const sweep& w, const scenes::scene& base);
+
+struct errors {
+    double relative_rmse = 0.0;       ///< RMSE / mean reference value (every channel)
+    double max_abs = 0.0;             ///< largest |got − ref| of any channel
+    double transmittance_rmse = 0.0;  ///< RMSE of the transmittance (alpha) channel
+    double psnr_db = 0.0;             ///< 20·log10(peak reference value / RMSE); inf when equal
+};
+/// Errors of `got` against `ref` (same size, else report_error).
+errors compare(const render::image& got, const render::image& ref);
+
+struct reference_options {
+    double tolerance = 1e-3;   ///< relative RMSE between successive doublings that stops them
+    int start_steps = 64, start_shadow_steps = 8;
+    int max_steps = 4096;      ///< stop doubling here (not converged: said so)
+    std::string cache_dir;     ///< empty: no cache
+    unsigned threads = 0;
+    std::function<void(const std::string&)> log;  ///< progress lines (stderr)
+};
+struct reference {
+    render::image img;
+    std::string kind;             ///< "closed form", "converged march (transmittance closed form)", ...
+    int steps = 0, shadow_steps = 0;
+    double last_change = 0.0;     ///< relative RMSE of the last doubling
+    double order = 0.0;           ///< observed convergence order (0 when not measured)
+    double richardson = 0.0;      ///< estimated remaining relative RMSE of the reference
+    bool converged = true;
+    bool cached = false;
+    std::string cache_key;
+};
+/// The scene's reference at its image size; the march and shadow-step values of `s` are not used.
+reference make_reference(const scenes::scene& s, const reference_options& o);
+/// The content key of the reference (hex FNV-1a 64 of everything that determines it).
+std::string reference_key(const scenes::scene& s, const reference_options& o);
+
+struct row {
+    setting s;
+    errors e;
+    double estimate = not_measured;  ///< a-priori relative RMSE (estimator), NaN if none
+    double ms[3] = {not_measured, not_measured, not_measured};  ///< per backend, median
+    bool pareto = false;             ///< on the front of the backend the report ranks by
+};
+
+struct options {
+    std::vector<backend> backends{backend::native};
+    int repeats = 3;         ///< timed repeats after one warm-up (the warm-up's image is measured)
+    unsigned threads = 0;
+    bool estimate_only = false;
+    reference_options ref;
+    std::function<void(const std::string&)> progress;  ///< one line per setting
+};
+
+struct result {
+    std::string scene_name;
+    int width = 0, height = 0;
+    reference ref;
+    std::vector<row> rows;
+    std::vector<backend> backends;  ///< those that ran
+    std::vector<std::string> skipped;  ///< "vulkan: <why>" for a backend that could not run
+    backend ranked = backend::native;  ///< the Pareto front's and the selections' time
+    backend errors_from = backend::native;  ///< whose images were measured (the first that ran)
+    std::string timing_method;
+    double estimate_factor_median = not_measured, estimate_factor_max = not_measured;
+};
+
+/// Runs the sweep. Throws report_error for requests that cannot be met.
+result run(const scenes::scene& s, const std::vector<setting>& settings, const options& o);
+
+/// Marks the Pareto front of r.rows by r.ranked's time and relative RMSE.
+void mark_pareto(result& r);
+/// The most accurate setting within budget_ms on r.ranked; report_error naming the fastest
+/// setting and its time when none fits.
+const row& within_budget(const result& r, double budget_ms);
+/// The fastest setting with relative RMSE ≤ target; report_error naming the most accurate one.
+const row& reaching(const result& r, double target);
+
+std::string table(const result& r);
+std::string csv(const result& r);
+std::string svg(const result& r);
+
+/// The a-priori error of a setting before its render: the setting's own pixel template in
+/// double on a sparse lattice of probe pixels (one in 16 of the image, at least 8x8 of them), against
+/// brume's march of the same pixels at 2048 steps and 256 shadow steps (the closed form for a
+/// homogeneous box). A preview at about 1/16 of a render's cost, not a model of the scene:
+/// it misses what lies between the probes and the float rounding of the real render.
+class estimator {
+public:
+    explicit estimator(const scenes::scene& s, unsigned threads = 0);
+    /// Relative RMSE over the probes, as errors::relative_rmse.
+    double operator()(const setting& k) const;
+    std::size_t probes() const { return pixels_.size(); }
+
+private:
+    scenes::scene scene_;
+    unsigned threads_;
+    std::vector<std::pair<int, int>> pixels_;
+    std::vector<double> reference_;  ///< r, g, b per probe
+};
+
+}  // namespace brume::report

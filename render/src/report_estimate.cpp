@@ -1,0 +1,82 @@
+// report_estimate.cpp - the a-priori error of a setting from probe pixels (report.hpp).
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include <brume/scene_render.hpp>
+
+#include "brume/render/report.hpp"
+
+namespace brume::report {
+
+namespace sc = brume::scenes;
+
+namespace {
+
+/// The pixels of `s` at `pixels`, rendered in double by its pixel template (form `f`), r, g, b
+/// per pixel, over `threads` threads.
+std::vector<double> probe(const sc::scene& s, const std::vector<std::pair<int, int>>& pixels,
+                          sc::form f, unsigned threads) {
+    const auto v = sc::bind_values<double>(s, sc::literal_source<double>{});
+    const std::vector<glm::vec3> table = sc::emission_table(s);
+    auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
+    const auto* g = std::get_if<sc::density_grid>(&s.medium);
+    const std::vector<double> voxels =
+        g ? std::vector<double>(g->densities.begin(), g->densities.end()) : std::vector<double>{0.0};
+    const dense_grid_view<double> view{voxels.data(), g ? g->dimensions[0] : 1,
+                                       g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
+    auto grid = [&](const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) {
+        return sample_grid_exact<double>(view, p, lo, hi, view.nx, view.ny, view.nz);
+    };
+    std::vector<double> out(pixels.size() * 3);
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        for (std::size_t k = next++; k < pixels.size(); k = next++) {
+            const glm::dvec4 c = sc::render_scene_pixel<double>(s, v, pixels[k].first, pixels[k].second,
+                                                                s.image.width, s.image.height, grid, lut, f);
+            for (int j = 0; j < 3; ++j) out[k * 3 + std::size_t(j)] = c[j];
+        }
+    };
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    return out;
+}
+
+}  // namespace
+
+estimator::estimator(const sc::scene& s, unsigned threads) : scene_(s), threads_(threads) {
+    // A lattice of one pixel in 4x4, at least 8x8 pixels, at the centres of its cells.
+    const int nx = std::max(8, s.image.width / 4), ny = std::max(8, s.image.height / 4);
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i)
+            pixels_.emplace_back(std::min(s.image.width - 1, int((i + 0.5) * s.image.width / nx)),
+                                 std::min(s.image.height - 1, int((j + 0.5) * s.image.height / ny)));
+    sc::scene ref = s;
+    ref.tweakable.clear();
+    ref.march.integrator = sc::integrator::brume;
+    ref.march.steps = 2048;
+    ref.march.offset = 0.5;
+    ref.march.exit_transmittance = 0.0;
+    if (ref.light.sun_light) ref.light.sun_light->shadow_steps = 256;
+    if (auto* e = std::get_if<sc::blackbody>(&ref.emission)) e->lut_size = sc::max_lut_size;
+    reference_ = probe(ref, pixels_, sc::form::closed, threads_);
+}
+
+double estimator::operator()(const setting& k) const {
+    const std::vector<double> got = probe(apply(scene_, k), pixels_, sc::form::marched, threads_);
+    double sq = 0.0, sum = 0.0;
+    for (std::size_t j = 0; j < got.size(); ++j) {
+        const double d = got[j] - reference_[j];
+        sq += d * d;
+        sum += reference_[j];
+    }
+    const double n = double(got.size());
+    const double mean = sum / n, rmse = std::sqrt(sq / n);
+    return mean > 0.0 ? rmse / mean : (rmse > 0.0 ? INFINITY : 0.0);
+}
+
+}  // namespace brume::report

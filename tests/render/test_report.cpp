@@ -1,0 +1,276 @@
+// The scene report (brume/render/report.hpp): reproducible numbers, references that are right
+// and errors that notice when they are not, the Pareto front and the selections, the sweep's
+// ranges, the estimate against the measurement. Small images and sweeps: this runs under asan.
+#include <doctest/doctest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <brume/render/report.hpp>
+#include <brume/render/scene_renderer.hpp>
+
+#include "scene_test.hpp"
+
+namespace rp = brume::report;
+namespace sc = brume::scenes;
+using brume::render::image;
+using scene_test::example;
+
+namespace {
+
+sc::scene small(const std::string& name, int w = 24, int h = 16) {
+    sc::scene s = example(name);
+    s.image.width = w;
+    s.image.height = h;
+    return s;
+}
+
+rp::options quick() {
+    rp::options o;
+    o.repeats = 1;
+    o.ref.tolerance = 1e-2;
+    return o;
+}
+
+std::vector<rp::setting> tiny_sweep(const sc::scene& s) {
+    rp::sweep w;
+    w.steps = {8, 32};
+    w.shadow_steps = {2, 8};
+    w.exit_transmittance = {0.0};
+    w.lut_sizes = {16};
+    return rp::settings_of(w, s);
+}
+
+std::filesystem::path scratch_dir(const std::string& name) {
+    const auto d = std::filesystem::temp_directory_path() /
+                   ("brume_report_test_" + std::to_string(::getpid()) + "_" + name);
+    std::filesystem::remove_all(d);
+    return d;
+}
+
+}  // namespace
+
+TEST_CASE("the report's numbers are reproducible: the same table apart from the timings") {
+    const sc::scene s = small("noise");
+    const std::vector<rp::setting> k = tiny_sweep(s);
+    const rp::result a = rp::run(s, k, quick());
+    const rp::result b = rp::run(s, k, quick());
+    REQUIRE(a.rows.size() == k.size());
+    REQUIRE(b.rows.size() == k.size());
+    for (std::size_t i = 0; i < k.size(); ++i) {
+        CAPTURE(rp::label(k[i]));
+        CHECK(a.rows[i].s == b.rows[i].s);
+        CHECK(a.rows[i].e.relative_rmse == b.rows[i].e.relative_rmse);
+        CHECK(a.rows[i].e.max_abs == b.rows[i].e.max_abs);
+        CHECK(a.rows[i].e.transmittance_rmse == b.rows[i].e.transmittance_rmse);
+        CHECK(a.rows[i].estimate == b.rows[i].estimate);
+        CHECK(std::isfinite(a.rows[i].ms[0]));
+    }
+    CHECK(a.ref.img.rgba == b.ref.img.rgba);
+}
+
+TEST_CASE("a wrong reference or a broken integrator shows up as large error") {
+    const sc::scene s = small("noise");
+    rp::reference_options ro;
+    ro.tolerance = 1e-2;
+    const rp::reference ref = rp::make_reference(s, ro);
+    rp::setting good{sc::integrator::brume, 64, 16, false, 0.0, 0};
+    const image img = brume::render::render_scene_native(rp::apply(s, good), 0, {}, sc::form::marched);
+    const double fine = rp::compare(img, ref.img).relative_rmse;
+    CHECK(fine < 0.1);
+
+    image wrong = ref.img;  // 5 % too bright
+    for (std::size_t i = 0; i < wrong.rgba.size(); ++i)
+        if (i % 4 != 3) wrong.rgba[i] *= 1.05f;
+    const double off = rp::compare(img, wrong).relative_rmse;
+    CHECK(off > 0.04);
+    CHECK(off > 3 * fine);
+
+    // A recipe whose one shadow sample sits on the point itself: no self-shadowing at all.
+    sc::scene broken = rp::apply(s, {sc::integrator::recipe, 64, 1, false, 0.0, 0});
+    broken.march.shadow_distance = 1e-6;
+    const rp::errors e = rp::compare(brume::render::render_scene_native(broken, 0, {}, sc::form::marched), ref.img);
+    CHECK(e.relative_rmse > 0.5);
+    CHECK(e.relative_rmse > 10 * fine);
+}
+
+TEST_CASE("homogeneous box: the reference is the closed form and the march converges to it") {
+    const sc::scene s = small("homogeneous_box");
+    const rp::reference ref = rp::make_reference(s, {});
+    CHECK(ref.kind.find("closed form") != std::string::npos);
+    double previous = INFINITY;
+    for (int n : {16, 32, 64}) {
+        const image img = brume::render::render_scene_native(
+            rp::apply(s, {sc::integrator::brume, n, n / 2, false, 0.0, 0}), 0, {}, sc::form::marched);
+        const double e = rp::compare(img, ref.img).relative_rmse;
+        CAPTURE(n);
+        CAPTURE(e);
+        CHECK(e < previous / 2.5);  // about order 2: 4x per doubling of steps and shadow steps
+        previous = e;
+    }
+}
+
+TEST_CASE("a converged reference is cached by scene content and recomputed when it changes") {
+    const sc::scene s = small("noise", 12, 8);
+    rp::reference_options ro;
+    ro.tolerance = 2e-2;
+    ro.cache_dir = scratch_dir("cache").string();
+    const rp::reference first = rp::make_reference(s, ro);
+    CHECK_FALSE(first.cached);
+    CHECK(first.steps >= 128);
+    CHECK(first.last_change <= 2e-2);
+    const rp::reference again = rp::make_reference(s, ro);
+    CHECK(again.cached);
+    CHECK(again.img.rgba == first.img.rgba);
+    CHECK(again.steps == first.steps);
+    CHECK(again.kind == first.kind);
+    // The march settings are not content; the medium is.
+    sc::scene other_march = s;
+    other_march.march.steps = 7;
+    CHECK(rp::reference_key(other_march, ro) == first.cache_key);
+    sc::scene denser = s;
+    std::get<sc::noise_cloud>(denser.medium).sigma_s *= 1.5;
+    CHECK(rp::reference_key(denser, ro) != first.cache_key);
+    std::filesystem::remove_all(ro.cache_dir);
+}
+
+TEST_CASE("the Pareto front and the budget and target selections") {
+    rp::result r;
+    auto add = [&](int steps, double err, double ms) {
+        rp::row w;
+        w.s.steps = steps;
+        w.e.relative_rmse = err;
+        w.ms[0] = ms;
+        r.rows.push_back(w);
+    };
+    add(8, 0.5, 1.0);
+    add(16, 0.2, 2.0);
+    add(24, 0.3, 3.0);  // dominated by 16
+    add(32, 0.05, 4.0);
+    rp::mark_pareto(r);
+    CHECK(r.rows[0].pareto);
+    CHECK(r.rows[1].pareto);
+    CHECK_FALSE(r.rows[2].pareto);
+    CHECK(r.rows[3].pareto);
+    CHECK(rp::within_budget(r, 3.5).s.steps == 16);
+    CHECK(rp::within_budget(r, 100).s.steps == 32);
+    CHECK(rp::reaching(r, 0.25).s.steps == 16);
+    CHECK(rp::reaching(r, 0.05).s.steps == 32);
+    CHECK_THROWS_WITH_AS(rp::within_budget(r, 0.5), doctest::Contains("the fastest is brume N=8"),
+                         rp::report_error);
+    CHECK_THROWS_WITH_AS(rp::reaching(r, 0.01), doctest::Contains("the closest is brume N=32"),
+                         rp::report_error);
+}
+
+TEST_CASE("sweep ranges: powers of two, lists, and what is refused") {
+    CHECK(rp::parse_int_range("8..512", "--steps", 1, 16384) == std::vector<int>{8, 16, 32, 64, 128, 256, 512});
+    CHECK(rp::parse_int_range("3..3", "--steps", 1, 16384) == std::vector<int>{3});
+    CHECK(rp::parse_int_range("8,24,96", "--steps", 1, 16384) == std::vector<int>{8, 24, 96});
+    CHECK_THROWS_WITH_AS(rp::parse_int_range("512..8", "--steps", 1, 16384), doctest::Contains("inverted"),
+                         rp::report_error);
+    CHECK_THROWS_WITH_AS(rp::parse_int_range("", "--steps", 1, 16384), doctest::Contains("empty"),
+                         rp::report_error);
+    CHECK_THROWS_WITH_AS(rp::parse_int_range("0..8", "--steps", 1, 16384), doctest::Contains("outside [1, 16384]"),
+                         rp::report_error);
+    CHECK_THROWS_WITH_AS(rp::parse_int_range("8,x", "--shadow-steps", 1, 1024),
+                         doctest::Contains("'x' is not an integer"), rp::report_error);
+    CHECK_THROWS_AS(rp::parse_int_range("8,8", "--steps", 1, 16384), rp::report_error);
+
+    // The sweep crosses steps, shadow steps, offsets and integrators; the one-sample recipe has
+    // no shadow steps; exits and table sizes are swept one at a time.
+    const sc::scene fire = small("fire");
+    rp::sweep w;
+    w.steps = {8, 16};
+    w.shadow_steps = {1, 4};
+    w.exit_transmittance = {0.0};
+    w.lut_sizes = {16, 1024};
+    const std::vector<rp::setting> k = rp::settings_of(w, fire);
+    // recipe 2 offsets x 2 steps; the others 2 x 2 x 2; then per integrator exit 0 and 2 tables.
+    CHECK(k.size() == 4 + 8 + 8 + 3 * 3);
+    for (const rp::setting& x : k) CHECK(x.lut_size > 0);
+    w.steps.clear();
+    CHECK_THROWS_AS(rp::settings_of(w, fire), rp::report_error);
+}
+
+TEST_CASE("the estimate is within a factor 4 of the measurement on the examples") {
+    // Measured at 48x32 (96 probes, one pixel in 16): median factors 1.02-1.25, worst 1.03-1.4,
+    // except the fire's 2.6 (its error at 8 steps sits in a few bright core pixels). At 24x16
+    // the fire's worst was 10: a lattice this sparse misses the core.
+    for (const std::string name : {"noise", "cloud", "fog", "homogeneous_box", "fire"}) {
+        CAPTURE(name);
+        const sc::scene s = small(name, 48, 32);
+        rp::sweep w;
+        w.steps = {8, 32};
+        w.shadow_steps = {4};
+        w.jitter = {false};
+        w.exit_transmittance = {};
+        w.lut_sizes = {16};
+        const rp::result r = rp::run(s, rp::settings_of(w, s), quick());
+        CAPTURE(r.estimate_factor_median);
+        CAPTURE(r.estimate_factor_max);
+        REQUIRE(std::isfinite(r.estimate_factor_max));
+        CHECK(r.estimate_factor_median <= 2.0);
+        CHECK(r.estimate_factor_max <= 4.0);
+    }
+}
+
+TEST_CASE("the JSON fragment of a setting is a scene the loader reads back to that setting") {
+    const sc::scene s = small("cloud");
+    const rp::setting k{sc::integrator::recipe_marched_shadow, 96, 12, true, 0.001, 0};
+    const std::string fragment = rp::json_fragment(s, k);
+    const sc::scene back = brume::scene_io::parse_scene(
+        "{\"brume_scene\": 1, \"medium\": {\"type\": \"homogeneous\"}, \"light\": {\"sun\": {\"shadow_steps\": 12}}, " +
+            fragment.substr(0, fragment.find(",\n\"light\"")) + "}",
+        ".");
+    CHECK(back.march.integrator == sc::integrator::recipe_marched_shadow);
+    CHECK(back.march.steps == 96);
+    CHECK(std::holds_alternative<sc::jittered>(back.march.offset));
+    CHECK(back.march.exit_transmittance == 0.001);
+    CHECK(fragment.find("\"shadow_steps\": 12") != std::string::npos);
+}
+
+TEST_CASE("the table, CSV and SVG say what was measured") {
+    const sc::scene s = small("noise");
+    rp::sweep w;
+    w.steps = {8, 16};
+    w.shadow_steps = {2};
+    w.exit_transmittance = {};
+    const rp::result r = rp::run(s, rp::settings_of(w, s), quick());
+    const std::string t = rp::table(r), c = rp::csv(r), g = rp::svg(r);
+    CHECK(t.find("reference: brume march in double") != std::string::npos);
+    CHECK(t.find("timing: native: wall time") != std::string::npos);
+    CHECK(t.find(" *\n") != std::string::npos);  // a Pareto mark
+    CHECK(c.rfind("integrator,steps,shadow_steps,offset,", 0) == 0);
+    CHECK(std::count(c.begin(), c.end(), '\n') == std::ptrdiff_t(r.rows.size() + 1));
+    CHECK(g.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0) == 0);
+    CHECK(g.find("run time per frame [ms]") != std::string::npos);
+    CHECK(g.find("relative RMSE [%]") != std::string::npos);
+    CHECK(g.find("Pareto front (native)") != std::string::npos);
+    CHECK(g.find("<polyline") != std::string::npos);
+}
+
+TEST_CASE_TEMPLATE("the recipe integrators run on the GPU path as natively", B, scene_test::vulkan,
+                   scene_test::gles) {
+    for (const std::string name : {"noise", "fire", "fog"}) {
+        for (sc::integrator m : {sc::integrator::recipe, sc::integrator::recipe_marched_shadow}) {
+            CAPTURE(name);
+            CAPTURE(sc::integrator_name(m));
+            const sc::scene s = rp::apply(small(name), {m, 32, 4, name == "fog", 0.01, 0});
+            const image native = brume::render::render_scene_native(s, 0, {}, sc::form::marched);
+            const image gpu = B::run(brume::render::scene_shaders(s, sc::form::marched), s);
+            const brume::render::comparison c = brume::render::compare(native, gpu);
+            CHECK(c.non_finite == 0);
+            CHECK(c.psnr >= 90.0);
+            // And the recipe is what ran: it differs from brume's march on the same setting.
+            sc::scene b = s;
+            b.march.integrator = sc::integrator::brume;
+            if (m == sc::integrator::recipe)
+                CHECK(rp::compare(brume::render::render_scene_native(b, 0, {}, sc::form::marched), gpu)
+                          .relative_rmse > 0.01);
+        }
+    }
+}

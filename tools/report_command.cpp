@@ -1,0 +1,284 @@
+// report_command.cpp - `brume report SCENE.json ...`: the scene report (brume/render/report.hpp),
+// and `brume report --kernels` (kernel_report.hpp) when built.
+//
+// Everything that can be checked is checked before the sweep (backends, ranges, that --csv and
+// --svg can be written); a selection that no setting satisfies fails after it with the
+// closest setting named. Either way the exit status is 2 and no output file is written: the
+// CSV and SVG are written whole (brume::io::write_file) only once every scene succeeded.
+#include "report_command.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <brume/io/file.hpp>
+#include <brume/render/report.hpp>
+#include <brume/scene_io/load.hpp>
+
+#include "cli.hpp"
+#include "kernel_report.hpp"
+
+namespace brume::tools {
+
+namespace {
+
+namespace rp = brume::report;
+namespace sc = brume::scenes;
+
+struct report_args {
+    std::vector<std::string> scenes;
+    std::vector<std::string> backends{"native"};
+    std::string csv, svg;
+    std::string budget_ms, target_error;
+    bool estimate_only = false;
+    bool kernels = false;
+    std::string steps = "8..512", shadow_steps = "1..32", luts = "16,64,256,1024";
+    std::vector<std::string> integrators{"recipe", "recipe_marched_shadow", "brume"};
+    std::vector<std::string> offsets{"fixed", "jitter"};
+    std::vector<std::string> exits{"0", "0.001", "0.05"};
+    int width = 0, height = 0;
+    int repeats = 3;
+    unsigned threads = 0;
+    double tolerance = 1e-3;
+    std::string cache_dir;
+    bool no_cache = false;
+    bool progress = false;
+};
+
+double positive_number(const std::string& text, const std::string& what, bool percent_allowed) {
+    std::string t = text;
+    double scale = 1.0;
+    if (percent_allowed && !t.empty() && t.back() == '%') {
+        t.pop_back();
+        scale = 0.01;
+    }
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(v) || !(v > 0.0))
+        throw rp::report_error(what + ": expected a positive number" +
+                               (percent_allowed ? std::string(" (a fraction, 0.01, or a percentage, 1%)") : "") +
+                               ", got '" + text + "'");
+    return v * scale;
+}
+
+std::string default_cache_dir() {
+    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/brume/report";
+    if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/brume/report";
+    return {};
+}
+
+/// Progress on stderr: a line per setting when stderr is a terminal or asked for.
+struct progress_lines {
+    bool on;
+    std::string scene;
+    void operator()(const std::string& line) const {
+        if (!on) return;
+        std::fprintf(stderr, "brume report: %s %s\n", scene.c_str(), line.c_str());
+        std::fflush(stderr);
+    }
+};
+
+/// The cheapest setting whose estimate reaches the target, by work (primary samples times one
+/// plus the shadow samples each): --estimate-only has no times.
+const rp::row& cheapest_estimate(const rp::result& r, double target) {
+    auto work = [](const rp::setting& k) {
+        return double(k.steps) * (1.0 + (k.method == sc::integrator::recipe ? 1.0 : double(k.shadow_steps)));
+    };
+    const rp::row* best = nullptr;
+    const rp::row* closest = nullptr;
+    for (const rp::row& w : r.rows) {
+        if (!closest || w.estimate < closest->estimate) closest = &w;
+        if (w.estimate <= target && (!best || work(w.s) < work(best->s))) best = &w;
+    }
+    if (!best)
+        throw rp::report_error("no setting's estimate reaches a relative RMSE of " + sc::format_number(target) +
+                               "; the closest is " + rp::label(closest->s) + " with an estimated " +
+                               sc::format_number(closest->estimate));
+    return *best;
+}
+
+int run_report(const report_args& a) {
+    if (a.kernels) {
+        if (!a.scenes.empty()) throw rp::report_error("--kernels takes no scene file");
+#if defined(BRUME_HAVE_KERNEL_REPORT)
+        kernel_report_options k;
+        for (const std::string& b : a.backends)
+            if (b != "all") k.backends.push_back(b);
+        k.csv = a.csv;
+        return run_kernel_report(k);
+#else
+        throw rp::report_error("--kernels: the kernel report is not part of this build");
+#endif
+    }
+    if (a.scenes.empty()) throw rp::report_error("a scene file is required (or --kernels)");
+    if (!a.budget_ms.empty() && !a.target_error.empty())
+        throw rp::report_error("--budget-ms and --target-error exclude each other: give one");
+    if (a.estimate_only && !a.budget_ms.empty())
+        throw rp::report_error("--budget-ms needs measured times; with --estimate-only give --target-error");
+    if (!a.svg.empty() && a.scenes.size() != 1)
+        throw rp::report_error("--svg plots one scene; got " + std::to_string(a.scenes.size()));
+    if (a.estimate_only && !a.svg.empty())
+        throw rp::report_error("--svg plots measured times; --estimate-only measures none");
+    const double budget = a.budget_ms.empty() ? 0.0 : positive_number(a.budget_ms, "--budget-ms", false);
+    const double target = a.target_error.empty() ? 0.0 : positive_number(a.target_error, "--target-error", true);
+
+    rp::options o;
+    o.backends.clear();
+    for (const std::string& b : a.backends) {
+        auto add = [&](rp::backend x) {
+            if (std::find(o.backends.begin(), o.backends.end(), x) == o.backends.end()) o.backends.push_back(x);
+        };
+        if (b == "native" || b == "all") add(rp::backend::native);
+        if (b == "vulkan" || b == "all") add(rp::backend::vulkan);
+        if (b == "gles" || b == "all") add(rp::backend::gles);
+    }
+    o.repeats = a.repeats;
+    o.threads = a.threads;
+    o.estimate_only = a.estimate_only;
+    o.ref.tolerance = a.tolerance;
+    o.ref.threads = a.threads;
+    o.ref.cache_dir = a.no_cache ? std::string() : (a.cache_dir.empty() ? default_cache_dir() : a.cache_dir);
+
+    rp::sweep w;
+    w.steps = rp::parse_int_range(a.steps, "--steps", 1, sc::max_steps);
+    w.shadow_steps = rp::parse_int_range(a.shadow_steps, "--shadow-steps", 1, sc::max_shadow_steps);
+    w.lut_sizes = rp::parse_int_range(a.luts, "--lut", sc::min_lut_size, sc::max_lut_size);
+    w.integrators.clear();
+    for (const std::string& m : a.integrators)
+        w.integrators.push_back(m == "recipe" ? sc::integrator::recipe
+                                : m == "recipe_marched_shadow" ? sc::integrator::recipe_marched_shadow
+                                                               : sc::integrator::brume);
+    w.jitter.clear();
+    for (const std::string& f : a.offsets) w.jitter.push_back(f == "jitter");
+    w.exit_transmittance.clear();
+    for (const std::string& e : a.exits) {
+        char* end = nullptr;
+        const double v = std::strtod(e.c_str(), &end);
+        if (e.empty() || end != e.c_str() + e.size() || !(v >= 0.0 && v <= 1.0))
+            throw rp::report_error("--exit: expected numbers in [0, 1], got '" + e + "'");
+        w.exit_transmittance.push_back(v);
+    }
+
+    if (!a.csv.empty()) io::check_writable(a.csv);
+    if (!a.svg.empty()) io::check_writable(a.svg);
+
+    // Every scene loaded and its sweep formed before any is run.
+    std::vector<sc::scene> scenes;
+    std::vector<std::vector<rp::setting>> sweeps;
+    for (const std::string& file : a.scenes) {
+        sc::scene s = scene_io::load_scene(file);
+        if (a.width > 0) s.image.width = a.width;
+        if (a.height > 0) s.image.height = a.height;
+        sc::validate(s);
+        sweeps.push_back(rp::settings_of(w, s));
+        scenes.push_back(std::move(s));
+    }
+
+    const bool show = a.progress || ::isatty(2) == 1;
+    std::ostringstream out, csv;
+    std::string svg;
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        const std::string name = std::filesystem::path(a.scenes[i]).filename().string();
+        rp::options oi = o;
+        const progress_lines lines{show, name};
+        oi.progress = lines;
+        oi.ref.log = lines;
+        rp::result r = rp::run(scenes[i], sweeps[i], oi);
+        r.scene_name = name + " (" + r.scene_name + ")";
+        out << rp::table(r);
+        if (target > 0.0 || budget > 0.0) {
+            const rp::row& pick = a.estimate_only ? cheapest_estimate(r, target)
+                                  : budget > 0.0  ? rp::within_budget(r, budget)
+                                                  : rp::reaching(r, target);
+            out << (budget > 0.0 ? "most accurate within " + sc::format_number(budget) + " ms on " +
+                                       rp::backend_name(r.ranked)
+                                 : "cheapest reaching a relative RMSE of " + sc::format_number(target) +
+                                       (a.estimate_only ? " (by the estimate; cost = samples)" : ""))
+                << ": " << rp::label(pick.s);
+            if (!a.estimate_only)
+                out << " (relative RMSE " << sc::format_number(pick.e.relative_rmse) << ", "
+                    << sc::format_number(pick.ms[int(r.ranked)]) << " ms)";
+            out << "\nscene JSON:\n" << rp::json_fragment(scenes[i], pick.s) << "\n";
+        }
+        out << "\n";
+        std::string rows = rp::csv(r);
+        const std::size_t header_end = rows.find('\n');
+        if (i == 0) csv << "scene," << rows.substr(0, header_end + 1);
+        std::istringstream body(rows.substr(header_end + 1));
+        for (std::string line; std::getline(body, line);) csv << name << "," << line << "\n";
+        if (!a.svg.empty()) svg = rp::svg(r);
+    }
+    std::cout << out.str();
+    std::cout.flush();
+    if (!a.csv.empty()) io::write_file(a.csv, csv.str());
+    if (!a.svg.empty()) io::write_file(a.svg, svg);
+    return 0;
+}
+
+}  // namespace
+
+report_command add_report(CLI::App& app) {
+    auto a = std::make_shared<report_args>();
+    CLI::App* c = app.add_subcommand(
+        "report", "error against run time of a scene's settings (integrator, steps, shadow steps, "
+                  "offset, early exit, emission table), with the Pareto front (docs/report.md)");
+    c->add_option("scene", a->scenes, "scene files (docs/scenes.md)")->check(non_empty_path);
+    c->add_option("-b,--backend", a->backends,
+                  "where to time: native (all cores), vulkan, gles or all (comma-separated; the "
+                  "first ranks the Pareto front and the selections; default native)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"native", "vulkan", "gles", "all"}));
+    c->add_option("--csv", a->csv, "also write every row here (written whole, after the sweep)")
+        ->check(non_empty_path);
+    c->add_option("--svg", a->svg, "also write the log-log plot of error against time here")
+        ->check(non_empty_path);
+    c->add_option("--budget-ms", a->budget_ms, "print the most accurate setting within T ms per frame");
+    c->add_option("--target-error", a->target_error,
+                  "print the cheapest setting reaching relative RMSE E (0.01 or 1%)");
+    c->add_flag("--estimate-only", a->estimate_only,
+                "no sweep: the a-priori estimates alone (with --target-error, the cheapest setting "
+                "by estimate)");
+    c->add_flag("--kernels", a->kernels, "the kernel report instead of a scene's");
+    c->add_option("--steps", a->steps, "primary steps: LO..HI (powers of two) or a list (default 8..512)");
+    c->add_option("--shadow-steps", a->shadow_steps, "shadow steps, as --steps (default 1..32)");
+    c->add_option("--integrators", a->integrators,
+                  "recipe, recipe_marched_shadow, brume (comma-separated; default all three)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"recipe", "recipe_marched_shadow", "brume"}));
+    c->add_option("--offsets", a->offsets, "fixed, jitter (comma-separated; default both)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"fixed", "jitter"}));
+    c->add_option("--exit", a->exits,
+                  "early-exit thresholds swept besides the scene's, at its steps (default 0,0.001,0.05)")
+        ->delimiter(',');
+    c->add_option("--lut", a->luts, "emission table sizes, as --steps (default 16,64,256,1024)");
+    c->add_option("--width", a->width, "image width (default: the scene's)")->check(CLI::Range(1, sc::max_image_size));
+    c->add_option("--height", a->height, "image height (default: the scene's)")->check(CLI::Range(1, sc::max_image_size));
+    c->add_option("--repeats", a->repeats, "timed repeats after the warm-up (default 3)")->check(CLI::Range(1, 100));
+    c->add_option("--threads", a->threads, "native threads (default 0: every core)")->check(CLI::Range(0u, 1024u));
+    c->add_option("--tolerance", a->tolerance,
+                  "reference: relative RMSE between successive doublings that ends them (default 1e-3)")
+        ->check(CLI::Range(1e-7, 0.5));
+    c->add_option("--cache-dir", a->cache_dir,
+                  "where references are cached (default $XDG_CACHE_HOME/brume/report or "
+                  "~/.cache/brume/report)")
+        ->check(non_empty_path);
+    c->add_flag("--no-cache", a->no_cache, "compute the reference, neither read nor write the cache");
+    c->add_flag("--progress", a->progress, "progress on stderr even when it is not a terminal");
+    return {c, [a] {
+        try {
+            return run_report(*a);
+        } catch (const rp::report_error& e) {
+            std::cerr << "brume report: error: " << e.what() << "\n";
+            return exit_usage;
+        }
+    }};
+}
+
+}  // namespace brume::tools
