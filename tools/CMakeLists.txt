@@ -13,9 +13,13 @@
 find_package(CLI11 CONFIG REQUIRED)
 
 # The executable is named `brume`; the target is brume_cli because `brume` is the library.
-add_executable(brume_cli brume.cpp)
+add_executable(brume_cli brume.cpp embed_command.cpp)
 set_target_properties(brume_cli PROPERTIES OUTPUT_NAME brume)
 target_link_libraries(brume_cli PRIVATE brume_codegen_glslang brume_io CLI11::CLI11 brume_warnings)
+# Installed as the imported executable brume::brume-cli, which brume_add_shaders runs.
+set_target_properties(brume_cli PROPERTIES EXPORT_NAME brume-cli)
+install(TARGETS brume_cli EXPORT brumeToolsTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT brumeToolsTargets NAMESPACE brume:: DESTINATION ${BRUME_INSTALL_CMAKEDIR})
 if(TARGET brume_conformance)
     target_link_libraries(brume_cli PRIVATE brume_conformance)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_CONFORMANCE=1)
