@@ -6,8 +6,10 @@
 #
 # 1. installs the brume build tree to WORK_DIR/prefix (cmake --install);
 # 2. configures tests/consumer against that prefix only (CMAKE_PREFIX_PATH) and builds it;
-# 3. checks that the package was found under the prefix and runs the consumer program, whose
-#    build generated shaders with brume_add_shaders (tests/consumer/CMakeLists.txt).
+# 3. checks that the package was found under the prefix;
+# 4. checks that the generated shaders are rebuilt when the scene file changes, not otherwise;
+# 5. runs the consumer program, whose build generated shaders with brume_add_shaders
+#    (tests/consumer/CMakeLists.txt).
 # Any failing step ends the script with FATAL_ERROR, which fails the test.
 cmake_minimum_required(VERSION 3.25)
 
@@ -36,8 +38,12 @@ endfunction()
 run_step("install to ${prefix}"
     ${CMAKE_COMMAND} --install ${BRUME_BINARY_DIR} --prefix ${prefix} --config ${CONFIG})
 
+# The consumer's scene is a copy, so that step 4 can touch it.
+set(scene ${WORK_DIR}/scene/noise.json)
+file(COPY ${CONSUMER_SOURCE_DIR}/../../examples/scenes/noise.json DESTINATION ${WORK_DIR}/scene)
+
 set(configure_args
-    -S ${CONSUMER_SOURCE_DIR} -B ${consumer_build}
+    -S ${CONSUMER_SOURCE_DIR} -B ${consumer_build} -D BRUME_CONSUMER_SCENE=${scene}
     -D CMAKE_PREFIX_PATH=${prefix}
     -D CMAKE_BUILD_TYPE=${CONFIG}
     -D CMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
@@ -67,6 +73,29 @@ if(EXISTS ${consumer_build}/${CONFIG}/brume_consumer)
 else()
     set(consumer_exe ${consumer_build}/brume_consumer)
 endif()
+# 4. brume_add_shaders' outputs are up to date after a build, and a changed scene file
+#    regenerates its shaders (and only those).
+function(build_output var)
+    execute_process(COMMAND ${CMAKE_COMMAND} --build ${consumer_build} --config ${CONFIG}
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0)
+        message(FATAL_ERROR "install_and_consume: rebuilding the consumer failed:\n${out}${err}")
+    endif()
+    set(${var} "${out}${err}" PARENT_SCOPE)
+endfunction()
+build_output(again)
+if(again MATCHES "brume: generating")
+    message(FATAL_ERROR "install_and_consume: a second build regenerated shaders:\n${again}")
+endif()
+file(TOUCH ${scene})
+build_output(touched)
+if(NOT touched MATCHES "generating the shaders of brume_consumer \\(scenes"
+   OR touched MATCHES "its own kernels")
+    message(FATAL_ERROR "install_and_consume: touching the scene file should regenerate its "
+                        "shaders and no others:\n${touched}")
+endif()
+message(STATUS "install_and_consume: the shaders regenerate when the scene file changes, not otherwise")
+
 # 77: the consumer found no EGL/GLES 3 context for its GPU checks (the test reports SKIPPED).
 message(STATUS "install_and_consume: run consumer")
 execute_process(COMMAND ${consumer_exe} RESULT_VARIABLE rc)

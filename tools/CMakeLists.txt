@@ -142,6 +142,25 @@ if(TARGET brume-render)
 endif()
 
 # ---------------------------------------------------------------------------------------------
+# `brume embed` (brume_add_shaders' step): bad input exits 2 naming it, and writes nothing.
+# ---------------------------------------------------------------------------------------------
+set(embed_out ${CMAKE_CURRENT_BINARY_DIR}/embed-refused)
+set(embed_check "test ! -e ${embed_out}")
+brume_expect_test(NAME tools/embed/unknown_kernel_is_refused_and_nothing_written
+    RC 0 REGEX "unknown kernel 'no_such_kernel'; valid kernels: .*hg_phase"
+    COMMAND sh -c "rm -rf ${embed_out}; ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace n --set s --kernel no_such_kernel; test $? -eq 2 && ${embed_check}")
+brume_expect_test(NAME tools/embed/bad_namespace_is_refused
+    RC 2 REGEX "namespace 'a b' is not a C\\+\\+ namespace name"
+    COMMAND ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace "a b"
+            --set s --kernel hg_phase)
+if(BRUME_BUILD_SCENE AND TARGET brume_render)
+    brume_expect_test(NAME tools/embed/missing_scene_is_refused
+        RC 2 REGEX "no_such_scene.json: cannot open the scene file"
+        COMMAND ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace n
+                --scene ${CMAKE_CURRENT_BINARY_DIR}/no_such_scene.json)
+endif()
+
+# ---------------------------------------------------------------------------------------------
 # Scenes: the shipped cloud grid is what brume-bake-noise writes today.
 # ---------------------------------------------------------------------------------------------
 if(TARGET brume-bake-noise)

@@ -10,8 +10,11 @@ message(STATUS "brume_consumer: using brume ${brume_VERSION} from ${brume_DIR}")
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CONSUMER_GLES REQUIRED IMPORTED_TARGET egl glesv2)
 
-# The example scene is brume's (a real project names its own).
-set(scene ${CMAKE_CURRENT_SOURCE_DIR}/../../examples/scenes/noise.json)
+# The example scene is brume's (a real project names its own); the install_and_consume test
+# gives a copy, which it touches to see the shaders regenerate.
+set(BRUME_CONSUMER_SCENE ${CMAKE_CURRENT_SOURCE_DIR}/../../examples/scenes/noise.json
+    CACHE FILEPATH "The scene file whose shaders the consumer embeds")
+set(scene ${BRUME_CONSUMER_SCENE})
 
 add_executable(brume_consumer main.cpp)
 target_compile_features(brume_consumer PRIVATE cxx_std_20)

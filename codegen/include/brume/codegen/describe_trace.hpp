@@ -36,10 +36,6 @@ inline extern_function<Float(Int, Int, Int)> symbolic_extern(ext::grid_voxel) {
     return {"grid_voxel", {"i", "j", "k"}};
 }
 
-/// The external tag's symbolic type (extern_function<R(A...)>).
-template <class Tag>
-using symbolic_extern_t = decltype(symbolic_extern(Tag{}));
-
 namespace described {
 
 inline Shape shape_of(kernel::value_type t) {
@@ -218,6 +214,7 @@ void trace_described(Module& m, Entry& e) {
     entry.results = std::move(results);
 }
 
+/// One kernel of the registry (library.cpp): how to trace it as an entry and as a function.
 struct registered_kernel {
     std::string name;
     bool boundary = false;
