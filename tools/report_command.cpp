@@ -34,7 +34,7 @@ namespace sc = brume::scenes;
 struct report_args {
     std::vector<std::string> scenes;
     std::vector<std::string> backends{"native"};
-    std::string csv, svg;
+    std::string csv, svg, markdown;
     std::string budget_ms, target_error;
     bool estimate_only = false;
     bool kernels = false;
@@ -167,6 +167,9 @@ int run_report(const report_args& a) {
 
     if (!a.csv.empty()) io::check_writable(a.csv);
     if (!a.svg.empty()) io::check_writable(a.svg);
+    if (!a.markdown.empty()) io::check_writable(a.markdown);
+    if (a.estimate_only && !a.markdown.empty())
+        throw rp::report_error("--markdown compares measured times; --estimate-only measures none");
 
     // Every scene loaded and its sweep formed before any is run.
     std::vector<sc::scene> scenes;
@@ -183,6 +186,7 @@ int run_report(const report_args& a) {
     const bool show = a.progress || ::isatty(2) == 1;
     std::ostringstream out, csv;
     std::string svg;
+    std::vector<rp::result> results;
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         const std::string name = std::filesystem::path(a.scenes[i]).filename().string();
         rp::options oi = o;
@@ -213,11 +217,13 @@ int run_report(const report_args& a) {
         std::istringstream body(rows.substr(header_end + 1));
         for (std::string line; std::getline(body, line);) csv << name << "," << line << "\n";
         if (!a.svg.empty()) svg = rp::svg(r);
+        results.push_back(std::move(r));
     }
     std::cout << out.str();
     std::cout.flush();
     if (!a.csv.empty()) io::write_file(a.csv, csv.str());
     if (!a.svg.empty()) io::write_file(a.svg, svg);
+    if (!a.markdown.empty()) io::write_file(a.markdown, rp::markdown_summary(results));
     return 0;
 }
 
@@ -237,6 +243,10 @@ report_command add_report(CLI::App& app) {
     c->add_option("--csv", a->csv, "also write every row here (written whole, after the sweep)")
         ->check(non_empty_path);
     c->add_option("--svg", a->svg, "also write the log-log plot of error against time here")
+        ->check(non_empty_path);
+    c->add_option("--markdown", a->markdown,
+                  "also write the integrators' head-to-head per scene as a Markdown table (the "
+                  "README's performance section, scripts/report-readme)")
         ->check(non_empty_path);
     c->add_option("--budget-ms", a->budget_ms, "print the most accurate setting within T ms per frame");
     c->add_option("--target-error", a->target_error,

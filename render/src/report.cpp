@@ -177,7 +177,7 @@ std::vector<setting> settings_of(const sweep& w, const sc::scene& base) {
 
 // ---- Errors ---------------------------------------------------------------------------------
 
-errors compare(const render::image& got, const render::image& ref) {
+errors compare(const render::image& got, const render::image& ref, const glm::dvec3& background) {
     if (got.width != ref.width || got.height != ref.height)
         throw report_error("image sizes differ: " + std::to_string(got.width) + "x" +
                            std::to_string(got.height) + " against a reference of " +
@@ -185,8 +185,11 @@ errors compare(const render::image& got, const render::image& ref) {
     double sq = 0.0, sum = 0.0, peak = 0.0, max_abs = 0.0, sq_t = 0.0;
     const std::size_t n = ref.rgba.size() / 4;
     for (std::size_t p = 0; p < n; ++p) {
+        const double t_ref = ref.rgba[p * 4 + 3], t_got = got.rgba[p * 4 + 3];
         for (int c = 0; c < 3; ++c) {
-            const double r = ref.rgba[p * 4 + std::size_t(c)], g = got.rgba[p * 4 + std::size_t(c)];
+            // The medium's light: the composited colour less the background it lets through.
+            const double r = ref.rgba[p * 4 + std::size_t(c)] - t_ref * background[c],
+                         g = got.rgba[p * 4 + std::size_t(c)] - t_got * background[c];
             const double d = std::isfinite(g) ? g - r : INFINITY;
             sq += d * d;
             sum += r;
@@ -251,7 +254,7 @@ std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t n) {
     return h;
 }
 
-constexpr const char* cache_magic = "brume-report-reference 1\n";
+constexpr const char* cache_magic = "brume-report-reference 2\n";
 
 void save_cache(const std::filesystem::path& file, const reference& r) {
     std::ostringstream h;
@@ -299,7 +302,7 @@ std::optional<reference> load_cache(const std::filesystem::path& file, const std
 
 std::string reference_key(const sc::scene& s, const reference_options& o) {
     const sc::scene r = reference_scene(s, 0, 0);
-    std::string text = "reference v1;";
+    std::string text = "reference v2;";
     sc::bind_values<double>(r, recording_source{&text});
     text += "medium=" + std::to_string(r.medium.index()) + ";phase=" + std::to_string(r.phase.index()) +
             ";sun=" + std::to_string(r.light.sun_light.has_value()) +
@@ -353,7 +356,7 @@ reference make_reference(const sc::scene& s, const reference_options& o) {
             ss = std::min(ss * 2, sc::max_shadow_steps);
             if (o.log) o.log("reference: " + std::to_string(n) + " steps, " + std::to_string(ss) + " shadow steps");
             render::image next = render::render_scene_double(reference_scene(s, n, ss), o.threads);
-            const double change = report::compare(prev, next).relative_rmse;
+            const double change = report::compare(prev, next, s.background).relative_rmse;
             if (prev_change > 0.0 && change > 0.0) r.order = std::log2(prev_change / change);
             r.last_change = change;
             prev = std::move(next);
@@ -469,7 +472,7 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
             if (b == backend::native) {
                 // The warm-up's image is the one measured.
                 render::image img = render::render_scene_native(run_scene, o.threads, {}, sc::form::marched);
-                w.e = report::compare(img, r.ref.img);
+                w.e = report::compare(img, r.ref.img, s.background);
                 for (int k = 0; k < repeats; ++k) {
                     const auto t0 = std::chrono::steady_clock::now();
                     render::render_scene_native(run_scene, o.threads, {}, sc::form::marched);
@@ -482,7 +485,7 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
                     render::image img = b == backend::vulkan ? render::run_scene_vulkan(*vk, p, run_scene, &t)
                                                              : render::run_scene_gles(*gl, p, run_scene, &t);
                     if (k == 0) {
-                        if (b == r.errors_from) w.e = report::compare(img, r.ref.img);
+                        if (b == r.errors_from) w.e = report::compare(img, r.ref.img, s.background);
                         continue;
                     }
                     times.push_back(t);
@@ -558,6 +561,86 @@ const row& reaching(const result& r, double target) {
     return *best;
 }
 
+const row* best_within(const result& r, sc::integrator m, double t) {
+    const int b = int(r.ranked);
+    const row* best = nullptr;
+    for (const row& w : r.rows)
+        if (w.s.method == m && std::isfinite(w.ms[b]) && w.ms[b] <= t &&
+            (!best || w.e.relative_rmse < best->e.relative_rmse))
+            best = &w;
+    return best;
+}
+
+const row* fastest_reaching(const result& r, sc::integrator m, double e) {
+    const int b = int(r.ranked);
+    const row* best = nullptr;
+    for (const row& w : r.rows)
+        if (w.s.method == m && std::isfinite(w.ms[b]) && w.e.relative_rmse <= e &&
+            (!best || w.ms[b] < best->ms[b]))
+            best = &w;
+    return best;
+}
+
+head_to_head compare_integrators(const result& r) {
+    head_to_head h;
+    h.scene = r.scene_name;
+    const int b = int(r.ranked);
+    const sc::integrator all[3] = {sc::integrator::recipe, sc::integrator::recipe_marched_shadow,
+                                   sc::integrator::brume};
+    // The recipe at 64 fixed steps (or the nearest step count swept), the scene's exit.
+    const row* base = nullptr;
+    for (const row& w : r.rows)
+        if (w.s.method == sc::integrator::recipe && !w.s.jitter && std::isfinite(w.ms[b]) &&
+            (!base || std::abs(std::log2(double(w.s.steps) / 64.0)) < std::abs(std::log2(double(base->s.steps) / 64.0))))
+            base = &w;
+    for (int k = 0; k < 3; ++k)
+        if (const row* f = fastest_reaching(r, all[k], 0.01)) h.to_1pc[k] = f->ms[b];
+    if (!base) return h;
+    h.t64 = base->ms[b];
+    for (int k = 0; k < 3; ++k)
+        if (const row* w = best_within(r, all[k], h.t64)) {
+            h.rel[k] = w->e.relative_rmse;
+            h.t_rmse[k] = w->e.transmittance_rmse;
+        }
+    for (const row& w : r.rows) {
+        const double t = w.ms[b];
+        if (!std::isfinite(t) || t < h.t64) continue;
+        const row* rec = best_within(r, sc::integrator::recipe, t);
+        const row* br = best_within(r, sc::integrator::brume, t);
+        if (!rec || !br || !(br->e.relative_rmse > 0.0)) continue;
+        const double ratio = rec->e.relative_rmse / br->e.relative_rmse;
+        if (!std::isfinite(h.worst_ratio) || ratio < h.worst_ratio) {
+            h.worst_ratio = ratio;
+            h.worst_ratio_at = t;
+        }
+    }
+    return h;
+}
+
+std::string markdown_summary(const std::vector<result>& results) {
+    std::ostringstream o;
+    auto pc = [](double v) { return std::isnan(v) ? std::string("-") : num(v * 100.0, 3) + " %"; };
+    auto ms = [](double v) { return std::isnan(v) ? std::string("not reached") : num(v, 3) + " ms"; };
+    if (!results.empty())
+        o << "Relative RMSE of the best setting of each integrator within t64, the time of the "
+             "recipe at 64 fixed steps; the recipe's error over brume's at the worst budget from "
+             "t64 up; the time each needs for 1 % relative RMSE. Times: "
+          << results.front().timing_method << ".\n\n";
+    o << "| scene | t64 | recipe | recipe, marched shadow | brume | recipe / brume, worst budget ≥ t64 "
+         "| 1 %: recipe | 1 %: recipe, marched shadow | 1 %: brume | T RMSE at t64: recipe, marched shadow / brume |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const result& r : results) {
+        const head_to_head h = compare_integrators(r);
+        o << "| " << h.scene << " | " << ms(h.t64) << " | " << pc(h.rel[0]) << " | " << pc(h.rel[1]) << " | "
+          << pc(h.rel[2]) << " | "
+          << (std::isnan(h.worst_ratio) ? std::string("-")
+                                        : num(h.worst_ratio, 3) + "× (at " + num(h.worst_ratio_at, 3) + " ms)")
+          << " | " << ms(h.to_1pc[0]) << " | " << ms(h.to_1pc[1]) << " | " << ms(h.to_1pc[2]) << " | "
+          << num(h.t_rmse[1], 3) << " / " << num(h.t_rmse[2], 3) << " |\n";
+    }
+    return o.str();
+}
+
 // ---- Output ---------------------------------------------------------------------------------
 
 std::string table(const result& r) {
@@ -575,7 +658,7 @@ std::string table(const result& r) {
     o << "timing: " << r.timing_method << "\n";
     for (const std::string& s : r.skipped) o << "skipped: " << s << "\n";
     if (!r.backends.empty()) o << "errors: of the " << backend_name(r.errors_from) << " render; ";
-    o << "over every pixel and channel of the composited image; rel = RMSE / mean reference; "
+    o << "over every pixel and channel of the medium's radiance (the image less T x background); rel = RMSE / mean reference; "
          "est = a-priori estimate of rel; * = Pareto front on " << backend_name(r.ranked) << "\n";
     char line[512];
     std::snprintf(line, sizeof line, "%-22s %5s %4s %-6s %6s %5s %10s %10s %10s %10s %7s",

@@ -14,8 +14,8 @@ namespace sc = brume::scenes;
 
 namespace {
 
-/// The pixels of `s` at `pixels`, rendered in double by its pixel template (form `f`), r, g, b
-/// per pixel, over `threads` threads.
+/// The pixels of `s` at `pixels`, rendered in double by its pixel template (form `f`): the
+/// medium's radiance r, g, b per pixel (less T·background, as compare), over `threads` threads.
 std::vector<double> probe(const sc::scene& s, const std::vector<std::pair<int, int>>& pixels,
                           sc::form f, unsigned threads) {
     const auto v = sc::bind_values<double>(s, sc::literal_source<double>{});
@@ -35,7 +35,7 @@ std::vector<double> probe(const sc::scene& s, const std::vector<std::pair<int, i
         for (std::size_t k = next++; k < pixels.size(); k = next++) {
             const glm::dvec4 c = sc::render_scene_pixel<double>(s, v, pixels[k].first, pixels[k].second,
                                                                 s.image.width, s.image.height, grid, lut, f);
-            for (int j = 0; j < 3; ++j) out[k * 3 + std::size_t(j)] = c[j];
+            for (int j = 0; j < 3; ++j) out[k * 3 + std::size_t(j)] = c[j] - c[3] * s.background[j];
         }
     };
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());

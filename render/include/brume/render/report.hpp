@@ -9,8 +9,9 @@
 //   - otherwise brume's march in double with the steps and shadow steps doubled until two
 //     successive renders differ by less than a tolerance (relative RMSE), the remaining error
 //     estimated from the observed order (Richardson), and cached by the scene's content.
-// Errors are over every pixel and channel of the composited image (radiance + T·background):
-// RMSE relative to the reference's mean, max absolute, transmittance RMSE, PSNR.
+// Errors are over every pixel and channel of the radiance the medium adds (the image less
+// T·background): RMSE relative to the reference's mean radiance, max absolute, PSNR; and the
+// transmittance RMSE.
 #pragma once
 
 #include <cmath>
@@ -21,6 +22,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <glm/vec3.hpp>
 
 #include <brume/scene.hpp>
 
@@ -77,13 +80,15 @@ std::vector<int> parse_int_range(const std::string& text, const std::string& wha
 std::vector<setting> settings_of(const sweep& w, const scenes::scene& base);
 
 struct errors {
-    double relative_rmse = 0.0;       ///< RMSE / mean reference value (every channel)
+    double relative_rmse = 0.0;       ///< RMSE / mean reference radiance (every channel)
     double max_abs = 0.0;             ///< largest |got − ref| of any channel
     double transmittance_rmse = 0.0;  ///< RMSE of the transmittance (alpha) channel
     double psnr_db = 0.0;             ///< 20·log10(peak reference value / RMSE); inf when equal
 };
-/// Errors of `got` against `ref` (same size, else report_error).
-errors compare(const render::image& got, const render::image& ref);
+/// Errors of `got` against `ref` (same size, else report_error), of the radiance the medium
+/// sends toward the eye: each image's colour less its transmittance times `background`.
+errors compare(const render::image& got, const render::image& ref,
+               const glm::dvec3& background = glm::dvec3(0.0));
 
 struct reference_options {
     double tolerance = 1e-3;   ///< relative RMSE between successive doublings that stops them
@@ -149,6 +154,29 @@ void mark_pareto(result& r);
 const row& within_budget(const result& r, double budget_ms);
 /// The fastest setting with relative RMSE ≤ target; report_error naming the most accurate one.
 const row& reaching(const result& r, double target);
+
+/// The most accurate row of integrator m within t ms on r.ranked; nullptr when none fits.
+const row* best_within(const result& r, scenes::integrator m, double t);
+/// The fastest row of integrator m reaching relative RMSE e on r.ranked; nullptr when none does.
+const row* fastest_reaching(const result& r, scenes::integrator m, double e);
+
+/// The comparison the README shows, per scene: at t64, the time of the one-sample recipe at 64
+/// fixed-offset steps (the recipe's common setting; the sweep's nearest step count when 64 is not
+/// in it), each integrator's best relative RMSE and transmittance RMSE within t64; the recipe's
+/// error over brume's at every measured time from t64 up (its smallest value); and the time
+/// each integrator needs to reach 1 % relative RMSE.
+struct head_to_head {
+    std::string scene;
+    double t64 = not_measured;
+    double rel[3] = {not_measured, not_measured, not_measured};  ///< recipe, +marched shadow, brume
+    double t_rmse[3] = {not_measured, not_measured, not_measured};
+    double worst_ratio = not_measured;  ///< min over t ≥ t64 of recipe(t) / brume(t)
+    double worst_ratio_at = not_measured;
+    double to_1pc[3] = {not_measured, not_measured, not_measured};  ///< ms; NaN: never reached
+};
+head_to_head compare_integrators(const result& r);
+/// Markdown: a table of compare_integrators over `results`, with the method in a line above it.
+std::string markdown_summary(const std::vector<result>& results);
 
 std::string table(const result& r);
 std::string csv(const result& r);
