@@ -38,6 +38,27 @@ endfunction()
 run_step("install to ${prefix}"
     ${CMAKE_COMMAND} --install ${BRUME_BINARY_DIR} --prefix ${prefix} --config ${CONFIG})
 
+# The components: find_package(brume) needs none of the generator's dependencies, and the
+# codegen component without them fails naming the missing one.
+set(hide_generator_deps -D CMAKE_DISABLE_FIND_PACKAGE_glslang=ON
+                        -D CMAKE_DISABLE_FIND_PACKAGE_SPIRV-Tools=ON)
+set(components_args -S ${CONSUMER_SOURCE_DIR}/../package_components -D CMAKE_PREFIX_PATH=${prefix}
+                    -D CMAKE_FIND_USE_PACKAGE_REGISTRY=OFF ${hide_generator_deps})
+if(GENERATOR)
+    list(APPEND components_args -G ${GENERATOR})
+endif()
+run_step("find_package(brume) without the generator's dependencies"
+    ${CMAKE_COMMAND} ${components_args} -B ${WORK_DIR}/components-header-only -D CASE=header_only)
+execute_process(COMMAND ${CMAKE_COMMAND} ${components_args} -B ${WORK_DIR}/components-codegen
+                        -D CASE=codegen
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REPLACE "\n" " " flat "${out}${err}")
+if(rc EQUAL 0 OR NOT flat MATCHES "codegen component needs:[ ]+glslang")
+    message(FATAL_ERROR "install_and_consume: COMPONENTS codegen without glslang should fail "
+                        "naming it (${rc}):\n${out}${err}")
+endif()
+message(STATUS "install_and_consume: the codegen component is optional and names what it lacks")
+
 # The consumer's scene is a copy, so that step 4 can touch it.
 set(scene ${WORK_DIR}/scene/noise.json)
 file(COPY ${CONSUMER_SOURCE_DIR}/../../examples/scenes/noise.json DESTINATION ${WORK_DIR}/scene)
