@@ -6,6 +6,8 @@
 //   brume spirv SCENE.json -o FILE                          (a scene's compute module)
 //   brume render SCENE.json [--backend native|vulkan|gles] -o OUT.png|OUT.pfm
 //                [--width W --height H] [--threads N] [--progress] [--marched]
+//   brume report SCENE.json ... [--backend native|vulkan|gles|all] [--csv F] [--svg F]
+//                [--budget-ms T | --target-error E] [--estimate-only]   (docs/report.md)
 //   brume generate [--out-dir DIR] [--check]
 //   brume embed --out-dir D --header H --namespace NS [--format F]... [--scene S]...
 //               [--set NAME --kernel K...]             (brume_add_shaders; embed_command.cpp)
@@ -48,6 +50,7 @@
 #include "cli.hpp"
 #include "embed_command.hpp"
 #if defined(BRUME_HAVE_SCENES)
+#include "report_command.hpp"
 #include "scene_commands.hpp"
 #endif
 
@@ -425,6 +428,10 @@ int main(int argc, char** argv) {
 #if defined(BRUME_HAVE_SCENES)
         [&app] {
             brume::tools::render_command r = brume::tools::add_render(app);
+            return Command{r.app, r.run};
+        }(),
+        [&app] {
+            brume::tools::report_command r = brume::tools::add_report(app);
             return Command{r.app, r.run};
         }(),
 #endif
