@@ -23,15 +23,19 @@ install(EXPORT brumeToolsTargets NAMESPACE brume:: DESTINATION ${BRUME_INSTALL_C
 if(TARGET brume_conformance)
     target_link_libraries(brume_cli PRIVATE brume_conformance)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_CONFORMANCE=1)
-    # brume report --kernels: the numerics measurement (examples/numerics_measure.hpp) and
-    # conformance's batches and GPU runs.
-    target_sources(brume_cli PRIVATE kernel_report.cpp)
+    # brume report --kernels (kernel_report.cpp, below): the numerics measurement
+    # (examples/numerics_measure.hpp) and conformance's batches and GPU runs.
     target_include_directories(brume_cli PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 endif()
 
 # Scene files (brume glsl/spirv SCENE, brume render): scene/, render/ and the runtime.
 if(BRUME_BUILD_SCENE AND TARGET brume_render)
-    target_sources(brume_cli PRIVATE scene_commands.cpp)
+    target_sources(brume_cli PRIVATE scene_commands.cpp report_command.cpp)
+    # `brume report --kernels`, where its source is present.
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernel_report.cpp AND TARGET brume_conformance)
+        target_sources(brume_cli PRIVATE kernel_report.cpp)
+        target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_KERNEL_REPORT=1)
+    endif()
     target_link_libraries(brume_cli PRIVATE brume_scene brume_render)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_SCENES=1)
     target_compile_options(brume_cli PRIVATE -ffp-contract=off)
@@ -74,7 +78,7 @@ set(no_egl __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/brume-no-vendor.json)
 # ---------------------------------------------------------------------------------------------
 file(GLOB tools_test_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/tools/test_*.cpp)
 list(SORT tools_test_sources)
-if(NOT TARGET brume_conformance)  # brume report --kernels is built with conformance/
+if(NOT (TARGET brume_conformance AND BRUME_BUILD_SCENE AND TARGET brume_render))  # brume report --kernels
     list(REMOVE_ITEM tools_test_sources ${PROJECT_SOURCE_DIR}/tests/tools/test_report_kernels.cpp)
 endif()
 add_executable(brume_tools_tests ${tools_test_sources})
@@ -149,6 +153,25 @@ if(TARGET brume-render)
         RC 77 TIMEOUT 600 ENV ${no_icd}
         REGEX "vulkan: SKIPPED \\(brume::gpu \\(vulkan\\): .*\\[unavailable\\]\\).*[0-9] passed, 0 failed, 1 skipped"
         COMMAND $<TARGET_FILE:brume-render> --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-render-no-vulkan)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# `brume embed` (brume_add_shaders' step): bad input exits 2 naming it, and writes nothing.
+# ---------------------------------------------------------------------------------------------
+set(embed_out ${CMAKE_CURRENT_BINARY_DIR}/embed-refused)
+set(embed_check "test ! -e ${embed_out}")
+brume_expect_test(NAME tools/embed/unknown_kernel_is_refused_and_nothing_written
+    RC 0 REGEX "unknown kernel 'no_such_kernel'; valid kernels: .*hg_phase"
+    COMMAND sh -c "rm -rf ${embed_out}; ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace n --set s --kernel no_such_kernel; test $? -eq 2 && ${embed_check}")
+brume_expect_test(NAME tools/embed/bad_namespace_is_refused
+    RC 2 REGEX "namespace 'a b' is not a C\\+\\+ namespace name"
+    COMMAND ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace "a b"
+            --set s --kernel hg_phase)
+if(BRUME_BUILD_SCENE AND TARGET brume_render)
+    brume_expect_test(NAME tools/embed/missing_scene_is_refused
+        RC 2 REGEX "no_such_scene.json: cannot open the scene file"
+        COMMAND ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace n
+                --scene ${CMAKE_CURRENT_BINARY_DIR}/no_such_scene.json)
 endif()
 
 # ---------------------------------------------------------------------------------------------
