@@ -82,7 +82,7 @@ std::string pfm(const image& img, bool radiance) {
 
 }  // namespace
 
-std::string encode_png(const image& img, const tonemap& t) {
+std::vector<unsigned char> tonemap_rgb8(const image& img, const tonemap& t) {
     std::vector<unsigned char> rgb(static_cast<std::size_t>(img.width) * img.height * 3);
     for (int y = 0; y < img.height; ++y)
         for (int x = 0; x < img.width; ++x) {
@@ -94,7 +94,11 @@ std::string encode_png(const image& img, const tonemap& t) {
                     to_byte(srgb_oetf(std::max(mapped, 0.0f)));
             }
         }
-    std::string png = encode_png_rgb8(img.width, img.height, rgb);
+    return rgb;
+}
+
+std::string encode_png(const image& img, const tonemap& t) {
+    std::string png = encode_png_rgb8(img.width, img.height, tonemap_rgb8(img, t));
     if (png.empty()) throw std::runtime_error("stb_image_write could not encode the PNG");
     return png;
 }

@@ -39,9 +39,41 @@ const char* scene_shader_name(const scenes::scene& s) {
         s.medium);
 }
 
-/// The textures the shader declares, in its order: the grid (scene_grid_sampler) in the
-/// format its filter needs, the emission table (scene_emission_sampler); `bytes` and `table`
-/// keep the converted data alive.
+}  // namespace
+
+namespace {
+
+/// Fills img with pixel(x, y) -> vec4-like, rows handed out to `threads` threads (0 = all
+/// cores) one at a time; `progress` (when set) gets the fraction of rows done, serialised.
+template <class Pixel>
+void fill_rows(image& img, unsigned threads, const progress_callback& progress, Pixel&& pixel) {
+    const int width = img.width, height = img.height;
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max(height, 1)));
+    std::atomic<int> next_row{0};
+    std::atomic<int> rows_done{0};
+    std::mutex report;
+    auto work = [&]() {
+        for (int y = next_row++; y < height; y = next_row++) {
+            for (int x = 0; x < width; ++x) {
+                const auto c = pixel(x, y);
+                for (int k = 0; k < 4; ++k) img.pixel(x, y)[k] = float(c[k]);
+            }
+            const int done = ++rows_done;
+            if (progress) {
+                std::lock_guard<std::mutex> lock(report);
+                progress(double(done) / double(height));
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+}
+
+}  // namespace
+
 std::vector<gpu::texture_image> scene_textures(const codegen::ShaderInterface& iface,
                                                const scenes::scene& s,
                                                std::vector<std::uint8_t>& bytes,
@@ -99,40 +131,6 @@ std::vector<gpu::texture_image> scene_textures(const codegen::ShaderInterface& i
     return out;
 }
 
-}  // namespace
-
-namespace {
-
-/// Fills img with pixel(x, y) -> vec4-like, rows handed out to `threads` threads (0 = all
-/// cores) one at a time; `progress` (when set) gets the fraction of rows done, serialised.
-template <class Pixel>
-void fill_rows(image& img, unsigned threads, const progress_callback& progress, Pixel&& pixel) {
-    const int width = img.width, height = img.height;
-    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-    threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max(height, 1)));
-    std::atomic<int> next_row{0};
-    std::atomic<int> rows_done{0};
-    std::mutex report;
-    auto work = [&]() {
-        for (int y = next_row++; y < height; y = next_row++) {
-            for (int x = 0; x < width; ++x) {
-                const auto c = pixel(x, y);
-                for (int k = 0; k < 4; ++k) img.pixel(x, y)[k] = float(c[k]);
-            }
-            const int done = ++rows_done;
-            if (progress) {
-                std::lock_guard<std::mutex> lock(report);
-                progress(double(done) / double(height));
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
-}
-
-}  // namespace
 
 image render_scene_native(const scenes::scene& s, unsigned threads,
                           const progress_callback& progress, scenes::form f) {
@@ -270,9 +268,10 @@ webgl2_program scene_webgl2(const scenes::scene& s) {
     codegen::Module m;
     codegen::Function& entry = codegen::trace_scene(m, s);
     webgl2_program p;
-    p.fragment =
-        codegen::emit_pixel_es_fragment_shader(m, entry, shader_header(scene_shader_name(s)), true)
-            .glsl;
+    codegen::EmittedShader fragment =
+        codegen::emit_pixel_es_fragment_shader(m, entry, shader_header(scene_shader_name(s)), true);
+    p.fragment = std::move(fragment.glsl);
+    p.interface = std::move(fragment.interface);
     const codegen::shader_tools::Check es =
         codegen::shader_tools::check_glsl_es(p.fragment, codegen::shader_tools::Stage::Fragment);
     if (!es.ok) throw codegen::Error("glslang (GLSL ES 3.00) failed for the scene:\n" + es.log);

@@ -62,6 +62,9 @@ struct tonemap {
     float exposure = 1.6f;
 };
 
+/// The tonemapped image as 8-bit sRGB, 3 bytes per pixel, top row first.
+std::vector<unsigned char> tonemap_rgb8(const image& img, const tonemap& t = {});
+
 /// PNG (8-bit sRGB RGB, top row first) of the tonemapped image, as file bytes (stb_image_write).
 std::string encode_png(const image& img, const tonemap& t = {});
 

@@ -56,6 +56,16 @@ scene_program scene_shaders(const scenes::scene& s, scenes::form f = scenes::for
 scene_program general_scene_shaders(const scenes::scene& s,
                                     const codegen::PixelComputeLayout& layout = {});
 
+/// The textures a scene shader samples, in the order of iface.samplers, as both GPU paths
+/// upload them: the grid in the format of its medium.filter (R32F floats, R16F from floats,
+/// R8 bytes round(255·ρ / codegen::r8_grid_scale)), the emission table as RGBA32F
+/// (lut_size × 1, alpha 1). The spans point into `s`, `bytes` and `table`, which must outlive
+/// them. Throws codegen::Error for a sampler the scene does not provide.
+std::vector<gpu::texture_image> scene_textures(const codegen::ShaderInterface& iface,
+                                               const scenes::scene& s,
+                                               std::vector<std::uint8_t>& bytes,
+                                               std::vector<float>& table);
+
 /// Runs the programs over s.image's pixels; `seconds` receives the GPU time when not null
 /// (Vulkan: vkQueueSubmit to fence; GLES: the draw and read-back). Throws gpu::error.
 image run_scene_vulkan(gpu::vulkan_context& vk, const scene_program& p, const scenes::scene& s,
@@ -68,6 +78,9 @@ image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes
 struct webgl2_program {
     std::string vertex;
     std::string fragment;
+    /// The fragment shader's interface: the uniforms it reads (the image size and the scene's
+    /// live tweakables) and its samplers, in declaration order.
+    codegen::ShaderInterface interface;
     std::vector<codegen::scene_uniform_value> uniforms;
 };
 webgl2_program scene_webgl2(const scenes::scene& s);
