@@ -23,8 +23,23 @@ endif()
 
 # Scene files (brume glsl/spirv SCENE, brume render): scene/, render/ and the runtime.
 if(BRUME_BUILD_SCENE AND TARGET brume_render)
-    target_sources(brume_cli PRIVATE scene_commands.cpp)
+    target_sources(brume_cli PRIVATE scene_commands.cpp web_command.cpp)
     target_link_libraries(brume_cli PRIVATE brume_scene brume_render)
+    # `brume web`: the page's sources (tools/web/) compiled into the command.
+    find_package(nlohmann_json 3 CONFIG REQUIRED)
+    target_link_libraries(brume_cli PRIVATE nlohmann_json::nlohmann_json)
+    set(brume_web_page_files ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html
+                             ${CMAKE_CURRENT_SOURCE_DIR}/web/brume.js)
+    set(brume_web_page_inc ${CMAKE_CURRENT_BINARY_DIR}/generated/brume_web_page.inc)
+    add_custom_command(
+        OUTPUT ${brume_web_page_inc}
+        COMMAND ${CMAKE_COMMAND} "-DFILES=${brume_web_page_files}" -DOUT=${brume_web_page_inc}
+                -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+        DEPENDS ${brume_web_page_files} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+        COMMENT "Embedding tools/web/ (the page of brume web)"
+        VERBATIM)
+    target_sources(brume_cli PRIVATE ${brume_web_page_inc})
+    target_include_directories(brume_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_SCENES=1)
     target_compile_options(brume_cli PRIVATE -ffp-contract=off)
 
@@ -73,6 +88,7 @@ target_compile_definitions(brume_tools_tests PRIVATE
     BRUME_CLI_PATH="${cli}" BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(BRUME_BUILD_SCENE AND TARGET brume_render)
     target_compile_definitions(brume_tools_tests PRIVATE BRUME_HAVE_SCENES=1)
+    target_link_libraries(brume_tools_tests PRIVATE nlohmann_json::nlohmann_json)
 endif()
 add_dependencies(brume_tools_tests brume_cli)
 if(TARGET brume-render)

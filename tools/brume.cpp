@@ -6,6 +6,8 @@
 //   brume spirv SCENE.json -o FILE                          (a scene's compute module)
 //   brume render SCENE.json [--backend native|vulkan|gles] -o OUT.png|OUT.pfm
 //                [--width W --height H] [--threads N] [--progress] [--marched]
+//   brume web SCENE.json -o DIR [--force] [--width W --height H] [--tweakable PATH ...]
+//                                                        (a scene's WebGL2 page, docs/web.md)
 //   brume generate [--out-dir DIR] [--check]
 //   brume list
 //   brume check [--backend native,vulkan,gles] [--kernel NAME ...] [--csv FILE] [--batch N]
@@ -46,6 +48,7 @@
 #include "cli.hpp"
 #if defined(BRUME_HAVE_SCENES)
 #include "scene_commands.hpp"
+#include "web_command.hpp"
 #endif
 
 namespace fs = std::filesystem;
@@ -419,6 +422,10 @@ int main(int argc, char** argv) {
         [&app] {
             brume::tools::render_command r = brume::tools::add_render(app);
             return Command{r.app, r.run};
+        }(),
+        [&app] {
+            brume::tools::web_command w = brume::tools::add_web(app);
+            return Command{w.app, w.run};
         }(),
 #endif
     };
