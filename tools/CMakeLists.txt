@@ -97,6 +97,32 @@ if(TARGET brume-render)
     add_dependencies(brume_tools_tests brume-render)
 endif()
 brume_discover_tests(brume_tools_tests PREFIX "tools/")
+
+# tests/tools/web_browser.cpp: the pages of `brume web` in headless Chromium against the GLES
+# render; skipped (77) without Chromium, python3 or GLES. One process for all its cases, which
+# share one browser run. The sanitizer build opens two of the examples (the browser's time is
+# the same there; the C++ around it is what it checks).
+if(BRUME_BUILD_SCENE AND TARGET brume_render)
+    set(web_stb ${PROJECT_SOURCE_DIR}/tests/tools/web_stb.cpp)
+    add_executable(brume_web_browser_tests ${PROJECT_SOURCE_DIR}/tests/tools/web_browser.cpp
+                                           ${web_stb})
+    set_source_files_properties(${web_stb} PROPERTIES COMPILE_OPTIONS "-w")
+    target_include_directories(brume_web_browser_tests PRIVATE
+        ${PROJECT_SOURCE_DIR}/tests/runtime ${BRUME_STB_INCLUDE_DIR})
+    target_link_libraries(brume_web_browser_tests PRIVATE
+        brume_render brume_scene nlohmann_json::nlohmann_json brume_doctest_main brume_warnings)
+    set(web_all_pages 1)
+    if(BRUME_SANITIZE)
+        set(web_all_pages 0)
+    endif()
+    target_compile_definitions(brume_web_browser_tests PRIVATE
+        BRUME_CLI_PATH="${cli}" BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+        BRUME_WEB_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/web-browser-out"
+        BRUME_WEB_TEST_ALL_PAGES=${web_all_pages})
+    add_dependencies(brume_web_browser_tests brume_cli)
+    brume_command_test(NAME tools/web/pages_in_headless_chromium SKIP_77 TIMEOUT 400
+        COMMAND brume_web_browser_tests)
+endif()
 # tests/conformance/test_check.cpp runs `brume check` too.
 if(TARGET brume_conformance_tests)
     target_compile_definitions(brume_conformance_tests PRIVATE BRUME_CLI_PATH="${cli}")

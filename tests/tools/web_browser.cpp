@@ -1,0 +1,671 @@
+// web_browser.cpp - the pages of `brume web` in a real browser: headless Chromium with software
+// WebGL2 (SwiftShader), driven by its command line alone (--dump-dom, --screenshot; no client
+// library), compared with brume's own GLES render (llvmpipe) of the same scene and camera.
+//
+// The examples' pages, written by the brume command as a user runs it, are served by
+// `python3 -m http.server` (as docs/web.md tells users) and opened in one browser as frames of
+// a harness page, each with the page's test hooks (tools/web/brume.js): after each step it
+// puts the RGBA32F pixels of its scene pass, the 8-bit canvas and the uniform values it set
+// into #brume-readback, which the harness gathers into the one DOM that --dump-dom prints.
+// Steps: the page as loaded; a slider moved (through its input event, as a user does); a drag
+// and a wheel turn on the canvas. Each canvas is kept as a PNG; the message pages get a
+// --screenshot (docs/web.md says why the example pages do not).
+//
+// Skipped (exit 77, CTest SKIP_RETURN_CODE) where no Chromium, no python3 or no GLES is found,
+// or Chromium cannot start; BRUME_CHROMIUM names the browser to use.
+#include <doctest/doctest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <brume/render/scene_renderer.hpp>
+#include <brume/scene_io/load.hpp>
+
+#include "gpu_test.hpp"
+
+extern char** environ;
+
+namespace web_test {
+bool write_png_rgb(const std::string& path, const unsigned char* rgb, int w, int h, int stride);
+}  // namespace web_test
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace sc = brume::scenes;
+using json = nlohmann::json;
+using brume::render::image;
+
+const fs::path examples = fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes";
+const fs::path out_dir = BRUME_WEB_TEST_OUT;
+
+// Small images: SwiftShader compiles the grid shaders for seconds; the pixels cost little.
+constexpr int width = 64, height = 48;
+// Each frame of the harness: wide enough for the page's canvas and panel side by side.
+constexpr int frame_w = 900, frame_h = 600, columns = 4;
+
+/// The comparison bound of a browser frame against brume's GLES render, over all four
+/// channels (render::compare: peak = the reference's largest value). Both are float32 GPUs
+/// running the same GLSL; what differs is their exp, pow, inversesqrt and division, which
+/// GLSL ES leaves a few ulp apart, compounded over a march. Measured 141.9-156.4 dB across
+/// the examples (SwiftShader in Chromium 156 against llvmpipe); a perturbation of the scene
+/// that a viewer would barely see (σ ×1.1) gives 35.2-45.9 dB, so 90 dB, brume-render's bound
+/// between GPU backends (docs/render.md), separates the two with a wide margin on each side.
+constexpr double min_psnr_db = 90.0;
+/// The canvas (8 bits after brume render's tone map, applied by the page's display shader)
+/// against the tone map of the GLES render: rounding of the two float paths differs by at
+/// most one level where a value sits next to a rounding boundary.
+constexpr int max_canvas_levels = 1;
+
+[[noreturn]] void skip(const std::string& why) {
+    std::printf("SKIPPED: %s\n", why.c_str());
+    std::fflush(stdout);
+    std::fprintf(stderr, "SKIPPED: %s\n", why.c_str());
+    std::exit(77);
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void spit(const fs::path& p, const std::string& bytes) {
+    std::ofstream out(p, std::ios::binary);
+    out << bytes;
+    REQUIRE(out.good());
+}
+
+std::string q(const std::string& s) {
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+int shell(const std::string& cmd) {
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string tail(const std::string& s, std::size_t n = 1500) {
+    return s.size() <= n ? s : "..." + s.substr(s.size() - n);
+}
+
+/// The browser: BRUME_CHROMIUM, else chromium or chromium-browser on PATH; "" when none.
+std::string find_chromium() {
+    if (const char* e = std::getenv("BRUME_CHROMIUM"); e && *e) return e;
+    const char* path = std::getenv("PATH");
+    std::stringstream dirs(path ? path : "");
+    for (std::string dir; std::getline(dirs, dir, ':');)
+        for (const char* name : {"chromium", "chromium-browser"}) {
+            const fs::path p = fs::path(dir) / name;
+            if (::access(p.c_str(), X_OK) == 0) return p.string();
+        }
+    return {};
+}
+
+/// `python3 -m http.server` on a free port of 127.0.0.1, serving `root`; stopped (by its pid)
+/// when destroyed.
+class static_server {
+public:
+    explicit static_server(const fs::path& root) {
+        const fs::path log = root.parent_path() / "http-server.log";
+        posix_spawn_file_actions_t fa;
+        posix_spawn_file_actions_init(&fa);
+        posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        posix_spawn_file_actions_adddup2(&fa, 1, 2);
+        const std::string dir = root.string();
+        const char* argv[] = {"python3", "-u", "-m", "http.server", "0", "--bind", "127.0.0.1",
+                              "--directory", dir.c_str(), nullptr};
+        const int rc = posix_spawnp(&pid_, "python3", &fa, nullptr, const_cast<char**>(argv), environ);
+        posix_spawn_file_actions_destroy(&fa);
+        if (rc != 0) skip("cannot start python3 -m http.server (is python3 installed?)");
+        // It prints "Serving HTTP on 127.0.0.1 port N (...)" once it listens.
+        for (int k = 0; k < 400 && port_ == 0; ++k) {
+            const std::string text = slurp(log);
+            const std::size_t at = text.find(" port ");
+            if (at != std::string::npos) port_ = std::atoi(text.c_str() + at + 6);
+            int status = 0;
+            if (port_ == 0 && ::waitpid(pid_, &status, WNOHANG) == pid_) {
+                pid_ = -1;
+                skip("python3 -m http.server exited: " + tail(text));
+            }
+            if (port_ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+        if (port_ == 0) skip("python3 -m http.server printed no port within 20 s");
+    }
+    ~static_server() {
+        if (pid_ > 0) {
+            ::kill(pid_, SIGTERM);
+            ::waitpid(pid_, nullptr, 0);
+        }
+    }
+    std::string url(const std::string& path) const {
+        return "http://127.0.0.1:" + std::to_string(port_) + "/" + path;
+    }
+
+private:
+    pid_t pid_ = -1;
+    int port_ = 0;
+};
+
+std::string html_unescape(const std::string& s) {
+    std::string out;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        if (s[k] != '&') {
+            out += s[k];
+            continue;
+        }
+        const std::size_t end = s.find(';', k);
+        const std::string name = end == std::string::npos ? "" : s.substr(k + 1, end - k - 1);
+        const std::map<std::string, char> known = {
+            {"amp", '&'}, {"lt", '<'}, {"gt", '>'}, {"quot", '"'}, {"#39", '\''}, {"nbsp", ' '}};
+        const auto it = known.find(name);
+        if (it == known.end()) {
+            out += '&';
+            continue;
+        }
+        out += it->second;
+        k = end;
+    }
+    return out;
+}
+
+/// The text of the element `<pre id="ID" ...>` in a dumped DOM; "" when absent.
+std::string element_text(const std::string& dom, const std::string& id) {
+    const std::size_t open = dom.find("<pre id=\"" + id + "\"");
+    if (open == std::string::npos) return {};
+    const std::size_t start = dom.find('>', open);
+    const std::size_t end = dom.find("</pre>", start);
+    if (start == std::string::npos || end == std::string::npos) return {};
+    return html_unescape(dom.substr(start + 1, end - start - 1));
+}
+
+std::vector<unsigned char> base64_decode(const std::string& s) {
+    auto value = [](char c) -> int {
+        if (c >= 'A' && c <= 'Z') return c - 'A';
+        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+        if (c >= '0' && c <= '9') return c - '0' + 52;
+        if (c == '+') return 62;
+        if (c == '/') return 63;
+        return -1;
+    };
+    std::vector<unsigned char> out;
+    unsigned bits = 0;
+    int have = 0;
+    for (char c : s) {
+        const int v = value(c);
+        if (v < 0) continue;  // '=' padding
+        bits = (bits << 6) | unsigned(v);
+        have += 6;
+        if (have >= 8) {
+            have -= 8;
+            out.push_back(static_cast<unsigned char>((bits >> have) & 0xffu));
+        }
+    }
+    return out;
+}
+
+image float_frame(const json& frame) {
+    const std::vector<unsigned char> bytes = base64_decode(frame.at("rgba32f").get<std::string>());
+    image img(width, height);
+    REQUIRE(bytes.size() == img.rgba.size() * 4);
+    std::memcpy(img.rgba.data(), bytes.data(), bytes.size());
+    return img;
+}
+
+// ---- The pages ----------------------------------------------------------------------------
+
+/// An example page and the slider its test moves: `factor` times the value at `path`, with
+/// `darker` saying whether the mean transmittance must fall (more medium) and `brighter`
+/// whether the mean radiance must rise.
+struct page_case {
+    std::string name;
+    std::string path;  ///< a tweakable of the scene, or added with --tweakable
+    bool added;        ///< not in the scene file's own tweakable list
+    double factor;
+    enum class expect { less_transmittance, more_transmittance, more_radiance, less_radiance } e;
+};
+
+const std::vector<page_case>& page_cases() {
+    using E = page_case::expect;
+    static const std::vector<page_case> cases = {
+        {"cloud", "medium.density_scale", true, 2.0, E::less_transmittance},
+        {"fire", "light.sun.intensity", false, 4.0, E::more_radiance},
+        {"fog", "light.sun.intensity", false, 0.5, E::less_radiance},
+        {"homogeneous_box", "medium.sigma_s", true, 2.0, E::less_transmittance},
+        {"noise", "medium.density_scale", true, 0.5, E::more_transmittance},
+        {"smoke", "medium.density_scale", true, 2.0, E::less_transmittance},
+    };
+#if BRUME_WEB_TEST_ALL_PAGES
+    return cases;
+#else
+    static const std::vector<page_case> some = {cases[3], cases[4]};  // the quickest to compile
+    return some;
+#endif
+}
+
+/// The orbit step: a drag of (drag_x, drag_y) pixels and a wheel turn of `wheel`.
+constexpr int drag_x = 60, drag_y = 25, wheel = 150;
+
+std::string uniform_of(const std::string& path) { return brume::codegen::scene_uniform_name(path); }
+
+/// Sets the scene value at `path` (the paths page_cases and the orbit use).
+void set_value(sc::scene& s, const std::string& path, const std::vector<double>& v) {
+    REQUIRE(!v.empty());
+    if (path == "camera.eye") {
+        REQUIRE(v.size() == 3);
+        s.camera.eye = {v[0], v[1], v[2]};
+    } else if (path == "light.sun.intensity") {
+        s.light.sun_light->intensity = v[0];
+    } else if (path == "medium.density_scale") {
+        if (auto* g = std::get_if<sc::density_grid>(&s.medium)) g->density_scale = v[0];
+        else std::get<sc::noise_cloud>(s.medium).density_scale = v[0];
+    } else if (path == "medium.sigma_s") {
+        std::get<sc::homogeneous_box>(s.medium).sigma_s = v[0];
+    } else {
+        FAIL("set_value: no setter for " << path);
+    }
+}
+
+double get_value(const sc::scene& s, const std::string& path) {
+    if (path == "light.sun.intensity") return s.light.sun_light->intensity;
+    if (path == "medium.density_scale") {
+        if (const auto* g = std::get_if<sc::density_grid>(&s.medium)) return g->density_scale;
+        return std::get<sc::noise_cloud>(s.medium).density_scale;
+    }
+    if (path == "medium.sigma_s") return std::get<sc::homogeneous_box>(s.medium).sigma_s;
+    FAIL("get_value: no getter for " << path);
+    return 0;
+}
+
+/// The scene a page shows: the example at the test's size with the page's tweakables.
+sc::scene page_scene(const page_case& c) {
+    sc::scene s = brume::scene_io::load_scene(examples / (c.name + ".json"));
+    s.image = {width, height};
+    s.tweakable.insert("camera.eye");
+    if (c.added) s.tweakable.insert(c.path);
+    sc::validate(s);
+    return s;
+}
+
+image gles_render(const sc::scene& s) {
+    const brume::render::scene_program p = brume::render::scene_shaders(s);
+    return brume::render::run_scene_gles(brume::gpu::test::gles(), p, s);
+}
+
+/// The scene with the uniform values a frame reports applied (the paths this test moves).
+sc::scene as_reported(const page_case& c, const json& frame) {
+    sc::scene s = page_scene(c);
+    for (const std::string& path : {std::string("camera.eye"), c.path}) {
+        const json& v = frame.at("uniforms").at(uniform_of(path));
+        set_value(s, path, v.get<std::vector<double>>());
+    }
+    return s;
+}
+
+/// σa and σs of the medium ×1.1: a change a viewer would barely notice.
+sc::scene perturbed(sc::scene s) {
+    std::visit(
+        [](auto& m) {
+            m.sigma_a *= 1.1;
+            m.sigma_s *= 1.1;
+        },
+        s.medium);
+    return s;
+}
+
+double mean_channel(const image& img, int channel) {
+    double sum = 0;
+    for (std::size_t k = std::size_t(channel); k < img.rgba.size(); k += 4) sum += img.rgba[k];
+    return sum / double(img.rgba.size() / 4);
+}
+
+double mean_radiance(const image& img) {
+    return (mean_channel(img, 0) + mean_channel(img, 1) + mean_channel(img, 2)) / 3.0;
+}
+
+/// The largest difference, in 8-bit levels over RGB, of the canvas from the tone map of `ref`.
+int canvas_levels(const json& frame, const image& ref) {
+    const std::vector<unsigned char> canvas =
+        base64_decode(frame.at("canvas_rgba8").get<std::string>());
+    REQUIRE(canvas.size() == std::size_t(width) * height * 4);
+    brume::render::tonemap t;
+    t.sky = glm::vec3(0.0f);  // the background is in the image, as in brume render
+    t.exposure = 1.0f;
+    const std::vector<unsigned char> rgb = brume::render::tonemap_rgb8(ref, t);
+    int worst = 0;
+    for (std::size_t p = 0; p < std::size_t(width) * height; ++p)
+        for (std::size_t c = 0; c < 3; ++c)
+            worst = std::max(worst, std::abs(int(canvas[p * 4 + c]) - int(rgb[p * 3 + c])));
+    return worst;
+}
+
+// ---- One browser run ----------------------------------------------------------------------
+
+struct browser_run {
+    json pages;          ///< page name -> its #brume-readback (frames, or an error)
+    std::string no_webgl2;   ///< #brume-readback of a page in a browser without WebGL
+    std::string from_file;   ///< #brume-readback of a page opened as file://
+    double seconds = 0;
+};
+
+std::string chromium_command(const std::string& chromium, const fs::path& profile,
+                             const std::string& extra, const std::string& url,
+                             const fs::path& dom, const fs::path& log) {
+    // The virtual time budget lets the page's fetches and frames finish before the dump; it
+    // counts virtual time, which stands still while SwiftShader compiles a shader.
+    return "timeout -k 5 240 " + q(chromium) +
+           " --headless=new --use-angle=swiftshader --enable-unsafe-swiftshader --no-sandbox"
+           " --no-first-run --no-default-browser-check --disable-extensions"
+           " --disable-background-networking --disable-component-update --user-data-dir=" +
+           q(profile.string()) + " --virtual-time-budget=20000 " + extra + " --dump-dom " +
+           q(url) + " >" + q(dom.string()) + " 2>" + q(log.string());
+}
+
+void write_error_pages(const fs::path& site) {
+    // The box's page with a fragment shader that cannot compile, and one that asks for an
+    // extension no browser has: each must show its message and the driver's log.
+    for (const char* name : {"broken_shader", "missing_extension"}) {
+        fs::remove_all(site / name);
+        fs::copy(site / "homogeneous_box", site / name, fs::copy_options::recursive);
+    }
+    spit(site / "broken_shader" / "scene.frag",
+         slurp(site / "homogeneous_box" / "scene.frag") + "\nthis is not GLSL;\n");
+    std::string manifest = slurp(site / "homogeneous_box" / "manifest.json");
+    const std::string ext = "\"EXT_color_buffer_float\"";
+    const std::size_t at = manifest.find(ext);
+    REQUIRE(at != std::string::npos);
+    manifest.replace(at, ext.size(), "\"EXT_brume_not_an_extension\"");
+    spit(site / "missing_extension" / "manifest.json", manifest);
+}
+
+/// A page holding `frames` (name, url) side by side; once every frame has filled its
+/// #brume-readback, their texts are gathered into #results.
+std::string harness_html(const json& frames) {
+    return R"(<!doctype html>
+<html><head><meta charset="utf-8"><style>
+body { margin: 0; background: #000; display: grid; grid-template-columns: repeat()" +
+           std::to_string(columns) + ", " + std::to_string(frame_w) + R"(px); }
+iframe { border: 0; width: )" +
+           std::to_string(frame_w) + "px; height: " + std::to_string(frame_h) + R"(px; }
+</style></head><body>
+<pre id="results" hidden></pre>
+<script>
+const pages = )" + frames.dump() +
+           R"(;
+const frames = pages.map((p) => {
+  const f = document.createElement('iframe');
+  f.src = p.url;
+  document.body.append(f);
+  return f;
+});
+function gather() {
+  const results = {};
+  let done = true;
+  pages.forEach((p, k) => {
+    const d = frames[k].contentDocument;
+    const e = d && d.getElementById('brume-readback');
+    if (e && e.textContent) results[p.name] = JSON.parse(e.textContent);
+    else done = false;
+  });
+  if (done) document.getElementById('results').textContent = JSON.stringify(results);
+  else setTimeout(gather, 50);
+}
+gather();
+</script></body></html>
+)";
+}
+
+const browser_run& run_browser() {
+    static const browser_run result = [] {
+        const std::string chromium = find_chromium();
+        if (chromium.empty())
+            skip("no Chromium found (chromium or chromium-browser on PATH, or BRUME_CHROMIUM); "
+                 "scripts/install-deps installs Debian's chromium");
+        (void)brume::gpu::test::gles();  // skips where GLES is unavailable
+        const auto start = std::chrono::steady_clock::now();
+        fs::remove_all(out_dir);
+        const fs::path site = out_dir / "site";
+        fs::create_directories(site);
+        for (const page_case& c : page_cases()) {
+            std::string args = q((examples / (c.name + ".json")).string()) + " -o " +
+                               q((site / c.name).string()) + " --width " +
+                               std::to_string(width) + " --height " + std::to_string(height);
+            if (c.added) args += " --tweakable " + c.path;
+            const fs::path log = out_dir / ("brume-web-" + c.name + ".log");
+            const int rc = shell("\"" BRUME_CLI_PATH "\" web " + args + " 2>" + q(log.string()));
+            INFO(slurp(log));
+            REQUIRE(rc == 0);
+        }
+        write_error_pages(site);
+
+        // Two harnesses: the examples (read back), the error pages (read back and screenshot).
+        json examples_frames = json::array(), error_frames = json::array();
+        for (const page_case& c : page_cases()) {
+            const sc::scene s = page_scene(c);
+            const std::string set = uniform_of(c.path) + ",0," +
+                                    sc::format_number(get_value(s, c.path) * c.factor);
+            examples_frames.push_back(
+                {{"name", c.name},
+                 {"url", c.name + "/index.html?readback&set=" + set + "&drag=" +
+                             std::to_string(drag_x) + "," + std::to_string(drag_y) +
+                             "&wheel=" + std::to_string(wheel)}});
+        }
+        for (const char* name : {"broken_shader", "missing_extension"})
+            error_frames.push_back({{"name", name}, {"url", std::string(name) + "/index.html?readback"}});
+        spit(site / "harness.html", harness_html(examples_frames));
+        spit(site / "errors.html", harness_html(error_frames));
+        const static_server server(site);
+        auto window = [](const json& frames) {
+            const int n = int(frames.size()), rows = (n + columns - 1) / columns;
+            return "--window-size=" + std::to_string(std::min(n, columns) * frame_w) + "," +
+                   std::to_string(rows * frame_h);
+        };
+        // Four browsers at once: the examples, the error pages (with a screenshot), a browser
+        // without WebGL and a page from file:// (each with a screenshot). The examples take no
+        // --screenshot: with frames that keep SwiftShader compiling for tens of seconds, this
+        // Chromium never takes it (measured here: no dump, no file, until the timeout); their
+        // canvases, read back, become their pictures instead.
+        const std::string harness = chromium_command(
+            chromium, out_dir / "profile-harness", window(examples_frames), server.url("harness.html"),
+            out_dir / "harness.dom", out_dir / "chromium-harness.log");
+        const std::string errors = chromium_command(
+            chromium, out_dir / "profile-errors",
+            window(error_frames) + " --screenshot=" + q((out_dir / "errors.png").string()),
+            server.url("errors.html"), out_dir / "errors.dom", out_dir / "chromium-errors.log");
+        const std::string single = "--window-size=" + std::to_string(frame_w) + "," + std::to_string(frame_h);
+        const std::string no_webgl = chromium_command(
+            chromium, out_dir / "profile-no-webgl",
+            "--disable-3d-apis " + single + " --screenshot=" + q((out_dir / "no_webgl2.png").string()),
+            server.url("homogeneous_box/index.html?readback"), out_dir / "no-webgl.dom",
+            out_dir / "chromium-no-webgl.log");
+        const std::string from_file = chromium_command(
+            chromium, out_dir / "profile-file", single + " --screenshot=" + q((out_dir / "file_url.png").string()),
+            "file://" + (site / "homogeneous_box" / "index.html").string() + "?readback",
+            out_dir / "file.dom", out_dir / "chromium-file.log");
+        const std::string all = "(" + harness + "; echo $? >" + q((out_dir / "harness.rc").string()) +
+                                ") & (" + errors + ") & (" + no_webgl + ") & (" + from_file + ") & wait";
+        shell(all);
+        const std::string dom = slurp(out_dir / "harness.dom");
+        const int rc = std::atoi(slurp(out_dir / "harness.rc").c_str());
+        if (dom.find("<html") == std::string::npos && rc != 124)
+            skip("Chromium did not start (exit " + std::to_string(rc) + "): " +
+                 tail(slurp(out_dir / "chromium-harness.log")));
+        browser_run r;
+        const std::string results = element_text(dom, "results");
+        INFO("the harness gathered no results; Chromium exit " << rc << ", its log ends: "
+                                                               << tail(slurp(out_dir / "chromium-harness.log")));
+        REQUIRE(!results.empty());
+        r.pages = json::parse(results);
+        const std::string error_results = element_text(slurp(out_dir / "errors.dom"), "results");
+        INFO("the error harness gathered no results: " << tail(slurp(out_dir / "chromium-errors.log")));
+        REQUIRE(!error_results.empty());
+        const json error_pages = json::parse(error_results);
+        for (const auto& [name, page] : error_pages.items()) r.pages[name] = page;
+        r.no_webgl2 = element_text(slurp(out_dir / "no-webgl.dom"), "brume-readback");
+        r.from_file = element_text(slurp(out_dir / "file.dom"), "brume-readback");
+        for (const char* shot : {"errors.png", "no_webgl2.png", "file_url.png"})
+            CHECK_MESSAGE(fs::exists(out_dir / shot), "no screenshot " << shot);
+
+        // Each example's canvas after each step, as the page showed it.
+        for (const page_case& c : page_cases()) {
+            if (!r.pages.contains(c.name) || !r.pages[c.name].contains("frames")) continue;
+            for (const json& f : r.pages[c.name]["frames"]) {
+                const std::vector<unsigned char> rgba = base64_decode(f.at("canvas_rgba8").get<std::string>());
+                if (rgba.size() != std::size_t(width) * height * 4) continue;
+                std::vector<unsigned char> rgb;
+                for (std::size_t k = 0; k < rgba.size(); k += 4) rgb.insert(rgb.end(), {rgba[k], rgba[k + 1], rgba[k + 2]});
+                web_test::write_png_rgb((out_dir / (c.name + "-" + f.at("label").get<std::string>() + ".png")).string(),
+                                        rgb.data(), width, height, width * 3);
+            }
+        }
+        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::printf("browser: %s, %zu pages in %.1f s (brume web, server, Chromium); output in %s\n",
+                    r.pages.at(page_cases().front().name).value("renderer", std::string("?")).c_str(),
+                    r.pages.size(),
+                    r.seconds, out_dir.c_str());
+        return r;
+    }();
+    return result;
+}
+
+const json& page_result(const std::string& name) {
+    const browser_run& r = run_browser();
+    REQUIRE(r.pages.contains(name));
+    const json& p = r.pages.at(name);
+    INFO(name << ": " << p.value("error", std::string()));
+    REQUIRE_FALSE(p.contains("error"));
+    REQUIRE(p.at("frames").size() == 3);
+    return p;
+}
+
+const json& frame_of(const json& page, const std::string& label) {
+    for (const json& f : page.at("frames"))
+        if (f.at("label") == label) return f;
+    FAIL("no frame " << label);
+    return page;
+}
+
+}  // namespace
+
+TEST_CASE("every example page renders in Chromium what brume's GLES path renders") {
+    for (const page_case& c : page_cases()) {
+        CAPTURE(c.name);
+        const json& page = page_result(c.name);
+        const json& frame = frame_of(page, "default");
+        const sc::scene s = page_scene(c);
+        // The page uploads the scene's own values: the orbit has not moved yet.
+        const std::vector<double> eye =
+            frame.at("uniforms").at("brume_camera_eye").get<std::vector<double>>();
+        REQUIRE(eye.size() == 3);
+        for (int k = 0; k < 3; ++k) CHECK(eye[std::size_t(k)] == double(float(s.camera.eye[k])));
+        const image browser = float_frame(frame);
+        const image ref = gles_render(s);
+        const brume::render::comparison same = brume::render::compare(ref, browser);
+        const brume::render::comparison off = brume::render::compare(gles_render(perturbed(s)), browser);
+        const int levels = canvas_levels(frame, ref);
+        std::printf("%-16s browser vs GLES %6.1f dB (max |d| %.2g), vs the perturbed scene %5.1f dB; "
+                    "canvas within %d levels\n",
+                    c.name.c_str(), same.psnr, same.max_abs, off.psnr, levels);
+        CHECK(same.non_finite == 0);
+        CHECK(same.psnr >= min_psnr_db);
+        CHECK(off.psnr < min_psnr_db);  // the comparison can fail
+        CHECK(levels <= max_canvas_levels);
+    }
+}
+
+TEST_CASE("a slider sets its uniform: the image changes as the value says") {
+    using E = page_case::expect;
+    for (const page_case& c : page_cases()) {
+        CAPTURE(c.name);
+        CAPTURE(c.path);
+        const json& page = page_result(c.name);
+        const json& before = frame_of(page, "default");
+        const json& after = frame_of(page, "set");
+        const sc::scene s = page_scene(c);
+        const double wanted = get_value(s, c.path) * c.factor;
+        const double got = after.at("uniforms").at(uniform_of(c.path)).at(0).get<double>();
+        CHECK(got == double(float(wanted)));  // the slider's value reached the uniform
+        const image b = float_frame(before), a = float_frame(after);
+        const image ref = gles_render(as_reported(c, after));
+        const brume::render::comparison same = brume::render::compare(ref, a);
+        const brume::render::comparison unchanged = brume::render::compare(gles_render(s), a);
+        std::printf("%-16s %s x%g: vs GLES of the changed scene %6.1f dB, of the unchanged %5.1f dB; "
+                    "mean transmittance %.4f -> %.4f, radiance %.4f -> %.4f\n",
+                    c.name.c_str(), c.path.c_str(), c.factor, same.psnr, unchanged.psnr,
+                    mean_channel(b, 3), mean_channel(a, 3), mean_radiance(b), mean_radiance(a));
+        CHECK(same.psnr >= min_psnr_db);
+        CHECK(unchanged.psnr < min_psnr_db);
+        switch (c.e) {
+            case E::less_transmittance: CHECK(mean_channel(a, 3) < mean_channel(b, 3)); break;
+            case E::more_transmittance: CHECK(mean_channel(a, 3) > mean_channel(b, 3)); break;
+            case E::more_radiance: CHECK(mean_radiance(a) > mean_radiance(b)); break;
+            case E::less_radiance: CHECK(mean_radiance(a) < mean_radiance(b)); break;
+        }
+    }
+}
+
+TEST_CASE("the orbit camera is the eye uniform: a drag and a wheel turn render what GLES renders there") {
+    for (const page_case& c : page_cases()) {
+        CAPTURE(c.name);
+        const json& page = page_result(c.name);
+        const json& frame = frame_of(page, "orbit");
+        const sc::scene s = page_scene(c);
+        const std::vector<double> eye = frame.at("uniforms").at("brume_camera_eye").get<std::vector<double>>();
+        const glm::dvec3 e{eye[0], eye[1], eye[2]};
+        // The wheel moves the eye out by exp(wheel / 1000); the drag turns it about the target.
+        const double r0 = glm::length(s.camera.eye - s.camera.target);
+        CHECK(glm::length(e - s.camera.target) == doctest::Approx(r0 * std::exp(wheel * 0.001)).epsilon(1e-5));
+        CHECK(glm::length(e - s.camera.eye) > 0.1 * r0);
+        const image browser = float_frame(frame);
+        const brume::render::comparison same =
+            brume::render::compare(gles_render(as_reported(c, frame)), browser);
+        const brume::render::comparison before =
+            brume::render::compare(gles_render(as_reported(c, frame_of(page, "set"))), browser);
+        std::printf("%-16s orbit to (%.3f, %.3f, %.3f): vs GLES there %6.1f dB, at the old eye %5.1f dB\n",
+                    c.name.c_str(), e.x, e.y, e.z, same.psnr, before.psnr);
+        CHECK(same.psnr >= min_psnr_db);
+        CHECK(before.psnr < min_psnr_db);
+    }
+}
+
+TEST_CASE("a page shows a message, never a blank canvas, when it cannot render") {
+    const browser_run& r = run_browser();
+    auto error_of = [](const json& page) { return page.value("error", std::string()); };
+    const std::string broken = error_of(r.pages.at("broken_shader"));
+    CHECK(broken.find("The scene shader (fragment) failed to compile") != std::string::npos);
+    CHECK(broken.find("ERROR") != std::string::npos);  // the driver's log
+    CHECK(broken.find("this") != std::string::npos);
+    const std::string missing = error_of(r.pages.at("missing_extension"));
+    CHECK(missing.find("The WebGL2 extension EXT_brume_not_an_extension is missing") !=
+          std::string::npos);
+    INFO("no WebGL: " << r.no_webgl2);
+    CHECK(r.no_webgl2.find("WebGL2 is not available") != std::string::npos);
+    INFO("file://: " << r.from_file);
+    CHECK(r.from_file.find("python3 -m http.server") != std::string::npos);
+    std::printf("messages: %s | %s | %s | %s\n", broken.substr(0, broken.find('\n')).c_str(),
+                missing.substr(0, missing.find('\n')).c_str(),
+                r.no_webgl2.substr(0, 60).c_str(), r.from_file.substr(0, 60).c_str());
+}
