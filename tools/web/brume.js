@@ -178,10 +178,8 @@ void main() {
     const timer = gl.getExtension('EXT_disjoint_timer_query_webgl2');
 
     const [vertex, fragment] = await Promise.all([fetchFile(m.shaders.vertex, 'text'), fetchFile(m.shaders.fragment, 'text')]);
-    const linkStart = performance.now();
     const scene = link(gl, vertex, fragment, 'scene shader');
     const display = link(gl, vertex, displayShader, 'display shader');
-    const linkMs = performance.now() - linkStart;
     gl.bindVertexArray(gl.createVertexArray());  // the triangle has no attributes
 
     // Textures: the scene's samplers on their units, the image after them.
@@ -371,7 +369,6 @@ void main() {
     function runTest() {
       const frames = [];
       const capture = (label) => {
-        const start = performance.now();
         draw();
         checkError(gl, 'drawing');
         const f = new Float32Array(width * height * 4);
@@ -387,7 +384,6 @@ void main() {
           label, uniforms: values,
           rgba32f: base64(new Uint8Array(flipRows(f, width, height, 4).buffer)),
           canvas_rgba8: base64(flipRows(b, width, height, 4)),
-          ms: performance.now() - start,
         });
       };
       capture('default');
@@ -414,7 +410,7 @@ void main() {
       }
       showSettings();
       $('stats').textContent = 'test read-back: ' + frames.length + ' frames';
-      report({ renderer, width, height, link_ms: linkMs, page_ms: performance.now(), frames });
+      report({ renderer, width, height, frames });
     }
   }
 
