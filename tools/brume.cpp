@@ -6,9 +6,13 @@
 //   brume spirv SCENE.json -o FILE                          (a scene's compute module)
 //   brume render SCENE.json [--backend native|vulkan|gles] -o OUT.png|OUT.pfm
 //                [--width W --height H] [--threads N] [--progress] [--marched]
+//   brume report SCENE.json ... [--backend native|vulkan|gles|all] [--csv F] [--svg F]
+//                [--budget-ms T | --target-error E] [--estimate-only]   (docs/report.md)
 //   brume web SCENE.json -o DIR [--force] [--width W --height H] [--tweakable PATH ...]
 //                                                        (a scene's WebGL2 page, docs/web.md)
 //   brume generate [--out-dir DIR] [--check]
+//   brume embed --out-dir D --header H --namespace NS [--format F]... [--scene S]...
+//               [--set NAME --kernel K...]             (brume_add_shaders; embed_command.cpp)
 //   brume list
 //   brume check [--backend native,vulkan,gles] [--kernel NAME ...] [--csv FILE] [--batch N]
 //               [--seed S] [--vulkan-device D] [--egl-platform P] [--skip-unavailable]
@@ -46,7 +50,9 @@
 #endif
 
 #include "cli.hpp"
+#include "embed_command.hpp"
 #if defined(BRUME_HAVE_SCENES)
+#include "report_command.hpp"
 #include "scene_commands.hpp"
 #include "web_command.hpp"
 #endif
@@ -418,9 +424,17 @@ int main(int argc, char** argv) {
 #if defined(BRUME_HAVE_CONFORMANCE)
         add_check(app),
 #endif
+        [&app] {
+            brume::tools::embed_command e = brume::tools::add_embed(app);
+            return Command{e.app, e.run};
+        }(),
 #if defined(BRUME_HAVE_SCENES)
         [&app] {
             brume::tools::render_command r = brume::tools::add_render(app);
+            return Command{r.app, r.run};
+        }(),
+        [&app] {
+            brume::tools::report_command r = brume::tools::add_report(app);
             return Command{r.app, r.run};
         }(),
         [&app] {
