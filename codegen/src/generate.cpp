@@ -76,7 +76,8 @@ std::string check_message(const std::string& what, const shader_tools::Check& c)
 
 }  // namespace
 
-Library build_library(const std::vector<std::string>& requested) {
+Library build_library(const std::vector<std::string>& requested,
+                      const std::vector<std::string>& header) {
     Library lib;
     lib.module = std::make_unique<Module>();
     lib.kernels = requested.empty() ? all_kernel_names() : requested;
@@ -88,6 +89,7 @@ Library build_library(const std::vector<std::string>& requested) {
         lib.roots.push_back(trace_kernel(*lib.module, k).function->id);
     }
     LibraryOptions opts = library_options();
+    if (!header.empty()) opts.header = header;
     // The whole library guards the kernels that call external functions: a driver's linker
     // (Mesa's GLES) resolves every call in every defined function, reached from main or not,
     // so a pasted snippet would otherwise need all the external functions defined. Kernels

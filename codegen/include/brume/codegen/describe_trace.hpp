@@ -251,6 +251,8 @@ registered_kernel registration() {
 
 /// Adds a described kernel to the registry after brume's own (kernels(), trace_kernel,
 /// build_library see it; its doc text is `doc`). Throws Error when the name is taken.
+/// Register before generating: the registry grows, so KernelInfo pointers taken earlier
+/// (find_kernel) may move. Not thread-safe.
 void register_kernel(described::registered_kernel k, std::vector<std::string> doc = {});
 
 /// A definition of an external function: traced into a module that calls the external.

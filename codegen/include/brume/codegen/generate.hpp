@@ -23,8 +23,10 @@ struct Library {
     std::string glsl;                  ///< shaders/brume.glsl (or the --kernel subset)
 };
 
-/// Traces and emits; throws Error naming the valid kernels for an unknown name.
-Library build_library(const std::vector<std::string>& kernels = {});
+/// Traces and emits; throws Error naming the valid kernels for an unknown name. `header`
+/// replaces brume.glsl's heading comment (a project's snippet set, embed.hpp).
+Library build_library(const std::vector<std::string>& kernels = {},
+                      const std::vector<std::string>& header = {});
 
 /// `#define BRUME_HAS_<NAME>` for every external function the library's kernels call: the
 /// lines that bring every guarded kernel of the whole library in (emit.hpp, guard_externals).
