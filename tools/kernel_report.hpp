@@ -8,8 +8,10 @@
 namespace brume::tools {
 
 struct kernel_report_options {
-    std::vector<std::string> backends;  ///< native, vulkan, gles (empty: all)
-    std::string csv;                    ///< empty: none
+    bool native = true, vulkan = true, gles = true;  ///< the cost columns to measure
+    bool quick = false;                ///< few samples and short timings (CI)
+    std::string csv;                   ///< also write the CSV here; "" none
+    std::vector<std::string> kernels;  ///< only these kernels (and their variants); empty: all
 };
 
 /// Prints the kernel table; returns the exit status.

@@ -37,7 +37,9 @@ struct report_args {
     std::string csv, svg, markdown;
     std::string budget_ms, target_error;
     bool estimate_only = false;
-    bool kernels = false;
+    bool kernels = false, quick = false;
+    bool backend_given = false;
+    std::vector<std::string> kernel_names;
     std::string steps = "8..512", shadow_steps = "1..32", luts = "16,64,256,1024";
     std::vector<std::string> integrators{"recipe", "recipe_marched_shadow", "brume"};
     std::vector<std::string> offsets{"fixed", "jitter"};
@@ -108,15 +110,25 @@ int run_report(const report_args& a) {
         if (!a.scenes.empty()) throw rp::report_error("--kernels takes no scene file");
 #if defined(BRUME_HAVE_KERNEL_REPORT)
         kernel_report_options k;
-        for (const std::string& b : a.backends)
-            if (b != "all") k.backends.push_back(b);
+        if (a.backend_given) {
+            k.native = k.vulkan = k.gles = false;
+            for (const std::string& b : a.backends) {
+                k.native = k.native || b == "native" || b == "all";
+                k.vulkan = k.vulkan || b == "vulkan" || b == "all";
+                k.gles = k.gles || b == "gles" || b == "all";
+            }
+        }
+        k.quick = a.quick;
         k.csv = a.csv;
+        k.kernels = a.kernel_names;
         return run_kernel_report(k);
 #else
         throw rp::report_error("--kernels: the kernel report is not part of this build");
 #endif
     }
     if (a.scenes.empty()) throw rp::report_error("a scene file is required (or --kernels)");
+    if (!a.kernel_names.empty() || a.quick)
+        throw rp::report_error(std::string(a.quick ? "--quick" : "--kernel") + " belongs to --kernels");
     if (!a.budget_ms.empty() && !a.target_error.empty())
         throw rp::report_error("--budget-ms and --target-error exclude each other: give one");
     if (a.estimate_only && !a.budget_ms.empty())
@@ -255,6 +267,10 @@ report_command add_report(CLI::App& app) {
                 "no sweep: the a-priori estimates alone (with --target-error, the cheapest setting "
                 "by estimate)");
     c->add_flag("--kernels", a->kernels, "the kernel report instead of a scene's");
+    c->add_option("-k,--kernel", a->kernel_names,
+                  "with --kernels: only this kernel and its variants (repeatable)")
+        ->delimiter(',');
+    c->add_flag("--quick", a->quick, "with --kernels: few samples and short timings");
     c->add_option("--steps", a->steps, "primary steps: LO..HI (powers of two) or a list (default 8..512)");
     c->add_option("--shadow-steps", a->shadow_steps, "shadow steps, as --steps (default 1..32)");
     c->add_option("--integrators", a->integrators,
@@ -281,7 +297,8 @@ report_command add_report(CLI::App& app) {
         ->check(non_empty_path);
     c->add_flag("--no-cache", a->no_cache, "compute the reference, neither read nor write the cache");
     c->add_flag("--progress", a->progress, "progress on stderr even when it is not a terminal");
-    return {c, [a] {
+    return {c, [a, c] {
+        a->backend_given = c->count("--backend") > 0;
         try {
             return run_report(*a);
         } catch (const rp::report_error& e) {

@@ -84,6 +84,8 @@ TEST_CASE("brume report bad input: a clear message, exit 2, no output file") {
         {quick("--csv /nonexistent-dir/r.csv"), "/nonexistent-dir/r.csv"},
         {quick("--svg /nonexistent-dir/r.svg"), "/nonexistent-dir/r.svg"},
         {"report", "a scene file is required"},
+        {"report --kernels " + q(examples / "noise.json") + outs, "--kernels takes no scene file"},
+        {quick("--kernel hg_phase" + outs), "--kernel belongs to --kernels"},
         {"report " + q(examples / "noise.json") + " " + q(examples / "fog.json") + outs, "--svg plots one scene"},
     };
     for (const Case& c : cases) {
