@@ -65,8 +65,15 @@ namespace detail {
 /// adding it. Needs |sum + x| ≥ the pending error (true for sums of non-negative terms). No
 /// product can contract into an FMA, and the code generator's folding is exact, so the traced
 /// and native sums are the same operations.
+/// A type that bounds the error of each operation separately (conformance::bounded) cannot
+/// follow the pair's cancellation and supplies the pair's rule instead, found by
+/// argument-dependent lookup as compensated_add_rule(sum, err, x).
 template <class T>
 void compensated_add(T& sum, T& err, const T& x) {
+    if constexpr (requires { compensated_add_rule(sum, err, x); }) {
+        compensated_add_rule(sum, err, x);
+        return;
+    }
     T total = sum + x;
     T x_part = total - sum;
     T e = ((sum - (total - x_part)) + (x - x_part)) + err;
@@ -130,9 +137,9 @@ F clamp_exit(F e) {
 /// interval (t_max ≤ t_min) returns no light, T = 1. An infinite (or σa + σs overflowing)
 /// coefficient makes its sample opaque: it adds T·(ωs·S + ωa·Le) and leaves T = 0. steps < 1
 /// marches 1 step; offset and exit threshold as march_settings states.
-/// Early exit: after a step leaves the transmittance below settings.exit_transmittance the
-/// loop stops; what it skips is at most that transmittance times the largest remaining source
-/// radiance (σs·S + σa·Le)/σt.
+/// Early exit: an empty interval stops after one step (of length 0); after a step leaves the
+/// transmittance below settings.exit_transmittance the loop stops; what it skips is at most
+/// that transmittance times the largest remaining source radiance (σs·S + σa·Le)/σt.
 /// Float error: 8.6e-6 relative (march_density_box 4.2e-6) against the long-double
 /// instantiation, dominated by exp of rounded exponents (docs/numerics.md); the
 /// compensated sums keep it there at any step count: 5.2e-8 (L) and 1.6e-7 (T) at 1e5 and at
@@ -143,7 +150,8 @@ march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>
                       Medium&& medium, InScattering&& in_scattering) {
     int_t<F> steps = max(settings.steps, int_t<F>(1));
     F span = t_max - t_min;
-    F dt = select(span > F(0), span, F(0)) / F(steps);
+    bool_t<F> nonempty = span > F(0);
+    F dt = select(nonempty, span, F(0)) / F(steps);
     F offset = detail::clamp_offset(settings.offset);
     F exit_transmittance = detail::clamp_exit(settings.exit_transmittance);
     // radiance and its error, optical depth τ and its error, transmittance e^(−τ) before the step
@@ -168,7 +176,9 @@ march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>
         radiance_err = std::get<1>(lit);
         detail::compensated_add(tau, tau_err, x);
         transmittance = transmittance_from_optical_depth(tau);
-        return transmittance >= exit_transmittance;
+        // An empty interval (a ray that misses the volume) stops after its first step, which
+        // adds nothing (dt = 0): its remaining samples would add nothing either.
+        return nonempty && transmittance >= exit_transmittance;
     });
     return {std::get<0>(state), std::get<4>(state)};
 }

@@ -2,8 +2,11 @@
 // time: each test checks one rule against a value derived by hand from the specification text.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include <brume/brume.hpp>
 
@@ -137,16 +140,53 @@ TEST_CASE("floor within rounding of an integer gives an int range that a clamp c
     CHECK(c.v == 1);
 }
 
-TEST_CASE("a loop whose exit flag is open is ambiguous, except after its last iteration") {
+TEST_CASE("a loop whose exit flag is open covers both: stopping there and going on") {
     using traits = brume::scalar_traits<bounded>;
-    auto open_flag = [](bounded_int, std::tuple<bounded>&) {
-        return brume::conformance::bounded_bool::make(true, false);
+    // Adds 1 per iteration; the exit flag is open after the first and nominally goes on.
+    auto count_up = [](bounded_int i, std::tuple<bounded>& s) {
+        std::get<0>(s) = std::get<0>(s) + bounded(1);
+        return brume::conformance::bounded_bool::make(true, i.v != 0);
     };
     diagnostics().reset();
-    traits::loop(bounded_int(1), std::tuple<bounded>(bounded(0)), open_flag);
+    const auto r = traits::loop(bounded_int(3), std::tuple<bounded>(bounded(0)), count_up);
     CHECK(diagnostics().ambiguous == 0);
-    traits::loop(bounded_int(3), std::tuple<bounded>(bounded(0)), open_flag);
-    CHECK(diagnostics().ambiguous == 2);
+    CHECK(std::get<0>(r).v == 3);              // the nominal run goes on to the end
+    CHECK(std::get<0>(r).lower() <= 1.0);      // and the bound reaches the value it stops at
+    CHECK(std::get<0>(r).upper() >= 3.0);
+    // After the last iteration an open flag changes nothing.
+    const auto one = traits::loop(bounded_int(1), std::tuple<bounded>(bounded(0)), count_up);
+    CHECK(std::get<0>(one).e == 0);
+}
+
+TEST_CASE("min, max and clamp give the interval of their operands' intervals") {
+    const bounded below = bounded::make(-3, 0.25);
+    const bounded c = brume::conformance::clamp(below, bounded(0), bounded(7));
+    CHECK(c.v == 0);
+    CHECK(c.e == 0);  // every GPU value of `below` is under 0: the clamp gives 0 exactly
+    const bounded near = bounded::make(0.1, 0.25);
+    const bounded m = brume::conformance::max(near, bounded(0));
+    CHECK(m.lower() == 0);
+    CHECK(m.upper() == doctest::Approx(0.35));
+}
+
+TEST_CASE("explore_paths runs each integer an open floor may give and merges the results") {
+    const bounded p = in(1.0f) / in(3.0f) * in(6.0f);  // 2, give or take a few ulp
+    const brume::constant_table<3> table{"t", {10.0, 20.0, 40.0}};
+    auto read = [&] {
+        const bounded_int i(brume::conformance::floor(p));
+        return brume::scalar_traits<bounded>::fetch(table, i);
+    };
+    diagnostics().reset();
+    read();
+    CHECK(diagnostics().ambiguous == 1);  // alone, the table index is open
+    brume::conformance::path_count runs;
+    const bounded r = brume::conformance::explore_paths(read, &runs);
+    CHECK(diagnostics().ambiguous == 0);
+    CHECK(runs.runs == 2);
+    CHECK(runs.exhausted);
+    CHECK(r.v == 40);                              // floor(2.00000006) = 2: the nominal entry
+    CHECK(r.lower() == doctest::Approx(20.0));     // and entry 1, which a GPU may read
+    CHECK(!brume::conformance::exploring().active);
 }
 
 TEST_CASE("transmittance's propagated bound is the hand-derived (3 + 2 tau) ulp of exp") {
@@ -172,4 +212,66 @@ TEST_CASE("bounded runs every kernel template (the third instantiation)") {
     CHECK(xyz.y.v == 1);
     CHECK(xyz.x.finite_bound());
     CHECK(brume::hg_phase(in(1.0f), in(0.9999f)).finite_bound());
+}
+
+namespace {
+/// A float whose + and − return either float neighbour of the exact result at random (the
+/// exact result where it is a float): every evaluation Vulkan's "correctly rounded" allows.
+struct faithful {
+    float v = 0;
+    static std::uint32_t& state() {
+        static std::uint32_t s = 12345u;
+        return s;
+    }
+    static float round(double exact) {
+        const float near = static_cast<float>(exact);
+        if (static_cast<double>(near) == exact) return near;
+        const float other = static_cast<double>(near) < exact
+                                ? std::nextafter(near, std::numeric_limits<float>::infinity())
+                                : std::nextafter(near, -std::numeric_limits<float>::infinity());
+        state() = state() * 1664525u + 1013904223u;
+        return (state() >> 31) ? near : other;
+    }
+    friend faithful operator+(faithful a, faithful b) { return {round(double(a.v) + double(b.v))}; }
+    friend faithful operator-(faithful a, faithful b) { return {round(double(a.v) - double(b.v))}; }
+};
+}  // namespace
+
+TEST_CASE("the compensated sum's rule bounds every evaluation the rounding rules allow") {
+    // Sums of 2000 non-negative terms over six decades, by the march's own compensated_add on
+    // the faithful float above (20 random roundings of the same terms) and on bounded.
+    std::uint32_t seed = 7u;
+    auto next = [&seed] {
+        seed = seed * 1103515245u + 12345u;
+        return double(seed >> 8) / 16777216.0;
+    };
+    std::vector<float> terms(2000);
+    for (float& t : terms) t = float(std::pow(10.0, -6 * next()) * next());
+    double worst = 0;  // largest |faithful − v| / bound
+    double largest_bound_ulps = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+        faithful fs, fe;
+        bounded bs(0), be(0);
+        for (float t : terms) {
+            brume::detail::compensated_add(fs, fe, faithful{t});
+            brume::detail::compensated_add(bs, be, in(t));
+            REQUIRE(std::fabs(double(fs.v) - bs.v) <= bs.e);
+            REQUIRE(std::fabs(double(fe.v) - be.v) <= be.e);
+            worst = std::max(worst, std::fabs(double(fs.v) - bs.v) / bs.e);
+        }
+        largest_bound_ulps = std::max(largest_bound_ulps, bs.e / ulp32(bs.v));
+    }
+    // Sound, and linear in the number of terms (a few ulp per term), not geometric.
+    CHECK(worst > 0);
+    CHECK(largest_bound_ulps < 20.0 * double(terms.size()));
+    // One operation at a time (bounded's rules without the pair's rule), the same sum's bound
+    // is useless after a few dozen terms.
+    struct op_by_op {
+        bounded b;
+        op_by_op operator+(const op_by_op& o) const { return {b + o.b}; }
+        op_by_op operator-(const op_by_op& o) const { return {b - o.b}; }
+    };
+    op_by_op s{bounded(0)}, e{bounded(0)};
+    for (int k = 0; k < 64; ++k) brume::detail::compensated_add(s, e, op_by_op{in(terms[std::size_t(k)])});
+    CHECK(s.b.e > 1e3 * std::fabs(s.b.v));
 }

@@ -3,14 +3,18 @@
 // channel, the value v of its float formulation in real arithmetic and the error bound E_spec a
 // conforming float32 GPU may reach; a GPU pixel passes when
 //     |gpu − ref| ≤ E_spec + |v − ref| + FLT_MIN,   ref = the double instantiation.
-// Pixels whose evaluation the precision rules leave open (an early exit or floor() that may go
-// either way, an index that may land on two texels) are not judged, as in brume check; their
-// share is printed and bounded.
+// An early exit within rounding is covered by the bounded loop (both outcomes merged), and a
+// floor() or int() that rounding can move to another integer by conformance::explore_paths
+// (every outcome run, the runs merged). The few pixels left open (more open decisions than
+// explored before a table read, a divisor that may be near 0) are not judged, as in brume
+// check; their share is printed and bounded.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -36,6 +40,7 @@ struct pixel_bounds {
     std::vector<double> allowed;
     std::size_t open = 0;
     std::string reason;  ///< why the first open pixel is open
+    std::size_t runs = 0;  ///< bounded evaluations, every outcome of the open decisions
 };
 
 pixel_bounds bounds_of(const sc::scene& s) {
@@ -74,17 +79,23 @@ pixel_bounds bounds_of(const sc::scene& s) {
         for (int x = 0; x < w; ++x) {
             const glm::dvec4 ref =
                 sc::render_scene_pixel<double>(s, vd, x, y, w, h, grid_d, lut_d);
-            bc::diagnostics().reset();
-            const brume::vec4<B> b = sc::render_scene_pixel<B>(
-                s, vb, bc::bounded_int(x), bc::bounded_int(y), bc::bounded_int(w),
-                bc::bounded_int(h), grid_b, lut_b);
+            bc::path_count runs;
+            const brume::vec4<B> b = bc::explore_paths(
+                [&] {
+                    return sc::render_scene_pixel<B>(s, vb, bc::bounded_int(x), bc::bounded_int(y),
+                                                     bc::bounded_int(w), bc::bounded_int(h),
+                                                     grid_b, lut_b);
+                },
+                &runs);
+            r.runs += std::size_t(runs.runs);
             const B comps[4] = {b.x, b.y, b.z, b.w};
             bool open = bc::diagnostics().ambiguous > 0;
             for (const B& c : comps) open = open || !std::isfinite(c.e);
             r.open += open ? 1 : 0;
             if (open && r.reason.empty())
-                r.reason = bc::diagnostics().ambiguous > 0 ? bc::diagnostics().ambiguity
-                                                            : "an unbounded result";
+                r.reason = bc::diagnostics().ambiguous > 0
+                               ? bc::diagnostics().ambiguity
+                               : "an unbounded result (" + bc::diagnostics().unbounded + ")";
             for (int c = 0; c < 4; ++c) {
                 r.ref.pixel(x, y)[c] = float(ref[c]);
                 r.allowed[(std::size_t(y) * w + x) * 4 + c] =
@@ -102,26 +113,36 @@ TEST_CASE_TEMPLATE("every judged pixel of every example is within its derived GP
         CAPTURE(name);
         sc::scene s = example(name);
         s.image = {32, 24};  // bounded evaluation is slow; every pixel of a small image
-        const pixel_bounds pb = bounds_of(s);
+        // The bounds depend on the scene alone: derived once for both backends.
+        static std::map<std::string, pixel_bounds> derived;
+        if (!derived.count(name)) derived.emplace(name, bounds_of(s));
+        const pixel_bounds& pb = derived.at(name);
         const image got = Bk::run(scene_shaders(s), s);
         std::size_t judged = 0, failed = 0;
         double worst = 0;  // largest |gpu − ref| / allowed
+        std::vector<double> relative;  // allowed / |ref| of the judged colour values
         for (std::size_t k = 0; k < got.rgba.size(); ++k) {
             if (pb.allowed[k] < 0) continue;
             ++judged;
+            if (k % 4 != 3 && pb.ref.rgba[k] > 0) relative.push_back(pb.allowed[k] / pb.ref.rgba[k]);
             const double err = std::fabs(double(got.rgba[k]) - double(pb.ref.rgba[k]));
             failed += err <= pb.allowed[k] ? 0 : 1;
             worst = std::max(worst, err / pb.allowed[k]);
         }
         const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
-        std::printf("%s on %s: %zu of %zu pixels judged (%zu left open by the rules%s%s), %zu "
-                    "channel values outside their bound, worst %.1f %% of the bound used\n",
+        std::sort(relative.begin(), relative.end());
+        const double median = relative.empty() ? 0 : relative[relative.size() / 2];
+        const double top = relative.empty() ? 0 : relative.back();
+        std::printf("%s on %s: %zu of %zu pixels judged (%zu left open by the rules%s%s; %.2f "
+                    "evaluations per pixel), %zu channel values outside their bound, worst %.1f %% "
+                    "of the bound used; bound/value median %.2g, largest %.2g\n",
                     name, Bk::name, judged / 4, pixels, pb.open, pb.open ? ", e.g. " : "",
-                    pb.reason.c_str(), failed, worst * 100);
+                    pb.reason.c_str(), double(pb.runs) / double(pixels), failed, worst * 100,
+                    median, top);
         CHECK(failed == 0);
-        // The closed form decides nearly every pixel; a march's early exit and a grid's texel
-        // index are structural decisions the rules leave open on most marched pixels, as brume
-        // check leaves such inputs out (docs/conformance.md).
-        if (std::string(name) == "homogeneous_box") CHECK(judged / 4 >= pixels * 9 / 10);
+        // The bounded run covers an early exit within rounding and every integer an open
+        // floor() may give (explore_paths); what remains open is rare: a read at an index
+        // beyond the explored decisions, a bound the rules do not give (a divisor near 0).
+        CHECK(judged / 4 >= pixels * 95 / 100);
     }
 }

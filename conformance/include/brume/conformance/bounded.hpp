@@ -12,10 +12,16 @@
 // is a rigorous consequence of the rules, given the kernel's order of operations.
 //
 // Discrete decisions. A comparison whose operands' intervals overlap may go either way on a
-// GPU. For a value selection (select, min, max, step) the bound simply covers both outcomes.
-// Where a decision is structural — a loop that exits or continues, floor() or int() that can
-// land on two integers, a table index — the run is marked ambiguous (diagnostics()) and the
-// conformance check does not judge that input (it reports how many it left out and why).
+// GPU. For a value selection (select, min, max, step) the bound simply covers both outcomes;
+// so does a branch (if_stmt runs both and merges), and a loop whose exit flag is open: the run
+// goes on to the end from there and merges the state it stops with into the state it reaches
+// (a join, as in interval abstract interpretation), so an early exit within rounding is covered,
+// not guessed. floor() and int() that can land on two integers are the remaining structural
+// decisions: by default floor's bound covers both integers and a table read at an open index
+// marks the run ambiguous (diagnostics()), and the conformance check does not judge that input.
+// explore_paths() instead evaluates every outcome — each a run on which that floor() or int()
+// gives one exact integer — and merges the results: sound, because a GPU's evaluation follows
+// one of those runs.
 //
 // v follows the kernel's float32 formulation exactly, in real arithmetic: constants and table
 // entries are the floats the shader holds, and scalar_traits<bounded>::mantissa_bits is 24, so
@@ -30,6 +36,7 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <brume/math.hpp>
 
@@ -57,6 +64,32 @@ struct bound_diagnostics {
 inline bound_diagnostics& diagnostics() {
     static thread_local bound_diagnostics d;
     return d;
+}
+
+/// The outcomes explore_paths() prescribes to the open integer decisions of one run: the k-th
+/// decision takes outcome choices[k] of counts[k] (0, the nominal one, beyond the script).
+struct path_script {
+    bool active = false;
+    std::vector<int> choices, counts;
+    std::size_t cursor = 0;
+    /// Decisions beyond this many in one run are not explored: their bound covers every
+    /// outcome instead (floor's default), so a run stays sound and the runs stay few.
+    std::size_t max_decisions = 6;
+    std::vector<std::string> decided;  ///< this run's open decisions, for a report
+    /// The outcome of the next open decision with `outcomes` possible results.
+    int choose(int outcomes, const char* what) {
+        if (cursor == choices.size()) {
+            choices.push_back(0);
+            counts.push_back(outcomes);
+        }
+        decided.emplace_back(what);
+        return choices[cursor++];
+    }
+};
+
+inline path_script& exploring() {
+    static thread_local path_script p;
+    return p;
 }
 
 namespace detail {
@@ -202,7 +235,7 @@ inline bounded finish(double v, double ep, double allow, bool nonneg, const char
     }
     const double hi = std::fabs(v) + ep;
     if (!(hi <= R::float_max)) {
-        bounded r = bounded::unbounded(v, "a result that may overflow");
+        bounded r = bounded::unbounded(v, (std::string(op) + " that may overflow").c_str());
         r.nonneg = nonneg;
         return r;
     }
@@ -346,12 +379,22 @@ inline bounded_bool select(const bounded_bool& c, const bounded_bool& a, const b
 // ---- Built-ins (math.hpp's set) -----------------------------------------------------------
 
 inline bounded abs(const bounded& x) { return bounded::make(std::fabs(x.v), x.e, true); }
-/// min, max, clamp: exact selections, 1-Lipschitz in each operand.
+/// min, max, clamp: exact selections, so the result lies in the interval the operands'
+/// intervals give ([min(lo), min(hi)], [max(lo), max(hi)]): a clamp of a value far beyond its
+/// limit is the limit exactly, without the value's error.
+namespace detail {
+inline bounded from_interval(double v, double lo, double hi, bool nonneg) {
+    const double e = std::max(v - lo, hi - v);
+    return bounded::make(v, std::isnan(e) ? inf : e, nonneg);
+}
+}  // namespace detail
 inline bounded min(const bounded& x, const bounded& y) {
-    return bounded::make(brume::min(x.v, y.v), std::max(x.e, y.e), x.nonneg && y.nonneg);
+    return detail::from_interval(brume::min(x.v, y.v), std::min(x.lower(), y.lower()),
+                                 std::min(x.upper(), y.upper()), x.nonneg && y.nonneg);
 }
 inline bounded max(const bounded& x, const bounded& y) {
-    return bounded::make(brume::max(x.v, y.v), std::max(x.e, y.e), x.nonneg || y.nonneg);
+    return detail::from_interval(brume::max(x.v, y.v), std::max(x.lower(), y.lower()),
+                                 std::max(x.upper(), y.upper()), x.nonneg || y.nonneg);
 }
 inline bounded clamp(const bounded& x, const bounded& lo, const bounded& hi) {
     return min(max(x, lo), hi);
@@ -364,12 +407,28 @@ inline bounded step(const bounded& edge, const bounded& x) {
     return select(x < edge, bounded(0), bounded(1));
 }
 
+namespace detail {
+/// The integer an open decision among lo..hi (nominal n) takes on this run: n, or under
+/// explore_paths one of the others. Ranges of more than 4 integers stay open.
+inline bool decide_integer(double lo, double hi, double n, double& chosen, const char* what) {
+    path_script& p = exploring();
+    if (!p.active || p.cursor >= p.max_decisions || !(hi - lo <= 3)) return false;
+    const int k = p.choose(static_cast<int>(hi - lo) + 1, what);
+    chosen = k == 0 ? n : lo + (lo + (k - 1) >= n ? k : k - 1);
+    return true;
+}
+}  // namespace detail
+
 inline bounded floor(const bounded& x) {
-    const double lo = std::floor(x.v - x.e), hi = std::floor(x.v + x.e);
-    // An argument within rounding of an integer may land on either side: the result's bound
-    // covers both (int() of it then carries the range; a table read at it is ambiguous).
+    const double lo = std::floor(x.lower()), hi = std::floor(x.upper());
     if (!x.finite_bound())
         return bounded::unbounded(std::floor(x.v), "floor of an unbounded value");
+    // An argument within rounding of an integer may land on either side: under explore_paths
+    // this run takes one of them exactly; otherwise the result's bound covers both (int() of
+    // it then carries the range; a table read at it is ambiguous).
+    double chosen = 0;
+    if (lo != hi && detail::decide_integer(lo, hi, std::floor(x.v), chosen, "floor"))
+        return bounded::make(chosen, 0, chosen >= 0);
     return bounded::make(std::floor(x.v), hi - lo, x.nonneg);
 }
 inline bounded ceil(const bounded& x) { return -floor(-x); }
@@ -463,6 +522,46 @@ inline bounded cos(const bounded& x) {
     return bounded::make(std::cos(x.v), std::min(x.e, 2.0) + detail::R::sin_cos_abs);
 }
 
+// ---- The compensated sum (march.hpp's detail::compensated_add) ------------------------------
+
+/// The double-word running sum (sum, err) += x as a whole. Bounding its ten operations one by
+/// one loses the cancellation that makes it work (err's bound would grow by sum's each step,
+/// geometrically). With each operation within 1 ulp of its exact result (d_k) and
+/// S = sum + err the value the pair holds, the operations give
+///     S' = S + x − d3 + d4 + d5 + d6 + d7 − d9 + d10,   err' = −d8 − d9 + d10,
+/// where d3 (total − x_part, a value of sum's size) and d8 (the new sum) are at most
+/// ulp(2M), M bounding |sum|, |x| and |err|, and the others are roundings of values no larger
+/// than |err| + 8·ulp(2M); each of the ten results may also be flushed (FLT_MIN). In real
+/// arithmetic err stays 0 and the sum is exact, so v' = v_sum + v_x + v_err.
+/// x exactly 0 with err exactly 0 changes nothing (every operation's result is exact).
+inline void compensated_add_rule(bounded& sum, bounded& err, const bounded& x) {
+    using detail::R;
+    if (x.v == 0 && x.e == 0 && err.v == 0 && err.e == 0) return;
+    const double m = std::fabs(sum.v) + sum.e + std::fabs(x.v) + x.e + std::fabs(err.v) + err.e;
+    if (!(2 * m <= R::float_max) || !std::isfinite(m)) {
+        sum = bounded::unbounded(sum.v + x.v + err.v, "a compensated sum that may overflow");
+        err = bounded::unbounded(0, "a compensated sum that may overflow");
+        return;
+    }
+    const double big = ulp32(2 * m);
+    const double small = ulp32(std::fabs(err.v) + err.e + 8 * big);
+    const double held = sum.e + err.e + x.e + big + 6 * small + 10 * R::flush_threshold;
+    const double pending = big + 2 * small + 3 * R::flush_threshold;
+    const bool nonneg = sum.nonneg && x.nonneg && err.v == 0;
+    const double v = sum.v + x.v + err.v;
+    sum = bounded::make(v, held + pending, nonneg);
+    err = bounded::make(0, pending);
+}
+
+/// The same per component, for the radiance's vec3 pair.
+inline void compensated_add_rule(generic::generic_vec3<bounded>& sum,
+                                 generic::generic_vec3<bounded>& err,
+                                 const generic::generic_vec3<bounded>& x) {
+    compensated_add_rule(sum.x, err.x, x.x);
+    compensated_add_rule(sum.y, err.y, x.y);
+    compensated_add_rule(sum.z, err.z, x.z);
+}
+
 // ---- Integers (exact, wrapping) -----------------------------------------------------------
 
 inline bounded_int bounded_int::range(std::int32_t value, std::int64_t low, std::int64_t high) {
@@ -493,8 +592,11 @@ inline bounded_int::bounded_int(const bounded& x) {
         *this = open(v);
         return;
     }
-    lo = static_cast<std::int64_t>(std::trunc(x.v - x.e));
-    hi = static_cast<std::int64_t>(std::trunc(x.v + x.e));
+    lo = static_cast<std::int64_t>(std::trunc(x.lower()));
+    hi = static_cast<std::int64_t>(std::trunc(x.upper()));
+    double chosen = 0;
+    if (lo != hi && detail::decide_integer(double(lo), double(hi), double(v), chosen, "int()"))
+        *this = bounded_int(static_cast<std::int32_t>(chosen));
 }
 inline bounded_int::bounded_int(const bounded_uint& u)
     : bounded_int(static_cast<std::int32_t>(u.v)) {
@@ -651,11 +753,19 @@ struct brume::scalar_traits<brume::conformance::bounded> {
     template <class State, class Body>
     static State loop(int_type count, State state, Body&& body) {
         if (!count.certain()) brume::conformance::diagnostics().flag("loop count open");
-        for (int i = 0; i < count.v; ++i) {
+        return iterate(0, count.v, std::move(state), body);
+    }
+    /// Iterations first..n−1. An exit flag that is open (a GPU may stop or go on) runs the rest
+    /// of the loop and merges the state reached with the state stopped at; after the last
+    /// iteration the flag changes nothing. The cost is at most the loop run to its end.
+    template <class State, class Body>
+    static State iterate(int first, int n, State state, Body& body) {
+        for (int i = first; i < n; ++i) {
             const bool_type go = body(int_type(i), state);
-            // After the last iteration the flag changes nothing.
-            if (!go.certain && i + 1 < count.v)
-                brume::conformance::diagnostics().flag("loop exit within rounding");
+            if (!go.certain && i + 1 < n) {
+                State stopped = state;
+                return merge(go, iterate(i + 1, n, std::move(state), body), stopped);
+            }
             if (!go.v) break;
         }
         return state;
@@ -706,3 +816,71 @@ struct brume::scalar_traits<brume::conformance::bounded> {
         return fn(args...);
     }
 };
+
+namespace brume::conformance {
+
+/// What explore_paths() found: the runs it made and whether it gave up.
+struct path_count {
+    int runs = 0;
+    bool exhausted = true;  ///< false: more than max_runs outcomes; the result is not covered
+};
+
+/// `eval()` (a kernel evaluation on bounded) along every outcome of the floor() and int()
+/// decisions that the precision rules leave open, each run taking one exact integer per
+/// decision, depth first; the results merged as an open select merges (the nominal run's
+/// values, bounds widened to cover every run). The first `max_decisions` open decisions of a
+/// run are explored; later ones keep floor's covering bound (sound, often unbounded after a
+/// table or lattice read). At most `max_runs` runs: beyond, the evaluation is flagged
+/// ambiguous ("more outcomes than explored"). diagnostics() afterwards holds every run's flags.
+template <class Eval>
+auto explore_paths(Eval&& eval, path_count* count = nullptr, int max_runs = 64,
+                   std::size_t max_decisions = 6) {
+    using traits = brume::scalar_traits<bounded>;
+    path_script& script = exploring();
+    bound_diagnostics all;
+    std::vector<int> choices, counts;
+    path_count made;
+    auto run = [&] {
+        diagnostics().reset();
+        script = path_script{true, choices, counts, 0, max_decisions, {}};
+        auto r = eval();
+        const bound_diagnostics& d = diagnostics();
+        if (d.ambiguous > 0 && all.ambiguous == 0) all.ambiguity = d.ambiguity;
+        all.ambiguous += d.ambiguous;
+        all.trig_outside_pi += d.trig_outside_pi;
+        if (!d.unbounded.empty() && all.unbounded.find(d.unbounded) == std::string::npos)
+            all.unbounded += (all.unbounded.empty() ? "" : "; ") + d.unbounded;
+        choices = script.choices;
+        counts = script.counts;
+        ++made.runs;
+        return r;
+    };
+    auto result = run();
+    const bounded_bool either = bounded_bool::make(true, false);
+    for (;;) {
+        // The next outcome: the last decision with one left, later decisions back to nominal.
+        std::size_t k = choices.size();
+        while (k > 0 && choices[k - 1] + 1 >= counts[k - 1]) --k;
+        if (k == 0) break;
+        if (made.runs >= max_runs) {
+            made.exhausted = false;
+            if (all.ambiguous++ == 0) {
+                all.ambiguity = "more outcomes than explored (" + std::to_string(choices.size()) +
+                                " open decisions:";
+                for (const std::string& w : script.decided) all.ambiguity += " " + w;
+                all.ambiguity += ")";
+            }
+            break;
+        }
+        ++choices[k - 1];
+        choices.resize(k);
+        counts.resize(k);
+        result = traits::merge(either, result, run());
+    }
+    script = path_script{};
+    diagnostics() = all;
+    if (count) *count = made;
+    return result;
+}
+
+}  // namespace brume::conformance
