@@ -13,9 +13,13 @@
 find_package(CLI11 CONFIG REQUIRED)
 
 # The executable is named `brume`; the target is brume_cli because `brume` is the library.
-add_executable(brume_cli brume.cpp)
+add_executable(brume_cli brume.cpp embed_command.cpp)
 set_target_properties(brume_cli PROPERTIES OUTPUT_NAME brume)
 target_link_libraries(brume_cli PRIVATE brume_codegen_glslang brume_io CLI11::CLI11 brume_warnings)
+# Installed as the imported executable brume::brume-cli, which brume_add_shaders runs.
+set_target_properties(brume_cli PROPERTIES EXPORT_NAME brume-cli)
+install(TARGETS brume_cli EXPORT brumeToolsTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT brumeToolsTargets NAMESPACE brume:: DESTINATION ${BRUME_INSTALL_CMAKEDIR})
 if(TARGET brume_conformance)
     target_link_libraries(brume_cli PRIVATE brume_conformance)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_CONFORMANCE=1)
@@ -23,7 +27,12 @@ endif()
 
 # Scene files (brume glsl/spirv SCENE, brume render): scene/, render/ and the runtime.
 if(BRUME_BUILD_SCENE AND TARGET brume_render)
-    target_sources(brume_cli PRIVATE scene_commands.cpp)
+    target_sources(brume_cli PRIVATE scene_commands.cpp report_command.cpp)
+    # `brume report --kernels`, where its source is present.
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernel_report.cpp)
+        target_sources(brume_cli PRIVATE kernel_report.cpp)
+        target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_KERNEL_REPORT=1)
+    endif()
     target_link_libraries(brume_cli PRIVATE brume_scene brume_render)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_SCENES=1)
     target_compile_options(brume_cli PRIVATE -ffp-contract=off)
@@ -135,6 +144,25 @@ if(TARGET brume-render)
         RC 77 TIMEOUT 600 ENV ${no_icd}
         REGEX "vulkan: SKIPPED \\(brume::gpu \\(vulkan\\): .*\\[unavailable\\]\\).*[0-9] passed, 0 failed, 1 skipped"
         COMMAND $<TARGET_FILE:brume-render> --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-render-no-vulkan)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# `brume embed` (brume_add_shaders' step): bad input exits 2 naming it, and writes nothing.
+# ---------------------------------------------------------------------------------------------
+set(embed_out ${CMAKE_CURRENT_BINARY_DIR}/embed-refused)
+set(embed_check "test ! -e ${embed_out}")
+brume_expect_test(NAME tools/embed/unknown_kernel_is_refused_and_nothing_written
+    RC 0 REGEX "unknown kernel 'no_such_kernel'; valid kernels: .*hg_phase"
+    COMMAND sh -c "rm -rf ${embed_out}; ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace n --set s --kernel no_such_kernel; test $? -eq 2 && ${embed_check}")
+brume_expect_test(NAME tools/embed/bad_namespace_is_refused
+    RC 2 REGEX "namespace 'a b' is not a C\\+\\+ namespace name"
+    COMMAND ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace "a b"
+            --set s --kernel hg_phase)
+if(BRUME_BUILD_SCENE AND TARGET brume_render)
+    brume_expect_test(NAME tools/embed/missing_scene_is_refused
+        RC 2 REGEX "no_such_scene.json: cannot open the scene file"
+        COMMAND ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace n
+                --scene ${CMAKE_CURRENT_BINARY_DIR}/no_such_scene.json)
 endif()
 
 # ---------------------------------------------------------------------------------------------
