@@ -8,6 +8,8 @@
 //                [--width W --height H] [--threads N] [--progress] [--marched]
 //   brume report SCENE.json ... [--backend native|vulkan|gles|all] [--csv F] [--svg F]
 //                [--budget-ms T | --target-error E] [--estimate-only]   (docs/report.md)
+//   brume web SCENE.json -o DIR [--force] [--width W --height H] [--tweakable PATH ...]
+//                                                        (a scene's WebGL2 page, docs/web.md)
 //   brume generate [--out-dir DIR] [--check]
 //   brume embed --out-dir D --header H --namespace NS [--format F]... [--scene S]...
 //               [--set NAME --kernel K...]             (brume_add_shaders; embed_command.cpp)
@@ -52,6 +54,7 @@
 #if defined(BRUME_HAVE_SCENES)
 #include "report_command.hpp"
 #include "scene_commands.hpp"
+#include "web_command.hpp"
 #endif
 
 namespace fs = std::filesystem;
@@ -433,6 +436,10 @@ int main(int argc, char** argv) {
         [&app] {
             brume::tools::report_command r = brume::tools::add_report(app);
             return Command{r.app, r.run};
+        }(),
+        [&app] {
+            brume::tools::web_command w = brume::tools::add_web(app);
+            return Command{w.app, w.run};
         }(),
 #endif
     };
