@@ -32,15 +32,17 @@ target_include_directories(brume_codegen PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Each kernel's doc text is its /// comment in include/brume: the headers are embedded into
-# library.cpp, which prints those comments into shaders/ (cmake/embed_headers.cmake).
+# library.cpp, which prints those comments into shaders/ (cmake/embed_files.cmake).
 file(GLOB brume_kernel_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/brume/*.hpp)
+list(SORT brume_kernel_headers)
 set(brume_embedded_headers ${CMAKE_CURRENT_BINARY_DIR}/generated/brume_kernel_headers.inc)
 add_custom_command(
     OUTPUT ${brume_embedded_headers}
-    COMMAND ${CMAKE_COMMAND} -DHEADER_DIR=${PROJECT_SOURCE_DIR}/include/brume
-            -DOUT=${brume_embedded_headers} -P ${PROJECT_SOURCE_DIR}/cmake/embed_headers.cmake
-    DEPENDS ${brume_kernel_headers} ${PROJECT_SOURCE_DIR}/cmake/embed_headers.cmake
-    COMMENT "Embedding include/brume/*.hpp (kernel doc comments)")
+    COMMAND ${CMAKE_COMMAND} "-DFILES=${brume_kernel_headers}" -DOUT=${brume_embedded_headers}
+            -P ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+    DEPENDS ${brume_kernel_headers} ${PROJECT_SOURCE_DIR}/cmake/embed_files.cmake
+    COMMENT "Embedding include/brume/*.hpp (kernel doc comments)"
+    VERBATIM)
 target_sources(brume_codegen PRIVATE ${brume_embedded_headers})
 target_include_directories(brume_codegen PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(brume_codegen PUBLIC brume::brume PRIVATE $<BUILD_INTERFACE:brume_warnings>)

@@ -3,7 +3,7 @@
 // Nothing here is per kernel: the list is brume::all_kernels (include/brume/kernels.hpp), each
 // kernel's parameters, outputs and boundary flag come from its description (brume/kernel.hpp),
 // its doc text from its own `///` comment in the header (embedded at build time by
-// cmake/embed_headers.cmake), its external functions from tracing it.
+// cmake/embed_files.cmake), its external functions from tracing it.
 #include "brume/codegen/library.hpp"
 
 #include <algorithm>
