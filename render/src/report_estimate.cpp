@@ -7,6 +7,7 @@
 #include <brume/scene_render.hpp>
 
 #include "brume/render/report.hpp"
+#include "brume/render/scene_renderer.hpp"
 
 namespace brume::report {
 
@@ -18,23 +19,12 @@ namespace {
 /// medium's radiance r, g, b per pixel (less T·background, as compare), over `threads` threads.
 std::vector<double> probe(const sc::scene& s, const std::vector<std::pair<int, int>>& pixels,
                           sc::form f, unsigned threads) {
-    const auto v = sc::bind_values<double>(s, sc::literal_source<double>{});
-    const std::vector<glm::vec3> table = sc::emission_table(s);
-    auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
-    const auto* g = std::get_if<sc::density_grid>(&s.medium);
-    const std::vector<double> voxels =
-        g ? std::vector<double>(g->densities.begin(), g->densities.end()) : std::vector<double>{0.0};
-    const dense_grid_view<double> view{voxels.data(), g ? g->dimensions[0] : 1,
-                                       g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
-    auto grid = [&](const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) {
-        return sample_grid_exact<double>(view, p, lo, hi, view.nx, view.ny, view.nz);
-    };
+    const render::double_pixels pixel(s);
     std::vector<double> out(pixels.size() * 3);
     std::atomic<std::size_t> next{0};
     auto work = [&] {
         for (std::size_t k = next++; k < pixels.size(); k = next++) {
-            const glm::dvec4 c = sc::render_scene_pixel<double>(s, v, pixels[k].first, pixels[k].second,
-                                                                s.image.width, s.image.height, grid, lut, f);
+            const glm::dvec4 c = pixel(pixels[k].first, pixels[k].second, f);
             for (int j = 0; j < 3; ++j) out[k * 3 + std::size_t(j)] = c[j] - c[3] * s.background[j];
         }
     };

@@ -157,23 +157,27 @@ std::optional<image> render_scene_exact(const scenes::scene& s, unsigned threads
     return img;
 }
 
+double_pixels::double_pixels(const scenes::scene& s)
+    : s_(s), v_(scenes::bind_values<double>(s, scenes::literal_source<double>{})),
+      table_(scenes::emission_table(s)) {
+    const auto* g = std::get_if<scenes::density_grid>(&s.medium);
+    voxels_ = g ? std::vector<double>(g->densities.begin(), g->densities.end()) : std::vector<double>{0.0};
+    view_ = {voxels_.data(), g ? g->dimensions[0] : 1, g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
+}
+
+glm::dvec4 double_pixels::operator()(int x, int y, scenes::form f) const {
+    auto lut = [&](int k) { return glm::dvec3(table_[std::size_t(k)]); };
+    auto grid = [&](const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) {
+        return sample_grid_exact<double>(view_, p, lo, hi, view_.nx, view_.ny, view_.nz);
+    };
+    return scenes::render_scene_pixel<double>(s_, v_, x, y, s_.image.width, s_.image.height, grid, lut, f);
+}
+
 image render_scene_double(const scenes::scene& s, unsigned threads, scenes::form f,
                           const progress_callback& progress) {
-    const auto v = scenes::bind_values<double>(s, scenes::literal_source<double>{});
-    const std::vector<glm::vec3> table = scenes::emission_table(s);
-    auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
-    const auto* g = std::get_if<scenes::density_grid>(&s.medium);
-    const std::vector<double> voxels =
-        g ? std::vector<double>(g->densities.begin(), g->densities.end()) : std::vector<double>{0.0};
-    const dense_grid_view<double> view{voxels.data(), g ? g->dimensions[0] : 1,
-                                       g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
-    auto grid = [&](const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) {
-        return sample_grid_exact<double>(view, p, lo, hi, view.nx, view.ny, view.nz);
-    };
+    const double_pixels pixel(s);
     image img(s.image.width, s.image.height);
-    fill_rows(img, threads, progress, [&](int x, int y) {
-        return scenes::render_scene_pixel<double>(s, v, x, y, img.width, img.height, grid, lut, f);
-    });
+    fill_rows(img, threads, progress, [&](int x, int y) { return pixel(x, y, f); });
     return img;
 }
 

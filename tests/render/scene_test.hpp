@@ -1,5 +1,5 @@
-// Shared by the scene render tests: the example scenes, the double instantiation and the two
-// GPU backends as doctest template parameters.
+// Shared by the scene render tests: the example scenes and the two GPU backends as doctest
+// template parameters (the double instantiation is brume::render::double_pixels).
 #pragma once
 
 #include <doctest/doctest.h>
@@ -23,22 +23,6 @@ inline sc::scene example(const std::string& name) {
     return brume::scene_io::load_scene(std::filesystem::path(BRUME_SOURCE_DIR) / "examples" /
                                        "scenes" / (name + ".json"));
 }
-
-/// A scene's grid in double, read exactly (voxel 0 of a one-voxel grid without one).
-struct double_grid {
-    std::vector<double> voxels;
-    brume::dense_grid_view<double> view;
-    explicit double_grid(const sc::scene& s) {
-        const auto* g = std::get_if<sc::density_grid>(&s.medium);
-        voxels = g ? std::vector<double>(g->densities.begin(), g->densities.end())
-                   : std::vector<double>{0.0};
-        view = {voxels.data(), g ? g->dimensions[0] : 1, g ? g->dimensions[1] : 1,
-                g ? g->dimensions[2] : 1};
-    }
-    double operator()(const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) const {
-        return brume::sample_grid_exact<double>(view, p, lo, hi, view.nx, view.ny, view.nz);
-    }
-};
 
 struct vulkan {
     static constexpr const char* name = "vulkan";

@@ -45,12 +45,10 @@ struct pixel_bounds {
 
 pixel_bounds bounds_of(const sc::scene& s) {
     const int w = s.image.width, h = s.image.height;
-    const auto vd = sc::bind_values<double>(s, sc::literal_source<double>{});
+    const double_pixels ref_d(s);
     const auto vb = sc::bind_values<B>(s, sc::literal_source<B>{});
     const std::vector<glm::vec3> table = sc::emission_table(s);
     const auto* g = std::get_if<sc::density_grid>(&s.medium);
-    const double_grid grid_d(s);
-    auto lut_d = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
     // The texel reads on bounded: the stored float exactly (texelFetch returns it), an index
     // that may land on two texels left open.
     struct fetcher {
@@ -77,8 +75,7 @@ pixel_bounds bounds_of(const sc::scene& s) {
     r.allowed.assign(std::size_t(w) * h * 4, 0.0);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const glm::dvec4 ref =
-                sc::render_scene_pixel<double>(s, vd, x, y, w, h, grid_d, lut_d);
+            const glm::dvec4 ref = ref_d(x, y);
             bc::path_count runs;
             const brume::vec4<B> b = bc::explore_paths(
                 [&] {

@@ -26,18 +26,7 @@ namespace {
 
 /// The scene's pixels in double, closed forms (the exact answer of a homogeneous box).
 image render_double(const sc::scene& s, sc::form f = sc::form::closed) {
-    const auto v = sc::bind_values<double>(s, sc::literal_source<double>{});
-    const std::vector<glm::vec3> table = sc::emission_table(s);
-    image img(s.image.width, s.image.height);
-    auto lut = [&](int k) { return glm::dvec3(table[std::size_t(k)]); };
-    const double_grid grid(s);
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x) {
-            const glm::dvec4 c = sc::render_scene_pixel<double>(s, v, x, y, img.width, img.height,
-                                                                grid, lut, f);
-            for (int k = 0; k < 4; ++k) img.pixel(x, y)[k] = float(c[k]);
-        }
-    return img;
+    return render_scene_double(s, 0, f);
 }
 
 const char* const gpu_examples[] = {"fog", "homogeneous_box", "noise", "cloud", "fire", "smoke"};

@@ -39,8 +39,28 @@ image render_scene_native(const scenes::scene& s, unsigned threads = 0,
 /// light, emission and transmittance in closed form) evaluated in double; nullopt otherwise.
 std::optional<image> render_scene_exact(const scenes::scene& s, unsigned threads = 0);
 
-/// `s` rendered natively in double (a grid's densities widened to double and read exactly, the
-/// emission table in double), stored as float: the converged reference of `brume report`.
+/// The pixels of `s` in double: its values bound as literals, the emission table widened to
+/// double, a grid's densities widened to double and read exactly (voxel 0 of a one-voxel grid
+/// without one). What render_scene_double, the report's probes and the tests' references
+/// evaluate. Holds a reference to `s`, which must outlive it.
+class double_pixels {
+public:
+    explicit double_pixels(const scenes::scene& s);
+    double_pixels(const double_pixels&) = delete;
+    double_pixels& operator=(const double_pixels&) = delete;
+    /// (radiance + transmittance·background, transmittance) of pixel (x, y) at s.image's size.
+    glm::dvec4 operator()(int x, int y, scenes::form f = scenes::form::closed) const;
+
+private:
+    const scenes::scene& s_;
+    scenes::scene_values<double> v_;
+    std::vector<glm::vec3> table_;
+    std::vector<double> voxels_;
+    dense_grid_view<double> view_;
+};
+
+/// `s` rendered natively in double (double_pixels), stored as float: the converged reference
+/// of `brume report`.
 image render_scene_double(const scenes::scene& s, unsigned threads = 0,
                           scenes::form f = scenes::form::closed,
                           const progress_callback& progress = {});
