@@ -13,6 +13,14 @@
 #                                      runs a command and checks its exit code and output
 #                                      (cmake/ExpectCommand.cmake)
 # Each gets BRUME_TEST_ENVIRONMENT and a timeout (300 s unless given).
+#
+# BRUME_LEAN_TESTS: the asan test preset (CMakePresets.json) sets this environment variable, and
+# the slowest tests then do less of the same work under the sanitizers: smaller images, fewer
+# draws, cheaper scenes for the report sweeps, every 8th extra sample of the numerics
+# measurement. Every test still runs and still asserts what can fail; the figures that need the
+# full work (docs/numerics.md's twofold bound, its sample counts) are checked by the release
+# preset, which runs everything in full. Where a test is a command line, the sanitizer build
+# (BRUME_SANITIZE) passes the smaller work itself (`brume check --batch`, tools/CMakeLists.txt).
 include_guard(GLOBAL)
 
 find_package(doctest CONFIG REQUIRED)

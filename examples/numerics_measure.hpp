@@ -1272,10 +1272,11 @@ inline std::string relative_to_text(const std::vector<output_group>& groups, mea
 }
 
 /// K's row. `with_extra` false: the description's inputs only (brume-numerics --reduced, a
-/// quick run; its figures are not the quoted ones).
+/// quick run; its figures are not the quoted ones). `extra_every` n > 1: every n-th extra
+/// record only (the sanitizer build's lean run; figures at most the quoted ones).
 template <class K>
 kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs,
-                             bool with_extra = true) {
+                             bool with_extra = true, std::size_t extra_every = 1) {
     namespace k = brume::kernel;
     static const kernel_spec no_spec{};
     const auto found = specs.find(K::name);
@@ -1299,14 +1300,17 @@ kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs,
         rec.kernel_order(order);
         for (std::size_t i = 0; i < described.size(); ++i)
             rec.sample(described[i], k::evaluate<F, K, media>(described[i]), described_refs[i]);
-        if (spec.extra && with_extra)
-            for (const record& r : spec.extra(p)) {
+        if (spec.extra && with_extra) {
+            const std::vector<record> extra = spec.extra(p);
+            for (std::size_t i = 0; i < extra.size(); i += std::max<std::size_t>(extra_every, 1)) {
+                const record& r = extra[i];
                 if (r.size() != k::record_floats(d))
                     throw std::logic_error(std::string(K::name) + ": an extra record has " +
                                            std::to_string(r.size()) + " values, the parameters " +
                                            std::to_string(k::record_floats(d)));
                 rec.sample(r, k::evaluate<F, K, media>(r), reference(r));
             }
+        }
         return rec.s;
     };
 
@@ -1321,12 +1325,13 @@ kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs,
     return out;
 }
 
-/// Every kernel of brume::all_kernels, in its order (`with_extra` as for measure_kernel).
-inline std::vector<kernel_report> measure_all(bool with_extra = true) {
+/// Every kernel of brume::all_kernels, in its order (`with_extra`, `extra_every` as for
+/// measure_kernel).
+inline std::vector<kernel_report> measure_all(bool with_extra = true, std::size_t extra_every = 1) {
     const auto specs = kernel_specs();
     std::vector<kernel_report> out;
     brume::all_kernels::for_each(
-        [&]<class K>() { out.push_back(measure_kernel<K>(specs, with_extra)); });
+        [&]<class K>() { out.push_back(measure_kernel<K>(specs, with_extra, extra_every)); });
     return out;
 }
 

@@ -31,8 +31,13 @@ namespace {
 
 namespace nm = brume_numerics;
 
+// BRUME_LEAN_TESTS (set by the asan test preset): every 8th extra sample only, so the figures
+// are at most the full measurement's; the quoted ones must still bound them, and the twofold
+// and sample-count checks are left to the full run (the release preset).
+const bool lean = std::getenv("BRUME_LEAN_TESTS") != nullptr;
+
 const std::vector<nm::kernel_report>& measured() {
-    static const std::vector<nm::kernel_report> rows = nm::measure_all();
+    static const std::vector<nm::kernel_report> rows = nm::measure_all(true, lean ? 8 : 1);
     return rows;
 }
 
@@ -126,6 +131,7 @@ void check_figure(const std::string& kernel, const std::string& what, const std:
     REQUIRE(end != text.c_str());
     CHECK(*end == '\0');
     CHECK(measured <= quoted * (1 + 1e-12L));
+    if (lean) return;
     if (measured == 0)
         CHECK(quoted == 0);
     else
@@ -233,8 +239,13 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
             const auto it = t.rows.find(name);
             if (it == t.rows.end()) continue;  // reported by the subcase above
             REQUIRE(it->second.size() == c.size());
-            for (int k = 0; k <= column(t, "samples"); ++k)
+            const int samples = column(t, "samples");
+            for (int k = 0; k < samples; ++k)
                 CHECK(it->second[std::size_t(k)] == c[std::size_t(k)]);
+            if (lean)  // a subset of the quoted samples
+                CHECK(std::stol(c[std::size_t(samples)]) <= std::stol(it->second[std::size_t(samples)]));
+            else
+                CHECK(it->second[std::size_t(samples)] == c[std::size_t(samples)]);
         }
     }
     SUBCASE("the quoted float and double errors bound the measured ones and overstate them at most twofold") {

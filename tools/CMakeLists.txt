@@ -152,12 +152,17 @@ endif()
 # --skip-unavailable, which CTest reports as Skipped (the reason is in the output: ctest -V).
 # ---------------------------------------------------------------------------------------------
 if(TARGET brume_conformance)
+    # The sanitizer build checks every kernel on a quarter of the inputs (cmake/BrumeTesting.cmake).
+    set(check_batch ${BRUME_CONFORMANCE_BATCH})
+    if(BRUME_SANITIZE)
+        math(EXPR check_batch "(${BRUME_CONFORMANCE_BATCH} + 3) / 4")
+    endif()
     brume_command_test(NAME conformance/native SKIP_77 TIMEOUT 600
-        COMMAND ${cli} check --backend native --batch ${BRUME_CONFORMANCE_BATCH})
+        COMMAND ${cli} check --backend native --batch ${check_batch})
     brume_command_test(NAME conformance/vulkan SKIP_77 TIMEOUT 600
-        COMMAND ${cli} check --backend vulkan --batch ${BRUME_CONFORMANCE_BATCH} --skip-unavailable)
+        COMMAND ${cli} check --backend vulkan --batch ${check_batch} --skip-unavailable)
     brume_command_test(NAME conformance/gles SKIP_77 TIMEOUT 600
-        COMMAND ${cli} check --backend gles --batch ${BRUME_CONFORMANCE_BATCH} --skip-unavailable)
+        COMMAND ${cli} check --backend gles --batch ${check_batch} --skip-unavailable)
 
     # The skip and failure paths, forced (each checks the exit code and the output).
     brume_expect_test(NAME conformance/forced/vulkan_without_a_driver_skips

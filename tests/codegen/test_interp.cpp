@@ -9,6 +9,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -56,8 +57,9 @@ std::string show(Type t, std::uint32_t bits) {
 /// Records for one kernel: the description's cases, then draws (extremes mixed in).
 std::vector<std::vector<float>> records(const brume::kernel::description& d, const char* name) {
     std::vector<std::vector<float>> r = d.cases;
-    const auto trials =
-        static_cast<std::size_t>(std::max(40.0, 1500.0 / (d.cost * d.cost)));
+    // BRUME_LEAN_TESTS (the asan test preset): a quarter of the draws, still at least 40.
+    const double draws = std::getenv("BRUME_LEAN_TESTS") ? 375.0 : 1500.0;
+    const auto trials = static_cast<std::size_t>(std::max(40.0, draws / (d.cost * d.cost)));
     std::uint32_t seed = 12345;
     for (const char* c = name; *c; ++c) seed = seed * 31u + static_cast<unsigned char>(*c);
     brume::kernel::rng rng(seed);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -23,6 +24,12 @@ using brume::render::image;
 using scene_test::example;
 
 namespace {
+
+// BRUME_LEAN_TESTS (the asan test preset): the sweeps below on scenes whose density is cheap
+// (no fbm noise, which the estimator's 2048-step probes spend most of their time in), the same
+// assertions.
+const bool lean = std::getenv("BRUME_LEAN_TESTS") != nullptr;
+const char* const swept = lean ? "fog" : "noise";
 
 sc::scene small(const std::string& name, int w = 24, int h = 16) {
     sc::scene s = example(name);
@@ -57,7 +64,7 @@ std::filesystem::path scratch_dir(const std::string& name) {
 }  // namespace
 
 TEST_CASE("the report's numbers are reproducible: the same table apart from the timings") {
-    const sc::scene s = small("noise");
+    const sc::scene s = small(swept);
     const std::vector<rp::setting> k = tiny_sweep(s);
     const rp::result a = rp::run(s, k, quick());
     const rp::result b = rp::run(s, k, quick());
@@ -224,7 +231,9 @@ TEST_CASE("the estimate is within a factor 4 of the measurement on the examples"
     // Measured at 48x32 (96 probes, one pixel in 16): median factors 1.02-1.25, worst 1.03-1.4,
     // except the fire's 2.6 (its error at 8 steps sits in a few bright core pixels). At 24x16
     // the fire's worst was 10: a lattice this sparse misses the core.
-    for (const std::string name : {"noise", "cloud", "fog", "homogeneous_box", "fire"}) {
+    const std::vector<std::string> all = {"noise", "cloud", "fog", "homogeneous_box", "fire"};
+    const std::vector<std::string> few = {"cloud", "homogeneous_box", "fire"};
+    for (const std::string& name : lean ? few : all) {
         CAPTURE(name);
         const sc::scene s = small(name, 48, 32);
         rp::sweep w;
@@ -258,7 +267,7 @@ TEST_CASE("the JSON fragment of a setting is a scene the loader reads back to th
 }
 
 TEST_CASE("the table, CSV and SVG say what was measured") {
-    const sc::scene s = small("noise");
+    const sc::scene s = small(swept);
     rp::sweep w;
     w.steps = {8, 16};
     w.shadow_steps = {2};

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -109,7 +110,9 @@ TEST_CASE_TEMPLATE("every judged pixel of every example is within its derived GP
     for (const char* name : {"homogeneous_box", "fog", "noise", "cloud", "fire", "smoke"}) {
         CAPTURE(name);
         sc::scene s = example(name);
-        s.image = {32, 24};  // bounded evaluation is slow; every pixel of a small image
+        // Bounded evaluation is slow: every pixel of a small image, smaller under
+        // BRUME_LEAN_TESTS (the asan test preset).
+        s.image = std::getenv("BRUME_LEAN_TESTS") ? sc::image_size{16, 12} : sc::image_size{32, 24};
         // The bounds depend on the scene alone: derived once for both backends.
         static std::map<std::string, pixel_bounds> derived;
         if (!derived.count(name)) derived.emplace(name, bounds_of(s));

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -27,6 +28,15 @@ namespace {
 /// The scene's pixels in double, closed forms (the exact answer of a homogeneous box).
 image render_double(const sc::scene& s, sc::form f = sc::form::closed) {
     return render_scene_double(s, 0, f);
+}
+
+/// The scene at a quarter of its pixels under BRUME_LEAN_TESTS (the asan test preset).
+sc::scene lean_size(sc::scene s) {
+    if (std::getenv("BRUME_LEAN_TESTS")) {
+        s.image.width /= 2;
+        s.image.height /= 2;
+    }
+    return s;
 }
 
 const char* const gpu_examples[] = {"fog", "homogeneous_box", "noise", "cloud", "fire", "smoke"};
@@ -58,7 +68,7 @@ TEST_CASE("every example renders natively to finite pixels with transmittance in
 TEST_CASE("the native float render agrees with the double instantiation") {
     for (const char* name : {"fog", "homogeneous_box", "noise", "fire"}) {
         CAPTURE(name);
-        const sc::scene s = example(name);
+        const sc::scene s = lean_size(example(name));
         const comparison c = compare(render_double(s), render_scene_native(s));
         report((std::string(name) + " float vs double").c_str(), c);
         CHECK(c.psnr >= 90.0);
@@ -87,7 +97,7 @@ TEST_CASE("homogeneous box: the closed form matches a fine march, natively") {
 TEST_CASE_TEMPLATE("examples on the GPU path match the native render", B, vulkan, gles) {
     for (const char* name : gpu_examples) {
         CAPTURE(name);
-        const sc::scene s = example(name);
+        const sc::scene s = lean_size(example(name));
         const scene_program p = scene_shaders(s);
         const image native = render_scene_native(s);
         const image gpu_img = B::run(p, s);

@@ -9,10 +9,16 @@ namespace {
 
 const fs::path examples = fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes";
 
-/// A reduced sweep of the noise cloud at 24x16, with its own reference cache.
+// BRUME_LEAN_TESTS (the asan test preset): the height fog, whose density is cheap, instead of
+// the noise cloud, whose fbm noise the estimator's 2048-step probes spend most of their time in.
+const bool lean = std::getenv("BRUME_LEAN_TESTS") != nullptr;
+const std::string swept = lean ? "fog.json" : "noise.json";
+const std::string swept_exit = lean ? "0.001" : "0.01";  // the scene's own early exit
+
+/// A reduced sweep of the noise cloud (lean: the fog) at 24x16, with its own reference cache.
 std::string quick(const std::string& extra, const std::string& steps = "8,32",
                   const std::string& shadow_steps = "2,8") {
-    return "report " + q(examples / "noise.json") + " --width 24 --height 16 --steps " + steps +
+    return "report " + q(examples / swept) + " --width 24 --height 16 --steps " + steps +
            " --shadow-steps " + shadow_steps + " --offsets fixed --exit 0 "
            "--repeats 1 --tolerance 0.01 --cache-dir " + q(scratch() / "report-cache") + " " + extra;
 }
@@ -29,7 +35,7 @@ TEST_CASE("brume report prints the table and writes the CSV and the SVG") {
     CHECK(contains(r.out, "estimate against measurement: within a factor"));
     const std::string c = slurp(csv);
     CHECK(c.rfind("scene,integrator,steps,shadow_steps,offset,", 0) == 0);
-    CHECK(contains(c, "\nnoise.json,brume,32,8,fixed,0.01,0,"));
+    CHECK(contains(c, "\n" + swept + ",brume,32,8,fixed," + swept_exit + ",0,"));
     const std::string g = slurp(svg);
     CHECK(g.rfind("<svg ", 0) == 0);
     CHECK(contains(g, "Pareto front"));
@@ -59,7 +65,7 @@ TEST_CASE("brume report --target-error and --budget-ms print the setting and its
     REQUIRE(b.status == 0);
     CHECK(contains(b.out, "most accurate within 1e+06 ms on native: "));
     CHECK(contains(b.out, "\"light\": { \"sun\": { \"shadow_steps\": "));
-    const Run e = run_cli("report " + q(examples / "noise.json") +
+    const Run e = run_cli("report " + q(examples / swept) +
                           " --width 24 --height 16 --steps 8,64 --shadow-steps 4 --estimate-only --target-error 0.5");
     REQUIRE(e.status == 0);
     CHECK(contains(e.out, "(by the estimate; cost = samples)"));

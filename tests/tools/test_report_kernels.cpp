@@ -89,15 +89,30 @@ cells bar_cells(const std::string& line) {
 
 double number(const std::string& s) { return s.empty() ? std::nan("") : std::stod(s); }
 
-/// One quick native report of every kernel, shared by the test cases.
+csv_table report_of(const std::string& kernels) {
+    const fs::path csv = scratch() / "kernels.csv";
+    const Run r = run_cli("report --kernels --quick --backend native " + kernels + " --csv " + q(csv));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    return parse_csv(slurp(csv));
+}
+
+/// One quick native report of every kernel, shared by the test cases of a process.
 const csv_table& quick_report() {
-    static const csv_table t = [] {
-        const fs::path csv = scratch() / "kernels.csv";
-        const Run r = run_cli("report --kernels --quick --backend native --csv " + q(csv));
-        INFO(r.err);
-        REQUIRE(r.status == 0);
-        return parse_csv(slurp(csv));
-    }();
+    static const csv_table t = report_of("");
+    return t;
+}
+
+// BRUME_LEAN_TESTS (the asan test preset): each test case is a process of its own, so the
+// cases that read only the variants' rows measure only the kernels they read; the case that
+// needs every kernel still runs the whole report.
+const bool lean = std::getenv("BRUME_LEAN_TESTS") != nullptr;
+
+/// The rows of the kernels with variants (and hg_phase): the whole report, or lean just those.
+const csv_table& variant_report() {
+    if (!lean) return quick_report();
+    static const csv_table t = report_of(
+        "--kernel hg_phase,hg_phase_schlick,transmittance_exp2,lut_lookup,shadow_transmittance,fbm_noise");
     return t;
 }
 
@@ -129,7 +144,7 @@ TEST_CASE("brume report --kernels has a row for every kernel of brume list, and 
 }
 
 TEST_CASE("brume report --kernels: each variant's error against the kernel it stands in for") {
-    const csv_table& t = quick_report();
+    const csv_table& t = variant_report();
     auto exact_error = [&](const std::string& k, const std::string& v = "") {
         const cells* r = t.find(k, v);
         REQUIRE_MESSAGE(r != nullptr, k, " ", v);
@@ -156,7 +171,7 @@ TEST_CASE("brume report --kernels: each variant's error against the kernel it st
 }
 
 TEST_CASE("brume report --kernels: the error columns are reproducible") {
-    const csv_table& t = quick_report();
+    const csv_table& t = variant_report();
     const fs::path csv = scratch() / "again.csv";
     const Run r = run_cli("report --kernels --quick --backend native --kernel "
                           "hg_phase_schlick,lut_lookup,fbm_noise --csv " + q(csv));
