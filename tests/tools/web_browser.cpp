@@ -8,8 +8,9 @@
 // puts the RGBA32F pixels of its scene pass, the 8-bit canvas and the uniform values it set
 // into #brume-readback, which the harness gathers into the one DOM that --dump-dom prints.
 // Steps: the page as loaded; a slider moved (through its input event, as a user does); a drag
-// and a wheel turn on the canvas. Each canvas is kept as a PNG; the message pages get a
-// --screenshot (docs/web.md says why the example pages do not).
+// and a wheel turn on the canvas. Each canvas is kept as a PNG, and each page as Chromium drew
+// it: the harness's --screenshot, cut into one picture per frame, which must show the page's
+// canvas where the page says it is.
 //
 // Skipped (exit 77, CTest SKIP_RETURN_CODE) where no Chromium, no python3 or no GLES is found,
 // or Chromium cannot start; BRUME_CHROMIUM names the browser to use.
@@ -47,6 +48,8 @@ extern char** environ;
 
 namespace web_test {
 bool write_png_rgb(const std::string& path, const unsigned char* rgb, int w, int h, int stride);
+bool read_png_rgb(const std::string& path, std::vector<unsigned char>& rgb, int& w, int& h,
+                  std::string& why);
 }  // namespace web_test
 
 namespace {
@@ -72,6 +75,14 @@ constexpr int frame_w = 900, frame_h = 600, columns = 4;
 /// that a viewer would barely see (σ ×1.1) gives 35.2-45.9 dB, so 90 dB, brume-render's bound
 /// between GPU backends (docs/render.md), separates the two with a wide margin on each side.
 constexpr double min_psnr_db = 90.0;
+/// A page's canvas in its screenshot (scaled up from 64 x 48 by the browser's smooth filter,
+/// sampled at each canvas pixel's centre) against the canvas read back from the page: mean
+/// difference over RGB in 8-bit levels. Measured 0.00-0.21 (the filter's blend near edges);
+/// another example's canvas in its place gives 30-150.
+constexpr double max_screenshot_levels = 2.0;
+/// Every Chromium run is killed after this long (timeout(1)), so that a browser that hangs
+/// fails the test with a message instead of stalling CTest until its own timeout.
+constexpr int chromium_timeout_s = 240;
 /// The canvas (8 bits after brume render's tone map, applied by the page's display shader)
 /// against the tone map of the GLES render: rounding of the two float paths differs by at
 /// most one level where a value sits next to a rounding boundary.
@@ -364,8 +375,23 @@ int canvas_levels(const json& frame, const image& ref) {
 
 // ---- One browser run ----------------------------------------------------------------------
 
+/// An 8-bit RGB picture, rows from the top.
+struct picture {
+    int w = 0, h = 0;
+    std::vector<unsigned char> rgb;
+    const unsigned char* at(int x, int y) const { return &rgb[(std::size_t(y) * w + x) * 3]; }
+};
+
+/// The w x h part of `p` at (x, y).
+picture crop(const picture& p, int x, int y, int w, int h) {
+    picture out{w, h, {}};
+    for (int row = y; row < y + h; ++row) out.rgb.insert(out.rgb.end(), p.at(x, row), p.at(x + w, row));
+    return out;
+}
+
 struct browser_run {
     json pages;          ///< page name -> its #brume-readback (frames, or an error)
+    std::map<std::string, picture> screenshots;  ///< page name -> its part of a --screenshot
     std::string no_webgl2;   ///< #brume-readback of a page in a browser without WebGL
     std::string from_file;   ///< #brume-readback of a page opened as file://
     double seconds = 0;
@@ -376,12 +402,31 @@ std::string chromium_command(const std::string& chromium, const fs::path& profil
                              const fs::path& dom, const fs::path& log) {
     // The virtual time budget lets the page's fetches and frames finish before the dump; it
     // counts virtual time, which stands still while SwiftShader compiles a shader.
-    return "timeout -k 5 240 " + q(chromium) +
+    // One CSS pixel per screenshot pixel, and no scroll bars over a frame that overflows.
+    return "timeout -k 5 " + std::to_string(chromium_timeout_s) + " " + q(chromium) +
            " --headless=new --use-angle=swiftshader --enable-unsafe-swiftshader --no-sandbox"
            " --no-first-run --no-default-browser-check --disable-extensions"
            " --disable-background-networking --disable-component-update --user-data-dir=" +
-           q(profile.string()) + " --virtual-time-budget=20000 " + extra + " --dump-dom " +
-           q(url) + " >" + q(dom.string()) + " 2>" + q(log.string());
+           q(profile.string()) + " --virtual-time-budget=20000 --hide-scrollbars"
+           " --force-device-scale-factor=1 " + extra + " --dump-dom " + q(url) + " >" +
+           q(dom.string()) + " 2>" + q(log.string());
+}
+
+/// A --screenshot Chromium wrote, which must be a PNG of the window's size.
+picture read_screenshot(const fs::path& png, int w, int h) {
+    picture p;
+    std::string why;
+    INFO("the screenshot " << png.string());
+    REQUIRE_MESSAGE(fs::exists(png), "Chromium wrote no screenshot");
+    const bool ok = web_test::read_png_rgb(png.string(), p.rgb, p.w, p.h, why);
+    REQUIRE_MESSAGE(ok, "not a PNG: " << why);
+    REQUIRE(p.w == w);
+    REQUIRE(p.h == h);
+    return p;
+}
+
+void write_picture(const fs::path& png, const picture& p) {
+    REQUIRE(web_test::write_png_rgb(png.string(), p.rgb.data(), p.w, p.h, p.w * 3));
 }
 
 void write_error_pages(const fs::path& site) {
@@ -478,41 +523,57 @@ const browser_run& run_browser() {
         spit(site / "harness.html", harness_html(examples_frames));
         spit(site / "errors.html", harness_html(error_frames));
         const static_server server(site);
-        auto window = [](const json& frames) {
+        auto window_of = [](const json& frames) {
             const int n = int(frames.size()), rows = (n + columns - 1) / columns;
-            return "--window-size=" + std::to_string(std::min(n, columns) * frame_w) + "," +
-                   std::to_string(rows * frame_h);
+            return std::pair{std::min(n, columns) * frame_w, rows * frame_h};
         };
-        // Four browsers at once: the examples, the error pages (with a screenshot), a browser
-        // without WebGL and a page from file:// (each with a screenshot). The examples take no
-        // --screenshot: with frames that keep SwiftShader compiling for tens of seconds, this
-        // Chromium never takes it (measured here: no dump, no file, until the timeout); their
-        // canvases, read back, become their pictures instead.
-        const std::string harness = chromium_command(
-            chromium, out_dir / "profile-harness", window(examples_frames), server.url("harness.html"),
-            out_dir / "harness.dom", out_dir / "chromium-harness.log");
-        const std::string errors = chromium_command(
-            chromium, out_dir / "profile-errors",
-            window(error_frames) + " --screenshot=" + q((out_dir / "errors.png").string()),
-            server.url("errors.html"), out_dir / "errors.dom", out_dir / "chromium-errors.log");
-        const std::string single = "--window-size=" + std::to_string(frame_w) + "," + std::to_string(frame_h);
-        const std::string no_webgl = chromium_command(
-            chromium, out_dir / "profile-no-webgl",
-            "--disable-3d-apis " + single + " --screenshot=" + q((out_dir / "no_webgl2.png").string()),
-            server.url("homogeneous_box/index.html?readback"), out_dir / "no-webgl.dom",
-            out_dir / "chromium-no-webgl.log");
-        const std::string from_file = chromium_command(
-            chromium, out_dir / "profile-file", single + " --screenshot=" + q((out_dir / "file_url.png").string()),
-            "file://" + (site / "homogeneous_box" / "index.html").string() + "?readback",
-            out_dir / "file.dom", out_dir / "chromium-file.log");
-        const std::string all = "(" + harness + "; echo $? >" + q((out_dir / "harness.rc").string()) +
-                                ") & (" + errors + ") & (" + no_webgl + ") & (" + from_file + ") & wait";
-        shell(all);
+        auto window_flag = [](std::pair<int, int> wh) {
+            return "--window-size=" + std::to_string(wh.first) + "," + std::to_string(wh.second);
+        };
+        // Four browsers at once, each with its screenshot: the examples, the error pages, a
+        // browser without WebGL and a page from file://. Each is killed after
+        // chromium_timeout_s and its exit status kept (124: killed).
+        const std::pair<int, int> examples_window = window_of(examples_frames),
+                                  errors_window = window_of(error_frames),
+                                  single{frame_w, frame_h};
+        struct launch {
+            std::string name, extra, url;
+        };
+        const std::vector<launch> launches = {
+            {"harness", window_flag(examples_window), server.url("harness.html")},
+            {"errors", window_flag(errors_window), server.url("errors.html")},
+            {"no-webgl", "--disable-3d-apis " + window_flag(single),
+             server.url("homogeneous_box/index.html?readback")},
+            {"file", window_flag(single),
+             "file://" + (site / "homogeneous_box" / "index.html").string() + "?readback"},
+        };
+        std::string all;
+        for (const launch& l : launches) {
+            const std::string cmd = chromium_command(
+                chromium, out_dir / ("profile-" + l.name),
+                l.extra + " --screenshot=" + q((out_dir / (l.name + ".png")).string()), l.url,
+                out_dir / (l.name + ".dom"), out_dir / ("chromium-" + l.name + ".log"));
+            all += "(" + cmd + "; echo $? >" + q((out_dir / (l.name + ".rc")).string()) + ") & ";
+        }
+        shell(all + "wait");
+        auto rc_of = [](const std::string& name) {
+            const std::string text = slurp(out_dir / (name + ".rc"));
+            return text.empty() ? -1 : std::atoi(text.c_str());
+        };
         const std::string dom = slurp(out_dir / "harness.dom");
-        const int rc = std::atoi(slurp(out_dir / "harness.rc").c_str());
-        if (dom.find("<html") == std::string::npos && rc != 124)
+        const int rc = rc_of("harness");
+        if (dom.find("<html") == std::string::npos && rc != 124 && rc != 137)
             skip("Chromium did not start (exit " + std::to_string(rc) + "): " +
                  tail(slurp(out_dir / "chromium-harness.log")));
+        for (const launch& l : launches) {
+            const int code = rc_of(l.name);
+            INFO("Chromium (" << l.name << ", " << l.url << ") exit " << code << "; its log ends: "
+                              << tail(slurp(out_dir / ("chromium-" + l.name + ".log"))));
+            CHECK_MESSAGE((code != 124 && code != 137),
+                          "Chromium did not finish within " << chromium_timeout_s
+                                                            << " s and was killed");
+            CHECK(code == 0);
+        }
         browser_run r;
         const std::string results = element_text(dom, "results");
         INFO("the harness gathered no results; Chromium exit " << rc << ", its log ends: "
@@ -526,8 +587,22 @@ const browser_run& run_browser() {
         for (const auto& [name, page] : error_pages.items()) r.pages[name] = page;
         r.no_webgl2 = element_text(slurp(out_dir / "no-webgl.dom"), "brume-readback");
         r.from_file = element_text(slurp(out_dir / "file.dom"), "brume-readback");
-        for (const char* shot : {"errors.png", "no_webgl2.png", "file_url.png"})
-            CHECK_MESSAGE(fs::exists(out_dir / shot), "no screenshot " << shot);
+
+        // Each page as Chromium drew it: its frame of a harness's screenshot, or a whole one.
+        auto cut = [&](const std::string& shot, std::pair<int, int> window, const json& frames) {
+            const picture p = read_screenshot(out_dir / (shot + ".png"), window.first, window.second);
+            for (std::size_t k = 0; k < frames.size(); ++k) {
+                const std::string name = frames[k].at("name");
+                r.screenshots[name] = crop(p, int(k % columns) * frame_w, int(k / columns) * frame_h,
+                                           frame_w, frame_h);
+                write_picture(out_dir / (name + "-screenshot.png"), r.screenshots[name]);
+            }
+            fs::remove(out_dir / (shot + ".png"));  // kept cut, page by page
+        };
+        cut("harness", examples_window, examples_frames);
+        cut("errors", errors_window, error_frames);
+        r.screenshots["no_webgl2"] = read_screenshot(out_dir / "no-webgl.png", frame_w, frame_h);
+        r.screenshots["file_url"] = read_screenshot(out_dir / "file.png", frame_w, frame_h);
 
         // Each example's canvas after each step, as the page showed it.
         for (const page_case& c : page_cases()) {
@@ -648,6 +723,76 @@ TEST_CASE("the orbit camera is the eye uniform: a drag and a wheel turn render w
                     c.name.c_str(), e.x, e.y, e.z, same.psnr, before.psnr);
         CHECK(same.psnr >= min_psnr_db);
         CHECK(before.psnr < min_psnr_db);
+    }
+}
+
+/// The mean difference, in 8-bit levels over RGB, of the canvas `rgba` (width x height) from
+/// `shot` sampled at the centres of the canvas pixels within `rect` (CSS pixels, the page's
+/// canvas_rect).
+double screenshot_levels(const picture& shot, const json& rect, const std::vector<unsigned char>& rgba) {
+    const double left = rect.at(0), top = rect.at(1), w = rect.at(2), h = rect.at(3);
+    double sum = 0;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const int sx = int(left + (x + 0.5) * w / width), sy = int(top + (y + 0.5) * h / height);
+            const unsigned char* s = shot.at(sx, sy);
+            const unsigned char* c = &rgba[(std::size_t(y) * width + x) * 4];
+            for (int k = 0; k < 3; ++k) sum += std::abs(int(s[k]) - int(c[k]));
+        }
+    return sum / (3.0 * width * height);
+}
+
+/// How many pixels of `p` are within 2 levels of the colour `rgb` (0xRRGGBB).
+int count_colour(const picture& p, unsigned rgb) {
+    int n = 0;
+    for (std::size_t k = 0; k < p.rgb.size(); k += 3) {
+        bool near = true;
+        for (int c = 0; c < 3; ++c)
+            near = near && std::abs(int(p.rgb[k + c]) - int((rgb >> (16 - 8 * c)) & 0xffu)) <= 2;
+        n += near;
+    }
+    return n;
+}
+
+TEST_CASE("a screenshot of every page shows its canvas where the page drew it") {
+    const browser_run& r = run_browser();
+    const std::vector<page_case>& cases = page_cases();
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+        const page_case& c = cases[k];
+        CAPTURE(c.name);
+        const json& page = page_result(c.name);
+        REQUIRE(r.screenshots.count(c.name) == 1);
+        const picture& shot = r.screenshots.at(c.name);
+        const json& rect = page.at("canvas_rect");
+        REQUIRE(rect.size() == 4);
+        CAPTURE(rect.dump());
+        // Scaled to fit its column, at least the image's size, inside the frame.
+        CHECK(rect.at(2).get<double>() >= width);
+        REQUIRE(rect.at(0).get<double>() >= 0);
+        REQUIRE(rect.at(1).get<double>() >= 0);
+        REQUIRE(rect.at(0).get<double>() + rect.at(2).get<double>() <= frame_w);
+        REQUIRE(rect.at(1).get<double>() + rect.at(3).get<double>() <= frame_h);
+        // The canvas shows the last step's frame; another page's canvas there must not match.
+        const auto canvas_of = [&](const page_case& of) {
+            return base64_decode(frame_of(page_result(of.name), "orbit").at("canvas_rgba8").get<std::string>());
+        };
+        const double own = screenshot_levels(shot, rect, canvas_of(c));
+        const double other = screenshot_levels(shot, rect, canvas_of(cases[(k + 1) % cases.size()]));
+        std::printf("%-16s screenshot %dx%d, canvas at (%.0f, %.0f) %.0fx%.0f: within %.2f levels "
+                    "(mean) of the read-back canvas, %.1f of %s's\n",
+                    c.name.c_str(), shot.w, shot.h, rect.at(0).get<double>(), rect.at(1).get<double>(),
+                    rect.at(2).get<double>(), rect.at(3).get<double>(), own, other,
+                    cases[(k + 1) % cases.size()].name.c_str());
+        CHECK(own <= max_screenshot_levels);
+        CHECK(other > max_screenshot_levels);
+    }
+    // The message pages' screenshots show the message box (its background, #2a1618).
+    for (const char* name : {"broken_shader", "missing_extension", "no_webgl2", "file_url"}) {
+        CAPTURE(name);
+        REQUIRE(r.screenshots.count(name) == 1);
+        const int box = count_colour(r.screenshots.at(name), 0x2a1618);
+        std::printf("%-17s screenshot: %d pixels of the message box\n", name, box);
+        CHECK(box > 2000);
     }
 }
 

@@ -7,7 +7,7 @@
 // target `brume render --backend gles` reads back; a display pass maps it to the canvas as
 // brume render's PNG does. Every failure is a message on the page, never a blank canvas.
 //
-// Test hooks (query parameters, used by tests/tools/test_web_browser.cpp):
+// Test hooks (query parameters, used by tests/tools/web_browser.cpp):
 //   ?readback        after each step, the pixels and the uniform values into #brume-readback
 //   &set=U,C,V       then set component C of uniform U's slider to V, as a user does
 //   &drag=DX,DY      then drag the canvas by DX, DY pixels
@@ -410,7 +410,10 @@ void main() {
       }
       showSettings();
       $('stats').textContent = 'test read-back: ' + frames.length + ' frames';
-      report({ renderer, width, height, frames });
+      // Where the canvas lies in the page's viewport (CSS pixels): the test finds it in its
+      // screenshot there.
+      const r = canvas.getBoundingClientRect();
+      report({ renderer, width, height, canvas_rect: [r.left, r.top, r.width, r.height], frames });
     }
   }
 
