@@ -9,7 +9,8 @@
 # 3. checks that the package was found under the prefix;
 # 4. checks that the generated shaders are rebuilt when the scene file changes, not otherwise;
 # 5. runs the consumer program, whose build generated shaders with brume_add_shaders
-#    (tests/consumer/CMakeLists.txt).
+#    (tests/consumer/CMakeLists.txt), on GLES and Vulkan;
+# 6. runs it again without a Vulkan driver: its Vulkan checks must say SKIPPED (exit 77).
 # Any failing step ends the script with FATAL_ERROR, which fails the test.
 cmake_minimum_required(VERSION 3.25)
 
@@ -117,13 +118,29 @@ if(NOT touched MATCHES "generating the shaders of brume_consumer \\(scenes"
 endif()
 message(STATUS "install_and_consume: the shaders regenerate when the scene file changes, not otherwise")
 
-# 77: the consumer found no EGL/GLES 3 context for its GPU checks (the test reports SKIPPED).
+# 77: the consumer found no EGL/GLES 3 context or no Vulkan driver for its GPU checks (it says
+# which; the test reports SKIPPED).
 message(STATUS "install_and_consume: run consumer")
 execute_process(COMMAND ${consumer_exe} RESULT_VARIABLE rc)
+set(skipped FALSE)
 if(rc EQUAL 77)
-    message(STATUS "install_and_consume: SKIPPED (no GLES for the embedded shaders)")
-    return()
+    set(skipped TRUE)
 elseif(NOT rc EQUAL 0)
     message(FATAL_ERROR "install_and_consume: 'run consumer' failed (${rc})")
+endif()
+
+# 6. Without a Vulkan driver the consumer skips its Vulkan checks, saying so, and fails nothing.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env VK_DRIVER_FILES=/nonexistent/brume-no-icd.json
+                        VK_ICD_FILENAMES=/nonexistent/brume-no-icd.json ${consumer_exe}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 77 OR NOT out MATCHES "SKIPPED: the Vulkan checks need a Vulkan driver")
+    message(FATAL_ERROR "install_and_consume: without a Vulkan driver the consumer should skip "
+                        "its Vulkan checks (exit 77, SKIPPED); it exited ${rc}:\n${out}${err}")
+endif()
+message(STATUS "install_and_consume: without a Vulkan driver the consumer skips its Vulkan checks")
+
+if(skipped)
+    message(STATUS "install_and_consume: SKIPPED (no GLES or no Vulkan for the embedded shaders)")
+    return()
 endif()
 message(STATUS "install_and_consume: passed")

@@ -1,6 +1,7 @@
 # A project outside brume's build that uses an installed brume, as a user's project would: the
 # header-only kernels, and shaders generated at its build time by brume_add_shaders from an
-# example scene file and from its own kernels (ring_media.hpp), run on GLES in main.cpp.
+# example scene file and from its own kernels (ring_media.hpp), run on GLES and on Vulkan in
+# main.cpp (its own EGL + GLES 3 and Vulkan compute code: brume's runtime is not installed).
 cmake_minimum_required(VERSION 3.25)
 project(brume_consumer LANGUAGES CXX)
 
@@ -9,6 +10,7 @@ message(STATUS "brume_consumer: using brume ${brume_VERSION} from ${brume_DIR}")
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CONSUMER_GLES REQUIRED IMPORTED_TARGET egl glesv2)
+find_package(Vulkan REQUIRED)  # Debian: libvulkan-dev; the driver (lavapipe) only at run time
 
 # The example scene is brume's (a real project names its own); the install_and_consume test
 # gives a copy, which it touches to see the shaders regenerate.
@@ -19,7 +21,7 @@ set(scene ${BRUME_CONSUMER_SCENE})
 add_executable(brume_consumer main.cpp)
 target_compile_features(brume_consumer PRIVATE cxx_std_20)
 target_compile_options(brume_consumer PRIVATE -Wall -Wextra -Wpedantic -Werror)
-target_link_libraries(brume_consumer PRIVATE brume::brume PkgConfig::CONSUMER_GLES)
+target_link_libraries(brume_consumer PRIVATE brume::brume PkgConfig::CONSUMER_GLES Vulkan::Vulkan)
 target_include_directories(brume_consumer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # consumer_shaders.hpp: noise.frag / .spv from the scene file, ring_pixel.frag / .spv and the
