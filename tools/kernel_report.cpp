@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -34,8 +35,8 @@ using ld = long double;
 struct settings {
     kc::cost_settings native;
     std::size_t gpu_batch = 4096;  ///< invocations (divided by the kernel's cost)
-    /// Extra calls per invocation (divided by the cost). A 1-ns kernel then adds ~33 µs to a
-    /// run, near the spread of the wall time: the GPU figures below a few ns are noise.
+    /// Extra calls per invocation (divided by the cost): a 1-ns kernel then adds ~33 µs to a
+    /// dispatch, well above the spread of timestamped dispatches on lavapipe (a few µs).
     int gpu_calls = 8;
     int gpu_repeats = 5;
 };
@@ -44,8 +45,8 @@ settings settings_for(bool quick) {
     settings s;
     if (quick) {
         s.native = {2e-4, 3};
-        s.gpu_batch = 256;
-        s.gpu_calls = 2;
+        // The GPU runs are cheap (the compile dominates); fewer invocations would leave
+        // lavapipe's dispatch jitter, tens of µs, at hundreds of ns per call.
         s.gpu_repeats = 3;
     }
     return s;
@@ -58,21 +59,31 @@ struct gpu_contexts {
     std::unique_ptr<gpu::gles_context> gl;
 };
 
-/// Seconds of one run of `module` over the batch on `backend` ("vulkan" or "gles"): wall time
-/// around the conformance check's run (upload, dispatch or draw, finished, read back).
-double gpu_run_seconds(gpu_contexts& g, const std::string& backend, const bc::adapter& a,
-                       const codegen::KernelModule& module, const bc::batch& b) {
+/// One run of `module` over the batch on `backend` ("vulkan" or "gles"): the device's own
+/// time of the dispatch or draw where its queries give one (Vulkan timestamps, GLES timer
+/// query), else the wall time around the finished submission (Vulkan vkQueueSubmit to its
+/// fence, GLES the draw call to glFinish); neither includes the upload or the read-back.
+struct gpu_sample {
+    double seconds = 0;
+    const char* method = "wall";
+};
+gpu_sample gpu_run(gpu_contexts& g, const std::string& backend, const bc::adapter& a,
+                   const codegen::KernelModule& module, const bc::batch& b) {
     bc::prepared_kernel k;
     k.source = &a;
     k.module = module;
     k.inputs = b;
     k.n_out = module.compute.interface.output_floats;
-    const auto t0 = std::chrono::steady_clock::now();
-    if (backend == "vulkan")
-        bc::run_vulkan(*g.vk, k);
-    else
-        bc::run_gles(*g.gl, k);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (backend == "vulkan") {
+        gpu::compute_stats st;
+        bc::run_vulkan(*g.vk, k, nullptr, "", &st);
+        if (std::isfinite(st.dispatch_s)) return {st.dispatch_s, "timestamp"};
+        return {st.execute_s, "wall"};
+    }
+    gpu::fragment_stats st;
+    bc::run_gles(*g.gl, k, nullptr, &st);
+    if (std::isfinite(st.gpu_s)) return {st.gpu_s, "timer_query"};
+    return {st.finish_s, "wall"};
 }
 
 double median(std::vector<double> v) {
@@ -80,24 +91,48 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
+double median_abs_deviation(const std::vector<double>& v) {
+    const double m = median(v);
+    std::vector<double> d;
+    for (double x : v) d.push_back(std::fabs(x - m));
+    return median(d);
+}
+
+struct gpu_cost {
+    double ns = not_measured, noise_ns = not_measured;
+    std::set<std::string> methods;
+};
+
 /// ns per call on a GPU path: the kernel's cost module with 1 call and with 1 + C calls per
 /// invocation (C = gpu_calls / cost, at least 1), each run once to warm up, then alternately;
 /// (median(t_{1+C}) − median(t_1)) / (C · invocations). The 1-call module is the baseline:
-/// it holds everything but the C calls (reading inputs, writing outputs, the dispatch).
-double gpu_ns_per_call(gpu_contexts& g, const std::string& backend, const bc::adapter& a,
-                       const bc::batch& b, const settings& s) {
+/// it holds everything but the C calls (reading inputs, writing outputs, the dispatch and the
+/// submission's fixed cost, which cancel in the difference). The noise is the two sets' median
+/// absolute deviations summed, over C · invocations, at least the resolution of the difference
+/// (two timestamp ticks) where the times are timestamps.
+gpu_cost gpu_ns_per_call(gpu_contexts& g, const std::string& backend, const bc::adapter& a,
+                         const bc::batch& b, const settings& s) {
     const int extra = std::max(1, int(std::lround(s.gpu_calls / std::max(a.cost, 1.0))));
     const codegen::KernelModule one = codegen::build_cost_module(a.kernel, 1);
     const codegen::KernelModule more = codegen::build_cost_module(a.kernel, 1 + extra);
-    gpu_run_seconds(g, backend, a, one, b);
-    gpu_run_seconds(g, backend, a, more, b);
+    gpu_run(g, backend, a, one, b);
+    gpu_run(g, backend, a, more, b);
+    gpu_cost c;
     std::vector<double> t1, tn;
     for (int r = 0; r < s.gpu_repeats; ++r) {
-        t1.push_back(gpu_run_seconds(g, backend, a, one, b));
-        tn.push_back(gpu_run_seconds(g, backend, a, more, b));
+        for (auto [m, t] : {std::pair{&one, &t1}, std::pair{&more, &tn}}) {
+            const gpu_sample x = gpu_run(g, backend, a, *m, b);
+            t->push_back(x.seconds);
+            c.methods.insert(x.method);
+        }
     }
-    const double per = (median(tn) - median(t1)) / (double(extra) * double(b.records));
-    return std::max(0.0, per * 1e9);
+    const double calls = double(extra) * double(b.records);
+    double resolution = 0;
+    if (backend == "vulkan" && c.methods == std::set<std::string>{"timestamp"})
+        resolution = 2e-9 * g.vk->device().timestamp_period_ns;
+    c.ns = std::max(0.0, (median(tn) - median(t1)) / calls * 1e9);
+    c.noise_ns = std::max(median_abs_deviation(t1) + median_abs_deviation(tn), resolution) / calls * 1e9;
+    return c;
 }
 
 // ---- inputs ---------------------------------------------------------------------------------
@@ -186,6 +221,9 @@ public:
 
     kernel_report run() {
         all_kernels::for_each([&]<class K>() { kernel_rows<K>(); });
+        for (const auto& [backend, seen] : methods_)
+            for (const std::string& m : seen)
+                r_.timing[backend] += (r_.timing[backend].empty() ? "" : "+") + m;
         return std::move(r_);
     }
 
@@ -224,8 +262,18 @@ private:
     template <class K>
     void costs(kernel_report_row& row, const bc::adapter& a, const bc::batch& b) {
         if (o_.native) row.native_ns = kc::native_ns_per_call<K>(b.inputs, b.n_in, s_.native);
-        if (g_.vk) row.vulkan_ns = gpu_ns_per_call(g_, "vulkan", a, b, s_);
-        if (g_.gl) row.gles_ns = gpu_ns_per_call(g_, "gles", a, b, s_);
+        if (g_.vk) {
+            const gpu_cost c = gpu_ns_per_call(g_, "vulkan", a, b, s_);
+            row.vulkan_ns = c.ns;
+            row.vulkan_noise_ns = c.noise_ns;
+            methods_["vulkan"].insert(c.methods.begin(), c.methods.end());
+        }
+        if (g_.gl) {
+            const gpu_cost c = gpu_ns_per_call(g_, "gles", a, b, s_);
+            row.gles_ns = c.ns;
+            row.gles_noise_ns = c.noise_ns;
+            methods_["gles"].insert(c.methods.begin(), c.methods.end());
+        }
     }
 
     template <class K>
@@ -327,6 +375,7 @@ private:
     std::map<std::string, nm::kernel_spec> specs_;
     gpu_contexts g_;
     kernel_report r_;
+    std::map<std::string, std::set<std::string>> methods_;  ///< backend -> timing methods seen
 };
 
 // ---- output ---------------------------------------------------------------------------------
@@ -342,6 +391,11 @@ std::string ns(double x) {
     char buf[32];
     std::snprintf(buf, sizeof buf, x < 10 ? "%.2f" : x < 1000 ? "%.1f" : "%.0f", x);
     return buf;
+}
+
+std::string ns_noise(double x, double noise) {
+    if (std::isnan(x)) return "";
+    return std::isnan(noise) ? ns(x) : ns(x) + " +- " + ns(noise);
 }
 
 }  // namespace
@@ -365,7 +419,8 @@ std::string kernel_report_table(const kernel_report& r) {
     for (const kernel_report_row& x : r.rows)
         cells.push_back({x.kernel, x.variant, figure(x.float_max_rel), figure(x.float_max_ulp),
                          x.exact, x.exact.empty() ? "" : figure(x.exact_error) + " " + x.measure,
-                         ns(x.native_ns), ns(x.vulkan_ns), ns(x.gles_ns)});
+                         ns(x.native_ns), ns_noise(x.vulkan_ns, x.vulkan_noise_ns),
+                         ns_noise(x.gles_ns, x.gles_noise_ns)});
     std::vector<std::size_t> w;
     for (const col& c : cols) w.push_back(std::string(c.head).size());
     for (const auto& row : cells)
@@ -384,19 +439,25 @@ std::string kernel_report_table(const kernel_report& r) {
     std::string t = line(head);
     for (const auto& row : cells) t += line(row);
     t += "\nDevices:\n";
-    for (const auto& [backend, device] : r.devices) t += "  " + backend + ": " + device + "\n";
+    for (const auto& [backend, device] : r.devices) {
+        const auto how = r.timing.find(backend);
+        t += "  " + backend + ": " + device +
+             (how == r.timing.end() ? "" : "; timed by " + how->second) + "\n";
+    }
     t += "\nfloat max rel / ulp: the numerics measurement (docs/numerics.md), against long double.\n"
          "error vs exact: the variant in float against the kernel it stands in for, in long double\n"
          "(rel: to the largest reference component; abs: absolute).\n"
          "ns: per call natively (median pass of chained calls minus an empty-kernel loop) and per\n"
-         "invocation on each GPU path ((t(1 + C calls) - t(1 call)) / (C x invocations), wall time\n"
-         "around finished runs, medians); see docs/report.md.\n";
+         "invocation on each GPU path ((t(1 + C calls) - t(1 call)) / (C x invocations), t the\n"
+         "dispatch or draw as timed above, medians; +- the noise: the timings' median absolute\n"
+         "deviations over C x invocations, at least the timer's resolution); see docs/report.md.\n";
     return t;
 }
 
 std::string kernel_report_csv(const kernel_report& r) {
     std::string t = "kernel,variant,samples,float_max_rel,float_max_ulp,exact,exact_measure,"
-                    "exact_max_error,exact_samples,native_ns,vulkan_ns,gles_ns\n";
+                    "exact_max_error,exact_samples,native_ns,vulkan_ns,gles_ns,vulkan_noise_ns,"
+                    "gles_noise_ns\n";
     auto num = [](double x) {
         if (std::isnan(x)) return std::string();
         char buf[32];
@@ -411,7 +472,8 @@ std::string kernel_report_csv(const kernel_report& r) {
              num(x.float_max_rel) + "," + num(x.float_max_ulp) + "," + quoted(x.exact) + "," +
              x.measure + "," + (x.exact.empty() ? "" : num(x.exact_error)) + "," +
              (x.exact.empty() ? "" : std::to_string(x.exact_samples)) + "," + num(x.native_ns) +
-             "," + num(x.vulkan_ns) + "," + num(x.gles_ns) + "\n";
+             "," + num(x.vulkan_ns) + "," + num(x.gles_ns) + "," + num(x.vulkan_noise_ns) + "," +
+             num(x.gles_noise_ns) + "\n";
     return t;
 }
 

@@ -37,11 +37,18 @@ struct kernel_report_row {
     double exact_error = not_measured;  ///< max error against `exact` in long double
     long exact_samples = 0;
     double native_ns = not_measured, vulkan_ns = not_measured, gles_ns = not_measured;
+    /// The GPU costs' noise in ns per invocation: the median absolute deviations of the two
+    /// sets of timings summed, over C x invocations, and never below the timer's resolution.
+    double vulkan_noise_ns = not_measured, gles_noise_ns = not_measured;
 };
 
 struct kernel_report {
     std::vector<kernel_report_row> rows;
     std::map<std::string, std::string> devices;  ///< backend -> device, or "unavailable: ..."
+    /// GPU backend -> how its runs were timed: "timestamp" (Vulkan timestamp queries around the
+    /// dispatch), "timer_query" (GLES GL_TIME_ELAPSED_EXT) or "wall" (Vulkan vkQueueSubmit to
+    /// its fence; GLES the draw call to glFinish); "+"-joined when the runs differed.
+    std::map<std::string, std::string> timing;
 };
 
 /// Measures the report; `progress` (may be null) gets a line per kernel. Throws on errors.

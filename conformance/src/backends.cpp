@@ -42,7 +42,8 @@ std::vector<double> run_native_float(const prepared_kernel& k) {
 }
 
 std::vector<double> run_vulkan(gpu::vulkan_context& vk, const prepared_kernel& k,
-                               const std::vector<std::uint32_t>* spirv, const std::string& entry) {
+                               const std::vector<std::uint32_t>* spirv, const std::string& entry,
+                               gpu::compute_stats* stats) {
     using Buffer = codegen::ShaderInterface::Buffer;
     const codegen::ShaderInterface& iface = k.module.compute.interface;
     const std::size_t n = k.inputs.records;
@@ -64,12 +65,13 @@ std::vector<double> run_vulkan(gpu::vulkan_context& vk, const prepared_kernel& k
             job.buffers.push_back(gpu::out(out));
     }
     job.groups = {iface.groups_for(n), 1, 1};
-    vk.run(job);
+    const gpu::compute_stats st = vk.run(job);
+    if (stats) *stats = st;
     return std::vector<double>(out.begin(), out.end());
 }
 
 std::vector<double> run_gles(gpu::gles_context& gl, const prepared_kernel& k,
-                             const std::string* source) {
+                             const std::string* source, gpu::fragment_stats* stats) {
     const codegen::ShaderInterface& iface = k.module.es_fragment.interface;
     const std::size_t n = k.inputs.records, n_in = k.inputs.n_in;
     const int width = static_cast<int>(std::min<std::size_t>(n, 64));
@@ -94,7 +96,9 @@ std::vector<double> run_gles(gpu::gles_context& gl, const prepared_kernel& k,
     job.strict = false;  // the compiler may drop a sampler whose inputs the kernel ignores
     for (std::size_t t = 0; t < iface.textures.size(); ++t)
         job.textures.push_back({iface.textures[t].sampler, width, height, texels[t]});
-    const std::vector<float> rgba = gl.run(job);
+    std::vector<float> rgba(pixels * 4 * iface.targets.size());
+    const gpu::fragment_stats st = gl.run(job, rgba);
+    if (stats) *stats = st;
     // Target t (location t, the t-th block of the read-back) holds output slots
     // first_slot .. first_slot + 3.
     std::vector<double> out(n * k.n_out);

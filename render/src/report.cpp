@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -438,14 +439,24 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
                     std::to_string(o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency())) +
                     " threads";
             } else if (b == backend::vulkan) {
-                vk = std::make_unique<gpu::vulkan_context>();
-                m = "vulkan (" + vk->device().name +
-                    "): wall time from vkQueueSubmit to its fence (the runtime records no timestamp "
-                    "queries)";
+                gpu::vulkan_options vo;
+                vo.timestamps = o.gpu_queries;
+                vk = std::make_unique<gpu::vulkan_context>(vo);
+                m = "vulkan (" + vk->device().name + "): " +
+                    (vk->timestamps() ? "timestamp queries around the dispatch (resolution " +
+                                            num(vk->device().timestamp_period_ns) + " ns)"
+                                      : std::string("wall time from vkQueueSubmit to its fence (") +
+                                            (o.gpu_queries ? "the device has no timestamp queries)"
+                                                           : "timestamp queries not used)"));
             } else {
-                gl = std::make_unique<gpu::gles_context>();
-                m = "gles (" + gl->info().renderer +
-                    "): wall time of the draw and its read-back (glReadPixels waits for it)";
+                gpu::gles_options go;
+                go.timer_queries = o.gpu_queries;
+                gl = std::make_unique<gpu::gles_context>(go);
+                m = "gles (" + gl->info().renderer + "): " +
+                    (gl->info().timer_query
+                         ? std::string("GL_TIME_ELAPSED_EXT timer queries around the draw")
+                         : std::string("wall time from the draw call until glFinish returns (") +
+                               (o.gpu_queries ? "no EXT_disjoint_timer_query)" : "timer queries not used)"));
             }
             method += (method.empty() ? "" : "; ") + m;
             r.backends.push_back(b);
@@ -456,9 +467,9 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
         }
     }
     if (r.backends.empty()) throw report_error("no backend could run: " + r.skipped.front());
-    r.errors_from = r.backends.front();
     if (std::find(r.backends.begin(), r.backends.end(), r.ranked) == r.backends.end())
         r.ranked = r.backends.front();
+    r.errors_from = r.ranked;
     r.timing_method = method + "; median of " + std::to_string(o.repeats) + " after one warm-up";
 
     const int repeats = std::max(o.repeats, 1);
@@ -468,31 +479,46 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
         if (o.progress)
             o.progress("[" + std::to_string(i + 1) + "/" + std::to_string(r.rows.size()) + "] " + label(w.s));
         for (backend b : r.backends) {
+            // Each backend's errors from its own image, the warm-up's.
+            auto measure = [&](render::image& img) {
+                if (o.on_image) o.on_image(b, img);
+                w.per[int(b)] = report::compare(img, r.ref.img, s.background);
+            };
             std::vector<double> times;
+            std::set<std::string> methods;
             if (b == backend::native) {
-                // The warm-up's image is the one measured.
                 render::image img = render::render_scene_native(run_scene, o.threads, {}, sc::form::marched);
-                w.e = report::compare(img, r.ref.img, s.background);
+                measure(img);
                 for (int k = 0; k < repeats; ++k) {
                     const auto t0 = std::chrono::steady_clock::now();
                     render::render_scene_native(run_scene, o.threads, {}, sc::form::marched);
                     times.push_back(seconds_since(t0));
                 }
+                methods.insert("wall");
             } else {
                 const render::scene_program p = render::scene_shaders(run_scene, sc::form::marched);
                 for (int k = 0; k <= repeats; ++k) {
                     double t = 0.0;
-                    render::image img = b == backend::vulkan ? render::run_scene_vulkan(*vk, p, run_scene, &t)
-                                                             : render::run_scene_gles(*gl, p, run_scene, &t);
+                    const char* how = "";
+                    render::image img = b == backend::vulkan ? render::run_scene_vulkan(*vk, p, run_scene, &t, &how)
+                                                             : render::run_scene_gles(*gl, p, run_scene, &t, &how);
                     if (k == 0) {
-                        if (b == r.errors_from) w.e = report::compare(img, r.ref.img, s.background);
+                        measure(img);
                         continue;
                     }
                     times.push_back(t);
+                    methods.insert(how);
                 }
             }
             w.ms[int(b)] = median(times) * 1e3;
+            for (const std::string& m : methods) w.timing[int(b)] += (w.timing[int(b)].empty() ? "" : "+") + m;
         }
+        w.e = w.per[int(r.ranked)];
+    }
+    for (backend b : r.backends) {
+        std::set<std::string> seen;
+        for (const row& w : r.rows) seen.insert(w.timing[int(b)]);
+        for (const std::string& m : seen) r.timing[int(b)] += (r.timing[int(b)].empty() ? "" : "+") + m;
     }
 
     // How well the estimate predicted: the factor between estimate and measurement.
@@ -657,30 +683,32 @@ std::string table(const result& r) {
     }
     o << "timing: " << r.timing_method << "\n";
     for (const std::string& s : r.skipped) o << "skipped: " << s << "\n";
-    if (!r.backends.empty()) o << "errors: of the " << backend_name(r.errors_from) << " render; ";
-    o << "over every pixel and channel of the medium's radiance (the image less T x background); rel = RMSE / mean reference; "
-         "est = a-priori estimate of rel; * = Pareto front on " << backend_name(r.ranked) << "\n";
+    o << "errors: of each backend's own render, over every pixel and channel of the medium's radiance (the image less T x background); "
+         "rel = RMSE / mean reference; est = a-priori estimate of rel; ms = median per frame, timed by `timing`; "
+         "* = Pareto front on " << backend_name(r.ranked) << "\n";
     char line[512];
-    std::snprintf(line, sizeof line, "%-22s %5s %4s %-6s %6s %5s %10s %10s %10s %10s %7s",
-                  "integrator", "steps", "shad", "offset", "exit", "lut", "rel", "est", "max_abs",
-                  "T_rmse", "psnr_dB");
-    o << line;
-    for (backend b : r.backends) o << " " << std::string(10 - std::min<std::size_t>(10, std::strlen(backend_name(b)) + 3), ' ') << backend_name(b) << "_ms";
-    o << "\n";
-    for (const row& w : r.rows) {
-        std::snprintf(line, sizeof line, "%-22s %5d %4d %-6s %6s %5s %10s %10s %10s %10s %7s",
-                      sc::integrator_name(w.s.method), w.s.steps, w.s.shadow_steps,
-                      offset_name(w.s).c_str(), num(w.s.exit_transmittance).c_str(),
-                      w.s.lut_size ? std::to_string(w.s.lut_size).c_str() : "-",
-                      num(w.e.relative_rmse).c_str(), num(w.estimate, 2).c_str(), num(w.e.max_abs).c_str(),
-                      num(w.e.transmittance_rmse).c_str(), num(w.e.psnr_db, 4).c_str());
-        o << line;
-        for (backend b : r.backends) {
-            std::snprintf(line, sizeof line, " %10s", num(w.ms[int(b)]).c_str());
-            o << line;
+    std::snprintf(line, sizeof line, "%-22s %5s %4s %-6s %6s %5s %-7s %10s %10s %10s %10s %7s %10s %-11s",
+                  "integrator", "steps", "shad", "offset", "exit", "lut", "backend", "rel", "est", "max_abs",
+                  "T_rmse", "psnr_dB", "ms", "timing");
+    o << line << "\n";
+    // One line per setting and backend (--estimate-only: per setting, nothing measured).
+    const bool measured = !r.backends.empty();
+    const std::vector<backend> none{backend::native};
+    const double nan = not_measured;
+    for (const row& w : r.rows)
+        for (backend b : measured ? r.backends : none) {
+            const errors& e = w.per[int(b)];
+            std::snprintf(line, sizeof line, "%-22s %5d %4d %-6s %6s %5s %-7s %10s %10s %10s %10s %7s %10s %-11s",
+                          sc::integrator_name(w.s.method), w.s.steps, w.s.shadow_steps,
+                          offset_name(w.s).c_str(), num(w.s.exit_transmittance).c_str(),
+                          w.s.lut_size ? std::to_string(w.s.lut_size).c_str() : "-",
+                          measured ? backend_name(b) : "-", num(measured ? e.relative_rmse : nan).c_str(),
+                          num(w.estimate, 2).c_str(), num(measured ? e.max_abs : nan).c_str(),
+                          num(measured ? e.transmittance_rmse : nan).c_str(),
+                          num(measured ? e.psnr_db : nan, 4).c_str(), num(w.ms[int(b)]).c_str(),
+                          w.timing[int(b)].c_str());
+            o << line << (w.pareto && b == r.ranked ? " *" : "") << "\n";
         }
-        o << (w.pareto ? " *" : "") << "\n";
-    }
     if (std::isfinite(r.estimate_factor_median))
         o << "estimate against measurement: within a factor " << num(r.estimate_factor_median, 2)
           << " (median), " << num(r.estimate_factor_max, 2) << " (worst) over " << r.rows.size() << " settings\n";
@@ -689,16 +717,23 @@ std::string table(const result& r) {
 
 std::string csv(const result& r) {
     std::ostringstream o;
-    o << "integrator,steps,shadow_steps,offset,exit_transmittance,lut_size,relative_rmse,estimate,"
-         "max_abs,transmittance_rmse,psnr_db,native_ms,vulkan_ms,gles_ms,pareto\n";
+    o << "integrator,steps,shadow_steps,offset,exit_transmittance,lut_size,backend,relative_rmse,estimate,"
+         "max_abs,transmittance_rmse,psnr_db,ms,timing,pareto\n";
     auto field = [](double v) { return std::isnan(v) ? std::string() : sc::format_number(v); };
+    // One line per setting and backend (--estimate-only: per setting, no backend).
+    const std::vector<backend> none{backend::native};
+    const bool measured = !r.backends.empty();
     for (const row& w : r.rows)
-        o << sc::integrator_name(w.s.method) << "," << w.s.steps << "," << w.s.shadow_steps << ","
-          << offset_name(w.s) << "," << sc::format_number(w.s.exit_transmittance) << ","
-          << w.s.lut_size << "," << field(w.e.relative_rmse) << "," << field(w.estimate) << ","
-          << field(w.e.max_abs) << "," << field(w.e.transmittance_rmse) << "," << field(w.e.psnr_db)
-          << "," << field(w.ms[0]) << "," << field(w.ms[1]) << "," << field(w.ms[2]) << ","
-          << (w.pareto ? 1 : 0) << "\n";
+        for (backend b : measured ? r.backends : none) {
+            const errors& e = w.per[int(b)];
+            o << sc::integrator_name(w.s.method) << "," << w.s.steps << "," << w.s.shadow_steps << ","
+              << offset_name(w.s) << "," << sc::format_number(w.s.exit_transmittance) << ","
+              << w.s.lut_size << "," << (measured ? backend_name(b) : "") << ","
+              << (measured ? field(e.relative_rmse) : "") << "," << field(w.estimate) << ","
+              << (measured ? field(e.max_abs) : "") << "," << (measured ? field(e.transmittance_rmse) : "") << ","
+              << (measured ? field(e.psnr_db) : "") << "," << field(w.ms[int(b)]) << "," << w.timing[int(b)] << ","
+              << (w.pareto && b == r.ranked ? 1 : 0) << "\n";
+        }
     return o.str();
 }
 

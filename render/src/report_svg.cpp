@@ -66,7 +66,7 @@ std::string svg(const result& r) {
     double tmin = INFINITY, tmax = -INFINITY, emin = INFINITY, emax = -INFINITY;
     for (const row& w : r.rows)
         for (backend b : r.backends) {
-            const double t = w.ms[int(b)], e = w.e.relative_rmse * 100.0;
+            const double t = w.ms[int(b)], e = w.per[int(b)].relative_rmse * 100.0;
             if (!(t > 0.0) || !std::isfinite(t) || !(e > 0.0) || !std::isfinite(e)) continue;
             tmin = std::min(tmin, t), tmax = std::max(tmax, t);
             emin = std::min(emin, e), emax = std::max(emax, e);
@@ -107,7 +107,8 @@ std::string svg(const result& r) {
                   left, top, pw, ph);
     o << buf;
     std::string backends;
-    for (backend b : r.backends) backends += (backends.empty() ? "" : ", ") + std::string(backend_name(b));
+    for (backend b : r.backends)  // each with its timing method
+        backends += (backends.empty() ? "" : ", ") + std::string(backend_name(b)) + " " + r.timing[int(b)];
     o << "<text x=\"" << left + pw / 2 << "\" y=\"" << H - 22
       << "\" text-anchor=\"middle\">run time per frame [ms] (median; " << escape(backends) << ")</text>\n";
     o << "<text transform=\"translate(22," << top + ph / 2
@@ -116,7 +117,7 @@ std::string svg(const result& r) {
     // Points: one series per integrator and backend.
     for (backend b : r.backends)
         for (const row& w : r.rows) {
-            const double t = w.ms[int(b)], e = w.e.relative_rmse * 100.0;
+            const double t = w.ms[int(b)], e = w.per[int(b)].relative_rmse * 100.0;
             if (!(t > 0.0) || !std::isfinite(t) || !(e > 0.0) || !std::isfinite(e)) continue;
             o << "<g><title>" << escape(label(w.s)) << " on " << backend_name(b) << ": "
               << scenes::format_number(e) << " %, " << scenes::format_number(t) << " ms</title>"

@@ -199,7 +199,7 @@ scene_program general_scene_shaders(const scenes::scene& s,
 }
 
 image run_scene_vulkan(gpu::vulkan_context& vk, const scene_program& p, const scenes::scene& s,
-                       double* seconds) {
+                       double* seconds, const char** method) {
     const codegen::ShaderInterface& iface = p.shaders.compute.interface;
     const int width = s.image.width, height = s.image.height;
     image img(width, height);
@@ -242,12 +242,14 @@ image run_scene_vulkan(gpu::vulkan_context& vk, const scene_program& p, const sc
     job.groups = {iface.groups_for(std::uint64_t(width), 0),
                   iface.groups_for(std::uint64_t(height), 1), 1};
     const gpu::compute_stats stats = vk.run(job);
-    if (seconds) *seconds = stats.execute_s;
+    const bool timed = std::isfinite(stats.dispatch_s);
+    if (seconds) *seconds = timed ? stats.dispatch_s : stats.execute_s;
+    if (method) *method = timed ? "timestamp" : "wall";
     return img;
 }
 
 image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes::scene& s,
-                     double* seconds) {
+                     double* seconds, const char** method) {
     const codegen::ShaderInterface& iface = p.shaders.es_fragment.interface;
     const int width = s.image.width, height = s.image.height;
     image img(width, height);
@@ -277,10 +279,10 @@ image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes
     const std::vector<gpu::texture_image> textures = scene_textures(iface, s, bytes, table);
     for (std::size_t k = 0; k < textures.size(); ++k)
         job.sampled.push_back({iface.samplers[k].name, textures[k]});
-    const auto start = std::chrono::steady_clock::now();
-    gl.run(job, img.rgba);
-    if (seconds)
-        *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const gpu::fragment_stats stats = gl.run(job, img.rgba);
+    const bool timed = std::isfinite(stats.gpu_s);
+    if (seconds) *seconds = timed ? stats.gpu_s : stats.finish_s;
+    if (method) *method = timed ? "timer_query" : "wall";
     return img;
 }
 

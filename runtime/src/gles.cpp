@@ -4,6 +4,7 @@
 #include "gles_impl.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <string_view>
 
@@ -35,6 +36,7 @@ gles_context::impl::~impl() {
             if (vertex_shader) l->glDeleteShader(vertex_shader);
             if (vao) l->glDeleteVertexArrays(1, &vao);
             if (fbo) l->glDeleteFramebuffers(1, &fbo);
+            if (timer) l->glDeleteQueries(1, &timer);
             if (!targets.empty()) l->glDeleteTextures(GLsizei(targets.size()), targets.data());
         }
         l->eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -68,7 +70,7 @@ void gles_context::impl::check_gl(const std::string& step) {
 }
 
 // The limits and strings of the current context; refuses one older than OpenGL ES 3.0.
-void gles_context::impl::read_capabilities() {
+void gles_context::impl::read_capabilities(bool timer_queries) {
     const std::string cstep = context_step;
     info.vendor = str(reinterpret_cast<const char*>(l->glGetString(GL_VENDOR)));
     info.renderer = str(reinterpret_cast<const char*>(l->glGetString(GL_RENDERER)));
@@ -83,14 +85,18 @@ void gles_context::impl::read_capabilities() {
     l->glGetIntegerv(GL_NUM_EXTENSIONS, &extensions);
     bool cbf = major > 3 || (major == 3 && minor >= 2);  // core in ES 3.2
     bool float_linear = false;                           // an extension in every ES version
+    bool has_timer = false;
     for (GLint i = 0; i < extensions; ++i)
         if (const GLubyte* e = l->glGetStringi(GL_EXTENSIONS, GLuint(i))) {
             const std::string_view name(reinterpret_cast<const char*>(e));
             cbf = cbf || name == "GL_EXT_color_buffer_float";
             float_linear = float_linear || name == "GL_OES_texture_float_linear";
+            has_timer = has_timer || name == "GL_EXT_disjoint_timer_query";
         }
     info.color_buffer_float = cbf;
     info.float_linear = float_linear;
+    info.timer_query = has_timer && timer_queries && l->glGetQueryObjectui64vEXT;
+    if (info.timer_query) l->glGenQueries(1, &timer);
 
     GLint texture_size = 0, renderbuffer_size = 0, viewport[2] = {0, 0};
     l->glGetIntegerv(GL_MAX_TEXTURE_SIZE, &texture_size);
@@ -109,7 +115,7 @@ void gles_context::impl::read_capabilities() {
 // ---------------------------------------------------------------------------------------------
 // One run: check the job, program, targets, textures, uniforms, draw, read back.
 // ---------------------------------------------------------------------------------------------
-void gles_context::impl::run(const fragment_job& job, std::span<float> out) {
+fragment_stats gles_context::impl::run(const fragment_job& job, std::span<float> out) {
     std::lock_guard lock(mutex);
     check_job(job, out.size());
     make_current("make the context current");
@@ -131,8 +137,9 @@ void gles_context::impl::run(const fragment_job& job, std::span<float> out) {
         check_all_set(prog, set_names);
     else
         reset_unset_uniforms(job, prog, set_names);
-    draw(job);
+    const fragment_stats stats = draw(job);
     read_back(job, out);
+    return stats;
 }
 
 void gles_context::impl::check_job(const fragment_job& job, std::size_t out_floats) const {
@@ -226,7 +233,11 @@ void gles_context::impl::ensure_targets(int w, int h, int n) {
     check_gl("attach the colour buffers");
 }
 
-void gles_context::impl::draw(const fragment_job& job) {
+// EXT_disjoint_timer_query's values (core ES 3 has the query calls, not these targets).
+constexpr GLenum time_elapsed = 0x88BF;  // GL_TIME_ELAPSED_EXT
+constexpr GLenum gpu_disjoint = 0x8FBB;  // GL_GPU_DISJOINT_EXT
+
+fragment_stats gles_context::impl::draw(const fragment_job& job) {
     l->glBindFramebuffer(GL_FRAMEBUFFER, fbo);
     l->glViewport(0, 0, job.width, job.height);
     l->glDisable(GL_BLEND);
@@ -236,8 +247,26 @@ void gles_context::impl::draw(const fragment_job& job) {
     l->glDisable(GL_DITHER);
     l->glDisable(GL_CULL_FACE);
     l->glBindVertexArray(vao);
+    fragment_stats stats;
+    GLint disjoint = 0;
+    if (timer) {
+        l->glGetIntegerv(gpu_disjoint, &disjoint);  // reading it clears it
+        l->glBeginQuery(time_elapsed, timer);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
     l->glDrawArrays(GL_TRIANGLES, 0, 3);
+    if (timer) l->glEndQuery(time_elapsed);
+    l->glFinish();
+    stats.finish_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     check_gl("draw");
+    if (timer) {
+        GLuint64 ns = 0;
+        l->glGetQueryObjectui64vEXT(timer, GL_QUERY_RESULT, &ns);  // waits for the result
+        l->glGetIntegerv(gpu_disjoint, &disjoint);
+        check_gl("read the draw's timer query");
+        if (!disjoint) stats.gpu_s = double(ns) * 1e-9;
+    }
+    return stats;
 }
 
 void gles_context::impl::read_back(const fragment_job& job, std::span<float> out) {
@@ -260,7 +289,7 @@ gles_context::gles_context(const gles_options& options) : impl_(std::make_unique
     s.allow_float_linear = options.allow_float_linear;
     s.open_display(options.platform);
     s.create_context();
-    s.read_capabilities();
+    s.read_capabilities(options.timer_queries);
     s.vertex_shader = s.compile(GL_VERTEX_SHADER, vertex_source, "compile the vertex shader");
     l.glGenVertexArrays(1, &s.vao);
     s.check_gl(context_step);
@@ -280,9 +309,9 @@ std::vector<float> gles_context::run(const fragment_job& job) {
     return out;
 }
 
-void gles_context::run(const fragment_job& job, std::span<float> rgba) {
+fragment_stats gles_context::run(const fragment_job& job, std::span<float> rgba) {
     if (!impl_) fail(error::kind::invalid_argument, "run", "the context was moved from");
-    impl_->run(job, rgba);
+    return impl_->run(job, rgba);
 }
 
 }  // namespace brume::gpu

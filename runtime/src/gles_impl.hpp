@@ -117,7 +117,12 @@ std::string framebuffer_status_name(GLenum s);
     X(PFNGLDRAWARRAYSPROC, glDrawArrays)                         \
     X(PFNGLDRAWBUFFERSPROC, glDrawBuffers)                       \
     X(PFNGLREADBUFFERPROC, glReadBuffer)                         \
-    X(PFNGLREADPIXELSPROC, glReadPixels)
+    X(PFNGLREADPIXELSPROC, glReadPixels)                         \
+    X(PFNGLFINISHPROC, glFinish)                                 \
+    X(PFNGLGENQUERIESPROC, glGenQueries)                         \
+    X(PFNGLDELETEQUERIESPROC, glDeleteQueries)                   \
+    X(PFNGLBEGINQUERYPROC, glBeginQuery)                         \
+    X(PFNGLENDQUERYPROC, glEndQuery)
 
 #define BRUME_DECLARE(type, name) type name = nullptr;
 
@@ -128,6 +133,8 @@ struct libraries {
     PFNEGLQUERYDEVICESEXTPROC eglQueryDevicesEXT = nullptr;
     PFNEGLQUERYDEVICESTRINGEXTPROC eglQueryDeviceStringEXT = nullptr;
     BRUME_GL_FUNCTIONS(BRUME_DECLARE)
+    // EXT_disjoint_timer_query's 64-bit result; null where the library lacks it.
+    void(GL_APIENTRYP glGetQueryObjectui64vEXT)(GLuint, GLenum, GLuint64*) = nullptr;
     std::string why;  // empty when everything loaded
 };
 #undef BRUME_DECLARE
@@ -166,6 +173,7 @@ struct gles_context::impl {
     GLuint vertex_shader = 0;
     GLuint vao = 0;
     GLuint fbo = 0;
+    GLuint timer = 0;  // the GL_TIME_ELAPSED_EXT query, when info.timer_query
     std::vector<GLuint> targets;  // the RGBA32F colour textures, attachment i = targets[i]
     int target_width = 0, target_height = 0;
 
@@ -191,7 +199,7 @@ struct gles_context::impl {
     void open_display(const std::string& platform_option);
     void create_context();
     // gles.cpp:
-    void read_capabilities();
+    void read_capabilities(bool timer_queries);
 
     // gles_program.cpp: a compiled shader, a linked program with its active uniforms.
     GLuint compile(GLenum stage, const std::string& source, const std::string& step);
@@ -217,10 +225,10 @@ struct gles_context::impl {
     void check_all_set(const program& prog, const name_set& set_names) const;
     void reset_unset_uniforms(const fragment_job& job, const program& prog,
                               const name_set& set_names);
-    void draw(const fragment_job& job);
+    fragment_stats draw(const fragment_job& job);
     void read_back(const fragment_job& job, std::span<float> out);
 
-    void run(const fragment_job& job, std::span<float> out);
+    fragment_stats run(const fragment_job& job, std::span<float> out);
 };
 
 }  // namespace brume::gpu

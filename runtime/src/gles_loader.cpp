@@ -138,6 +138,8 @@ const libraries& gl_libraries() {
 #undef BRUME_LOAD_GL
         BRUME_GL_FUNCTIONS(BRUME_REQUIRE)
 #undef BRUME_REQUIRE
+        r.glGetQueryObjectui64vEXT = reinterpret_cast<decltype(r.glGetQueryObjectui64vEXT)>(
+            gl_fn("glGetQueryObjectui64vEXT"));
         if (!r.why.empty() && !gles) r.why += " (libGLESv2.so.2: " + why + ")";
         return r;
     }();

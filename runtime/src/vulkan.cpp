@@ -155,7 +155,12 @@ const loader& vulkan_loader() {
     X(vkCreateFence)                  \
     X(vkDestroyFence)                 \
     X(vkWaitForFences)                \
-    X(vkQueueSubmit)
+    X(vkQueueSubmit)                  \
+    X(vkCreateQueryPool)              \
+    X(vkDestroyQueryPool)             \
+    X(vkCmdResetQueryPool)            \
+    X(vkCmdWriteTimestamp)            \
+    X(vkGetQueryPoolResults)
 
 #define BRUME_VK_MEMBER(name) PFN_##name name = nullptr;
 
@@ -324,6 +329,10 @@ std::vector<physical_device> physical_devices(const instance& in) {
                 break;
             }
         d.info.compute = d.compute_family != ~0u;
+        if (d.info.compute) {
+            d.info.timestamp_valid_bits = fp[d.compute_family].timestampValidBits;
+            d.info.timestamp_period_ns = double(p.limits.timestampPeriod);
+        }
         out.push_back(std::move(d));
     }
     return out;
@@ -483,6 +492,8 @@ struct vulkan_context::impl {
     BRUME_VK_DEVICE_FUNCTIONS(BRUME_VK_MEMBER)
     VkQueue queue = VK_NULL_HANDLE;
     VkCommandPool pool = VK_NULL_HANDLE;
+    // Two timestamps around each dispatch (runs are serialised); null without timestamps.
+    VkQueryPool timestamp_pool = VK_NULL_HANDLE;
 
     struct pipeline {
         VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
@@ -505,6 +516,7 @@ struct vulkan_context::impl {
         if (device) {
             vkDeviceWaitIdle(device);
             clear_pipelines();
+            if (timestamp_pool) vkDestroyQueryPool(device, timestamp_pool, nullptr);
             if (pool) vkDestroyCommandPool(device, pool, nullptr);
             vkDestroyDevice(device, nullptr);
         }
@@ -519,6 +531,25 @@ struct vulkan_context::impl {
     void clear_pipelines() {
         for (auto& [k, p] : pipelines) destroy(p);
         pipelines.clear();
+    }
+
+    void create_timestamp_pool() {
+        VkQueryPoolCreateInfo qi{};
+        qi.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
+        qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+        qi.queryCount = 2;
+        check(vkCreateQueryPool(device, &qi, nullptr, &timestamp_pool), "create timestamp queries",
+              "vkCreateQueryPool");
+    }
+    // Device seconds between the two timestamps of the last run.
+    double dispatch_seconds() {
+        std::uint64_t t[2] = {0, 0};
+        check(vkGetQueryPoolResults(device, timestamp_pool, 0, 2, sizeof t, t, sizeof t[0],
+                                    VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+              "read the timestamps", "vkGetQueryPoolResults");
+        const std::uint32_t bits = info.timestamp_valid_bits;
+        const std::uint64_t mask = bits >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << bits) - 1;
+        return double((t[1] - t[0]) & mask) * info.timestamp_period_ns * 1e-9;
     }
 
     void create_device() {
@@ -938,6 +969,7 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
     const auto t1 = clock_type::now();
     submit_and_wait(res);
     stats.execute_s = seconds_since(t1);
+    if (timestamp_pool) stats.dispatch_s = dispatch_seconds();
 
     const auto t2 = clock_type::now();
     read_back(job, res);
@@ -1170,7 +1202,15 @@ void vulkan_context::impl::record_commands(const compute_job& job, const pipelin
         vkCmdPushConstants(res.cmd, pipe.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes,
                            padded.data());
     }
+    if (timestamp_pool) {
+        // After the uploads (BOTTOM_OF_PIPE waits for every command before it) and after the
+        // dispatch: the interval is the dispatch.
+        vkCmdResetQueryPool(res.cmd, timestamp_pool, 0, 2);
+        vkCmdWriteTimestamp(res.cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamp_pool, 0);
+    }
     vkCmdDispatch(res.cmd, job.groups[0], job.groups[1], job.groups[2]);
+    if (timestamp_pool)
+        vkCmdWriteTimestamp(res.cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, timestamp_pool, 1);
     // Make the shader's writes visible to the host reads below.
     VkMemoryBarrier barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER, nullptr, VK_ACCESS_SHADER_WRITE_BIT,
                             VK_ACCESS_HOST_READ_BIT};
@@ -1231,6 +1271,8 @@ vulkan_context::vulkan_context(const vulkan_options& options) : impl_(std::make_
     s.api_version = std::min(s.inst->api_version, d.properties.apiVersion);
     s.inst->vkGetPhysicalDeviceMemoryProperties(s.physical, &s.memory);
     s.create_device();
+    if (options.timestamps && s.info.timestamp_valid_bits > 0 && s.info.timestamp_period_ns > 0)
+        s.create_timestamp_pool();
 }
 
 vulkan_context::~vulkan_context() = default;
@@ -1239,6 +1281,7 @@ vulkan_context& vulkan_context::operator=(vulkan_context&&) noexcept = default;
 
 const vulkan_device_info& vulkan_context::device() const noexcept { return impl_->info; }
 const std::string& vulkan_context::chosen_by() const noexcept { return impl_->chosen_by; }
+bool vulkan_context::timestamps() const noexcept { return impl_->timestamp_pool != VK_NULL_HANDLE; }
 
 compute_stats vulkan_context::run(const compute_job& job) {
     if (!impl_) fail(error::kind::invalid_argument, "run", "the context was moved from");

@@ -362,3 +362,94 @@ TEST_CASE("the README's performance block is the generator's table, one row per 
     }
     CHECK(examples >= 6);
 }
+
+namespace {
+
+rp::result gpu_run(const sc::scene& s, std::vector<rp::backend> backends, bool queries = true) {
+    rp::sweep w;
+    w.integrators = {sc::integrator::brume};
+    w.steps = {16};
+    w.shadow_steps = {4};
+    w.jitter = {false};
+    w.exit_transmittance = {};
+    rp::options o = quick();
+    o.backends = std::move(backends);
+    o.gpu_queries = queries;
+    return rp::run(s, rp::settings_of(w, s), o);
+}
+
+}  // namespace
+
+TEST_CASE("the GPU paths are timed by their queries where the device has them, else by wall time") {
+    brume::gpu::vulkan_context& vk = brume::gpu::test::vulkan();  // skips without a device
+    brume::gpu::gles_context& gl = brume::gpu::test::gles();
+    const sc::scene s = small("noise", 16, 8);
+    const rp::result r = gpu_run(s, {rp::backend::vulkan, rp::backend::gles});
+    REQUIRE(r.backends.size() == 2);
+    const std::string vk_method = vk.timestamps() ? "timestamp" : "wall";
+    const std::string gl_method = gl.info().timer_query ? "timer_query" : "wall";
+    if ((vk.device().driver_name + vk.device().name).find("llvmpipe") != std::string::npos)
+        CHECK(vk_method == "timestamp");  // lavapipe has timestamp queries
+    CHECK(r.timing[int(rp::backend::vulkan)] == vk_method);
+    CHECK(r.timing[int(rp::backend::gles)] == gl_method);
+    CHECK(r.rows.at(0).timing[int(rp::backend::vulkan)] == vk_method);
+    CHECK(r.timing_method.find(vk.timestamps() ? "timestamp queries around the dispatch"
+                                               : "wall time from vkQueueSubmit") != std::string::npos);
+    const std::string c = rp::csv(r), t = rp::table(r);
+    CHECK(c.find(",vulkan,") != std::string::npos);
+    CHECK(c.find("," + vk_method + ",") != std::string::npos);
+    CHECK(t.find(" " + gl_method) != std::string::npos);
+    CHECK(std::isfinite(r.rows[0].ms[int(rp::backend::vulkan)]));
+    CHECK(r.rows[0].ms[int(rp::backend::vulkan)] > 0.0);
+
+    // Without the queries: wall time, and the report says so.
+    const rp::result w = gpu_run(s, {rp::backend::vulkan, rp::backend::gles}, false);
+    CHECK(w.timing[int(rp::backend::vulkan)] == "wall");
+    CHECK(w.timing[int(rp::backend::gles)] == "wall");
+    CHECK(w.timing_method.find("wall time from vkQueueSubmit to its fence (timestamp queries not used)") !=
+          std::string::npos);
+    CHECK(w.timing_method.find("until glFinish returns") != std::string::npos);
+}
+
+TEST_CASE("each backend's errors are measured from its own image") {
+    (void)brume::gpu::test::vulkan();  // skips without a device
+    (void)brume::gpu::test::gles();
+    const sc::scene s = small("noise", 16, 8);
+    const int N = int(rp::backend::native), V = int(rp::backend::vulkan), G = int(rp::backend::gles);
+    const rp::result plain = gpu_run(s, {rp::backend::native, rp::backend::vulkan, rp::backend::gles});
+    REQUIRE(plain.backends.size() == 3);
+    const rp::row& p = plain.rows.at(0);
+    CHECK(p.e.relative_rmse == p.per[N].relative_rmse);  // ranked: native, the first
+    // The GPU paths' images are their own: float renders of the same shader, not the native one.
+    CHECK(p.per[V].relative_rmse != p.per[N].relative_rmse);
+    CHECK(p.per[G].relative_rmse != p.per[N].relative_rmse);
+
+    // The Vulkan image twice as bright: its errors, and only its, grow.
+    rp::sweep w;
+    w.integrators = {sc::integrator::brume};
+    w.steps = {16};
+    w.shadow_steps = {4};
+    w.jitter = {false};
+    w.exit_transmittance = {};
+    rp::options o = quick();
+    o.backends = {rp::backend::native, rp::backend::vulkan, rp::backend::gles};
+    o.on_image = [](rp::backend b, image& img) {
+        if (b != rp::backend::vulkan) return;
+        for (std::size_t i = 0; i < img.rgba.size(); ++i)
+            if (i % 4 != 3) img.rgba[i] *= 2.0f;
+    };
+    const rp::result r = rp::run(s, rp::settings_of(w, s), o);
+    const rp::row& x = r.rows.at(0);
+    CHECK(x.per[V].relative_rmse > 0.5);
+    CHECK(x.per[V].relative_rmse > 3 * x.per[N].relative_rmse);
+    CHECK(x.per[V].relative_rmse > 3 * x.per[G].relative_rmse);
+    CHECK(x.per[N].relative_rmse == p.per[N].relative_rmse);
+    CHECK(x.per[G].relative_rmse == p.per[G].relative_rmse);
+    CHECK(x.e.relative_rmse == x.per[N].relative_rmse);
+    // The CSV's vulkan line carries the vulkan error, the others theirs.
+    const std::string c = rp::csv(r);
+    CHECK(std::count(c.begin(), c.end(), '\n') == 4);
+    CHECK(c.find(",vulkan," + sc::format_number(x.per[V].relative_rmse) + ",") != std::string::npos);
+    CHECK(c.find(",gles," + sc::format_number(x.per[G].relative_rmse) + ",") != std::string::npos);
+    CHECK(c.find(",native," + sc::format_number(x.per[N].relative_rmse) + ",") != std::string::npos);
+}

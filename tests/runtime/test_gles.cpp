@@ -4,6 +4,7 @@
 
 #include "gpu_test.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -349,4 +350,67 @@ void main() {
     CHECK_THROWS_WITH_AS(gl.run(job), doctest::Contains("render targets"), gpu::error);
     job.targets = 1000;
     CHECK_THROWS_WITH_AS(gl.run(job), doctest::Contains("draws 1.."), gpu::error);
+}
+
+namespace {
+
+// `rounds` dependent integer steps per pixel, so that a draw's work is proportional to it.
+const char* spin_shader = R"(#version 300 es
+precision highp float;
+precision highp int;
+uniform uint u_rounds;
+layout(location = 0) out vec4 colour;
+void main() {
+    uint x = uint(gl_FragCoord.x) + 64u * uint(gl_FragCoord.y);
+    for (uint r = 0u; r < u_rounds; ++r) {
+        x ^= x >> 15;
+        x *= 0x2C1B3C6Du;
+        x += r;
+    }
+    colour = vec4(float(x & 255u), 0.0, 0.0, 1.0);
+}
+)";
+
+// Median (timer query or NaN, wall time to glFinish) of 3 draws of spin_shader over 64x64
+// pixels, after one warm-up draw.
+std::pair<double, double> spin_seconds(gpu::gles_context& gl, unsigned rounds) {
+    gpu::fragment_job job;
+    job.source = spin_shader;
+    job.width = job.height = 64;
+    job.uniforms = {{"u_rounds", rounds}};
+    std::vector<float> out(64 * 64 * 4);
+    gl.run(job, out);
+    std::vector<double> query, wall;
+    for (int k = 0; k < 3; ++k) {
+        const gpu::fragment_stats s = gl.run(job, out);
+        query.push_back(s.gpu_s);
+        wall.push_back(s.finish_s);
+    }
+    std::sort(query.begin(), query.end());
+    std::sort(wall.begin(), wall.end());
+    return {query[1], wall[1]};
+}
+
+}  // namespace
+
+TEST_CASE("gles times its draws: a timer query where the context has one, else glFinish") {
+    gpu::gles_context& gl = gles();
+    std::printf("  EXT_disjoint_timer_query: %s\n", gl.info().timer_query ? "yes" : "no");
+    const auto [one_query, one] = spin_seconds(gl, 500);
+    const auto [eight_query, eight] = spin_seconds(gl, 4000);
+    std::printf("  draw to glFinish %.3g / %.3g ms (x8 work); timer query %.3g / %.3g ms\n",
+                one * 1e3, eight * 1e3, one_query * 1e3, eight_query * 1e3);
+    CHECK(one > 0);
+    CHECK(eight > 2 * one);
+    if (gl.info().timer_query) {
+        CHECK(one_query > 0);
+        CHECK(eight_query > 3 * one_query);
+    } else {
+        CHECK(std::isnan(one_query));
+    }
+    gpu::gles_options o;
+    o.timer_queries = false;
+    gpu::gles_context plain(o);
+    CHECK_FALSE(plain.info().timer_query);
+    CHECK(std::isnan(spin_seconds(plain, 10).first));
 }

@@ -4,7 +4,10 @@
 
 #include "gpu_test.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -14,6 +17,7 @@
 #include "spirv/double.spv.h"
 #include "spirv/hash.spv.h"
 #include "spirv/ids.spv.h"
+#include "spirv/spin.spv.h"
 
 namespace gpu = brume::gpu;
 using gpu::test::or_skip;
@@ -269,6 +273,70 @@ TEST_CASE("vulkan context reuses one device for many runs") {
     vk.run(job);
     CHECK(v[0] == 12.0f);
     CHECK(v[511] == 12.0f);
+}
+
+namespace {
+
+// Median dispatch and submit-to-fence seconds of `repeats` runs of spin.comp (`rounds`
+// dependent steps per invocation over 4096 invocations), after one warm-up run.
+std::pair<double, double> spin_seconds(gpu::vulkan_context& vk, std::uint32_t rounds,
+                                       int repeats) {
+    std::vector<std::uint32_t> out(4096);
+    gpu::compute_job job;
+    job.spirv = words(brume_spin_spv);
+    job.buffers = {gpu::out(out)};
+    job.push(std::array<std::uint32_t, 2>{std::uint32_t(out.size()), rounds});
+    job.groups = {std::uint32_t(out.size() / 64), 1, 1};
+    vk.run(job);
+    std::vector<double> dispatch, wall;
+    for (int k = 0; k < repeats; ++k) {
+        const gpu::compute_stats s = vk.run(job);
+        dispatch.push_back(s.dispatch_s);
+        wall.push_back(s.execute_s);
+    }
+    std::sort(dispatch.begin(), dispatch.end());
+    std::sort(wall.begin(), wall.end());
+    return {dispatch[dispatch.size() / 2], wall[wall.size() / 2]};
+}
+
+}  // namespace
+
+TEST_CASE("vulkan timestamps time the dispatch: eight times the work takes longer") {
+    gpu::vulkan_context& vk = vulkan();
+    const auto& d = vk.device();
+    std::printf("  timestamps: %s (valid bits %u, period %g ns)\n", vk.timestamps() ? "yes" : "no",
+                d.timestamp_valid_bits, d.timestamp_period_ns);
+    // lavapipe has them; a device without them is told apart from a runtime that lost them.
+    const std::string driver = d.driver_name + " " + d.name;
+    if (driver.find("llvmpipe") != std::string::npos) CHECK(vk.timestamps());
+    CHECK(vk.timestamps() == (d.timestamp_valid_bits > 0 && d.timestamp_period_ns > 0));
+    if (!vk.timestamps()) return;
+    const auto [one, one_wall] = spin_seconds(vk, 500, 3);
+    const auto [eight, eight_wall] = spin_seconds(vk, 4000, 3);
+    std::printf("  dispatch %.3g ms / %.3g ms (x8 work); submit to fence %.3g / %.3g ms\n",
+                one * 1e3, eight * 1e3, one_wall * 1e3, eight_wall * 1e3);
+    CHECK(one > 0);
+    CHECK(eight > 3 * one);
+    // The dispatch lies inside its submission.
+    CHECK(one <= one_wall * 1.01 + 1e-6);
+    CHECK(eight <= eight_wall * 1.01 + 1e-6);
+}
+
+TEST_CASE("vulkan without timestamps reports no dispatch time, only wall time") {
+    (void)vulkan();  // skips here when there is no Vulkan at all
+    gpu::vulkan_options o;
+    o.timestamps = false;
+    gpu::vulkan_context vk(o);
+    CHECK_FALSE(vk.timestamps());
+    std::vector<std::uint32_t> out(64);
+    gpu::compute_job job;
+    job.spirv = words(brume_spin_spv);
+    job.buffers = {gpu::out(out)};
+    job.push(std::array<std::uint32_t, 2>{64u, 10u});
+    const gpu::compute_stats s = vk.run(job);
+    CHECK(std::isnan(s.dispatch_s));
+    CHECK(s.execute_s > 0);
+    CHECK(out[1] != 0);
 }
 
 TEST_CASE("an explicitly requested vulkan device that does not exist is an error not a skip") {

@@ -2,7 +2,7 @@
 // kernel of `brume list` has a row, the variants show their error against the kernel they
 // stand in for, the error columns are reproducible and are docs/numerics.md's, bad input exits
 // 2 without a file. The CLI runs use --quick and the native cost column only (cheap under the
-// sanitizers); the GPU columns are run by hand (docs/report.md).
+// sanitizers), except one kernel's GPU columns: timed dispatches, the method stated.
 #include "run_tool.hpp"
 
 #include <algorithm>
@@ -250,4 +250,33 @@ TEST_CASE("brume report bad input: exit 2, a clear message, no file") {
     CHECK(r.status == 2);
     CHECK(contains(r.err, "--kernels"));
     CHECK(!fs::exists(csv));
+}
+
+TEST_CASE("brume report --kernels on the GPU paths: timed dispatches, more work costs more") {
+    const fs::path csv = scratch() / "gpu.csv";
+    const Run r = run_cli("report --kernels --quick --backend vulkan,gles --kernel shadow_transmittance --csv " +
+                          q(csv));
+    INFO(r.out, r.err);
+    REQUIRE(r.status == 0);
+    const csv_table t = parse_csv(slurp(csv));
+    for (const char* backend : {"vulkan", "gles"}) {
+        CAPTURE(backend);
+        const std::string col = std::string(backend) + "_ns";
+        const cells* one = t.find("shadow_transmittance", "steps = 1");
+        const cells* many = t.find("shadow_transmittance", "steps = 32");
+        REQUIRE(one != nullptr);
+        REQUIRE(many != nullptr);
+        if (r.out.find("  " + std::string(backend) + ": unavailable") != std::string::npos) {
+            CHECK(t.at(*one, col).empty());  // no device: an empty column, said so
+            continue;
+        }
+        // lavapipe and llvmpipe have timestamp and timer queries; the method is stated.
+        const bool software = r.out.find("llvmpipe") != std::string::npos;
+        if (std::string(backend) == "vulkan" && software) CHECK(contains(r.out, "; timed by timestamp"));
+        if (std::string(backend) == "gles" && software) CHECK(contains(r.out, "; timed by timer_query"));
+        const double noise = number(t.at(*many, std::string(backend) + "_noise_ns"));
+        CHECK(noise >= 0);
+        // 32 steps of a shadow ray per call against 1: well beyond the noise.
+        CHECK(number(t.at(*many, col)) > number(t.at(*one, col)) + noise);
+    }
 }

@@ -28,6 +28,8 @@
 namespace brume::gpu {
 class vulkan_context;
 class gles_context;
+struct compute_stats;
+struct fragment_stats;
 }  // namespace brume::gpu
 
 namespace brume::conformance {
@@ -87,15 +89,17 @@ prepared_kernel prepare_kernel(const adapter& a, std::size_t batch_size, std::ui
 /// Outputs of a backend: records × n_out values (floats widened to double).
 std::vector<double> run_native_float(const prepared_kernel& k);
 std::vector<double> run_native_double(const prepared_kernel& k);
-/// Runs `spirv` (default: the kernel's module) with entry point `entry` (default: the kernel).
+/// Runs `spirv` (default: the kernel's module) with entry point `entry` (default: the kernel);
+/// `stats`, when not null, receives the run's timings.
 std::vector<double> run_vulkan(gpu::vulkan_context& vk, const prepared_kernel& k,
                                const std::vector<std::uint32_t>* spirv = nullptr,
-                               const std::string& entry = "");
+                               const std::string& entry = "", gpu::compute_stats* stats = nullptr);
 /// Runs `source` (default: the kernel's ES fragment shader; another text must have the same
 /// interface) over the batch, one pixel per record, inputs in the interface's textures, every
 /// output group in its own render target, all in one draw.
 std::vector<double> run_gles(gpu::gles_context& gl, const prepared_kernel& k,
-                             const std::string* source = nullptr);
+                             const std::string* source = nullptr,
+                             gpu::fragment_stats* stats = nullptr);
 
 /// The statistics of one backend on one kernel.
 struct judgement {

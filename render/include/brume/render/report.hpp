@@ -116,9 +116,14 @@ std::string reference_key(const scenes::scene& s, const reference_options& o);
 
 struct row {
     setting s;
-    errors e;
+    errors e;                        ///< the ranked backend's (result::ranked): the front's
+    errors per[3];                   ///< per backend, each from its own image
     double estimate = not_measured;  ///< a-priori relative RMSE (estimator), NaN if none
     double ms[3] = {not_measured, not_measured, not_measured};  ///< per backend, median
+    /// Per backend, how its times were taken: "wall", "timestamp" (Vulkan timestamp queries
+    /// around the dispatch) or "timer_query" (GLES GL_TIME_ELAPSED_EXT); "wall+timer_query"
+    /// when the repeats differed (a disjoint event); "" when not measured.
+    std::string timing[3];
     bool pareto = false;             ///< on the front of the backend the report ranks by
 };
 
@@ -128,7 +133,12 @@ struct options {
     unsigned threads = 0;
     bool estimate_only = false;
     reference_options ref;
+    /// false: time the GPU paths by wall clock even where the device has timestamp or timer
+    /// queries (as on a device without them).
+    bool gpu_queries = true;
     std::function<void(const std::string&)> progress;  ///< one line per setting
+    /// Called with each backend's measured image (the warm-up's) before it is compared.
+    std::function<void(backend, render::image&)> on_image;
 };
 
 struct result {
@@ -139,8 +149,11 @@ struct result {
     std::vector<backend> backends;  ///< those that ran
     std::vector<std::string> skipped;  ///< "vulkan: <why>" for a backend that could not run
     backend ranked = backend::native;  ///< the Pareto front's and the selections' time
-    backend errors_from = backend::native;  ///< whose images were measured (the first that ran)
+    backend errors_from = backend::native;  ///< whose errors row::e holds (= ranked)
     std::string timing_method;
+    /// Per backend, the timing method of its rows (row::timing) when they all agree, else
+    /// the methods seen joined by "+"; "" for a backend that did not run.
+    std::string timing[3];
     double estimate_factor_median = not_measured, estimate_factor_max = not_measured;
 };
 

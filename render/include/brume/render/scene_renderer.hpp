@@ -72,12 +72,15 @@ std::vector<gpu::texture_image> scene_textures(const codegen::ShaderInterface& i
                                                std::vector<std::uint8_t>& bytes,
                                                std::vector<float>& table);
 
-/// Runs the programs over s.image's pixels; `seconds` receives the GPU time when not null
-/// (Vulkan: vkQueueSubmit to fence; GLES: the draw and read-back). Throws gpu::error.
+/// Runs the programs over s.image's pixels; `seconds` receives the GPU time when not null and
+/// `method` how it was measured: Vulkan "timestamp" (the dispatch between two timestamp
+/// queries, where vk.timestamps()) or "wall" (vkQueueSubmit to its fence); GLES "timer_query"
+/// (GL_TIME_ELAPSED_EXT, where the context has EXT_disjoint_timer_query and no disjoint event
+/// spoilt it) or "wall" (the draw call until glFinish returns). Throws gpu::error.
 image run_scene_vulkan(gpu::vulkan_context& vk, const scene_program& p, const scenes::scene& s,
-                       double* seconds = nullptr);
+                       double* seconds = nullptr, const char** method = nullptr);
 image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes::scene& s,
-                     double* seconds = nullptr);
+                     double* seconds = nullptr, const char** method = nullptr);
 
 /// A complete WebGL2 program: a GLSL ES 3.00 vertex shader drawing one full-screen triangle
 /// and the scene's fragment shader, which on a canvas shows row 0 of the image at the top.

@@ -70,6 +70,7 @@
 #include <brume/gpu/image.hpp>
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -89,6 +90,7 @@ struct gles_info {
     std::string glsl_version;         // GL_SHADING_LANGUAGE_VERSION
     bool color_buffer_float = false;  // RGBA32F is colour-renderable (extension or ES 3.2)
     bool float_linear = false;        // OES_texture_float_linear: 32-bit float textures filter
+    bool timer_query = false;         // run() times its draw with EXT_disjoint_timer_query
 };
 
 struct gles_options {
@@ -97,6 +99,9 @@ struct gles_options {
     // false: refuse linear filtering of 32-bit float textures even where the context has
     // OES_texture_float_linear, as a core GLSL ES 3.00 / WebGL2 context would.
     bool allow_float_linear = true;
+    // Time each draw with a GL_TIME_ELAPSED_EXT query where the context has
+    // EXT_disjoint_timer_query (fragment_stats::gpu_s). false: never.
+    bool timer_queries = true;
 };
 
 // An RGBA32F input texture: `rgba` holds width * height * 4 floats, row by row from y = 0.
@@ -135,6 +140,16 @@ struct fragment_job {
     int targets = 1;  // render targets (locations 0..targets-1)
 };
 
+// Seconds of one run()'s draw.
+struct fragment_stats {
+    // Wall time from the draw call until glFinish returns (the draw done, before the
+    // read-back).
+    double finish_s = 0;
+    // The draw's GL_TIME_ELAPSED_EXT query; NaN without a timer query (gles_info::timer_query)
+    // or when the GPU reported a disjoint event (GL_GPU_DISJOINT_EXT) during it.
+    double gpu_s = std::numeric_limits<double>::quiet_NaN();
+};
+
 class gles_context {
 public:
     explicit gles_context(const gles_options& options = {});
@@ -149,7 +164,7 @@ public:
     // Renders and returns targets * width * height * 4 floats (layout above).
     std::vector<float> run(const fragment_job& job);
     // The same into caller memory of exactly targets * width * height * 4 floats.
-    void run(const fragment_job& job, std::span<float> rgba);
+    fragment_stats run(const fragment_job& job, std::span<float> rgba);
 
 private:
     struct impl;

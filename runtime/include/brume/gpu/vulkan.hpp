@@ -71,6 +71,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <ranges>
 #include <span>
@@ -94,6 +95,10 @@ struct vulkan_device_info {
     // VkPhysicalDeviceLimits::subTexelPrecisionBits: the fractional bits of a linear filter's
     // weights (4 at the least, 8 on most devices), which bound its error (image.hpp).
     std::uint32_t sub_texel_precision_bits = 0;
+    // Timestamp queries on the compute queue family: its timestampValidBits (0: it has none)
+    // and VkPhysicalDeviceLimits::timestampPeriod, the nanoseconds per tick.
+    std::uint32_t timestamp_valid_bits = 0;
+    double timestamp_period_ns = 0;
 };
 
 // All physical devices. Throws error::kind::unavailable without a loader or driver.
@@ -107,6 +112,9 @@ struct vulkan_options {
     // module is known to be valid and the ~milliseconds matter; the structural checks of the
     // interface convention (entry point, bindings, push-constant size) always run.
     bool validate_spirv = true;
+    // Write a timestamp before and after each dispatch where the compute queue supports them
+    // (compute_stats::dispatch_s). false: never, as on a device without timestamps.
+    bool timestamps = true;
 };
 
 // One storage buffer of a compute_job: `size` bytes, filled from `upload` (zeros when null)
@@ -176,12 +184,17 @@ struct compute_job {
     }
 };
 
-// Wall-clock seconds of the phases of one run().
+// Seconds of the phases of one run(): wall clock, and the dispatch's own device time.
 struct compute_stats {
     double prepare_s = 0;    // validation, pipeline (unless cached), buffers, images, upload
     double execute_s = 0;    // vkQueueSubmit until the fence signals (image copies included)
     double read_back_s = 0;  // copying `out`/`inout` buffers back, releasing resources
     bool pipeline_cached = false;
+    // The dispatch alone, from timestamps written after the image uploads and after the
+    // dispatch (vkCmdWriteTimestamp, BOTTOM_OF_PIPE: each waits for the commands before it),
+    // the tick difference masked to timestamp_valid_bits and scaled by timestamp_period_ns.
+    // NaN where the context records no timestamps (vulkan_context::timestamps()).
+    double dispatch_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 class vulkan_context {
@@ -196,6 +209,9 @@ public:
     const vulkan_device_info& device() const noexcept;
     // Where the choice came from: "automatic", "option" or "BRUME_VULKAN_DEVICE".
     const std::string& chosen_by() const noexcept;
+    // Whether run() times its dispatch with timestamp queries: the compute queue family has
+    // timestampValidBits > 0, timestampPeriod > 0, and vulkan_options::timestamps is set.
+    bool timestamps() const noexcept;
 
     // Runs the job and waits for it. Throws gpu::error (invalid_shader as gpu::shader_error).
     // After error::kind::device_lost every later call throws device_lost again.
