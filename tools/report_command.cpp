@@ -51,6 +51,7 @@ struct report_args {
     std::string cache_dir;
     bool no_cache = false;
     bool progress = false;
+    bool wall_time = false;
 };
 
 double positive_number(const std::string& text, const std::string& what, bool percent_allowed) {
@@ -153,6 +154,7 @@ int run_report(const report_args& a) {
     o.repeats = a.repeats;
     o.threads = a.threads;
     o.estimate_only = a.estimate_only;
+    o.gpu_queries = !a.wall_time;
     o.ref.tolerance = a.tolerance;
     o.ref.threads = a.threads;
     o.ref.cache_dir = a.no_cache ? std::string() : (a.cache_dir.empty() ? default_cache_dir() : a.cache_dir);
@@ -297,6 +299,9 @@ report_command add_report(CLI::App& app) {
         ->check(non_empty_path);
     c->add_flag("--no-cache", a->no_cache, "compute the reference, neither read nor write the cache");
     c->add_flag("--progress", a->progress, "progress on stderr even when it is not a terminal");
+    c->add_flag("--wall-time", a->wall_time,
+                "time the GPU paths by wall clock even where the device has timestamp or timer "
+                "queries");
     return {c, [a, c] {
         a->backend_given = c->count("--backend") > 0;
         try {
