@@ -402,7 +402,10 @@ std::string chromium_command(const std::string& chromium, const fs::path& profil
                              const fs::path& dom, const fs::path& log) {
     // The virtual time budget lets the page's fetches and frames finish before the dump; it
     // counts virtual time, which stands still while SwiftShader compiles a shader.
-    // One CSS pixel per screenshot pixel, and no scroll bars over a frame that overflows.
+    // One CSS pixel per screenshot pixel. --hide-scrollbars is what lets the harness's
+    // --screenshot finish: without it this Chromium (156) never takes it (killed after 150 and
+    // 240 s, alone or beside the other runs, frames overflowing or not), while the same run
+    // with it takes 80-95 s, as long as --dump-dom alone (docs/web.md).
     return "timeout -k 5 " + std::to_string(chromium_timeout_s) + " " + q(chromium) +
            " --headless=new --use-angle=swiftshader --enable-unsafe-swiftshader --no-sandbox"
            " --no-first-run --no-default-browser-check --disable-extensions"
