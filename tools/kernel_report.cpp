@@ -38,7 +38,7 @@ struct settings {
     /// Extra calls per invocation (divided by the cost): a 1-ns kernel then adds ~33 µs to a
     /// dispatch, well above the spread of timestamped dispatches on lavapipe (a few µs).
     int gpu_calls = 8;
-    int gpu_repeats = 5;
+    int gpu_repeats = 7;
 };
 
 settings settings_for(bool quick) {
@@ -47,7 +47,7 @@ settings settings_for(bool quick) {
         s.native = {2e-4, 3};
         // The GPU runs are cheap (the compile dominates); fewer invocations would leave
         // lavapipe's dispatch jitter, tens of µs, at hundreds of ns per call.
-        s.gpu_repeats = 3;
+        s.gpu_repeats = 5;
     }
     return s;
 }
@@ -105,7 +105,7 @@ struct gpu_cost {
 
 /// ns per call on a GPU path: the kernel's cost module with 1 call and with 1 + C calls per
 /// invocation (C = gpu_calls / cost, at least 1), each run once to warm up, then alternately;
-/// (median(t_{1+C}) − median(t_1)) / (C · invocations). The 1-call module is the baseline:
+/// (min(t_{1+C}) − min(t_1)) / (C · invocations). The 1-call module is the baseline:
 /// it holds everything but the C calls (reading inputs, writing outputs, the dispatch and the
 /// submission's fixed cost, which cancel in the difference). The noise is the two sets' median
 /// absolute deviations summed, over C · invocations, at least the resolution of the difference
@@ -130,7 +130,11 @@ gpu_cost gpu_ns_per_call(gpu_contexts& g, const std::string& backend, const bc::
     double resolution = 0;
     if (backend == "vulkan" && c.methods == std::set<std::string>{"timestamp"})
         resolution = 2e-9 * g.vk->device().timestamp_period_ns;
-    c.ns = std::max(0.0, (median(tn) - median(t1)) / calls * 1e9);
+    // The fastest of each: other work on the machine (lavapipe's threads share its cores) only
+    // ever adds time, and a median of few repeats can still carry it.
+    const double fastest_n = *std::min_element(tn.begin(), tn.end());
+    const double fastest_1 = *std::min_element(t1.begin(), t1.end());
+    c.ns = std::max(0.0, (fastest_n - fastest_1) / calls * 1e9);
     c.noise_ns = std::max(median_abs_deviation(t1) + median_abs_deviation(tn), resolution) / calls * 1e9;
     return c;
 }
@@ -449,7 +453,7 @@ std::string kernel_report_table(const kernel_report& r) {
          "(rel: to the largest reference component; abs: absolute).\n"
          "ns: per call natively (median pass of chained calls minus an empty-kernel loop) and per\n"
          "invocation on each GPU path ((t(1 + C calls) - t(1 call)) / (C x invocations), t the\n"
-         "dispatch or draw as timed above, medians; +- the noise: the timings' median absolute\n"
+         "fastest dispatch or draw as timed above; +- the noise: the timings' median absolute\n"
          "deviations over C x invocations, at least the timer's resolution); see docs/report.md.\n";
     return t;
 }

@@ -274,9 +274,10 @@ TEST_CASE("brume report --kernels on the GPU paths: timed dispatches, more work 
         const bool software = r.out.find("llvmpipe") != std::string::npos;
         if (std::string(backend) == "vulkan" && software) CHECK(contains(r.out, "; timed by timestamp"));
         if (std::string(backend) == "gles" && software) CHECK(contains(r.out, "; timed by timer_query"));
-        const double noise = number(t.at(*many, std::string(backend) + "_noise_ns"));
-        CHECK(noise >= 0);
-        // 32 steps of a shadow ray per call against 1: well beyond the noise.
-        CHECK(number(t.at(*many, col)) > number(t.at(*one, col)) + noise);
+        CHECK(number(t.at(*many, std::string(backend) + "_noise_ns")) >= 0);
+        CHECK(number(t.at(*one, std::string(backend) + "_noise_ns")) >= 0);
+        // 32 steps of a shadow ray per call cost more than 1 (about 30 against 5 ns on
+        // lavapipe and llvmpipe; the noise, beside other work on the machine, can reach that).
+        CHECK(number(t.at(*many, col)) > number(t.at(*one, col)));
     }
 }
