@@ -371,8 +371,9 @@ void main() {
 }
 )";
 
-// Median (timer query or NaN, wall time to glFinish) of 3 draws of spin_shader over 64x64
-// pixels, after one warm-up draw.
+// Fastest (timer query or NaN, wall time to glFinish) of 5 draws of spin_shader over 64x64
+// pixels, after one warm-up draw: other work on the machine only adds time (see the Vulkan
+// runtime test, whose median of 3 short runs once inverted its ratio under load).
 std::pair<double, double> spin_seconds(gpu::gles_context& gl, unsigned rounds) {
     gpu::fragment_job job;
     job.source = spin_shader;
@@ -381,14 +382,13 @@ std::pair<double, double> spin_seconds(gpu::gles_context& gl, unsigned rounds) {
     std::vector<float> out(64 * 64 * 4);
     gl.run(job, out);
     std::vector<double> query, wall;
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 5; ++k) {
         const gpu::fragment_stats s = gl.run(job, out);
         query.push_back(s.gpu_s);
         wall.push_back(s.finish_s);
     }
-    std::sort(query.begin(), query.end());
-    std::sort(wall.begin(), wall.end());
-    return {query[1], wall[1]};
+    // NaN (no timer query) stays NaN: min_element of all-NaN returns the first.
+    return {*std::min_element(query.begin(), query.end()), *std::min_element(wall.begin(), wall.end())};
 }
 
 }  // namespace
@@ -396,8 +396,8 @@ std::pair<double, double> spin_seconds(gpu::gles_context& gl, unsigned rounds) {
 TEST_CASE("gles times its draws: a timer query where the context has one, else glFinish") {
     gpu::gles_context& gl = gles();
     std::printf("  EXT_disjoint_timer_query: %s\n", gl.info().timer_query ? "yes" : "no");
-    const auto [one_query, one] = spin_seconds(gl, 500);
-    const auto [eight_query, eight] = spin_seconds(gl, 4000);
+    const auto [one_query, one] = spin_seconds(gl, 2000);
+    const auto [eight_query, eight] = spin_seconds(gl, 16000);
     std::printf("  draw to glFinish %.3g / %.3g ms (x8 work); timer query %.3g / %.3g ms\n",
                 one * 1e3, eight * 1e3, one_query * 1e3, eight_query * 1e3);
     CHECK(one > 0);

@@ -277,8 +277,10 @@ TEST_CASE("vulkan context reuses one device for many runs") {
 
 namespace {
 
-// Median dispatch and submit-to-fence seconds of `repeats` runs of spin.comp (`rounds`
-// dependent steps per invocation over 4096 invocations), after one warm-up run.
+// Fastest dispatch and submit-to-fence seconds of `repeats` runs of spin.comp (`rounds`
+// dependent steps per invocation over 4096 invocations), after one warm-up run. The fastest,
+// not the median: other work on the machine (a parallel test, lavapipe's own threads) only
+// adds time, and a median of a few short runs once inverted the 8x ratio under load.
 std::pair<double, double> spin_seconds(gpu::vulkan_context& vk, std::uint32_t rounds,
                                        int repeats) {
     std::vector<std::uint32_t> out(4096);
@@ -294,9 +296,8 @@ std::pair<double, double> spin_seconds(gpu::vulkan_context& vk, std::uint32_t ro
         dispatch.push_back(s.dispatch_s);
         wall.push_back(s.execute_s);
     }
-    std::sort(dispatch.begin(), dispatch.end());
-    std::sort(wall.begin(), wall.end());
-    return {dispatch[dispatch.size() / 2], wall[wall.size() / 2]};
+    return {*std::min_element(dispatch.begin(), dispatch.end()),
+            *std::min_element(wall.begin(), wall.end())};
 }
 
 }  // namespace
@@ -311,8 +312,8 @@ TEST_CASE("vulkan timestamps time the dispatch: eight times the work takes longe
     if (driver.find("llvmpipe") != std::string::npos) CHECK(vk.timestamps());
     CHECK(vk.timestamps() == (d.timestamp_valid_bits > 0 && d.timestamp_period_ns > 0));
     if (!vk.timestamps()) return;
-    const auto [one, one_wall] = spin_seconds(vk, 500, 3);
-    const auto [eight, eight_wall] = spin_seconds(vk, 4000, 3);
+    const auto [one, one_wall] = spin_seconds(vk, 2000, 5);
+    const auto [eight, eight_wall] = spin_seconds(vk, 16000, 5);
     std::printf("  dispatch %.3g ms / %.3g ms (x8 work); submit to fence %.3g / %.3g ms\n",
                 one * 1e3, eight * 1e3, one_wall * 1e3, eight_wall * 1e3);
     CHECK(one > 0);
