@@ -103,7 +103,7 @@ vec3 brume_lut_entry(int k);
 // Voxel (i, j, k) of the grid read by grid_trilinear (0 <= i < nx, ...; x fastest in a
 // buffer, or texelFetch(s, ivec3(i, j, k), 0).r of a 3D texture).
 float brume_grid_voxel(int i, int j, int k);
-// Extinction coefficient [1/scene unit] at scene position p, >= 0, for shadow_transmittance.
+// Extinction coefficient [1/scene unit] at scene position p, >= 0, for shadow_transmittance and shadow_transmittance_graded.
 float brume_sigma_t(vec3 p);
 // Medium for march at scene position p: vec2(sigma_a, sigma_s) [1/scene unit], >= 0.
 vec2 brume_medium_coefficients(vec3 p);
@@ -641,6 +641,59 @@ float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, i
         float t9 = t6 + t8;
         s0 = t9;
         s1 = t8 - (t9 - t6);
+    }
+    return exp(-s0);
+}
+#endif
+
+#if defined(BRUME_HAS_SIGMA_T)
+// shadow_transmittance with graded steps: step j has length ℓ·q^j, growing geometrically from
+// the sample toward the light so that the last is `growth` times the first (q = growth^(1/(n−1))),
+// and the medium is sampled at each step's midpoint:
+//   T = exp(−Σ_j σt(position + to_light·(s_j + ½·ℓ_j))·ℓ_j),   ℓ_j = ℓ·q^j,   s_j = Σ_{i<j} ℓ_i,
+//   ℓ = distance·omeox(λ)/(n·growth·omeox(n·λ)),   λ = ln(q),   omeox(x) = (1 − e^(−x))/x,
+// which makes Σ ℓ_j = distance with no cancellation as q → 1 (ℓ → distance/n).
+// Why: the light a sample scatters depends most on the medium next to it (where a shadow ray
+// first enters dense medium, the error of τ matters while T is still large); fine steps there
+// and coarse ones far away cut the relative RMSE of the example scenes' images at 8 shadow
+// steps by 1.5× (cloud) to 5× (smoke) against uniform steps, for a multiply and a compensated
+// sum of the position per step, a few additions (docs/report.md).
+// Domain: as shadow_transmittance; growth ≥ 1, clamped to [1, 2^20] (NaN counts as 1: uniform
+// steps); one step ignores growth. growth = 1 is the uniform midpoint rule.
+// Float error: 6.3e-6 relative measured (1 … 64 steps, growth 1 … 8), from exp of the
+// rounded summed depth, as the uniform rule (docs/numerics.md).
+float brume_shadow_transmittance_graded(vec3 position, vec3 to_light, float distance, int steps, float growth) {
+    int t0 = max(steps, 1);
+    float t1 = distance > 0.0 ? distance : 0.0;
+    float t2 = growth > 1.0 ? min(growth, 1048576.0) : 1.0;
+    int t3 = t0 - 1;
+    bool t4 = t0 > 1;
+    float t5 = t4 ? log(t2) / float(max(t3, 1)) : 0.0;
+    float t6 = float(t0);
+    float t7 = exp(t5);
+    float s0 = 0.0;
+    float s1 = 0.0;
+    float s2 = 0.0;
+    float s3 = 0.0;
+    float s4 = t4 ? t1 * brume_one_minus_exp_over_x(t5) / (t6 * t2 * brume_one_minus_exp_over_x(t6 * t5)) : t1;
+    for (int i = 0; i < t0; ++i) {
+        float t8 = i == t3 ? max(t1 - s2, 0.0) : s4;
+        float t9 = s2 + 0.5 * t8;
+        float t10 = brume_sigma_t(vec3(position.x + to_light.x * t9, position.y + to_light.y * t9, position.z + to_light.z * t9));
+        float t11 = min(t10 > 0.0 && t8 > 0.0 ? t10 * t8 : 0.0, 65536.0);
+        float t12 = s0 + t11;
+        float t13 = t12 - s0;
+        float t14 = s0 - (t12 - t13) + (t11 - t13) + s1;
+        float t15 = t12 + t14;
+        float t16 = s2 + t8;
+        float t17 = t16 - s2;
+        float t18 = s2 - (t16 - t17) + (t8 - t17) + s3;
+        float t19 = t16 + t18;
+        s0 = t15;
+        s1 = t14 - (t15 - t12);
+        s2 = t19;
+        s3 = t18 - (t19 - t16);
+        s4 = s4 * t7;
     }
     return exp(-s0);
 }

@@ -173,6 +173,61 @@ TEST_CASE_TEMPLATE("shadow march is exact for a homogeneous medium and sums opti
     CHECK(ramp == doctest::Approx(std::exp(-2.0)).epsilon(sizeof(F) == 4 ? 1e-6 : 1e-14));
 }
 
+TEST_CASE_TEMPLATE("graded shadow steps: exact when homogeneous, uniform at growth 1, finer near the sample",
+                   F, float, double) {
+    using V = glm::vec<3, F>;
+    const V origin(F(0)), up(F(0), F(1), F(0));
+    const double eps = sizeof(F) == 4 ? 2e-6 : 1e-14;
+    auto homogeneous = [](const V&) { return F(2); };
+    // The step lengths sum to the distance at every growth, so a homogeneous medium is exact.
+    for (double growth : {1.0, 1.5, 4.0, 64.0, 1e5})
+        for (int m : {1, 2, 6, 16, 300}) {
+            INFO("growth " << growth << " steps " << m);
+            F t = brume::shadow_transmittance_graded(origin, up, F(1.5), m, F(growth), homogeneous);
+            CHECK(t == doctest::Approx(std::exp(-3.0)).epsilon(eps * 4));
+        }
+    // growth 1 is the uniform midpoint rule (the positions s_j summed, not (j + ½)·ds: a few ulp).
+    auto ramp = [](const V& p) { return F(1) + p.y * p.y * F(3); };
+    for (int m : {1, 3, 8, 64}) {
+        F uniform = brume::shadow_transmittance(origin, up, F(2), m, ramp);
+        CHECK(brume::shadow_transmittance_graded(origin, up, F(2), m, F(1), ramp) ==
+              doctest::Approx(uniform).epsilon(eps * 8));
+    }
+    // The steps are finer near the sample: a bump of medium next to it (σt = 3·e^(−(y/0.15)²))
+    // is resolved better by 8 graded steps than by 8 uniform ones, the same bump at the far end
+    // worse. Errors of T: near 0.0042 against 0.0155, far 0.198 against 0.0155.
+    const double bump_depth = 3.0 * 0.15 * std::sqrt(3.14159265358979323846) / 2.0;  // ∫₀^∞, the far half cut
+    auto near_bump = [](const V& p) { return F(3) * F(std::exp(-double(p.y / F(0.15)) * double(p.y / F(0.15)))); };
+    auto far_bump = [](const V& p) {
+        return F(3) * F(std::exp(-double((p.y - F(2)) / F(0.15)) * double((p.y - F(2)) / F(0.15))));
+    };
+    auto err = [&](auto sigma, double growth) {
+        return std::abs(double(brume::shadow_transmittance_graded(origin, up, F(2), 8, F(growth), sigma)) -
+                        std::exp(-bump_depth));
+    };
+    CHECK(err(near_bump, 4.0) < 0.5 * err(near_bump, 1.0));
+    CHECK(err(far_bump, 4.0) > 2.0 * err(far_bump, 1.0));
+    // One step ignores the growth; edge values as shadow_transmittance.
+    F one = brume::shadow_transmittance(origin, up, F(1), 1, ramp);
+    CHECK(brume::shadow_transmittance_graded(origin, up, F(1), 1, F(7), ramp) == one);
+    CHECK(brume::shadow_transmittance_graded(origin, up, F(1), 0, F(7), ramp) == one);
+    CHECK(brume::shadow_transmittance_graded(origin, up, F(1), -3, F(7), ramp) == one);
+    CHECK(brume::shadow_transmittance_graded(origin, up, F(-1), 4, F(4), ramp) == F(1));
+    CHECK(brume::shadow_transmittance_graded(origin, up, std::numeric_limits<F>::quiet_NaN(), 4, F(4), ramp) == F(1));
+    const F inf = std::numeric_limits<F>::infinity();
+    CHECK(brume::shadow_transmittance_graded(origin, up, F(1), 4, F(4), [=](const V&) { return inf; }) == F(0));
+    // Growth below 1, NaN or infinite is clamped into [1, 2^20]: a finite, valid transmittance.
+    F at_one = brume::shadow_transmittance_graded(origin, up, F(2), 8, F(1), ramp);
+    CHECK(brume::shadow_transmittance_graded(origin, up, F(2), 8, F(0.25), ramp) == at_one);
+    CHECK(brume::shadow_transmittance_graded(origin, up, F(2), 8, std::numeric_limits<F>::quiet_NaN(), ramp) == at_one);
+    CHECK(brume::shadow_transmittance_graded(origin, up, F(2), 8, inf, ramp) ==
+          brume::shadow_transmittance_graded(origin, up, F(2), 8, F(1048576), ramp));
+    for (F g : {F(1048576), inf}) {
+        F t = brume::shadow_transmittance_graded(origin, up, F(2), 300, g, homogeneous);
+        CHECK(t == doctest::Approx(std::exp(-4.0)).epsilon(eps * 16));
+    }
+}
+
 // ---- Long marches: the compensated sums ----------------------------------------------------
 
 TEST_CASE_TEMPLATE("1e5 and 1e6 equal steps stay at the float error of a short march", F, float, double) {

@@ -321,6 +321,7 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
             "dual_lobe_hg_phase", "sample_hg", "direction_from_cos_theta", "single_scatter_albedo",
             "planck", "blackbody_xyz", "blackbody_rgb", "blackbody_luminance",
             "density_to_temperature", "lut_lookup", "intersect_box", "shadow_transmittance",
+            "shadow_transmittance_graded",
             "march", "value_noise", "cloud_density", "camera_ray", "exponential_fog_optical_depth", "fbm_noise",
             "homogeneous_box_sun_integral", "grid_trilinear", "transmittance_exp2",
             "hg_phase_schlick"};

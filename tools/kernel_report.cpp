@@ -311,7 +311,8 @@ private:
         r_.rows.push_back(row);
 
         if (name == "lut_lookup") lut_rows<K>(a, b);
-        if (name == "shadow_transmittance") parameter_rows<K>(a, b, "steps", {1, 2, 4, 8, 16, 32}, 4096, true);
+        if (name == "shadow_transmittance" || name == "shadow_transmittance_graded")
+            parameter_rows<K>(a, b, "steps", {1, 2, 4, 8, 16, 32}, 4096, true);
         if (name == "fbm_noise") parameter_rows<K>(a, b, "octaves", {1, 2, 3, 4, 6, 8}, 16, true);
     }
 

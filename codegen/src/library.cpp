@@ -202,7 +202,7 @@ const std::vector<ExternInfo>& extern_functions() {
           "sigma_a and sigma_s), >= 0."}},
         {"sigma_t",
          {"Extinction coefficient [1/scene unit] at scene position p, >= 0, for "
-          "shadow_transmittance."}},
+          "shadow_transmittance and shadow_transmittance_graded."}},
         {"medium_coefficients",
          {"Medium for march at scene position p: vec2(sigma_a, sigma_s) [1/scene unit], >= 0."}},
         {"medium_emission",

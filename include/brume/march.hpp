@@ -207,6 +207,48 @@ F shadow_transmittance(const vec3<F>& position, const vec3<F>& to_light, F dista
     return transmittance_from_optical_depth(std::get<0>(state));
 }
 
+/// shadow_transmittance with graded steps: step j has length ℓ·q^j, growing geometrically from
+/// the sample toward the light so that the last is `growth` times the first (q = growth^(1/(n−1))),
+/// and the medium is sampled at each step's midpoint:
+///   T = exp(−Σ_j σt(position + to_light·(s_j + ½·ℓ_j))·ℓ_j),   ℓ_j = ℓ·q^j,   s_j = Σ_{i<j} ℓ_i,
+///   ℓ = distance·omeox(λ)/(n·growth·omeox(n·λ)),   λ = ln(q),   omeox(x) = (1 − e^(−x))/x,
+/// which makes Σ ℓ_j = distance with no cancellation as q → 1 (ℓ → distance/n).
+/// Why: the light a sample scatters depends most on the medium next to it (where a shadow ray
+/// first enters dense medium, the error of τ matters while T is still large); fine steps there
+/// and coarse ones far away cut the relative RMSE of the example scenes' images at 8 shadow
+/// steps by 1.5× (cloud) to 5× (smoke) against uniform steps, for a multiply and a compensated
+/// sum of the position per step, a few additions (docs/report.md).
+/// Domain: as shadow_transmittance; growth ≥ 1, clamped to [1, 2^20] (NaN counts as 1: uniform
+/// steps); one step ignores growth. growth = 1 is the uniform midpoint rule.
+/// Float error: 6.3e-6 relative measured (1 … 64 steps, growth 1 … 8), from exp of the
+/// rounded summed depth, as the uniform rule (docs/numerics.md).
+template <class F, class SigmaT>
+F shadow_transmittance_graded(const vec3<F>& position, const vec3<F>& to_light, F distance,
+                              int_t<F> steps, F growth, SigmaT&& sigma_t) {
+    using I = int_t<F>;
+    I n = max(steps, I(1));
+    F d = select(distance > F(0), distance, F(0));
+    F ratio = select(growth > F(1), min(growth, F(1048576)), F(1));
+    F lambda = select(n > I(1), log(ratio) / F(max(n - I(1), I(1))), F(0));
+    F first = d * one_minus_exp_over_x(lambda) / (F(n) * ratio * one_minus_exp_over_x(F(n) * lambda));
+    F q = exp(lambda);
+    // τ and its error, s_j and its error, ℓ·q^j
+    auto state = std::make_tuple(F(0), F(0), F(0), F(0), select(n > I(1), first, d));
+    state = bounded_loop<F>(n, state, [&](I j, auto& s) {
+        auto& [tau, tau_err, start, start_err, length] = s;
+        // The last step is what remains of the distance, so the lengths sum to it although
+        // ℓ·q^j drifts by about j ulp; s_j is a compensated sum, so the positions do not drift
+        // (plain sums left a float error 44× the uniform rule's).
+        F step = select(j == n - I(1), max(d - start, F(0)), length);
+        vec3<F> sample = position + to_light * (start + F(0.5) * step);
+        detail::compensated_add(tau, tau_err, detail::step_optical_depth(sigma_t(sample), step));
+        detail::compensated_add(start, start_err, step);
+        length = length * q;
+        return bool_t<F>(true);
+    });
+    return transmittance_from_optical_depth(std::get<0>(state));
+}
+
 /// A directional light (the sun): unit direction toward the light and the irradiance it
 /// delivers to a surface facing it [radiance unit × sr].
 template <class F>
@@ -281,6 +323,31 @@ struct shadow_transmittance {
         auto d = a.f();
         auto n = a.i();
         a.out(brume::shadow_transmittance(p, l, d, n, a.external(ext::sigma_t{})));
+    }
+};
+
+// As shadow_transmittance, with the growth ratio of the steps.
+struct shadow_transmittance_graded {
+    static constexpr const char* name = "shadow_transmittance_graded";
+    static constexpr bool boundary = false;
+    static kernel::description describe() {
+        using namespace kernel;
+        return {.params = {vector3("position", components(uniform(-2, 2), uniform(-2, 2), uniform(-2, 2)),
+                                   {{0.0f, 0.0f, 0.0f}}),
+                           vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}}),
+                           real("distance", uniform(0, 10), {0.0f, 1e-6f, 100.0f}),
+                           integer("steps", 0, 300, {0, 1, 2, 300}),
+                           real("growth", either(0.2, constant(1.0f), uniform(1, 8)), {1.0f, 4.0f, 1e6f})},
+                .tolerance = {flush_floor, "steps x sigma_t(q) summed over graded steps, then exp"},
+                .cost = 2};
+    }
+    static void evaluate(auto& a) {
+        auto p = a.v3();
+        auto l = a.v3();
+        auto d = a.f();
+        auto n = a.i();
+        auto growth = a.f();
+        a.out(brume::shadow_transmittance_graded(p, l, d, n, growth, a.external(ext::sigma_t{})));
     }
 };
 
@@ -382,6 +449,7 @@ struct march_density_box {
 }  // namespace describe
 
 using march_kernels =
-    kernel::list<describe::shadow_transmittance, describe::march, describe::march_density_box>;
+    kernel::list<describe::shadow_transmittance, describe::shadow_transmittance_graded, describe::march,
+                 describe::march_density_box>;
 
 }  // namespace brume

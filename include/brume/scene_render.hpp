@@ -16,7 +16,8 @@
 //   height fog       transmittance to the background from brume::exponential_fog_optical_depth;
 //                    the sun's shadow from the same closed form along the light ray (no shadow
 //                    loop); the in-scattered light is marched
-//   grid, noise      marched, shadow rays marched to the box exit (as march_density_box)
+//   grid, noise      marched, shadow rays marched to the box exit in graded steps
+//                    (shadow_transmittance_graded, the steps growing toward the light)
 // `form::marched` marches every medium the same way (primary march, shadow loop, the march's
 // own transmittance): the reference the closed forms are tested against, and what a general
 // shader without closed forms computes.
@@ -57,6 +58,13 @@ namespace brume::scenes {
 
 /// Which way a medium with a closed form is rendered.
 enum class form { closed, marched };
+
+/// brume's shadow rays take graded steps (brume::shadow_transmittance_graded), the last this
+/// many times the first. Measured on the example scenes at 64 primary and 8 shadow steps, the
+/// relative RMSE against uniform steps (growth 1) is: cloud 1.71 % → 1.17 %, noise 3.02 % →
+/// 2.06 %, smoke 12.5 % → 2.47 %; growths of 2.5 to 5 are within 1.3× of these, 8 and 16 worse
+/// (docs/report.md). The recipes keep uniform steps: they are the baselines.
+inline constexpr double shadow_growth = 4.0;
 
 /// The numbers of a scene as F values, named by their scene paths. A value that the scene's
 /// variants do not use holds its default (it is never read).
@@ -332,11 +340,11 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
                     shadow = transmittance_from_optical_depth(exponential_fog_optical_depth(
                         ray<F>{p, v.to_light}, F(0), to_exit(p), fog_k));
                 } else {
-                    shadow = shadow_transmittance(p, v.to_light, min(to_exit(p), F(1e6)),
-                                                  v.shadow_steps, [&](const brume::vec3<F>& q) {
-                                                      return brume::detail::per_density(density(q),
-                                                                                        sigma_t);
-                                                  });
+                    shadow = shadow_transmittance_graded(
+                        p, v.to_light, min(to_exit(p), F(1e6)), v.shadow_steps, F(shadow_growth),
+                        [&](const brume::vec3<F>& q) {
+                            return brume::detail::per_density(density(q), sigma_t);
+                        });
                 }
                 s_total = s_total + sun_radiance * shadow;
             }
@@ -487,10 +495,10 @@ brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_valu
             F to_exit = select(w.bounded,
                                max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0)),
                                F(1e6));
-            F shadow = shadow_transmittance(p, v.to_light, to_exit, v.shadow_steps,
-                                            [&](const brume::vec3<F>& q) {
-                                                return brume::detail::per_density(density(q), sigma_t);
-                                            });
+            F shadow = shadow_transmittance_graded(p, v.to_light, to_exit, v.shadow_steps,
+                                                   F(shadow_growth), [&](const brume::vec3<F>& q) {
+                                                       return brume::detail::per_density(density(q), sigma_t);
+                                                   });
             t = t + sun_radiance * shadow;
         });
     };

@@ -374,17 +374,22 @@ TEST_CASE("the README's performance block is the generator's table, one row per 
 
 namespace {
 
-rp::result gpu_run(const sc::scene& s, std::vector<rp::backend> backends, bool queries = true) {
+/// One setting: brume, 16 steps, 4 shadow steps, fixed offset, the scene's exit threshold.
+rp::sweep one_brume_setting() {
     rp::sweep w;
     w.integrators = {sc::integrator::brume};
     w.steps = {16};
     w.shadow_steps = {4};
     w.jitter = {false};
     w.exit_transmittance = {};
+    return w;
+}
+
+rp::result gpu_run(const sc::scene& s, std::vector<rp::backend> backends, bool queries = true) {
     rp::options o = quick();
     o.backends = std::move(backends);
     o.gpu_queries = queries;
-    return rp::run(s, rp::settings_of(w, s), o);
+    return rp::run(s, rp::settings_of(one_brume_setting(), s), o);
 }
 
 }  // namespace
@@ -434,12 +439,6 @@ TEST_CASE("each backend's errors are measured from its own image") {
     CHECK(p.per[G].relative_rmse != p.per[N].relative_rmse);
 
     // The Vulkan image twice as bright: its errors, and only its, grow.
-    rp::sweep w;
-    w.integrators = {sc::integrator::brume};
-    w.steps = {16};
-    w.shadow_steps = {4};
-    w.jitter = {false};
-    w.exit_transmittance = {};
     rp::options o = quick();
     o.backends = {rp::backend::native, rp::backend::vulkan, rp::backend::gles};
     o.on_image = [](rp::backend b, image& img) {
@@ -447,7 +446,7 @@ TEST_CASE("each backend's errors are measured from its own image") {
         for (std::size_t i = 0; i < img.rgba.size(); ++i)
             if (i % 4 != 3) img.rgba[i] *= 2.0f;
     };
-    const rp::result r = rp::run(s, rp::settings_of(w, s), o);
+    const rp::result r = rp::run(s, rp::settings_of(one_brume_setting(), s), o);
     const rp::row& x = r.rows.at(0);
     CHECK(x.per[V].relative_rmse > 0.5);
     CHECK(x.per[V].relative_rmse > 3 * x.per[N].relative_rmse);
