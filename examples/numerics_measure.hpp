@@ -628,35 +628,24 @@ std::vector<record> samples_density_to_temperature() {
     return out;
 }
 
+/// Shadow rays from [−1, 1]³ in random directions over up to 3.5 units, 1 … 64 steps; with
+/// `graded`, a growth as well (a tenth 1, the rest uniform in [1, 8]).
 template <class F>
-std::vector<record> samples_shadow_transmittance() {
+std::vector<record> samples_shadow_rays(bool graded) {
     std::vector<record> out;
-    source rng(1111);
+    source rng(graded ? 1113 : 1111);
     const std::array<int, 7> step_counts{1, 2, 4, 8, 16, 32, 64};
     for (int k = 0; k < 10000; ++k) {
         const ld z = rng.uniform(-1, 1), y = rng.uniform(-1, 1), x = rng.uniform(-1, 1);
         const glm::vec<3, F> p{F(x), F(y), F(z)};
         const glm::vec<3, F> l = random_unit<F>(rng);
         const F distance = k == 0 ? F(0) : F(rng.uniform(0, 3.5L));
-        rng.log_uniform(1e-3L, 10);  // the stream of the former σt scale, kept
+        if (!graded) rng.log_uniform(1e-3L, 10);  // the stream of the former σt scale, kept
         const int steps = step_counts[std::size_t(rng.pick(7))];
-        out.push_back(make_record(p, l, distance, steps));
-    }
-    return out;
-}
-
-template <class F>
-std::vector<record> samples_shadow_transmittance_graded() {
-    std::vector<record> out;
-    source rng(1113);
-    const std::array<int, 7> step_counts{1, 2, 4, 8, 16, 32, 64};
-    for (int k = 0; k < 10000; ++k) {
-        const ld z = rng.uniform(-1, 1), y = rng.uniform(-1, 1), x = rng.uniform(-1, 1);
-        const glm::vec<3, F> p{F(x), F(y), F(z)};
-        const glm::vec<3, F> l = random_unit<F>(rng);
-        const F distance = k == 0 ? F(0) : F(rng.uniform(0, 3.5L));
-        const int steps = step_counts[std::size_t(rng.pick(7))];
-        // A tenth uniform (growth 1), the rest graded up to 8.
+        if (!graded) {
+            out.push_back(make_record(p, l, distance, steps));
+            continue;
+        }
         const F growth = k % 10 == 0 ? F(1) : F(rng.uniform(1, 8));
         out.push_back(make_record(p, l, distance, steps, growth));
     }
@@ -983,13 +972,13 @@ inline std::map<std::string, kernel_spec> kernel_specs() {
     s["shadow_transmittance"] = {
         .domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps",
         .stable_form = "exp of the compensated sum of optical depths",
-        .extra = in_both([]<class F>() { return samples_shadow_transmittance<F>(); }),
+        .extra = in_both([]<class F>() { return samples_shadow_rays<F>(false); }),
         .hi = 1};
     s["shadow_transmittance_graded"] = {
         .domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps, growth 1 … 8",
         .stable_form = "first step from omeox ratios (no q − 1 cancellation), the last the remainder; "
                        "compensated positions and optical depth, one exp",
-        .extra = in_both([]<class F>() { return samples_shadow_transmittance_graded<F>(); }),
+        .extra = in_both([]<class F>() { return samples_shadow_rays<F>(true); }),
         .hi = 1};
     s["march"] = {.stable_form = "energy-conserving step T·(1 − e^(−σt·dt))·(ωs·S + ωa·Le), "
                                  "compensated L and τ",

@@ -304,16 +304,20 @@ namespace describe {
 
 // Every step's operations, accumulated over `steps` (up to 300 in the batch): two exps of the
 // summed depth (3 + 2τ ulp), one_minus_exp_over_x, the sums.
+/// The shadow ray's inputs, shared by both shadow kernels: position, to_light, distance, steps.
+inline std::vector<kernel::param> shadow_ray_params() {
+    using namespace kernel;
+    return {vector3("position", components(uniform(-2, 2), uniform(-2, 2), uniform(-2, 2)), {{0.0f, 0.0f, 0.0f}}),
+            vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}}),
+            real("distance", uniform(0, 10), {0.0f, 1e-6f, 100.0f}), integer("steps", 0, 300, {0, 1, 2, 300})};
+}
+
 struct shadow_transmittance {
     static constexpr const char* name = "shadow_transmittance";
     static constexpr bool boundary = false;
     static kernel::description describe() {
         using namespace kernel;
-        return {.params = {vector3("position", components(uniform(-2, 2), uniform(-2, 2), uniform(-2, 2)),
-                                   {{0.0f, 0.0f, 0.0f}}),
-                           vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}}),
-                           real("distance", uniform(0, 10), {0.0f, 1e-6f, 100.0f}),
-                           integer("steps", 0, 300, {0, 1, 2, 300})},
+        return {.params = shadow_ray_params(),
                 .tolerance = {flush_floor, "steps x sigma_t(q) summed, then exp: median 54 ulp, max 530"},
                 .cost = 2};
     }
@@ -332,12 +336,9 @@ struct shadow_transmittance_graded {
     static constexpr bool boundary = false;
     static kernel::description describe() {
         using namespace kernel;
-        return {.params = {vector3("position", components(uniform(-2, 2), uniform(-2, 2), uniform(-2, 2)),
-                                   {{0.0f, 0.0f, 0.0f}}),
-                           vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}}),
-                           real("distance", uniform(0, 10), {0.0f, 1e-6f, 100.0f}),
-                           integer("steps", 0, 300, {0, 1, 2, 300}),
-                           real("growth", either(0.2, constant(1.0f), uniform(1, 8)), {1.0f, 4.0f, 1e6f})},
+        std::vector<param> params = shadow_ray_params();
+        params.push_back(real("growth", either(0.2, constant(1.0f), uniform(1, 8)), {1.0f, 4.0f, 1e6f}));
+        return {.params = std::move(params),
                 .tolerance = {flush_floor, "steps x sigma_t(q) summed over graded steps, then exp"},
                 .cost = 2};
     }

@@ -269,30 +269,39 @@ TEST_CASE("brume report bad input: exit 2, a clear message, no file") {
 
 TEST_CASE("brume report --kernels on the GPU paths: timed dispatches, more work costs more") {
     const fs::path csv = scratch() / "gpu.csv";
-    const Run r = run_cli("report --kernels --quick --backend vulkan,gles --kernel shadow_transmittance --csv " +
-                          q(csv));
-    INFO(r.out, r.err);
-    REQUIRE(r.status == 0);
-    const csv_table t = parse_csv(slurp(csv));
-    for (const char* backend : {"vulkan", "gles"}) {
-        CAPTURE(backend);
-        const std::string col = std::string(backend) + "_ns";
-        const cells* one = t.find("shadow_transmittance", "steps = 1");
-        const cells* many = t.find("shadow_transmittance", "steps = 32");
-        REQUIRE(one != nullptr);
-        REQUIRE(many != nullptr);
-        if (r.out.find("  " + std::string(backend) + ": unavailable") != std::string::npos) {
-            CHECK(t.at(*one, col).empty());  // no device: an empty column, said so
-            continue;
+    // Other work only adds time, but beside a parallel sanitized test run one run's noise can
+    // exceed the difference (seen once: 32 steps at 0.00 ± 112.6 ns against 1 step at 19.1 ±
+    // 16.3): the ordering must show in one of up to three runs, the rest in every run.
+    bool ordered = false;
+    for (int attempt = 0; attempt < 3 && !ordered; ++attempt) {
+        CAPTURE(attempt);
+        const Run r = run_cli("report --kernels --quick --backend vulkan,gles --kernel shadow_transmittance --csv " +
+                              q(csv));
+        INFO(r.out, r.err);
+        REQUIRE(r.status == 0);
+        const csv_table t = parse_csv(slurp(csv));
+        ordered = true;
+        for (const char* backend : {"vulkan", "gles"}) {
+            CAPTURE(backend);
+            const std::string col = std::string(backend) + "_ns";
+            const cells* one = t.find("shadow_transmittance", "steps = 1");
+            const cells* many = t.find("shadow_transmittance", "steps = 32");
+            REQUIRE(one != nullptr);
+            REQUIRE(many != nullptr);
+            if (r.out.find("  " + std::string(backend) + ": unavailable") != std::string::npos) {
+                CHECK(t.at(*one, col).empty());  // no device: an empty column, said so
+                continue;
+            }
+            // lavapipe and llvmpipe have timestamp and timer queries; the method is stated.
+            const bool software = r.out.find("llvmpipe") != std::string::npos;
+            if (std::string(backend) == "vulkan" && software) CHECK(contains(r.out, "; timed by timestamp"));
+            if (std::string(backend) == "gles" && software) CHECK(contains(r.out, "; timed by timer_query"));
+            CHECK(number(t.at(*many, std::string(backend) + "_noise_ns")) >= 0);
+            CHECK(number(t.at(*one, std::string(backend) + "_noise_ns")) >= 0);
+            // 32 steps of a shadow ray per call cost more than 1 (about 11 against 2 ns on
+            // lavapipe, 23 against 4 on llvmpipe, on an idle machine).
+            if (!(number(t.at(*many, col)) > number(t.at(*one, col)))) ordered = false;
         }
-        // lavapipe and llvmpipe have timestamp and timer queries; the method is stated.
-        const bool software = r.out.find("llvmpipe") != std::string::npos;
-        if (std::string(backend) == "vulkan" && software) CHECK(contains(r.out, "; timed by timestamp"));
-        if (std::string(backend) == "gles" && software) CHECK(contains(r.out, "; timed by timer_query"));
-        CHECK(number(t.at(*many, std::string(backend) + "_noise_ns")) >= 0);
-        CHECK(number(t.at(*one, std::string(backend) + "_noise_ns")) >= 0);
-        // 32 steps of a shadow ray per call cost more than 1 (about 30 against 5 ns on
-        // lavapipe and llvmpipe; the noise, beside other work on the machine, can reach that).
-        CHECK(number(t.at(*many, col)) > number(t.at(*one, col)));
     }
+    CHECK(ordered);
 }
