@@ -62,8 +62,9 @@ enum class form { closed, marched };
 /// brume's shadow rays take graded steps (brume::shadow_transmittance_graded), the last this
 /// many times the first. Measured on the example scenes at 64 primary and 8 shadow steps, the
 /// relative RMSE against uniform steps (growth 1) is: cloud 1.71 % → 1.17 %, noise 3.02 % →
-/// 2.06 %, smoke 12.5 % → 2.47 %; growths of 2.5 to 5 are within 1.3× of these, 8 and 16 worse
-/// (docs/report.md). The recipes keep uniform steps: they are the baselines.
+/// 2.06 %, smoke 12.5 % → 2.47 %; growths of 3 to 5 are within 1.2× of these, 2.5 is better for
+/// the cloud and the noise and 1.4× worse for the smoke, 8 and 16 are worse (docs/report.md).
+/// The recipes keep uniform steps: they are the baselines.
 inline constexpr double shadow_growth = 4.0;
 
 /// The numbers of a scene as F values, named by their scene paths. A value that the scene's
