@@ -174,3 +174,19 @@ TEST_CASE("grid_trilinear and grid_coordinates deduce F from the vectors") {
     const glm::dvec3 s = brume::grid_coordinates(glm::dvec3(0.25), glm::dvec3(0.0), glm::dvec3(2.0));
     CHECK(s == glm::dvec3(0.125));
 }
+
+TEST_CASE("unorm8_density encodes a density in [0, scale] as round(255 rho / scale), saturating") {
+    CHECK(brume::unorm8_density(0.0f, 2.0f) == 0);
+    CHECK(brume::unorm8_density(2.0f, 2.0f) == 255);
+    CHECK(brume::unorm8_density(1.0f, 2.0f) == 128);  // 127.5 rounds away from zero
+    CHECK(brume::unorm8_density(0.5f / 255.0f * 2.0f * 0.99f, 2.0f) == 0);
+    CHECK(brume::unorm8_density(-1.0f, 2.0f) == 0);
+    CHECK(brume::unorm8_density(5.0f, 2.0f) == 255);
+    CHECK(brume::unorm8_density(std::numeric_limits<float>::quiet_NaN(), 2.0f) == 0);
+    // Decoded as texel/255·scale (the GPU's UNORM read): within half a step of the density.
+    for (int k = 0; k <= 1000; ++k) {
+        const float rho = 2.0f * float(k) / 1000.0f;
+        const double back = double(brume::unorm8_density(rho, 2.0f)) / 255.0 * 2.0;
+        CHECK(std::abs(back - double(rho)) <= 0.5 * 2.0 / 255.0 + 1e-7);
+    }
+}

@@ -16,6 +16,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <brume/grid.hpp>
 #include <brume/io/file.hpp>
 #include <brume/scene_render.hpp>
 #include <brume/scene_io/load.hpp>
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
                             sc::format_number(double(top)) + ")\ntype: uint8\ndimension: 3\nsizes: " +
                             std::to_string(size) + " " + std::to_string(size) + " " + std::to_string(size) +
                             "\nencoding: raw\n\n";
-        for (float r : rho) bytes += char(std::uint8_t(std::lround(255.0 * double(r) / double(top))));
+        for (float r : rho) bytes += char(brume::unorm8_density(r, top));
         brume::io::write_file(out, bytes);
         std::printf("brume-bake-noise: wrote %s (%d^3 uint8, %zu bytes); density_scale for the grid: %s\n",
                     out.c_str(), size, bytes.size(), sc::format_number(double(top)).c_str());

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "kernel.hpp"
@@ -164,6 +165,16 @@ struct dense_grid_view {
             });
     }
 };
+
+/// A density in [0, scale] as an 8-bit normalised texel, round(255·ρ/scale), which a GPU reads
+/// back as texel/255 (the UNORM conversion of OpenGL ES 3.0 §2.1.6.1) times scale: a grid's
+/// R8 texture and a baked uint8 file encode alike. Values outside [0, scale] saturate and NaN
+/// reads 0; scale > 0 (host only, not a kernel).
+inline std::uint8_t unorm8_density(float density, float scale) {
+    const double v = 255.0 * double(density) / double(scale);
+    if (!(v > 0.0)) return 0;
+    return v >= 255.0 ? std::uint8_t(255) : std::uint8_t(std::lround(v));
+}
 
 /// The exact path of a grid read through an object with `fetch(i, j, k)` (dense_grid_view,
 /// or codegen::sampler3d, whose fetch is a shader's texelFetch): grid_trilinear of its voxels.

@@ -119,7 +119,7 @@ std::vector<gpu::texture_image> scene_textures(const codegen::ShaderInterface& i
                 const float scale = codegen::r8_grid_scale(*g);
                 bytes.resize(g->densities.size());
                 for (std::size_t k = 0; k < bytes.size(); ++k)
-                    bytes[k] = std::uint8_t(std::lround(255.0 * double(g->densities[k]) / double(scale)));
+                    bytes[k] = unorm8_density(g->densities[k], scale);
                 t.format = gpu::texel_format::r8;
                 t.filter = gpu::texel_filter::linear;
                 t.unorm8 = bytes;
