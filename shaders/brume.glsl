@@ -136,7 +136,8 @@ float brume_one_minus_exp(float x) {
 // (docs/numerics.md).
 float brume_one_minus_exp_over_x(float x) {
     float t0 = x * (0.0013888889 - x * (0.0001984127 - x * (2.4801588e-05 - x * (2.7557319e-06 - x * 2.755732e-07))));
-    return abs(x) < 0.6931472 ? 1.0 - x * (0.5 - x * (0.16666667 - x * (0.041666668 - x * (0.008333334 - t0)))) : (1.0 - exp(-x)) / (x == 0.0 ? 1.0 : x);
+    bool t1 = abs(x) < 0.6931472;
+    return t1 ? 1.0 - x * (0.5 - x * (0.16666667 - x * (0.041666668 - x * (0.008333334 - t0)))) : (1.0 - exp(-x)) / (t1 ? 1.0 : x);
 }
 
 // Optical depth τ = σt·d of a homogeneous segment; exactly 0 when either factor is 0, so a

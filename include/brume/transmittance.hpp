@@ -82,12 +82,8 @@ F one_minus_exp_over_x(F x) {
     return call_function<F, describe::one_minus_exp_over_x>([](F x_) {
         using G = decltype(x_);
         G small = detail::one_minus_exp_over_x_series(x_);
-        // The divisor is kept away from 0, so no 0/0 is formed in the branch that discards it.
-        // It is x itself wherever x ≠ 0: a guard on the series threshold instead would be a
-        // second decision at |x| = ln 2, and a bound that merges the two decisions
-        // independently (conformance::bounded) pairs the series' side with the divisor 1
-        // there, 0.44 wide for a value of 0.72 (graded shadow steps with q = 2 have λ = ln 2).
-        G safe_x = select(x_ == G(0), G(1), x_);
+        // The divisor is kept away from 0 in the branch that discards it, so no 0/0 is formed.
+        G safe_x = select(abs(x_) < detail::series_threshold<G>(), G(1), x_);
         G large = (G(1) - exp(-x_)) / safe_x;
         return select(abs(x_) < detail::series_threshold<G>(), small, large);
     }, x);

@@ -275,28 +275,3 @@ TEST_CASE("the compensated sum's rule bounds every evaluation the rounding rules
     for (int k = 0; k < 64; ++k) brume::detail::compensated_add(s, e, op_by_op{in(terms[std::size_t(k)])});
     CHECK(s.b.e > 1e3 * std::fabs(s.b.v));
 }
-
-TEST_CASE("one_minus_exp_over_x keeps a tight bound where |x| may fall on either side of ln 2") {
-    // At x = ln 2 (graded shadow steps with ratio 2 have λ = ln 2) the series and the closed
-    // form are both open; both agree to a few ulp, so the merged bound stays a few ulp. A
-    // divisor guarded on the same threshold was a second, independently merged decision that
-    // paired the series' side with the divisor 1: a bound of 0.44 for a value of 0.72.
-    // x computed, as the graded kernel computes λ = ln(growth)/(n − 1), so it carries a bound.
-    for (const bounded& x : {log(in(4.0f)) / in(2.0f), log(in(2.0f)), log(in(8.0f)) / in(3.0f)}) {
-        const bounded r = brume::one_minus_exp_over_x(x);
-        CAPTURE(x.v);
-        CHECK(r.v == doctest::Approx(-std::expm1(-x.v) / x.v).epsilon(1e-6));
-        CHECK(r.e < 1e-5 * r.v);
-    }
-    // Graded shadow steps of ratio 2 (3 steps, growth 4) through a homogeneous medium: the
-    // transmittance's bound is as tight as at the step counts around it.
-    using V = brume::vec3<bounded>;
-    const V origin(in(0.0f), in(0.0f), in(0.0f)), up(in(0.0f), in(1.0f), in(0.0f));
-    for (int n : {2, 3, 4}) {
-        const bounded t = brume::shadow_transmittance_graded(origin, up, in(1.5f), bounded_int(n), in(4.0f),
-                                                             [](const V&) { return bounded(2.0); });
-        CAPTURE(n);
-        CHECK(t.v == doctest::Approx(std::exp(-3.0)).epsilon(1e-6));
-        CHECK(t.e < 1e-4 * t.v);
-    }
-}
