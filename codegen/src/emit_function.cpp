@@ -352,18 +352,24 @@ private:
 
     void name_ports() {
         for (const Port& p : fn_.params) {
-            std::string s = sanitize(p.name);
-            while (taken_.count(s)) s += "_";
-            taken_.insert(s);
-            port_names_.push_back(s);
+            port_names_.push_back(claim(sanitize(p.name)));
         }
         output_names_.push_back("");
         for (std::size_t k = 1; k < fn_.outputs.size(); ++k) {
-            std::string s = sanitize(fn_.outputs[k].name);
-            while (taken_.count(s)) s += "_";
-            taken_.insert(s);
-            output_names_.push_back(s);
+            output_names_.push_back(claim(sanitize(fn_.outputs[k].name)));
         }
+    }
+
+    /// `base` if free, else base_, then base_2, base_3, ... (base2, ... after a trailing '_'):
+    /// never two underscores in a row, which GLSL ES 3.00 reserves (§3.8; ANGLE, WebGL2's
+    /// compiler, refuses them, glslang accepts them).
+    std::string claim(const std::string& base) {
+        const bool trailing = !base.empty() && base.back() == '_';
+        std::string s = base;
+        if (taken_.count(s) && !trailing) s = base + "_";
+        for (int n = 2; taken_.count(s); ++n) s = base + (trailing ? "" : "_") + std::to_string(n);
+        taken_.insert(s);
+        return s;
     }
 
     std::string fresh(const std::string& prefix, int& counter) {
@@ -377,10 +383,7 @@ private:
     }
     std::string fresh_counter(std::uint32_t depth) {
         static const char* const letters[] = {"i", "j", "k"};
-        std::string s = depth >= 1 && depth <= 3 ? letters[depth - 1] : "i" + std::to_string(depth);
-        while (taken_.count(s)) s += "_";
-        taken_.insert(s);
-        return s;
+        return claim(depth >= 1 && depth <= 3 ? letters[depth - 1] : "i" + std::to_string(depth));
     }
 
     static std::string indent_str(int indent) {

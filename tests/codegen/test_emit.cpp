@@ -192,6 +192,26 @@ TEST_CASE("names: kernel parameter names are kept unless GLSL reserves them") {
           "}\n");
 }
 
+TEST_CASE("names: sibling loops count i, i_, i_2, ... and no name holds two underscores") {
+    Module m;
+    Function& f = trace<Float, Float>(m, "siblings", {"x", "y"}, [](Float x, Float y) {
+        Float total = Float(0);
+        for (int n = 0; n < 4; ++n)
+            total = brume::bounded_loop<Float>(Int(3 + n), total, [&](Int i, Float& t) {
+                t = t * x + Float(i) * y;
+                return t < Float(100);
+            });
+        return total;
+    });
+    const std::string text = emit_function(m, f);
+    CHECK(text.find("for (int i = 0;") != std::string::npos);
+    CHECK(text.find("for (int i_ = 0;") != std::string::npos);
+    CHECK(text.find("for (int i_2 = 0;") != std::string::npos);
+    CHECK(text.find("for (int i_3 = 0;") != std::string::npos);
+    // GLSL ES 3.00 §3.8 reserves identifiers with "__"; WebGL2's compiler refuses them.
+    CHECK(text.find("__") == std::string::npos);
+}
+
 TEST_CASE("non-finite constants are written as bit patterns") {
     Module m;
     Function& f =
