@@ -1,4 +1,4 @@
-// brume/geometry.hpp - ray–box intersection for bounding a volume.
+// brume/geometry.hpp - ray–box and ray–hull intersection for bounding a volume.
 #pragma once
 
 #include "kernel.hpp"
@@ -33,9 +33,12 @@ namespace detail {
 /// That case is selected explicitly, because the general formula forms 0·∞ = NaN when the
 /// origin sits on a slab plane; ±float_max stands for ±∞ (GLSL ES 3.00 does not guarantee
 /// infinities). Treating subnormal components as 0 also matches GPUs that flush them to 0.
+/// `parallel_below` (default the smallest normal float) is the |direction| below which the ray
+/// counts as parallel.
 template <class F>
-void slab(F origin, F direction, F lo, F hi, F& t_near, F& t_far) {
-    bool_t<F> parallel = abs(direction) < smallest_normal<F>();
+void slab(F origin, F direction, F lo, F hi, F& t_near, F& t_far,
+          F parallel_below = smallest_normal<F>()) {
+    bool_t<F> parallel = abs(direction) < parallel_below;
     F inv = F(1) / select(parallel, F(1), direction);
     F t_lo = (lo - origin) * inv;
     F t_hi = (hi - origin) * inv;
@@ -70,6 +73,80 @@ box_interval<F> intersect_box(const ray<F>& r, const vec3<F>& box_min, const vec
     bool_t<F> ordered = box_min.x <= box_max.x && box_min.y <= box_max.y && box_min.z <= box_max.z;
     bool_t<F> axes = nx <= fx && ny <= fy && nz <= fz;
     return {t_enter, t_exit, ordered && axes && t_enter <= t_exit && t_exit >= F(0)};
+}
+
+/// A convex bound of a volume's content inside its box: a 26-sided discrete orientation
+/// polytope (k-DOP, Klosowski et al., IEEE TVCG 1998), the intersection of 13 slabs
+/// lo ≤ n·s ≤ hi in the box's normalised coordinates s = (p − box_min)/(box_max − box_min)
+/// ∈ [0, 1]³. The normals n have components in {−1, 0, 1}: the 3 axes (axis_*), the face
+/// diagonals x + y, x + z, y + z (sum_*) and x − y, x − z, y − z (diff_*), and the body
+/// diagonals x + y − z, x − y + z, −x + y + z (odd_*) and x + y + z (all_*). Held in normalised
+/// coordinates, the same hull bounds the content when the box is moved or resized. lo > hi
+/// on any slab is an empty hull. Dimensionless.
+template <class F>
+struct slab_hull {
+    vec3<F> axis_lo, axis_hi, sum_lo, sum_hi, diff_lo, diff_hi, odd_lo, odd_hi;
+    F all_lo, all_hi;
+};
+BRUME_STRUCT(slab_hull, axis_lo, axis_hi, sum_lo, sum_hi, diff_lo, diff_hi, odd_lo, odd_hi, all_lo,
+             all_hi)
+
+/// The whole box as a slab_hull: every slab at the range n·s takes over [0, 1]³.
+template <class F>
+slab_hull<F> box_hull() {
+    return {vec3<F>(F(0)), vec3<F>(F(1)), vec3<F>(F(0)), vec3<F>(F(2)), vec3<F>(F(-1)),
+            vec3<F>(F(1)), vec3<F>(F(-1)), vec3<F>(F(2)), F(0), F(3)};
+}
+
+/// Where a ray overlaps the box [box_min, box_max] and the hull inside it: the slab method of
+/// intersect_box over the box's 3 slabs and the hull's 13, the latter in normalised
+/// coordinates (origin (o − box_min)/size, direction d/size, so t keeps its meaning).
+/// Projections onto the normals are sums and differences of components, never products.
+/// Why: a march over the hull's interval spends its steps where the content is (the
+/// steps are shorter), and a shadow ray ends where the content ends.
+/// A slab whose |n·d| is below 2^-20·|d|₁ (normalised) counts as parallel (see the body).
+/// Domain: as intersect_box; box_min < box_max on every axis. Error: each slab's t is
+/// (lo − n·o)/(n·d) with two or three rounded additions on each side (a few ulp of the
+/// projected values, more where n·d cancels: then the slab is nearly parallel and its t
+/// large); hulls built by brume::scenes::occupied_hull are widened by 2^-10 of the box so
+/// that such errors never cut off content. Outside the domain as intersect_box: hit = false
+/// for an empty hull, a degenerate box or NaN inputs.
+template <class F>
+box_interval<F> intersect_hull(const ray<F>& r, const vec3<F>& box_min, const vec3<F>& box_max,
+                               const slab_hull<F>& h) {
+    box_interval<F> box = intersect_box(r, box_min, box_max);
+    vec3<F> size = box_max - box_min;
+    vec3<F> o = (r.origin - box_min) / size;
+    vec3<F> d = r.direction / size;
+    F t_enter = box.t_enter, t_exit = box.t_exit;
+    bool_t<F> nonempty = box.hit;
+    // A projection n·d that is 0 but for rounding (d.x − d.y of a diagonal ray) must not be a
+    // decision that rounding flips: below 2^-20·|d|₁ the slab counts as parallel. That cuts
+    // nothing of a hull widened by 2^-10, as occupied_hull's are: a ray outside such a slab
+    // approaches its content at under 2^-20·|d|₁ per unit t, so it needs t > 2^10/|d|₁, longer
+    // than any chord of the unit box (√3/|d|₂).
+    F parallel_below = max(F(0x1p-20) * ((abs(d.x) + abs(d.y)) + abs(d.z)), smallest_normal<F>());
+    auto clip = [&](F origin, F direction, F lo, F hi) {
+        F t_near, t_far;
+        detail::slab(origin, direction, lo, hi, t_near, t_far, parallel_below);
+        t_enter = max(t_enter, t_near);
+        t_exit = min(t_exit, t_far);
+        nonempty = nonempty && t_near <= t_far;
+    };
+    clip(o.x, d.x, h.axis_lo.x, h.axis_hi.x);
+    clip(o.y, d.y, h.axis_lo.y, h.axis_hi.y);
+    clip(o.z, d.z, h.axis_lo.z, h.axis_hi.z);
+    clip(o.x + o.y, d.x + d.y, h.sum_lo.x, h.sum_hi.x);
+    clip(o.x + o.z, d.x + d.z, h.sum_lo.y, h.sum_hi.y);
+    clip(o.y + o.z, d.y + d.z, h.sum_lo.z, h.sum_hi.z);
+    clip(o.x - o.y, d.x - d.y, h.diff_lo.x, h.diff_hi.x);
+    clip(o.x - o.z, d.x - d.z, h.diff_lo.y, h.diff_hi.y);
+    clip(o.y - o.z, d.y - d.z, h.diff_lo.z, h.diff_hi.z);
+    clip((o.x + o.y) - o.z, (d.x + d.y) - d.z, h.odd_lo.x, h.odd_hi.x);
+    clip((o.x - o.y) + o.z, (d.x - d.y) + d.z, h.odd_lo.y, h.odd_hi.y);
+    clip((o.y + o.z) - o.x, (d.y + d.z) - d.x, h.odd_lo.z, h.odd_hi.z);
+    clip((o.x + o.y) + o.z, (d.x + d.y) + d.z, h.all_lo, h.all_hi);
+    return {t_enter, t_exit, nonempty && t_enter <= t_exit && t_exit >= F(0)};
 }
 
 // ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------

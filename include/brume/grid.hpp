@@ -18,8 +18,10 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
+#include "geometry.hpp"
 #include "kernel.hpp"
 #include "math.hpp"
 
@@ -192,6 +194,145 @@ template <class F, class Grid>
 F sample_grid_filtered(const Grid& grid, const vec3<F>& p, const vec3<F>& box_min,
                        const vec3<F>& box_max) {
     return grid.sample(grid_coordinates<F>(p, box_min, box_max));
+}
+
+namespace detail {
+
+/// One axis of the cell walk of grid_content_interval: the texel coordinate along the ray,
+/// u(t) = u_origin + t·du (u = s·n − ½), and the time at which the walk leaves cell c
+/// (u ∈ [c, c + 1)), t = (face − u_origin)/du, computed from the ray's own origin each time:
+/// no running sum to drift, and no rounding of the walk's start in it. `up`: the walk
+/// visits increasing c on this axis (du > 0 walking forward, du < 0 walking back).
+template <class F>
+struct cell_axis {
+    F u_origin, du, inv_du;
+    bool_t<F> up, parallel;
+    int_t<F> last;  ///< n − 1
+};
+
+template <class F>
+cell_axis<F> cell_axis_of(F origin, F direction, F lo, F hi, int_t<F> n, bool backward) {
+    using I = int_t<F>;
+    I last = max(n, I(1)) - I(1);
+    F size = hi - lo;
+    F du = direction * F(last + I(1)) / select(size > F(0), size, F(1));
+    bool_t<F> parallel = abs(du) < smallest_normal<F>();
+    F u_origin = grid_axis_coordinate(origin, lo, hi) * F(last + I(1)) - F(0.5);
+    bool_t<F> up = backward ? du < F(0) : du > F(0);
+    return {u_origin, du, F(1) / select(parallel, F(1), du), up, parallel, last};
+}
+
+/// The cell holding time t (clamped to the half cells −1 and n − 1 at the faces).
+template <class F>
+int_t<F> cell_at(const cell_axis<F>& a, F t) {
+    using I = int_t<F>;
+    return I(floor(clamp_to_domain(a.u_origin + t * a.du, F(-1), F(a.last))));
+}
+
+/// When the walk leaves cell c on this axis; never (+float_max forward, −float_max back)
+/// where the ray is parallel to the axis or c is the last cell that way.
+template <class F>
+F cell_leave(const cell_axis<F>& a, int_t<F> c, bool backward) {
+    using I = int_t<F>;
+    bool_t<F> end = select(a.up, c >= a.last, c <= I(-1));
+    F face = F(select(a.up, c + I(1), c));
+    F t = (face - a.u_origin) * a.inv_du;
+    F never = backward ? -float_max<F>() : float_max<F>();
+    return select(a.parallel || end, never, t);
+}
+
+/// A point of cell c on one axis, as normalised coordinate s: the cell's centre (c + 1)/n
+/// where all its texels weigh ½, inside the half cells at the box's faces (c = −1, n − 1,
+/// where the read is clamped to the face texels).
+template <class F>
+F cell_probe(int_t<F> c, int_t<F> n) {
+    using I = int_t<F>;
+    F count = F(max(n, I(1)));
+    return clamp_to_domain(F(c + I(1)) / count, F(0.25) / count, F(1) - F(0.25) / count);
+}
+
+/// Walks the cells of r from t_start toward t_stop (forward: t_start < t_stop; backward: the
+/// reverse) until one holds content; returns the time the walk entered that cell (t_start
+/// for the first) as t_enter and t_exit, and whether one was found.
+template <class F, class Density>
+box_interval<F> first_content(const ray<F>& r, F t_start, F t_stop, const vec3<F>& lo,
+                              const vec3<F>& hi, int_t<F> nx, int_t<F> ny, int_t<F> nz,
+                              bool backward, Density&& density) {
+    using I = int_t<F>;
+    cell_axis<F> ax = cell_axis_of(r.origin.x, r.direction.x, lo.x, hi.x, nx, backward);
+    cell_axis<F> ay = cell_axis_of(r.origin.y, r.direction.y, lo.y, hi.y, ny, backward);
+    cell_axis<F> az = cell_axis_of(r.origin.z, r.direction.z, lo.z, hi.z, nz, backward);
+    vec3<F> size = hi - lo;
+    // The walk starts in the cell holding t_start (on a face, either: both are conservative,
+    // the walk tests the cell it only touches); then cell indices, the time the current cell
+    // was entered, found (1) or not (0).
+    auto state = std::make_tuple(cell_at(ax, t_start), cell_at(ay, t_start), cell_at(az, t_start),
+                                 t_start, I(0));
+    I cells = max(nx, I(1)) + max(ny, I(1)) + max(nz, I(1)) + I(3);
+    // Faces crossed within `tie` of each other are crossed together (a diagonal step): the
+    // cells between them, which the ray only grazes, are not tested. So an edge or a corner of
+    // cells that the ray passes through within rounding (a symmetric camera's diagonal pixels)
+    // is not a decision the rounding can flip; at most `tie` of the ray inside such a grazed
+    // cell is cut.
+    F tie = F(0x1p-14) * (abs(t_start) + abs(t_stop));
+    state = bounded_loop<F>(cells, state, [&](I, auto& st) {
+        auto& [cx, cy, cz, t_cell, found] = st;
+        vec3<F> probe(cell_probe<F>(cx, nx), cell_probe<F>(cy, ny), cell_probe<F>(cz, nz));
+        bool_t<F> occupied = density(lo + probe * size) > F(0);
+        F tx = cell_leave(ax, cx, backward), ty = cell_leave(ay, cy, backward),
+          tz = cell_leave(az, cz, backward);
+        F t_out = backward ? max(max(tx, ty), tz) : min(min(tx, ty), tz);
+        F reach = backward ? t_out - tie : t_out + tie;
+        bool_t<F> step_x = backward ? tx >= reach : tx <= reach;
+        bool_t<F> step_y = backward ? ty >= reach : ty <= reach;
+        bool_t<F> step_z = backward ? tz >= reach : tz <= reach;
+        // The cell is left at the latest of the faces crossed together.
+        F t_next = backward ? min(min(select(step_x, tx, t_out), select(step_y, ty, t_out)),
+                                  select(step_z, tz, t_out))
+                            : max(max(select(step_x, tx, t_out), select(step_y, ty, t_out)),
+                                  select(step_z, tz, t_out));
+        bool_t<F> move = !occupied;
+        cx = select(move && step_x, select(ax.up, cx + I(1), cx - I(1)), cx);
+        cy = select(move && step_y, select(ay.up, cy + I(1), cy - I(1)), cy);
+        cz = select(move && step_z, select(az.up, cz + I(1), cz - I(1)), cz);
+        t_cell = select(move, t_next, t_cell);
+        found = select(occupied, I(1), I(0));
+        return move && (backward ? t_next > t_stop : t_next < t_stop);
+    });
+    F t = std::get<3>(state);
+    return {t, t, std::get<4>(state) == I(1)};
+}
+
+}  // namespace detail
+
+/// The part of [t_min, t_max] of ray r (any direction length; t as in r) over which an
+/// nx × ny × nz grid filling [box_min, box_max] can be non-zero: the cells between texel
+/// centres (and the half cells at the faces) that the ray crosses are walked (Amanatides &
+/// Woo, Eurographics 1987) from each end until one holds content, and the interval runs from
+/// the entry of the first such cell to the exit of the last. A cell holds content iff
+/// `density` is positive at its probe point, where every texel of the cell has a positive
+/// trilinear weight (½ per axis; the face's texels in a half cell), so for densities ≥ 0
+/// the test is exact and the cut is conservative: the density is 0 everywhere on the ray
+/// outside the interval, up to rounding of a cell's boundary time (where the density
+/// vanishes) and to 2^-14·(|t_min| + |t_max|) of the ray inside a cell it only grazes between
+/// two faces it crosses within that distance of each other (crossed as one step). Why: brume's march spreads its steps over the interval, so they fall where the
+/// content is (on the cloud example, 32 steps: relative RMSE 1.7 % → 0.5 %, docs/report.md).
+/// Cost: one density read per cell walked, at most nx + ny + nz + 3 per end, stopping at the
+/// first cell with content. Domain: box_min < box_max, n ≥ 1 (fewer reads as 1), `density`
+/// the grid's read (grid_trilinear or the filtered path, times any scale ≥ 0). hit = false
+/// when no crossed cell holds content (then t_enter = t_exit = t_min).
+template <class F, class Density>
+box_interval<F> grid_content_interval(const ray<F>& r, F t_min, F t_max, const vec3<F>& box_min,
+                                      const vec3<F>& box_max, int_t<F> nx, int_t<F> ny, int_t<F> nz,
+                                      Density&& density) {
+    box_interval<F> front =
+        detail::first_content(r, t_min, t_max, box_min, box_max, nx, ny, nz, false, density);
+    box_interval<F> back =
+        detail::first_content(r, t_max, t_min, box_min, box_max, nx, ny, nz, true, density);
+    bool_t<F> hit = front.hit && back.hit && t_min < t_max;
+    F enter = select(hit, front.t_enter, t_min);
+    F exit = select(hit, max(back.t_enter, enter), t_min);
+    return {enter, exit, hit};
 }
 
 // ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------

@@ -161,6 +161,15 @@ struct jittered {};
 ///   recipe_marched_shadow  the same recipe with the shadow marched to the far side
 enum class integrator { brume, recipe, recipe_marched_shadow };
 
+/// Where brume's integrator marches a density grid (the recipes and other media always march
+/// their box or range):
+///   content  over the part of each view ray with content (the grid's occupied hull, then its
+///            cells with content: brume::scenes::occupied_hull, brume::grid_content_interval),
+///            shadow rays to the hull's far side; the same images in the limit, more accurate
+///            per step
+///   box      over the whole box (the report's reference, which this checks)
+enum class march_span { content, box };
+
 inline const char* integrator_name(integrator i) {
     switch (i) {
         case integrator::recipe: return "recipe";
@@ -174,6 +183,7 @@ struct marching {
     double exit_transmittance = 0.01;             ///< stop below this transmittance, in [0, 1]
     std::variant<double, jittered> offset = 0.5;  ///< sample position within a step, [0, 1]
     scenes::integrator integrator = scenes::integrator::brume;
+    scenes::march_span span = scenes::march_span::content;  ///< brume's march of a grid
     double density_cutoff = 0.001;   ///< recipes: samples of lower density are skipped, >= 0
     double shadow_distance = 0.3;    ///< recipe: the one shadow sample's distance, > 0 [scene units]
 };

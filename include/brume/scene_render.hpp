@@ -17,7 +17,10 @@
 //                    the sun's shadow from the same closed form along the light ray (no shadow
 //                    loop); the in-scattered light is marched
 //   grid, noise      marched, shadow rays marched to the box exit in graded steps
-//                    (shadow_transmittance_graded, the steps growing toward the light)
+//                    (shadow_transmittance_graded, the steps growing toward the light); a
+//                    grid's view rays span only its cells with content (occupied_hull, then
+//                    grid_content_interval) and its shadow rays end at the hull's far side
+//                    (brume's integrator; the recipes march the box)
 // `form::marched` marches every medium the same way (primary march, shadow loop, the march's
 // own transmittance): the reference the closed forms are tested against, and what a general
 // shader without closed forms computes.
@@ -33,6 +36,7 @@
 // The result is (radiance + transmittance·background, transmittance).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -60,12 +64,17 @@ namespace brume::scenes {
 enum class form { closed, marched };
 
 /// brume's shadow rays take graded steps (brume::shadow_transmittance_graded), the last this
-/// many times the first. Measured on the example scenes at 64 primary and 8 shadow steps, the
-/// relative RMSE against uniform steps (growth 1) is: cloud 1.71 % → 1.17 %, noise 3.02 % →
-/// 2.06 %, smoke 12.5 % → 2.47 %; growths of 3 to 5 are within 1.2× of these, 2.5 is better for
-/// the cloud and the noise and 1.4× worse for the smoke, 8 and 16 are worse (docs/report.md).
-/// The recipes keep uniform steps: they are the baselines.
-inline constexpr double shadow_growth = 4.0;
+/// many times the first. Relative RMSE at 32 primary steps and 4 / 8 / 16 shadow steps (noise
+/// at 64 primary steps), grids marched over their content (grid_content_interval), docs/report.md:
+///   growth   cloud                  smoke                  noise
+///   1        3.3 / 0.70 / 0.46 %    26 / 4.4 / 0.86 %      15 / 3.0 / 0.82 %
+///   2        3.4 / 0.72 / 0.46 %    15 / 2.0 / 0.52 %      9.3 / 1.9 / 0.72 %
+///   3        4.3 / 0.81 / 0.46 %    9.5 / 1.8 / 0.40 %     8.4 / 1.9 / 0.75 %
+///   4        5.3 / 0.98 / 0.47 %    7.6 / 1.8 / 0.37 %     8.7 / 2.1 / 0.78 %
+/// 3 is within 1.3× of the best growth of each scene and count (4 was, before grids were
+/// marched over their content, whose shorter shadow rays favour gentler growth: 1.6× worse
+/// for the cloud at 4 shadow steps). The recipes keep uniform steps: they are the baselines.
+inline constexpr double shadow_growth = 3.0;
 
 /// The numbers of a scene as F values, named by their scene paths. A value that the scene's
 /// variants do not use holds its default (it is never read).
@@ -85,10 +94,63 @@ struct scene_values {
     int_t<F> steps;                     // march.steps
     F exit_transmittance, offset;       // march
     F density_cutoff, shadow_distance;  // march, the recipe integrators
+    slab_hull<F> hull;                  // a grid's occupied_hull (box_hull otherwise); derived
     brume::vec3<F> eye, target, up;            // camera
     F tan_half_fov_y;                   // tan(camera.fov_y / 2)
     brume::vec3<F> background;
 };
+
+/// The slab_hull (geometry.hpp) of the points where a density grid's trilinear read, exact
+/// or filtered (grid.hpp), can be non-zero: voxel (i, j, k) with a non-zero density enters the
+/// reads for normalised coordinates within one voxel of its centre ((i + ½)/nx, ...), since
+/// u = s·n − ½ takes the voxels floor(u) and floor(u) + 1. So the hull spans the cubes of
+/// half-width (1/nx, 1/ny, 1/nz) around those centres, each slab widened by 2^-10 (in
+/// normalised units) against the rounding of a ray's intersection. A grid with no non-zero
+/// density (NaN counts as non-zero) has an empty hull (lo = 1 > hi = 0 on every slab). Host
+/// only: the scene's shaders hold it as constants.
+inline slab_hull<double> occupied_hull(const density_grid& g) {
+    const int nx = std::max(g.dimensions[0], 1), ny = std::max(g.dimensions[1], 1),
+              nz = std::max(g.dimensions[2], 1);
+    // The 13 normals in slab_hull's order: axes, sums, differences, odd diagonals, all.
+    static constexpr int normals[13][3] = {{1, 0, 0},  {0, 1, 0},  {0, 0, 1},  {1, 1, 0},  {1, 0, 1},
+                                           {0, 1, 1},  {1, -1, 0}, {1, 0, -1}, {0, 1, -1}, {1, 1, -1},
+                                           {1, -1, 1}, {-1, 1, 1}, {1, 1, 1}};
+    const double hx = 1.0 / nx, hy = 1.0 / ny, hz = 1.0 / nz;
+    double lo[13], hi[13], reach[13];
+    for (int m = 0; m < 13; ++m) {
+        lo[m] = INFINITY;
+        hi[m] = -INFINITY;
+        const int* n = normals[m];
+        reach[m] = std::abs(n[0]) * hx + std::abs(n[1]) * hy + std::abs(n[2]) * hz;
+    }
+    const std::size_t count = std::size_t(nx) * std::size_t(ny) * std::size_t(nz);
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const std::size_t at = std::size_t(i) + std::size_t(nx) * (std::size_t(j) + std::size_t(ny) * k);
+                if (at >= g.densities.size() || at >= count || g.densities[at] == 0.0f) continue;
+                const double c[3] = {(i + 0.5) * hx, (j + 0.5) * hy, (k + 0.5) * hz};
+                for (int m = 0; m < 13; ++m) {
+                    const int* n = normals[m];
+                    const double along = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+                    lo[m] = std::min(lo[m], along);
+                    hi[m] = std::max(hi[m], along);
+                }
+            }
+    constexpr double margin = 1.0 / 1024.0;
+    for (int m = 0; m < 13; ++m) {
+        if (!(lo[m] <= hi[m])) {
+            lo[m] = 1.0;
+            hi[m] = 0.0;
+        } else {
+            lo[m] -= reach[m] + margin;
+            hi[m] += reach[m] + margin;
+        }
+    }
+    return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}, {lo[3], lo[4], lo[5]}, {hi[3], hi[4], hi[5]},
+            {lo[6], lo[7], lo[8]}, {hi[6], hi[7], hi[8]}, {lo[9], lo[10], lo[11]}, {hi[9], hi[10], hi[11]},
+            lo[12], hi[12]};
+}
 
 /// Fills scene_values from `s` through `src`, which decides what each value becomes:
 ///   src.real(path, double) -> F, src.integer(path, int) -> int_t<F>,
@@ -162,6 +224,13 @@ scene_values<F> bind_values(const scene& s, Source&& src) {
     v.up = src.vector("camera.up", s.camera.up);
     v.tan_half_fov_y = src.tan_half_angle("camera.fov_y", s.camera.fov_y);
     v.background = src.vector("background", s.background);
+    const auto* grid = std::get_if<density_grid>(&s.medium);
+    const slab_hull<double> h = grid ? occupied_hull(*grid) : box_hull<double>();
+    v.hull = {src.vector("medium.hull.axis_lo", h.axis_lo), src.vector("medium.hull.axis_hi", h.axis_hi),
+              src.vector("medium.hull.sum_lo", h.sum_lo),   src.vector("medium.hull.sum_hi", h.sum_hi),
+              src.vector("medium.hull.diff_lo", h.diff_lo), src.vector("medium.hull.diff_hi", h.diff_hi),
+              src.vector("medium.hull.odd_lo", h.odd_lo),   src.vector("medium.hull.odd_hi", h.odd_hi),
+              src.real("medium.hull.all_lo", h.all_lo),     src.real("medium.hull.all_hi", h.all_hi)};
     return v;
 }
 
@@ -267,10 +336,18 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
     ray<F> view = camera_ray(cam, x, y, width, height);
     exponential_fog<F> fog_k{v.sigma_a + v.sigma_s, v.reference_height, v.scale_height};
 
-    // The marched interval: the box, or [0, far] for an unbounded fog.
+    // brume's march of a grid spans the part of the view ray where the grid has content
+    // (the occupied_hull, then grid_content_interval), not its whole box: the same steps fall
+    // where the density is; shadow rays end at the hull's far side (the recipes are baselines
+    // and march the box).
+    const bool hull_clip = std::holds_alternative<density_grid>(s.medium) &&
+                           s.march.integrator == integrator::brume &&
+                           s.march.span == march_span::content;
+    // The marched interval: the box (or the hull), or [0, far] for an unbounded fog.
     F t_min = F(0), t_max = F(0);
     if (bounded) {
-        box_interval<F> span = intersect_box(view, v.box_min, v.box_max);
+        box_interval<F> span = hull_clip ? intersect_hull(view, v.box_min, v.box_max, v.hull)
+                                         : intersect_box(view, v.box_min, v.box_max);
         t_min = select(span.hit, max(span.t_enter, F(0)), F(0));
         t_max = select(span.hit, span.t_exit, F(0));
     } else {
@@ -320,6 +397,15 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
         if (has_ambient) radiance = radiance + sky * (v.sigma_s * j);
         if (fire) radiance = radiance + emitted(F(1)) * (v.sigma_a * j);
     } else {
+        if (hull_clip) {
+            // Within the hull, from the first grid cell with content to the last.
+            const auto& g = std::get<density_grid>(s.medium);
+            box_interval<F> content = grid_content_interval(
+                view, t_min, t_max, v.box_min, v.box_max, int_t<F>(g.dimensions[0]),
+                int_t<F>(g.dimensions[1]), int_t<F>(g.dimensions[2]), density);
+            t_min = content.t_enter;
+            t_max = content.t_exit;
+        }
         march_settings<F> settings{v.steps, v.offset, v.exit_transmittance};
         if (std::holds_alternative<jittered>(s.march.offset))
             settings.offset = lattice_value<F>(x, y, int_t<F>(0));
@@ -328,10 +414,16 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
             return medium_sample<F>{brume::detail::per_density(rho, v.sigma_a),
                                     brume::detail::per_density(rho, v.sigma_s), emitted(rho)};
         };
-        // Distance from p to the medium's far side toward the sun.
-        auto to_exit = [&](const brume::vec3<F>& p) -> F {
+        // Distance from p to the medium's far side toward the sun: the box's, or with
+        // hull_clip the hull's (0 where the light ray misses the hull: no density lies ahead).
+        auto to_box_exit = [&](const brume::vec3<F>& p) -> F {
             if (!bounded) return F(1e30);
             return max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0));
+        };
+        auto to_exit = [&](const brume::vec3<F>& p) -> F {
+            if (!hull_clip) return to_box_exit(p);
+            box_interval<F> h = intersect_hull(ray<F>{p, v.to_light}, v.box_min, v.box_max, v.hull);
+            return select(h.hit, max(h.t_exit, F(0)), F(0));
         };
         auto in_scattering = [&](const brume::vec3<F>& p) -> brume::vec3<F> {
             brume::vec3<F> s_total = sky;
@@ -363,7 +455,7 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
                 if (has_sun) {
                     F shadow = s.march.integrator == integrator::recipe
                                    ? one_sample_shadow(p, v.to_light, v.shadow_distance, sigma_t_at)
-                                   : shadow_transmittance(p, v.to_light, min(to_exit(p), F(1e6)),
+                                   : shadow_transmittance(p, v.to_light, min(to_box_exit(p), F(1e6)),
                                                           v.shadow_steps, sigma_t_at);
                     s_total = s_total + sun_radiance * shadow;
                 }
@@ -394,6 +486,7 @@ struct scene_switches {
     int_t<F> medium, phase, octaves, lut_entries;
     int_t<F> grid_nx, grid_ny, grid_nz;  ///< a grid's dimensions (1 without one)
     bool_t<F> bounded, sun, ambient, emission, jitter;
+    bool_t<F> content_span;  ///< a grid marched over its content (march.span), not its box
     F kelvin_lo, kelvin_hi;  ///< the emission table's range
 };
 
@@ -420,6 +513,7 @@ scene_switches<F> bind_switches(const scene& s, Source&& src) {
     w.ambient = src.boolean("switch.ambient", s.light.ambient.has_value());
     w.emission = src.boolean("switch.emission", fire != nullptr);
     w.jitter = src.boolean("switch.jitter", std::holds_alternative<jittered>(s.march.offset));
+    w.content_span = src.boolean("switch.content_span", grid != nullptr && s.march.span == march_span::content);
     w.kelvin_lo = src.real("switch.kelvin_lo", fire ? std::min(fire->kelvin_lo, fire->kelvin_hi) : 0.0);
     w.kelvin_hi = src.real("switch.kelvin_hi", fire ? std::max(fire->kelvin_lo, fire->kelvin_hi) : 1.0);
     return w;
@@ -438,7 +532,14 @@ brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_valu
     pinhole_camera<F> cam{v.eye, v.target, v.up, v.tan_half_fov_y};
     ray<F> view = camera_ray(cam, x, y, width, height);
     exponential_fog<F> fog_k{v.sigma_a + v.sigma_s, v.reference_height, v.scale_height};
-    box_interval<F> span = intersect_box(view, v.box_min, v.box_max);
+    // A grid is marched over its content (occupied_hull, then grid_content_interval), as
+    // render_scene_pixel's brume integrator does, unless march.span is "box".
+    bool_t<F> content_clip = w.medium == I(2) && w.content_span;
+    box_interval<F> box_span = intersect_box(view, v.box_min, v.box_max);
+    box_interval<F> hull_span = intersect_hull(view, v.box_min, v.box_max, v.hull);
+    box_interval<F> span{select(content_clip, hull_span.t_enter, box_span.t_enter),
+                         select(content_clip, hull_span.t_exit, box_span.t_exit),
+                         select(content_clip, hull_span.hit, box_span.hit)};
     F stop = -log(max(brume::detail::clamp_exit(v.exit_transmittance), F(2e-9)));
     F t_min = select(w.bounded, select(span.hit, max(span.t_enter, F(0)), F(0)), F(0));
     F t_max = select(w.bounded, select(span.hit, span.t_exit, F(0)),
@@ -483,6 +584,16 @@ brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_valu
         });
     };
     F sigma_t = extinction(v.sigma_a, v.sigma_s);
+    // A grid: from its first cell with content to the last, as render_scene_pixel.
+    auto span_marched = if_stmt<F>(content_clip, std::make_tuple(t_min, t_max), [&](auto& ts) {
+        auto& [lo, hi] = ts;
+        box_interval<F> content = grid_content_interval(view, lo, hi, v.box_min, v.box_max, w.grid_nx,
+                                                        w.grid_ny, w.grid_nz, density);
+        lo = content.t_enter;
+        hi = content.t_exit;
+    });
+    t_min = std::get<0>(span_marched);
+    t_max = std::get<1>(span_marched);
     march_settings<F> settings{v.steps, select(w.jitter, lattice_value<F>(x, y, I(0)), v.offset),
                                v.exit_transmittance};
     auto sample_medium = [&](const brume::vec3<F>& p) {
@@ -493,8 +604,12 @@ brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_valu
     auto in_scattering = [&](const brume::vec3<F>& p) -> brume::vec3<F> {
         brume::vec3<F> total = sky;
         return if_stmt<F>(w.sun, total, [&](brume::vec3<F>& t) {
+            ray<F> light_ray{p, v.to_light};
+            box_interval<F> hull_exit = intersect_hull(light_ray, v.box_min, v.box_max, v.hull);
+            F box_exit = max(intersect_box(light_ray, v.box_min, v.box_max).t_exit, F(0));
             F to_exit = select(w.bounded,
-                               max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0)),
+                               select(content_clip, select(hull_exit.hit, max(hull_exit.t_exit, F(0)), F(0)),
+                                      box_exit),
                                F(1e6));
             F shadow = shadow_transmittance_graded(p, v.to_light, to_exit, v.shadow_steps,
                                                    F(shadow_growth), [&](const brume::vec3<F>& q) {

@@ -232,12 +232,15 @@ struct recording_source {
     double tan_half_angle(const char* path, double degrees) const { return real(path, degrees); }
 };
 
-/// The scene as its reference renders it: brume's march, midpoint, no early exit, the largest
-/// emission table.
+/// The scene as its reference renders it: brume's march over the whole box, midpoint, no early
+/// exit, the largest emission table.
 sc::scene reference_scene(const sc::scene& s, int steps, int shadow_steps) {
     sc::scene r = s;
     r.tweakable.clear();
     r.march.integrator = sc::integrator::brume;
+    // A grid over its whole box: the reference does not rely on the content interval that the
+    // measured settings use, so a cut of real content would show as error.
+    r.march.span = sc::march_span::box;
     r.march.steps = steps;
     r.march.offset = 0.5;
     r.march.exit_transmittance = 0.0;

@@ -48,6 +48,7 @@ estimator::estimator(const sc::scene& s, unsigned threads) : scene_(s), threads_
     sc::scene ref = s;
     ref.tweakable.clear();
     ref.march.integrator = sc::integrator::brume;
+    ref.march.span = sc::march_span::box;
     ref.march.steps = 2048;
     ref.march.offset = 0.5;
     ref.march.exit_transmittance = 0.0;

@@ -62,7 +62,7 @@ const std::vector<section>& sections() {
          "blackbody",
          {"type", "density_lo", "density_hi", "kelvin_lo", "kelvin_hi", "lut_size"}},
         {"march", "",
-         {"steps", "exit_transmittance", "offset", "integrator", "density_cutoff",
+         {"steps", "exit_transmittance", "offset", "integrator", "span", "density_cutoff",
           "shadow_distance"}},
         {"camera", "", {"eye", "target", "up", "fov_y"}},
         {"image", "", {"width", "height"}},
@@ -518,6 +518,9 @@ public:
                            : name == "recipe_marched_shadow" ? scenes::integrator::recipe_marched_shadow
                                                              : scenes::integrator::brume;
         }
+        if (j.contains("span"))
+            m.span = string(j["span"], "march.span", {"content", "box"}) == "box" ? scenes::march_span::box
+                                                                                 : scenes::march_span::content;
         if (j.contains("offset")) {
             const json& o = j["offset"];
             if (o.is_string()) {

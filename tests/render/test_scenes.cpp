@@ -94,6 +94,36 @@ TEST_CASE("homogeneous box: the closed form matches a fine march, natively") {
     CHECK(previous < 1e-4);
 }
 
+TEST_CASE("a grid marched over its content converges to the box march, more accurate per step") {
+    for (const char* name : {"cloud", "smoke"}) {
+        CAPTURE(name);
+        sc::scene s = example(name);
+        s.image = {24, 16};
+        s.march.exit_transmittance = 0.0;
+        sc::scene reference = s;  // the box, finely
+        reference.march.span = sc::march_span::box;
+        reference.march.steps = 512;
+        reference.light.sun_light->shadow_steps = 64;
+        const image ref = render_double(reference);
+        auto error = [&](sc::march_span span, int steps, int shadow_steps) {
+            sc::scene t = s;
+            t.march.span = span;
+            t.march.steps = steps;
+            t.light.sun_light->shadow_steps = shadow_steps;
+            return compare(ref, render_double(t)).rmse;
+        };
+        // The same limit: content and box at the reference's steps agree far below the
+        // coarse errors (a cut of real content would show here as a floor).
+        const double fine = error(sc::march_span::content, 512, 64);
+        const double coarse_box = error(sc::march_span::box, 32, 16);
+        const double coarse_content = error(sc::march_span::content, 32, 16);
+        std::printf("%s: RMSE against the box at 512/64: content 512/64 %.3g; 32/16 box %.3g, content %.3g\n",
+                    name, fine, coarse_box, coarse_content);
+        CHECK(fine < coarse_content / 10.0);
+        CHECK(coarse_content < coarse_box);
+    }
+}
+
 TEST_CASE_TEMPLATE("examples on the GPU path match the native render", B, vulkan, gles) {
     for (const char* name : gpu_examples) {
         CAPTURE(name);

@@ -92,7 +92,7 @@ TEST_CASE("an unknown key is named with the valid keys and the nearest one") {
                    "shadow_steps; did you mean 'colour'?"));
     CHECK(load_error_of(minimal(R"(, "march": {"xyzzy": 1})")) ==
           "t.json: march.xyzzy: unknown key in the march; valid keys: density_cutoff, "
-          "exit_transmittance, integrator, offset, shadow_distance, steps");
+          "exit_transmittance, integrator, offset, shadow_distance, span, steps");
     CHECK(load_error_of(minimal("", R"({"type": "homogenous"})")) ==
           "t.json: medium.type: 'homogenous' is not one of: homogeneous, height_fog, grid, noise; "
           "did you mean "
@@ -169,6 +169,14 @@ TEST_CASE("load_scene names the file it cannot open") {
     write_text(bad, minimal(R"(, "march": {"steps": -4})"));
     CHECK(error_of<brume::scene_io::load_error>([&] { (void)brume::scene_io::load_scene(bad); }) ==
           bad.string() + ": march.steps: must be an integer in [1, 16384], got -4");
+}
+
+TEST_CASE("march.span marches a grid over its content or its box; other values are refused") {
+    CHECK(parse_scene(minimal(), ".").march.span == sc::march_span::content);
+    CHECK(parse_scene(minimal(R"(, "march": {"span": "box"})"), ".").march.span == sc::march_span::box);
+    CHECK(parse_scene(minimal(R"(, "march": {"span": "content"})"), ".").march.span == sc::march_span::content);
+    CHECK(load_error_of(minimal(R"(, "march": {"span": "hull"})")) ==
+          "t.json: march.span: 'hull' is not one of: content, box");
 }
 
 TEST_CASE("march.integrator picks brume's march or a recipe baseline; other names are refused") {
