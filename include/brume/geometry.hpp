@@ -104,7 +104,7 @@ slab_hull<F> box_hull() {
 /// Projections onto the normals are sums and differences of components, never products.
 /// Why: a march over the hull's interval spends its steps where the content is (the
 /// steps are shorter), and a shadow ray ends where the content ends.
-/// A slab whose |n·d| is below 2^-20·|d|₁ (normalised) counts as parallel (see the body).
+/// A slab whose |n·d| is below 2^-14·|d|₁ (normalised) counts as parallel (see the body).
 /// Domain: as intersect_box; box_min < box_max on every axis. Error: each slab's t is
 /// (lo − n·o)/(n·d) with two or three rounded additions on each side (a few ulp of the
 /// projected values, more where n·d cancels: then the slab is nearly parallel and its t
@@ -121,11 +121,12 @@ box_interval<F> intersect_hull(const ray<F>& r, const vec3<F>& box_min, const ve
     F t_enter = box.t_enter, t_exit = box.t_exit;
     bool_t<F> nonempty = box.hit;
     // A projection n·d that is 0 but for rounding (d.x − d.y of a diagonal ray) must not be a
-    // decision that rounding flips: below 2^-20·|d|₁ the slab counts as parallel. That cuts
-    // nothing of a hull widened by 2^-10, as occupied_hull's are: a ray outside such a slab
-    // approaches its content at under 2^-20·|d|₁ per unit t, so it needs t > 2^10/|d|₁, longer
-    // than any chord of the unit box (√3/|d|₂).
-    F parallel_below = max(F(0x1p-20) * ((abs(d.x) + abs(d.y)) + abs(d.z)), smallest_normal<F>());
+    // decision that rounding flips: below 2^-14·|d|₁ (far above a direction's rounding, a few
+    // ulp) the slab counts as parallel. That cuts nothing of a hull widened by 2^-10, as
+    // occupied_hull's are: a ray outside such a slab approaches its content at under
+    // 2^-14·|d|₁ per unit t, so it needs t > 16/|d|₁ ≥ 9/|d|₂ to reach it, longer than any
+    // chord of the unit box (√3/|d|₂).
+    F parallel_below = max(F(0x1p-14) * ((abs(d.x) + abs(d.y)) + abs(d.z)), smallest_normal<F>());
     auto clip = [&](F origin, F direction, F lo, F hi) {
         F t_near, t_far;
         detail::slab(origin, direction, lo, hi, t_near, t_far, parallel_below);
