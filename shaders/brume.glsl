@@ -656,8 +656,10 @@ float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, i
 // Why: the light a sample scatters depends most on the medium next to it (where a shadow ray
 // first enters dense medium, the error of τ matters while T is still large); fine steps there
 // and coarse ones far away cut the relative RMSE of the example scenes' images at 8 shadow
-// steps by 1.5× (cloud) to 5× (smoke) against uniform steps, for a multiply and a compensated
-// sum of the position per step, a few additions (docs/report.md).
+// steps and growth 3 by 1.6× (noise) and 2.5× (smoke) against uniform steps, for a multiply
+// and a compensated sum of the position per step, a few additions; where shadow rays are
+// short (the cloud, its rays cut to its content) uniform steps are 1.16× better
+// (docs/report.md).
 // Domain: as shadow_transmittance; growth ≥ 1, clamped to [1, 2^20] (NaN counts as 1: uniform
 // steps); one step ignores growth. growth = 1 is the uniform midpoint rule.
 // Float error: 6.3e-6 relative measured (1 … 64 steps, growth 1 … 8), from exp of the

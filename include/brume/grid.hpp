@@ -315,8 +315,9 @@ box_interval<F> first_content(const ray<F>& r, F t_start, F t_stop, const vec3<F
 /// the test is exact and the cut is conservative: the density is 0 everywhere on the ray
 /// outside the interval, up to rounding of a cell's boundary time (where the density
 /// vanishes) and to 2^-14·(|t_min| + |t_max|) of the ray inside a cell it only grazes between
-/// two faces it crosses within that distance of each other (crossed as one step). Why: brume's march spreads its steps over the interval, so they fall where the
-/// content is (on the cloud example, 32 steps: relative RMSE 1.7 % → 0.5 %, docs/report.md).
+/// two faces it crosses within that distance of each other (crossed as one step).
+/// Why: brume's march spreads its steps over the interval, so they fall where the content is
+/// (the cloud example at 32 / 16 steps: relative RMSE 1.73 % → 0.47 %, docs/report.md).
 /// Cost: one density read per cell walked, at most nx + ny + nz + 3 per end, stopping at the
 /// first cell with content. Domain: box_min < box_max, n ≥ 1 (fewer reads as 1), `density`
 /// the grid's read (grid_trilinear or the filtered path, times any scale ≥ 0). hit = false

@@ -156,7 +156,8 @@ inline slab_hull<double> occupied_hull(const density_grid& g) {
 ///   src.real(path, double) -> F, src.integer(path, int) -> int_t<F>,
 ///   src.vector(path, glm::dvec3) -> brume::vec3<F>
 /// (natively a literal; the shader generator makes a tweakable path a uniform). Paths are
-/// those of docs/scenes.md and scenes::tweakable_paths.
+/// those of docs/scenes.md and scenes::tweakable_paths, except medium.hull.*: a grid's
+/// occupied_hull, derived from its voxels (no scene key; a uniform only in the general shader).
 template <class F, class Source>
 scene_values<F> bind_values(const scene& s, Source&& src) {
     scene_values<F> v{};
@@ -283,6 +284,14 @@ F fog_march_distance(const ray<F>& view, const exponential_fog<F>& fog, F tau) {
     F falling = log(F(1) + ck) / k_safe;
     F t = select(ck < F(1e-4), c, select(dy > F(0), rising, falling));
     return min(t, F(1e6));
+}
+
+/// Distance from p toward the sun to the far side of the scene's hull (v.hull); 0 where the
+/// light ray misses it (no content lies ahead).
+template <class F>
+F hull_exit_distance(const scene_values<F>& v, const brume::vec3<F>& p) {
+    box_interval<F> h = intersect_hull(ray<F>{p, v.to_light}, v.box_min, v.box_max, v.hull);
+    return select(h.hit, max(h.t_exit, F(0)), F(0));
 }
 
 template <class F>
@@ -421,9 +430,7 @@ brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_
             return max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0));
         };
         auto to_exit = [&](const brume::vec3<F>& p) -> F {
-            if (!hull_clip) return to_box_exit(p);
-            box_interval<F> h = intersect_hull(ray<F>{p, v.to_light}, v.box_min, v.box_max, v.hull);
-            return select(h.hit, max(h.t_exit, F(0)), F(0));
+            return hull_clip ? detail::hull_exit_distance(v, p) : to_box_exit(p);
         };
         auto in_scattering = [&](const brume::vec3<F>& p) -> brume::vec3<F> {
             brume::vec3<F> s_total = sky;
@@ -604,12 +611,9 @@ brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_valu
     auto in_scattering = [&](const brume::vec3<F>& p) -> brume::vec3<F> {
         brume::vec3<F> total = sky;
         return if_stmt<F>(w.sun, total, [&](brume::vec3<F>& t) {
-            ray<F> light_ray{p, v.to_light};
-            box_interval<F> hull_exit = intersect_hull(light_ray, v.box_min, v.box_max, v.hull);
-            F box_exit = max(intersect_box(light_ray, v.box_min, v.box_max).t_exit, F(0));
+            F box_exit = max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0));
             F to_exit = select(w.bounded,
-                               select(content_clip, select(hull_exit.hit, max(hull_exit.t_exit, F(0)), F(0)),
-                                      box_exit),
+                               select(content_clip, detail::hull_exit_distance(v, p), box_exit),
                                F(1e6));
             F shadow = shadow_transmittance_graded(p, v.to_light, to_exit, v.shadow_steps,
                                                    F(shadow_growth), [&](const brume::vec3<F>& q) {
