@@ -25,6 +25,10 @@ foreach(source IN LISTS brume_test_sources)
     target_compile_definitions(${target} PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  BRUME_CMAKE_COMMAND="${CMAKE_COMMAND}")
 
+    if(stem STREQUAL "dependencies")
+        # Reads this build tree's CMakeCache.txt, dependency files and link lines.
+        target_compile_definitions(${target} PRIVATE BRUME_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    endif()
     if(stem STREQUAL "numerics_doc" OR stem STREQUAL "stability")
         target_link_libraries(${target} PRIVATE brume_codegen)
     endif()
