@@ -26,6 +26,7 @@ if(NOT TARGET SPIRV-Tools-static)
 endif()
 
 add_library(brume_runtime STATIC
+    src/device_time.cpp
     src/error.cpp
     src/image.cpp
     src/gles.cpp

@@ -10,7 +10,9 @@
 // general one (every feature behind uniforms and switches; "—" where the general shader cannot
 // render the scene), native and GPU-path times, PSNR of each GPU render against the native one,
 // and, where the scene has an exact answer (the homogeneous box's closed form in double), the
-// native render's PSNR against it.
+// native render's PSNR against it. GPU times are the device's own (Vulkan timestamps, the GLES
+// timer query) where plausible, else the wall time (brume/gpu/device_time.hpp), marked * with
+// the reason under the table.
 // A GPU render passes at PSNR ≥ 90 dB against native, the bound brume-render and
 // tests/render/test_scenes.cpp use (docs/render.md derives it).
 // Exit status: 1 when a comparison failed, 77 when none failed but a GPU API is unavailable,
@@ -21,6 +23,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -105,7 +108,8 @@ int main(int argc, char** argv) {
                 g.gl ? g.gl->info().renderer.c_str() : ("SKIPPED (" + g.gl_skip + ")").c_str());
 
     int failed = 0;
-    std::vector<std::string> rows;
+    std::vector<std::string> rows, footnotes;
+    std::set<std::string> methods[2];  // how each backend's times were taken
     try {
         for (const std::string& file : files) {
             const sc::scene s = brume::scene_io::load_scene(file);
@@ -134,16 +138,25 @@ int main(int argc, char** argv) {
             const image native = render_scene_native(s);
             const double native_s = seconds_since(t0);
             write_image_files(dir, "native", native, t);
-            std::string cells[2];
+            std::string cells[2], times[2] = {"—", "—"};
             double gpu_s[2] = {0, 0};
+            const char* how[2] = {"", ""};
             for (int b = 0; b < 2; ++b) {
                 if ((b == 0 && !g.vk) || (b == 1 && !g.gl)) {
                     cells[b] = "skipped";
                     continue;
                 }
                 image img;
-                if (b == 0) img = run_scene_vulkan(*g.vk, spec, s, &gpu_s[b]);
-                else img = run_scene_gles(*g.gl, spec, s, &gpu_s[b]);
+                if (b == 0) img = run_scene_vulkan(*g.vk, spec, s, &gpu_s[b], &how[b]);
+                else img = run_scene_gles(*g.gl, spec, s, &gpu_s[b], &how[b]);
+                // A device time that was refused (brume/gpu/device_time.hpp) is replaced by the
+                // wall time, marked, and the reason listed under the table.
+                times[b] = ms(gpu_s[b]);
+                methods[b].insert(how[b]);
+                if (std::string(how[b]).rfind("wall (", 0) == 0) {
+                    times[b] += " *";
+                    footnotes.push_back("* " + name + ", " + (b == 0 ? "Vulkan" : "GLES") + ": " + how[b]);
+                }
                 write_image_files(dir, b == 0 ? "vulkan" : "gles", img, t);
                 const comparison c = compare(native, img);
                 const bool ok = c.non_finite == 0 && c.psnr >= min_psnr_db;
@@ -154,8 +167,8 @@ int main(int argc, char** argv) {
             if (const std::optional<image> e = render_scene_exact(s)) exact = db(compare(*e, native).psnr);
             char row[512];
             std::snprintf(row, sizeof row, "| %s | %zu / %s | %s | %s / %s | %s | %s | %s |", name.c_str(),
-                          spec_size, general_size.c_str(), ms(native_s).c_str(),
-                          g.vk ? ms(gpu_s[0]).c_str() : "—", g.gl ? ms(gpu_s[1]).c_str() : "—",
+                          spec_size, general_size.c_str(), ms(native_s).c_str(), times[0].c_str(),
+                          times[1].c_str(),
                           cells[0].c_str(), cells[1].c_str(), exact.c_str());
             rows.push_back(row);
             std::fprintf(stderr, "brume-scenes: %s done (%s)\n", name.c_str(), dir.string().c_str());
@@ -167,6 +180,13 @@ int main(int argc, char** argv) {
     std::printf("| scene | SPIR-V instructions, specialised / general | native | Vulkan / GLES time | "
                 "Vulkan vs native | GLES vs native | native vs exact |\n|---|---|---|---|---|---|---|\n");
     for (const std::string& r : rows) std::printf("%s\n", r.c_str());
+    for (int b = 0; b < 2; ++b) {
+        std::string m;
+        for (const std::string& x : methods[b]) m += (m.empty() ? "" : ", ") + x;
+        if (!m.empty()) std::printf("\n%s times: %s", b == 0 ? "Vulkan" : "GLES", m.c_str());
+    }
+    std::printf("\n");
+    for (const std::string& f : footnotes) std::printf("%s\n", f.c_str());
     std::printf("\nbrume-scenes: wrote %s/<scene>/{native,vulkan,gles}.{png,pfm} and the shaders; %d "
                 "comparison(s) failed\n",
                 out_dir.c_str(), failed);

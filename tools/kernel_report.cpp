@@ -77,13 +77,14 @@ gpu_sample gpu_run(gpu_contexts& g, const std::string& backend, const bc::adapte
     if (backend == "vulkan") {
         gpu::compute_stats st;
         bc::run_vulkan(*g.vk, k, nullptr, "", &st);
-        if (std::isfinite(st.dispatch_s)) return {st.dispatch_s, "timestamp"};
-        return {st.execute_s, "wall"};
+        const bool timed = st.dispatch_verdict == gpu::device_time_verdict::plausible;
+        return {timed ? st.dispatch_s : st.execute_s,
+                gpu::timing_method(st.dispatch_verdict, gpu::device_clock::vulkan_timestamp)};
     }
     gpu::fragment_stats st;
     bc::run_gles(*g.gl, k, nullptr, &st);
-    if (std::isfinite(st.gpu_s)) return {st.gpu_s, "timer_query"};
-    return {st.finish_s, "wall"};
+    const bool timed = st.gpu_verdict == gpu::device_time_verdict::plausible;
+    return {timed ? st.gpu_s : st.finish_s, gpu::timing_method(st.gpu_verdict, gpu::device_clock::gles_timer_query)};
 }
 
 double median(std::vector<double> v) {

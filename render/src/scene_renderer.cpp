@@ -246,9 +246,9 @@ image run_scene_vulkan(gpu::vulkan_context& vk, const scene_program& p, const sc
     job.groups = {iface.groups_for(std::uint64_t(width), 0),
                   iface.groups_for(std::uint64_t(height), 1), 1};
     const gpu::compute_stats stats = vk.run(job);
-    const bool timed = std::isfinite(stats.dispatch_s);
+    const bool timed = stats.dispatch_verdict == gpu::device_time_verdict::plausible;
     if (seconds) *seconds = timed ? stats.dispatch_s : stats.execute_s;
-    if (method) *method = timed ? "timestamp" : "wall";
+    if (method) *method = gpu::timing_method(stats.dispatch_verdict, gpu::device_clock::vulkan_timestamp);
     return img;
 }
 
@@ -284,9 +284,9 @@ image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes
     for (std::size_t k = 0; k < textures.size(); ++k)
         job.sampled.push_back({iface.samplers[k].name, textures[k]});
     const gpu::fragment_stats stats = gl.run(job, img.rgba);
-    const bool timed = std::isfinite(stats.gpu_s);
+    const bool timed = stats.gpu_verdict == gpu::device_time_verdict::plausible;
     if (seconds) *seconds = timed ? stats.gpu_s : stats.finish_s;
-    if (method) *method = timed ? "timer_query" : "wall";
+    if (method) *method = gpu::timing_method(stats.gpu_verdict, gpu::device_clock::gles_timer_query);
     return img;
 }
 

@@ -250,6 +250,13 @@ fragment_stats gles_context::impl::draw(const fragment_job& job) {
     fragment_stats stats;
     GLint disjoint = 0;
     if (timer) {
+        // llvmpipe binds a new framebuffer at the next clear or draw, and the query must begin
+        // after that: begun first, its begin goes into a scene with no tiles, no thread records
+        // it, and the answer is the end timestamp itself (the monotonic clock since boot, seen
+        // as 841 s for a 0.1 s draw on a machine 14 minutes up). The clear binds it first; the
+        // draw covers every pixel, so it changes no result.
+        l->glClearColor(0, 0, 0, 0);
+        l->glClear(GL_COLOR_BUFFER_BIT);
         l->glGetIntegerv(gpu_disjoint, &disjoint);  // reading it clears it
         l->glBeginQuery(time_elapsed, timer);
     }
@@ -264,7 +271,9 @@ fragment_stats gles_context::impl::draw(const fragment_job& job) {
         l->glGetQueryObjectui64vEXT(timer, GL_QUERY_RESULT, &ns);  // waits for the result
         l->glGetIntegerv(gpu_disjoint, &disjoint);
         check_gl("read the draw's timer query");
-        if (!disjoint) stats.gpu_s = double(ns) * 1e-9;
+        if (!disjoint) stats.gpu_query_s = double(ns) * 1e-9;
+        stats.gpu_verdict = judge_device_time(stats.gpu_query_s, stats.finish_s);
+        if (stats.gpu_verdict == device_time_verdict::plausible) stats.gpu_s = stats.gpu_query_s;
     }
     return stats;
 }

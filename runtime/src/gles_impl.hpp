@@ -65,6 +65,8 @@ std::string framebuffer_status_name(GLenum s);
     X(PFNGLGETSTRINGIPROC, glGetStringi)                         \
     X(PFNGLGETINTEGERVPROC, glGetIntegerv)                       \
     X(PFNGLGETERRORPROC, glGetError)                             \
+    X(PFNGLCLEARCOLORPROC, glClearColor)                         \
+    X(PFNGLCLEARPROC, glClear)                                   \
     X(PFNGLCREATESHADERPROC, glCreateShader)                     \
     X(PFNGLSHADERSOURCEPROC, glShaderSource)                     \
     X(PFNGLCOMPILESHADERPROC, glCompileShader)                   \

@@ -969,7 +969,11 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
     const auto t1 = clock_type::now();
     submit_and_wait(res);
     stats.execute_s = seconds_since(t1);
-    if (timestamp_pool) stats.dispatch_s = dispatch_seconds();
+    if (timestamp_pool) {
+        stats.dispatch_query_s = dispatch_seconds();
+        stats.dispatch_verdict = judge_device_time(stats.dispatch_query_s, stats.execute_s);
+        if (stats.dispatch_verdict == device_time_verdict::plausible) stats.dispatch_s = stats.dispatch_query_s;
+    }
 
     const auto t2 = clock_type::now();
     read_back(job, res);

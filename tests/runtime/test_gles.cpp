@@ -414,3 +414,31 @@ TEST_CASE("gles times its draws: a timer query where the context has one, else g
     CHECK_FALSE(plain.info().timer_query);
     CHECK(std::isnan(spin_seconds(plain, 10).first));
 }
+
+TEST_CASE("gles: the first draw of a new context and of a new size has a plausible timer query") {
+    // llvmpipe lost the query's begin when the draw bound the framebuffer after glBeginQuery,
+    // and answered the end timestamp itself: the machine's uptime (477 800 ms for a 20 ms draw
+    // on a machine up 478 s). The runtime binds it first; a fresh context's first draw and the
+    // first draw at another size are the draws that hit it.
+    gpu::gles_context fresh;
+    for (int size : {64, 96, 40}) {
+        CAPTURE(size);
+        gpu::fragment_job job;
+        job.source = spin_shader;
+        job.width = job.height = size;
+        job.uniforms = {{"u_rounds", 2000u}};
+        std::vector<float> out(std::size_t(size) * size * 4);
+        const gpu::fragment_stats s = fresh.run(job, out);
+        std::printf("  %dx%d first draw: timer query %.4g ms, draw to glFinish %.4g ms (%s)\n", size, size,
+                    s.gpu_query_s * 1e3, s.finish_s * 1e3,
+                    gpu::timing_method(s.gpu_verdict, gpu::device_clock::gles_timer_query));
+        if (!fresh.info().timer_query) {
+            CHECK(s.gpu_verdict == gpu::device_time_verdict::absent);
+            CHECK(std::isnan(s.gpu_s));
+            continue;
+        }
+        CHECK(s.gpu_query_s <= s.finish_s);  // the driver's own answer, before any check
+        CHECK(s.gpu_verdict == gpu::device_time_verdict::plausible);
+        CHECK(s.gpu_s == s.gpu_query_s);
+    }
+}

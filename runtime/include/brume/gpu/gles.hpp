@@ -66,6 +66,7 @@
 // unloads its driver and leaks on the way); each context is destroyed with its gles_context.
 #pragma once
 
+#include <brume/gpu/device_time.hpp>
 #include <brume/gpu/error.hpp>
 #include <brume/gpu/image.hpp>
 
@@ -145,9 +146,15 @@ struct fragment_stats {
     // Wall time from the draw call until glFinish returns (the draw done, before the
     // read-back).
     double finish_s = 0;
-    // The draw's GL_TIME_ELAPSED_EXT query; NaN without a timer query (gles_info::timer_query)
-    // or when the GPU reported a disjoint event (GL_GPU_DISJOINT_EXT) during it.
+    // The draw's GL_TIME_ELAPSED_EXT query where it is plausible (brume/gpu/device_time.hpp:
+    // not above finish_s, not zero); NaN without a timer query (gles_info::timer_query), when
+    // the GPU reported a disjoint event (GL_GPU_DISJOINT_EXT) during it, or when implausible.
     double gpu_s = std::numeric_limits<double>::quiet_NaN();
+    // The query's answer as the driver gave it (NaN: no query, or a disjoint event) and the
+    // verdict on it; timing_method(gpu_verdict, device_clock::gles_timer_query) names the
+    // method of the time to use.
+    double gpu_query_s = std::numeric_limits<double>::quiet_NaN();
+    device_time_verdict gpu_verdict = device_time_verdict::absent;
 };
 
 class gles_context {

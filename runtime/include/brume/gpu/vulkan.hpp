@@ -64,6 +64,7 @@
 // Threads: one context may be used from several threads; run() calls are serialised.
 #pragma once
 
+#include <brume/gpu/device_time.hpp>
 #include <brume/gpu/error.hpp>
 #include <brume/gpu/image.hpp>
 
@@ -193,8 +194,14 @@ struct compute_stats {
     // The dispatch alone, from timestamps written after the image uploads and after the
     // dispatch (vkCmdWriteTimestamp, BOTTOM_OF_PIPE: each waits for the commands before it),
     // the tick difference masked to timestamp_valid_bits and scaled by timestamp_period_ns.
-    // NaN where the context records no timestamps (vulkan_context::timestamps()).
+    // NaN where the context records no timestamps (vulkan_context::timestamps()), or where
+    // the difference is implausible (brume/gpu/device_time.hpp: above execute_s, or zero).
     double dispatch_s = std::numeric_limits<double>::quiet_NaN();
+    // The timestamps' difference as the device gave it (NaN: none) and the verdict on it;
+    // timing_method(dispatch_verdict, device_clock::vulkan_timestamp) names the method of the
+    // time to use.
+    double dispatch_query_s = std::numeric_limits<double>::quiet_NaN();
+    device_time_verdict dispatch_verdict = device_time_verdict::absent;
 };
 
 class vulkan_context {
