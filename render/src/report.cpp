@@ -41,6 +41,13 @@ std::string num(double v, int precision = 3) {
 
 std::string offset_name(const setting& k) { return k.jitter ? "jitter" : "fixed"; }
 
+/// The integrator column: "brume (closed form)" for the shipped closed-form shader.
+std::string method_name(const setting& k) {
+    return std::string(sc::integrator_name(k.method)) + (k.closed_form ? " (closed form)" : "");
+}
+
+sc::form form_of(const setting& k) { return k.closed_form ? sc::form::closed : sc::form::marched; }
+
 }  // namespace
 
 sc::scene apply(const sc::scene& base, const setting& k) {
@@ -60,8 +67,13 @@ sc::scene apply(const sc::scene& base, const setting& k) {
     return s;
 }
 
+bool has_closed_form(const sc::scene& s) {
+    return std::holds_alternative<sc::homogeneous_box>(s.medium) || std::holds_alternative<sc::height_fog>(s.medium);
+}
+
 std::string label(const setting& k) {
-    std::string s = std::string(sc::integrator_name(k.method)) + " N=" + std::to_string(k.steps);
+    std::string s = std::string(sc::integrator_name(k.method)) + (k.closed_form ? " closed form" : "") +
+                    " N=" + std::to_string(k.steps);
     if (k.method != sc::integrator::recipe) s += " S=" + std::to_string(k.shadow_steps);
     s += " " + offset_name(k) + " exit=" + num(k.exit_transmittance);
     if (k.lut_size > 0) s += " lut=" + std::to_string(k.lut_size);
@@ -172,6 +184,14 @@ std::vector<setting> settings_of(const sweep& w, const sc::scene& base) {
                                        std::to_string(sc::max_lut_size) + "]");
                 add({m, n0, ss, false, base.march.exit_transmittance, l});
             }
+    }
+    // The shipped shader: brume with the scene's closed forms, at the scene's own values.
+    if (has_closed_form(base) &&
+        std::find(w.integrators.begin(), w.integrators.end(), sc::integrator::brume) != w.integrators.end()) {
+        setting k{sc::integrator::brume, n0, s0, std::holds_alternative<sc::jittered>(base.march.offset),
+                  base.march.exit_transmittance, lut};
+        k.closed_form = true;
+        add(k);
     }
     return out;
 }
@@ -490,16 +510,16 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
             std::vector<double> times;
             std::set<std::string> methods;
             if (b == backend::native) {
-                render::image img = render::render_scene_native(run_scene, o.threads, {}, sc::form::marched);
+                render::image img = render::render_scene_native(run_scene, o.threads, {}, form_of(w.s));
                 measure(img);
                 for (int k = 0; k < repeats; ++k) {
                     const auto t0 = std::chrono::steady_clock::now();
-                    render::render_scene_native(run_scene, o.threads, {}, sc::form::marched);
+                    render::render_scene_native(run_scene, o.threads, {}, form_of(w.s));
                     times.push_back(seconds_since(t0));
                 }
                 methods.insert("wall");
             } else {
-                const render::scene_program p = render::scene_shaders(run_scene, sc::form::marched);
+                const render::scene_program p = render::scene_shaders(run_scene, form_of(w.s));
                 for (int k = 0; k <= repeats; ++k) {
                     double t = 0.0;
                     const char* how = "";
@@ -623,13 +643,17 @@ head_to_head compare_integrators(const result& r) {
             (!base || std::abs(std::log2(double(w.s.steps) / 64.0)) < std::abs(std::log2(double(base->s.steps) / 64.0))))
             base = &w;
     for (int k = 0; k < 3; ++k)
-        if (const row* f = fastest_reaching(r, all[k], 0.01)) h.to_1pc[k] = f->ms[b];
+        if (const row* f = fastest_reaching(r, all[k], 0.01)) {
+            h.to_1pc[k] = f->ms[b];
+            if (k == 2) h.brume_closed_form_to_1pc = f->s.closed_form;
+        }
     if (!base) return h;
     h.t64 = base->ms[b];
     for (int k = 0; k < 3; ++k)
         if (const row* w = best_within(r, all[k], h.t64)) {
             h.rel[k] = w->e.relative_rmse;
             h.t_rmse[k] = w->e.transmittance_rmse;
+            if (k == 2) h.brume_closed_form_at_t64 = w->s.closed_form;
         }
     for (const row& w : r.rows) {
         const double t = w.ms[b];
@@ -653,18 +677,21 @@ std::string markdown_summary(const std::vector<result>& results) {
     if (!results.empty())
         o << "Relative RMSE of the best setting of each integrator within t64, the time of the "
              "recipe at 64 fixed steps; the recipe's error over brume's at the worst budget from "
-             "t64 up; the time each needs for 1 % relative RMSE. Times: "
+             "t64 up; the time each needs for 1 % relative RMSE. brume's settings include the "
+             "shader it ships for the scene: \"(closed form)\" where that is brume's best. Times: "
           << results.front().timing_method << ".\n\n";
     o << "| scene | t64 | recipe | recipe, marched shadow | brume | recipe / brume, worst budget ≥ t64 "
          "| 1 %: recipe | 1 %: recipe, marched shadow | 1 %: brume | T RMSE at t64: recipe, marched shadow / brume |\n"
          "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const result& r : results) {
         const head_to_head h = compare_integrators(r);
+        const char* closed = " (closed form)";
         o << "| " << h.scene << " | " << ms(h.t64) << " | " << pc(h.rel[0]) << " | " << pc(h.rel[1]) << " | "
-          << pc(h.rel[2]) << " | "
+          << pc(h.rel[2]) << (h.brume_closed_form_at_t64 ? closed : "") << " | "
           << (std::isnan(h.worst_ratio) ? std::string("-")
                                         : num(h.worst_ratio, 3) + "× (at " + num(h.worst_ratio_at, 3) + " ms)")
-          << " | " << ms(h.to_1pc[0]) << " | " << ms(h.to_1pc[1]) << " | " << ms(h.to_1pc[2]) << " | "
+          << " | " << ms(h.to_1pc[0]) << " | " << ms(h.to_1pc[1]) << " | " << ms(h.to_1pc[2])
+          << (h.brume_closed_form_to_1pc ? closed : "") << " | "
           << num(h.t_rmse[1], 3) << " / " << num(h.t_rmse[2], 3) << " |\n";
     }
     return o.str();
@@ -702,7 +729,7 @@ std::string table(const result& r) {
         for (backend b : measured ? r.backends : none) {
             const errors& e = w.per[int(b)];
             std::snprintf(line, sizeof line, "%-22s %5d %4d %-6s %6s %5s %-7s %10s %10s %10s %10s %7s %10s %-11s",
-                          sc::integrator_name(w.s.method), w.s.steps, w.s.shadow_steps,
+                          method_name(w.s).c_str(), w.s.steps, w.s.shadow_steps,
                           offset_name(w.s).c_str(), num(w.s.exit_transmittance).c_str(),
                           w.s.lut_size ? std::to_string(w.s.lut_size).c_str() : "-",
                           measured ? backend_name(b) : "-", num(measured ? e.relative_rmse : nan).c_str(),
@@ -729,7 +756,7 @@ std::string csv(const result& r) {
     for (const row& w : r.rows)
         for (backend b : measured ? r.backends : none) {
             const errors& e = w.per[int(b)];
-            o << sc::integrator_name(w.s.method) << "," << w.s.steps << "," << w.s.shadow_steps << ","
+            o << method_name(w.s) << "," << w.s.steps << "," << w.s.shadow_steps << ","
               << offset_name(w.s) << "," << sc::format_number(w.s.exit_transmittance) << ","
               << w.s.lut_size << "," << (measured ? backend_name(b) : "") << ","
               << (measured ? field(e.relative_rmse) : "") << "," << field(w.estimate) << ","

@@ -58,7 +58,8 @@ estimator::estimator(const sc::scene& s, unsigned threads) : scene_(s), threads_
 }
 
 double estimator::operator()(const setting& k) const {
-    const std::vector<double> got = probe(apply(scene_, k), pixels_, sc::form::marched, threads_);
+    const std::vector<double> got =
+        probe(apply(scene_, k), pixels_, k.closed_form ? sc::form::closed : sc::form::marched, threads_);
     double sq = 0.0, sum = 0.0;
     for (std::size_t j = 0; j < got.size(); ++j) {
         const double d = got[j] - reference_[j];

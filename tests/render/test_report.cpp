@@ -461,3 +461,47 @@ TEST_CASE("each backend's errors are measured from its own image") {
     CHECK(c.find(",gles," + sc::format_number(x.per[G].relative_rmse) + ",") != std::string::npos);
     CHECK(c.find(",native," + sc::format_number(x.per[N].relative_rmse) + ",") != std::string::npos);
 }
+
+TEST_CASE("a scene with a closed form reports the shader brume ships for it beside the marched settings") {
+    // The box's shipped shader has no march at all; the fog's has exact transmittance and sun
+    // shadow. Each is one row, "brume (closed form)", measured against the same reference.
+    rp::sweep w;
+    w.steps = {8, 32};
+    w.shadow_steps = {4};
+    w.jitter = {false};
+    w.exit_transmittance = {};
+    for (const std::string name : {"homogeneous_box", "fog", "noise"}) {
+        CAPTURE(name);
+        const sc::scene s = small(name);
+        const std::vector<rp::setting> k = rp::settings_of(w, s);
+        const auto closed = std::count_if(k.begin(), k.end(), [](const rp::setting& x) { return x.closed_form; });
+        CHECK(rp::has_closed_form(s) == (name != "noise"));
+        CHECK(closed == (rp::has_closed_form(s) ? 1 : 0));
+        if (!closed) continue;
+        CHECK(k.back().closed_form);
+        CHECK(k.back().method == sc::integrator::brume);
+        CHECK(k.back().steps == s.march.steps);  // the scene's own values
+        const rp::result r = rp::run(s, k, quick());
+        const rp::row& c = r.rows.back();
+        CHECK(std::isfinite(c.ms[0]));
+        CHECK(std::isfinite(c.e.relative_rmse));
+        // Its error is its own: the native render of the shipped form against the reference.
+        const image shipped = brume::render::render_scene_native(rp::apply(s, c.s), 0, {}, sc::form::closed);
+        CHECK(rp::compare(shipped, r.ref.img, s.background).relative_rmse == c.e.relative_rmse);
+        const std::string t = rp::table(r), csv = rp::csv(r);
+        CHECK(t.find("brume (closed form)") != std::string::npos);
+        CHECK(csv.find("\nbrume (closed form),") != std::string::npos);
+        if (name == "homogeneous_box") {
+            // The reference is the closed form in double: the float closed form is within its
+            // rounding, far below any marched setting, and brume's best in the summary.
+            MESSAGE("box: closed form " << c.e.relative_rmse << " relative RMSE in " << c.ms[0] << " ms");
+            CHECK(c.e.relative_rmse < 1e-4);
+            for (const rp::row& m : r.rows)
+                if (!m.s.closed_form && m.s.method == sc::integrator::brume) CHECK(m.e.relative_rmse > 10 * c.e.relative_rmse);
+            const rp::head_to_head h = rp::compare_integrators(r);
+            CHECK(h.brume_closed_form_at_t64);
+            CHECK(h.rel[2] == c.e.relative_rmse);
+            CHECK(rp::markdown_summary({r}).find("(closed form)") != std::string::npos);
+        }
+    }
+}

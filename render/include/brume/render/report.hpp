@@ -3,8 +3,9 @@
 //
 // A sweep renders the scene once per setting (integrator, primary steps, shadow steps, fixed or
 // jittered offset, early-exit threshold, emission table size), every setting a marched render
-// (no closed forms) of the scene's own pixel template, natively and on the GPU paths, and
-// measures each against a reference:
+// of the scene's own pixel template, natively and on the GPU paths, plus, for a scene with a
+// closed form, the shader a user ships (`brume glsl`, marked "closed form"), and measures each
+// against a reference:
 //   - the closed form where the scene has one (homogeneous box; a height fog's transmittance),
 //   - otherwise brume's march in double with the steps and shadow steps doubled until two
 //     successive renders differ by less than a tolerance (relative RMSE), the remaining error
@@ -50,13 +51,23 @@ struct setting {
     bool jitter = false;
     double exit_transmittance = 0.01;
     int lut_size = 0;                 ///< 0: the scene has no emission
+    /// The shader a user ships for the scene (`brume glsl`): brume's integrator with the
+    /// scene's closed forms (scenes::form::closed; the homogeneous box's image has no march at
+    /// all, a height fog's transmittance and sun shadow are exact). false: every setting of
+    /// the sweep is a marched render (scenes::form::marched).
+    bool closed_form = false;
     bool operator==(const setting&) const = default;
 };
+
+/// Whether the scene's shipped shader uses a closed form (a homogeneous box or a height fog):
+/// then settings_of adds its closed-form row.
+bool has_closed_form(const scenes::scene& s);
 
 /// `base` with the setting applied (march, shadow steps, emission table); the offset of a fixed
 /// setting is base's fixed offset, else 0.5.
 scenes::scene apply(const scenes::scene& base, const setting& s);
-/// "brume N=64 S=8 fixed exit=0.01" (and "lut=256" with emission).
+/// "brume N=64 S=8 fixed exit=0.01" (and "lut=256" with emission); "brume closed form ..."
+/// for the closed-form row.
 std::string label(const setting& s);
 /// The scene JSON keys that select the setting (march, light.sun.shadow_steps, emission.lut_size).
 std::string json_fragment(const scenes::scene& base, const setting& s);
@@ -76,7 +87,9 @@ struct sweep {
 /// Inclusive powers of two from lo to hi ("8..512"), or a comma list ("8,24,96"); throws
 /// report_error naming `what` for an empty or inverted range or a value outside [min, max].
 std::vector<int> parse_int_range(const std::string& text, const std::string& what, int min, int max);
-/// The settings of a sweep for `base`, in a fixed order, without duplicates.
+/// The settings of a sweep for `base`, in a fixed order, without duplicates; last, where the
+/// scene has a closed form and brume's integrator is swept, the shipped shader's row (the
+/// scene's own steps, shadow steps, offset and exit, closed_form set).
 std::vector<setting> settings_of(const sweep& w, const scenes::scene& base);
 
 struct errors {
@@ -186,6 +199,8 @@ struct head_to_head {
     double worst_ratio = not_measured;  ///< min over t ≥ t64 of recipe(t) / brume(t)
     double worst_ratio_at = not_measured;
     double to_1pc[3] = {not_measured, not_measured, not_measured};  ///< ms; NaN: never reached
+    /// Whether brume's best within t64 / its fastest to 1 % is the shipped closed-form shader.
+    bool brume_closed_form_at_t64 = false, brume_closed_form_to_1pc = false;
 };
 head_to_head compare_integrators(const result& r);
 /// Markdown: a table of compare_integrators over `results`, with the method in a line above it.
