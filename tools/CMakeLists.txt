@@ -117,9 +117,11 @@ endif()
 brume_discover_tests(brume_tools_tests PREFIX "tools/")
 
 # tests/tools/web_browser.cpp: the pages of `brume web` in headless Chromium against the GLES
-# render; skipped (77) without Chromium, python3 or GLES. One process for all its cases, which
-# share one browser run. The sanitizer build opens two of the examples (the browser's time is
-# the same there; the C++ around it is what it checks).
+# render; skipped (77) without Chromium, python3 or GLES. One CTest test per page, and one for
+# the message pages, each a process with its own browser runs and limits
+# (BRUME_WEB_TEST_GROUP), so that a slow or busy machine makes the suite slower, not red. The
+# sanitizer build opens two of the examples (the browser's time is the same there; the C++
+# around it is what it checks).
 if(BRUME_BUILD_SCENE AND TARGET brume_render)
     set(web_stb ${PROJECT_SOURCE_DIR}/tests/tools/web_stb.cpp)
     add_executable(brume_web_browser_tests ${PROJECT_SOURCE_DIR}/tests/tools/web_browser.cpp
@@ -129,17 +131,26 @@ if(BRUME_BUILD_SCENE AND TARGET brume_render)
         ${PROJECT_SOURCE_DIR}/tests/runtime ${BRUME_STB_INCLUDE_DIR})
     target_link_libraries(brume_web_browser_tests PRIVATE
         brume_render brume_scene nlohmann_json::nlohmann_json brume_doctest_main brume_warnings)
-    set(web_all_pages 1)
+    set(web_pages cloud fire fog homogeneous_box noise smoke)
     if(BRUME_SANITIZE)
-        set(web_all_pages 0)
+        set(web_pages homogeneous_box noise)  # the quickest to compile
     endif()
     target_compile_definitions(brume_web_browser_tests PRIVATE
         BRUME_CLI_PATH="${cli}" BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-        BRUME_WEB_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/web-browser-out"
-        BRUME_WEB_TEST_ALL_PAGES=${web_all_pages})
+        BRUME_WEB_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/web-browser-out")
     add_dependencies(brume_web_browser_tests brume_cli)
-    brume_command_test(NAME tools/web/pages_in_headless_chromium SKIP_77 TIMEOUT 400
-        COMMAND brume_web_browser_tests)
+    # A page's browser run takes 10-30 s on an idle machine; each run is killed after 240 s
+    # (chromium_timeout_s), the message group has three of them, one after another.
+    foreach(page IN LISTS web_pages)
+        brume_command_test(NAME tools/web/page/${page} SKIP_77 TIMEOUT 400
+            COMMAND brume_web_browser_tests
+                "--test-case-exclude=a screenshot of every message page*,a page shows a message*")
+        set_property(TEST tools/web/page/${page} APPEND PROPERTY ENVIRONMENT BRUME_WEB_TEST_GROUP=${page})
+    endforeach()
+    brume_command_test(NAME tools/web/messages SKIP_77 TIMEOUT 900
+        COMMAND brume_web_browser_tests
+            "--test-case=a screenshot of every message page*,a page shows a message*")
+    set_property(TEST tools/web/messages APPEND PROPERTY ENVIRONMENT BRUME_WEB_TEST_GROUP=messages)
 endif()
 # tests/conformance/test_check.cpp runs `brume check` too.
 if(TARGET brume_conformance_tests)

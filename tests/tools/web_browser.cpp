@@ -3,10 +3,12 @@
 // library), compared with brume's own GLES render (llvmpipe) of the same scene and camera.
 //
 // The examples' pages, written by the brume command as a user runs it, are served by
-// `python3 -m http.server` (as docs/web.md tells users) and opened in one browser as frames of
-// a harness page, each with the page's test hooks (tools/web/brume.js): after each step it
-// puts the RGBA32F pixels of its scene pass, the 8-bit canvas and the uniform values it set
-// into #brume-readback, which the harness gathers into the one DOM that --dump-dom prints.
+// `python3 -m http.server` (as docs/web.md tells users) and opened as frames of a harness page,
+// each with the page's test hooks (tools/web/brume.js): after each step it puts the RGBA32F
+// pixels of its scene pass, the 8-bit canvas and the uniform values it set into
+// #brume-readback, which the harness gathers into the one DOM that --dump-dom prints.
+// One process, and one browser run, per group (BRUME_WEB_TEST_GROUP): each example page alone,
+// and the message pages together; CTest runs each as its own test with its own limit.
 // Steps: the page as loaded; a slider moved (through its input event, as a user does); a drag
 // and a wheel turn on the canvas. Each canvas is kept as a PNG, and each page as Chromium drew
 // it: the harness's --screenshot, cut into one picture per frame, which must show the page's
@@ -60,7 +62,28 @@ using json = nlohmann::json;
 using brume::render::image;
 
 const fs::path examples = fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes";
-const fs::path out_dir = BRUME_WEB_TEST_OUT;
+/// The pages one process opens, from BRUME_WEB_TEST_GROUP: an example's name (its page) or
+/// "messages" (the pages that must show a message instead of an image). CTest runs one process
+/// per group, each with its own browser runs and limits, so that the suite's time grows with
+/// the pages and a slow or busy machine makes it slower, not red.
+struct test_group {
+    std::string name;
+    bool messages = false;
+};
+const test_group& the_group() {
+    static const test_group g = [] {
+        const char* e = std::getenv("BRUME_WEB_TEST_GROUP");
+        if (!e || !*e) {
+            std::fprintf(stderr, "brume_web_browser_tests: set BRUME_WEB_TEST_GROUP to an example's name "
+                                 "(cloud, fire, fog, homogeneous_box, noise, smoke) or to 'messages'\n");
+            std::exit(2);
+        }
+        return test_group{e, std::string(e) == "messages"};
+    }();
+    return g;
+}
+
+const fs::path out_dir = fs::path(BRUME_WEB_TEST_OUT) / the_group().name;
 
 // Small images: SwiftShader compiles the grid shaders for seconds; the pixels cost little.
 constexpr int width = 64, height = 48;
@@ -259,7 +282,7 @@ struct page_case {
     enum class expect { less_transmittance, more_transmittance, more_radiance, less_radiance } e;
 };
 
-const std::vector<page_case>& page_cases() {
+const std::vector<page_case>& all_page_cases() {
     using E = page_case::expect;
     static const std::vector<page_case> cases = {
         {"cloud", "medium.density_scale", true, 2.0, E::less_transmittance},
@@ -269,12 +292,23 @@ const std::vector<page_case>& page_cases() {
         {"noise", "medium.density_scale", true, 0.5, E::more_transmittance},
         {"smoke", "medium.density_scale", true, 2.0, E::less_transmittance},
     };
-#if BRUME_WEB_TEST_ALL_PAGES
     return cases;
-#else
-    static const std::vector<page_case> some = {cases[3], cases[4]};  // the quickest to compile
-    return some;
-#endif
+}
+
+/// The example page of this process's group (none for the message group).
+const std::vector<page_case>& page_cases() {
+    static const std::vector<page_case> mine = [] {
+        std::vector<page_case> out;
+        for (const page_case& c : all_page_cases())
+            if (c.name == the_group().name) out.push_back(c);
+        if (out.empty() && !the_group().messages) {
+            std::fprintf(stderr, "brume_web_browser_tests: BRUME_WEB_TEST_GROUP '%s' is neither an "
+                                 "example page nor 'messages'\n", the_group().name.c_str());
+            std::exit(2);
+        }
+        return out;
+    }();
+    return mine;
 }
 
 /// The orbit step: a drag of (drag_x, drag_y) pixels and a wheel turn of `wheel`.
@@ -395,6 +429,7 @@ struct browser_run {
     std::string no_webgl2;   ///< #brume-readback of a page in a browser without WebGL
     std::string from_file;   ///< #brume-readback of a page opened as file://
     double seconds = 0;
+    std::map<std::string, double> browser_seconds;  ///< each Chromium run's wall time
 };
 
 std::string chromium_command(const std::string& chromium, const fs::path& profile,
@@ -493,11 +528,15 @@ const browser_run& run_browser() {
             skip("no Chromium found (chromium or chromium-browser on PATH, or BRUME_CHROMIUM); "
                  "scripts/install-deps installs Debian's chromium");
         (void)brume::gpu::test::gles();  // skips where GLES is unavailable
+        const test_group& g = the_group();
         const auto start = std::chrono::steady_clock::now();
         fs::remove_all(out_dir);
         const fs::path site = out_dir / "site";
         fs::create_directories(site);
-        for (const page_case& c : page_cases()) {
+        // The message pages are made from the box's page.
+        std::vector<page_case> written = page_cases();
+        if (g.messages) written.push_back(all_page_cases()[3]);
+        for (const page_case& c : written) {
             std::string args = q((examples / (c.name + ".json")).string()) + " -o " +
                                q((site / c.name).string()) + " --width " +
                                std::to_string(width) + " --height " + std::to_string(height);
@@ -507,107 +546,94 @@ const browser_run& run_browser() {
             INFO(slurp(log));
             REQUIRE(rc == 0);
         }
-        write_error_pages(site);
+        if (g.messages) write_error_pages(site);
 
-        // Two harnesses: the examples (read back), the error pages (read back and screenshot).
-        json examples_frames = json::array(), error_frames = json::array();
+        // The group's harness: the example page (read back), or the error pages (read back).
+        json frames = json::array();
         for (const page_case& c : page_cases()) {
             const sc::scene s = page_scene(c);
             const std::string set = uniform_of(c.path) + ",0," +
                                     sc::format_number(get_value(s, c.path) * c.factor);
-            examples_frames.push_back(
+            frames.push_back(
                 {{"name", c.name},
                  {"url", c.name + "/index.html?readback&set=" + set + "&drag=" +
                              std::to_string(drag_x) + "," + std::to_string(drag_y) +
                              "&wheel=" + std::to_string(wheel)}});
         }
-        for (const char* name : {"broken_shader", "missing_extension"})
-            error_frames.push_back({{"name", name}, {"url", std::string(name) + "/index.html?readback"}});
-        spit(site / "harness.html", harness_html(examples_frames));
-        spit(site / "errors.html", harness_html(error_frames));
+        if (g.messages)
+            for (const char* name : {"broken_shader", "missing_extension"})
+                frames.push_back({{"name", name}, {"url", std::string(name) + "/index.html?readback"}});
+        spit(site / "harness.html", harness_html(frames));
         const static_server server(site);
-        auto window_of = [](const json& frames) {
-            const int n = int(frames.size()), rows = (n + columns - 1) / columns;
+        auto window_of = [](const json& f) {
+            const int n = int(f.size()), rows = (n + columns - 1) / columns;
             return std::pair{std::min(n, columns) * frame_w, rows * frame_h};
         };
         auto window_flag = [](std::pair<int, int> wh) {
             return "--window-size=" + std::to_string(wh.first) + "," + std::to_string(wh.second);
         };
-        // Four browsers at once, each with its screenshot: the examples, the error pages, a
-        // browser without WebGL and a page from file://. Each is killed after
-        // chromium_timeout_s and its exit status kept (124: killed).
-        const std::pair<int, int> examples_window = window_of(examples_frames),
-                                  errors_window = window_of(error_frames),
-                                  single{frame_w, frame_h};
+        // One browser at a time, each with its screenshot and its own limit (chromium_timeout_s,
+        // exit status kept, 124: killed): the harness; for the message group also a browser
+        // without WebGL and a page from file://.
+        const std::pair<int, int> harness_window = window_of(frames), single{frame_w, frame_h};
         struct launch {
             std::string name, extra, url;
         };
-        const std::vector<launch> launches = {
-            {"harness", window_flag(examples_window), server.url("harness.html")},
-            {"errors", window_flag(errors_window), server.url("errors.html")},
-            {"no-webgl", "--disable-3d-apis " + window_flag(single),
-             server.url("homogeneous_box/index.html?readback")},
-            {"file", window_flag(single),
-             "file://" + (site / "homogeneous_box" / "index.html").string() + "?readback"},
-        };
-        std::string all;
+        std::vector<launch> launches = {{"harness", window_flag(harness_window), server.url("harness.html")}};
+        if (g.messages) {
+            launches.push_back({"no-webgl", "--disable-3d-apis " + window_flag(single),
+                                server.url("homogeneous_box/index.html?readback")});
+            launches.push_back({"file", window_flag(single),
+                                "file://" + (site / "homogeneous_box" / "index.html").string() + "?readback"});
+        }
+        browser_run r;
         for (const launch& l : launches) {
+            const auto t0 = std::chrono::steady_clock::now();
             const std::string cmd = chromium_command(
                 chromium, out_dir / ("profile-" + l.name),
                 l.extra + " --screenshot=" + q((out_dir / (l.name + ".png")).string()), l.url,
                 out_dir / (l.name + ".dom"), out_dir / ("chromium-" + l.name + ".log"));
-            all += "(" + cmd + "; echo $? >" + q((out_dir / (l.name + ".rc")).string()) + ") & ";
-        }
-        shell(all + "wait");
-        auto rc_of = [](const std::string& name) {
-            const std::string text = slurp(out_dir / (name + ".rc"));
-            return text.empty() ? -1 : std::atoi(text.c_str());
-        };
-        const std::string dom = slurp(out_dir / "harness.dom");
-        const int rc = rc_of("harness");
-        if (dom.find("<html") == std::string::npos && rc != 124 && rc != 137)
-            skip("Chromium did not start (exit " + std::to_string(rc) + "): " +
-                 tail(slurp(out_dir / "chromium-harness.log")));
-        for (const launch& l : launches) {
-            const int code = rc_of(l.name);
-            INFO("Chromium (" << l.name << ", " << l.url << ") exit " << code << "; its log ends: "
+            const int code = shell(cmd);
+            r.browser_seconds[l.name] =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (l.name == "harness" && slurp(out_dir / "harness.dom").find("<html") == std::string::npos &&
+                code != 124 && code != 137)
+                skip("Chromium did not start (exit " + std::to_string(code) + "): " +
+                     tail(slurp(out_dir / "chromium-harness.log")));
+            INFO("Chromium (" << l.name << ", " << l.url << ") exit " << code << " after "
+                              << r.browser_seconds[l.name] << " s; its log ends: "
                               << tail(slurp(out_dir / ("chromium-" + l.name + ".log"))));
-            CHECK_MESSAGE((code != 124 && code != 137),
-                          "Chromium did not finish within " << chromium_timeout_s
-                                                            << " s and was killed");
-            CHECK(code == 0);
+            REQUIRE_MESSAGE((code != 124 && code != 137),
+                            "Chromium did not finish within " << chromium_timeout_s << " s and was killed");
+            REQUIRE(code == 0);
         }
-        browser_run r;
-        const std::string results = element_text(dom, "results");
-        INFO("the harness gathered no results; Chromium exit " << rc << ", its log ends: "
-                                                               << tail(slurp(out_dir / "chromium-harness.log")));
+        const std::string results = element_text(slurp(out_dir / "harness.dom"), "results");
+        INFO("the harness gathered no results; Chromium's log ends: "
+             << tail(slurp(out_dir / "chromium-harness.log")));
         REQUIRE(!results.empty());
         r.pages = json::parse(results);
-        const std::string error_results = element_text(slurp(out_dir / "errors.dom"), "results");
-        INFO("the error harness gathered no results: " << tail(slurp(out_dir / "chromium-errors.log")));
-        REQUIRE(!error_results.empty());
-        const json error_pages = json::parse(error_results);
-        for (const auto& [name, page] : error_pages.items()) r.pages[name] = page;
-        r.no_webgl2 = element_text(slurp(out_dir / "no-webgl.dom"), "brume-readback");
-        r.from_file = element_text(slurp(out_dir / "file.dom"), "brume-readback");
+        if (g.messages) {
+            r.no_webgl2 = element_text(slurp(out_dir / "no-webgl.dom"), "brume-readback");
+            r.from_file = element_text(slurp(out_dir / "file.dom"), "brume-readback");
+        }
 
-        // Each page as Chromium drew it: its frame of a harness's screenshot, or a whole one.
-        auto cut = [&](const std::string& shot, std::pair<int, int> window, const json& frames) {
-            const picture p = read_screenshot(out_dir / (shot + ".png"), window.first, window.second);
+        // Each page as Chromium drew it: its frame of the harness's screenshot, or a whole one.
+        {
+            const picture p = read_screenshot(out_dir / "harness.png", harness_window.first, harness_window.second);
             for (std::size_t k = 0; k < frames.size(); ++k) {
                 const std::string name = frames[k].at("name");
                 r.screenshots[name] = crop(p, int(k % columns) * frame_w, int(k / columns) * frame_h,
                                            frame_w, frame_h);
                 write_picture(out_dir / (name + "-screenshot.png"), r.screenshots[name]);
             }
-            fs::remove(out_dir / (shot + ".png"));  // kept cut, page by page
-        };
-        cut("harness", examples_window, examples_frames);
-        cut("errors", errors_window, error_frames);
-        r.screenshots["no_webgl2"] = read_screenshot(out_dir / "no-webgl.png", frame_w, frame_h);
-        r.screenshots["file_url"] = read_screenshot(out_dir / "file.png", frame_w, frame_h);
+            fs::remove(out_dir / "harness.png");  // kept cut, page by page
+        }
+        if (g.messages) {
+            r.screenshots["no_webgl2"] = read_screenshot(out_dir / "no-webgl.png", frame_w, frame_h);
+            r.screenshots["file_url"] = read_screenshot(out_dir / "file.png", frame_w, frame_h);
+        }
 
-        // Each example's canvas after each step, as the page showed it.
+        // The example's canvas after each step, as the page showed it.
         for (const page_case& c : page_cases()) {
             if (!r.pages.contains(c.name) || !r.pages[c.name].contains("frames")) continue;
             for (const json& f : r.pages[c.name]["frames"]) {
@@ -620,10 +646,14 @@ const browser_run& run_browser() {
             }
         }
         r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::printf("browser: %s, %zu pages in %.1f s (brume web, server, Chromium); output in %s\n",
-                    r.pages.at(page_cases().front().name).value("renderer", std::string("?")).c_str(),
-                    r.pages.size(),
-                    r.seconds, out_dir.c_str());
+        std::string browsers;
+        for (const auto& [name, sec] : r.browser_seconds) {
+            char b[64];
+            std::snprintf(b, sizeof b, "%s%s %.1f s", browsers.empty() ? "" : ", ", name.c_str(), sec);
+            browsers += b;
+        }
+        std::printf("browser group %s: %zu page(s) in %.1f s in all (Chromium: %s); output in %s\n",
+                    g.name.c_str(), r.pages.size(), r.seconds, browsers.c_str(), out_dir.c_str());
         return r;
     }();
     return result;
@@ -757,11 +787,9 @@ int count_colour(const picture& p, unsigned rgb) {
     return n;
 }
 
-TEST_CASE("a screenshot of every page shows its canvas where the page drew it") {
+TEST_CASE("a screenshot of the page shows its canvas where the page drew it") {
     const browser_run& r = run_browser();
-    const std::vector<page_case>& cases = page_cases();
-    for (std::size_t k = 0; k < cases.size(); ++k) {
-        const page_case& c = cases[k];
+    for (const page_case& c : page_cases()) {
         CAPTURE(c.name);
         const json& page = page_result(c.name);
         REQUIRE(r.screenshots.count(c.name) == 1);
@@ -775,20 +803,29 @@ TEST_CASE("a screenshot of every page shows its canvas where the page drew it") 
         REQUIRE(rect.at(1).get<double>() >= 0);
         REQUIRE(rect.at(0).get<double>() + rect.at(2).get<double>() <= frame_w);
         REQUIRE(rect.at(1).get<double>() + rect.at(3).get<double>() <= frame_h);
-        // The canvas shows the last step's frame; another page's canvas there must not match.
-        const auto canvas_of = [&](const page_case& of) {
-            return base64_decode(frame_of(page_result(of.name), "orbit").at("canvas_rgba8").get<std::string>());
-        };
-        const double own = screenshot_levels(shot, rect, canvas_of(c));
-        const double other = screenshot_levels(shot, rect, canvas_of(cases[(k + 1) % cases.size()]));
+        // The canvas shows the last step's frame (the orbit); the same canvas moved by half its
+        // size (wrapping round), as a canvas drawn in the wrong place, must not match it there.
+        const std::vector<unsigned char> canvas =
+            base64_decode(frame_of(page, "orbit").at("canvas_rgba8").get<std::string>());
+        REQUIRE(canvas.size() == std::size_t(width) * height * 4);
+        std::vector<unsigned char> moved(canvas.size());
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x)
+                std::memcpy(&moved[(std::size_t(y) * width + x) * 4],
+                            &canvas[(std::size_t((y + height / 2) % height) * width + (x + width / 2) % width) * 4], 4);
+        const double own = screenshot_levels(shot, rect, canvas);
+        const double other = screenshot_levels(shot, rect, moved);
         std::printf("%-16s screenshot %dx%d, canvas at (%.0f, %.0f) %.0fx%.0f: within %.2f levels "
-                    "(mean) of the read-back canvas, %.1f of %s's\n",
+                    "(mean) of the read-back canvas, %.1f of it moved by half its size\n",
                     c.name.c_str(), shot.w, shot.h, rect.at(0).get<double>(), rect.at(1).get<double>(),
-                    rect.at(2).get<double>(), rect.at(3).get<double>(), own, other,
-                    cases[(k + 1) % cases.size()].name.c_str());
+                    rect.at(2).get<double>(), rect.at(3).get<double>(), own, other);
         CHECK(own <= max_screenshot_levels);
         CHECK(other > max_screenshot_levels);
     }
+}
+
+TEST_CASE("a screenshot of every message page shows the message box") {
+    const browser_run& r = run_browser();
     // The message pages' screenshots show the message box (its background, #2a1618).
     for (const char* name : {"broken_shader", "missing_extension", "no_webgl2", "file_url"}) {
         CAPTURE(name);
