@@ -6,6 +6,10 @@
 #pragma once
 
 #include <dlfcn.h>
+#include <link.h>
+
+#include <cstring>
+#include <vector>
 
 #include <initializer_list>
 #include <string>
@@ -24,9 +28,33 @@ inline void* open_library(std::initializer_list<const char*> names, std::string&
     return nullptr;
 }
 
+/// Marks every loaded library whose file name contains `part` as never to be unloaded
+/// (RTLD_NOLOAD | RTLD_NODELETE: a library already mapped stays mapped through its dlclose).
+/// For the drivers a loader opens on its own (the Vulkan ICDs, libvulkan_*.so): Mesa 22.3.6's
+/// lavapipe keeps a 128-byte allocation in its globals, which the loader's dlclose at
+/// vkDestroyInstance unmaps, so LeakSanitizer reported it at exit as a leak in "<unknown
+/// module>" that no suppression can name (seen on a fresh Debian 12 with its security updates).
+inline void keep_loaded(const char* part);
+
 template <class F>
 F symbol(void* library, const char* name) {
     return reinterpret_cast<F>(::dlsym(library, name));
+}
+
+inline void keep_loaded(const char* part) {
+    struct search {
+        const char* part;
+        std::vector<std::string> names;
+    } found{part, {}};
+    ::dl_iterate_phdr(
+        [](dl_phdr_info* info, std::size_t, void* data) {
+            auto* f = static_cast<search*>(data);
+            if (info->dlpi_name && std::strstr(info->dlpi_name, f->part)) f->names.emplace_back(info->dlpi_name);
+            return 0;
+        },
+        &found);
+    for (const std::string& name : found.names)
+        (void)::dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // a reference kept for ever
 }
 
 }  // namespace brume::gpu::detail

@@ -208,6 +208,8 @@ struct instance {
                      "VK_DRIVER_FILES, VK_ICD_FILENAMES)",
                  r);
         check(r, "create instance", "vkCreateInstance");
+        // The drivers the loader opened stay mapped after vkDestroyInstance (dynlib.hpp).
+        detail::keep_loaded("libvulkan_");
 
 #define BRUME_VK_LOAD_INSTANCE(name) \
     name = reinterpret_cast<PFN_##name>(l.get_instance_proc_addr(handle, #name));
