@@ -10,9 +10,9 @@
 // general one (every feature behind uniforms and switches; "—" where the general shader cannot
 // render the scene), native and GPU-path times, PSNR of each GPU render against the native one,
 // and, where the scene has an exact answer (the homogeneous box's closed form in double), the
-// native render's PSNR against it. GPU times are the device's own (Vulkan timestamps, the GLES
-// timer query) where plausible, else the wall time (brume/gpu/device_time.hpp), marked * with
-// the reason under the table.
+// native render's PSNR against it. GPU times are of a second run (the first compiles the
+// pipeline), the device's own (Vulkan timestamps, the GLES timer query) where plausible, else
+// the wall time (brume/gpu/device_time.hpp), marked * with the reason under the table.
 // A GPU render passes at PSNR ≥ 90 dB against native, the bound brume-render and
 // tests/render/test_scenes.cpp use (docs/render.md derives it).
 // Exit status: 1 when a comparison failed, 77 when none failed but a GPU API is unavailable,
@@ -77,6 +77,8 @@ int main(int argc, char** argv) {
                  "brume-scenes"};
     std::string out_dir = "brume-scenes-out";
     std::vector<std::string> files;
+    bool any_grid_path = false;
+    brume::tools::add_any_grid_path_flag(&app, any_grid_path);
     app.add_option("-d,--out-dir", out_dir, "output directory (default brume-scenes-out)")
         ->check(brume::tools::non_empty_path);
     app.add_option("scenes", files, "scene files (default: examples/scenes/*.json)");
@@ -112,7 +114,7 @@ int main(int argc, char** argv) {
     std::set<std::string> methods[2];  // how each backend's times were taken
     try {
         for (const std::string& file : files) {
-            const sc::scene s = brume::scene_io::load_scene(file);
+            const sc::scene s = brume::scene_io::load_scene(file, {any_grid_path});
             const std::string name = fs::path(file).stem().string();
             const fs::path dir = fs::path(out_dir) / name;
             std::error_code ec;
@@ -146,9 +148,14 @@ int main(int argc, char** argv) {
                     cells[b] = "skipped";
                     continue;
                 }
+                // Two runs, the second timed: lavapipe compiles a new pipeline at its first
+                // dispatch, inside its timestamps, where Mesa's shader cache is cold (a fresh
+                // machine: the cloud's 84 ms against 11 ms once cached).
                 image img;
-                if (b == 0) img = run_scene_vulkan(*g.vk, spec, s, &gpu_s[b], &how[b]);
-                else img = run_scene_gles(*g.gl, spec, s, &gpu_s[b], &how[b]);
+                for (int run = 0; run < 2; ++run) {
+                    if (b == 0) img = run_scene_vulkan(*g.vk, spec, s, &gpu_s[b], &how[b]);
+                    else img = run_scene_gles(*g.gl, spec, s, &gpu_s[b], &how[b]);
+                }
                 // A device time that was refused (brume/gpu/device_time.hpp) is replaced by the
                 // wall time, marked, and the reason listed under the table.
                 times[b] = ms(gpu_s[b]);
