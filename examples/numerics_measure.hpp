@@ -976,8 +976,8 @@ inline std::map<std::string, kernel_spec> kernel_specs() {
         .hi = 1};
     s["shadow_transmittance_graded"] = {
         .domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps, growth 1 … 8",
-        .stable_form = "first step from omeox ratios (no q − 1 cancellation), the last the remainder; "
-                       "compensated positions and optical depth, one exp",
+        .stable_form = "first step from omeox ratios (no q − 1 cancellation), step j its own exp "
+                       "(no drift), the last the remainder; compensated positions and optical depth",
         .extra = in_both([]<class F>() { return samples_shadow_rays<F>(true); }),
         .hi = 1};
     s["march"] = {.stable_form = "energy-conserving step T·(1 − e^(−σt·dt))·(ωs·S + ωa·Le), "

@@ -538,9 +538,11 @@ float brume_exponential_fog_optical_depth(brume_ray view, float t_min, float t_m
 // distances cross; each piece is ∫ e^(−(c + k·u)) du in closed form (written from its
 // brighter end, with brume::one_minus_exp_over_x). Domain: direction and to_light unit,
 // box_min ≤ box_max, [t_min, t_max] inside the box (as intersect_box gives: max(t_enter, 0)
-// to t_exit), σt ≥ 0. Edge values: t_max ≤ t_min gives 0; σt = 0 gives t_max − t_min;
+// to t_exit), σt ≥ 0 including +inf. Edge values: t_max ≤ t_min gives 0; σt = 0 gives
+// t_max − t_min; σt = +inf (or large enough that σt·d overflows) gives 0 and never NaN;
 // to_light = 0 gives 0; points rounded just outside the box count as on its surface
-// (d clamped to ≥ 0).
+// (d clamped to ≥ 0), and a light distance below 2^-18 of the terms it is computed from
+// counts as 0 (the lit face), so an opaque medium's lit face is lit on every backend.
 // Float error: 4.5e-6 relative (55 ulp) against the long-double instantiation on the same
 // inputs (docs/numerics.md); tests/test_homogeneous.cpp compares it with a fine march.
 float brume_homogeneous_box_sun_integral(brume_ray view, float t_min, float t_max, vec3 box_min, vec3 box_max, float sigma_t, vec3 to_light) {
@@ -581,38 +583,62 @@ float brume_homogeneous_box_sun_integral(brume_ray view, float t_min, float t_ma
     float t34 = t7 + t8 * t32;
     bool t35 = t34 < t33;
     bool t36 = t11 + t12 * t32 < (t35 ? t34 : t33);
-    float t37 = t36 ? t12 : (t35 ? t8 : t4);
-    float t38 = sigma_t * (t_min - t_min + max((t36 ? t11 : (t35 ? t7 : t3)) + t37 * t_min, 0.0));
-    float t39 = sigma_t * (1.0 + t37);
-    float t40 = t29 - t27;
-    float t41 = t27 + 0.5 * t40;
-    float t42 = t3 + t4 * t41;
-    float t43 = t7 + t8 * t41;
-    bool t44 = t43 < t42;
-    bool t45 = t11 + t12 * t41 < (t44 ? t43 : t42);
-    float t46 = t45 ? t12 : (t44 ? t8 : t4);
-    float t47 = sigma_t * (t31 + max((t45 ? t11 : (t44 ? t7 : t3)) + t46 * t27, 0.0));
-    float t48 = sigma_t * (1.0 + t46);
-    float t49 = 0.0 + t31 * exp(-min(t38, t38 + t39 * t31)) * brume_one_minus_exp_over_x(abs(t39) * t31) + t40 * exp(-min(t47, t47 + t48 * t40)) * brume_one_minus_exp_over_x(abs(t48) * t40);
-    float t50 = t30 - t29;
-    float t51 = t29 + 0.5 * t50;
-    float t52 = t3 + t4 * t51;
-    float t53 = t7 + t8 * t51;
-    bool t54 = t53 < t52;
-    bool t55 = t11 + t12 * t51 < (t54 ? t53 : t52);
-    float t56 = t55 ? t12 : (t54 ? t8 : t4);
-    float t57 = sigma_t * (t29 - t_min + max((t55 ? t11 : (t54 ? t7 : t3)) + t56 * t29, 0.0));
-    float t58 = sigma_t * (1.0 + t56);
-    float t59 = t0 - t30;
-    float t60 = t30 + 0.5 * t59;
-    float t61 = t3 + t4 * t60;
-    float t62 = t7 + t8 * t60;
-    bool t63 = t62 < t61;
-    bool t64 = t11 + t12 * t60 < (t63 ? t62 : t61);
-    float t65 = t64 ? t12 : (t63 ? t8 : t4);
-    float t66 = sigma_t * (t30 - t_min + max((t64 ? t11 : (t63 ? t7 : t3)) + t65 * t30, 0.0));
-    float t67 = sigma_t * (1.0 + t65);
-    return t49 + t50 * exp(-min(t57, t57 + t58 * t50)) * brume_one_minus_exp_over_x(abs(t58) * t50) + t59 * exp(-min(t66, t66 + t67 * t59)) * brume_one_minus_exp_over_x(abs(t67) * t59);
+    float t37 = t36 ? t11 : (t35 ? t7 : t3);
+    float t38 = t36 ? t12 : (t35 ? t8 : t4);
+    float t39 = t38 * t_min;
+    float t40 = t37 + t39;
+    float t41 = 1.0 + t38;
+    float t42 = t_min - t_min + (t40 > (abs(t37) + abs(t39)) * 3.8146973e-06 ? t40 : 0.0);
+    float t43 = min(t42, max(t42 + t41 * t31, 0.0));
+    bool t44 = sigma_t > 0.0;
+    float t45 = abs(t41) * t31;
+    float t46 = t31 * exp(-(t44 && t43 > 0.0 ? sigma_t * t43 : 0.0)) * brume_one_minus_exp_over_x(t44 && t45 > 0.0 ? sigma_t * t45 : 0.0);
+    float t47 = t29 - t27;
+    float t48 = t27 + 0.5 * t47;
+    float t49 = t3 + t4 * t48;
+    float t50 = t7 + t8 * t48;
+    bool t51 = t50 < t49;
+    bool t52 = t11 + t12 * t48 < (t51 ? t50 : t49);
+    float t53 = t52 ? t11 : (t51 ? t7 : t3);
+    float t54 = t52 ? t12 : (t51 ? t8 : t4);
+    float t55 = t54 * t27;
+    float t56 = t53 + t55;
+    float t57 = 1.0 + t54;
+    float t58 = t31 + (t56 > (abs(t53) + abs(t55)) * 3.8146973e-06 ? t56 : 0.0);
+    float t59 = min(t58, max(t58 + t57 * t47, 0.0));
+    float t60 = abs(t57) * t47;
+    float t61 = t47 * exp(-(t44 && t59 > 0.0 ? sigma_t * t59 : 0.0)) * brume_one_minus_exp_over_x(t44 && t60 > 0.0 ? sigma_t * t60 : 0.0);
+    float t62 = t30 - t29;
+    float t63 = t29 + 0.5 * t62;
+    float t64 = t3 + t4 * t63;
+    float t65 = t7 + t8 * t63;
+    bool t66 = t65 < t64;
+    bool t67 = t11 + t12 * t63 < (t66 ? t65 : t64);
+    float t68 = t67 ? t11 : (t66 ? t7 : t3);
+    float t69 = t67 ? t12 : (t66 ? t8 : t4);
+    float t70 = t69 * t29;
+    float t71 = t68 + t70;
+    float t72 = 1.0 + t69;
+    float t73 = t29 - t_min + (t71 > (abs(t68) + abs(t70)) * 3.8146973e-06 ? t71 : 0.0);
+    float t74 = min(t73, max(t73 + t72 * t62, 0.0));
+    float t75 = abs(t72) * t62;
+    float t76 = t62 * exp(-(t44 && t74 > 0.0 ? sigma_t * t74 : 0.0)) * brume_one_minus_exp_over_x(t44 && t75 > 0.0 ? sigma_t * t75 : 0.0);
+    float t77 = t0 - t30;
+    float t78 = t30 + 0.5 * t77;
+    float t79 = t3 + t4 * t78;
+    float t80 = t7 + t8 * t78;
+    bool t81 = t80 < t79;
+    bool t82 = t11 + t12 * t78 < (t81 ? t80 : t79);
+    float t83 = t82 ? t11 : (t81 ? t7 : t3);
+    float t84 = t82 ? t12 : (t81 ? t8 : t4);
+    float t85 = t84 * t30;
+    float t86 = t83 + t85;
+    float t87 = 1.0 + t84;
+    float t88 = t30 - t_min + (t86 > (abs(t83) + abs(t85)) * 3.8146973e-06 ? t86 : 0.0);
+    float t89 = min(t88, max(t88 + t87 * t77, 0.0));
+    float t90 = abs(t87) * t77;
+    float t91 = t77 * exp(-(t44 && t89 > 0.0 ? sigma_t * t89 : 0.0)) * brume_one_minus_exp_over_x(t44 && t90 > 0.0 ? sigma_t * t90 : 0.0);
+    return 0.0 + t46 + t61 + t76 + t91;
 }
 
 #if defined(BRUME_HAS_SIGMA_T)
@@ -656,14 +682,15 @@ float brume_shadow_transmittance(vec3 position, vec3 to_light, float distance, i
 // Why: the light a sample scatters depends most on the medium next to it (where a shadow ray
 // first enters dense medium, the error of τ matters while T is still large); fine steps there
 // and coarse ones far away cut the relative RMSE of the example scenes' images at 8 shadow
-// steps and growth 3 by 1.6× (noise) and 2.5× (smoke) against uniform steps, for a multiply
-// and a compensated sum of the position per step, a few additions; where shadow rays are
+// steps and growth 3 by 1.6× (noise) and 2.5× (smoke) against uniform steps, for an exp
+// and a compensated sum of the position per step; where shadow rays are
 // short (the cloud, its rays cut to its content) uniform steps are 1.16× better
 // (docs/report.md).
 // Domain: as shadow_transmittance; growth ≥ 1, clamped to [1, 2^20] (NaN counts as 1: uniform
 // steps); one step ignores growth. growth = 1 is the uniform midpoint rule.
 // Float error: 6.3e-6 relative measured (1 … 64 steps, growth 1 … 8), from exp of the
-// rounded summed depth, as the uniform rule (docs/numerics.md).
+// rounded summed depth, as the uniform rule (docs/numerics.md); the same at 65 536 steps
+// (tests/test_march.cpp), where step lengths by recurrence were 1.7e-2 off.
 float brume_shadow_transmittance_graded(vec3 position, vec3 to_light, float distance, int steps, float growth) {
     int t0 = max(steps, 1);
     float t1 = distance > 0.0 ? distance : 0.0;
@@ -672,14 +699,13 @@ float brume_shadow_transmittance_graded(vec3 position, vec3 to_light, float dist
     bool t4 = t0 > 1;
     float t5 = t4 ? log(t2) / float(max(t3, 1)) : 0.0;
     float t6 = float(t0);
-    float t7 = exp(t5);
+    float t7 = t1 * brume_one_minus_exp_over_x(t5) / (t6 * t2 * brume_one_minus_exp_over_x(t6 * t5));
     float s0 = 0.0;
     float s1 = 0.0;
     float s2 = 0.0;
     float s3 = 0.0;
-    float s4 = t4 ? t1 * brume_one_minus_exp_over_x(t5) / (t6 * t2 * brume_one_minus_exp_over_x(t6 * t5)) : t1;
     for (int i = 0; i < t0; ++i) {
-        float t8 = i == t3 ? max(t1 - s2, 0.0) : s4;
+        float t8 = i == t3 ? max(t1 - s2, 0.0) : (t4 ? t7 * exp(float(i) * t5) : t1);
         float t9 = s2 + 0.5 * t8;
         float t10 = brume_sigma_t(vec3(position.x + to_light.x * t9, position.y + to_light.y * t9, position.z + to_light.z * t9));
         float t11 = min(t10 > 0.0 && t8 > 0.0 ? t10 * t8 : 0.0, 65536.0);
@@ -695,7 +721,6 @@ float brume_shadow_transmittance_graded(vec3 position, vec3 to_light, float dist
         s1 = t14 - (t15 - t12);
         s2 = t19;
         s3 = t18 - (t19 - t16);
-        s4 = s4 * t7;
     }
     return exp(-s0);
 }

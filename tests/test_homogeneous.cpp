@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <brume/geometry.hpp>
@@ -85,4 +86,48 @@ TEST_CASE_TEMPLATE("homogeneous_box_sun_integral edge values", F, float, double)
     const brume::vec3<F> ahead(F(1), F(0), F(0));
     CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, sigma, ahead) ==
           doctest::Approx(F(2) * std::exp(F(-2) * sigma)).epsilon(std::is_same_v<F, float> ? 1e-6 : 1e-13));
+}
+
+TEST_CASE_TEMPLATE("homogeneous_box_sun_integral of an opaque or infinitely dense medium: the limit, never NaN", F, float,
+                   double) {
+    const brume::vec3<F> lo(F(-1)), hi(F(1));
+    const F inf = std::numeric_limits<F>::infinity();
+    // Entering through the lit face (lit from −x, the ray along +x from x = −3): d(t) = t − 2,
+    // so I = (1 − e^(−4σ))/(2σ) → 1/(2σ) at any σ, as long as the entry's rounding counts as
+    // d = 0 (it gave e^(−σ·ε) ≈ 0 at σ = 1e30 for some rays: pixels lost at random).
+    const brume::vec3<F> back(F(-1), F(0), F(0));
+    for (double y : {0.0, 0.1, 0.3333333, -0.7, 0.91}) {
+        for (double z : {0.0, 0.25, -0.6}) {
+            CAPTURE(y);
+            CAPTURE(z);
+            // A slanted view ray whose entry point on the x = −1 face is rounded.
+            const brume::vec3<F> o(F(-3), F(y) - F(0.2), F(z) + F(0.1));
+            const brume::vec3<F> d = brume::vec3<F>(glm::normalize(glm::dvec3(2.0, 0.2, -0.1)));
+            const brume::ray<F> v{o, d};
+            const auto s = brume::intersect_box(v, lo, hi);
+            REQUIRE(s.hit);
+            for (F sigma : {F(1e10), F(1e30), F(3e38)}) {
+                const F got = brume::homogeneous_box_sun_integral(v, s.t_enter, s.t_exit, lo, hi, sigma, back);
+                // Along the ray the view depth grows by 1 and the light depth by d.x per unit t.
+                const double rate = double(sigma) * (1.0 + double(d.x));
+                if (rate * 4 < double(std::numeric_limits<F>::max())) {
+                    CHECK(double(got) * rate == doctest::Approx(1.0).epsilon(1e-3));
+                } else {
+                    // σ·distance overflows float: the limit 0, within 1/rate (below float's
+                    // smallest normal number), never NaN.
+                    CHECK(got >= F(0));
+                    CHECK(double(got) <= 1.0 / rate);
+                }
+            }
+        }
+    }
+    // σt = +inf: 0 everywhere (the view attenuates at once), never NaN; on an empty segment too.
+    const brume::ray<F> v{brume::vec3<F>(F(-3), F(0), F(0)), brume::vec3<F>(F(1), F(0), F(0))};
+    const brume::vec3<F> up(F(0), F(1), F(0));
+    for (const brume::vec3<F>& l : {up, back, brume::vec3<F>(F(1), F(0), F(0))}) {
+        CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, inf, l) == F(0));
+        CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(2), lo, hi, inf, l) == F(0));
+        CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, F(3e38), l) >= F(0));
+        CHECK(std::isfinite(double(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, F(3e38), l))));
+    }
 }

@@ -173,6 +173,28 @@ TEST_CASE_TEMPLATE("shadow march is exact for a homogeneous medium and sums opti
     CHECK(ramp == doctest::Approx(std::exp(-2.0)).epsilon(sizeof(F) == 4 ? 1e-6 : 1e-14));
 }
 
+TEST_CASE("graded shadow steps hold their float error at every step count, as the uniform rule") {
+    // σ = 1, d = 10 (T = e^-10), growth 3: with step lengths by recurrence (ℓ_j = ℓ_(j-1)·q)
+    // float T was 4.2e-3 off at 16 384 steps and 1.7e-2 at 65 536, above the documented 6.3e-6
+    // from 6 949 steps on. The same for a ramp (σ = 1 + y/10) against double.
+    using V = glm::vec3;
+    using D = glm::dvec3;
+    for (int n : {64, 6949, 16384, 65536}) {
+        for (double growth : {1.0, 3.0, 8.0}) {
+            CAPTURE(n);
+            CAPTURE(growth);
+            const float homogeneous =
+                brume::shadow_transmittance_graded(V(0.0f), V(0, 1, 0), 10.0f, n, float(growth), [](const V&) { return 1.0f; });
+            CHECK(std::abs(double(homogeneous) / std::exp(-10.0) - 1.0) < 6.3e-6);
+            const float ramp = brume::shadow_transmittance_graded(V(0.0f), V(0, 1, 0), 10.0f, n, float(growth),
+                                                                  [](const V& p) { return 1.0f + p.y * 0.1f; });
+            const double ramp_d = brume::shadow_transmittance_graded(D(0.0), D(0, 1, 0), 10.0, n, growth,
+                                                                     [](const D& p) { return 1.0 + p.y * 0.1; });
+            CHECK(std::abs(double(ramp) / ramp_d - 1.0) < 6.3e-6);
+        }
+    }
+}
+
 TEST_CASE_TEMPLATE("graded shadow steps: exact when homogeneous, uniform at growth 1, finer near the sample",
                    F, float, double) {
     using V = glm::vec<3, F>;

@@ -20,12 +20,16 @@ namespace brume {
 
 namespace detail {
 
-/// ∫_0^ℓ e^(−(c + k·u)) du for c + k·u ≥ 0 on [0, ℓ]: ℓ·e^(−min(c, c + kℓ))·(1 − e^(−|k|ℓ))/(|k|ℓ),
-/// written from the end where the integrand is largest so that no factor overflows.
+/// ∫_0^ℓ e^(−σ·(x + s·u)) du for x + s·u ≥ 0 on [0, ℓ]:
+///   ℓ·e^(−σ·min(x, x + sℓ))·(1 − e^(−σ|s|ℓ))/(σ|s|ℓ),
+/// written from the end where the integrand is largest so that no factor overflows. Every
+/// product with σ is brume::optical_depth (0 when the distance is 0), so an infinite or
+/// overflowing σ on an empty piece or at the lit face gives 0 or the limit, never ∞·0 = NaN.
 template <class F>
-F exponential_piece(F c, F k, F len) {
-    F lowest = min(c, c + k * len);
-    return len * exp(-lowest) * one_minus_exp_over_x(abs(k) * len);
+F exponential_piece(F sigma, F x, F slope, F len) {
+    F lowest = optical_depth(sigma, min(x, max(x + slope * len, F(0))));
+    F spread = optical_depth(sigma, abs(slope) * len);
+    return len * exp(-lowest) * one_minus_exp_over_x(spread);
 }
 
 }  // namespace detail
@@ -41,9 +45,11 @@ F exponential_piece(F c, F k, F len) {
 /// distances cross; each piece is ∫ e^(−(c + k·u)) du in closed form (written from its
 /// brighter end, with brume::one_minus_exp_over_x). Domain: direction and to_light unit,
 /// box_min ≤ box_max, [t_min, t_max] inside the box (as intersect_box gives: max(t_enter, 0)
-/// to t_exit), σt ≥ 0. Edge values: t_max ≤ t_min gives 0; σt = 0 gives t_max − t_min;
+/// to t_exit), σt ≥ 0 including +inf. Edge values: t_max ≤ t_min gives 0; σt = 0 gives
+/// t_max − t_min; σt = +inf (or large enough that σt·d overflows) gives 0 and never NaN;
 /// to_light = 0 gives 0; points rounded just outside the box count as on its surface
-/// (d clamped to ≥ 0).
+/// (d clamped to ≥ 0), and a light distance below 2^-18 of the terms it is computed from
+/// counts as 0 (the lit face), so an opaque medium's lit face is lit on every backend.
 /// Float error: 4.5e-6 relative (55 ulp) against the long-double instantiation on the same
 /// inputs (docs/numerics.md); tests/test_homogeneous.cpp compares it with a fine march.
 template <class F>
@@ -89,10 +95,14 @@ F homogeneous_box_sun_integral(const ray<F>& view, F t_min, F t_max, const vec3<
             best_b = select(closer, b[i], best_b);
             best_d = select(closer, d, best_d);
         }
-        F d_start = max(best_a + best_b * s, F(0));
-        F c = sigma_t * ((s - t_min) + d_start);
-        F slope = sigma_t * (F(1) + best_b);
-        sum = sum + detail::exponential_piece(c, slope, len);
+        // d at the piece's start is a difference of terms of size `magnitude`; below 2^-18 of
+        // it (64 times their float rounding) it is the lit face itself, d = 0: a ray entering
+        // through that face would otherwise see e^(−σt·ε) for a rounding ε, which at σt = 1e30
+        // darkened pixels at random, differently on each backend.
+        F d_raw = best_a + best_b * s;
+        F magnitude = abs(best_a) + abs(best_b * s);
+        F d_start = select(d_raw > magnitude * F(3.814697265625e-06), d_raw, F(0));
+        sum = sum + detail::exponential_piece(sigma_t, (s - t_min) + d_start, F(1) + best_b, len);
     }
     return sum;
 }

@@ -216,14 +216,15 @@ F shadow_transmittance(const vec3<F>& position, const vec3<F>& to_light, F dista
 /// Why: the light a sample scatters depends most on the medium next to it (where a shadow ray
 /// first enters dense medium, the error of τ matters while T is still large); fine steps there
 /// and coarse ones far away cut the relative RMSE of the example scenes' images at 8 shadow
-/// steps and growth 3 by 1.6× (noise) and 2.5× (smoke) against uniform steps, for a multiply
-/// and a compensated sum of the position per step, a few additions; where shadow rays are
+/// steps and growth 3 by 1.6× (noise) and 2.5× (smoke) against uniform steps, for an exp
+/// and a compensated sum of the position per step; where shadow rays are
 /// short (the cloud, its rays cut to its content) uniform steps are 1.16× better
 /// (docs/report.md).
 /// Domain: as shadow_transmittance; growth ≥ 1, clamped to [1, 2^20] (NaN counts as 1: uniform
 /// steps); one step ignores growth. growth = 1 is the uniform midpoint rule.
 /// Float error: 6.3e-6 relative measured (1 … 64 steps, growth 1 … 8), from exp of the
-/// rounded summed depth, as the uniform rule (docs/numerics.md).
+/// rounded summed depth, as the uniform rule (docs/numerics.md); the same at 65 536 steps
+/// (tests/test_march.cpp), where step lengths by recurrence were 1.7e-2 off.
 template <class F, class SigmaT>
 F shadow_transmittance_graded(const vec3<F>& position, const vec3<F>& to_light, F distance,
                               int_t<F> steps, F growth, SigmaT&& sigma_t) {
@@ -233,19 +234,20 @@ F shadow_transmittance_graded(const vec3<F>& position, const vec3<F>& to_light, 
     F ratio = select(growth > F(1), min(growth, F(1048576)), F(1));
     F lambda = select(n > I(1), log(ratio) / F(max(n - I(1), I(1))), F(0));
     F first = d * one_minus_exp_over_x(lambda) / (F(n) * ratio * one_minus_exp_over_x(F(n) * lambda));
-    F q = exp(lambda);
-    // τ and its error, s_j and its error, ℓ·q^j
-    auto state = std::make_tuple(F(0), F(0), F(0), F(0), select(n > I(1), first, d));
+    // τ and its error, s_j and its error
+    auto state = std::make_tuple(F(0), F(0), F(0), F(0));
     state = bounded_loop<F>(n, state, [&](I j, auto& s) {
-        auto& [tau, tau_err, start, start_err, length] = s;
-        // The last step is what remains of the distance, so the lengths sum to it although
-        // ℓ·q^j drifts by about j ulp; s_j is a compensated sum, so the positions do not drift
-        // (plain sums left a float error 44× the uniform rule's).
+        auto& [tau, tau_err, start, start_err] = s;
+        // ℓ_j = ℓ·e^(jλ), each from its own exp: a few ulp at any step count (the recurrence
+        // ℓ_j = ℓ_(j−1)·q drifted by about j ulp, so that at 16 384 steps the lengths overshot
+        // the distance and the clamped remainder left T 4.2e-3 off). The last step is what
+        // remains of the distance, so the lengths sum to it; s_j is a compensated sum, so the
+        // positions do not drift (plain sums left a float error 44× the uniform rule's).
+        F length = select(n > I(1), first * exp(F(j) * lambda), d);
         F step = select(j == n - I(1), max(d - start, F(0)), length);
         vec3<F> sample = position + to_light * (start + F(0.5) * step);
         detail::compensated_add(tau, tau_err, detail::step_optical_depth(sigma_t(sample), step));
         detail::compensated_add(start, start_err, step);
-        length = length * q;
         return bool_t<F>(true);
     });
     return transmittance_from_optical_depth(std::get<0>(state));

@@ -309,6 +309,36 @@ TEST_CASE_TEMPLATE("an unbounded height fog renders on the GPU path as natively"
     CHECK(transmittance < 0.999);
 }
 
+TEST_CASE_TEMPLATE("an opaque homogeneous box renders its lit faces on the GPU path as natively", B, vulkan, gles) {
+    // σa = σs = 1e25 (the largest coefficient a scene may have): the closed form's lit faces
+    // once lost isolated pixels to the rounding of the entry point's light distance
+    // (e^(−σt·ε) = 0), differently natively and on the GPU: 25 dB apart at σ = 1e30.
+    sc::scene s = example("homogeneous_box");
+    auto& box = std::get<sc::homogeneous_box>(s.medium);
+    box.sigma_a = box.sigma_s = sc::max_coefficient;
+    s.image = {64, 48};
+    const image native = render_scene_native(s);
+    const comparison c = compare(native, B::run(scene_shaders(s), s));
+    report((std::string("opaque box ") + B::name + " vs native").c_str(), c);
+    CHECK(c.non_finite == 0);
+    CHECK(c.psnr >= 90.0);
+    // The lit faces are lit: an opaque medium scatters like a surface, radiance ω·p·E/(1 + b)
+    // of order the sun's, and no pixel on the box is black where a neighbour is lit.
+    double brightest = 0;
+    int dark_in_lit = 0;
+    for (int y = 1; y + 1 < native.height; ++y)
+        for (int x = 1; x + 1 < native.width; ++x) {
+            const float* p = native.pixel(x, y);
+            brightest = std::max(brightest, double(p[0]));
+            const bool on_box = p[3] < 0.5f;
+            const bool neighbours_lit = native.pixel(x - 1, y)[0] > 0.01f && native.pixel(x + 1, y)[0] > 0.01f &&
+                                        native.pixel(x, y - 1)[0] > 0.01f && native.pixel(x, y + 1)[0] > 0.01f;
+            dark_in_lit += on_box && neighbours_lit && p[0] < 0.25f * native.pixel(x - 1, y)[0];
+        }
+    CHECK(brightest > 0.01);
+    CHECK(dark_in_lit == 0);
+}
+
 TEST_CASE("uniform names from scene paths never clash with generated names") {
     // Every path any scene can offer (each medium, phase, light and emission variant) against
     // the names a scene shader generates: kernel functions, the image size, the output and the
