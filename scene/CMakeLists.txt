@@ -41,7 +41,7 @@ if(NOT BRUME_OPENVDB STREQUAL "OFF")
     endif()
 endif()
 
-add_library(brume_scene STATIC src/load.cpp src/grid_file.cpp src/vdb_file.cpp)
+add_library(brume_scene STATIC src/load.cpp src/grid_file.cpp src/vdb_file.cpp src/input_limits.cpp)
 add_library(brume::scene ALIAS brume_scene)
 target_include_directories(brume_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(brume_scene PUBLIC brume::brume PRIVATE nlohmann_json::nlohmann_json brume_warnings)
@@ -59,6 +59,8 @@ if(BRUME_BUILD_TESTS)
     # The default cloud (render/include/brume/render/scene.hpp, header-only) is what
     # examples/scenes/cloud.json must equal; the test reads that header, not brume_render.
     target_include_directories(brume_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/include)
+    # test_fuzz_regressions.cpp replays the fuzz targets' bodies (fuzz/fuzz_targets.hpp).
+    target_include_directories(brume_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
     target_link_libraries(brume_scene_tests PRIVATE brume_scene brume_doctest_main brume_warnings)
     target_compile_definitions(brume_scene_tests PRIVATE
         BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -103,7 +103,10 @@ target_compile_definitions(brume_tools_tests PRIVATE
     BRUME_CLI_PATH="${cli}" BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # test_report_kernels.cpp runs the report's measurements on descriptions of its own.
 target_include_directories(brume_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools
-                                                     ${PROJECT_SOURCE_DIR}/examples)
+                                                     ${PROJECT_SOURCE_DIR}/examples
+                                                     ${PROJECT_SOURCE_DIR}/fuzz)
+# test_cli_fuzz_regressions.cpp replays the command-line fuzz target (fuzz/, tools/cli.hpp).
+target_link_libraries(brume_tools_tests PRIVATE CLI11::CLI11)
 if(BRUME_BUILD_SCENE AND TARGET brume_render)
     target_compile_definitions(brume_tools_tests PRIVATE BRUME_HAVE_SCENES=1)
     target_link_libraries(brume_tools_tests PRIVATE nlohmann_json::nlohmann_json)
@@ -227,7 +230,7 @@ brume_expect_test(NAME tools/embed/bad_namespace_is_refused
             --set s --kernel hg_phase)
 if(BRUME_BUILD_SCENE AND TARGET brume_render)
     brume_expect_test(NAME tools/embed/missing_scene_is_refused
-        RC 2 REGEX "no_such_scene.json: cannot open the scene file"
+        RC 2 REGEX "no_such_scene.json: the scene file cannot be opened"
         COMMAND ${cli} embed --out-dir ${embed_out} --header ${embed_out}/h.hpp --namespace n
                 --scene ${CMAKE_CURRENT_BINARY_DIR}/no_such_scene.json)
 endif()

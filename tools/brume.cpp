@@ -64,6 +64,7 @@ namespace {
 
 using brume::tools::exit_usage;
 using brume::tools::non_empty_path;
+using brume::tools::add_any_grid_path_flag;
 constexpr int exit_out_of_date = 1;
 
 /// Test hook: BRUME_CODEGEN_TEST_CORRUPT=1 damages each output just before its validation, so
@@ -286,6 +287,7 @@ Command add_glsl(CLI::App& app) {
         std::string target = "snippet", out = "-";
         std::string scene;
         bool fragment_only = false;
+        bool any_grid_path = false;
     };
     auto a = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand(
@@ -298,6 +300,7 @@ Command add_glsl(CLI::App& app) {
         ->check(non_empty_path);
     c->add_flag("--fragment-only", a->fragment_only,
                 "with a scene: the fragment shader alone");
+    add_any_grid_path_flag(c, a->any_grid_path);
 #endif
     c->add_option("-k,--kernel", a->kernels,
                   "kernel to emit (repeatable; default: the whole library)")
@@ -315,7 +318,7 @@ Command add_glsl(CLI::App& app) {
             if (!a->kernels.empty() || c->count("--target") > 0)
                 throw Error("a scene file takes no --kernel or --target (its program is one "
                             "WebGL2 fragment shader; --fragment-only prints it alone)");
-            return brume::tools::run_glsl_scene({a->scene, a->fragment_only, a->out});
+            return brume::tools::run_glsl_scene({a->scene, a->fragment_only, a->out, a->any_grid_path});
         }
         if (a->fragment_only) throw Error("--fragment-only needs a scene file");
 #endif
@@ -328,6 +331,7 @@ Command add_spirv(CLI::App& app) {
         std::vector<std::string> kernels;
         std::string out;
         std::string scene;
+        bool any_grid_path = false;
     };
     auto a = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand(
@@ -337,6 +341,7 @@ Command add_spirv(CLI::App& app) {
                   "a scene file (docs/scenes.md): its Vulkan compute module instead (one "
                   "invocation per pixel)")
         ->check(non_empty_path);
+    add_any_grid_path_flag(c, a->any_grid_path);
 #endif
     c->add_option("-k,--kernel", a->kernels, "kernel to compile (repeatable; default: all, linked)")
         ->delimiter(',');
@@ -347,7 +352,7 @@ Command add_spirv(CLI::App& app) {
 #if defined(BRUME_HAVE_SCENES)
         if (!a->scene.empty()) {
             if (!a->kernels.empty()) throw Error("a scene file takes no --kernel");
-            return brume::tools::run_spirv_scene(a->scene, a->out);
+            return brume::tools::run_spirv_scene(a->scene, a->out, a->any_grid_path);
         }
 #endif
         return run_spirv(a->kernels, a->out);
@@ -394,7 +399,7 @@ Command add_check(CLI::App& app) {
         ->check(non_empty_path);
     c->add_option("--batch", a->batch,
                   "inputs per kernel (default 1024; expensive kernels use a fraction)")
-        ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
+        ->check(brume::tools::integer_in(1, 1 << 20));
     c->add_option("--seed", a->seed, "seed of the random part of the batches (default 1)");
     c->add_option("--vulkan-device", a->vulkan_device,
                   "Vulkan device: index or name substring (default: BRUME_VULKAN_DEVICE, else "

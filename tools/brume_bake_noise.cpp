@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
     int size = 40;
     app.add_option("scene", scene_file, "a scene file whose medium is \"noise\"")->required();
     app.add_option("-o,--output", out, "the .nrrd file to write")->required()->check(brume::tools::non_empty_path);
-    app.add_option("--size", size, "voxels per axis (default 40)")->check(CLI::Range(2, 512));
+    app.add_option("--size", size, "voxels per axis (default 40)")->check(brume::tools::integer_in(2, 512));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -105,10 +105,10 @@ int main(int argc, char** argv) {
         ->check(brume::tools::non_empty_path)
         ->capture_default_str();
     app.add_option("--width", width, "image width in pixels")
-        ->check(CLI::Range(1, 4096))
+        ->check(brume::tools::integer_in(1, 4096))
         ->capture_default_str();
     app.add_option("--height", height, "image height in pixels")
-        ->check(CLI::Range(1, 4096))
+        ->check(brume::tools::integer_in(1, 4096))
         ->capture_default_str();
     app.add_option("--backend", backends, "comma-separated: native, vulkan, gles")
         ->delimiter(',')

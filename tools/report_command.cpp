@@ -37,6 +37,7 @@ struct report_args {
     std::string csv, svg, markdown;
     std::string budget_ms, target_error;
     bool estimate_only = false;
+    bool any_grid_path = false;
     bool kernels = false, quick = false;
     bool backend_given = false;
     std::vector<std::string> kernel_names;
@@ -66,7 +67,7 @@ double positive_number(const std::string& text, const std::string& what, bool pe
     if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(v) || !(v > 0.0))
         throw rp::report_error(what + ": expected a positive number" +
                                (percent_allowed ? std::string(" (a fraction, 0.01, or a percentage, 1%)") : "") +
-                               ", got '" + text + "'");
+                               ", got " + quoted_input(text));
     return v * scale;
 }
 
@@ -189,7 +190,7 @@ int run_report(const report_args& a) {
     std::vector<sc::scene> scenes;
     std::vector<std::vector<rp::setting>> sweeps;
     for (const std::string& file : a.scenes) {
-        sc::scene s = scene_io::load_scene(file);
+        sc::scene s = scene_io::load_scene(file, {a.any_grid_path});
         if (a.width > 0) s.image.width = a.width;
         if (a.height > 0) s.image.height = a.height;
         sc::validate(s);
@@ -262,9 +263,15 @@ report_command add_report(CLI::App& app) {
                   "also write the integrators' head-to-head per scene as a Markdown table (the "
                   "README's performance section, scripts/report-readme)")
         ->check(non_empty_path);
-    c->add_option("--budget-ms", a->budget_ms, "print the most accurate setting within T ms per frame");
+    // An empty value is an error, not "not given" (the text is parsed in run_report).
+    const CLI::Validator given([](std::string& v) {
+        return v.empty() ? std::string("the value is empty; expected a positive number") : std::string();
+    }, "");
+    c->add_option("--budget-ms", a->budget_ms, "print the most accurate setting within T ms per frame")
+        ->check(given);
     c->add_option("--target-error", a->target_error,
-                  "print the cheapest setting reaching relative RMSE E (0.01 or 1%)");
+                  "print the cheapest setting reaching relative RMSE E (0.01 or 1%)")
+        ->check(given);
     c->add_flag("--estimate-only", a->estimate_only,
                 "no sweep: the a-priori estimates alone (with --target-error, the cheapest setting "
                 "by estimate)");
@@ -286,19 +293,20 @@ report_command add_report(CLI::App& app) {
                   "early-exit thresholds swept besides the scene's, at its steps (default 0,0.001,0.05)")
         ->delimiter(',');
     c->add_option("--lut", a->luts, "emission table sizes, as --steps (default 16,64,256,1024)");
-    c->add_option("--width", a->width, "image width (default: the scene's)")->check(CLI::Range(1, sc::max_image_size));
-    c->add_option("--height", a->height, "image height (default: the scene's)")->check(CLI::Range(1, sc::max_image_size));
-    c->add_option("--repeats", a->repeats, "timed repeats after the warm-up (default 3)")->check(CLI::Range(1, 100));
-    c->add_option("--threads", a->threads, "native threads (default 0: every core)")->check(CLI::Range(0u, 1024u));
+    c->add_option("--width", a->width, "image width (default: the scene's)")->check(brume::tools::integer_in(1, sc::max_image_size));
+    c->add_option("--height", a->height, "image height (default: the scene's)")->check(brume::tools::integer_in(1, sc::max_image_size));
+    c->add_option("--repeats", a->repeats, "timed repeats after the warm-up (default 3)")->check(brume::tools::integer_in(1, 100));
+    c->add_option("--threads", a->threads, "native threads (default 0: every core)")->check(brume::tools::integer_in(0, 1024));
     c->add_option("--tolerance", a->tolerance,
                   "reference: relative RMSE between successive doublings that ends them (default 1e-3)")
-        ->check(CLI::Range(1e-7, 0.5));
+        ->check(brume::tools::number_in(1e-7, 0.5));
     c->add_option("--cache-dir", a->cache_dir,
                   "where references are cached (default $XDG_CACHE_HOME/brume/report or "
                   "~/.cache/brume/report)")
         ->check(non_empty_path);
     c->add_flag("--no-cache", a->no_cache, "compute the reference, neither read nor write the cache");
     c->add_flag("--progress", a->progress, "progress on stderr even when it is not a terminal");
+    add_any_grid_path_flag(c, a->any_grid_path);
     c->add_flag("--wall-time", a->wall_time,
                 "time the GPU paths by wall clock even where the device has timestamp or timer "
                 "queries");

@@ -90,6 +90,7 @@ struct render_args {
     unsigned threads = 0;
     bool progress = false;
     bool marched = false;
+    bool any_grid_path = false;
 };
 
 int run_render(const render_args& a) {
@@ -99,7 +100,7 @@ int run_render(const render_args& a) {
                                  ": the output must end in .png (tonemapped sRGB) or .pfm "
                                  "(linear radiance)");
     brume::io::check_writable(a.out);
-    scenes::scene s = scene_io::load_scene(a.scene);
+    scenes::scene s = scene_io::load_scene(a.scene, {a.any_grid_path});
     if (a.width > 0) s.image.width = a.width;
     if (a.height > 0) s.image.height = a.height;
     scenes::validate(s);  // the --width / --height limits, as the file's
@@ -139,7 +140,7 @@ int run_render(const render_args& a) {
 }  // namespace
 
 int run_glsl_scene(const glsl_scene_args& a) {
-    const scenes::scene s = scene_io::load_scene(a.scene);
+    const scenes::scene s = scene_io::load_scene(a.scene, {a.any_grid_path});
     const render::webgl2_program p = render::scene_webgl2(s);
     std::string text;
     if (a.fragment_only) {
@@ -152,8 +153,8 @@ int run_glsl_scene(const glsl_scene_args& a) {
     return 0;
 }
 
-int run_spirv_scene(const std::string& scene, const std::string& out) {
-    const scenes::scene s = scene_io::load_scene(scene);
+int run_spirv_scene(const std::string& scene, const std::string& out, bool any_grid_path) {
+    const scenes::scene s = scene_io::load_scene(scene, {any_grid_path});
     const render::scene_program p = render::scene_shaders(s);  // compiled and validated
     emit(out, codegen::spirv_bytes(p.shaders.spirv));
     return 0;
@@ -170,13 +171,14 @@ render_command add_render(CLI::App& app) {
         ->required()
         ->check(non_empty_path);
     c->add_option("--width", a->width, "image width in pixels (default: the scene's)")
-        ->check(CLI::Range(1, scenes::max_image_size));
+        ->check(brume::tools::integer_in(1, scenes::max_image_size));
     c->add_option("--height", a->height, "image height in pixels (default: the scene's)")
-        ->check(CLI::Range(1, scenes::max_image_size));
+        ->check(brume::tools::integer_in(1, scenes::max_image_size));
     c->add_option("--threads", a->threads, "native threads (default 0: every core)")
-        ->check(CLI::Range(0u, 1024u));
+        ->check(brume::tools::integer_in(0, 1024));
     c->add_flag("--progress", a->progress,
                 "show the progress bar even when stderr is not a terminal");
+    add_any_grid_path_flag(c, a->any_grid_path);
     c->add_flag("--marched", a->marched,
                 "march every medium (no closed forms): the reference the closed forms match");
     return {c, [a] { return run_render(*a); }};

@@ -58,6 +58,7 @@ struct web_args {
     bool force = false;
     int width = 0, height = 0;
     std::vector<std::string> tweakables;
+    bool any_grid_path = false;
 };
 
 // ---- What WebGL2 can serve ----------------------------------------------------------------
@@ -329,7 +330,8 @@ page build_page(const scenes::scene& s, const std::string& source) {
     }
     m["samplers"] = samplers;
     m["settings"] = settings(s, fs::path(source).filename().string());
-    files["manifest.json"] = m.dump(2) + "\n";
+    // A byte of the file's name that is not UTF-8 shows as U+FFFD (JSON holds UTF-8 only).
+    files["manifest.json"] = m.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
     return files;
 }
 
@@ -456,7 +458,7 @@ void write_folder(fs::path dir, const page& files, bool force) {
 }
 
 int run_web(const web_args& a) {
-    scenes::scene s = scene_io::load_scene(a.scene);
+    scenes::scene s = scene_io::load_scene(a.scene, {a.any_grid_path});
     if (a.width > 0) s.image.width = a.width;
     if (a.height > 0) s.image.height = a.height;
     for (const std::string& t : a.tweakables) s.tweakable.insert(t);
@@ -493,12 +495,13 @@ web_command add_web(CLI::App& app) {
                   "the folder to write (created; its parent must exist and be writable)")
         ->required()
         ->check(non_empty_path);
+    add_any_grid_path_flag(c, a->any_grid_path);
     c->add_flag("--force", a->force,
                 "replace the folder when it holds a page that brume web wrote before");
     c->add_option("--width", a->width, "image width in pixels (default: the scene's)")
-        ->check(CLI::Range(1, webgl2_min_max_texture_size));
+        ->check(brume::tools::integer_in(1, webgl2_min_max_texture_size));
     c->add_option("--height", a->height, "image height in pixels (default: the scene's)")
-        ->check(CLI::Range(1, webgl2_min_max_texture_size));
+        ->check(brume::tools::integer_in(1, webgl2_min_max_texture_size));
     c->add_option("--tweakable", a->tweakables,
                   "also keep this scene value as a uniform with a slider (repeatable; a path "
                   "as in the scene's \"tweakable\" list)");

@@ -211,6 +211,16 @@ inline constexpr int min_lut_size = 2;
 inline constexpr int max_lut_size = 4096;
 /// How far a direction's length may be from 1.
 inline constexpr double unit_tolerance = 1e-4;
+/// Scene values are validated in double and rendered in float (largest 3.4e38), so each is
+/// bounded where what the renderer computes from it stays finite, and refused beyond that by
+/// its key: positions and heights so that a distance, its square (3e18) and σt·distance stay
+/// within float; absorption and scattering coefficients so that σt·distance ≤ 2e25·3.5e9
+/// does, as the closed forms need (an overflowing σt·d made a lit face black); every other
+/// real value (colours, intensities, scales, frequencies, temperatures) within 1e30, so that
+/// the sum of a few products of them does.
+inline constexpr double max_coordinate = 1e9;
+inline constexpr double max_coefficient = 1e25;
+inline constexpr double max_value = 1e30;
 
 struct scene {
     scenes::medium medium = homogeneous_box{};
@@ -261,22 +271,31 @@ inline std::string format_vector(const vec3& v) {
 
 namespace detail {
 
-inline void require_finite(const std::string& path, double v,
-                           const char* what = "a finite number") {
-    if (!std::isfinite(v))
-        throw scene_error(path, std::string("must be ") + what + ", got " + format_number(v));
+/// A finite value beyond the bound `hi` that keeps its float rendering finite.
+inline void require_within(const std::string& path, double v, double hi) {
+    if (std::abs(v) > hi)
+        throw scene_error(path, "must be at most " + format_number(hi) +
+                                    " in magnitude (scene values are rendered in float, whose "
+                                    "largest is 3.4e+38), got " + format_number(v));
 }
 
-inline void require_at_least(const std::string& path, double v, double lo) {
+inline void require_finite(const std::string& path, double v, double hi = max_value) {
+    if (!std::isfinite(v)) throw scene_error(path, "must be a finite number, got " + format_number(v));
+    require_within(path, v, hi);
+}
+
+inline void require_at_least(const std::string& path, double v, double lo, double hi = max_value) {
     if (!std::isfinite(v) || v < lo)
         throw scene_error(
             path, "must be finite and >= " + format_number(lo) + ", got " + format_number(v));
+    require_within(path, v, hi);
 }
 
-inline void require_above(const std::string& path, double v, double lo) {
+inline void require_above(const std::string& path, double v, double lo, double hi = max_value) {
     if (!std::isfinite(v) || !(v > lo))
         throw scene_error(
             path, "must be finite and > " + format_number(lo) + ", got " + format_number(v));
+    require_within(path, v, hi);
 }
 
 inline void require_closed(const std::string& path, double v, double lo, double hi) {
@@ -297,8 +316,8 @@ inline void require_int(const std::string& path, long long v, long long lo, long
                                     std::to_string(hi) + "], got " + std::to_string(v));
 }
 
-inline void require_finite_vector(const std::string& path, const vec3& v) {
-    for (int i = 0; i < 3; ++i) require_finite(path + "[" + std::to_string(i) + "]", v[i]);
+inline void require_finite_vector(const std::string& path, const vec3& v, double hi = max_value) {
+    for (int i = 0; i < 3; ++i) require_finite(path + "[" + std::to_string(i) + "]", v[i], hi);
 }
 
 inline void require_colour(const std::string& path, const vec3& v) {
@@ -306,8 +325,8 @@ inline void require_colour(const std::string& path, const vec3& v) {
 }
 
 inline void require_box(const std::string& path, const box& b) {
-    require_finite_vector(path + ".min", b.min);
-    require_finite_vector(path + ".max", b.max);
+    require_finite_vector(path + ".min", b.min, max_coordinate);
+    require_finite_vector(path + ".max", b.max, max_coordinate);
     for (int i = 0; i < 3; ++i)
         if (!(b.min[i] < b.max[i]))
             throw scene_error(path, "min must be below max in every component, got min " +
@@ -315,8 +334,8 @@ inline void require_box(const std::string& path, const box& b) {
 }
 
 inline void require_coefficients(const std::string& prefix, double sigma_a, double sigma_s) {
-    require_at_least(prefix + "sigma_a", sigma_a, 0.0);
-    require_at_least(prefix + "sigma_s", sigma_s, 0.0);
+    require_at_least(prefix + "sigma_a", sigma_a, 0.0, max_coefficient);
+    require_at_least(prefix + "sigma_s", sigma_s, 0.0, max_coefficient);
 }
 
 inline void validate_medium(const medium& m) {
@@ -325,8 +344,8 @@ inline void validate_medium(const medium& m) {
         require_box("medium.box", h->bounds);
     } else if (const auto* f = std::get_if<height_fog>(&m)) {
         require_coefficients("medium.", f->sigma_a, f->sigma_s);
-        require_finite("medium.reference_height", f->reference_height);
-        require_above("medium.scale_height", f->scale_height, 0.0);
+        require_finite("medium.reference_height", f->reference_height, max_coordinate);
+        require_above("medium.scale_height", f->scale_height, 0.0, max_coordinate);
         if (f->bounds) require_box("medium.box", *f->bounds);
     } else if (const auto* g = std::get_if<density_grid>(&m)) {
         std::int64_t voxels = 1;
@@ -409,8 +428,8 @@ inline void validate_emission(const emission& e) {
 }
 
 inline void validate_camera(const camera& c) {
-    require_finite_vector("camera.eye", c.eye);
-    require_finite_vector("camera.target", c.target);
+    require_finite_vector("camera.eye", c.eye, max_coordinate);
+    require_finite_vector("camera.target", c.target, max_coordinate);
     require_finite_vector("camera.up", c.up);
     const vec3 forward = c.target - c.eye;
     if (!(glm::length(forward) > 0.0))

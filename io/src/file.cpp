@@ -114,6 +114,10 @@ void check(const fs::path& path, const target& t) {
     if (::stat(dir.c_str(), &ds) != 0)
         fail(path, "the directory " + quoted(dir) + ": " + errno_text(errno));
     if (!S_ISDIR(ds.st_mode)) fail(path, quoted(dir) + " is not a directory");
+    // As a read-only file: refused for root too, who could write there (brume web does the same).
+    if ((ds.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) == 0)
+        fail(path, "the directory " + quoted(dir) + " is read-only (mode " + mode_text(ds.st_mode) +
+                       "); make it writable or choose another place");
     if (::access(dir.c_str(), W_OK) != 0)
         fail(path, "cannot create a file in " + quoted(dir) + ": " + errno_text(errno));
 }

@@ -107,6 +107,7 @@ std::string join(const std::vector<std::string>& items) {
 
 /// "; did you mean 'x'?" for the nearest of `valid` within a third of the name's length.
 std::string suggestion(const std::string& name, const std::vector<std::string>& valid) {
+    if (name.size() > 64) return "";  // no key or name is that long
     std::size_t best = std::string::npos;
     std::string nearest;
     for (const std::string& v : valid) {
@@ -120,9 +121,34 @@ std::string suggestion(const std::string& name, const std::vector<std::string>& 
     return "; did you mean '" + nearest + "'?";
 }
 
+/// A short preview of a JSON value, never longer than about `budget` characters whatever the
+/// value's size: strings through quote(), arrays and objects by their first members.
+void preview(const json& j, std::string& out, std::size_t budget) {
+    if (out.size() >= budget) return;
+    // As JSON writes it ("x", [1,2], {"a":1}), strings cut and escaped by quote().
+    if (j.is_string()) {
+        out += "\"" + quote(j.get_ref<const std::string&>(), budget - out.size() + 2, false) + "\"";
+    } else if (j.is_array() || j.is_object()) {
+        out += j.is_array() ? "[" : "{";
+        std::size_t k = 0;
+        for (auto it = j.begin(); it != j.end(); ++it, ++k) {
+            if (out.size() >= budget) {
+                out += "... (" + std::to_string(j.size()) + (j.is_array() ? " elements)" : " members)");
+                break;
+            }
+            if (k) out += ",";
+            if (j.is_object()) out += "\"" + quote(it.key(), 24, false) + "\":";
+            preview(*it, out, budget);
+        }
+        out += j.is_array() ? "]" : "}";
+    } else {
+        out += j.dump();  // a number, true, false or null: short
+    }
+}
+
 std::string describe(const json& j) {
-    std::string text = j.dump();
-    if (text.size() > 40) text = text.substr(0, 37) + "...";
+    std::string text;
+    preview(j, text, 40);
     return std::string(j.type_name()) + " " + text;
 }
 
@@ -137,7 +163,27 @@ std::string index_path(const std::string& path, std::size_t i) {
 /// Reading one scene text: errors carry its source name.
 class reader {
 public:
-    explicit reader(std::string source) : source_(std::move(source)) {}
+    reader(std::string source, load_options options) : source_(std::move(source)), options_(options) {}
+
+    /// A grid file must resolve (symbolic links followed) inside the scene's folder, unless
+    /// the options allow any path: a scene from elsewhere must not read, nor `brume web`
+    /// publish, a file outside it.
+    void grid_file_allowed(const std::filesystem::path& file, const std::filesystem::path& base_dir) const {
+        if (options_.allow_any_grid_path) return;
+        std::error_code e1, e2;
+        const std::filesystem::path dir = std::filesystem::weakly_canonical(
+            base_dir.empty() ? std::filesystem::path(".") : base_dir, e1);
+        const std::filesystem::path real = std::filesystem::weakly_canonical(file, e2);
+        if (e1 || e2)
+            fail("medium.file", "cannot resolve grid file " + quote_path(file) + " (" +
+                                    (e1 ? e1 : e2).message() + ")");
+        const std::filesystem::path rel = real.lexically_relative(dir);
+        if (rel.empty() || *rel.begin() == "..")
+            fail("medium.file", "grid file " + quote_path(file) + " resolves to " + quote_path(real) +
+                                    ", outside the scene's folder " + quote_path(dir) +
+                                    "; a grid file must lie in that folder or below it (pass "
+                                    "--allow-any-grid-path to read it anyway)");
+    }
 
     [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
         throw load_error(source_, path, problem);
@@ -152,7 +198,7 @@ public:
             if (std::find(s.keys.begin(), s.keys.end(), key) == s.keys.end()) {
                 std::vector<std::string> sorted = s.keys;
                 std::sort(sorted.begin(), sorted.end());
-                fail(join_path(path, key), "unknown key in " + what + "; valid keys: " +
+                fail(join_path(path, quote(key, 48, false)), "unknown key in " + what + "; valid keys: " +
                                                join(sorted) + suggestion(key, s.keys));
             }
         }
@@ -180,7 +226,7 @@ public:
             fail(path, "expected a string (one of: " + join(allowed) + "), got " + describe(j));
         std::string s = j.get<std::string>();
         if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end())
-            fail(path, "'" + s + "' is not one of: " + join(allowed) + suggestion(s, allowed));
+            fail(path, quote(s) + " is not one of: " + join(allowed) + suggestion(s, allowed));
         return s;
     }
 
@@ -320,6 +366,7 @@ public:
             fail("medium.file", "expected a path string, got " + describe(file_json));
         const std::filesystem::path relative = file_json.get<std::string>();
         const std::filesystem::path file = relative.is_absolute() ? relative : base_dir / relative;
+        grid_file_allowed(file, base_dir);
         std::string format;
         if (j.contains("format")) {
             format = string(j["format"], "medium.format", {"raw", "nrrd", "vdb"});
@@ -332,14 +379,16 @@ public:
             else if (ext == ".vdb")
                 format = "vdb";
             else
-                fail("medium.format", "missing, and the extension of '" + relative.string() +
-                                          "' does not tell it; give \"format\": \"raw\", "
+                fail("medium.format", "missing, and the extension of " + quote_path(relative) +
+                                          " does not tell it; give \"format\": \"raw\", "
                                           "\"nrrd\" or \"vdb\"");
         }
         if (format != "vdb" && j.contains("grid"))
             fail("medium.grid", "only for format 'vdb'; it names the grid of an OpenVDB file");
-        if (!std::filesystem::exists(file))
-            fail("medium.file", "grid file '" + file.string() + "' does not exist");
+        std::error_code exists_error;
+        if (!std::filesystem::exists(file, exists_error))
+            fail("medium.file", "grid file " + quote_path(file) + " does not exist" +
+                                    (exists_error ? " (" + exists_error.message() + ")" : std::string()));
         try {
             if (format == "raw") {
                 if (!dims)
@@ -393,8 +442,8 @@ public:
                 if (dims && *dims != data.dimensions)
                     fail("medium.dimensions",
                          "[" + std::to_string((*dims)[0]) + ", " + std::to_string((*dims)[1]) +
-                             ", " + std::to_string((*dims)[2]) + "] disagrees with grid '" + name +
-                             "', whose active voxels span " + std::to_string(data.dimensions[0]) +
+                             ", " + std::to_string((*dims)[2]) + "] disagrees with grid " + quote(name) +
+                             ", whose active voxels span " + std::to_string(data.dimensions[0]) +
                              " x " + std::to_string(data.dimensions[1]) + " x " +
                              std::to_string(data.dimensions[2]));
                 g.dimensions = data.dimensions;
@@ -410,15 +459,19 @@ public:
     /// "density", else the only float grid.
     std::string vdb_grid(const std::filesystem::path& file, const std::vector<vdb_grid_info>& grids,
                          const std::optional<std::string>& requested) const {
-        const std::string f = "'" + file.string() + "'";
+        const std::string f = quote_path(file);
         std::vector<std::string> all, floats;
         for (const vdb_grid_info& g : grids) {
-            all.push_back(g.name + " (" + g.value_type + (g.level_set ? ", level set" : "") + ")");
-            if (g.value_type == "float") floats.push_back(g.name);
+            // Names come from the file: each quoted, and at most 16 listed.
+            if (all.size() < 16)
+                all.push_back(quote(g.name, 48, false) + " (" + quote(g.value_type, 24, false) +
+                              (g.level_set ? ", level set" : "") + ")");
+            if (g.value_type == "float" && floats.size() < 16) floats.push_back(quote(g.name, 48, false));
         }
+        if (grids.size() > 16) all.push_back("... (" + std::to_string(grids.size()) + " grids)");
         const std::string listing = all.empty() ? "none" : join(all);
         const auto level_set = [&](const std::string& path, const std::string& name) {
-            fail(path, "grid '" + name + "' of " + f +
+            fail(path, "grid " + quote(name) + " of " + f +
                            " is a level set (signed distances, not densities); convert it to a "
                            "fog volume first");
         };
@@ -429,31 +482,34 @@ public:
             if (it == grids.end()) {
                 std::vector<std::string> names;
                 for (const vdb_grid_info& g : grids) names.push_back(g.name);
-                fail("medium.grid", "no grid named '" + *requested + "' in " + f +
+                fail("medium.grid", "no grid named " + quote(*requested) + " in " + f +
                                         "; its grids: " + listing + suggestion(*requested, names));
             }
             if (it->value_type != "float")
-                fail("medium.grid", "grid '" + *requested + "' of " + f + " holds " +
-                                        it->value_type +
+                fail("medium.grid", "grid " + quote(*requested) + " of " + f + " holds " +
+                                        quote(it->value_type, 24, false) +
                                         " values; densities come from a float grid, here: " +
                                         (floats.empty() ? "none" : join(floats)));
             if (it->level_set) level_set("medium.grid", *requested);
             return *requested;
         }
-        if (floats.empty())
+        if (floats.empty())  // no float grid
             fail("medium.file", f +
                                     " holds no float grid; densities come from a float grid (its "
                                     "grids: " +
                                     listing + ")");
+        std::vector<std::string> float_names;
+        for (const vdb_grid_info& g : grids)
+            if (g.value_type == "float") float_names.push_back(g.name);
         std::string chosen;
-        if (std::find(floats.begin(), floats.end(), "density") != floats.end())
+        if (std::find(float_names.begin(), float_names.end(), "density") != float_names.end())
             chosen = "density";
-        else if (floats.size() == 1)
-            chosen = floats[0];
+        else if (float_names.size() == 1)
+            chosen = float_names[0];
         else
             fail("medium.grid",
                  "missing, and " + f + " holds several float grids, none named 'density': " +
-                     join(floats) + "; name one, e.g. \"grid\": \"" + floats[0] + "\"");
+                     join(floats) + "; name one, e.g. \"grid\": \"" + quote(float_names[0], 48, false) + "\"");
         for (const vdb_grid_info& g : grids)
             if (g.name == chosen && g.level_set) level_set("medium.file", chosen);
         return chosen;
@@ -564,7 +620,7 @@ public:
             if (!j[i].is_string()) fail(p, "expected a value path string, got " + describe(j[i]));
             const std::string t = j[i].get<std::string>();
             if (valid.count(t) == 0)
-                fail(p, "'" + t + "' is not a tweakable value of this scene; it offers: " +
+                fail(p, quote(t) + " is not a tweakable value of this scene; it offers: " +
                             join(list) + suggestion(t, list));
             s.tweakable.insert(t);
         }
@@ -575,12 +631,14 @@ public:
         if (!root.contains("brume_scene"))
             fail("brume_scene", "missing; a scene file starts with \"brume_scene\": " +
                                     std::to_string(scene_version));
-        const json& version = root["brume_scene"];
-        if (!version.is_number_integer())
+        // An integer, which may be written 1.0 like every integer of the schema.
+        const json& version_json = root["brume_scene"];
+        if (!version_json.is_number())
             fail("brume_scene", "expected the version integer " + std::to_string(scene_version) +
-                                    ", got " + describe(version));
-        if (version.get<long long>() != scene_version)
-            fail("brume_scene", "version " + version.dump() +
+                                    ", got " + describe(version_json));
+        const int version = integer(version_json, "brume_scene");
+        if (version != scene_version)
+            fail("brume_scene", "version " + std::to_string(version) +
                                     " is not supported; this build reads version " +
                                     std::to_string(scene_version));
         if (!root.contains("medium")) fail("medium", "missing; every scene has a medium");
@@ -607,29 +665,165 @@ public:
 
 private:
     std::string source_;
+    load_options options_;
+};
+
+}  // namespace
+
+namespace {
+
+/// The line and column (from 1) of byte `offset` of `text`.
+std::string line_and_column(std::string_view text, std::size_t offset) {
+    offset = std::min(offset, text.size());
+    std::size_t line = 1, column = 1;
+    for (std::size_t k = 0; k < offset; ++k) {
+        if (text[k] == '\n') {
+            ++line;
+            column = 1;
+        } else {
+            ++column;
+        }
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+/// Builds the JSON value of a scene text through nlohmann's SAX interface, iteratively, while
+/// it knows the JSON path of every value: so that a syntax error, a number beyond double, a
+/// duplicate key, a number that underflows to 0 and nesting deeper than max_json_depth are
+/// each refused naming the path, the line and the column (nlohmann's own parse() reports
+/// none of the first four by path, keeps the last duplicate silently, and its error
+/// description of a deep value recursed until the stack ran out).
+class scene_sax : public nlohmann::json_sax<json> {
+public:
+    scene_sax(std::string_view text, const std::string& source) : text_(text), source_(source) {}
+
+    json result;
+
+    bool null() override { return put(json(nullptr)); }
+    bool boolean(bool v) override { return put(json(v)); }
+    bool number_integer(number_integer_t v) override { return put(json(v)); }
+    bool number_unsigned(number_unsigned_t v) override { return put(json(v)); }
+    bool number_float(number_float_t v, const string_t& literal) override {
+        // 1e-400 reads as 0 in double; a value that small is a typing error, not a density.
+        if (v == 0 && literal.find_first_of("123456789") < literal.find_first_of("eE"))
+            fail(value_path(), "the number " + quote(literal) +
+                                   " is too small for a double (it would read as 0); write 0 or a "
+                                   "number of magnitude at least 2.2e-308");
+        return put(json(v));
+    }
+    bool string(string_t& v) override { return put(json(std::move(v))); }
+    bool binary(binary_t&) override { return put(json(nullptr)); }  // not in JSON text
+    bool start_object(std::size_t) override { return open(json::object()); }
+    bool start_array(std::size_t) override { return open(json::array()); }
+    bool end_object() override { return close(); }
+    bool end_array() override { return close(); }
+    bool key(string_t& k) override {
+        json& object = *stack_.back().value;
+        if (object.contains(k))
+            fail(join_path(stack_.back().path, quote(k, 48, false)),
+                 "duplicate key: each key may appear once in an object (a later value would "
+                 "silently replace the earlier one)");
+        key_ = std::move(k);
+        return true;
+    }
+    bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) override {
+        const std::string where = line_and_column(text_, position == 0 ? 0 : position - 1);
+        if (e.id == 406) {  // out_of_range: a number beyond double; where its text starts
+            const std::size_t start = position >= token.size() ? position - token.size() : 0;
+            fail(value_path(), line_and_column(text_, start) + ": the number " + quote(token) +
+                                   " does not fit a double (largest magnitude 1.8e308)");
+        }
+        // nlohmann's text after its "[json.exception.parse_error.101] parse error at line
+        // L, column C: " prefix, which repeats what we say.
+        std::string what = e.what();
+        const std::size_t colon = what.find(": ", what.find(']'));
+        if (colon != std::string::npos) what = what.substr(colon + 2);
+        fail(value_path(), where + ": not valid JSON: " + quote(what, 200, false));
+    }
+
+private:
+    struct frame {
+        json* value;
+        std::string path;
+    };
+
+    [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
+        throw load_error(source_, path, problem);
+    }
+
+    /// The path of the value that comes next.
+    std::string value_path() const {
+        if (stack_.empty()) return "";
+        const frame& f = stack_.back();
+        if (f.value->is_array()) return index_path(f.path, f.value->size());
+        return join_path(f.path, quote(key_, 48, false));
+    }
+
+    /// Places `v` in its parent (or as the result); returns where it went.
+    json* place(json&& v) {
+        if (stack_.empty()) {
+            result = std::move(v);
+            return &result;
+        }
+        json& parent = *stack_.back().value;
+        if (parent.is_array()) {
+            parent.push_back(std::move(v));
+            return &parent.back();
+        }
+        json& slot = parent[key_];
+        slot = std::move(v);
+        return &slot;
+    }
+
+    bool put(json&& v) {
+        place(std::move(v));
+        return true;
+    }
+
+    bool open(json&& v) {
+        if (int(stack_.size()) >= max_json_depth)
+            fail(value_path(), "nested deeper than " + std::to_string(max_json_depth) +
+                                   " levels; a brume scene nests at most 4 deep");
+        const std::string path = value_path();
+        stack_.push_back({place(std::move(v)), path});
+        return true;
+    }
+
+    bool close() {
+        stack_.pop_back();
+        return true;
+    }
+
+    std::string_view text_;
+    const std::string& source_;
+    std::vector<frame> stack_;
+    std::string key_;
 };
 
 }  // namespace
 
 scenes::scene parse_scene(std::string_view json_text, const std::filesystem::path& base_dir,
-                          const std::string& source) {
-    json root;
-    try {
-        root = json::parse(json_text.begin(), json_text.end());
-    } catch (const json::parse_error& e) {
-        throw load_error(source, "", std::string("not valid JSON: ") + e.what());
-    } catch (const json::out_of_range& e) {  // a number beyond the range of double
-        throw load_error(source, "", std::string("a number does not fit a double: ") + e.what());
-    }
-    return reader(source).scene(root, base_dir);
+                          const std::string& source, const load_options& options) {
+    if (json_text.size() > max_scene_file_bytes)
+        throw load_error(source, "", "the scene text holds " + std::to_string(json_text.size()) +
+                                         " bytes, more than the " + std::to_string(max_scene_file_bytes) +
+                                         " allowed; put a large grid in a grid file");
+    scene_sax sax(json_text, source);
+    (void)json::sax_parse(json_text.begin(), json_text.end(), &sax);  // it throws on every error
+    return reader(source, options).scene(sax.result, base_dir);
 }
 
-scenes::scene load_scene(const std::filesystem::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw load_error(file.string(), "", "cannot open the scene file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_scene(text.str(), file.parent_path(), file.string());
+scenes::scene load_scene(const std::filesystem::path& file, const load_options& options) {
+    std::string text;
+    try {
+        text = input_file(file, max_scene_file_bytes).read_all();
+    } catch (const grid_error& e) {
+        std::string why = e.what();
+        const std::string name = quote_path(file) + ": ";
+        if (why.rfind(name, 0) == 0) why = why.substr(name.size());
+        throw load_error(file.string(), "", "the scene file " + why);
+    }
+    return parse_scene(text, file.parent_path(), file.string(), options);
 }
 
 std::vector<std::string> schema_keys() {

@@ -4,6 +4,8 @@
 // package.
 #include <brume/scene_io/load.hpp>
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -19,7 +21,7 @@ namespace brume::scene_io {
 
 namespace {
 
-std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+std::string quoted(const std::filesystem::path& p) { return quote_path(p); }
 
 }  // namespace
 
@@ -30,8 +32,9 @@ namespace {
 /// The grids of `file`, read whole. The stream throws at the first short read: OpenVDB itself
 /// reads on past the end of a truncated file, taking garbage for lengths.
 openvdb::GridPtrVecPtr read_grids(const std::filesystem::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw grid_error(quoted(file) + ": cannot open the grid file");
+    // A regular file of bounded size, read whole before OpenVDB sees it (input_file: never a
+    // FIFO, device or directory).
+    std::istringstream in(input_file(file, max_grid_file_bytes).read_all(), std::ios::binary);
     unsigned char bytes[8] = {};
     in.read(reinterpret_cast<char*>(bytes), 8);
     std::uint64_t magic = 0;  // OPENVDB_MAGIC, written as a little-endian 64-bit integer
@@ -69,7 +72,7 @@ std::string coord(const openvdb::Coord& c) {
 }
 
 grid_data to_dense(const std::filesystem::path& file, const openvdb::GridBase& base) {
-    const std::string where = quoted(file) + ": grid '" + base.getName() + "' ";
+    const std::string where = quoted(file) + ": grid " + quote(base.getName()) + " ";
     const openvdb::FloatGrid* grid = dynamic_cast<const openvdb::FloatGrid*>(&base);
     if (!grid)
         throw grid_error(where + "holds " + base.valueType() +
@@ -133,7 +136,7 @@ grid_data read_vdb_grid(const std::filesystem::path& file, const vdb_grid_choose
     const std::string name = choose(infos(*grids));
     for (const openvdb::GridBase::Ptr& g : *grids)
         if (g->getName() == name) return to_dense(file, *g);
-    throw grid_error(quoted(file) + ": holds no grid named '" + name + "'");
+    throw grid_error(quoted(file) + ": holds no grid named " + quote(name));
 }
 
 grid_data read_vdb_grid(const std::filesystem::path& file, const std::string& grid_name) {

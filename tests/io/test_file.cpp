@@ -148,6 +148,19 @@ TEST_CASE("write_file refuses a read-only file, also for root, and leaves it as 
     CHECK(entries(s.dir) == 2);
 }
 
+TEST_CASE("write_file refuses a read-only directory, also for root, and creates nothing there") {
+    Scratch s("readonly_dir");
+    const fs::path dir = s.dir / "ro";
+    fs::create_directories(dir);
+    REQUIRE(::chmod(dir.c_str(), 0555) == 0);
+    const std::string e = error_of([&] { brume::io::write_file(dir / "new.txt", "x"); });
+    CHECK(contains(e, "read-only (mode 0555)"));
+    CHECK(error_of([&] { brume::io::check_writable(dir / "new.txt"); }) == e);
+    CHECK(entries(dir) == 0);
+    REQUIRE(::chmod(dir.c_str(), 0755) == 0);
+    CHECK(error_of([&] { brume::io::write_file(dir / "new.txt", "x"); }).empty());
+}
+
 TEST_CASE("write_file refuses an empty path and a directory, naming them") {
     Scratch s("refuse");
     CHECK(contains(error_of([] { brume::io::write_file("", "x"); }), "the output path is empty"));

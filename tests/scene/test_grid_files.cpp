@@ -153,7 +153,7 @@ TEST_CASE("bad NRRD headers are refused by name") {
     CHECK(error("NRRD0004\ntype uint8\n" + tail, data) ==
           where + "malformed header line 'type uint8'");
     CHECK(error("NRRD0004\ntype: uint8\ndimension: 3", {}) ==
-          where + "the header has no blank line before the data");
+          where + "the header has no blank line before the data (within its first 1048576 bytes)");
 }
 
 TEST_CASE("a scene's grid file errors name the JSON path and the file") {

@@ -121,7 +121,7 @@ TEST_CASE("a value of the wrong type is named by its path") {
           "t.json: tweakable: expected an array of value paths, got string \"medium.sigma_a\"");
     CHECK(load_error_of(minimal(R"(, "march": {"steps": 1e20})")) ==
           "t.json: march.steps: expected an integer in the int range, got number 1e+20");
-    CHECK(contains(load_error_of("[1, 2"), "t.json: not valid JSON: "));
+    CHECK(contains(load_error_of("[1, 2"), "t.json: [2]: line 1, column 6: not valid JSON: "));
     CHECK(load_error_of("[1, 2]") == "t.json: expected an object (a brume scene), got array [1,2]");
     // An integral number written as a float is an integer.
     CHECK(parse_scene(minimal(R"(, "march": {"steps": 32.0})"), ".").march.steps == 32);
@@ -137,7 +137,7 @@ TEST_CASE("a value out of range is named by its path with the allowed range") {
     CHECK(load_error_of(minimal(R"(, "image": {"width": 10000})")) ==
           "t.json: image.width: must be an integer in [1, 8192], got 10000");
     CHECK(contains(load_error_of(minimal("", R"({"type": "homogeneous", "sigma_s": 1e999})")),
-                   "t.json: a number does not fit a double: "));
+                   "t.json: medium.sigma_s: line 1, column 65: the number '1e999' does not fit a double"));
     CHECK(load_error_of(minimal(R"(, "light": {"sun": {"direction": [1, 1, 0]}})")) ==
           "t.json: light.sun.direction: must have unit length (within 0.0001), got length "
           "1.4142135623730951; "
@@ -164,7 +164,7 @@ TEST_CASE("load_scene names the file it cannot open") {
     const fs::path missing = scratch("load_missing") / "nope.json";
     CHECK(error_of<brume::scene_io::load_error>([&] {
               (void)brume::scene_io::load_scene(missing);
-          }) == missing.string() + ": cannot open the scene file");
+          }) == missing.string() + ": the scene file cannot be opened (No such file or directory)");
     const fs::path bad = missing.parent_path() / "bad.json";
     write_text(bad, minimal(R"(, "march": {"steps": -4})"));
     CHECK(error_of<brume::scene_io::load_error>([&] { (void)brume::scene_io::load_scene(bad); }) ==

@@ -174,7 +174,7 @@ TEST_CASE("unreadable and unsuitable OpenVDB files are refused by file and JSON 
     fs::permissions(dir / "locked.vdb", fs::perms::none);
     if (!std::ifstream(dir / "locked.vdb"))
         CHECK(error(dir / "locked.vdb") ==
-              "t.json: medium.file: " + q(dir / "locked.vdb") + ": cannot open the grid file");
+              "t.json: medium.file: " + q(dir / "locked.vdb") + ": cannot be opened (Permission denied)");
     fs::permissions(dir / "locked.vdb", fs::perms::owner_all);
 
     const fs::path no_float = vdb_dir / "no_float.vdb";

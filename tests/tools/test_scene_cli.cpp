@@ -96,6 +96,59 @@ TEST_CASE("brume render refuses bad input with exit 2, naming the problem, and w
     CHECK(contains(run_shell("\"$cli\" render " + q(bad_g) + " -o " + q(out)).err, "bad_g.json"));
 }
 
+TEST_CASE("command-line numbers: a non-integer, a value out of range and NaN are named as such") {
+    const fs::path out = scratch() / "never.png";
+    const std::string scene = q(examples / "homogeneous_box.json");
+    struct bad {
+        std::string args, expect;
+    };
+    const bad cases[] = {
+        // CLI11's own range check said "not in range 1 to 8192" for 1e3.
+        {"render " + scene + " -o " + q(out) + " --width 1e3", "'1e3' is not an integer; expected an integer in [1, 8192]"},
+        {"render " + scene + " -o " + q(out) + " --width 9000", "'9000' is outside [1, 8192]"},
+        {"render " + scene + " -o " + q(out) + " --width 12px", "'12px' is not an integer"},
+        // It said "not in range 0.000000 to 0.500000" for 0, and let NaN through.
+        {"report " + scene + " --tolerance 0", "'0' is outside [1e-07, 0.5]"},
+        {"report " + scene + " --tolerance nan", "'nan' is not a finite number"},
+        {"report " + scene + " --budget-ms ''", "--budget-ms: the value is empty"},
+        {"report " + scene + " --target-error ''", "--target-error: the value is empty"},
+        {"render " + scene + " -o " + q(out) + " --" + std::string(5000, 'x'), "(5002 bytes)"},
+    };
+    for (const bad& c : cases) {
+        CAPTURE(c.args.substr(0, 200));
+        const Run r = run_shell("\"$cli\" " + c.args);
+        CHECK(r.status == 2);
+        CHECK(contains(r.err, c.expect));
+        CHECK(r.err.size() < 2000);
+        CHECK_FALSE(fs::exists(out));
+    }
+}
+
+TEST_CASE("a grid file outside the scene's folder is refused unless --allow-any-grid-path") {
+    const fs::path dir = scratch() / "confined";
+    fs::create_directories(dir);
+    const fs::path s = write_scene("confined/outside.json",
+                                   R"({"brume_scene": 1, "medium": {"type": "grid", "file": ")" +
+                                       (examples / "cloud.nrrd").string() + R"("}})");
+    const fs::path out = scratch() / "confined.pfm";
+    const Run refused = run_shell("\"$cli\" render " + q(s) + " -o " + q(out));
+    CHECK(refused.status == 2);
+    CHECK(contains(refused.err, "medium.file: grid file"));
+    CHECK(contains(refused.err, "outside the scene's folder"));
+    CHECK_FALSE(fs::exists(out));
+    const Run allowed = run_shell("\"$cli\" render " + q(s) + " -o " + q(out) + " --allow-any-grid-path --width 8 --height 8");
+    INFO(allowed.err);
+    CHECK(allowed.status == 0);
+    CHECK(fs::exists(out));
+    for (const char* command : {"glsl", "web", "report"}) {
+        CAPTURE(command);
+        const Run r = run_shell("\"$cli\" " + std::string(command) + " " + q(s) +
+                                (std::string(command) == "web" ? " -o " + q(scratch() / "confined-web") : std::string()));
+        CHECK(r.status == 2);
+        CHECK(contains(r.err, "outside the scene's folder"));
+    }
+}
+
 TEST_CASE("a scene's glsl takes no kernel options") {
     const Run r = run_shell("\"$cli\" glsl " + q(examples / "fog.json") + " --kernel hg_phase");
     CHECK(r.status == 2);

@@ -111,13 +111,18 @@ TEST_CASE("brume web uploads a filtered grid in its format: R16F halves, R8 byte
         CAPTURE(filter);
         std::string json = cloud;
         json.replace(json.find("\"sigma_a\""), 0, std::string("\"filter\": \"") + filter + "\", ");
-        // The grid file is found from the scene's folder: the variant names it absolutely.
+        // The grid file is found from the scene's folder: the variant names it absolutely,
+        // outside its own folder, which needs --allow-any-grid-path.
         const fs::path variant = scratch() / (std::string("cloud-") + filter + ".json");
         std::string with_path = json;
         with_path.replace(with_path.find("\"cloud.nrrd\""), 12, "\"" + (examples / "cloud.nrrd").string() + "\"");
         write_file(variant, with_path);
         const fs::path dir = scratch() / (std::string("cloud-") + filter);
-        const Run r = run_cli("web " + q(variant) + " -o " + q(dir));
+        const Run refused = run_cli("web " + q(variant) + " -o " + q(dir));
+        CHECK(refused.status == 2);
+        CHECK(refused.err.find("outside the scene's folder") != std::string::npos);
+        CHECK_FALSE(fs::exists(dir / "density.bin"));
+        const Run r = run_cli("web " + q(variant) + " -o " + q(dir) + " --allow-any-grid-path");
         INFO(r.err);
         REQUIRE(r.status == 0);
         const auto m = nlohmann::json::parse(slurp(dir / "manifest.json"));

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <stdexcept>
@@ -34,13 +35,70 @@ private:
     std::string json_path_;
 };
 
-/// Reads and validates the scene file at `file`; grid files are found relative to its folder.
-scenes::scene load_scene(const std::filesystem::path& file);
+// ---- What a scene file can make brume read (docs/security.md) -----------------------------
+
+/// An input file (a grid file, or a scene file's own bytes) that cannot be read: what() names
+/// the file and the problem.
+class grid_error : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// A scene file's size limit: a grid this large belongs in a grid file.
+inline constexpr std::uintmax_t max_scene_file_bytes = std::uintmax_t(64) << 20;
+/// How deep a scene's JSON may nest (the schema itself is 3 deep; a grid's data 4).
+inline constexpr int max_json_depth = 32;
+/// A grid file's size limit: the largest raw grid (scenes::max_grid_voxels f32 voxels) and a
+/// NRRD header; an OpenVDB file is compressed and smaller.
+inline constexpr std::uintmax_t max_grid_file_bytes =
+    std::uintmax_t(scenes::max_grid_voxels) * 4 + (std::uintmax_t(1) << 20);
+
+struct load_options {
+    /// A grid file must lie in the scene's folder or below it (its path resolved, symbolic
+    /// links followed), so that a scene from elsewhere cannot make brume read, or `brume web`
+    /// publish, a file outside it. true: any readable path (`--allow-any-grid-path`).
+    bool allow_any_grid_path = false;
+};
+
+/// Reads and validates the scene file at `file` (a regular file of at most
+/// max_scene_file_bytes); grid files are found relative to its folder.
+scenes::scene load_scene(const std::filesystem::path& file, const load_options& options = {});
 
 /// Parses and validates the JSON text of a scene; relative grid file paths are taken from
-/// `base_dir`; `source` names the text in errors.
+/// `base_dir`, and confined to it unless options.allow_any_grid_path; `source` names the text
+/// in errors.
 scenes::scene parse_scene(std::string_view json_text, const std::filesystem::path& base_dir,
-                          const std::string& source = "<scene>");
+                          const std::string& source = "<scene>", const load_options& options = {});
+
+/// `text` as an error message quotes input: in single quotes (unless `quotes` is false), at
+/// most `max_chars` characters of it, then "..." and its size in bytes; a NUL, a control
+/// character and a byte that is not part of valid UTF-8 escaped (\0, \n, \t, \xNN). Input is
+/// never echoed whole: a message stays short whatever the input holds.
+std::string quote(std::string_view text, std::size_t max_chars = 48, bool quotes = true);
+/// A path quoted the same way, at most 160 characters.
+std::string quote_path(const std::filesystem::path& p);
+
+/// An input file opened for reading: a regular file (not a directory, FIFO, device or socket:
+/// it is opened without blocking and checked before anything is read) of at most max_bytes.
+/// Every error (grid_error) names the file and what was wrong.
+class input_file {
+public:
+    input_file(const std::filesystem::path& file, std::uintmax_t max_bytes);
+    ~input_file();
+    input_file(const input_file&) = delete;
+    input_file& operator=(const input_file&) = delete;
+    /// Its size when opened.
+    std::uintmax_t size() const noexcept { return size_; }
+    /// `n` bytes from `offset`, which must lie within size(); the file must not have shrunk.
+    std::string read(std::uintmax_t offset, std::size_t n) const;
+    /// The whole file, which must still be size() bytes.
+    std::string read_all() const;
+
+private:
+    std::string name_;
+    int fd_ = -1;
+    std::uintmax_t size_ = 0;
+};
 
 /// Every key the loader reads, as its path with the section's variant left out
 /// ("brume_scene", "medium.scale_height", "light.sun.shadow_steps", "medium.box.min"), sorted.
@@ -59,12 +117,6 @@ std::size_t voxel_bytes(voxel_type t);
 struct grid_data {
     std::array<int, 3> dimensions{};
     std::vector<float> densities;
-};
-
-/// A grid file that cannot be read: what() names the file and the problem.
-class grid_error : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
 };
 
 /// The densities of a headerless file of nx·ny·nz voxels, x fastest; its size must be exactly
