@@ -4,9 +4,19 @@
 // package.
 #include <brume/scene_io/load.hpp>
 
-#include <sstream>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <sstream>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -54,6 +64,9 @@ openvdb::GridPtrVecPtr read_grids(const std::filesystem::path& file) {
         return stream.getGrids();
     } catch (const std::ios_base::failure&) {
         throw grid_error(quoted(file) + ": cannot read the OpenVDB file: it ends early");
+    } catch (const std::bad_alloc&) {  // a length field asked for more memory than there is
+        throw grid_error(quoted(file) + ": cannot read the OpenVDB file: a length in it asks for more "
+                                        "memory than there is (the file is damaged)");
     } catch (const std::exception& e) {  // openvdb::Exception and what it lets through
         throw grid_error(quoted(file) + ": cannot read the OpenVDB file: " + e.what());
     }
@@ -123,20 +136,194 @@ grid_data to_dense(const std::filesystem::path& file, const openvdb::GridBase& b
     return g;
 }
 
+// ---- OpenVDB in a child process ------------------------------------------------------------
+//
+// OpenVDB 10's reader is not safe on damaged input: a blosc chunk that claims more bytes than
+// its buffer holds overflows the heap (io::bloscFromStream, found by fuzz/ within seconds), and
+// a length field can ask new[] for terabytes. So a .vdb file is parsed in a child process
+// (fork), which sends back what was asked (the grid list, or one grid densified) or the error
+// it threw, through a pipe. A child that dies (a signal), exits without an answer or takes
+// longer than vdb_child_seconds(file) is reported as an unreadable file; the parent's memory is
+// never touched by OpenVDB.
+
+/// How long the child may take: 2 s and 1 s per 4 MiB of file (OpenVDB reads and decompresses
+/// far faster than 4 MiB/s, and densifying the largest grid takes a few seconds); a damaged
+/// file can make it loop, or deadlock after it corrupted its heap.
+long long vdb_child_seconds(const std::filesystem::path& file) {
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
+    return 2 + (ec ? 0 : (long long)(size >> 22));
+}
+
+/// The child's answer: bytes appended, read back in the same order.
+struct message {
+    std::string bytes;
+    void put(const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); }
+    void put_u64(std::uint64_t v) { put(&v, sizeof v); }
+    void put_string(const std::string& s) {
+        put_u64(s.size());
+        put(s.data(), s.size());
+    }
+};
+
+struct reader_of {
+    const std::string& bytes;
+    std::size_t at = 0;
+    bool take(void* p, std::size_t n) {
+        if (n > bytes.size() - at) return false;
+        std::memcpy(p, bytes.data() + at, n);
+        at += n;
+        return true;
+    }
+    bool u64(std::uint64_t& v) { return take(&v, sizeof v); }
+    bool string(std::string& s) {
+        std::uint64_t n = 0;
+        if (!u64(n) || n > bytes.size() - at) return false;
+        s.assign(bytes.data() + at, std::size_t(n));
+        at += std::size_t(n);
+        return true;
+    }
+};
+
+/// Runs `work` in a child process and returns its message; `work` fills the message, or
+/// throws grid_error, whose text is sent instead. Throws grid_error for a child that fails.
+std::string in_child(const std::filesystem::path& file, const std::function<void(message&)>& work) {
+    int fds[2];
+    if (::pipe(fds) != 0)
+        throw grid_error(quoted(file) + ": cannot read the OpenVDB file: no pipe (" + std::strerror(errno) + ")");
+    std::fflush(nullptr);  // nothing buffered is written twice
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        ::close(fds[0]);
+        ::close(fds[1]);
+        throw grid_error(quoted(file) + ": cannot read the OpenVDB file: cannot fork (" + std::strerror(errno) + ")");
+    }
+    if (pid == 0) {
+        ::close(fds[0]);
+        // What a crashing reader prints (glibc's "corrupted size", a sanitizer's report) is
+        // not the user's business: the parent says what happened.
+        if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2);
+        message m;
+        char status = 0;
+        try {
+            work(m);
+        } catch (const grid_error& e) {
+            status = 1;
+            m.bytes = e.what();
+        } catch (const std::exception& e) {
+            status = 1;
+            m.bytes = quoted(file) + ": cannot read the OpenVDB file: " + e.what();
+        }
+        std::string out(1, status);
+        out += m.bytes;
+        std::size_t done = 0;
+        while (done < out.size()) {
+            const ssize_t n = ::write(fds[1], out.data() + done, out.size() - done);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) ::_exit(3);
+            done += std::size_t(n);
+        }
+        ::_exit(0);  // no atexit handlers, no destructors of the parent's objects
+    }
+    ::close(fds[1]);
+    std::string answer;
+    bool timed_out = false;
+    const long long limit_s = vdb_child_seconds(file);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(limit_s);
+    char buf[1 << 16];
+    for (;;) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+        if (left.count() <= 0) {
+            timed_out = true;
+            break;
+        }
+        pollfd pfd{fds[0], POLLIN, 0};
+        const int r = ::poll(&pfd, 1, int(std::min<long long>(left.count(), 1000)));
+        if (r < 0 && errno == EINTR) continue;
+        if (r == 0) continue;
+        const ssize_t n = ::read(fds[0], buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;  // the child closed its end
+        answer.append(buf, std::size_t(n));
+    }
+    ::close(fds[0]);
+    if (timed_out) ::kill(pid, SIGKILL);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    const std::string cannot = quoted(file) + ": cannot read the OpenVDB file: ";
+    if (timed_out)
+        throw grid_error(cannot + "OpenVDB's reader took longer than " + std::to_string(limit_s) +
+                         " s on it (the file is damaged)");
+    if (WIFSIGNALED(status))
+        throw grid_error(cannot + "OpenVDB's reader crashed on it (signal " + std::to_string(WTERMSIG(status)) +
+                         ", " + ::strsignal(WTERMSIG(status)) + "): the file is damaged or not what it claims");
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || answer.empty())
+        throw grid_error(cannot + "OpenVDB's reader ended without an answer (exit status " +
+                         std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
+    if (answer[0] != 0) throw grid_error(answer.substr(1));
+    return answer.substr(1);
+}
+
+std::vector<vdb_grid_info> decode_infos(const std::filesystem::path& file, const std::string& bytes) {
+    reader_of r{bytes};
+    std::uint64_t n = 0;
+    std::vector<vdb_grid_info> out;
+    bool ok = r.u64(n);
+    for (std::uint64_t k = 0; ok && k < n; ++k) {
+        vdb_grid_info g;
+        char level = 0;
+        ok = r.string(g.name) && r.string(g.value_type) && r.take(&level, 1);
+        g.level_set = level != 0;
+        out.push_back(std::move(g));
+    }
+    if (!ok) throw grid_error(quoted(file) + ": cannot read the OpenVDB file: its reader's answer is cut short");
+    return out;
+}
+
 }  // namespace
 
 bool vdb_supported() noexcept { return true; }
 
 std::vector<vdb_grid_info> list_vdb_grids(const std::filesystem::path& file) {
-    return infos(*read_grids(file));
+    return decode_infos(file, in_child(file, [&](message& m) {
+        const std::vector<vdb_grid_info> grids = infos(*read_grids(file));
+        m.put_u64(grids.size());
+        for (const vdb_grid_info& g : grids) {
+            m.put_string(g.name);
+            m.put_string(g.value_type);
+            const char level = g.level_set ? 1 : 0;
+            m.put(&level, 1);
+        }
+    }));
 }
 
 grid_data read_vdb_grid(const std::filesystem::path& file, const vdb_grid_chooser& choose) {
-    const openvdb::GridPtrVecPtr grids = read_grids(file);
-    const std::string name = choose(infos(*grids));
-    for (const openvdb::GridBase::Ptr& g : *grids)
-        if (g->getName() == name) return to_dense(file, *g);
-    throw grid_error(quoted(file) + ": holds no grid named " + quote(name));
+    // The list first, the choice made here (it may throw the loader's errors), then the grid.
+    const std::string name = choose(list_vdb_grids(file));
+    const std::string bytes = in_child(file, [&](message& m) {
+        const openvdb::GridPtrVecPtr grids = read_grids(file);
+        for (const openvdb::GridBase::Ptr& g : *grids)
+            if (g->getName() == name) {
+                const grid_data d = to_dense(file, *g);
+                for (int a = 0; a < 3; ++a) m.put_u64(std::uint64_t(d.dimensions[std::size_t(a)]));
+                m.put_u64(d.densities.size());
+                m.put(d.densities.data(), d.densities.size() * sizeof(float));
+                return;
+            }
+        throw grid_error(quoted(file) + ": holds no grid named " + quote(name));
+    });
+    reader_of r{bytes};
+    grid_data g;
+    std::uint64_t dims[3] = {0, 0, 0}, count = 0;
+    bool ok = r.u64(dims[0]) && r.u64(dims[1]) && r.u64(dims[2]) && r.u64(count) &&
+              count == dims[0] * dims[1] * dims[2] && count <= std::uint64_t(scenes::max_grid_voxels) &&
+              count * sizeof(float) == bytes.size() - r.at;
+    if (!ok) throw grid_error(quoted(file) + ": cannot read the OpenVDB file: its reader's answer is malformed");
+    for (int a = 0; a < 3; ++a) g.dimensions[std::size_t(a)] = int(dims[a]);
+    g.densities.resize(std::size_t(count));
+    std::memcpy(g.densities.data(), bytes.data() + r.at, std::size_t(count) * sizeof(float));
+    return g;
 }
 
 grid_data read_vdb_grid(const std::filesystem::path& file, const std::string& grid_name) {

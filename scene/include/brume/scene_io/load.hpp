@@ -154,7 +154,9 @@ using vdb_grid_chooser = std::function<std::string(const std::vector<vdb_grid_in
 /// an inactive tile's value); negative values become 0. Refused: a file that does not open, is
 /// not OpenVDB's or ends early; a grid that is absent, not float, a level set, without active
 /// voxels, larger than scenes::max_grid_dimension per axis or scenes::max_grid_voxels, or
-/// holding NaN or infinity. load_scene's chooser is in docs/scenes.md.
+/// holding NaN or infinity. load_scene's chooser is in docs/scenes.md. OpenVDB parses the file
+/// in a child process (OpenVDB 10's reader overflows the heap on some damaged files), so a
+/// file that crashes or hangs it is refused as damaged; the chooser runs in the caller.
 grid_data read_vdb_grid(const std::filesystem::path& file, const vdb_grid_chooser& choose);
 grid_data read_vdb_grid(const std::filesystem::path& file, const std::string& grid_name);
 
