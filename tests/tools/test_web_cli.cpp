@@ -230,3 +230,16 @@ TEST_CASE("brume web refuses a folder it cannot write, with exit 2 and nothing w
 }
 
 #endif
+
+TEST_CASE("brume web takes a scene file whose name is not UTF-8: the page shows U+FFFD for the byte") {
+    // The manifest is JSON, which holds UTF-8 only: the name's byte \xff gave nlohmann's raw
+    // exception ("invalid UTF-8 byte") instead of a page.
+    const fs::path scene = write_file(scratch() / "box\xff.json", slurp(examples / "homogeneous_box.json"));
+    const fs::path dir = scratch() / "non_utf8_page";
+    const Run r = run_cli("web " + q(scene) + " -o " + q(dir));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const std::string manifest = slurp(dir / "manifest.json");
+    CHECK(manifest.find("box\xef\xbf\xbd.json") != std::string::npos);  // U+FFFD in UTF-8
+    CHECK(nlohmann::json::parse(manifest).is_object());
+}
