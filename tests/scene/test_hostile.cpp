@@ -184,3 +184,23 @@ TEST_CASE("values that would overflow float in the render are refused at validat
     CHECK(load_error_of(minimal("", R"({"type": "homogeneous", "sigma_a": 1e25, "sigma_s": 1e25})")).empty());
     CHECK(load_error_of(minimal(R"(, "camera": {"eye": [0, 0, 1e9]})")).empty());
 }
+
+TEST_CASE("a grid file beyond its size limit, and a NRRD header without an end, are refused before they are read") {
+    const fs::path dir = scratch("hostile_sizes");
+    {  // sparse: its size is what counts, and nothing is read
+        std::ofstream big(dir / "big.raw", std::ios::binary);
+        big.seekp(std::streamoff(io::max_grid_file_bytes));
+        big.put('\0');
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string e = load_error_of(grid_scene(R"("big.raw")"), dir);
+    CHECK(contains(e, "t.json: medium.file: "));
+    CHECK(contains(e, "more than the " + std::to_string(io::max_grid_file_bytes) + " allowed"));
+    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));
+    // A header that never ends within its first 1 MiB.
+    std::string header = "NRRD0004\n";
+    while (header.size() < (std::size_t(1) << 20) + 100) header += "# a comment that goes on and on\n";
+    write_text(dir / "endless.nrrd", header);
+    CHECK(contains(load_error_of(minimal("", R"({"type": "grid", "file": "endless.nrrd"})"), dir),
+                   "the header has no blank line before the data (within its first 1048576 bytes)"));
+}
