@@ -134,7 +134,9 @@ struct row {
     double estimate = not_measured;  ///< a-priori relative RMSE (estimator), NaN if none
     double ms[3] = {not_measured, not_measured, not_measured};  ///< per backend, median
     /// Per backend, how its times were taken: "wall", "timestamp" (Vulkan timestamp queries
-    /// around the dispatch) or "timer_query" (GLES GL_TIME_ELAPSED_EXT); "wall+timer_query"
+    /// around the dispatch) or "timer_query" (GLES GL_TIME_ELAPSED_EXT), or a wall-time fallback
+    /// naming a refused device time ("wall (timer_query implausible: above the wall time)",
+    /// brume/gpu/device_time.hpp); "wall+timer_query"
     /// when the repeats differed (a disjoint event); "" when not measured.
     std::string timing[3];
     bool pareto = false;             ///< on the front of the backend the report ranks by

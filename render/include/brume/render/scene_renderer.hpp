@@ -96,7 +96,9 @@ std::vector<gpu::texture_image> scene_textures(const codegen::ShaderInterface& i
 /// `method` how it was measured: Vulkan "timestamp" (the dispatch between two timestamp
 /// queries, where vk.timestamps()) or "wall" (vkQueueSubmit to its fence); GLES "timer_query"
 /// (GL_TIME_ELAPSED_EXT, where the context has EXT_disjoint_timer_query and no disjoint event
-/// spoilt it) or "wall" (the draw call until glFinish returns). Throws gpu::error.
+/// spoilt it) or "wall" (the draw call until glFinish returns); a device time that is not
+/// plausible is replaced by the wall time, method "wall (... implausible: ...)"
+/// (brume/gpu/device_time.hpp). Throws gpu::error.
 image run_scene_vulkan(gpu::vulkan_context& vk, const scene_program& p, const scenes::scene& s,
                        double* seconds = nullptr, const char** method = nullptr);
 image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes::scene& s,
