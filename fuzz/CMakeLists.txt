@@ -26,44 +26,25 @@ find_package(OpenVDB REQUIRED)
 
 set(sanitize -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 
-# The OpenVDB target runs without AddressSanitizer: OpenVDB's reader asks operator new[] for
-# what a file's length field claims before it reads (bloscFromStream), and ASan's operator new
-# aborts on a request it cannot meet where the real one throws std::bad_alloc, which brume
-# reports as an unreadable file. UBSan and libFuzzer's limits still apply to it.
-set(sanitize_vdb -fsanitize=fuzzer,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
-
 # The library is instrumented for coverage and the sanitizers, without libFuzzer's main.
-foreach(variant asan ubsan)
-    set(lib brume_fuzz_scene_io_${variant})
-    add_library(${lib} STATIC
-        ${brume_root}/scene/src/load.cpp ${brume_root}/scene/src/grid_file.cpp
-        ${brume_root}/scene/src/vdb_file.cpp ${brume_root}/scene/src/input_limits.cpp)
-    target_include_directories(${lib} PUBLIC ${brume_root}/scene/include ${brume_root}/include)
-    target_compile_definitions(${lib} PRIVATE BRUME_HAVE_OPENVDB=1)
-    if(variant STREQUAL "asan")
-        target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-    else()
-        target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link,undefined)
-    endif()
-    target_compile_options(${lib} PRIVATE -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
-    target_link_libraries(${lib} PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json OpenVDB::openvdb)
-endforeach()
+add_library(brume_fuzz_scene_io STATIC
+    ${brume_root}/scene/src/load.cpp ${brume_root}/scene/src/grid_file.cpp
+    ${brume_root}/scene/src/vdb_file.cpp ${brume_root}/scene/src/input_limits.cpp)
+target_include_directories(brume_fuzz_scene_io PUBLIC ${brume_root}/scene/include ${brume_root}/include)
+target_compile_definitions(brume_fuzz_scene_io PRIVATE BRUME_HAVE_OPENVDB=1)
+target_compile_options(brume_fuzz_scene_io PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                       -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
+target_link_libraries(brume_fuzz_scene_io PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json OpenVDB::openvdb)
 
 foreach(target scene grid vdb cli)
     add_executable(brume_fuzz_${target} fuzz_${target}.cpp)
-    set(flags ${sanitize})
-    set(scene_io brume_fuzz_scene_io_asan)
-    if(target STREQUAL "vdb")
-        set(flags ${sanitize_vdb})
-        set(scene_io brume_fuzz_scene_io_ubsan)
-    endif()
-    target_compile_options(brume_fuzz_${target} PRIVATE ${flags})
-    target_link_options(brume_fuzz_${target} PRIVATE ${flags})
+    target_compile_options(brume_fuzz_${target} PRIVATE ${sanitize})
+    target_link_options(brume_fuzz_${target} PRIVATE ${sanitize})
     target_include_directories(brume_fuzz_${target} PRIVATE ${brume_root}/tools)
     target_compile_definitions(brume_fuzz_${target} PRIVATE BRUME_FUZZ_SCENE_IO=1)
     if(target STREQUAL "cli")
         target_link_libraries(brume_fuzz_${target} PRIVATE CLI11::CLI11)
     else()
-        target_link_libraries(brume_fuzz_${target} PRIVATE ${scene_io})
+        target_link_libraries(brume_fuzz_${target} PRIVATE brume_fuzz_scene_io)
     endif()
 endforeach()

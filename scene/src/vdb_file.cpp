@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 #include <cstring>
 #include <functional>
 #include <sstream>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -38,6 +40,46 @@ std::string quoted(const std::filesystem::path& p) { return quote_path(p); }
 #if BRUME_HAVE_OPENVDB
 
 namespace {
+
+/// What the child that reads `file` may add to its data segment (RLIMIT_DATA, above what it held
+/// when it was forked): the file twice (brume's copy and OpenVDB's stream), three grids of the
+/// largest size brume densifies (the tree, the dense copy, the answer), and 16 MiB for each
+/// hardware thread (OpenVDB densifies with TBB; a thread's stack is private, writable memory).
+/// OpenVDB asks new[] for what a file's length fields claim before it reads them (a blosc
+/// chunk's size), and a zip-compressed leaf can unpack to hundreds of times its bytes: without
+/// the bound, a small file could make the reader take all the memory there is.
+std::uint64_t vdb_child_memory_bytes(const std::filesystem::path& file) {
+    std::error_code ec;
+    const std::uint64_t size = std::min<std::uint64_t>(std::filesystem::file_size(file, ec), max_grid_file_bytes);  // ec: the limit
+    const std::uint64_t largest_grid = std::uint64_t(scenes::max_grid_voxels) * sizeof(float);
+    const std::uint64_t threads = std::max(1u, std::thread::hardware_concurrency());
+    return 2 * size + 3 * largest_grid + (256u << 20) + threads * (16u << 20);
+}
+
+std::string gib(std::uint64_t bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f GiB", double(bytes) / double(1u << 30));
+    return text;
+}
+
+std::string out_of_memory(const std::filesystem::path& file) {
+    return "reading it needs more than the " + gib(vdb_child_memory_bytes(file)) +
+           " its reader may use (a length in it claims more than the file holds: it is damaged)";
+}
+
+/// Holds the calling (child) process to `bytes` of data segment beyond what it has now (VmData,
+/// which counts the sanitizers' shadow memory as well). Without /proc there is no bound.
+void limit_data_segment(std::uint64_t bytes) {
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    while (std::getline(status, line))
+        if (line.rfind("VmData:", 0) == 0) {
+            const std::uint64_t now = std::stoull(line.substr(7)) * 1024;  // "VmData:   1234 kB"
+            const rlimit limit{rlim_t(now + bytes), rlim_t(now + bytes)};
+            ::setrlimit(RLIMIT_DATA, &limit);
+            return;
+        }
+}
 
 /// The grids of `file`, read whole. The stream throws at the first short read: OpenVDB itself
 /// reads on past the end of a truncated file, taking garbage for lengths.
@@ -64,9 +106,8 @@ openvdb::GridPtrVecPtr read_grids(const std::filesystem::path& file) {
         return stream.getGrids();
     } catch (const std::ios_base::failure&) {
         throw grid_error(quoted(file) + ": cannot read the OpenVDB file: it ends early");
-    } catch (const std::bad_alloc&) {  // a length field asked for more memory than there is
-        throw grid_error(quoted(file) + ": cannot read the OpenVDB file: a length in it asks for more "
-                                        "memory than there is (the file is damaged)");
+    } catch (const std::bad_alloc&) {  // a length field asked for more than the child may use
+        throw grid_error(quoted(file) + ": cannot read the OpenVDB file: " + out_of_memory(file));
     } catch (const std::exception& e) {  // openvdb::Exception and what it lets through
         throw grid_error(quoted(file) + ": cannot read the OpenVDB file: " + e.what());
     }
@@ -142,9 +183,9 @@ grid_data to_dense(const std::filesystem::path& file, const openvdb::GridBase& b
 // its buffer holds overflows the heap (io::bloscFromStream, found by fuzz/ within seconds), and
 // a length field can ask new[] for terabytes. So a .vdb file is parsed in a child process
 // (fork), which sends back what was asked (the grid list, or one grid densified) or the error
-// it threw, through a pipe. A child that dies (a signal), exits without an answer or takes
-// longer than vdb_child_seconds(file) is reported as an unreadable file; the parent's memory is
-// never touched by OpenVDB.
+// it threw, through a pipe. A child that dies (a signal), exits without an answer, takes
+// longer than vdb_child_seconds(file) or asks for more memory than vdb_child_memory_bytes(file)
+// is reported as an unreadable file; the parent's memory is never touched by OpenVDB.
 
 /// How long the child may take: 2 s and 1 s per 4 MiB of file (OpenVDB reads and decompresses
 /// far faster than 4 MiB/s, and densifying the largest grid takes a few seconds); a damaged
@@ -203,6 +244,10 @@ std::string in_child(const std::filesystem::path& file, const std::function<void
         // What a crashing reader prints (glibc's "corrupted size", a sanitizer's report) is
         // not the user's business: the parent says what happened.
         if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2);
+        // A crash ends the child by the signal's default action, which the parent reports: the
+        // host's handlers (a crash reporter, a fuzzer's or a sanitizer's) belong to the parent.
+        for (const int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGTRAP}) ::signal(sig, SIG_DFL);
+        limit_data_segment(vdb_child_memory_bytes(file));
         message m;
         char status = 0;
         try {
@@ -210,19 +255,24 @@ std::string in_child(const std::filesystem::path& file, const std::function<void
         } catch (const grid_error& e) {
             status = 1;
             m.bytes = e.what();
+        } catch (const std::bad_alloc&) {
+            status = 1;
+            m.bytes = quoted(file) + ": cannot read the OpenVDB file: " + out_of_memory(file);
         } catch (const std::exception& e) {
             status = 1;
             m.bytes = quoted(file) + ": cannot read the OpenVDB file: " + e.what();
         }
-        std::string out(1, status);
-        out += m.bytes;
-        std::size_t done = 0;
-        while (done < out.size()) {
-            const ssize_t n = ::write(fds[1], out.data() + done, out.size() - done);
-            if (n < 0 && errno == EINTR) continue;
-            if (n <= 0) ::_exit(3);
-            done += std::size_t(n);
-        }
+        const auto send = [&](const char* p, std::size_t size) {
+            std::size_t done = 0;
+            while (done < size) {
+                const ssize_t n = ::write(fds[1], p + done, size - done);
+                if (n < 0 && errno == EINTR) continue;
+                if (n <= 0) ::_exit(3);
+                done += std::size_t(n);
+            }
+        };
+        send(&status, 1);
+        send(m.bytes.data(), m.bytes.size());
         ::_exit(0);  // no atexit handlers, no destructors of the parent's objects
     }
     ::close(fds[1]);

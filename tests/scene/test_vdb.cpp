@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -168,6 +170,32 @@ TEST_CASE("unreadable and unsuitable OpenVDB files are refused by file and JSON 
                     std::vector<unsigned char>(smoke.begin(), smoke.begin() + long(size)));
         CHECK(error(dir / "cut.vdb") == "t.json: medium.file: " + q(dir / "cut.vdb") +
                                             ": cannot read the OpenVDB file: it ends early");
+    }
+    // A blosc chunk whose length field claims 8 GiB (found as the int64 before a blosc header
+    // whose compressed size it repeats): OpenVDB asks new[] for it before reading. The reader's
+    // process may use a few GiB (a small file: three of the largest grids and some), so the
+    // request fails there, wherever the machine has the memory, and is named.
+    {
+        std::size_t at = 0;
+        for (std::size_t k = 0; k + 24 < smoke.size() && at == 0; ++k) {
+            std::int64_t claimed = 0;
+            std::uint32_t blosc_compressed = 0;
+            std::memcpy(&claimed, &smoke[k], 8);
+            std::memcpy(&blosc_compressed, &smoke[k + 8 + 12], 4);
+            if (claimed > 16 && claimed < 100000 && smoke[k + 8] == 2 && blosc_compressed == claimed) at = k;
+        }
+        REQUIRE(at > 0);
+        std::vector<unsigned char> claims = smoke;
+        const std::int64_t eight_gib = std::int64_t(8) << 30;
+        std::memcpy(&claims[at], &eight_gib, 8);
+        write_bytes(dir / "claims.vdb", claims);
+        const std::string e = error(dir / "claims.vdb");
+        CAPTURE(e);
+        CHECK(e.rfind("t.json: medium.file: " + q(dir / "claims.vdb") + ": cannot read the OpenVDB file: ", 0) == 0);
+#if !defined(__SANITIZE_ADDRESS__)  // ASan's operator new ends the reader's process instead
+        CHECK(e.find(" its reader may use (a length in it claims more than the file holds: it is damaged)") !=
+              std::string::npos);
+#endif
     }
     // Unreadable: only where permissions apply (not to root).
     write_bytes(dir / "locked.vdb", {0x20, 0x42, 0x44, 0x56, 0, 0, 0, 0});
