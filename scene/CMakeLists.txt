@@ -41,7 +41,7 @@ if(NOT BRUME_OPENVDB STREQUAL "OFF")
     endif()
 endif()
 
-add_library(brume_scene STATIC src/load.cpp src/grid_file.cpp src/vdb_file.cpp src/input_limits.cpp)
+add_library(brume_scene STATIC src/load.cpp src/write.cpp src/schema_doc.cpp src/grid_file.cpp src/vdb_file.cpp src/input_limits.cpp)
 add_library(brume::scene ALIAS brume_scene)
 target_include_directories(brume_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(brume_scene PUBLIC brume::brume PRIVATE nlohmann_json::nlohmann_json brume_warnings)

@@ -52,6 +52,8 @@
 #include "cli.hpp"
 #include "embed_command.hpp"
 #if defined(BRUME_HAVE_SCENES)
+#include <brume/scene_io/schema_doc.hpp>
+
 #include "report_command.hpp"
 #include "scene_commands.hpp"
 #include "web_command.hpp"
@@ -375,6 +377,42 @@ Command add_generate(CLI::App& app) {
     return {c, [a] { return run_generate(a->out_dir, a->check); }};
 }
 
+#if defined(BRUME_HAVE_SCENES)
+/// docs/scenes.md's key tables, generated from the scene schema (brume/scene_schema.hpp).
+int run_docs(const std::string& file, bool check) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw Error("cannot read " + file + " (run from the repository root, or pass --file)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string now = text.str(), updated = brume::scene_io::update_scene_doc(now);
+    if (check) {
+        if (updated == now) {
+            std::cout << "brume docs: " << file << " is current\n";
+            return 0;
+        }
+        std::cerr << "brume docs: the key tables of " << file << " differ from the scene schema\n"
+                  << "regenerate with: brume docs\n";
+        return 1;
+    }
+    if (updated != now) brume::io::write_file(file, updated);
+    std::cout << "brume docs: " << file << (updated == now ? " was current" : " updated") << "\n";
+    return 0;
+}
+
+Command add_docs(CLI::App& app) {
+    struct Args {
+        std::string file = "docs/scenes.md";
+        bool check = false;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand(
+        "docs", "write (or --check) the key tables of docs/scenes.md from the scene schema");
+    c->add_option("-f,--file", a->file, "the file (default: docs/scenes.md)")->check(non_empty_path);
+    c->add_flag("--check", a->check, "compare instead of writing; exit 1 if the tables differ");
+    return {c, [a] { return run_docs(a->file, a->check); }};
+}
+#endif
+
 Command add_list(CLI::App& app) {
     return {app.add_subcommand("list", "list the kernels"), [] { return run_list(); }};
 }
@@ -447,6 +485,7 @@ int main(int argc, char** argv) {
             brume::tools::web_command w = brume::tools::add_web(app);
             return Command{w.app, w.run};
         }(),
+        add_docs(app),
 #endif
     };
 

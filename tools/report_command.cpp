@@ -20,6 +20,7 @@
 #include <brume/io/file.hpp>
 #include <brume/render/report.hpp>
 #include <brume/scene_io/load.hpp>
+#include <brume/scene_io/write.hpp>
 
 #include "cli.hpp"
 #include "kernel_report.hpp"
@@ -223,7 +224,8 @@ int run_report(const report_args& a) {
             if (!a.estimate_only)
                 out << " (relative RMSE " << sc::format_number(pick.e.relative_rmse) << ", "
                     << sc::format_number(pick.ms[int(r.ranked)]) << " ms)";
-            out << "\nscene JSON:\n" << rp::json_fragment(scenes[i], pick.s) << "\n";
+            out << "\nscene JSON:\n"
+                << brume::scene_io::write_scene_keys(rp::apply(scenes[i], pick.s), rp::setting_keys(pick.s)) << "\n";
         }
         out << "\n";
         std::string rows = rp::csv(r);

@@ -100,35 +100,6 @@ void check_webgl2_limits(const scenes::scene& s) {
                           "--height");
 }
 
-// ---- Slider ranges --------------------------------------------------------------------------
-
-bool ends_with(const std::string& s, const std::string& tail) {
-    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-/// The slider range of one component of the value at `path`: within the value's domain
-/// (scene.hpp's validate), wide enough to explore around the scene's value.
-std::pair<double, double> slider_range(const std::string& path, double v, bool integer) {
-    const double a = std::abs(v);
-    if (integer) return {1.0, std::max(2.0 * v, 16.0)};  // march.steps, light.sun.shadow_steps
-    if (path == "phase.g" || path == "phase.g1" || path == "phase.g2") return {-0.99, 0.99};
-    if (path == "phase.blend" || path == "march.exit_transmittance" || path == "march.offset")
-        return {0.0, 1.0};
-    if (path == "camera.fov_y") return {1.0, 179.0};
-    if (path == "light.sun.direction") return {-1.0, 1.0};  // normalised by the page
-    if (path == "medium.scale_height" || path == "medium.frequency")
-        return {a / 100.0, std::max(4.0 * a, 1.0)};
-    const bool non_negative = ends_with(path, "sigma_a") || ends_with(path, "sigma_s") ||
-                              ends_with(path, "density_scale") || ends_with(path, "intensity") ||
-                              ends_with(path, "colour") || path == "light.ambient" ||
-                              ends_with(path, "density_lo") || ends_with(path, "density_hi") ||
-                              path == "background" || path == "medium.falloff" ||
-                              path == "medium.radius";
-    if (non_negative) return {0.0, std::max(4.0 * a, 1.0)};
-    const double reach = std::max(1.0, 2.0 * a);  // unbounded: positions, heights, densities
-    return {v - reach, v + reach};
-}
-
 // ---- The page's files -----------------------------------------------------------------------
 
 void put_le32(std::string& out, std::uint32_t bits) {
@@ -288,6 +259,11 @@ page build_page(const scenes::scene& s, const std::string& source) {
                                     [&](const auto& x) { return x.uniform == u.name; });
         if (v == p.uniforms.end())
             throw std::logic_error("brume web: shader uniform " + u.name + " has no value");
+        // The slider's range: the key's rule (brume/scene_schema.hpp), within its domain and wide
+        // enough to explore around the scene's value.
+        const scenes::scene_key* key = scenes::present_key(s, v->path);
+        if (!key) throw std::logic_error("brume web: uniform " + u.name + " has no scene key " + v->path);
+        const scenes::slider_rule slider = key->slider;
         json j;
         j["name"] = v->uniform;
         j["path"] = v->path;
@@ -298,7 +274,7 @@ page build_page(const scenes::scene& s, const std::string& source) {
                        : std::vector<double>(v->floats.begin(), v->floats.end());
         for (double x : values) {
             value.push_back(v->integer ? json(int(x)) : json(x));  // the float's exact value
-            const auto [a, b] = slider_range(v->path, x, v->integer);
+            const auto [a, b] = slider.range(x);
             lo.push_back(v->integer ? json(int(a)) : json(a));
             hi.push_back(v->integer ? json(int(b)) : json(b));
         }

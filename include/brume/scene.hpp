@@ -3,9 +3,10 @@
 // A plain description, free of file formats (the JSON loader is the separate module scene/,
 // docs/scenes.md): values are doubles in the units of the kernels (lengths in scene units,
 // coefficients in 1/scene unit, temperatures in kelvin, angles in degrees where named so),
-// one-of choices are std::variant, absent parts are std::optional. validate() checks every
-// value that has a domain and names the offending field by its path, the same path as in the
-// JSON form (e.g. "medium.scale_height"), so a loader's error and a program's error read alike.
+// one-of choices are std::variant, absent parts are std::optional. Each value's domain, unit,
+// doc line and JSON path are in brume/scene_schema.hpp (included at the end), whose validate()
+// names the offending field by its path (e.g. "medium.scale_height"), so a loader's error and a
+// program's error read alike.
 //
 // Tweakables: scene::tweakable holds the paths of the numeric values that a generated shader
 // keeps as uniforms (every other value becomes a compile-time literal). The paths a scene
@@ -36,6 +37,7 @@ using vec3 = glm::dvec3;
 struct box {
     vec3 min{-1.0, -1.0, -1.0};
     vec3 max{1.0, 1.0, 1.0};
+    bool operator==(const box&) const = default;
 };
 
 // ---- Medium ---------------------------------------------------------------------------------
@@ -45,6 +47,7 @@ struct homogeneous_box {
     double sigma_a = 0.1;  ///< absorption [1/scene unit], ≥ 0
     double sigma_s = 1.0;  ///< scattering [1/scene unit], ≥ 0
     box bounds;
+    bool operator==(const homogeneous_box&) const = default;
 };
 
 /// Exponential height fog: σ(p) = σ_ref·exp(−(p.y − reference_height)/scale_height) for both
@@ -55,6 +58,7 @@ struct height_fog {
     double reference_height = 0.0;  ///< [scene units], finite
     double scale_height = 1.0;      ///< e-folding height [scene units], > 0
     std::optional<box> bounds;      ///< absent: unbounded
+    bool operator==(const height_fog&) const = default;
 };
 
 /// How a GPU shader reads a density grid. exact: an R32F 3D texture read with texelFetch and
@@ -76,6 +80,7 @@ struct density_grid {
     double sigma_a = 0.1;        ///< absorption per unit density [1/scene unit], ≥ 0
     double sigma_s = 1.0;        ///< scattering per unit density [1/scene unit], ≥ 0
     grid_filter filter = grid_filter::exact;  ///< how the GPU shaders sample it
+    bool operator==(const density_grid&) const = default;
 };
 
 /// Procedural value noise carved by a soft sphere (the parameters of brume::cloud_density,
@@ -92,17 +97,21 @@ struct noise_cloud {
     double sigma_a = 0.2;        ///< absorption per unit density [1/scene unit], ≥ 0
     double sigma_s = 6.0;        ///< scattering per unit density [1/scene unit], ≥ 0
     box bounds;
+    bool operator==(const noise_cloud&) const = default;
 };
 
 using medium = std::variant<homogeneous_box, height_fog, density_grid, noise_cloud>;
 
 // ---- Phase ----------------------------------------------------------------------------------
 
-struct isotropic {};
+struct isotropic {
+    bool operator==(const isotropic&) const = default;
+};
 
 /// Henyey–Greenstein, g ∈ (−1, 1); g > 0 scatters forward (brume/phase.hpp).
 struct henyey_greenstein {
     double g = 0.0;
+    bool operator==(const henyey_greenstein&) const = default;
 };
 
 /// p = (1 − blend)·HG(g1) + blend·HG(g2), blend ∈ [0, 1].
@@ -110,6 +119,7 @@ struct dual_lobe {
     double g1 = 0.8;
     double g2 = -0.3;
     double blend = 0.2;
+    bool operator==(const dual_lobe&) const = default;
 };
 
 using phase = std::variant<isotropic, henyey_greenstein, dual_lobe>;
@@ -123,16 +133,20 @@ struct sun {
     vec3 colour{1.0, 1.0, 1.0};     ///< linear RGB, each ≥ 0
     double intensity = 1.0;         ///< ≥ 0
     int shadow_steps = 8;           ///< in [1, max_shadow_steps]
+    bool operator==(const sun&) const = default;
 };
 
 struct lighting {
     std::optional<sun> sun_light;  ///< absent: no sun, no shadow march
     std::optional<vec3> ambient;   ///< uniform sky radiance, linear RGB ≥ 0; absent: none
+    bool operator==(const lighting&) const = default;
 };
 
 // ---- Emission -------------------------------------------------------------------------------
 
-struct no_emission {};
+struct no_emission {
+    bool operator==(const no_emission&) const = default;
+};
 
 /// Blackbody emission: density → temperature by brume::density_to_temperature (linear,
 /// clamped), temperature → colour through a table of lut_size entries. The density is the
@@ -144,6 +158,7 @@ struct blackbody {
     double kelvin_lo = 800.0;   ///< [K], > 0
     double kelvin_hi = 2000.0;  ///< [K], > 0
     int lut_size = 256;         ///< table entries, in [2, 4096]
+    bool operator==(const blackbody&) const = default;
 };
 
 using emission = std::variant<no_emission, blackbody>;
@@ -151,7 +166,9 @@ using emission = std::variant<no_emission, blackbody>;
 // ---- March, camera, image -------------------------------------------------------------------
 
 /// The start offset drawn per pixel (a hash of the pixel), instead of a fixed value.
-struct jittered {};
+struct jittered {
+    bool operator==(const jittered&) const = default;
+};
 
 /// How the view ray's light is summed (brume/march.hpp, brume/recipe.hpp):
 ///   brume                  brume::march, shadow rays marched to the medium's far side
@@ -186,6 +203,7 @@ struct marching {
     scenes::march_span span = scenes::march_span::content;  ///< brume's march of a grid
     double density_cutoff = 0.001;   ///< recipes: samples of lower density are skipped, >= 0
     double shadow_distance = 0.3;    ///< recipe: the one shadow sample's distance, > 0 [scene units]
+    bool operator==(const marching&) const = default;
 };
 
 /// A pinhole camera; fov_y is the full vertical field of view.
@@ -194,11 +212,13 @@ struct camera {
     vec3 target{0.0, 0.0, 0.0};
     vec3 up{0.0, 1.0, 0.0};  ///< non-zero, not parallel to target − eye
     double fov_y = 45.0;     ///< [degrees], in (0, 180)
+    bool operator==(const camera&) const = default;
 };
 
 struct image_size {
     int width = 96;   ///< [pixels], in [1, max_image_size]
     int height = 64;  ///< [pixels], in [1, max_image_size]
+    bool operator==(const image_size&) const = default;
 };
 
 inline constexpr int max_steps = 16384;
@@ -232,6 +252,7 @@ struct scene {
     image_size image;
     vec3 background{0.0, 0.0, 0.0};   ///< radiance behind the medium, linear RGB ≥ 0
     std::set<std::string> tweakable;  ///< paths of values kept as shader uniforms
+    bool operator==(const scene&) const = default;
 };
 
 /// tan(fov_y / 2), the form brume::pinhole_camera takes.
@@ -324,208 +345,13 @@ inline void require_colour(const std::string& path, const vec3& v) {
     for (int i = 0; i < 3; ++i) require_at_least(path + "[" + std::to_string(i) + "]", v[i], 0.0);
 }
 
-inline void require_box(const std::string& path, const box& b) {
-    require_finite_vector(path + ".min", b.min, max_coordinate);
-    require_finite_vector(path + ".max", b.max, max_coordinate);
-    for (int i = 0; i < 3; ++i)
-        if (!(b.min[i] < b.max[i]))
-            throw scene_error(path, "min must be below max in every component, got min " +
-                                        format_vector(b.min) + " and max " + format_vector(b.max));
-}
-
-inline void require_coefficients(const std::string& prefix, double sigma_a, double sigma_s) {
-    require_at_least(prefix + "sigma_a", sigma_a, 0.0, max_coefficient);
-    require_at_least(prefix + "sigma_s", sigma_s, 0.0, max_coefficient);
-}
-
-inline void validate_medium(const medium& m) {
-    if (const auto* h = std::get_if<homogeneous_box>(&m)) {
-        require_coefficients("medium.", h->sigma_a, h->sigma_s);
-        require_box("medium.box", h->bounds);
-    } else if (const auto* f = std::get_if<height_fog>(&m)) {
-        require_coefficients("medium.", f->sigma_a, f->sigma_s);
-        require_finite("medium.reference_height", f->reference_height, max_coordinate);
-        require_above("medium.scale_height", f->scale_height, 0.0, max_coordinate);
-        if (f->bounds) require_box("medium.box", *f->bounds);
-    } else if (const auto* g = std::get_if<density_grid>(&m)) {
-        std::int64_t voxels = 1;
-        for (int i = 0; i < 3; ++i) {
-            require_int("medium.dimensions[" + std::to_string(i) + "]",
-                        g->dimensions[std::size_t(i)], 1, max_grid_dimension);
-            voxels *= g->dimensions[std::size_t(i)];
-        }
-        if (voxels > max_grid_voxels)
-            throw scene_error("medium.dimensions", "at most " + std::to_string(max_grid_voxels) +
-                                                       " voxels, got " + std::to_string(voxels));
-        if (std::int64_t(g->densities.size()) != voxels)
-            throw scene_error("medium.data", "must hold nx*ny*nz = " + std::to_string(voxels) +
-                                                 " densities, got " +
-                                                 std::to_string(g->densities.size()));
-        for (std::size_t k = 0; k < g->densities.size(); ++k) {
-            const float d = g->densities[k];
-            if (!std::isfinite(d) || d < 0.0f) {
-                const std::size_t nx = std::size_t(g->dimensions[0]),
-                                  ny = std::size_t(g->dimensions[1]);
-                throw scene_error("medium.data[" + std::to_string(k) + "]",
-                                  "densities must be finite and >= 0, got " +
-                                      format_number(double(d)) + " at voxel (" +
-                                      std::to_string(k % nx) + ", " + std::to_string(k / nx % ny) +
-                                      ", " + std::to_string(k / (nx * ny)) + ")");
-            }
-        }
-        require_box("medium.box", g->bounds);
-        require_at_least("medium.density_scale", g->density_scale, 0.0);
-        require_coefficients("medium.", g->sigma_a, g->sigma_s);
-    } else if (const auto* n = std::get_if<noise_cloud>(&m)) {
-        require_above("medium.frequency", n->frequency, 0.0);
-        require_int("medium.octaves", n->octaves, 1, max_octaves);
-        require_finite("medium.threshold", n->threshold);
-        require_at_least("medium.falloff", n->falloff, 0.0);
-        require_at_least("medium.radius", n->radius, 0.0);
-        require_at_least("medium.density_scale", n->density_scale, 0.0);
-        require_coefficients("medium.", n->sigma_a, n->sigma_s);
-        require_box("medium.box", n->bounds);
-    }
-}
-
-inline void validate_phase(const phase& p) {
-    if (const auto* hg = std::get_if<henyey_greenstein>(&p)) {
-        require_open("phase.g", hg->g, -1.0, 1.0);
-    } else if (const auto* d = std::get_if<dual_lobe>(&p)) {
-        require_open("phase.g1", d->g1, -1.0, 1.0);
-        require_open("phase.g2", d->g2, -1.0, 1.0);
-        require_closed("phase.blend", d->blend, 0.0, 1.0);
-    }
-}
-
-inline void validate_light(const lighting& l) {
-    if (l.sun_light) {
-        const sun& s = *l.sun_light;
-        require_finite_vector("light.sun.direction", s.direction);
-        const double len = glm::length(s.direction);
-        if (!(std::abs(len - 1.0) <= unit_tolerance)) {
-            std::string hint =
-                len > 0.0 ? "; normalised it is " + format_vector(s.direction / len) : "";
-            throw scene_error("light.sun.direction",
-                              "must have unit length (within " + format_number(unit_tolerance) +
-                                  "), got length " + format_number(len) + hint);
-        }
-        require_colour("light.sun.colour", s.colour);
-        require_at_least("light.sun.intensity", s.intensity, 0.0);
-        require_int("light.sun.shadow_steps", s.shadow_steps, 1, max_shadow_steps);
-    }
-    if (l.ambient) require_colour("light.ambient", *l.ambient);
-}
-
-inline void validate_emission(const emission& e) {
-    if (const auto* b = std::get_if<blackbody>(&e)) {
-        require_finite("emission.density_lo", b->density_lo);
-        require_finite("emission.density_hi", b->density_hi);
-        require_above("emission.kelvin_lo", b->kelvin_lo, 0.0);
-        require_above("emission.kelvin_hi", b->kelvin_hi, 0.0);
-        require_int("emission.lut_size", b->lut_size, min_lut_size, max_lut_size);
-    }
-}
-
-inline void validate_camera(const camera& c) {
-    require_finite_vector("camera.eye", c.eye, max_coordinate);
-    require_finite_vector("camera.target", c.target, max_coordinate);
-    require_finite_vector("camera.up", c.up);
-    const vec3 forward = c.target - c.eye;
-    if (!(glm::length(forward) > 0.0))
-        throw scene_error("camera.target",
-                          "must differ from camera.eye, both are " + format_vector(c.eye));
-    if (!(glm::length(c.up) > 0.0)) throw scene_error("camera.up", "must be non-zero");
-    const double sine = glm::length(glm::cross(glm::normalize(forward), glm::normalize(c.up)));
-    if (!(sine > 1e-6))
-        throw scene_error("camera.up", "must not be parallel to target - eye " +
-                                           format_vector(forward) + ", got " + format_vector(c.up));
-    require_open("camera.fov_y", c.fov_y, 0.0, 180.0);
-}
-
 }  // namespace detail
-
-/// The paths of the numeric values of `s` that may be marked tweakable, sorted. Scalars and
-/// vectors that a shader can take as a uniform; not the values that fix a loop bound or a
-/// resource's size or contents (medium.octaves, medium.dimensions and the grid's data,
-/// emission.lut_size, emission.kelvin_lo and kelvin_hi, image.width, image.height), nor the
-/// choices (the "type" keys). Only the chosen variant's
-/// values exist: "medium.scale_height" is offered by a height fog alone.
-inline std::set<std::string> tweakable_paths(const scene& s) {
-    std::set<std::string> p;
-    auto add_box = [&p](const std::string& prefix) {
-        p.insert(prefix + ".min");
-        p.insert(prefix + ".max");
-    };
-    p.insert("medium.sigma_a");
-    p.insert("medium.sigma_s");
-    if (std::holds_alternative<homogeneous_box>(s.medium)) {
-        add_box("medium.box");
-    } else if (const auto* f = std::get_if<height_fog>(&s.medium)) {
-        p.insert("medium.reference_height");
-        p.insert("medium.scale_height");
-        if (f->bounds) add_box("medium.box");
-    } else if (std::holds_alternative<density_grid>(s.medium)) {
-        p.insert("medium.density_scale");
-        add_box("medium.box");
-    } else {
-        for (const char* k : {"frequency", "threshold", "falloff", "radius", "density_scale"})
-            p.insert(std::string("medium.") + k);
-        add_box("medium.box");
-    }
-    if (std::holds_alternative<henyey_greenstein>(s.phase)) {
-        p.insert("phase.g");
-    } else if (std::holds_alternative<dual_lobe>(s.phase)) {
-        p.insert("phase.g1");
-        p.insert("phase.g2");
-        p.insert("phase.blend");
-    }
-    if (s.light.sun_light)
-        for (const char* k : {"direction", "colour", "intensity", "shadow_steps"})
-            p.insert(std::string("light.sun.") + k);
-    if (s.light.ambient) p.insert("light.ambient");
-    // kelvin_lo and kelvin_hi fix the emission table's contents (a constant of the shader).
-    if (std::holds_alternative<blackbody>(s.emission))
-        for (const char* k : {"density_lo", "density_hi"}) p.insert(std::string("emission.") + k);
-    p.insert("march.steps");
-    p.insert("march.exit_transmittance");
-    if (std::holds_alternative<double>(s.march.offset)) p.insert("march.offset");
-    for (const char* k : {"eye", "target", "up", "fov_y"}) p.insert(std::string("camera.") + k);
-    p.insert("background");
-    return p;
-}
-
-/// Throws scene_error naming the first value of `s` outside its domain (the order of the
-/// fields above), or a tweakable path that `s` does not offer.
-inline void validate(const scene& s) {
-    detail::validate_medium(s.medium);
-    detail::validate_phase(s.phase);
-    detail::validate_light(s.light);
-    detail::validate_emission(s.emission);
-    detail::require_int("march.steps", s.march.steps, 1, max_steps);
-    detail::require_closed("march.exit_transmittance", s.march.exit_transmittance, 0.0, 1.0);
-    if (const double* offset = std::get_if<double>(&s.march.offset))
-        detail::require_closed("march.offset", *offset, 0.0, 1.0);
-    detail::require_at_least("march.density_cutoff", s.march.density_cutoff, 0.0);
-    detail::require_above("march.shadow_distance", s.march.shadow_distance, 0.0);
-    detail::validate_camera(s.camera);
-    detail::require_int("image.width", s.image.width, 1, max_image_size);
-    detail::require_int("image.height", s.image.height, 1, max_image_size);
-    detail::require_colour("background", s.background);
-    if (s.tweakable.empty()) return;
-    const std::set<std::string> valid = tweakable_paths(s);
-    for (const std::string& t : s.tweakable)
-        if (valid.count(t) == 0) {
-            std::string list;
-            for (const std::string& v : valid) list += (list.empty() ? "" : ", ") + v;
-            throw scene_error(
-                "tweakable",
-                "\"" + t + "\" is not a tweakable value of this scene; " + "it offers: " + list);
-        }
-}
 
 }  // namespace brume::scenes
 
 namespace brume {
 using scenes::scene;
 }  // namespace brume
+
+// Every key described once, and validate() and tweakable_paths() driven by that table.
+#include <brume/scene_schema.hpp>

@@ -80,26 +80,13 @@ std::string label(const setting& k) {
     return s;
 }
 
-std::string json_fragment(const sc::scene& base, const setting& k) {
-    std::string m = "\"march\": { \"integrator\": \"" + std::string(sc::integrator_name(k.method)) +
-                    "\", \"steps\": " + std::to_string(k.steps) +
-                    ", \"exit_transmittance\": " + sc::format_number(k.exit_transmittance) +
-                    ", \"offset\": ";
-    if (k.jitter) {
-        m += "\"jitter\"";
-    } else {
-        const double* fixed = std::get_if<double>(&base.march.offset);
-        m += sc::format_number(fixed ? *fixed : 0.5);
-    }
-    if (k.method != sc::integrator::brume)
-        m += ", \"density_cutoff\": " + sc::format_number(base.march.density_cutoff);
-    if (k.method == sc::integrator::recipe)
-        m += ", \"shadow_distance\": " + sc::format_number(base.march.shadow_distance);
-    m += " }";
-    if (base.light.sun_light && k.method != sc::integrator::recipe)
-        m += ",\n\"light\": { \"sun\": { \"shadow_steps\": " + std::to_string(k.shadow_steps) + " } }";
-    if (k.lut_size > 0) m += ",\n\"emission\": { \"lut_size\": " + std::to_string(k.lut_size) + " }";
-    return m;
+std::vector<std::string> setting_keys(const setting& k) {
+    std::vector<std::string> keys = {"march.integrator", "march.steps", "march.exit_transmittance", "march.offset"};
+    if (k.method != sc::integrator::brume) keys.push_back("march.density_cutoff");
+    if (k.method == sc::integrator::recipe) keys.push_back("march.shadow_distance");
+    if (k.method != sc::integrator::recipe) keys.push_back("light.sun.shadow_steps");
+    if (k.lut_size > 0) keys.push_back("emission.lut_size");
+    return keys;
 }
 
 // ---- Sweep ----------------------------------------------------------------------------------

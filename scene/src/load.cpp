@@ -25,62 +25,26 @@ namespace {
 using json = nlohmann::json;
 using scenes::vec3;
 
-/// The keys of one JSON object: `path` is its place in the file, `variant` the value of its
-/// "type" key ("" for objects without one).
-struct section {
-    const char* path;
-    const char* variant;
+/// The keys of one JSON object of the schema (brume/scene_schema.hpp): `path` is its place in
+/// the file ("" the top level), `variant` the value of its "type" key ("" for objects without).
+std::vector<std::string> keys_in(const std::string& path, const std::string& variant) {
     std::vector<std::string> keys;
-};
-
-const std::vector<section>& sections() {
-    static const std::vector<section> s = {
-        {"",
-         "",
-         {"brume_scene", "medium", "phase", "light", "emission", "march", "camera", "image",
-          "background", "tweakable"}},
-        {"medium", "homogeneous", {"type", "sigma_a", "sigma_s", "box"}},
-        {"medium",
-         "height_fog",
-         {"type", "sigma_a", "sigma_s", "reference_height", "scale_height", "box"}},
-        {"medium",
-         "grid",
-         {"type", "sigma_a", "sigma_s", "density_scale", "box", "dimensions", "data", "file",
-          "format", "voxel_type", "byte_order", "grid", "filter"}},
-        {"medium",
-         "noise",
-         {"type", "sigma_a", "sigma_s", "frequency", "octaves", "threshold", "falloff", "radius",
-          "density_scale", "box"}},
-        {"medium.box", "", {"min", "max"}},
-        {"phase", "isotropic", {"type"}},
-        {"phase", "henyey_greenstein", {"type", "g"}},
-        {"phase", "dual_lobe", {"type", "g1", "g2", "blend"}},
-        {"light", "", {"sun", "ambient"}},
-        {"light.sun", "", {"direction", "colour", "intensity", "shadow_steps"}},
-        {"emission", "none", {"type"}},
-        {"emission",
-         "blackbody",
-         {"type", "density_lo", "density_hi", "kelvin_lo", "kelvin_hi", "lut_size"}},
-        {"march", "",
-         {"steps", "exit_transmittance", "offset", "integrator", "span", "density_cutoff",
-          "shadow_distance"}},
-        {"camera", "", {"eye", "target", "up", "fov_y"}},
-        {"image", "", {"width", "height"}},
-    };
-    return s;
+    for (const scenes::scene_key* k : scenes::keys_of(path, variant)) keys.emplace_back(k->name());
+    return keys;
 }
 
-const section& find_section(const std::string& path, const std::string& variant) {
-    for (const section& s : sections())
-        if (path == s.path && variant == s.variant) return s;
-    throw std::logic_error("scene loader: no section " + path + "(" + variant + ")");
-}
-
+/// The variants of the object at `path`: the choices of its "type" row.
 std::vector<std::string> variants_of(const std::string& path) {
-    std::vector<std::string> v;
-    for (const section& s : sections())
-        if (path == s.path) v.push_back(s.variant);
-    return v;
+    const scenes::scene_key* type = scenes::find_key(path + ".type");
+    if (!type) throw std::logic_error("scene loader: no type key for " + path);
+    return {type->choices.begin(), type->choices.end()};
+}
+
+/// The choices of the choice key at `path`.
+std::vector<std::string> choices_of(const std::string& path) {
+    for (const scenes::scene_key& k : scenes::scene_keys())
+        if (k.path == path) return {k.choices.begin(), k.choices.end()};
+    throw std::logic_error("scene loader: no key " + path);
 }
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -189,19 +153,43 @@ public:
         throw load_error(source_, path, problem);
     }
 
-    /// Checks that `j` (at `path`) is an object whose keys are all in its section.
-    void check_object(const json& j, const std::string& path, const section& s,
+    /// Checks that `j` (at `path`) is an object whose keys are all rows of its object (and
+    /// of its variant).
+    void check_object(const json& j, const std::string& path, const std::string& variant,
                       const std::string& what) const {
         if (!j.is_object()) fail(path, "expected an object (" + what + "), got " + describe(j));
+        const std::vector<std::string> keys = keys_in(path, variant);
         for (const auto& [key, value] : j.items()) {
             (void)value;
-            if (std::find(s.keys.begin(), s.keys.end(), key) == s.keys.end()) {
-                std::vector<std::string> sorted = s.keys;
+            if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+                std::vector<std::string> sorted = keys;
                 std::sort(sorted.begin(), sorted.end());
                 fail(join_path(path, quote(key, 48, false)), "unknown key in " + what + "; valid keys: " +
-                                               join(sorted) + suggestion(key, s.keys));
+                                               join(sorted) + suggestion(key, keys));
             }
         }
+    }
+
+    /// Reads the numeric keys of the object `obj` at `path` (variant `variant`) that it holds
+    /// into `s`, through their rows' accessors; the parts they live in exist already.
+    void numbers_of(const json& obj, const std::string& path, const std::string& variant, scenes::scene& s) const {
+        for (const scenes::scene_key* k : scenes::keys_of(path, variant)) {
+            const std::string name(k->name());
+            if (!k->numeric() || !obj.contains(name) || k->type == scenes::key_type::number_or_choice) continue;
+            const json& v = obj[name];
+            const std::string at(k->path);
+            if (k->real) *k->real(s) = number(v, at);
+            if (k->integer) *k->integer(s) = integer(v, at);
+            if (k->vector) *k->vector(s) = vector(v, at);
+        }
+    }
+
+    /// The choice key `name` of the object `obj` at `path`, made in `s` when `obj` holds it.
+    void choice_of(const json& obj, const std::string& path, const char* name, scenes::scene& s) const {
+        if (!obj.contains(name)) return;
+        const scenes::scene_key* k = scenes::find_key(join_path(path, name));
+        const std::vector<std::string> allowed(k->choices.begin(), k->choices.end());
+        k->choose(s, string(obj[name], std::string(k->path), allowed));
     }
 
     double number(const json& j, const std::string& path) const {
@@ -237,70 +225,29 @@ public:
                 number(j[2], index_path(path, 2))};
     }
 
-    // Optional members: the default stays when the key is absent.
-    void get(const json& obj, const std::string& path, const char* key, double& out) const {
-        if (obj.contains(key)) out = number(obj[key], join_path(path, key));
-    }
-    void get(const json& obj, const std::string& path, const char* key, int& out) const {
-        if (obj.contains(key)) out = integer(obj[key], join_path(path, key));
-    }
-    void get(const json& obj, const std::string& path, const char* key, vec3& out) const {
-        if (obj.contains(key)) out = vector(obj[key], join_path(path, key));
-    }
-
-    /// The section variant named by obj["type"] (required) at `path`.
-    const section& typed(const json& obj, const std::string& path, const std::string& what) const {
+    /// The variant named by obj["type"] (required) at `path`, made in `s` with its defaults.
+    std::string typed(const json& obj, const std::string& path, const std::string& what, scenes::scene& s) const {
         if (!obj.is_object()) fail(path, "expected an object (" + what + "), got " + describe(obj));
         const std::vector<std::string> kinds = variants_of(path);
         if (!obj.contains("type")) fail(join_path(path, "type"), "missing; one of: " + join(kinds));
         const std::string kind = string(obj["type"], join_path(path, "type"), kinds);
-        const section& s = find_section(path, kind);
-        check_object(obj, path, s, what + " of type '" + kind + "'");
-        return s;
+        check_object(obj, path, kind, what + " of type '" + kind + "'");
+        scenes::find_key(path + ".type")->choose(s, kind);
+        return kind;
     }
 
-    scenes::box box(const json& j, const std::string& path) const {
-        check_object(j, path, find_section("medium.box", ""), "a box");
-        scenes::box b;
-        get(j, path, "min", b.min);
-        get(j, path, "max", b.max);
-        return b;
-    }
-
-    scenes::medium medium(const json& j, const std::filesystem::path& base_dir) const {
-        const std::string p = "medium";
-        const section& s = typed(j, p, "the medium");
-        const std::string kind = s.variant;
-        if (kind == "homogeneous") {
-            scenes::homogeneous_box m;
-            get(j, p, "sigma_a", m.sigma_a);
-            get(j, p, "sigma_s", m.sigma_s);
-            if (j.contains("box")) m.bounds = box(j["box"], "medium.box");
-            return m;
+    void medium(const json& j, const std::filesystem::path& base_dir, scenes::scene& s) const {
+        const std::string kind = typed(j, "medium", "the medium", s);
+        if (j.contains("box")) {
+            if (auto* fog = std::get_if<scenes::height_fog>(&s.medium)) fog->bounds.emplace();
+            check_object(j["box"], "medium.box", "", "a box");
+            numbers_of(j["box"], "medium.box", "", s);
         }
-        if (kind == "height_fog") {
-            scenes::height_fog m;
-            get(j, p, "sigma_a", m.sigma_a);
-            get(j, p, "sigma_s", m.sigma_s);
-            get(j, p, "reference_height", m.reference_height);
-            get(j, p, "scale_height", m.scale_height);
-            if (j.contains("box")) m.bounds = box(j["box"], "medium.box");
-            return m;
+        numbers_of(j, "medium", kind, s);
+        if (auto* g = std::get_if<scenes::density_grid>(&s.medium)) {
+            choice_of(j, "medium", "filter", s);
+            grid(j, base_dir, *g);
         }
-        if (kind == "noise") {
-            scenes::noise_cloud m;
-            get(j, p, "sigma_a", m.sigma_a);
-            get(j, p, "sigma_s", m.sigma_s);
-            get(j, p, "frequency", m.frequency);
-            get(j, p, "octaves", m.octaves);
-            get(j, p, "threshold", m.threshold);
-            get(j, p, "falloff", m.falloff);
-            get(j, p, "radius", m.radius);
-            get(j, p, "density_scale", m.density_scale);
-            if (j.contains("box")) m.bounds = box(j["box"], "medium.box");
-            return m;
-        }
-        return grid(j, base_dir);
     }
 
     std::array<int, 3> dimensions(const json& j) const {
@@ -318,19 +265,9 @@ public:
         return d;
     }
 
-    scenes::density_grid grid(const json& j, const std::filesystem::path& base_dir) const {
+    /// A grid's densities, inline or from its file, and their dimensions.
+    void grid(const json& j, const std::filesystem::path& base_dir, scenes::density_grid& g) const {
         const std::string p = "medium";
-        scenes::density_grid g;
-        get(j, p, "sigma_a", g.sigma_a);
-        get(j, p, "sigma_s", g.sigma_s);
-        get(j, p, "density_scale", g.density_scale);
-        if (j.contains("box")) g.bounds = box(j["box"], "medium.box");
-        if (j.contains("filter")) {
-            const std::string f = string(j["filter"], "medium.filter", {"exact", "r16f", "r8"});
-            g.filter = f == "r16f" ? scenes::grid_filter::linear_r16f
-                       : f == "r8" ? scenes::grid_filter::linear_r8
-                                   : scenes::grid_filter::exact;
-        }
         std::optional<std::array<int, 3>> dims;
         if (j.contains("dimensions")) dims = dimensions(j["dimensions"]);
 
@@ -358,7 +295,7 @@ public:
                                  ", got " + scenes::format_number(v));
                 g.densities.push_back(float(v));
             }
-            return g;
+            return;
         }
 
         const json& file_json = j["file"];
@@ -369,7 +306,7 @@ public:
         grid_file_allowed(file, base_dir);
         std::string format;
         if (j.contains("format")) {
-            format = string(j["format"], "medium.format", {"raw", "nrrd", "vdb"});
+            format = string(j["format"], "medium.format", choices_of("medium.format"));
         } else {
             const std::string ext = file.extension().string();
             if (ext == ".raw")
@@ -394,15 +331,15 @@ public:
                 if (!dims)
                     fail("medium.dimensions", "missing; a raw grid file needs its dimensions");
                 if (!j.contains("voxel_type"))
-                    fail("medium.voxel_type", "missing; one of: u8, u16, f32");
+                    fail("medium.voxel_type", "missing; one of: " + join(choices_of("medium.voxel_type")));
                 const std::string t =
-                    string(j["voxel_type"], "medium.voxel_type", {"u8", "u16", "f32"});
+                    string(j["voxel_type"], "medium.voxel_type", choices_of("medium.voxel_type"));
                 const voxel_type vt = t == "u8"    ? voxel_type::u8
                                       : t == "u16" ? voxel_type::u16
                                                    : voxel_type::f32;
                 byte_order order = byte_order::little;
                 if (j.contains("byte_order"))
-                    order = string(j["byte_order"], "medium.byte_order", {"little", "big"}) == "big"
+                    order = string(j["byte_order"], "medium.byte_order", choices_of("medium.byte_order")) == "big"
                                 ? byte_order::big
                                 : byte_order::little;
                 g.dimensions = *dims;
@@ -452,7 +389,6 @@ public:
         } catch (const grid_error& e) {
             fail("medium.file", e.what());
         }
-        return g;
     }
 
     /// The grid of an OpenVDB file to read: the one `requested`, else the float grid named
@@ -515,99 +451,48 @@ public:
         return chosen;
     }
 
-    scenes::phase phase(const json& j) const {
-        const section& s = typed(j, "phase", "the phase function");
-        const std::string kind = s.variant;
-        if (kind == "isotropic") return scenes::isotropic{};
-        if (kind == "henyey_greenstein") {
-            scenes::henyey_greenstein hg;
-            get(j, "phase", "g", hg.g);
-            return hg;
-        }
-        scenes::dual_lobe d;
-        get(j, "phase", "g1", d.g1);
-        get(j, "phase", "g2", d.g2);
-        get(j, "phase", "blend", d.blend);
-        return d;
+    void phase(const json& j, scenes::scene& s) const {
+        numbers_of(j, "phase", typed(j, "phase", "the phase function", s), s);
     }
 
-    scenes::lighting light(const json& j) const {
-        check_object(j, "light", find_section("light", ""), "the light");
-        scenes::lighting l;
+    void light(const json& j, scenes::scene& s) const {
+        check_object(j, "light", "", "the light");
         if (j.contains("sun")) {
-            const json& s = j["sun"];
-            check_object(s, "light.sun", find_section("light.sun", ""), "the sun");
-            scenes::sun sun;
-            get(s, "light.sun", "direction", sun.direction);
-            get(s, "light.sun", "colour", sun.colour);
-            get(s, "light.sun", "intensity", sun.intensity);
-            get(s, "light.sun", "shadow_steps", sun.shadow_steps);
-            l.sun_light = sun;
+            check_object(j["sun"], "light.sun", "", "the sun");
+            s.light.sun_light.emplace();
+            numbers_of(j["sun"], "light.sun", "", s);
         }
-        if (j.contains("ambient")) l.ambient = vector(j["ambient"], "light.ambient");
-        return l;
+        if (j.contains("ambient")) s.light.ambient.emplace();
+        numbers_of(j, "light", "", s);
     }
 
-    scenes::emission emission(const json& j) const {
-        const section& s = typed(j, "emission", "the emission");
-        if (std::string(s.variant) == "none") return scenes::no_emission{};
-        scenes::blackbody b;
-        get(j, "emission", "density_lo", b.density_lo);
-        get(j, "emission", "density_hi", b.density_hi);
-        get(j, "emission", "kelvin_lo", b.kelvin_lo);
-        get(j, "emission", "kelvin_hi", b.kelvin_hi);
-        get(j, "emission", "lut_size", b.lut_size);
-        return b;
+    void emission(const json& j, scenes::scene& s) const {
+        numbers_of(j, "emission", typed(j, "emission", "the emission", s), s);
     }
 
-    scenes::marching march(const json& j) const {
-        check_object(j, "march", find_section("march", ""), "the march");
-        scenes::marching m;
-        get(j, "march", "steps", m.steps);
-        get(j, "march", "exit_transmittance", m.exit_transmittance);
-        get(j, "march", "density_cutoff", m.density_cutoff);
-        get(j, "march", "shadow_distance", m.shadow_distance);
-        if (j.contains("integrator")) {
-            const std::string name = string(j["integrator"], "march.integrator",
-                                            {"brume", "recipe", "recipe_marched_shadow"});
-            m.integrator = name == "recipe"                  ? scenes::integrator::recipe
-                           : name == "recipe_marched_shadow" ? scenes::integrator::recipe_marched_shadow
-                                                             : scenes::integrator::brume;
-        }
-        if (j.contains("span"))
-            m.span = string(j["span"], "march.span", {"content", "box"}) == "box" ? scenes::march_span::box
-                                                                                 : scenes::march_span::content;
+    void march(const json& j, scenes::scene& s) const {
+        check_object(j, "march", "", "the march");
+        numbers_of(j, "march", "", s);
+        choice_of(j, "march", "integrator", s);
+        choice_of(j, "march", "span", s);
         if (j.contains("offset")) {
             const json& o = j["offset"];
             if (o.is_string()) {
-                string(o, "march.offset", {"jitter"});
-                m.offset = scenes::jittered{};
+                string(o, "march.offset", choices_of("march.offset"));
+                s.march.offset = scenes::jittered{};
             } else if (o.is_number()) {
-                m.offset = o.get<double>();
+                s.march.offset = o.get<double>();
             } else {
                 fail("march.offset",
                      "expected a number in [0, 1] or the string 'jitter', got " + describe(o));
             }
         }
-        return m;
     }
 
-    scenes::camera camera(const json& j) const {
-        check_object(j, "camera", find_section("camera", ""), "the camera");
-        scenes::camera c;
-        get(j, "camera", "eye", c.eye);
-        get(j, "camera", "target", c.target);
-        get(j, "camera", "up", c.up);
-        get(j, "camera", "fov_y", c.fov_y);
-        return c;
-    }
-
-    scenes::image_size image(const json& j) const {
-        check_object(j, "image", find_section("image", ""), "the image");
-        scenes::image_size im;
-        get(j, "image", "width", im.width);
-        get(j, "image", "height", im.height);
-        return im;
+    /// An object of numeric keys alone (the camera, the image).
+    void plain(const json& j, const std::string& path, const std::string& what, scenes::scene& s) const {
+        check_object(j, path, "", what);
+        numbers_of(j, path, "", s);
     }
 
     void tweakables(const json& j, scenes::scene& s) const {
@@ -627,7 +512,7 @@ public:
     }
 
     scenes::scene scene(const json& root, const std::filesystem::path& base_dir) const {
-        check_object(root, "", find_section("", ""), "a brume scene");
+        check_object(root, "", "", "a brume scene");
         if (!root.contains("brume_scene"))
             fail("brume_scene", "missing; a scene file starts with \"brume_scene\": " +
                                     std::to_string(scene_version));
@@ -644,14 +529,14 @@ public:
         if (!root.contains("medium")) fail("medium", "missing; every scene has a medium");
 
         scenes::scene s;
-        s.medium = medium(root["medium"], base_dir);
-        if (root.contains("phase")) s.phase = phase(root["phase"]);
-        if (root.contains("light")) s.light = light(root["light"]);
-        if (root.contains("emission")) s.emission = emission(root["emission"]);
-        if (root.contains("march")) s.march = march(root["march"]);
-        if (root.contains("camera")) s.camera = camera(root["camera"]);
-        if (root.contains("image")) s.image = image(root["image"]);
-        if (root.contains("background")) s.background = vector(root["background"], "background");
+        medium(root["medium"], base_dir, s);
+        if (root.contains("phase")) phase(root["phase"], s);
+        if (root.contains("light")) light(root["light"], s);
+        if (root.contains("emission")) emission(root["emission"], s);
+        if (root.contains("march")) march(root["march"], s);
+        if (root.contains("camera")) plain(root["camera"], "camera", "the camera", s);
+        if (root.contains("image")) plain(root["image"], "image", "the image", s);
+        numbers_of(root, "", "", s);  // the background
         if (root.contains("tweakable")) tweakables(root["tweakable"], s);
         try {
             scenes::validate(s);
@@ -828,8 +713,7 @@ scenes::scene load_scene(const std::filesystem::path& file, const load_options& 
 
 std::vector<std::string> schema_keys() {
     std::set<std::string> keys;
-    for (const section& s : sections())
-        for (const std::string& k : s.keys) keys.insert(join_path(s.path, k));
+    for (const scenes::scene_key& k : scenes::scene_keys()) keys.emplace(k.path);
     return {keys.begin(), keys.end()};
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 
 #include <brume/render/report.hpp>
+#include <brume/scene_io/write.hpp>
 #include <brume/render/scene_renderer.hpp>
 
 #include "scene_test.hpp"
@@ -251,14 +252,14 @@ TEST_CASE("the estimate is within a factor 4 of the measurement on the examples"
     }
 }
 
-TEST_CASE("the JSON fragment of a setting is a scene the loader reads back to that setting") {
+TEST_CASE("the scene keys of a setting, written, are a scene the loader reads back to that setting") {
     const sc::scene s = small("cloud");
     const rp::setting k{sc::integrator::recipe_marched_shadow, 96, 12, true, 0.001, 0};
-    const std::string fragment = rp::json_fragment(s, k);
+    const std::string fragment = brume::scene_io::write_scene_keys(rp::apply(s, k), rp::setting_keys(k));
     const sc::scene back = brume::scene_io::parse_scene(
-        "{\"brume_scene\": 1, \"medium\": {\"type\": \"homogeneous\"}, \"light\": {\"sun\": {\"shadow_steps\": 12}}, " +
-            fragment.substr(0, fragment.find(",\n\"light\"")) + "}",
-        ".");
+        "{\"brume_scene\": 1, \"medium\": {\"type\": \"homogeneous\"},\n" + fragment + "}", ".");
+    REQUIRE(back.light.sun_light);
+    CHECK(back.light.sun_light->shadow_steps == 12);
     CHECK(back.march.integrator == sc::integrator::recipe_marched_shadow);
     CHECK(back.march.steps == 96);
     CHECK(std::holds_alternative<sc::jittered>(back.march.offset));

@@ -169,4 +169,28 @@ TEST_CASE("brume render shows its progress bar on request only when stderr is no
     REQUIRE(shown.status == 0);
     CHECK(contains(shown.err, "] 100%"));
 }
+
+TEST_CASE("brume docs --check holds docs/scenes.md's key tables to the schema, and brume docs mends them") {
+    const fs::path doc = scratch() / "scenes.md";
+    fs::copy_file(fs::path(BRUME_SOURCE_DIR) / "docs" / "scenes.md", doc, fs::copy_options::overwrite_existing);
+    Run current = run_cli("docs --check --file '" + doc.string() + "'");
+    CHECK(current.status == 0);
+    CHECK(current.out.find("is current") != std::string::npos);
+    std::string text;
+    {
+        std::ifstream in(doc);
+        text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::size_t row = text.find("| `march.steps` |");
+    REQUIRE(row != std::string::npos);
+    text.replace(row, 16, "| `march.stepz` |");
+    { std::ofstream(doc) << text; }
+    Run stale = run_cli("docs --check --file '" + doc.string() + "'");
+    CHECK(stale.status == 1);
+    CHECK(stale.err.find("regenerate with: brume docs") != std::string::npos);
+    CHECK(run_cli("docs --file '" + doc.string() + "'").status == 0);
+    CHECK(run_cli("docs --check --file '" + doc.string() + "'").status == 0);
+    CHECK(run_cli("docs --check --file '" + (scratch() / "absent.md").string() + "'").status == 2);
+}
+
 #endif

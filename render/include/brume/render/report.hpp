@@ -69,8 +69,10 @@ scenes::scene apply(const scenes::scene& base, const setting& s);
 /// "brume N=64 S=8 fixed exit=0.01" (and "lut=256" with emission); "brume closed form ..."
 /// for the closed-form row.
 std::string label(const setting& s);
-/// The scene JSON keys that select the setting (march, light.sun.shadow_steps, emission.lut_size).
-std::string json_fragment(const scenes::scene& base, const setting& s);
+/// The paths of the scene keys a setting sets (march.*, light.sun.shadow_steps,
+/// emission.lut_size): with apply(base, s), what a scene file needs to select it
+/// (scene_io::write_scene_keys writes them).
+std::vector<std::string> setting_keys(const setting& s);
 
 /// What is swept. Steps and shadow steps are crossed with the integrators and offsets; the exit
 /// thresholds and table sizes are swept one at a time at base_steps / base_shadow_steps.
