@@ -20,7 +20,6 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
-#include <initializer_list>
 #include <limits>
 #include <type_traits>
 #include <utility>
@@ -108,12 +107,6 @@ struct scalar_traits<F> {
         return F(table.values[static_cast<std::size_t>(index)]);
     }
 
-    /// A named function boundary: natively just the call.
-    template <class Fn, class... Args>
-    static auto call(const char* /*name*/, std::initializer_list<const char*> /*params*/, Fn&& fn,
-                     const Args&... args) {
-        return fn(args...);
-    }
     /// The function boundary of a described kernel K (brume/kernel.hpp): natively the call.
     template <class K, class Fn, class... Args>
     static auto call_kernel(Fn&& fn, const Args&... args) {
@@ -165,14 +158,6 @@ State if_stmt(bool_t<F> cond, State state, Then&& then_body) {
 template <class F, std::size_t N>
 F fetch(const constant_table<N>& table, int_t<F> index) {
     return scalar_traits<F>::fetch(table, index);
-}
-
-/// Marks `fn` as the body of the shader function `brume_<name>` with the given parameter names.
-/// `fn` must be stateless: the tracer calls it once per signature with placeholder arguments.
-template <class F, class Fn, class... Args>
-auto call_function(const char* name, std::initializer_list<const char*> params, Fn&& fn,
-                   const Args&... args) {
-    return scalar_traits<F>::call(name, params, std::forward<Fn>(fn), args...);
 }
 
 // ---- Native math (GLSL ES 3.00 §8.1-8.3) ----------------------------------------------------

@@ -869,13 +869,6 @@ struct scalar_traits<codegen::Float> {
             codegen::builder::make(codegen::Op::Fetch, codegen::Type::Float, {idx}, t));
     }
 
-    template <class Fn, class... Args>
-    static auto call(const char* name, std::initializer_list<const char*> params, Fn&& fn,
-                     const Args&... args) {
-        return codegen::function(name, std::vector<std::string>(params.begin(), params.end()),
-                                 std::forward<Fn>(fn), args...);
-    }
-
     /// A described kernel's boundary (brume/kernel.hpp): brume_<K::name> with the parameter and
     /// output names of K's description.
     template <class K, class Fn, class... Args>
