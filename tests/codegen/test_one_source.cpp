@@ -15,10 +15,11 @@ using namespace codegen_test;
 
 namespace {
 
-/// A test kernel with a compile-time parameter: Σ_{k<Terms} x^k/k!.
+/// A test kernel with a compile-time parameter: Σ_{k<Terms} x^k/k!, traced as the shader
+/// function brume_exp_series.
 template <class F, int Terms>
 F exp_series(F x) {
-    return brume::call_function<F>(
+    return brume::codegen::function(
         "exp_series", {"x"},
         [](auto x_) {
             using G = decltype(x_);
