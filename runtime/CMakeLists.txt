@@ -29,6 +29,7 @@ add_library(brume_runtime STATIC
     src/device_time.cpp
     src/error.cpp
     src/image.cpp
+    src/session.cpp
     src/gles.cpp
     src/gles_display.cpp
     src/gles_loader.cpp
@@ -93,6 +94,15 @@ foreach(source IN LISTS runtime_tests)
     target_link_libraries(${target} PRIVATE brume_runtime brume_doctest_main brume_warnings)
     brume_discover_tests(${target} PREFIX "runtime/${stem}/" SKIP_77)
 endforeach()
+
+# brume-bench-gpu-clocks (benchmarks/gpu_clocks.cpp): whether the GPU clocks follow eight
+# times the work, printed as ratios; the runtime tests hold only what does not depend on load.
+if(BRUME_BUILD_BENCHMARK_PROGRAMS)
+    add_executable(brume-bench-gpu-clocks ${PROJECT_SOURCE_DIR}/benchmarks/gpu_clocks.cpp)
+    add_dependencies(brume-bench-gpu-clocks brume_runtime_test_spirv)
+    target_include_directories(brume-bench-gpu-clocks PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+    target_link_libraries(brume-bench-gpu-clocks PRIVATE brume_runtime brume_warnings)
+endif()
 
 # The skip and failure paths, forced: each runs one test case of a test executable in an
 # environment without a driver (or with a bad request) and checks its exit code and output.

@@ -28,6 +28,7 @@
 #include <brume/codegen/ir.hpp>
 #include <brume/gpu/error.hpp>
 #include <brume/gpu/gles.hpp>
+#include <brume/gpu/session.hpp>
 #include <brume/gpu/vulkan.hpp>
 #include <brume/io/file.hpp>
 #include <brume/render/renderer.hpp>
@@ -168,10 +169,19 @@ int main(int argc, char** argv) {
             }
         };
 
+        // The GPU paths asked for, opened once; one the machine lacks is skipped.
+        brume::gpu::session_options so;
+        so.vulkan = wants("vulkan");
+        so.gles = wants("gles");
+        brume::gpu::session gpus(so);
+        const auto opened = [&](brume::gpu::gpu_path p) {
+            if (const brume::gpu::error* e = gpus.failure(p)) throw *e;
+        };
         if (wants("vulkan")) {
             try {
+                opened(brume::gpu::gpu_path::vulkan);
                 shaders();
-                brume::gpu::vulkan_context vk;
+                brume::gpu::vulkan_context& vk = *gpus.vulkan();
                 gpu_backend(
                     "vulkan", vk.device().name + " (Vulkan " + vk.device().api_version + ")",
                     [&](bool is_probe, double* dispatch) {
@@ -186,8 +196,9 @@ int main(int argc, char** argv) {
         }
         if (wants("gles")) {
             try {
+                opened(brume::gpu::gpu_path::gles);
                 shaders();
-                brume::gpu::gles_context gl;
+                brume::gpu::gles_context& gl = *gpus.gles();
                 gpu_backend(
                     "gles", gl.info().renderer + " (" + gl.info().version + ")",
                     [&](bool is_probe, double*) {

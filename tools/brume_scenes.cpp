@@ -32,6 +32,7 @@
 #include <brume/codegen/generate.hpp>
 #include <brume/codegen/shader_tools.hpp>
 #include <brume/gpu/error.hpp>
+#include <brume/gpu/session.hpp>
 #include <brume/io/file.hpp>
 #include <brume/render/scene_renderer.hpp>
 #include <brume/scene_io/load.hpp>
@@ -63,12 +64,6 @@ std::string ms(double s) {
     return b;
 }
 
-struct gpu_state {
-    std::unique_ptr<brume::gpu::vulkan_context> vk;
-    std::unique_ptr<brume::gpu::gles_context> gl;
-    std::string vk_skip, gl_skip;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,21 +88,19 @@ int main(int argc, char** argv) {
         std::sort(files.begin(), files.end());
     }
 
-    gpu_state g;
-    try {
-        g.vk = std::make_unique<brume::gpu::vulkan_context>();
-    } catch (const brume::gpu::error& e) {
-        if (!e.unavailable()) throw;
-        g.vk_skip = e.what();
-    }
-    try {
-        g.gl = std::make_unique<brume::gpu::gles_context>();
-    } catch (const brume::gpu::error& e) {
-        if (!e.unavailable()) throw;
-        g.gl_skip = e.what();
-    }
-    std::printf("Vulkan: %s\nGLES:   %s\n\n", g.vk ? g.vk->device().name.c_str() : ("SKIPPED (" + g.vk_skip + ")").c_str(),
-                g.gl ? g.gl->info().renderer.c_str() : ("SKIPPED (" + g.gl_skip + ")").c_str());
+    // Both GPU paths; one the machine lacks is skipped, any other failure to open is an error.
+    brume::gpu::session gpus;
+    for (const brume::gpu::gpu_path p : {brume::gpu::gpu_path::vulkan, brume::gpu::gpu_path::gles})
+        if (gpus.failure(p) && !gpus.skipped(p)) throw *gpus.failure(p);
+    const auto device = [&](brume::gpu::gpu_path p) {
+        return gpus.open(p) ? gpus.device_name(p) : "SKIPPED (" + std::string(gpus.failure(p)->what()) + ")";
+    };
+    std::printf("Vulkan: %s\nGLES:   %s\n\n", device(brume::gpu::gpu_path::vulkan).c_str(),
+                device(brume::gpu::gpu_path::gles).c_str());
+    struct {
+        brume::gpu::vulkan_context* vk;
+        brume::gpu::gles_context* gl;
+    } g{gpus.vulkan(), gpus.gles()};
 
     int failed = 0;
     std::vector<std::string> rows, footnotes;

@@ -16,6 +16,7 @@
 #include <brume/conformance/check.hpp>
 #include <brume/gpu/error.hpp>
 #include <brume/gpu/gles.hpp>
+#include <brume/gpu/session.hpp>
 #include <brume/gpu/vulkan.hpp>
 #include <brume/io/file.hpp>
 
@@ -54,9 +55,10 @@ settings settings_for(bool quick) {
 
 // ---- the GPU cost ---------------------------------------------------------------------------
 
+/// The open contexts of the report's gpu::session (nullptr: not asked for, or unavailable).
 struct gpu_contexts {
-    std::unique_ptr<gpu::vulkan_context> vk;
-    std::unique_ptr<gpu::gles_context> gl;
+    gpu::vulkan_context* vk = nullptr;
+    gpu::gles_context* gl = nullptr;
 };
 
 /// One run of `module` over the batch on `backend` ("vulkan" or "gles"): the device's own
@@ -235,25 +237,15 @@ public:
 private:
     void open_gpus() {
         if (o_.native) r_.devices["native"] = "host CPU, float, one thread";
-        auto failed = [&](const char* backend, const gpu::error& e) {
-            r_.devices[backend] = std::string("unavailable: ") + e.what();
-        };
-        if (o_.vulkan) {
-            try {
-                g_.vk = std::make_unique<gpu::vulkan_context>();
-                const gpu::vulkan_device_info& d = g_.vk->device();
-                r_.devices["vulkan"] = d.name + " [" + d.driver_name + " " + d.driver_info + "]";
-            } catch (const gpu::error& e) {
-                failed("vulkan", e);
-            }
-        }
-        if (o_.gles) {
-            try {
-                g_.gl = std::make_unique<gpu::gles_context>();
-                r_.devices["gles"] = g_.gl->info().renderer + " [" + g_.gl->info().version + "]";
-            } catch (const gpu::error& e) {
-                failed("gles", e);
-            }
+        gpu::session_options so;
+        so.vulkan = o_.vulkan;
+        so.gles = o_.gles;
+        gpus_ = std::make_unique<gpu::session>(so);
+        g_ = {gpus_->vulkan(), gpus_->gles()};
+        for (const gpu::gpu_path p : {gpu::gpu_path::vulkan, gpu::gpu_path::gles}) {
+            if (!gpus_->asked(p)) continue;
+            const gpu::error* e = gpus_->failure(p);
+            r_.devices[gpu::path_name(p)] = e ? std::string("unavailable: ") + e->what() : gpus_->device_description(p);
         }
     }
 
@@ -379,6 +371,7 @@ private:
     settings s_;
     std::ostream* progress_;
     std::map<std::string, nm::kernel_spec> specs_;
+    std::unique_ptr<gpu::session> gpus_;
     gpu_contexts g_;
     kernel_report r_;
     std::map<std::string, std::set<std::string>> methods_;  ///< backend -> timing methods seen

@@ -14,6 +14,7 @@
 
 #include <brume/codegen/generate.hpp>
 #include <brume/codegen/shader_tools.hpp>
+#include <brume/gpu/session.hpp>
 #include <brume/io/file.hpp>
 #include <brume/render/image.hpp>
 #include <brume/render/scene_renderer.hpp>
@@ -112,13 +113,13 @@ int run_render(const render_args& a) {
         img = render::render_scene_native(s, a.threads, [&](double f_) { bar(f_); }, f);
     } else {
         const render::scene_program p = render::scene_shaders(s, f);
-        if (a.backend == "vulkan") {
-            gpu::vulkan_context vk;
-            img = render::run_scene_vulkan(vk, p, s);
-        } else {
-            gpu::gles_context gl;
-            img = render::run_scene_gles(gl, p, s);
-        }
+        gpu::session_options so;
+        so.vulkan = a.backend == "vulkan";
+        so.gles = !so.vulkan;
+        gpu::session gpus(so);
+        const gpu::gpu_path path = so.vulkan ? gpu::gpu_path::vulkan : gpu::gpu_path::gles;
+        if (const gpu::error* e = gpus.failure(path)) throw *e;
+        img = so.vulkan ? render::run_scene_vulkan(*gpus.vulkan(), p, s) : render::run_scene_gles(*gpus.gles(), p, s);
     }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -13,6 +13,7 @@
 
 #include <brume/gpu/error.hpp>
 #include <brume/gpu/gles.hpp>
+#include <brume/gpu/session.hpp>
 #include <brume/gpu/vulkan.hpp>
 
 #include "brume/codegen/library.hpp"
@@ -44,19 +45,6 @@ int check_result::exit_code(bool skip_unavailable) const {
 
 namespace {
 
-std::string vulkan_device(const gpu::vulkan_context& vk) {
-    const gpu::vulkan_device_info& d = vk.device();
-    std::string s = d.name;
-    if (!d.driver_name.empty()) s += " [" + d.driver_name + " " + d.driver_info + "]";
-    s += ", Vulkan " + d.api_version;
-    return s;
-}
-
-std::string gles_device(const gpu::gles_context& gl) {
-    const gpu::gles_info& i = gl.info();
-    return i.renderer + " [" + i.version + ", EGL " + i.platform + "]";
-}
-
 std::string short_device(const std::string& d) {
     const std::size_t cut = d.find(" [");
     return cut == std::string::npos ? d : d.substr(0, cut);
@@ -87,42 +75,34 @@ check_result run_check(const check_options& o, std::ostream* progress) {
     if (o.gles) backends.push_back("gles");
     if (o.native) res.devices["native-f32"] = native_device();
 
-    // GPU contexts, created once; `unavailable` skips that backend, `not_found` is a usage error.
-    std::unique_ptr<gpu::vulkan_context> vk;
-    std::unique_ptr<gpu::gles_context> gl;
-    auto open_failed = [&](const std::string& backend, const gpu::error& e) {
-        if (e.unavailable()) {
-            res.devices[backend] = std::string("unavailable: ") + e.what();
+    // GPU contexts, opened once by a gpu::session; `unavailable` skips that backend,
+    // `not_found` is a usage error.
+    gpu::session_options so;
+    so.vulkan = o.vulkan;
+    so.gles = o.gles;
+    so.vulkan_device = o.vulkan_device;
+    so.egl_platform = o.egl_platform;
+    gpu::session gpus(so);
+    gpu::vulkan_context* vk = gpus.vulkan();
+    gpu::gles_context* gl = gpus.gles();
+    for (const gpu::gpu_path p : {gpu::gpu_path::vulkan, gpu::gpu_path::gles}) {
+        if (!gpus.asked(p)) continue;
+        const std::string backend = gpu::path_name(p);
+        const gpu::error* e = gpus.failure(p);
+        if (!e) {
+            res.devices[backend] = gpus.device_description(p);
+        } else if (gpus.skipped(p)) {
+            res.devices[backend] = std::string("unavailable: ") + e->what();
             res.any_unavailable = true;
         } else {
-            res.devices[backend] = std::string("error: ") + e.what();
+            res.devices[backend] = std::string("error: ") + e->what();
             // A device or platform asked for by name that is missing or malformed is the
             // caller's mistake (exit 2), never a skip; any other failure fails the backend.
-            if (e.error_kind() == gpu::error::kind::not_found ||
-                e.error_kind() == gpu::error::kind::invalid_argument) {
+            if (e->error_kind() == gpu::error::kind::not_found ||
+                e->error_kind() == gpu::error::kind::invalid_argument) {
                 res.usage_error = true;
-                res.usage_message = e.what();
+                res.usage_message = e->what();
             }
-        }
-    };
-    if (o.vulkan) {
-        try {
-            gpu::vulkan_options vo;
-            vo.device = o.vulkan_device;
-            vk = std::make_unique<gpu::vulkan_context>(vo);
-            res.devices["vulkan"] = vulkan_device(*vk);
-        } catch (const gpu::error& e) {
-            open_failed("vulkan", e);
-        }
-    }
-    if (o.gles) {
-        try {
-            gpu::gles_options go;
-            go.platform = o.egl_platform;
-            gl = std::make_unique<gpu::gles_context>(go);
-            res.devices["gles"] = gles_device(*gl);
-        } catch (const gpu::error& e) {
-            open_failed("gles", e);
         }
     }
     if (res.usage_error) return res;

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include <brume/gpu/gles.hpp>
+#include <brume/gpu/session.hpp>
 #include <brume/gpu/vulkan.hpp>
 #include <brume/io/file.hpp>
 #include <brume/render/scene_renderer.hpp>
@@ -438,43 +439,31 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
 
     r.ref = make_reference(s, o.ref);
 
-    std::unique_ptr<gpu::vulkan_context> vk;
-    std::unique_ptr<gpu::gles_context> gl;
+    gpu::session_options so;
+    so.vulkan = std::find(o.backends.begin(), o.backends.end(), backend::vulkan) != o.backends.end();
+    so.gles = std::find(o.backends.begin(), o.backends.end(), backend::gles) != o.backends.end();
+    so.device_clocks = o.gpu_queries;
+    gpu::session gpus(so);
+    gpu::vulkan_context* vk = gpus.vulkan();
+    gpu::gles_context* gl = gpus.gles();
     std::string method;
     for (backend b : o.backends) {
-        try {
-            std::string m;
-            if (b == backend::native) {
-                m = "native: wall time of a render on " +
-                    std::to_string(o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency())) +
-                    " threads";
-            } else if (b == backend::vulkan) {
-                gpu::vulkan_options vo;
-                vo.timestamps = o.gpu_queries;
-                vk = std::make_unique<gpu::vulkan_context>(vo);
-                m = "vulkan (" + vk->device().name + "): " +
-                    (vk->timestamps() ? "timestamp queries around the dispatch (resolution " +
-                                            num(vk->device().timestamp_period_ns) + " ns)"
-                                      : std::string("wall time from vkQueueSubmit to its fence (") +
-                                            (o.gpu_queries ? "the device has no timestamp queries)"
-                                                           : "timestamp queries not used)"));
-            } else {
-                gpu::gles_options go;
-                go.timer_queries = o.gpu_queries;
-                gl = std::make_unique<gpu::gles_context>(go);
-                m = "gles (" + gl->info().renderer + "): " +
-                    (gl->info().timer_query
-                         ? std::string("GL_TIME_ELAPSED_EXT timer queries around the draw")
-                         : std::string("wall time from the draw call until glFinish returns (") +
-                               (o.gpu_queries ? "no EXT_disjoint_timer_query)" : "timer queries not used)"));
+        std::string m;
+        if (b == backend::native) {
+            m = "native: wall time of a render on " +
+                std::to_string(o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency())) + " threads";
+        } else {
+            const gpu::gpu_path p = b == backend::vulkan ? gpu::gpu_path::vulkan : gpu::gpu_path::gles;
+            if (const gpu::error* e = gpus.failure(p)) {
+                // A GPU path the machine lacks is skipped when several were asked for.
+                if (o.backends.size() == 1) throw report_error(std::string(backend_name(b)) + ": " + e->what());
+                r.skipped.push_back(std::string(backend_name(b)) + ": " + e->what());
+                continue;
             }
-            method += (method.empty() ? "" : "; ") + m;
-            r.backends.push_back(b);
-        } catch (const gpu::error& e) {
-            // A GPU path the machine lacks is skipped when several were asked for.
-            if (o.backends.size() == 1) throw report_error(std::string(backend_name(b)) + ": " + e.what());
-            r.skipped.push_back(std::string(backend_name(b)) + ": " + e.what());
+            m = std::string(backend_name(b)) + " (" + gpus.device_name(p) + "): " + gpus.timing_method(p);
         }
+        method += (method.empty() ? "" : "; ") + m;
+        r.backends.push_back(b);
     }
     if (r.backends.empty()) throw report_error("no backend could run: " + r.skipped.front());
     if (std::find(r.backends.begin(), r.backends.end(), r.ranked) == r.backends.end())

@@ -63,12 +63,13 @@ json object_of(const scenes::scene& s, const std::string& section, const std::fu
 }
 
 /// A JSON value as the example scenes are written: numbers in their shortest round-trip form,
-/// arrays on one line, an object on one line when short and flat, else a member per line.
-std::string text_of(const json& j, int indent) {
+/// arrays on one line, an object on one line when short and flat (or `one_line`), else a
+/// member per line.
+std::string text_of(const json& j, int indent, bool one_line = false) {
     if (j.is_number_float()) return scenes::format_number(j.get<double>());
     if (j.is_array()) {
         std::string out = "[";
-        for (std::size_t k = 0; k < j.size(); ++k) out += (k ? ", " : "") + text_of(j[k], indent);
+        for (std::size_t k = 0; k < j.size(); ++k) out += (k ? ", " : "") + text_of(j[k], indent, one_line);
         return out + "]";
     }
     if (!j.is_object()) return j.dump();
@@ -77,11 +78,11 @@ std::string text_of(const json& j, int indent) {
     std::size_t length = 0;
     for (auto it = j.begin(); it != j.end(); ++it) {
         flat = flat && !(it->is_object() && it->size() > 2);
-        members.push_back(json(it.key()).dump() + ": " + text_of(*it, indent + 2));
+        members.push_back(json(it.key()).dump() + ": " + text_of(*it, indent + 2, one_line));
         length += members.back().size() + 2;
     }
     if (members.empty()) return "{}";
-    if (flat && length + std::size_t(indent) < 96 && indent > 0) {
+    if (one_line || (flat && length + std::size_t(indent) < 96 && indent > 0)) {
         std::string out = "{ ";
         for (std::size_t k = 0; k < members.size(); ++k) out += (k ? ", " : "") + members[k];
         return out + " }";
@@ -127,7 +128,7 @@ std::string write_scene_keys(const scenes::scene& s, const std::vector<std::stri
     const json& j_ordered = ordered;
     std::string out;
     for (const std::string& top : order)
-        out += (out.empty() ? "" : ",\n") + json(top).dump() + ": " + text_of(j_ordered[top], 1);
+        out += (out.empty() ? "" : ",\n") + json(top).dump() + ": " + text_of(j_ordered[top], 1, true);
     return out;
 }
 

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <brume/gpu/gles.hpp>
+#include <brume/gpu/session.hpp>
 #include <brume/gpu/vulkan.hpp>
 
 #include <chrono>
@@ -44,32 +45,49 @@ inline double seconds_since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// The process's shared contexts, created on first use (and timed, for the logs).
-inline vulkan_context& vulkan() {
-    static std::unique_ptr<vulkan_context> c = or_skip([] {
+/// The process's session of one path, opened on first use (and timed, for the logs): the
+/// skip policy is the session's (gpu::session::skipped), any other failure propagates.
+inline session& session_of(gpu_path p) {
+    const auto open = [](gpu_path path) {
         const auto t = std::chrono::steady_clock::now();
-        auto p = std::make_unique<vulkan_context>();
-        std::printf("vulkan: %s (%s, driver %s %s), chosen %s, created in %.1f ms\n",
-                    p->device().name.c_str(), p->device().type.c_str(),
-                    p->device().driver_name.c_str(), p->device().driver_info.c_str(),
-                    p->chosen_by().c_str(), 1e3 * seconds_since(t));
-        return p;
-    });
-    return *c;
+        session_options o;
+        o.vulkan = path == gpu_path::vulkan;
+        o.gles = path == gpu_path::gles;
+        auto s = std::make_unique<session>(o);
+        if (s->skipped(path)) skip(*s->failure(path));
+        if (const error* e = s->failure(path)) throw *e;
+        std::printf("%s: %s, created in %.1f ms\n", path_name(path), s->device_description(path).c_str(),
+                    1e3 * seconds_since(t));
+        return s;
+    };
+    if (p == gpu_path::vulkan) {
+        static std::unique_ptr<session> vk = open(gpu_path::vulkan);
+        return *vk;
+    }
+    static std::unique_ptr<session> gl = open(gpu_path::gles);
+    return *gl;
+}
+
+inline vulkan_context& vulkan() {
+    session& s = session_of(gpu_path::vulkan);
+    static const bool logged = [&] {
+        std::printf("vulkan: %s, chosen %s\n", s.vulkan()->device().type.c_str(), s.vulkan()->chosen_by().c_str());
+        return true;
+    }();
+    (void)logged;
+    return *s.vulkan();
 }
 
 inline gles_context& gles() {
-    static std::unique_ptr<gles_context> c = or_skip([] {
-        const auto t = std::chrono::steady_clock::now();
-        auto p = std::make_unique<gles_context>();
-        const auto& i = p->info();
-        std::printf("gles: %s | %s | platform %s%s%s | EGL %s %s, created in %.1f ms\n",
-                    i.renderer.c_str(), i.version.c_str(), i.platform.c_str(),
-                    i.egl_device.empty() ? "" : " ", i.egl_device.c_str(), i.egl_vendor.c_str(),
-                    i.egl_version.c_str(), 1e3 * seconds_since(t));
-        return p;
-    });
-    return *c;
+    session& s = session_of(gpu_path::gles);
+    static const bool logged = [&] {
+        const gles_info& i = s.gles()->info();
+        std::printf("gles: platform %s%s%s | EGL %s %s\n", i.platform.c_str(), i.egl_device.empty() ? "" : " ",
+                    i.egl_device.c_str(), i.egl_vendor.c_str(), i.egl_version.c_str());
+        return true;
+    }();
+    (void)logged;
+    return *s.gles();
 }
 
 }  // namespace brume::gpu::test

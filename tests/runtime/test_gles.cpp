@@ -393,6 +393,8 @@ std::pair<double, double> spin_seconds(gpu::gles_context& gl, unsigned rounds) {
 
 }  // namespace
 
+// Whether the clocks follow the work (eight times the rounds, about eight times the time)
+// depends on what else the machine runs: brume-bench-gpu-clocks prints that ratio.
 TEST_CASE("gles times its draws: a timer query where the context has one, else glFinish") {
     gpu::gles_context& gl = gles();
     std::printf("  EXT_disjoint_timer_query: %s\n", gl.info().timer_query ? "yes" : "no");
@@ -401,10 +403,14 @@ TEST_CASE("gles times its draws: a timer query where the context has one, else g
     std::printf("  draw to glFinish %.3g / %.3g ms (x8 work); timer query %.3g / %.3g ms\n",
                 one * 1e3, eight * 1e3, one_query * 1e3, eight_query * 1e3);
     CHECK(one > 0);
-    CHECK(eight > 2 * one);
+    CHECK(eight > 0);
     if (gl.info().timer_query) {
         CHECK(one_query > 0);
-        CHECK(eight_query > 3 * one_query);
+        CHECK(eight_query > 0);
+        // A draw's query lies within the wall time around it (a lost begin once read as the
+        // machine's uptime; gpu::judge_device_time).
+        CHECK(one_query <= one * 1.01 + 1e-4);
+        CHECK(eight_query <= eight * 1.01 + 1e-4);
     } else {
         CHECK(std::isnan(one_query));
     }

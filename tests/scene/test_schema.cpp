@@ -173,6 +173,12 @@ TEST_CASE("write_scene_keys writes the keys asked for, nested, as members to pas
     s.light.sun_light->shadow_steps = 12;
     s.march.steps = 96;
     s.march.offset = sc::jittered{};
+    // Each object on one line, however long.
+    s.march.integrator = sc::integrator::recipe_marched_shadow;
+    const std::string long_line = io::write_scene_keys(
+        s, {"march.integrator", "march.steps", "march.exit_transmittance", "march.offset", "march.density_cutoff"});
+    CHECK(long_line.find('\n') == std::string::npos);
+    CHECK(long_line.size() > 100);
     const std::string f = io::write_scene_keys(s, {"march.steps", "march.offset", "light.sun.shadow_steps"});
     CHECK(f == "\"march\": { \"steps\": 96, \"offset\": \"jitter\" },\n\"light\": { \"sun\": { \"shadow_steps\": 12 } }");
     const sc::scene back = io::parse_scene("{\"brume_scene\": 1, \"medium\": {\"type\": \"homogeneous\"},\n" + f + "}", ".");

@@ -15,7 +15,7 @@ namespace brume::scene_io {
 std::string write_scene(const scenes::scene& s);
 
 /// The keys `paths` of `s` alone ("march.steps", "light.sun.shadow_steps"), nested in their
-/// objects, as the members of a scene file's top-level object, one per line and separated by
+/// objects, as the members of a scene file's top-level object, each on one line, separated by
 /// ",\n", in the order the paths are given: a fragment to paste into a scene file. A path
 /// `s` has no value for is left out.
 std::string write_scene_keys(const scenes::scene& s, const std::vector<std::string>& paths);
