@@ -160,71 +160,44 @@ inline slab_hull<double> occupied_hull(const density_grid& g) {
 /// occupied_hull, derived from its voxels (no scene key; a uniform only in the general shader).
 template <class F, class Source>
 scene_values<F> bind_values(const scene& s, Source&& src) {
+    // Each value by its scene key (brume/scene_schema.hpp), its default where the scene's
+    // choices leave it out.
+    const auto real = [&](const char* path) { return src.real(path, real_of(s, path)); };
+    const auto vector = [&](const char* path) { return src.vector(path, vector_of(s, path)); };
+    const auto integer = [&](const char* path) { return src.integer(path, integer_of(s, path)); };
     scene_values<F> v{};
-    double sigma_a = 0.0, sigma_s = 0.0, ref = 0.0, scale = 1.0, density_scale = 1.0;
-    box b{};
-    noise_cloud noise{};
-    std::visit(
-        [&](const auto& m) {
-            using M = std::decay_t<decltype(m)>;
-            sigma_a = m.sigma_a;
-            sigma_s = m.sigma_s;
-            if constexpr (std::is_same_v<M, height_fog>) {
-                ref = m.reference_height;
-                scale = m.scale_height;
-                if (m.bounds) b = *m.bounds;
-            } else {
-                b = m.bounds;
-            }
-            if constexpr (std::is_same_v<M, noise_cloud>) noise = m;
-            if constexpr (std::is_same_v<M, density_grid> || std::is_same_v<M, noise_cloud>)
-                density_scale = m.density_scale;
-        },
-        s.medium);
-    v.sigma_a = src.real("medium.sigma_a", sigma_a);
-    v.sigma_s = src.real("medium.sigma_s", sigma_s);
-    v.box_min = src.vector("medium.box.min", b.min);
-    v.box_max = src.vector("medium.box.max", b.max);
-    v.reference_height = src.real("medium.reference_height", ref);
-    v.scale_height = src.real("medium.scale_height", scale);
-    v.frequency = src.real("medium.frequency", noise.frequency);
-    v.threshold = src.real("medium.threshold", noise.threshold);
-    v.falloff = src.real("medium.falloff", noise.falloff);
-    v.radius = src.real("medium.radius", noise.radius);
-    v.density_scale = src.real("medium.density_scale", density_scale);
-
-    henyey_greenstein hg{};
-    dual_lobe dual{};
-    if (const auto* p = std::get_if<henyey_greenstein>(&s.phase)) hg = *p;
-    if (const auto* p = std::get_if<dual_lobe>(&s.phase)) dual = *p;
-    v.g = src.real("phase.g", hg.g);
-    v.g1 = src.real("phase.g1", dual.g1);
-    v.g2 = src.real("phase.g2", dual.g2);
-    v.blend = src.real("phase.blend", dual.blend);
-
-    const sun light = s.light.sun_light.value_or(sun{});
-    v.to_light = src.vector("light.sun.direction", light.direction);
-    v.sun_colour = src.vector("light.sun.colour", light.colour);
-    v.sun_intensity = src.real("light.sun.intensity", light.intensity);
-    v.shadow_steps = src.integer("light.sun.shadow_steps", light.shadow_steps);
-    v.ambient = src.vector("light.ambient", s.light.ambient.value_or(vec3(0.0)));
-
-    blackbody bb{};
-    if (const auto* e = std::get_if<blackbody>(&s.emission)) bb = *e;
-    v.density_lo = src.real("emission.density_lo", bb.density_lo);
-    v.density_hi = src.real("emission.density_hi", bb.density_hi);
-
-    v.steps = src.integer("march.steps", s.march.steps);
-    v.exit_transmittance = src.real("march.exit_transmittance", s.march.exit_transmittance);
-    const double* offset = std::get_if<double>(&s.march.offset);
-    v.offset = src.real("march.offset", offset ? *offset : 0.5);
-    v.density_cutoff = src.real("march.density_cutoff", s.march.density_cutoff);
-    v.shadow_distance = src.real("march.shadow_distance", s.march.shadow_distance);
-    v.eye = src.vector("camera.eye", s.camera.eye);
-    v.target = src.vector("camera.target", s.camera.target);
-    v.up = src.vector("camera.up", s.camera.up);
-    v.tan_half_fov_y = src.tan_half_angle("camera.fov_y", s.camera.fov_y);
-    v.background = src.vector("background", s.background);
+    v.sigma_a = real("medium.sigma_a");
+    v.sigma_s = real("medium.sigma_s");
+    v.box_min = vector("medium.box.min");
+    v.box_max = vector("medium.box.max");
+    v.reference_height = real("medium.reference_height");
+    v.scale_height = real("medium.scale_height");
+    v.frequency = real("medium.frequency");
+    v.threshold = real("medium.threshold");
+    v.falloff = real("medium.falloff");
+    v.radius = real("medium.radius");
+    v.density_scale = real("medium.density_scale");
+    v.g = real("phase.g");
+    v.g1 = real("phase.g1");
+    v.g2 = real("phase.g2");
+    v.blend = real("phase.blend");
+    v.to_light = vector("light.sun.direction");
+    v.sun_colour = vector("light.sun.colour");
+    v.sun_intensity = real("light.sun.intensity");
+    v.shadow_steps = integer("light.sun.shadow_steps");
+    v.ambient = vector("light.ambient");
+    v.density_lo = real("emission.density_lo");
+    v.density_hi = real("emission.density_hi");
+    v.steps = integer("march.steps");
+    v.exit_transmittance = real("march.exit_transmittance");
+    v.offset = real("march.offset");
+    v.density_cutoff = real("march.density_cutoff");
+    v.shadow_distance = real("march.shadow_distance");
+    v.eye = vector("camera.eye");
+    v.target = vector("camera.target");
+    v.up = vector("camera.up");
+    v.tan_half_fov_y = src.tan_half_angle("camera.fov_y", real_of(s, "camera.fov_y"));
+    v.background = vector("background");
     const auto* grid = std::get_if<density_grid>(&s.medium);
     const slab_hull<double> h = grid ? occupied_hull(*grid) : box_hull<double>();
     v.hull = {src.vector("medium.hull.axis_lo", h.axis_lo), src.vector("medium.hull.axis_hi", h.axis_hi),

@@ -582,10 +582,53 @@ inline const scene_key* present_key(const scene& s, std::string_view path) {
     return nullptr;
 }
 
-/// The value of the numeric key at `path` in `s`; `fallback` where `s` has none.
-inline double real_value(const scene& s, std::string_view path, double fallback) {
-    const scene_key* k = present_key(s, path);
-    return k && k->real ? *k->real(const_cast<scene&>(s)) : fallback;
+namespace schema_detail {
+
+/// A default scene that has a value for `k`: its variant chosen, its optional parts present
+/// with their defaults (an ambient term of 0).
+inline scene default_scene_for(const scene_key& k) {
+    scene s;
+    if (!k.variant.empty()) {
+        const std::string_view section = k.section();
+        const std::string object(section.substr(0, section.find('.')));
+        for (const scene_key& t : scene_keys())
+            if (t.path == object + ".type" && t.choose) t.choose(s, k.variant);
+    }
+    s.light.sun_light.emplace();
+    s.light.ambient.emplace(0.0);
+    if (auto* fog = std::get_if<height_fog>(&s.medium)) fog->bounds.emplace();
+    return s;
+}
+
+/// The row of `path` that `s` has a value for, else the path's first row and a default scene
+/// that has one: where bind_values reads a value the scene's choices leave out.
+template <class T>
+T value_or_default(const scene& s, std::string_view path, T* (*scene_key::*accessor)(scene&)) {
+    scene& m = const_cast<scene&>(s);  // the accessors only locate
+    for (const scene_key& k : scene_keys())
+        if (k.path == path && k.*accessor)
+            if (T* v = (k.*accessor)(m)) return *v;
+    for (const scene_key& k : scene_keys())
+        if (k.path == path && k.*accessor) {
+            scene d = default_scene_for(k);
+            return *(k.*accessor)(d);
+        }
+    throw std::logic_error("brume::scenes: no numeric scene key " + std::string(path));
+}
+
+}  // namespace schema_detail
+
+/// The value of the numeric key at `path` in `s`, or its default where `s` has none (another
+/// variant chosen, an optional part absent): the struct's member initialiser, an absent
+/// ambient term 0. Throws std::logic_error for a path that is no numeric key.
+inline double real_of(const scene& s, std::string_view path) {
+    return schema_detail::value_or_default<double>(s, path, &scene_key::real);
+}
+inline int integer_of(const scene& s, std::string_view path) {
+    return schema_detail::value_or_default<int>(s, path, &scene_key::integer);
+}
+inline vec3 vector_of(const scene& s, std::string_view path) {
+    return schema_detail::value_or_default<vec3>(s, path, &scene_key::vector);
 }
 
 namespace detail {
