@@ -36,7 +36,9 @@ add_library(brume_runtime STATIC
     src/gles_program.cpp
     src/gles_uniforms.cpp
     src/spirv_interface.cpp
-    src/vulkan.cpp)
+    src/vulkan_device.cpp
+    src/vulkan_jobs.cpp
+    src/vulkan_loader.cpp)
 add_library(brume::runtime ALIAS brume_runtime)
 target_compile_features(brume_runtime PUBLIC cxx_std_20)
 target_include_directories(brume_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
