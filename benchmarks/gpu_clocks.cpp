@@ -1,7 +1,7 @@
-// brume-bench-gpu-clocks: do the GPU clocks brume times with follow the work? Runs a shader of
-// `rounds` dependent integer steps per invocation (tests/runtime/spin.comp; the same loop as a
-// GLES fragment shader) at 2000 and 16000 rounds, eight times the work, and prints the ratio of
-// the fastest of 5 runs for each clock: Vulkan timestamps around the dispatch and the submit to
+// brume-bench-gpu-clocks: do the GPU clocks brume times with follow the work? Runs a shader
+// of `rounds` dependent integer steps per invocation (tests/runtime/spin.comp and its GLES
+// fragment twin, spin_frag.hpp) at 2000 and 16000 rounds, eight times the work, and prints the
+// ratio of the fastest of 5 runs for each clock: Vulkan timestamps around the dispatch and the submit to
 // fence wall time, the GLES timer query and the wall time to glFinish. A clock that follows the
 // work prints about 8 (less where fixed costs are a part). A benchmark, not a test: other work
 // on the machine changes the figures; the tests hold only what does not depend on load.
@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "spin_frag.hpp"  // tests/runtime
 #include "spirv/spin.spv.h"
 
 namespace gpu = brume::gpu;
@@ -41,26 +42,11 @@ std::array<double, 2> vulkan_seconds(gpu::vulkan_context& vk, std::uint32_t roun
     return best;
 }
 
-const char* spin_fragment = R"(#version 300 es
-precision highp float;
-precision highp int;
-uniform uint u_rounds;
-out vec4 colour;
-void main() {
-    uint x = uint(gl_FragCoord.x) * 7919u + uint(gl_FragCoord.y);
-    for (uint r = 0u; r < u_rounds; ++r) {
-        x ^= x >> 15;
-        x *= 0x2C1B3C6Du;
-        x += r;
-    }
-    colour = vec4(float(x & 255u), 0.0, 0.0, 1.0);
-}
-)";
 
 /// Fastest timer-query (NaN without one) and draw-to-glFinish seconds of 5 draws over 64x64.
 std::array<double, 2> gles_seconds(gpu::gles_context& gl, unsigned rounds) {
     gpu::fragment_job job;
-    job.source = spin_fragment;
+    job.source = gpu::test::spin_fragment_shader;
     job.width = job.height = 64;
     job.uniforms = {{"u_rounds", rounds}};
     std::vector<float> out(64 * 64 * 4);

@@ -102,7 +102,7 @@ endforeach()
 if(BRUME_BUILD_BENCHMARK_PROGRAMS)
     add_executable(brume-bench-gpu-clocks ${PROJECT_SOURCE_DIR}/benchmarks/gpu_clocks.cpp)
     add_dependencies(brume-bench-gpu-clocks brume_runtime_test_spirv)
-    target_include_directories(brume-bench-gpu-clocks PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+    target_include_directories(brume-bench-gpu-clocks PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${test_dir})
     target_link_libraries(brume-bench-gpu-clocks PRIVATE brume_runtime brume_warnings)
 endif()
 

@@ -191,9 +191,20 @@ inline const std::vector<std::string_view> filter_names = {"exact", "r16f", "r8"
 inline const std::vector<std::string_view> integrator_names = {"brume", "recipe", "recipe_marched_shadow"};
 inline const std::vector<std::string_view> span_names = {"content", "box"};
 
-template <class Enum, auto Field, const std::vector<std::string_view>* Names>
+/// A march enum's name, and the enum set by name (its values are the names' indices).
+template <auto Field, const std::vector<std::string_view>* Names>
 std::string_view enum_name(const scene& s) {
     return (*Names)[std::size_t(s.march.*Field)];
+}
+
+template <auto Field, const std::vector<std::string_view>* Names>
+bool choose_enum(scene& s, std::string_view name) {
+    for (std::size_t i = 0; i < Names->size(); ++i)
+        if ((*Names)[i] == name) {
+            s.march.*Field = std::remove_reference_t<decltype(s.march.*Field)>(i);
+            return true;
+        }
+    return false;
 }
 
 // The cross-value rules.
@@ -474,15 +485,8 @@ inline std::vector<scene_key> make_rows() {
                         "shadow marched to the far side); the recipes are baselines for `brume report` "
                         "(docs/report.md) and are always marched, even where a closed form exists",
                  .choices = integrator_names,
-                 .chosen = &enum_name<integrator, &marching::integrator, &integrator_names>,
-                 .choose = [](scene& s, std::string_view n) {
-                     for (std::size_t i = 0; i < integrator_names.size(); ++i)
-                         if (integrator_names[i] == n) {
-                             s.march.integrator = integrator(i);
-                             return true;
-                         }
-                     return false;
-                 }});
+                 .chosen = &enum_name<&marching::integrator, &integrator_names>,
+                 .choose = &choose_enum<&marching::integrator, &integrator_names>});
     r.push_back({.path = "march.span", .type = k::choice,
                  .doc = "where brume's integrator marches a `grid`: `\"content\"`, over the part of each view ray "
                         "where the grid can be non-zero (its occupied hull, a 26-sided convex bound of the voxels "
@@ -492,15 +496,8 @@ inline std::vector<scene_key> make_rows() {
                         "box); at a given step count `\"content\"` puts every step where the density is "
                         "(docs/report.md). Other media and the recipes ignore it",
                  .choices = span_names,
-                 .chosen = &enum_name<march_span, &marching::span, &span_names>,
-                 .choose = [](scene& s, std::string_view n) {
-                     for (std::size_t i = 0; i < span_names.size(); ++i)
-                         if (span_names[i] == n) {
-                             s.march.span = march_span(i);
-                             return true;
-                         }
-                     return false;
-                 }});
+                 .chosen = &enum_name<&marching::span, &span_names>,
+                 .choose = &choose_enum<&marching::span, &span_names>});
     r.push_back({.path = "march.density_cutoff", .type = k::number, .unit = "density factor", .domain = non_negative,
                  .fixed_because = recipe_constant, .doc = "the recipes skip samples of lower density",
                  .real = &member<&scene::march, &marching::density_cutoff>});

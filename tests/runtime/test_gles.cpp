@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "gpu_test.hpp"
+#include "spin_frag.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -354,22 +355,7 @@ void main() {
 
 namespace {
 
-// `rounds` dependent integer steps per pixel, so that a draw's work is proportional to it.
-const char* spin_shader = R"(#version 300 es
-precision highp float;
-precision highp int;
-uniform uint u_rounds;
-layout(location = 0) out vec4 colour;
-void main() {
-    uint x = uint(gl_FragCoord.x) + 64u * uint(gl_FragCoord.y);
-    for (uint r = 0u; r < u_rounds; ++r) {
-        x ^= x >> 15;
-        x *= 0x2C1B3C6Du;
-        x += r;
-    }
-    colour = vec4(float(x & 255u), 0.0, 0.0, 1.0);
-}
-)";
+const char* const spin_shader = gpu::test::spin_fragment_shader;
 
 // Fastest (timer query or NaN, wall time to glFinish) of 5 draws of spin_shader over 64x64
 // pixels, after one warm-up draw: other work on the machine only adds time (see the Vulkan
