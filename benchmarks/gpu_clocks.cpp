@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <vector>
 
 #include "spin_frag.hpp"  // tests/runtime
@@ -22,13 +23,12 @@ namespace gpu = brume::gpu;
 
 namespace {
 
-std::vector<std::uint32_t> words(const std::uint32_t* w, std::size_t bytes) { return {w, w + bytes / 4}; }
 
 /// Fastest dispatch (timestamps) and submit-to-fence seconds of 5 runs after a warm-up.
 std::array<double, 2> vulkan_seconds(gpu::vulkan_context& vk, std::uint32_t rounds) {
     std::vector<std::uint32_t> out(4096);
     gpu::compute_job job;
-    job.spirv = words(brume_spin_spv, sizeof brume_spin_spv);
+    job.spirv = std::span<const std::uint32_t>(brume_spin_spv);
     job.buffers = {gpu::out(out)};
     job.push(std::array<std::uint32_t, 2>{std::uint32_t(out.size()), rounds});
     job.groups = {std::uint32_t(out.size() / 64), 1, 1};

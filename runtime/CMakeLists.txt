@@ -104,6 +104,9 @@ if(BRUME_BUILD_BENCHMARK_PROGRAMS)
     add_dependencies(brume-bench-gpu-clocks brume_runtime_test_spirv)
     target_include_directories(brume-bench-gpu-clocks PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated ${test_dir})
     target_link_libraries(brume-bench-gpu-clocks PRIVATE brume_runtime brume_warnings)
+    # It runs and prints a ratio per clock; the figures are not judged (they follow the load).
+    brume_expect_test(NAME bench/gpu_clocks_runs RC 0 REGEX "x[0-9.]+ for x8 work"
+        COMMAND $<TARGET_FILE:brume-bench-gpu-clocks>)
 endif()
 
 # The skip and failure paths, forced: each runs one test case of a test executable in an
