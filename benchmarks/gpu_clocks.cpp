@@ -7,6 +7,7 @@
 // on the machine changes the figures; the tests hold only what does not depend on load.
 // Exit status 77 when neither GPU path has a device.
 #include <brume/gpu/gles.hpp>
+#include <brume/gpu/session.hpp>
 #include <brume/gpu/vulkan.hpp>
 
 #include <algorithm>
@@ -70,28 +71,27 @@ void print(const char* clock, double one, double eight) {
 }  // namespace
 
 int main() {
+    brume::gpu::session gpus;  // both paths; one the machine lacks is skipped
     int devices = 0;
-    try {
-        gpu::vulkan_context vk;
+    for (const gpu::gpu_path p : {gpu::gpu_path::vulkan, gpu::gpu_path::gles}) {
+        if (const gpu::error* e = gpus.failure(p)) {
+            if (!gpus.skipped(p)) throw *e;
+            std::printf("%s: skipped (%s)\n", gpu::path_name(p), e->what());
+            continue;
+        }
         ++devices;
-        std::printf("Vulkan: %s\n", vk.device().name.c_str());
-        const auto one = vulkan_seconds(vk, 2000), eight = vulkan_seconds(vk, 16000);
-        print("timestamps (dispatch)", vk.timestamps() ? one[0] : NAN, vk.timestamps() ? eight[0] : NAN);
-        print("submit to fence (wall)", one[1], eight[1]);
-    } catch (const gpu::error& e) {
-        if (!e.unavailable()) throw;
-        std::printf("Vulkan: skipped (%s)\n", e.what());
-    }
-    try {
-        gpu::gles_context gl;
-        ++devices;
-        std::printf("GLES: %s\n", gl.info().renderer.c_str());
-        const auto one = gles_seconds(gl, 2000), eight = gles_seconds(gl, 16000);
-        print("timer query (draw)", one[0], eight[0]);
-        print("draw to glFinish (wall)", one[1], eight[1]);
-    } catch (const gpu::error& e) {
-        if (!e.unavailable()) throw;
-        std::printf("GLES: skipped (%s)\n", e.what());
+        std::printf("%s: %s\n", gpu::path_name(p), gpus.device_name(p).c_str());
+        if (p == gpu::gpu_path::vulkan) {
+            gpu::vulkan_context& vk = *gpus.vulkan();
+            const auto one = vulkan_seconds(vk, 2000), eight = vulkan_seconds(vk, 16000);
+            print("timestamps (dispatch)", vk.timestamps() ? one[0] : NAN, vk.timestamps() ? eight[0] : NAN);
+            print("submit to fence (wall)", one[1], eight[1]);
+        } else {
+            gpu::gles_context& gl = *gpus.gles();
+            const auto one = gles_seconds(gl, 2000), eight = gles_seconds(gl, 16000);
+            print("timer query (draw)", one[0], eight[0]);
+            print("draw to glFinish (wall)", one[1], eight[1]);
+        }
     }
     return devices ? 0 : 77;
 }

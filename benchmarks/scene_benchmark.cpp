@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <brume/codegen/shader_tools.hpp>
+#include <brume/gpu/session.hpp>
 #include <brume/render/scene_renderer.hpp>
 #include <brume/scene_io/load.hpp>
 
@@ -89,10 +90,15 @@ int main(int argc, char** argv) {
         std::sort(files.begin(), files.end());
     }
 
-    brume::gpu::vulkan_context vk;
-    brume::gpu::gles_context gl;
+    // Both GPU paths, through the one session; the benchmark needs both.
+    brume::gpu::session gpus;
+    for (const brume::gpu::gpu_path p : {brume::gpu::gpu_path::vulkan, brume::gpu::gpu_path::gles})
+        if (const brume::gpu::error* e = gpus.failure(p)) throw *e;
+    brume::gpu::vulkan_context& vk = *gpus.vulkan();
+    brume::gpu::gles_context& gl = *gpus.gles();
     std::printf("Vulkan: %s; GLES: %s; %dx%d pixels, median of %d frames.\n\n",
-                vk.device().name.c_str(), gl.info().renderer.c_str(), width, height, runs);
+                gpus.device_name(brume::gpu::gpu_path::vulkan).c_str(),
+                gpus.device_name(brume::gpu::gpu_path::gles).c_str(), width, height, runs);
     std::printf("| scene | SPIR-V instructions, specialised / general | after spirv-opt -O | "
                 "Vulkan ms/frame, specialised / general | speed-up | GLES ms/frame, specialised / "
                 "general | speed-up | general vs specialised image |\n");

@@ -29,6 +29,12 @@ include(doctest)
 # Under AddressSanitizer, LeakSanitizer reports allocations that Mesa (lavapipe, llvmpipe, its
 # LLVM JIT and the glvnd dispatch) keeps until the process ends. tests/runtime/lsan.supp
 # suppresses leaks whose stack passes through those libraries only; our own code stays checked.
+# The asan test preset (CMakePresets.json) also sets ASAN_OPTIONS=...:intercept_tls_get_addr=0:
+# with the interception, LeakSanitizer's scan of a thread's dynamic TLS at exit took a bogus
+# block for one of Mesa's modules (recorded through __tls_get_addr; Mesa 22.3 uses TLS
+# descriptors) and its tracer crashed ("Tracer caught signal 11" after "DTLS 10 at 0x9b86-..."),
+# depending only on how a test binary happened to be laid out. brume's own thread_local values
+# live in the executables' static TLS, which is still scanned.
 set(BRUME_TEST_ENVIRONMENT "")
 if(BRUME_SANITIZE MATCHES "address")
     set(BRUME_TEST_ENVIRONMENT

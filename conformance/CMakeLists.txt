@@ -43,6 +43,8 @@ set(test_dir ${PROJECT_SOURCE_DIR}/tests/conformance)
 file(GLOB conformance_test_sources CONFIGURE_DEPENDS ${test_dir}/test_*.cpp)
 list(SORT conformance_test_sources)
 add_executable(brume_conformance_tests ${conformance_test_sources})
+# gpu_test.hpp: the tests' GPU session and skip convention, shared with the runtime tests.
+target_include_directories(brume_conformance_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime)
 target_link_libraries(brume_conformance_tests PRIVATE
     brume_conformance brume_doctest_main brume_warnings)
 target_compile_options(brume_conformance_tests PRIVATE -ffp-contract=off)

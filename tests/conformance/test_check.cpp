@@ -3,6 +3,8 @@
 // shader on the GPU), right results pass; the report, the CSV and the exit codes.
 #include <doctest/doctest.h>
 
+#include "gpu_test.hpp"  // tests/runtime
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -34,37 +36,9 @@ const adapter& get(const std::string& name) {
     return *a;
 }
 
-/// A GPU case without a device ends the process with 77 (CTest: Skipped), the reason printed.
-[[noreturn]] void skip(const brume::gpu::error& e) {
-    std::printf("SKIPPED: %s\n", e.what());
-    std::fprintf(stderr, "SKIPPED: %s\n", e.what());
-    std::fflush(stdout);
-    std::exit(77);
-}
-
-brume::gpu::vulkan_context& vulkan() {
-    static std::unique_ptr<brume::gpu::vulkan_context> vk = [] {
-        try {
-            return std::make_unique<brume::gpu::vulkan_context>();
-        } catch (const brume::gpu::error& e) {
-            if (e.unavailable()) skip(e);
-            throw;
-        }
-    }();
-    return *vk;
-}
-
-brume::gpu::gles_context& gles() {
-    static std::unique_ptr<brume::gpu::gles_context> gl = [] {
-        try {
-            return std::make_unique<brume::gpu::gles_context>();
-        } catch (const brume::gpu::error& e) {
-            if (e.unavailable()) skip(e);
-            throw;
-        }
-    }();
-    return *gl;
-}
+// The GPU contexts: one gpu::session per path and process, a missing device a skip (77).
+using brume::gpu::test::gles;
+using brume::gpu::test::vulkan;
 
 /// Replaces the first `from` by `to`; the text must contain it.
 std::string mutate(std::string s, const std::string& from, const std::string& to) {

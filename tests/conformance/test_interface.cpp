@@ -3,6 +3,8 @@
 // different workgroup size chosen in the generator reaches the dispatch with no other edit.
 #include <doctest/doctest.h>
 
+#include "gpu_test.hpp"  // tests/runtime
+
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -110,15 +112,7 @@ TEST_CASE("uniform block offsets are the std140 offsets the SPIR-V declares") {
 }
 
 TEST_CASE("a workgroup size changed in the generator reaches the dispatch without other edits") {
-    std::unique_ptr<brume::gpu::vulkan_context> vk;
-    try {
-        vk = std::make_unique<brume::gpu::vulkan_context>();
-    } catch (const brume::gpu::error& e) {
-        if (!e.unavailable()) throw;
-        std::printf("SKIPPED: %s\n", e.what());
-        std::fflush(stdout);
-        std::exit(77);
-    }
+    brume::gpu::vulkan_context* vk = &brume::gpu::test::vulkan();  // skips (77) without a device
     using namespace brume::conformance;
     const adapter* a = find_adapter(adapters(), "hg_phase");
     REQUIRE(a != nullptr);

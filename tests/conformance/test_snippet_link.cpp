@@ -6,6 +6,10 @@
 // Without a device the GPU cases exit 77 (CTest: Skipped) with the reason.
 #include <doctest/doctest.h>
 
+#include "gpu_test.hpp"  // tests/runtime
+
+#include <type_traits>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -27,23 +31,13 @@ namespace cg = brume::codegen;
 
 namespace {
 
-[[noreturn]] void skip(const brume::gpu::error& e) {
-    std::printf("SKIPPED: %s\n", e.what());
-    std::fflush(stdout);
-    std::exit(77);
-}
-
+// The GPU contexts: one gpu::session per path and process, a missing device a skip (77).
 template <class Context>
 Context& context() {
-    static std::unique_ptr<Context> c = [] {
-        try {
-            return std::make_unique<Context>();
-        } catch (const brume::gpu::error& e) {
-            if (e.unavailable()) skip(e);
-            throw;
-        }
-    }();
-    return *c;
+    if constexpr (std::is_same_v<Context, brume::gpu::gles_context>)
+        return brume::gpu::test::gles();
+    else
+        return brume::gpu::test::vulkan();
 }
 
 /// What a user adds around the pasted snippet.
