@@ -309,16 +309,7 @@ TEST_CASE_TEMPLATE("an unbounded height fog renders on the GPU path as natively"
     CHECK(transmittance < 0.999);
 }
 
-// Under AddressSanitizer the GLES instance is left to the release build: in a fresh Debian 12
-// root its process, its checks passed, twice ended in LeakSanitizer's own tracer crashing at
-// exit ("Tracer caught signal 11", google/sanitizers#1353), which never happened here.
-#if defined(__SANITIZE_ADDRESS__)
-#define BRUME_OPAQUE_BOX_BACKENDS vulkan
-#else
-#define BRUME_OPAQUE_BOX_BACKENDS vulkan, gles
-#endif
-TEST_CASE_TEMPLATE("an opaque homogeneous box renders its lit faces on the GPU path as natively", B,
-                   BRUME_OPAQUE_BOX_BACKENDS) {
+TEST_CASE_TEMPLATE("an opaque homogeneous box renders its lit faces on the GPU path as natively", B, vulkan, gles) {
     // σa = σs = 1e25 (the largest coefficient a scene may have): the closed form's lit faces
     // once lost isolated pixels to the rounding of the entry point's light distance
     // (e^(−σt·ε) = 0), differently natively and on the GPU: 25 dB apart at σ = 1e30.
