@@ -579,10 +579,8 @@ inline const scene_key* present_key(const scene& s, std::string_view path) {
     return nullptr;
 }
 
-namespace schema_detail {
-
 /// A default scene that has a value for `k`: its variant chosen, its optional parts present
-/// with their defaults (an ambient term of 0).
+/// with their defaults (an ambient term of 0), so that k's accessor finds the struct's default.
 inline scene default_scene_for(const scene_key& k) {
     scene s;
     if (!k.variant.empty()) {
@@ -596,6 +594,8 @@ inline scene default_scene_for(const scene_key& k) {
     if (auto* fog = std::get_if<height_fog>(&s.medium)) fog->bounds.emplace();
     return s;
 }
+
+namespace schema_detail {
 
 /// The row of `path` that `s` has a value for, else the path's first row and a default scene
 /// that has one: where bind_values reads a value the scene's choices leave out.

@@ -23,21 +23,6 @@ std::string num(double v) {
 
 std::string vec(const scenes::vec3& v) { return "[" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + "]"; }
 
-/// A scene whose parts are those the row belongs to: its variant chosen, its optional parts
-/// present, so that the row's accessor finds the struct's default.
-scenes::scene default_for(const scene_key& k) {
-    scenes::scene s;
-    if (!k.variant.empty()) {
-        const std::string section(k.section());
-        const std::string object = section.substr(0, section.find('.'));
-        scenes::find_key(object + ".type")->choose(s, k.variant);
-    }
-    s.light.sun_light.emplace();
-    s.light.ambient.emplace(0.0);
-    if (auto* fog = std::get_if<scenes::height_fog>(&s.medium)) fog->bounds.emplace();
-    return s;
-}
-
 std::string type_text(const scene_key& k) {
     switch (k.type) {
         case key_type::integer: return "integer";
@@ -58,14 +43,14 @@ std::string type_text(const scene_key& k) {
 
 std::string default_text(const scene_key& k) {
     if (!k.default_text.empty()) return std::string(k.default_text);
-    scenes::scene s = default_for(k);
+    scenes::scene s = scenes::default_scene_for(k);
     if (k.real) {
         if (const double* v = k.real(s)) return num(*v);
     }
     if (k.integer) {
         if (const int* v = k.integer(s)) return num(*v);
     }
-    if (k.vector && k.path != "light.ambient") {
+    if (k.vector) {
         if (const scenes::vec3* v = k.vector(s)) return vec(*v);
     }
     if (k.chosen) return "`\"" + std::string(k.chosen(s)) + "\"`";

@@ -27,17 +27,15 @@ std::string slurp(const fs::path& p) {
     return s.str();
 }
 
-/// A valid scene that has a value for `k`: its variant chosen, every optional part present.
+/// A valid scene that has a value for `k`: the schema's default scene for it (its variant
+/// chosen, every optional part present), an ambient term of 0.25 and a grid of one voxel.
 sc::scene scene_with(const sc::scene_key& k) {
-    sc::scene s;
+    sc::scene s = sc::default_scene_for(k);
     if (!k.variant.empty()) {
         const std::string section(k.section());
-        const bool chosen = sc::find_key(section.substr(0, section.find('.')) + ".type")->choose(s, k.variant);
-        REQUIRE(chosen);
+        REQUIRE(sc::find_key(section.substr(0, section.find('.')) + ".type")->chosen(s) == k.variant);
     }
-    s.light.sun_light.emplace();
-    s.light.ambient.emplace(0.25);
-    if (auto* fog = std::get_if<sc::height_fog>(&s.medium)) fog->bounds.emplace();
+    s.light.ambient = sc::vec3(0.25);
     if (auto* g = std::get_if<sc::density_grid>(&s.medium)) g->densities = {0.5f};
     return s;
 }
