@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
         if (!noise)
             throw std::runtime_error(scene_file + ": medium.type must be \"noise\" to bake it");
         const auto v = sc::bind_values<float>(s, sc::literal_source<float>{});
+        const auto w = sc::bind_switches<float>(s, sc::literal_source<float>{});
         auto no_grid = [](const glm::vec3&, const glm::vec3&, const glm::vec3&) { return 0.0f; };
         const glm::dvec3 lo = noise->bounds.min, hi = noise->bounds.max;
         std::vector<float> rho(std::size_t(size) * size * size);
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
                 for (int i = 0; i < size; ++i) {
                     const glm::dvec3 t((i + 0.5) / size, (j + 0.5) / size, (k + 0.5) / size);
                     const glm::vec3 p(lo + (hi - lo) * t);
-                    rho[(std::size_t(k) * size + j) * size + i] = sc::scene_density<float>(s, v, p, no_grid);
+                    rho[(std::size_t(k) * size + j) * size + i] = sc::scene_density<float>(w, v, p, no_grid);
                 }
         const float top = *std::max_element(rho.begin(), rho.end());
         if (!(top > 0.0f)) throw std::runtime_error(scene_file + ": the noise density is 0 everywhere in its box");

@@ -7,8 +7,8 @@
 // (<name>.spv), validated; the native render (all cores), the Vulkan and the GLES render of the
 // scene's specialised shader, each written as <name>/<backend>.png (tonemapped sRGB) and
 // <backend>.pfm (linear). The table: SPIR-V instructions of the specialised shader against the
-// general one (every feature behind uniforms and switches; "—" where the general shader cannot
-// render the scene), native and GPU-path times, PSNR of each GPU render against the native one,
+// general one (the same pixel template with every choice a uniform switch, marched; a scene
+// it cannot be made for is an error), native and GPU-path times, PSNR of each GPU render against the native one,
 // and, where the scene has an exact answer (the homogeneous box's closed form in double), the
 // native render's PSNR against it. GPU times are of a second run (the first compiles the
 // pipeline), the device's own (Vulkan timestamps, the GLES timer query) where plausible, else
@@ -120,12 +120,10 @@ int main(int argc, char** argv) {
             const scene_program spec = scene_shaders(s);
             brume::io::write_file(dir / (name + ".spv"), brume::codegen::spirv_bytes(spec.shaders.spirv));
             const std::size_t spec_size = brume::codegen::shader_tools::instruction_count(spec.shaders.spirv);
-            std::string general_size = "—";
-            try {
-                const scene_program gen = general_scene_shaders(s);
-                general_size = std::to_string(brume::codegen::shader_tools::instruction_count(gen.shaders.spirv));
-            } catch (const brume::codegen::Error&) {
-            }
+            // The general shader renders every scene: a failure to make it is a failure.
+            const scene_program gen = general_scene_shaders(s);
+            const std::string general_size =
+                std::to_string(brume::codegen::shader_tools::instruction_count(gen.shaders.spirv));
             tonemap t;
             t.sky = glm::vec3(0.0f);
             t.exposure = 1.0f;

@@ -16,6 +16,12 @@ std::string scene_uniform_name(const std::string& path) {
     return name;
 }
 
+std::string tan_half_angle_path(const std::string& path) {
+    const std::size_t dot = path.rfind('.');
+    const std::size_t at = dot == std::string::npos ? 0 : dot + 1;
+    return path.substr(0, at) + "tan_half_" + path.substr(at);
+}
+
 namespace {
 
 /// Tweakable paths become uniforms, the rest literals.
@@ -50,8 +56,10 @@ struct uniform_source {
     Bool boolean(const char* path, bool) const {
         return uniform<Int>(scene_uniform_name(path)) != Int(0);
     }
+    /// The tangent itself, computed by the host (tan_half_angle_path): the general shader
+    /// takes no tan() of its own, so it computes what the native render computes.
     Float tan_half_angle(const char* path, double) const {
-        return tan(uniform<Float>(scene_uniform_name(path)) * Float(3.14159265358979323846 / 360.0));
+        return uniform<Float>(scene_uniform_name(tan_half_angle_path(path)));
     }
 };
 
@@ -83,7 +91,13 @@ struct collecting_source {
         return x;
     }
     float tan_half_angle(const char* path, double degrees) const {
-        return real(path, degrees);  // the uniform holds the angle; the shader takes its tan
+        // A tweakable angle's uniform holds the angle and the shader takes its tan; the general
+        // shader's holds the tangent (uniform_source).
+        if (!all) return real(path, degrees);
+        const double t = std::tan(degrees * (3.14159265358979323846 / 360.0));
+        const std::string derived = tan_half_angle_path(path);
+        add(derived.c_str(), {"", "", false, 0, {float(t)}});
+        return float(t);
     }
 };
 
@@ -177,11 +191,14 @@ Function& trace_general_scene(Module& m, const scenes::scene& s) {
         const sampler3d tex(scene_grid_sampler);
         return sample_grid_exact<Float>(tex, p, lo, hi, sw.grid_nx, sw.grid_ny, sw.grid_nz);
     };
+    // Always marched with brume's integrator: the general shader holds no closed form and no
+    // recipe (scenes::pixel_method).
+    const scenes::pixel_method marched{scenes::form::marched, scenes::integrator::brume};
     if (std::get_if<scenes::blackbody>(&s.emission) == nullptr) {
         auto no_table = [](const Int&) { return Vec3(Float(0.0f), Float(0.0f), Float(0.0f)); };
-        e.output("pixel", scenes::render_general_pixel<Float>(sw, v, x, y, w, h, grid, no_table));
+        e.output("pixel", scenes::render_pixel<Float>(sw, v, x, y, w, h, grid, no_table, marched));
     } else {
-        e.output("pixel", scenes::render_general_pixel<Float>(sw, v, x, y, w, h, grid, lut));
+        e.output("pixel", scenes::render_pixel<Float>(sw, v, x, y, w, h, grid, lut, marched));
     }
     return e.finish();
 }

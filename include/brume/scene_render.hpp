@@ -2,12 +2,14 @@
 //
 // A composition with no formula of its own beyond the choice of kernels: camera_ray, then per
 // medium either a closed form or a march (brume/march.hpp), the phase function, the sun's
-// shadow and the emission the scene asks for. The scene's choices (which medium, which phase,
-// whether there is a sun, sky light or emission) are host-side C++ branches on the
-// brume::scene; the scene's numbers are `scene_values<F>`, each a literal or, when traced by
-// the code generator, a uniform (codegen/include/brume/codegen/scene_shader.hpp). So the native
-// render (F = float) and the generated shaders (F = codegen::Float) evaluate this template,
-// and a shader holds only the code of the choices its scene made.
+// shadow and the emission the scene asks for. One template, render_pixel: the scene's choices
+// (which medium, which phase, whether there is a sun, sky light or emission) are brume::if_stmt
+// branches on `scene_switches<F>`, and its numbers are `scene_values<F>`. Natively and in a
+// specialised shader the switches are literals, so each branch is decided while tracing and a
+// shader holds only the code of the choices its scene made; the general shader makes every
+// switch a uniform (codegen/include/brume/codegen/scene_shader.hpp). The native render
+// (F = float, double), the bounds of tests/render/test_scene_bounds.cpp and every generated
+// shader (F = codegen::Float) evaluate this one template.
 //
 // Closed forms (`form::closed`, the default):
 //   homogeneous box  transmittance e^(−σt·Δ); sun single scattering σs·p(θ)·E·I with I
@@ -213,6 +215,7 @@ template <class F>
 struct literal_source {
     F real(const char*, double x) const { return F(x); }
     int_t<F> integer(const char*, int x) const { return int_t<F>(x); }
+    bool_t<F> boolean(const char*, bool b) const { return bool_t<F>(b); }
     brume::vec3<F> vector(const char*, const vec3& x) const { return brume::vec3<F>(F(x.x), F(x.y), F(x.z)); }
     F tan_half_angle(const char*, double degrees) const {
         return F(std::tan(degrees * (3.14159265358979323846 / 360.0)));
@@ -275,192 +278,14 @@ F fog_density_factor(const scene_values<F>& v, const brume::vec3<F>& p) {
 
 }  // namespace detail
 
-/// The density factor of the scene's medium at p (multiplies σa and σs): 1 in a homogeneous
-/// box (the march only samples inside it), e^(−(y − h)/H) in a height fog (capped at e^80),
-/// grid(p, box_min, box_max)·density_scale for a grid, and for the noise
-/// max(0, fbm(frequency·p, octaves) − threshold − falloff·(|p| − radius))·density_scale.
-template <class F, class Grid>
-F scene_density(const scene& s, const scene_values<F>& v, const brume::vec3<F>& p, const Grid& grid) {
-    if (std::holds_alternative<homogeneous_box>(s.medium)) return F(1);
-    if (std::holds_alternative<height_fog>(s.medium)) return detail::fog_density_factor(v, p);
-    if (std::holds_alternative<density_grid>(s.medium))
-        return grid(p, v.box_min, v.box_max) * v.density_scale;
-    const noise_cloud& noise = std::get<noise_cloud>(s.medium);
-    F shape = fbm_noise<F>(p * v.frequency, int_t<F>(noise.octaves)) - v.threshold -
-              v.falloff * (length(p) - v.radius);
-    return select(shape > F(0), shape, F(0)) * v.density_scale;
-}
+// ---- The scene's choices -------------------------------------------------------------------
 
-/// Radiance and transmittance through pixel (x, y) of a width × height image of scene `s`
-/// (pixel (0, 0) top-left, as brume::camera_ray). `s` supplies the choices, `v` the numbers
-/// (bind_values). `grid(brume::vec3<F> p) -> F` is a density grid's raw density at p (used only by a
-
-/// `lut(int_t<F> k) -> brume::vec3<F>` entry k of emission_table(s) (used only with emission).
-/// Returns (radiance + transmittance·background, transmittance).
-template <class F, class Grid, class Lut>
-brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_t<F> x, int_t<F> y,
-                           int_t<F> width, int_t<F> height, const Grid& grid, const Lut& lut,
-                           form f = form::closed) {
-    const bool is_homogeneous = std::holds_alternative<homogeneous_box>(s.medium);
-    const height_fog* fog = std::get_if<height_fog>(&s.medium);
-    const bool bounded = !fog || fog->bounds.has_value();
-    const blackbody* fire = std::get_if<blackbody>(&s.emission);
-    const bool has_sun = s.light.sun_light.has_value();
-    const bool has_ambient = s.light.ambient.has_value();
-    const int lut_entries = fire ? fire->lut_size : 0;
-    double lut_lo = 0.0, lut_hi = 1.0;
-    if (fire) {
-        lut_lo = std::min(fire->kelvin_lo, fire->kelvin_hi);
-        lut_hi = std::max(fire->kelvin_lo, fire->kelvin_hi);
-    }
-
-    pinhole_camera<F> cam{v.eye, v.target, v.up, v.tan_half_fov_y};
-    ray<F> view = camera_ray(cam, x, y, width, height);
-    exponential_fog<F> fog_k{v.sigma_a + v.sigma_s, v.reference_height, v.scale_height};
-
-    // brume's march of a grid spans the part of the view ray where the grid has content
-    // (the occupied_hull, then grid_content_interval), not its whole box: the same steps fall
-    // where the density is; shadow rays end at the hull's far side (the recipes are baselines
-    // and march the box).
-    const bool hull_clip = std::holds_alternative<density_grid>(s.medium) &&
-                           s.march.integrator == integrator::brume &&
-                           s.march.span == march_span::content;
-    // The marched interval: the box (or the hull), or [0, far] for an unbounded fog.
-    F t_min = F(0), t_max = F(0);
-    if (bounded) {
-        box_interval<F> span = hull_clip ? intersect_hull(view, v.box_min, v.box_max, v.hull)
-                                         : intersect_box(view, v.box_min, v.box_max);
-        t_min = select(span.hit, max(span.t_enter, F(0)), F(0));
-        t_max = select(span.hit, span.t_exit, F(0));
-    } else {
-        F stop = -log(max(brume::detail::clamp_exit(v.exit_transmittance), F(2e-9)));
-        t_max = detail::fog_march_distance(view, fog_k, stop);
-    }
-
-    F cos_theta = dot(v.to_light, view.direction);
-    F phase = F(0);
-    if (has_sun) {
-        if (const auto* hg = std::get_if<henyey_greenstein>(&s.phase)) {
-            (void)hg;
-            phase = hg_phase(cos_theta, v.g);
-        } else if (std::holds_alternative<dual_lobe>(s.phase)) {
-            phase = dual_lobe_hg_phase(cos_theta, v.g1, v.g2, v.blend);
-        } else {
-            phase = isotropic_phase<F>();
-        }
-    }
-    brume::vec3<F> irradiance = v.sun_colour * v.sun_intensity;
-    brume::vec3<F> sun_radiance = irradiance * phase;  // per unit σs, before the shadow
-
-    auto density = [&](const brume::vec3<F>& p) -> F { return scene_density<F>(s, v, p, grid); };
-    auto emitted = [&](F rho) -> brume::vec3<F> {
-        if (!fire) return brume::vec3<F>(F(0));
-        F kelvin = density_to_temperature(rho, v.density_lo, v.density_hi, F(lut_lo), F(lut_hi));
-        return lut_lookup(kelvin, F(lut_lo), F(lut_hi), int_t<F>(lut_entries), lut);
-    };
-    F sigma_t = extinction(v.sigma_a, v.sigma_s);
-    brume::vec3<F> sky = has_ambient ? v.ambient : brume::vec3<F>(F(0));
-
-    brume::vec3<F> radiance(F(0));
-    F transmittance = F(1);
-    // The recipes are marched baselines: no closed form replaces any part of them.
-    const bool recipe = s.march.integrator != integrator::brume;
-    const bool closed = f == form::closed && !recipe;
-    if (is_homogeneous && closed) {
-        F span = max(t_max - t_min, F(0));
-        transmittance = transmittance_from_optical_depth(optical_depth(sigma_t, span));
-        // J = ∫ e^(−σt·u) du over the span.
-        F j = span * one_minus_exp_over_x(sigma_t * span);
-        if (has_sun) {
-            F i = homogeneous_box_sun_integral(view, t_min, t_max, v.box_min, v.box_max, sigma_t,
-                                               v.to_light);
-            radiance = radiance + sun_radiance * (v.sigma_s * i);
-        }
-        if (has_ambient) radiance = radiance + sky * (v.sigma_s * j);
-        if (fire) radiance = radiance + emitted(F(1)) * (v.sigma_a * j);
-    } else {
-        if (hull_clip) {
-            // Within the hull, from the first grid cell with content to the last.
-            const auto& g = std::get<density_grid>(s.medium);
-            box_interval<F> content = grid_content_interval(
-                view, t_min, t_max, v.box_min, v.box_max, int_t<F>(g.dimensions[0]),
-                int_t<F>(g.dimensions[1]), int_t<F>(g.dimensions[2]), density);
-            t_min = content.t_enter;
-            t_max = content.t_exit;
-        }
-        march_settings<F> settings{v.steps, v.offset, v.exit_transmittance};
-        if (std::holds_alternative<jittered>(s.march.offset))
-            settings.offset = lattice_value<F>(x, y, int_t<F>(0));
-        auto sample_medium = [&](const brume::vec3<F>& p) {
-            F rho = density(p);
-            return medium_sample<F>{brume::detail::per_density(rho, v.sigma_a),
-                                    brume::detail::per_density(rho, v.sigma_s), emitted(rho)};
-        };
-        // Distance from p to the medium's far side toward the sun: the box's, or with
-        // hull_clip the hull's (0 where the light ray misses the hull: no density lies ahead).
-        auto to_box_exit = [&](const brume::vec3<F>& p) -> F {
-            if (!bounded) return F(1e30);
-            return max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0));
-        };
-        auto to_exit = [&](const brume::vec3<F>& p) -> F {
-            return hull_clip ? detail::hull_exit_distance(v, p) : to_box_exit(p);
-        };
-        auto in_scattering = [&](const brume::vec3<F>& p) -> brume::vec3<F> {
-            brume::vec3<F> s_total = sky;
-            if (has_sun) {
-                F shadow = F(1);
-                if (fog && closed) {
-                    shadow = transmittance_from_optical_depth(exponential_fog_optical_depth(
-                        ray<F>{p, v.to_light}, F(0), to_exit(p), fog_k));
-                } else {
-                    shadow = shadow_transmittance_graded(
-                        p, v.to_light, min(to_exit(p), F(1e6)), v.shadow_steps, F(shadow_growth),
-                        [&](const brume::vec3<F>& q) {
-                            return brume::detail::per_density(density(q), sigma_t);
-                        });
-                }
-                s_total = s_total + sun_radiance * shadow;
-            }
-            return s_total;
-        };
-        auto integrate = [&]() -> march_result<F> {
-            if (!recipe) return march(view, t_min, t_max, settings, sample_medium, in_scattering);
-            // The recipe's source per unit extinction: ωs·(sky + sun·shadow) + ωa·Le, the
-            // shadow one sample at march.shadow_distance or marched to the far side.
-            auto sigma_t_at = [&](const brume::vec3<F>& q) {
-                return brume::detail::per_density(density(q), sigma_t);
-            };
-            auto source = [&](const brume::vec3<F>& p, F rho) -> brume::vec3<F> {
-                brume::vec3<F> s_total = sky;
-                if (has_sun) {
-                    F shadow = s.march.integrator == integrator::recipe
-                                   ? one_sample_shadow(p, v.to_light, v.shadow_distance, sigma_t_at)
-                                   : shadow_transmittance(p, v.to_light, min(to_box_exit(p), F(1e6)),
-                                                          v.shadow_steps, sigma_t_at);
-                    s_total = s_total + sun_radiance * shadow;
-                }
-                return brume::detail::source_per_extinction(
-                    brume::detail::per_density(rho, v.sigma_a), brume::detail::per_density(rho, v.sigma_s),
-                    s_total, emitted(rho));
-            };
-            return recipe_march(view, t_min, t_max, settings, sigma_t, v.density_cutoff, density, source);
-        };
-        march_result<F> m = integrate();
-        radiance = m.radiance;
-        transmittance = m.transmittance;
-        if (fog && closed)
-            transmittance = transmittance_from_optical_depth(
-                exponential_fog_optical_depth(view, t_min, bounded ? t_max : F(INFINITY), fog_k));
-    }
-    brume::vec3<F> colour = radiance + v.background * transmittance;
-    return brume::vec4<F>(colour.x, colour.y, colour.z, transmittance);
-}
-
-// ---- The general pixel: every choice a run-time switch ---------------------------------------
-
-/// The choices of a scene as values, for one general shader that renders any scene: what a
-/// hand-written shader with every feature behind uniforms does. Integers select: medium 0 =
-/// homogeneous, 1 = height fog, 2 = grid, 3 = noise; phase 0 = isotropic, 1 = HG, 2 = dual lobe.
+/// The choices of a scene as values. Natively and in a specialised shader each is a literal,
+/// so every branch on it is decided while tracing and the shader holds only the code of the
+/// choices its scene made (brume::if_stmt traces only the taken body of a constant condition);
+/// in the general shader each is a uniform and the branch is a run-time conditional. Integers
+/// select: medium 0 = homogeneous, 1 = height fog, 2 = grid, 3 = noise (the index of
+/// scene::medium); phase 0 = isotropic, 1 = HG, 2 = dual lobe.
 template <class F>
 struct scene_switches {
     int_t<F> medium, phase, octaves, lut_entries;
@@ -499,105 +324,234 @@ scene_switches<F> bind_switches(const scene& s, Source&& src) {
     return w;
 }
 
-/// The pixel of any scene with its choices in `w` and its numbers in `v`: always marched (a
-/// primary march, a shadow loop to the medium's far side, the march's transmittance; an
-/// unbounded fog to the same distance as render_scene_pixel), so for a scene described by `w`
-/// it computes what render_scene_pixel(..., form::marched) computes, with every branch a run-time
-/// conditional. The baseline the specialised shaders are measured against.
-template <class F, class Grid, class Lut>
-brume::vec4<F> render_general_pixel(const scene_switches<F>& w, const scene_values<F>& v,
-                                    int_t<F> x, int_t<F> y, int_t<F> width, int_t<F> height,
-                                    const Grid& grid, const Lut& lut) {
+/// How a pixel is integrated: choices of the host, never a shader's uniform. The general
+/// shader is {form::marched, integrator::brume}.
+struct pixel_method {
+    form shape = form::closed;
+    integrator with = integrator::brume;
+};
+
+/// The density factor of the medium `w.medium` at p (multiplies σa and σs): 1 in a
+/// homogeneous box (the march only samples inside it), e^(−(y − h)/H) in a height fog (capped
+/// at e^80), grid(p, box_min, box_max)·density_scale for a grid, and for the noise
+/// max(0, fbm(frequency·p, octaves) − threshold − falloff·(|p| − radius))·density_scale.
+template <class F, class Grid>
+F scene_density(const scene_switches<F>& w, const scene_values<F>& v, const brume::vec3<F>& p,
+                const Grid& grid) {
     using I = int_t<F>;
+    return if_stmt<F>(
+        w.medium == I(0), F(1), [&](F&) {},
+        [&](F& rho) {
+            rho = if_stmt<F>(
+                w.medium == I(1), rho, [&](F& r) { r = detail::fog_density_factor(v, p); },
+                [&](F& r) {
+                    r = if_stmt<F>(
+                        w.medium == I(2), r,
+                        [&](F& q) { q = grid(p, v.box_min, v.box_max) * v.density_scale; },
+                        [&](F& q) {
+                            F shape = fbm_noise<F>(p * v.frequency, w.octaves) - v.threshold -
+                                      v.falloff * (length(p) - v.radius);
+                            q = select(shape > F(0), shape, F(0)) * v.density_scale;
+                        });
+                });
+        });
+}
+
+/// Radiance and transmittance through pixel (x, y) of a width × height image (pixel (0, 0)
+/// top-left, as brume::camera_ray) of the scene whose choices are `w` (bind_switches) and whose
+/// numbers are `v` (bind_values), integrated as `method` says. `grid(p, box_min, box_max) -> F`
+/// is a density grid's raw density at p (read only for medium 2); `lut(int_t<F> k) ->
+/// brume::vec3<F>` is entry k of emission_table (read only with emission). The one pixel of
+/// brume: the native render, the specialised shaders (literal switches) and the general shader
+/// (uniform switches) all evaluate it. Returns (radiance + transmittance·background,
+/// transmittance).
+template <class F, class Grid, class Lut>
+brume::vec4<F> render_pixel(const scene_switches<F>& w, const scene_values<F>& v, int_t<F> x,
+                            int_t<F> y, int_t<F> width, int_t<F> height, const Grid& grid,
+                            const Lut& lut, pixel_method method = {}) {
+    using I = int_t<F>;
+    using V3 = brume::vec3<F>;
+    // The recipes are marched baselines: no closed form replaces any part of them.
+    const bool recipe = method.with != integrator::brume;
+    const bool closed = method.shape == form::closed && !recipe;
+
     pinhole_camera<F> cam{v.eye, v.target, v.up, v.tan_half_fov_y};
     ray<F> view = camera_ray(cam, x, y, width, height);
     exponential_fog<F> fog_k{v.sigma_a + v.sigma_s, v.reference_height, v.scale_height};
-    // A grid is marched over its content (occupied_hull, then grid_content_interval), as
-    // render_scene_pixel's brume integrator does, unless march.span is "box".
-    bool_t<F> content_clip = w.medium == I(2) && w.content_span;
-    box_interval<F> box_span = intersect_box(view, v.box_min, v.box_max);
-    box_interval<F> hull_span = intersect_hull(view, v.box_min, v.box_max, v.hull);
-    box_interval<F> span{select(content_clip, hull_span.t_enter, box_span.t_enter),
-                         select(content_clip, hull_span.t_exit, box_span.t_exit),
-                         select(content_clip, hull_span.hit, box_span.hit)};
-    F stop = -log(max(brume::detail::clamp_exit(v.exit_transmittance), F(2e-9)));
-    F t_min = select(w.bounded, select(span.hit, max(span.t_enter, F(0)), F(0)), F(0));
-    F t_max = select(w.bounded, select(span.hit, span.t_exit, F(0)),
-                     detail::fog_march_distance(view, fog_k, stop));
+
+    // brume's march of a grid spans the part of the view ray where the grid has content
+    // (the occupied_hull, then grid_content_interval), not its whole box: the same steps fall
+    // where the density is; shadow rays end at the hull's far side (the recipes are baselines
+    // and march the box).
+    const bool_t<F> content_clip = recipe ? bool_t<F>(false) : w.content_span;
+    // The marched interval: the box (or the hull), or [0, far] for an unbounded fog.
+    const auto marched = if_stmt<F>(
+        w.bounded, std::make_tuple(F(0), F(0)),
+        [&](std::tuple<F, F>& ts) {
+            auto span = if_stmt<F>(
+                content_clip, std::make_tuple(F(0), F(0), bool_t<F>(false)),
+                [&](std::tuple<F, F, bool_t<F>>& h) {
+                    box_interval<F> b = intersect_hull(view, v.box_min, v.box_max, v.hull);
+                    h = std::make_tuple(b.t_enter, b.t_exit, b.hit);
+                },
+                [&](std::tuple<F, F, bool_t<F>>& h) {
+                    box_interval<F> b = intersect_box(view, v.box_min, v.box_max);
+                    h = std::make_tuple(b.t_enter, b.t_exit, b.hit);
+                });
+            const auto& [enter, exit, hit] = span;
+            // Named first: the order of a call's arguments is unspecified, the trace's is not.
+            F t_enter = select(hit, max(enter, F(0)), F(0));
+            F t_exit = select(hit, exit, F(0));
+            ts = std::make_tuple(t_enter, t_exit);
+        },
+        [&](std::tuple<F, F>& ts) {
+            F stop = -log(max(brume::detail::clamp_exit(v.exit_transmittance), F(2e-9)));
+            std::get<1>(ts) = detail::fog_march_distance(view, fog_k, stop);
+        });
+    F t_min = std::get<0>(marched), t_max = std::get<1>(marched);
 
     F cos_theta = dot(v.to_light, view.direction);
-    F phase = isotropic_phase<F>();
-    phase = if_stmt<F>(w.phase == I(1), phase, [&](F& p) { p = hg_phase(cos_theta, v.g); },
-                       [&](F& p) {
-                           p = if_stmt<F>(w.phase == I(2), p, [&](F& q) {
-                               q = dual_lobe_hg_phase(cos_theta, v.g1, v.g2, v.blend);
-                           });
-                       });
-    brume::vec3<F> sun_radiance =
-        v.sun_colour * (v.sun_intensity * select(w.sun, phase, F(0)));
-    brume::vec3<F> sky = select(w.ambient, v.ambient, brume::vec3<F>(F(0)));
+    F phase = if_stmt<F>(w.sun, F(0), [&](F& p) {
+        p = if_stmt<F>(
+            w.phase == I(1), p, [&](F& q) { q = hg_phase(cos_theta, v.g); },
+            [&](F& q) {
+                q = if_stmt<F>(
+                    w.phase == I(2), q,
+                    [&](F& r) { r = dual_lobe_hg_phase(cos_theta, v.g1, v.g2, v.blend); },
+                    [&](F& r) { r = isotropic_phase<F>(); });
+            });
+    });
+    V3 irradiance = v.sun_colour * v.sun_intensity;
+    V3 sun_radiance = irradiance * phase;  // per unit σs, before the shadow
 
-    auto density = [&](const brume::vec3<F>& p) -> F {
-        F rho = F(1);
-        rho = if_stmt<F>(w.medium == I(1), rho,
-                         [&](F& r) { r = detail::fog_density_factor(v, p); },
-                         [&](F& r) {
-                             r = if_stmt<F>(w.medium == I(2), r,
-                                            [&](F& q) { q = grid(p, v.box_min, v.box_max) * v.density_scale; },
-                                            [&](F& q) {
-                                                q = if_stmt<F>(w.medium == I(3), q, [&](F& n) {
-                                                    F shape = fbm_noise<F>(p * v.frequency, w.octaves) -
-                                                              v.threshold -
-                                                              v.falloff * (length(p) - v.radius);
-                                                    n = select(shape > F(0), shape, F(0)) *
-                                                        v.density_scale;
-                                                });
-                                            });
-                         });
-        return rho;
-    };
-    auto emitted = [&](F rho) -> brume::vec3<F> {
-        brume::vec3<F> le(F(0));
-        return if_stmt<F>(w.emission, le, [&](brume::vec3<F>& e) {
+    auto density = [&](const V3& p) -> F { return scene_density<F>(w, v, p, grid); };
+    auto emitted = [&](F rho) -> V3 {
+        return if_stmt<F>(w.emission, V3(F(0)), [&](V3& e) {
             F kelvin = density_to_temperature(rho, v.density_lo, v.density_hi, w.kelvin_lo, w.kelvin_hi);
             e = lut_lookup(kelvin, w.kelvin_lo, w.kelvin_hi, w.lut_entries, lut);
         });
     };
     F sigma_t = extinction(v.sigma_a, v.sigma_s);
-    // A grid: from its first cell with content to the last, as render_scene_pixel.
-    auto span_marched = if_stmt<F>(content_clip, std::make_tuple(t_min, t_max), [&](auto& ts) {
-        auto& [lo, hi] = ts;
-        box_interval<F> content = grid_content_interval(view, lo, hi, v.box_min, v.box_max, w.grid_nx,
-                                                        w.grid_ny, w.grid_nz, density);
-        lo = content.t_enter;
-        hi = content.t_exit;
-    });
-    t_min = std::get<0>(span_marched);
-    t_max = std::get<1>(span_marched);
-    march_settings<F> settings{v.steps, select(w.jitter, lattice_value<F>(x, y, I(0)), v.offset),
-                               v.exit_transmittance};
-    auto sample_medium = [&](const brume::vec3<F>& p) {
-        F rho = density(p);
-        return medium_sample<F>{brume::detail::per_density(rho, v.sigma_a),
-                                brume::detail::per_density(rho, v.sigma_s), emitted(rho)};
-    };
-    auto in_scattering = [&](const brume::vec3<F>& p) -> brume::vec3<F> {
-        brume::vec3<F> total = sky;
-        return if_stmt<F>(w.sun, total, [&](brume::vec3<F>& t) {
-            F box_exit = max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0));
-            F to_exit = select(w.bounded,
-                               select(content_clip, detail::hull_exit_distance(v, p), box_exit),
-                               F(1e6));
-            F shadow = shadow_transmittance_graded(p, v.to_light, to_exit, v.shadow_steps,
-                                                   F(shadow_growth), [&](const brume::vec3<F>& q) {
-                                                       return brume::detail::per_density(density(q), sigma_t);
-                                                   });
-            t = t + sun_radiance * shadow;
+    V3 sky = if_stmt<F>(w.ambient, V3(F(0)), [&](V3& a) { a = v.ambient; });
+    const bool_t<F> is_fog = w.medium == I(1);
+
+    // The homogeneous box's closed form.
+    auto closed_box = [&](std::tuple<V3, F>& out) {
+        auto& [radiance, transmittance] = out;
+        F span = max(t_max - t_min, F(0));
+        transmittance = transmittance_from_optical_depth(optical_depth(sigma_t, span));
+        // J = ∫ e^(−σt·u) du over the span.
+        F j = span * one_minus_exp_over_x(sigma_t * span);
+        radiance = if_stmt<F>(w.sun, radiance, [&](V3& r) {
+            F i = homogeneous_box_sun_integral(view, t_min, t_max, v.box_min, v.box_max, sigma_t,
+                                               v.to_light);
+            r = r + sun_radiance * (v.sigma_s * i);
         });
+        radiance = if_stmt<F>(w.ambient, radiance, [&](V3& r) { r = r + sky * (v.sigma_s * j); });
+        radiance = if_stmt<F>(w.emission, radiance,
+                              [&](V3& r) { r = r + emitted(F(1)) * (v.sigma_a * j); });
     };
-    march_result<F> m = march(view, t_min, t_max, settings, sample_medium, in_scattering);
-    brume::vec3<F> colour = m.radiance + v.background * m.transmittance;
-    return brume::vec4<F>(colour.x, colour.y, colour.z, m.transmittance);
+    // Every other medium (and every medium when not closed): marched.
+    auto marched_medium = [&](std::tuple<V3, F>& out) {
+        // A grid: within the hull, from its first cell with content to the last.
+        const auto content = if_stmt<F>(content_clip, std::make_tuple(t_min, t_max), [&](std::tuple<F, F>& ts) {
+            auto& [lo, hi] = ts;
+            box_interval<F> c = grid_content_interval(view, lo, hi, v.box_min, v.box_max, w.grid_nx,
+                                                      w.grid_ny, w.grid_nz, density);
+            lo = c.t_enter;
+            hi = c.t_exit;
+        });
+        const F lo = std::get<0>(content), hi = std::get<1>(content);
+        march_settings<F> settings{v.steps, v.offset, v.exit_transmittance};
+        settings.offset = if_stmt<F>(w.jitter, settings.offset,
+                                     [&](F& o) { o = lattice_value<F>(x, y, I(0)); });
+        auto sample_medium = [&](const V3& p) {
+            F rho = density(p);
+            return medium_sample<F>{brume::detail::per_density(rho, v.sigma_a),
+                                    brume::detail::per_density(rho, v.sigma_s), emitted(rho)};
+        };
+        auto sigma_t_at = [&](const V3& q) { return brume::detail::per_density(density(q), sigma_t); };
+        // Distance from p to the medium's far side toward the sun: the box's (1e30 for an
+        // unbounded fog), or with content_clip the hull's (0 where the light ray misses the
+        // hull: no density lies ahead).
+        auto to_box_exit = [&](const V3& p) -> F {
+            return if_stmt<F>(w.bounded, F(1e30), [&](F& d) {
+                d = max(intersect_box(ray<F>{p, v.to_light}, v.box_min, v.box_max).t_exit, F(0));
+            });
+        };
+        auto to_exit = [&](const V3& p) -> F {
+            return if_stmt<F>(content_clip, F(0), [&](F& d) { d = detail::hull_exit_distance(v, p); },
+                              [&](F& d) { d = to_box_exit(p); });
+        };
+        auto graded_shadow = [&](const V3& p, F& shadow) {
+            shadow = shadow_transmittance_graded(p, v.to_light, min(to_exit(p), F(1e6)), v.shadow_steps,
+                                                 F(shadow_growth), sigma_t_at);
+        };
+        auto in_scattering = [&](const V3& p) -> V3 {
+            return if_stmt<F>(w.sun, sky, [&](V3& s_total) {
+                F shadow = F(1);
+                if (closed) {
+                    // A height fog's shadow: its closed-form optical depth along the light ray.
+                    shadow = if_stmt<F>(
+                        is_fog, shadow,
+                        [&](F& t) {
+                            t = transmittance_from_optical_depth(exponential_fog_optical_depth(
+                                ray<F>{p, v.to_light}, F(0), to_exit(p), fog_k));
+                        },
+                        [&](F& t) { graded_shadow(p, t); });
+                } else {
+                    graded_shadow(p, shadow);
+                }
+                s_total = s_total + sun_radiance * shadow;
+            });
+        };
+        auto integrate = [&]() -> march_result<F> {
+            if (!recipe) return march(view, lo, hi, settings, sample_medium, in_scattering);
+            // The recipe's source per unit extinction: ωs·(sky + sun·shadow) + ωa·Le, the
+            // shadow one sample at march.shadow_distance or marched to the far side.
+            auto source = [&](const V3& p, F rho) -> V3 {
+                V3 s_total = if_stmt<F>(w.sun, sky, [&](V3& t) {
+                    F shadow = method.with == integrator::recipe
+                                   ? one_sample_shadow(p, v.to_light, v.shadow_distance, sigma_t_at)
+                                   : shadow_transmittance(p, v.to_light, min(to_box_exit(p), F(1e6)),
+                                                          v.shadow_steps, sigma_t_at);
+                    t = t + sun_radiance * shadow;
+                });
+                return brume::detail::source_per_extinction(
+                    brume::detail::per_density(rho, v.sigma_a), brume::detail::per_density(rho, v.sigma_s),
+                    s_total, emitted(rho));
+            };
+            return recipe_march(view, lo, hi, settings, sigma_t, v.density_cutoff, density, source);
+        };
+        march_result<F> m = integrate();
+        auto& [radiance, transmittance] = out;
+        radiance = m.radiance;
+        transmittance = m.transmittance;
+        // A height fog's transmittance to the background: its closed-form optical depth.
+        if (closed)
+            transmittance = if_stmt<F>(is_fog, transmittance, [&](F& t) {
+                t = transmittance_from_optical_depth(exponential_fog_optical_depth(
+                    view, lo, if_stmt<F>(w.bounded, F(INFINITY), [&](F& far) { far = hi; }), fog_k));
+            });
+    };
+    std::tuple<V3, F> lit(V3(F(0)), F(1));
+    if (closed)
+        lit = if_stmt<F>(w.medium == I(0), lit, closed_box, marched_medium);
+    else
+        marched_medium(lit);
+    const auto& [radiance, transmittance] = lit;
+    V3 colour = radiance + v.background * transmittance;
+    return brume::vec4<F>(colour.x, colour.y, colour.z, transmittance);
+}
+
+/// render_pixel with the choices of `s` as literals and its integrator: the native render and
+/// the specialised shaders.
+template <class F, class Grid, class Lut>
+brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_t<F> x, int_t<F> y,
+                                  int_t<F> width, int_t<F> height, const Grid& grid, const Lut& lut,
+                                  form f = form::closed) {
+    return render_pixel<F>(bind_switches<F>(s, literal_source<F>{}), v, x, y, width, height, grid, lut,
+                           pixel_method{f, s.march.integrator});
 }
 
 /// The scene's pixel natively in float: a grid read exactly (brume::sample_grid_exact, the

@@ -44,7 +44,7 @@ struct pixel_bounds {
     std::size_t runs = 0;  ///< bounded evaluations, every outcome of the open decisions
 };
 
-pixel_bounds bounds_of(const sc::scene& s) {
+pixel_bounds bounds_of(const sc::scene& s, sc::form f = sc::form::closed) {
     const int w = s.image.width, h = s.image.height;
     const double_pixels ref_d(s);
     const auto vb = sc::bind_values<B>(s, sc::literal_source<B>{});
@@ -76,13 +76,13 @@ pixel_bounds bounds_of(const sc::scene& s) {
     r.allowed.assign(std::size_t(w) * h * 4, 0.0);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const glm::dvec4 ref = ref_d(x, y);
+            const glm::dvec4 ref = ref_d(x, y, f);
             bc::path_count runs;
             const brume::vec4<B> b = bc::explore_paths(
                 [&] {
                     return sc::render_scene_pixel<B>(s, vb, bc::bounded_int(x), bc::bounded_int(y),
                                                      bc::bounded_int(w), bc::bounded_int(h),
-                                                     grid_b, lut_b);
+                                                     grid_b, lut_b, f);
                 },
                 &runs);
             r.runs += std::size_t(runs.runs);
@@ -103,46 +103,71 @@ pixel_bounds bounds_of(const sc::scene& s) {
     return r;
 }
 
+/// Judges `got` against `pb` and prints the tally; `what` names the shader.
+void judge(const sc::scene& s, const pixel_bounds& pb, const image& got, const std::string& what) {
+    std::size_t judged = 0, failed = 0;
+    double worst = 0;  // largest |gpu − ref| / allowed
+    std::vector<double> relative;  // allowed / |ref| of the judged colour values
+    for (std::size_t k = 0; k < got.rgba.size(); ++k) {
+        if (pb.allowed[k] < 0) continue;
+        ++judged;
+        if (k % 4 != 3 && pb.ref.rgba[k] > 0) relative.push_back(pb.allowed[k] / pb.ref.rgba[k]);
+        const double err = std::fabs(double(got.rgba[k]) - double(pb.ref.rgba[k]));
+        failed += err <= pb.allowed[k] ? 0 : 1;
+        worst = std::max(worst, err / pb.allowed[k]);
+    }
+    const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
+    std::sort(relative.begin(), relative.end());
+    const double median = relative.empty() ? 0 : relative[relative.size() / 2];
+    const double top = relative.empty() ? 0 : relative.back();
+    std::printf("%s: %zu of %zu pixels judged (%zu left open by the rules%s%s; %.2f "
+                "evaluations per pixel), %zu channel values outside their bound, worst %.1f %% "
+                "of the bound used; bound/value median %.2g, largest %.2g\n",
+                what.c_str(), judged / 4, pixels, pb.open, pb.open ? ", e.g. " : "",
+                pb.reason.c_str(), double(pb.runs) / double(pixels), failed, worst * 100, median,
+                top);
+    CHECK(failed == 0);
+    // The bounded run covers an early exit within rounding and every integer an open
+    // floor() may give (explore_paths); what remains open is rare: a read at an index
+    // beyond the explored decisions, a bound the rules do not give (a divisor near 0).
+    CHECK(judged / 4 >= pixels * 95 / 100);
+}
+
+const char* const examples[] = {"homogeneous_box", "fog", "noise", "cloud", "fire", "smoke"};
+
+/// An example at the bounds' size: every pixel of a small image (bounded evaluation is slow),
+/// smaller under BRUME_LEAN_TESTS (the asan test preset).
+sc::scene bounds_example(const char* name) {
+    sc::scene s = example(name);
+    s.image = std::getenv("BRUME_LEAN_TESTS") ? sc::image_size{16, 12} : sc::image_size{32, 24};
+    return s;
+}
+
 }  // namespace
 
 TEST_CASE_TEMPLATE("every judged pixel of every example is within its derived GPU bound", Bk,
                    vulkan, gles) {
-    for (const char* name : {"homogeneous_box", "fog", "noise", "cloud", "fire", "smoke"}) {
+    for (const char* name : examples) {
         CAPTURE(name);
-        sc::scene s = example(name);
-        // Bounded evaluation is slow: every pixel of a small image, smaller under
-        // BRUME_LEAN_TESTS (the asan test preset).
-        s.image = std::getenv("BRUME_LEAN_TESTS") ? sc::image_size{16, 12} : sc::image_size{32, 24};
+        const sc::scene s = bounds_example(name);
         // The bounds depend on the scene alone: derived once for both backends.
         static std::map<std::string, pixel_bounds> derived;
         if (!derived.count(name)) derived.emplace(name, bounds_of(s));
-        const pixel_bounds& pb = derived.at(name);
-        const image got = Bk::run(scene_shaders(s), s);
-        std::size_t judged = 0, failed = 0;
-        double worst = 0;  // largest |gpu − ref| / allowed
-        std::vector<double> relative;  // allowed / |ref| of the judged colour values
-        for (std::size_t k = 0; k < got.rgba.size(); ++k) {
-            if (pb.allowed[k] < 0) continue;
-            ++judged;
-            if (k % 4 != 3 && pb.ref.rgba[k] > 0) relative.push_back(pb.allowed[k] / pb.ref.rgba[k]);
-            const double err = std::fabs(double(got.rgba[k]) - double(pb.ref.rgba[k]));
-            failed += err <= pb.allowed[k] ? 0 : 1;
-            worst = std::max(worst, err / pb.allowed[k]);
-        }
-        const std::size_t pixels = std::size_t(s.image.width) * s.image.height;
-        std::sort(relative.begin(), relative.end());
-        const double median = relative.empty() ? 0 : relative[relative.size() / 2];
-        const double top = relative.empty() ? 0 : relative.back();
-        std::printf("%s on %s: %zu of %zu pixels judged (%zu left open by the rules%s%s; %.2f "
-                    "evaluations per pixel), %zu channel values outside their bound, worst %.1f %% "
-                    "of the bound used; bound/value median %.2g, largest %.2g\n",
-                    name, Bk::name, judged / 4, pixels, pb.open, pb.open ? ", e.g. " : "",
-                    pb.reason.c_str(), double(pb.runs) / double(pixels), failed, worst * 100,
-                    median, top);
-        CHECK(failed == 0);
-        // The bounded run covers an early exit within rounding and every integer an open
-        // floor() may give (explore_paths); what remains open is rare: a read at an index
-        // beyond the explored decisions, a bound the rules do not give (a divisor near 0).
-        CHECK(judged / 4 >= pixels * 95 / 100);
+        judge(s, derived.at(name), Bk::run(scene_shaders(s), s), std::string(name) + " on " + Bk::name);
+    }
+}
+
+TEST_CASE_TEMPLATE("the general shader: every judged pixel of every example within its bound", Bk,
+                   vulkan, gles) {
+    // The general shader marches every medium with brume's integrator and takes every choice
+    // from a uniform switch: judged against the bounds of the marched pixel of the same
+    // template with literal switches.
+    for (const char* name : examples) {
+        CAPTURE(name);
+        const sc::scene s = bounds_example(name);
+        static std::map<std::string, pixel_bounds> derived;
+        if (!derived.count(name)) derived.emplace(name, bounds_of(s, sc::form::marched));
+        judge(s, derived.at(name), Bk::run(general_scene_shaders(s), s),
+              std::string(name) + ", general shader, on " + Bk::name);
     }
 }

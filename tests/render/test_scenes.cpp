@@ -9,6 +9,8 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <brume/codegen/scene_shader.hpp>
 #include <brume/kernels.hpp>
@@ -368,5 +370,69 @@ TEST_CASE("uniform names from scene paths never clash with generated names") {
     for (const std::string& u : uniforms) {
         CAPTURE(u);
         CHECK(generated.count(u) == 0);
+    }
+}
+
+// ---- The general shader: the same pixel template, every choice a uniform switch ----------
+
+namespace {
+
+/// The native render the general shader computes: marched, with brume's integrator.
+image native_marched(sc::scene s) {
+    s.march.integrator = sc::integrator::brume;
+    return render_scene_native(s, 0, {}, sc::form::marched);
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("the general shader renders every example as the native marched render", B,
+                   vulkan, gles) {
+    std::vector<std::pair<std::string, sc::scene>> cases;
+    for (const char* name : gpu_examples) cases.emplace_back(name, lean_size(example(name)));
+    sc::scene unbounded = example("fog");
+    std::get<sc::height_fog>(unbounded.medium).bounds.reset();
+    unbounded.image = {64, 36};
+    cases.emplace_back("unbounded fog", unbounded);
+    // A recipe scene: the general shader holds no recipe, it renders brume's integrator.
+    sc::scene recipe = lean_size(example("noise"));
+    recipe.march.integrator = sc::integrator::recipe;
+    cases.emplace_back("noise as a recipe", recipe);
+    sc::scene box_span = lean_size(example("cloud"));
+    box_span.march.span = sc::march_span::box;
+    cases.emplace_back("cloud over its box", box_span);
+    for (const auto& [name, s] : cases) {
+        CAPTURE(name);
+        const image gpu_img = B::run(general_scene_shaders(s), s);
+        const comparison c = compare(native_marched(s), gpu_img);
+        report((name + ", general shader, " + B::name + " vs native marched").c_str(), c);
+        CHECK(c.non_finite == 0);
+        CHECK(c.psnr >= 90.0);
+    }
+}
+
+TEST_CASE_TEMPLATE("one general shader renders other choices through its switch uniforms", B,
+                   vulkan, gles) {
+    // The program traced for the fog, run with the uniforms of other scenes that need no
+    // texture: another medium, phase function and light, chosen at run time.
+    const sc::scene fog = lean_size(example("fog"));
+    const scene_program fog_program = general_scene_shaders(fog);
+    sc::scene box = lean_size(example("homogeneous_box"));
+    box.image = fog.image;
+    sc::scene noise = lean_size(example("noise"));
+    noise.image = fog.image;
+    sc::scene dual_dark = noise;
+    dual_dark.phase = sc::dual_lobe{0.7, -0.3, 0.25};
+    dual_dark.light.sun_light->intensity *= 0.5;
+    dual_dark.light.ambient = sc::vec3(0.1, 0.15, 0.2);
+    for (const sc::scene* other : {&box, &noise, &dual_dark}) {
+        scene_program p = fog_program;
+        p.uniforms = cg::general_uniform_values(*other);
+        const image gpu_img = B::run(p, *other);
+        const image native = native_marched(*other);
+        const comparison c = compare(native, gpu_img);
+        report((std::string("fog's general shader with another scene's switches, ") + B::name).c_str(), c);
+        CHECK(c.non_finite == 0);
+        CHECK(c.psnr >= 90.0);
+        CHECK(compare(native_marched(fog), gpu_img).psnr < 60.0);  // not the fog's image
     }
 }

@@ -56,12 +56,18 @@ float r8_grid_scale(const scenes::density_grid& g);
 Function& trace_scene(Module& m, const scenes::scene& s,
                       scenes::form f = scenes::form::closed);
 
-/// The general shader (scenes::render_general_pixel): the pixel entry "render_general" with
+/// The general shader (scenes::render_pixel with uniform switches, marched with brume's
+/// integrator: scenes::pixel_method{form::marched, integrator::brume}): the pixel entry "render_general" with
 /// every scene value a uniform (scene_uniform_name of its path) and every choice a uniform
 /// switch ("switch.medium" -> brume_switch_medium, booleans as int 0 / 1); a grid and the
 /// emission table are its textures. `s` supplies the uniforms' values and decides whether the
 /// two samplers are declared (a scene without a grid or emission binds no texture for them).
+/// An angle's tangent of half is its own uniform there, computed by the host ("camera.fov_y"
+/// -> "camera.tan_half_fov_y", tan_half_angle_path), so the general shader takes no tan() the
+/// native render does not.
 Function& trace_general_scene(Module& m, const scenes::scene& s);
+/// "a.b.angle" -> "a.b.tan_half_angle": the general shader's uniform of an angle's tangent.
+std::string tan_half_angle_path(const std::string& path);
 /// The values of every uniform of the general shader for `s`, in path order.
 std::vector<scene_uniform_value> general_uniform_values(const scenes::scene& s);
 
