@@ -4,8 +4,9 @@
 #
 #   brume_doctest_main                 the one doctest runner every test executable links
 #   BRUME_TEST_ENVIRONMENT             environment of every test (LeakSanitizer suppressions)
-#   brume_discover_tests(<target> PREFIX <p> [TIMEOUT <s>] [SKIP_77])
-#                                      one CTest test per doctest TEST_CASE, named <p><case>
+#   brume_discover_tests(<target> PREFIX <p> [TIMEOUT <s>] [SKIP_77] [LABELS_FROM_SUITES])
+#                                      one CTest test per doctest TEST_CASE, named <p><case>;
+#                                      LABELS_FROM_SUITES: each labelled by its doctest suite
 #   brume_command_test(NAME <n> [SKIP_77] [TIMEOUT <s>] COMMAND <exe> <arg>...)
 #                                      runs a command; it passes when it exits with 0
 #   brume_expect_test(NAME <n> RC <code> REGEX <re> [ENV <VAR=value>...] [TIMEOUT <s>]
@@ -13,6 +14,13 @@
 #                                      runs a command and checks its exit code and output
 #                                      (cmake/ExpectCommand.cmake)
 # Each gets BRUME_TEST_ENVIRONMENT and a timeout (300 s unless given).
+#
+# The label `timing`: a test whose verdict depends on how fast this machine runs it (a wall-clock
+# bound, not a count or a value), and so may fail on a loaded machine with nothing wrong. The
+# test presets (CMakePresets.json), hence scripts/test and CI, exclude it; run those tests with
+# `ctest --test-dir build/release -L timing` on an idle machine. In C++ such a test case is in
+# the doctest suite "timing" (`TEST_CASE("..." * doctest::test_suite("timing"))`) of an
+# executable discovered with LABELS_FROM_SUITES.
 #
 # BRUME_LEAN_TESTS: the asan test preset (CMakePresets.json) sets this environment variable, and
 # the slowest tests then do less of the same work under the sanitizers: smaller images, fewer
@@ -48,7 +56,7 @@ target_compile_features(brume_doctest_main PUBLIC cxx_std_20)
 # SKIP_77: a test case that finds no GPU API ends the process with exit code 77
 # (tests/runtime/gpu_test.hpp), which CTest then reports as skipped, not passed.
 function(brume_discover_tests target)
-    cmake_parse_arguments(PARSE_ARGV 1 arg "SKIP_77" "PREFIX;TIMEOUT" "")
+    cmake_parse_arguments(PARSE_ARGV 1 arg "SKIP_77;LABELS_FROM_SUITES" "PREFIX;TIMEOUT" "")
     if(NOT DEFINED arg_PREFIX)
         message(FATAL_ERROR "brume_discover_tests(${target}): PREFIX is required")
     endif()
@@ -62,9 +70,15 @@ function(brume_discover_tests target)
     if(BRUME_TEST_ENVIRONMENT)
         list(APPEND properties ENVIRONMENT "${BRUME_TEST_ENVIRONMENT}")
     endif()
+    # ADD_LABELS runs the executable once per test case at build time: only where asked.
+    set(add_labels 0)
+    if(arg_LABELS_FROM_SUITES)
+        set(add_labels 1)
+    endif()
     doctest_discover_tests(${target}
         TEST_PREFIX "${arg_PREFIX}"
         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+        ADD_LABELS ${add_labels}
         PROPERTIES ${properties})
 endfunction()
 

@@ -84,5 +84,5 @@ if(BRUME_BUILD_TESTS)
         target_compile_definitions(brume_scene_tests PRIVATE
             BRUME_HAVE_OPENVDB=1 BRUME_SCENE_VDB_DIR="${vdb_dir}")
     endif()
-    brume_discover_tests(brume_scene_tests PREFIX "scene/")
+    brume_discover_tests(brume_scene_tests PREFIX "scene/" LABELS_FROM_SUITES)
 endif()

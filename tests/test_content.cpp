@@ -194,7 +194,7 @@ TEST_CASE_TEMPLATE("grid_content_interval is conservative and ends in cells with
     CHECK(loose <= with_content / 50);
 }
 
-TEST_CASE("grid_content_interval: an all-empty grid gives no interval; a full one the whole span") {
+TEST_CASE("grid_content_interval: an all-empty grid gives no interval, a full one the whole span") {
     const int n = 5;
     std::vector<float> zeros(n * n * n, 0.0f), ones(n * n * n, 1.0f);
     const glm::dvec3 lo(-1.0), hi(1.0);

@@ -143,7 +143,7 @@ TEST_CASE("structs cross a function boundary as GLSL structs and round-trip exac
     }
 }
 
-TEST_CASE("a described struct is loop state and if_stmt state; interpretation equals native") {
+TEST_CASE("a described struct is loop state and if_stmt state, interpretation equals native") {
     Module m;
     Entry e(m, "t");
     brume::ray<Float> r{e.input<Vec3>("origin"), e.input<Vec3>("direction")};
@@ -173,7 +173,7 @@ TEST_CASE("a described struct is loop state and if_stmt state; interpretation eq
     }
 }
 
-TEST_CASE("nested structs: the cloud pixel takes the scene struct; equals the native pixel") {
+TEST_CASE("nested structs: the cloud pixel takes the scene struct, equals the native pixel") {
     Module m;
     Entry e(m, "cloud");
     Int x = e.input<Int>("x"), y = e.input<Int>("y");

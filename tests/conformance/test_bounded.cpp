@@ -76,7 +76,7 @@ TEST_CASE("log: 3 ulp outside [0.5, 2], 2^-21 absolute inside") {
     CHECK(!brume::conformance::log(in(0.0f)).finite_bound());
 }
 
-TEST_CASE("inversesqrt 2 ulp; sqrt inherited from 1/inversesqrt; sqrt(0) exact") {
+TEST_CASE("inversesqrt 2 ulp, sqrt inherited from 1/inversesqrt, sqrt(0) exact") {
     const bounded r = brume::conformance::inversesqrt(in(2.0f));
     CHECK(r.e == doctest::Approx(2 * ulp32(1 / std::sqrt(2.0))).epsilon(1e-12));
     const bounded s = brume::conformance::sqrt(in(2.0f));
@@ -105,7 +105,7 @@ TEST_CASE("a subnormal may be flushed: it reads as itself or 0, and compares as 
     CHECK(tiny.e <= 1e-40 + std::numeric_limits<float>::min());
 }
 
-TEST_CASE("literals are the floats the shader holds; their rounding is not an error") {
+TEST_CASE("literals are the floats the shader holds, their rounding is not an error") {
     const bounded c(0.1);
     CHECK(c.v == double(0.1f));
     CHECK(c.e == 0);

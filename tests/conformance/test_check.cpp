@@ -188,7 +188,7 @@ TEST_CASE("gles: the kernels pass, a mutated shader fails") {
     CHECK(judge(box, run_gles(gl, box)).pass());
 }
 
-TEST_CASE("ulp distances count flush-to-zero floats; relative errors have a floor") {
+TEST_CASE("ulp distances count flush-to-zero floats, relative errors have a floor") {
     CHECK(ulp_distance(1.0, 1.0) == 0);
     CHECK(ulp_distance(std::nextafter(1.0f, 2.0f), 1.0) == 1);
     CHECK(ulp_distance(-0.0, 0.0) == 0);

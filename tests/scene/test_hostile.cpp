@@ -99,9 +99,8 @@ TEST_CASE("the version is an integer and may be written 1.0, as every integer of
                    "version 2 is not supported"));
 }
 
-TEST_CASE("only regular files are read: a device, a FIFO or a directory is refused by name, at once") {
+TEST_CASE("only regular files are read: a device, a FIFO or a directory is refused by name") {
     const fs::path dir = scratch("hostile_files");
-    const auto t0 = std::chrono::steady_clock::now();
     // /dev/zero as a raw grid: refused by its kind before a byte is read.
     const std::string zero = load_error_of(grid_scene(R"("/dev/zero")"), "/");
     CHECK(contains(zero, "t.json: medium.file: '/dev/zero': is a character device; only a regular file is read"));
@@ -115,7 +114,6 @@ TEST_CASE("only regular files are read: a device, a FIFO or a directory is refus
     CHECK(contains(load_file_error("/dev/zero"), "/dev/zero: the scene file is a character device"));
     CHECK(contains(load_file_error(dir), "the scene file is a directory"));
     CHECK(contains(load_file_error(dir / "fifo.raw"), "the scene file is a FIFO"));
-    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(20));
     // A raw grid of the wrong size: refused by its size, before it is read.
     write_bytes(dir / "g.raw", std::vector<unsigned char>(3, 0));
     CHECK(contains(load_error_of(grid_scene(R"("g.raw")"), dir), "holds 3 bytes, but 2 x 1 x 1 voxels of u8 need 2"));
@@ -192,15 +190,32 @@ TEST_CASE("a grid file beyond its size limit, and a NRRD header without an end, 
         big.seekp(std::streamoff(io::max_grid_file_bytes));
         big.put('\0');
     }
-    const auto t0 = std::chrono::steady_clock::now();
     const std::string e = load_error_of(grid_scene(R"("big.raw")"), dir);
     CHECK(contains(e, "t.json: medium.file: "));
     CHECK(contains(e, "more than the " + std::to_string(io::max_grid_file_bytes) + " allowed"));
-    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));
     // A header that never ends within its first 1 MiB.
     std::string header = "NRRD0004\n";
     while (header.size() < (std::size_t(1) << 20) + 100) header += "# a comment that goes on and on\n";
     write_text(dir / "endless.nrrd", header);
     CHECK(contains(load_error_of(minimal("", R"({"type": "grid", "file": "endless.nrrd"})"), dir),
                    "the header has no blank line before the data (within its first 1048576 bytes)"));
+}
+
+// Wall-clock bounds: labelled `timing` (cmake/BrumeTesting.cmake), so the test presets and CI
+// leave them out; on an idle machine each takes milliseconds.
+TEST_CASE("a device or FIFO as a grid or scene file and a too-large grid file are refused at once" *
+          doctest::test_suite("timing")) {
+    const fs::path dir = scratch("hostile_timing");
+    REQUIRE(::mkfifo((dir / "fifo.raw").c_str(), 0600) == 0);
+    {  // sparse: its size is what counts, and nothing is read
+        std::ofstream big(dir / "big.raw", std::ios::binary);
+        big.seekp(std::streamoff(io::max_grid_file_bytes));
+        big.put('\0');
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    CHECK(contains(load_error_of(grid_scene(R"("/dev/zero")"), "/"), "is a character device"));
+    CHECK(contains(load_error_of(grid_scene(R"("fifo.raw")"), dir), "is a FIFO (named pipe)"));
+    CHECK(contains(load_file_error("/dev/zero"), "the scene file is a character device"));
+    CHECK(contains(load_error_of(grid_scene(R"("big.raw")"), dir), "allowed"));
+    CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));
 }

@@ -171,7 +171,7 @@ TEST_CASE("load_scene names the file it cannot open") {
           bad.string() + ": march.steps: must be an integer in [1, 16384], got -4");
 }
 
-TEST_CASE("march.span marches a grid over its content or its box; other values are refused") {
+TEST_CASE("march.span marches a grid over its content or its box: other values are refused") {
     CHECK(parse_scene(minimal(), ".").march.span == sc::march_span::content);
     CHECK(parse_scene(minimal(R"(, "march": {"span": "box"})"), ".").march.span == sc::march_span::box);
     CHECK(parse_scene(minimal(R"(, "march": {"span": "content"})"), ".").march.span == sc::march_span::content);
@@ -179,7 +179,7 @@ TEST_CASE("march.span marches a grid over its content or its box; other values a
           "t.json: march.span: 'hull' is not one of: content, box");
 }
 
-TEST_CASE("march.integrator picks brume's march or a recipe baseline; other names are refused") {
+TEST_CASE("march.integrator picks brume's march or a recipe baseline: other names are refused") {
     const sc::scene d = parse_scene(minimal(), ".");
     CHECK(d.march.integrator == sc::integrator::brume);
     CHECK(d.march.density_cutoff == 0.001);
