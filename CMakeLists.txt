@@ -72,7 +72,7 @@ endif()
 #   codegen/                  trace, IR, emit, SPIR-V; include/
 #   conformance/, render/     include/, codegen/, runtime/, io/
 #   scene/                    scene files (JSON, grids); include/, io/
-#   tools/                    the commands (brume, brume-render, brume-gpu-info); everything
+#   tools/                    the commands (brume, brume-scenes, brume-gpu-info); everything
 # ---------------------------------------------------------------------------------------------
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 # The installed package: brumeConfig.cmake and the export sets of the modules that install.

@@ -1,6 +1,5 @@
 # Benchmarks: speed goals as printed ratios, never as timed tests (Google Benchmark, Debian
-# libbenchmark-dev). Added by the root CMakeLists.txt when the renderer is built (the scene is
-# its default cloud, render/include/brume/render/scene.hpp, header-only).
+# libbenchmark-dev). Added by the root CMakeLists.txt when the renderer is built.
 #
 # Targets:
 #   brume-bench-march           the march kernels against a hand-written loop (ratios, identity)
@@ -11,7 +10,6 @@
 
 # The kernel path and the hand-written path must round alike: no fused multiply-adds.
 set(BRUME_BENCH_FP_FLAGS -ffp-contract=off)
-set(BRUME_BENCH_SCENE_INCLUDE $<TARGET_PROPERTY:brume_render,INTERFACE_INCLUDE_DIRECTORIES>)
 
 find_package(benchmark CONFIG QUIET)
 if(NOT BRUME_BUILD_BENCHMARK_PROGRAMS)
@@ -19,7 +17,6 @@ if(NOT BRUME_BUILD_BENCHMARK_PROGRAMS)
 elseif(benchmark_FOUND)
     foreach(variant IN ITEMS brume-bench-march brume-bench-march-noinline)
         add_executable(${variant} march_benchmark.cpp)
-        target_include_directories(${variant} PRIVATE ${BRUME_BENCH_SCENE_INCLUDE})
         target_link_libraries(${variant} PRIVATE brume::brume benchmark::benchmark brume_warnings)
         target_compile_options(${variant} PRIVATE ${BRUME_BENCH_FP_FLAGS})
     endforeach()
@@ -31,7 +28,6 @@ endif()
 
 if(BRUME_BUILD_TESTS)
     add_executable(brume_bench_test_handwritten test_handwritten.cpp)
-    target_include_directories(brume_bench_test_handwritten PRIVATE ${BRUME_BENCH_SCENE_INCLUDE})
     target_link_libraries(brume_bench_test_handwritten
         PRIVATE brume::brume brume_doctest_main brume_warnings)
     target_compile_options(brume_bench_test_handwritten PRIVATE ${BRUME_BENCH_FP_FLAGS})

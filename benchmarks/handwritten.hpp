@@ -2,8 +2,9 @@
 // kernels against. Not a second source: nothing but the benchmark and its identity test uses
 // it, and the test (benchmarks/test_handwritten.cpp) proves it computes the kernels' bits.
 //
-// It performs the operations of brume::render_cloud_pixel / brume::march_density_box
-// (march.hpp, geometry.hpp, noise.hpp, transmittance.hpp) in the same order, as one would
+// It performs the operations of brume_bench::kernel_pixel (brume::camera_ray, then
+// brume::march_density_box of brume::cloud_density: march.hpp, geometry.hpp, noise.hpp,
+// transmittance.hpp) in the same order, as one would
 // write them without templates: plain loops, std:: math, ternaries for the kernels' select and
 // a real `if` where the kernels have if_stmt (samples with zero extinction skip the shadow
 // ray and the source). That includes the kernels' domain guards, although they never fire in
@@ -19,8 +20,33 @@
 #include <cstdint>
 #include <vector>
 
-#include <brume/render.hpp>
-#include <brume/render/scene.hpp>
+#include <brume/camera.hpp>
+#include <brume/march.hpp>
+#include <brume/noise.hpp>
+
+namespace brume_bench {
+
+/// What brume::march_density_box takes besides the ray: a pinhole camera, the box bounding the
+/// density, how the view ray is sampled, the medium per unit density and the sun.
+template <class F>
+struct cloud_scene {
+    brume::pinhole_camera<F> camera;
+    brume::vec3<F> box_min, box_max;
+    brume::march_settings<F> settings;  ///< primary steps, sample offset, early-exit transmittance
+    brume::density_medium<F> medium;    ///< σa, σs per unit density, HG g, shadow steps
+    brume::directional_light<F> light;  ///< unit direction toward the sun, irradiance
+};
+
+/// The kernels' pixel: brume::camera_ray, then brume::march_density_box of `density`.
+template <class F, class Density>
+brume::vec4<F> kernel_pixel(int x, int y, int width, int height, const cloud_scene<F>& sc, Density&& density) {
+    brume::ray<F> view = brume::camera_ray(sc.camera, x, y, width, height);
+    brume::march_result<F> m =
+        brume::march_density_box(view, sc.box_min, sc.box_max, sc.settings, sc.medium, sc.light, density);
+    return brume::vec4<F>(m.radiance.x, m.radiance.y, m.radiance.z, m.transmittance);
+}
+
+}  // namespace brume_bench
 
 namespace brume_bench::hand {
 
@@ -171,9 +197,9 @@ F scaled(F rho, F k) {
     return rho == F(0) ? F(0) : rho * k;
 }
 
-/// brume::render_cloud_pixel with `density` for brume::cloud_density.
+/// brume_bench::kernel_pixel with `density` for its density.
 template <class F, class Density>
-glm::vec<4, F> pixel(int px, int py, int width, int height, const brume::cloud_scene<F>& sc, Density&& density) {
+glm::vec<4, F> pixel(int px, int py, int width, int height, const cloud_scene<F>& sc, Density&& density) {
     const brume::ray<F> view = brume::camera_ray(sc.camera, px, py, width, height);
     const F phase = brume::hg_phase(glm::dot(sc.light.to_light, view.direction), sc.medium.hg_g);
     F t_enter, t_exit;
@@ -238,7 +264,7 @@ template <class F, class Density>
 #if defined(__GNUC__) || defined(__clang__)
 [[gnu::flatten]]
 #endif
-glm::vec<4, F> pixel_flattened(int px, int py, int width, int height, const brume::cloud_scene<F>& sc,
+glm::vec<4, F> pixel_flattened(int px, int py, int width, int height, const cloud_scene<F>& sc,
                                Density&& density) {
     return pixel(px, py, width, height, sc, density);
 }
@@ -268,26 +294,23 @@ image<F> render(int width, int height, Pixel&& pixel) {
 
 enum class field { cloud, sphere };
 
-/// The image through the kernels: brume::render_cloud_pixel (cloud) or camera_ray +
-/// march_density_box over the soft sphere.
+/// The image through the kernels (kernel_pixel) of brume::cloud_density or the soft sphere.
 template <class F>
-image<F> kernel_image(const brume::cloud_scene<F>& scene, field f, int width, int height) {
+image<F> kernel_image(const cloud_scene<F>& scene, field f, int width, int height) {
     if (f == field::cloud)
         return render<F>(width, height, [&](int x, int y) {
-            return brume::render_cloud_pixel<F>(x, y, width, height, scene);
+            return kernel_pixel<F>(x, y, width, height, scene,
+                                   [](const brume::vec3<F>& p) { return brume::cloud_density<F>(p); });
         });
     return render<F>(width, height, [&](int x, int y) {
-        brume::ray<F> view = brume::camera_ray(scene.camera, x, y, width, height);
-        brume::march_result<F> m =
-            brume::march_density_box(view, scene.box_min, scene.box_max, scene.settings, scene.medium,
-                                     scene.light, [](const brume::vec3<F>& p) { return hand::sphere_density_kernel<F>(p); });
-        return glm::vec<4, F>(m.radiance.x, m.radiance.y, m.radiance.z, m.transmittance);
+        return kernel_pixel<F>(x, y, width, height, scene,
+                               [](const brume::vec3<F>& p) { return hand::sphere_density_kernel<F>(p); });
     });
 }
 
 /// The same image through the hand-written loop (hand::pixel, or hand::pixel_flattened).
 template <class F>
-image<F> hand_image(const brume::cloud_scene<F>& scene, field f, int width, int height, bool flattened = false) {
+image<F> hand_image(const cloud_scene<F>& scene, field f, int width, int height, bool flattened = false) {
     auto cloud = [](const hand::vec3<F>& p) { return hand::cloud_density<F>(p); };
     auto sphere = [](const hand::vec3<F>& p) { return hand::sphere_density<F>(p); };
     if (flattened) {
@@ -300,13 +323,24 @@ image<F> hand_image(const brume::cloud_scene<F>& scene, field f, int width, int 
     return render<F>(width, height, [&](int x, int y) { return hand::pixel(x, y, width, height, scene, sphere); });
 }
 
-/// The default cloud scene of the renderer (render/include/brume/render/scene.hpp) marched
-/// with 64 primary and 8 shadow steps, as the measurement.
+/// The values of examples/scenes/noise.json, whose noise medium is brume::cloud_density
+/// (tests/scene/test_examples.cpp holds them equal), marched with 64 primary and 8 shadow steps:
+///   camera  eye (0, 0.3, 3.2) -> target (0, 0, 0), up +y, tan(fov_y / 2) = 0.42 (~45.56°)
+///   box     [-1, 1]^3
+///   medium  σa = 0.2, σs = 6 per unit density, Henyey-Greenstein g = 0.2
+///   sun     toward (-0.48, 0.6, 0.64), irradiance (24, 22.8, 21)
 template <class F>
-brume::cloud_scene<F> bench_scene() {
-    brume::cloud_scene<F> s = brume::render::default_cloud_scene<F>();
-    s.settings.steps = 64;
-    s.medium.shadow_steps = 8;
+cloud_scene<F> bench_scene() {
+    cloud_scene<F> s{
+        brume::pinhole_camera<F>{brume::vec3<F>(F(0), F(0.3), F(3.2)), brume::vec3<F>(F(0), F(0), F(0)),
+                                 brume::vec3<F>(F(0), F(1), F(0)), F(0.42)},
+        brume::vec3<F>(F(-1), F(-1), F(-1)),
+        brume::vec3<F>(F(1), F(1), F(1)),
+        brume::march_settings<F>{brume::int_t<F>(64), F(0.5), F(0.01)},
+        brume::density_medium<F>{F(0.2), F(6), F(0.2), brume::int_t<F>(8)},
+        brume::directional_light<F>{brume::vec3<F>(F(-0.48), F(0.6), F(0.64)),
+                                    brume::vec3<F>(F(24), F(22.8), F(21))},
+    };
     return s;
 }
 

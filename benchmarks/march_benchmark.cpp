@@ -3,9 +3,9 @@
 //   brume-bench-march [--size=N] [Google Benchmark flags, e.g. --benchmark_repetitions=5]
 //   brume-bench-march [--size=N] --once=PATH/TYPE/FIELD     e.g. --once=kernel/float/sphere
 //
-// Renders an N × N image (default 128) of the renderer's default cloud scene with 64 primary
-// and 8 shadow steps, single-threaded, through the kernels (brume::render_cloud_pixel, or
-// camera_ray + march_density_box over a soft sphere) and through benchmarks/handwritten.hpp
+// Renders an N × N image (default 128) of the cloud of examples/scenes/noise.json with 64
+// primary and 8 shadow steps, single-threaded, through the kernels (camera_ray, then
+// march_density_box of cloud_density or of a soft sphere) and through benchmarks/handwritten.hpp
 // (as compiled by default, "hand", and with everything inlined, "hand-flat"), in float and
 // double. Prints Google Benchmark's table, then per case the ratios kernel CPU time /
 // hand-written CPU time (goal ≤ 1.05; medians with repetitions) and whether the images are
@@ -38,14 +38,14 @@ enum class path { kernel, hand, hand_flat };
 const char* const path_names[] = {"kernel", "hand", "hand-flat"};
 
 template <class F>
-brume_bench::image<F> image_of(path p, const brume::cloud_scene<F>& scene, brume_bench::field f) {
+brume_bench::image<F> image_of(path p, const brume_bench::cloud_scene<F>& scene, brume_bench::field f) {
     if (p == path::kernel) return brume_bench::kernel_image<F>(scene, f, image_size, image_size);
     return brume_bench::hand_image<F>(scene, f, image_size, image_size, p == path::hand_flat);
 }
 
 template <class F>
 void bm_render(benchmark::State& state, path p, brume_bench::field f) {
-    const brume::cloud_scene<F> scene = brume_bench::bench_scene<F>();
+    const brume_bench::cloud_scene<F> scene = brume_bench::bench_scene<F>();
     for (auto _ : state) {
         auto img = image_of<F>(p, scene, f);
         benchmark::DoNotOptimize(img.data());
@@ -56,7 +56,7 @@ void bm_render(benchmark::State& state, path p, brume_bench::field f) {
 /// One image, for callgrind's --toggle-collect (not inlined, so that it keeps its name).
 template <class F>
 [[gnu::noinline]] double render_once(path p, brume_bench::field f) {
-    const brume::cloud_scene<F> scene = brume_bench::bench_scene<F>();
+    const brume_bench::cloud_scene<F> scene = brume_bench::bench_scene<F>();
     const auto img = image_of<F>(p, scene, f);
     double sum = 0;
     for (F v : img) sum += double(v);
@@ -86,7 +86,7 @@ public:
 /// Whether both hand-written images equal the kernels' bit for bit.
 template <class F>
 bool identical(brume_bench::field f) {
-    const brume::cloud_scene<F> scene = brume_bench::bench_scene<F>();
+    const brume_bench::cloud_scene<F> scene = brume_bench::bench_scene<F>();
     const auto a = image_of<F>(path::kernel, scene, f);
     for (path p : {path::hand, path::hand_flat}) {
         const auto b = image_of<F>(p, scene, f);
@@ -98,7 +98,7 @@ bool identical(brume_bench::field f) {
 /// --paired=N: per case, N turns of the three paths, each timed in process CPU time.
 template <class F>
 void print_paired(brume_bench::field f, int turns, const std::string& key) {
-    const brume::cloud_scene<F> scene = brume_bench::bench_scene<F>();
+    const brume_bench::cloud_scene<F> scene = brume_bench::bench_scene<F>();
     std::vector<double> to_hand, to_flat;
     double fastest[3] = {1e300, 1e300, 1e300};
     for (int turn = 0; turn < turns; ++turn) {

@@ -19,7 +19,7 @@ std::size_t differing(const brume_bench::image<F>& a, const brume_bench::image<F
 }  // namespace
 
 TEST_CASE_TEMPLATE("the hand-written march gives the kernels' image bit for bit", F, float, double) {
-    const brume::cloud_scene<F> scene = brume_bench::bench_scene<F>();
+    const brume_bench::cloud_scene<F> scene = brume_bench::bench_scene<F>();
     for (brume_bench::field f : {brume_bench::field::cloud, brume_bench::field::sphere}) {
         INFO((f == brume_bench::field::cloud ? "cloud" : "sphere"));
         const auto kernel = brume_bench::kernel_image<F>(scene, f, 24, 16);
@@ -42,8 +42,8 @@ TEST_CASE_TEMPLATE("the hand-written march gives the kernels' image bit for bit"
 }
 
 TEST_CASE("the identity check sees a one-ulp change") {
-    const brume::cloud_scene<float> scene = brume_bench::bench_scene<float>();
-    brume::cloud_scene<float> moved = scene;
+    const brume_bench::cloud_scene<float> scene = brume_bench::bench_scene<float>();
+    brume_bench::cloud_scene<float> moved = scene;
     moved.medium.sigma_s = std::nextafter(scene.medium.sigma_s, 10.0f);
     const auto a = brume_bench::kernel_image<float>(scene, brume_bench::field::cloud, 24, 16);
     const auto b = brume_bench::hand_image<float>(moved, brume_bench::field::cloud, 24, 16);

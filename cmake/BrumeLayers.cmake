@@ -13,7 +13,7 @@ set(BRUME_LAYER_codegen brume_codegen brume_codegen_glslang)
 set(BRUME_LAYER_conformance brume_conformance)
 set(BRUME_LAYER_render brume_render)
 set(BRUME_LAYER_scene brume_scene)
-set(BRUME_LAYER_tools brume_cli brume-render brume-gpu-info brume-scenes brume-bake-noise)
+set(BRUME_LAYER_tools brume_cli brume-gpu-info brume-scenes brume-bake-noise)
 
 set(BRUME_USES_include "")
 set(BRUME_USES_io "")

@@ -83,7 +83,7 @@ function(brume_discover_tests target)
 endfunction()
 
 # SKIP_77: the command exits with 77 when it finds no GPU API (`brume check --skip-unavailable`,
-# brume-render), which CTest then reports as skipped.
+# brume-scenes), which CTest then reports as skipped.
 function(brume_command_test)
     cmake_parse_arguments(PARSE_ARGV 0 arg "SKIP_77" "NAME;TIMEOUT" "COMMAND")
     foreach(required NAME COMMAND)

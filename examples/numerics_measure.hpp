@@ -1014,9 +1014,6 @@ inline std::map<std::string, kernel_spec> kernel_specs() {
         .stable_form = "normalised forward, right = forward × up, pixel-centre offsets",
         .extra = in_both([]<class F>() { return samples_camera_ray<F>(); }),
         .lo = -signed_range};
-    s["render_cloud_pixel"] = {.stable_form = "camera_ray, then march_density_box of cloud_density",
-                               .relative_to = "largest component; \\|ref\\| for T",
-                               .groups = {3, 1}};
     return s;
 }
 

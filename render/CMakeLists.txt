@@ -1,13 +1,14 @@
-# brume_render: the procedural cloud rendered natively, on Vulkan (lavapipe in CI) and on GLES
-# (llvmpipe), from one kernel template; the GPU images are compared with the native float
-# render. Added by the root CMakeLists.txt when the code generator and the runtime are built.
-# See docs/render.md.
+# brume_render: scenes rendered natively, on Vulkan (lavapipe in CI) and on GLES (llvmpipe),
+# from one pixel template (brume/scene_render.hpp); the GPU images are compared with the native
+# float render; brume report's measurements. Added by the root CMakeLists.txt when the code
+# generator and the runtime are built. See docs/render.md.
 #
 # Targets:
 #   brume_render         native renderer, pixel shaders (traced + emitted + compiled), runners,
 #                        image comparison, PNG / PFM files
 #   brume_render_test_*  tests/render/test_*.cpp (doctest), CTest prefix "render/"
-# The command `brume-render` and its end-to-end tests are in tools/.
+# The commands that use it (brume render, brume report, brume-scenes) and their end-to-end tests
+# are in tools/.
 
 find_package(Threads REQUIRED)
 find_path(BRUME_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED
@@ -17,7 +18,7 @@ find_path(BRUME_STB_INCLUDE_DIR stb/stb_image_write.h REQUIRED
 # generator's constant folding and interpreter do): no fused multiply-adds.
 set(BRUME_RENDER_FP_FLAGS -ffp-contract=off)
 
-add_library(brume_render STATIC src/image.cpp src/renderer.cpp src/scene_renderer.cpp
+add_library(brume_render STATIC src/image.cpp src/pixel_shaders.cpp src/scene_renderer.cpp
     src/report.cpp src/report_estimate.cpp src/report_svg.cpp src/stb_write.cpp)
 target_include_directories(brume_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(brume_render SYSTEM PRIVATE ${BRUME_STB_INCLUDE_DIR})
@@ -70,11 +71,11 @@ if(TARGET brume_render_test_gpu)
         ENV VK_DRIVER_FILES=/nonexistent/brume-no-icd.json
             VK_ICD_FILENAMES=/nonexistent/brume-no-icd.json
         COMMAND $<TARGET_FILE:brume_render_test_gpu>
-            "--test-case=render matches the native float render<vulkan>")
+            "--test-case=integer hashes match native bit for bit on 10^5 values<vulkan>")
     brume_expect_test(NAME render/forced/gles_without_egl_vendor_skips
         RC 77 TIMEOUT 600
         REGEX "SKIPPED: brume::gpu \\(gles\\): .*\\[unavailable\\]"
         ENV __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/brume-no-vendor.json
         COMMAND $<TARGET_FILE:brume_render_test_gpu>
-            "--test-case=render matches the native float render<gles>")
+            "--test-case=integer hashes match native bit for bit on 10^5 values<gles>")
 endif()

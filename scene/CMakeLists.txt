@@ -56,9 +56,6 @@ if(BRUME_BUILD_TESTS)
     file(GLOB scene_test_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/scene/test_*.cpp)
     list(SORT scene_test_sources)
     add_executable(brume_scene_tests ${scene_test_sources})
-    # The default cloud (render/include/brume/render/scene.hpp, header-only) is what
-    # examples/scenes/cloud.json must equal; the test reads that header, not brume_render.
-    target_include_directories(brume_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/render/include)
     # test_fuzz_regressions.cpp replays the fuzz targets' bodies (fuzz/fuzz_targets.hpp).
     target_include_directories(brume_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
     target_link_libraries(brume_scene_tests PRIVATE brume_scene brume_doctest_main brume_warnings)

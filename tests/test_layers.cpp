@@ -183,7 +183,7 @@ TEST_CASE("the layer checks catch includes and links that point the wrong way") 
                              "#include <brume/phase.hpp>\n#include \"brume/codegen/ir.hpp\"\n"
                              "#include <vector>\n#include \"../include/brume/codegen/ir.hpp\"\n")
               .empty());
-    CHECK(include_violations(l, "codegen", root, file, "#include <brume/render/scene.hpp>\n")
+    CHECK(include_violations(l, "codegen", root, file, "#include <brume/render/image.hpp>\n")
               .size() == 1);
     CHECK(include_violations(l, "codegen", root, file, "#include \"brume/conformance/check.hpp\"\n")
               .size() == 1);
@@ -194,7 +194,7 @@ TEST_CASE("the layer checks catch includes and links that point the wrong way") 
                              "#include <brume/math.hpp>\n")
               .size() == 1);
     CHECK(include_violations(l, "tools", source_dir / "tools", source_dir / "tools/a.cpp",
-                             "#include <brume/render/scene.hpp>\n#include <brume/gpu/gles.hpp>\n")
+                             "#include <brume/render/image.hpp>\n#include <brume/gpu/gles.hpp>\n")
               .empty());
     CHECK(link_violations(l, "x", "target_link_libraries(brume_codegen PUBLIC brume::brume)")
               .empty());

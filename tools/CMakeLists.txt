@@ -1,14 +1,15 @@
-# The commands: `brume` (generate, check, ...), `brume-render` and `brume-gpu-info`. tools/ is
+# The commands: `brume` (generate, check, render, report, ...), `brume-scenes` and
+# `brume-gpu-info`. tools/ is
 # the top layer: it may use every module (io/, codegen/, runtime/, conformance/, render/), and no
 # module uses it. Added last by the root CMakeLists.txt.
 #
 # Targets:
 #   brume_cli         the command `brume` (CLI11); `brume check` when conformance/ is built
-#   brume-render      the cloud rendered natively, on Vulkan and on GLES (docs/render.md)
+#   brume-scenes      every example scene rendered on every backend and compared (docs/scenes.md)
 #   brume-gpu-info    the Vulkan devices and EGL platform the runtime finds here
 #   brume_tools_tests tests/tools/test_*.cpp (doctest): the commands run as a user runs them
 # CTest also runs `brume check` (conformance/native, /vulkan, /gles, conformance/forced/*) and
-# `brume-render` (render/tool/*, render/forced/tool_*) here, as the commands are built here.
+# `brume-scenes` (scene/tool/*, scene/forced/*) here, as the commands are built here.
 
 find_package(CLI11 CONFIG REQUIRED)
 
@@ -71,13 +72,6 @@ if(TARGET brume_runtime)
     target_link_libraries(brume-gpu-info PRIVATE brume_runtime brume_warnings)
 endif()
 
-if(TARGET brume_render)
-    add_executable(brume-render brume_render.cpp)
-    target_link_libraries(brume-render PRIVATE brume_render brume_io CLI11::CLI11 brume_warnings)
-    # The render must compute what the kernels say, operation by operation (render/).
-    target_compile_options(brume-render PRIVATE -ffp-contract=off)
-endif()
-
 if(NOT BRUME_BUILD_TESTS)
     return()
 endif()
@@ -116,10 +110,10 @@ if(BRUME_BUILD_SCENE AND TARGET brume_render)
     target_include_directories(brume_tools_tests PRIVATE ${BRUME_STB_INCLUDE_DIR})
 endif()
 add_dependencies(brume_tools_tests brume_cli)
-if(TARGET brume-render)
+if(TARGET brume-scenes)
     target_compile_definitions(brume_tools_tests PRIVATE
-        BRUME_RENDER_PATH="$<TARGET_FILE:brume-render>")
-    add_dependencies(brume_tools_tests brume-render)
+        BRUME_SCENES_PATH="$<TARGET_FILE:brume-scenes>")
+    add_dependencies(brume_tools_tests brume-scenes)
 endif()
 brume_discover_tests(brume_tools_tests PREFIX "tools/")
 
@@ -204,23 +198,6 @@ if(TARGET brume_conformance)
 endif()
 
 # ---------------------------------------------------------------------------------------------
-# `brume-render` end to end: writes the three renders into the build tree and prints its
-# summary. Exit 77 (skipped) when a GPU API is unavailable, 1 when a backend fails.
-# ---------------------------------------------------------------------------------------------
-if(TARGET brume-render)
-    brume_command_test(NAME render/tool/brume-render_writes_and_compares_all_backends
-        SKIP_77 TIMEOUT 600
-        COMMAND brume-render --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-render-out)
-
-    # Without a Vulkan driver: the native and GLES backends still run and pass, Vulkan is
-    # reported as skipped with the reason, and the exit status is 77 (skipped), not 0.
-    brume_expect_test(NAME render/forced/tool_without_vulkan_reports_skipped
-        RC 77 TIMEOUT 600 ENV ${no_icd}
-        REGEX "vulkan: SKIPPED \\(brume::gpu \\(vulkan\\): .*\\[unavailable\\]\\).*[0-9] passed, 0 failed, 1 skipped"
-        COMMAND $<TARGET_FILE:brume-render> --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-render-no-vulkan)
-endif()
-
-# ---------------------------------------------------------------------------------------------
 # `brume embed` (brume_add_shaders' step): bad input exits 2 naming it, and writes nothing.
 # ---------------------------------------------------------------------------------------------
 set(embed_out ${CMAKE_CURRENT_BINARY_DIR}/embed-refused)
@@ -251,4 +228,11 @@ if(TARGET brume-scenes)
     brume_command_test(NAME scene/tool/brume-scenes_renders_every_example_on_every_backend
         SKIP_77 TIMEOUT 900
         COMMAND brume-scenes --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-scenes-out)
+    # Without a Vulkan driver: native and GLES still render and compare, Vulkan is reported as
+    # unavailable with the reason, and the exit status is 77 (skipped), not 0.
+    brume_expect_test(NAME scene/forced/brume-scenes_without_vulkan_reports_skipped
+        RC 77 TIMEOUT 600 ENV ${no_icd}
+        REGEX "Vulkan: SKIPPED \\(brume::gpu \\(vulkan\\): .*\\[unavailable\\]\\).*GLES vs native.* 0 comparison\\(s\\) failed"
+        COMMAND $<TARGET_FILE:brume-scenes> --out-dir ${CMAKE_CURRENT_BINARY_DIR}/brume-scenes-no-vulkan
+                ${PROJECT_SOURCE_DIR}/examples/scenes/noise.json)
 endif()

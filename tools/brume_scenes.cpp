@@ -13,8 +13,8 @@
 // native render's PSNR against it. GPU times are of a second run (the first compiles the
 // pipeline), the device's own (Vulkan timestamps, the GLES timer query) where plausible, else
 // the wall time (brume/gpu/device_time.hpp), marked * with the reason under the table.
-// A GPU render passes at PSNR ≥ 90 dB against native, the bound brume-render and
-// tests/render/test_scenes.cpp use (docs/render.md derives it).
+// A GPU render passes at PSNR ≥ 90 dB against native, the bound tests/render/test_scenes.cpp
+// uses (docs/render.md derives it).
 // Exit status: 1 when a comparison failed, 77 when none failed but a GPU API is unavailable,
 // 2 on a usage, scene or I/O error, 0 otherwise.
 #include <chrono>

@@ -14,5 +14,4 @@
 #include "medium.hpp"
 #include "noise.hpp"
 #include "phase.hpp"
-#include "render.hpp"
 #include "transmittance.hpp"

@@ -580,7 +580,7 @@ T read_value(A& a) {
 }
 
 /// The next parameter as the described struct S<F>, for a structure<S> parameter:
-/// `auto scene = kernel::read<cloud_scene>(a);`.
+/// `auto camera = kernel::read<pinhole_camera>(a);`.
 template <template <class> class S, class A>
 S<typename std::decay_t<A>::scalar> read(A& a) {
     return read_value<S<typename std::decay_t<A>::scalar>>(a);

@@ -17,14 +17,13 @@
 #include "medium.hpp"
 #include "noise.hpp"
 #include "phase.hpp"
-#include "render.hpp"
 #include "transmittance.hpp"
 
 namespace brume {
 
 using all_kernels =
     kernel::concat<transmittance_kernels, phase_kernels, medium_kernels, emission_kernels,
-                   geometry_kernels, grid_kernels, fog_kernels, homogeneous_kernels, march_kernels, noise_kernels, camera_kernels, render_kernels>;
+                   geometry_kernels, grid_kernels, fog_kernels, homogeneous_kernels, march_kernels, noise_kernels, camera_kernels>;
 
 namespace kernel {
 

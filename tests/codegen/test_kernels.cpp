@@ -106,8 +106,8 @@ TEST_CASE("every struct that brume.glsl declares is documented in shaders/README
         ++structs;
     }
     // ray, box_interval, exponential_fog, march_settings, march_result, density_medium, directional_light,
-    // pinhole_camera, cloud_scene: the structs of the kernels' signatures.
-    CHECK(structs == 9);  // homogeneous_box_sun_integral takes a ray too
+    // pinhole_camera: the structs of the kernels' signatures.
+    CHECK(structs == 8);  // homogeneous_box_sun_integral takes a ray too
     CHECK(count_substr(readme, "### Struct `brume_") == structs);
 }
 

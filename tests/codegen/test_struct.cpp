@@ -28,6 +28,29 @@ march_result<F> absorb(const ray<F>& r, F sigma, int_t<F> steps) {
     });
 }
 
+// A struct of described structs: what march_density_box takes besides the ray, and a pixel
+// that takes it whole.
+template <class F>
+struct cloud_scene {
+    pinhole_camera<F> camera;
+    vec3<F> box_min;
+    vec3<F> box_max;
+    march_settings<F> settings;
+    density_medium<F> medium;
+    directional_light<F> light;
+};
+BRUME_STRUCT(cloud_scene, camera, box_min, box_max, settings, medium, light)
+
+template <class F>
+vec4<F> render_cloud_pixel(int_t<F> x, int_t<F> y, int_t<F> width, int_t<F> height,
+                           const cloud_scene<F>& scene) {
+    ray<F> view = camera_ray(scene.camera, x, y, width, height);
+    march_result<F> m =
+        march_density_box(view, scene.box_min, scene.box_max, scene.settings, scene.medium,
+                          scene.light, [](const vec3<F>& p) { return cloud_density<F>(p); });
+    return vec4<F>(m.radiance.x, m.radiance.y, m.radiance.z, m.transmittance);
+}
+
 // A struct holding a different layout under a name already used by brume::ray.
 namespace other {
 template <class F>
@@ -59,11 +82,11 @@ std::vector<float> flat(const brume::ray<float>& r) {
 TEST_CASE("BRUME_STRUCT describes names and fields in order") {
     using brume::ray;
     static_assert(brume::described<ray<float>>);
-    static_assert(brume::described<brume::cloud_scene<double>>);
+    static_assert(brume::described<brume::struct_test::cloud_scene<double>>);
     static_assert(!brume::described<float>);
     static_assert(!brume::described<glm::vec3>);
     CHECK(std::string(brume::struct_name<ray<float>>()) == "ray");
-    CHECK(brume::field_count<brume::cloud_scene<float>>() == 6);
+    CHECK(brume::field_count<brume::struct_test::cloud_scene<float>>() == 6);
     ray<float> r{{1, 2, 3}, {4, 5, 6}};
     std::string names;
     float sum = 0;
@@ -177,8 +200,8 @@ TEST_CASE("nested structs: the cloud pixel takes the scene struct, equals the na
     Module m;
     Entry e(m, "cloud");
     Int x = e.input<Int>("x"), y = e.input<Int>("y");
-    const brume::cloud_scene<float> native = [] {
-        brume::cloud_scene<float> s{};
+    const brume::struct_test::cloud_scene<float> native = [] {
+        brume::struct_test::cloud_scene<float> s{};
         s.camera = {{0.0f, 0.3f, 3.2f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, 0.42f};
         s.box_min = glm::vec3(-1);
         s.box_max = glm::vec3(1);
@@ -188,13 +211,13 @@ TEST_CASE("nested structs: the cloud pixel takes the scene struct, equals the na
         return s;
     }();
     // The scene as traced constants, generically, field by field.
-    const brume::cloud_scene<Float> scene = traced_constant(native);
+    const brume::struct_test::cloud_scene<Float> scene = traced_constant(native);
     CHECK(e.function().nodes[scene.settings.steps.node()].op == Op::Const);
     CHECK(e.function().nodes[scene.light.irradiance.y.node()].aux == float_bits(22.8f));
     e.output("pixel", function(
                           "render_cloud_pixel", {"x", "y", "width", "height", "scene"},
-                          [](Int px, Int py, Int w, Int h, const brume::cloud_scene<Float>& s) {
-                              return brume::render_cloud_pixel(px, py, w, h, s);
+                          [](Int px, Int py, Int w, Int h, const brume::struct_test::cloud_scene<Float>& s) {
+                              return brume::struct_test::render_cloud_pixel(px, py, w, h, s);
                           },
                           x, y, Int(24), Int(16), scene));
     e.finish();
@@ -222,7 +245,7 @@ TEST_CASE("nested structs: the cloud pixel takes the scene struct, equals the na
 
     Interpreter in(m);
     for (auto [px, py] : {std::pair{12, 8}, std::pair{10, 5}, std::pair{0, 0}, std::pair{15, 9}}) {
-        const glm::vec4 want = brume::render_cloud_pixel<float>(px, py, 24, 16, native);
+        const glm::vec4 want = brume::struct_test::render_cloud_pixel<float>(px, py, 24, 16, native);
         const std::vector<std::uint32_t> got = in.run(
             e.function(), {static_cast<std::uint32_t>(px), static_cast<std::uint32_t>(py)});
         REQUIRE(got.size() == 4);

@@ -1,6 +1,7 @@
-// The cloud on each GPU backend (Vulkan on lavapipe, GLES on llvmpipe in CI), one test per
-// backend from one parameterised case: the shader the code generator emits from
-// brume::render_cloud_pixel against the native float render; the integer hashes bit for bit.
+// The pixel shaders' runners on each GPU backend (Vulkan on lavapipe, GLES on llvmpipe in CI),
+// one test per backend from one parameterised case: the integer hashes of brume's noise
+// (hash_pcg, hash_lattice) bit for bit against native. The scenes on the GPU are
+// tests/render/test_scenes.cpp's.
 // Without a device for a backend its cases exit with 77: CTest reports them as skipped, with
 // the runtime's reason in the output.
 #include <chrono>
@@ -38,12 +39,6 @@ struct gles {
 TYPE_TO_STRING(vulkan);
 TYPE_TO_STRING(gles);
 
-TEST_CASE_TEMPLATE("render matches the native float render", B, vulkan, gles) {
-    double seconds = 0;
-    const image img = B::run(default_shaders(), W, H, &seconds);
-    CHECK(report(B::name, B::device(), img, seconds));
-}
-
 TEST_CASE_TEMPLATE("integer hashes match native bit for bit on 10^5 values", B, vulkan, gles) {
     const image probe = B::run(probe_shaders(), probe_w, probe_h);
     const std::size_t bad = hash_mismatches(native_probe(), probe);
@@ -54,18 +49,6 @@ TEST_CASE_TEMPLATE("integer hashes match native bit for bit on 10^5 values", B, 
     image flipped = probe;
     flipped.pixel(123, 45)[1] = static_cast<float>(static_cast<int>(flipped.pixel(123, 45)[1]) ^ 1);
     CHECK(hash_mismatches(native_probe(), flipped) == bad + 1);
-}
-
-TEST_CASE_TEMPLATE("render of a perturbed scene fails the comparison", B, vulkan, gles) {
-    brume::cloud_scene<float> perturbed = default_cloud_scene<float>();
-    perturbed.medium.hg_g = 0.21f;  // instead of 0.2
-    const image img = B::run(cloud_shaders(perturbed), W, H);
-    const comparison c = compare(native_default(), img);
-    std::printf("%s, g = 0.21 against native g = 0.2: RMSE %.3g, PSNR %.2f dB\n", B::name, c.rmse,
-                c.psnr);
-    CHECK_FALSE(passes(c));
-    // ... while it matches the native render of the same perturbed scene.
-    CHECK(passes(compare(render_native(perturbed, W, H), img)));
 }
 
 TEST_CASE_TEMPLATE("a pixel workgroup size chosen in the generator renders the same hashes", B,

@@ -1,6 +1,7 @@
-// The parts of the render that need no GPU: the native float render, the traced pixel entries
-// (interpreted, bit for bit against native), the emitted pixel shaders, the comparison metric
-// and its thresholds, and the PNG / PFM files. These always run.
+// The parts of the render that need no GPU: the native float render of the noise cloud
+// (examples/scenes/noise.json), the traced pixel entries (interpreted, bit for bit against
+// native), the emitted pixel shaders, the comparison metric and its thresholds, and the PNG /
+// PFM files. These always run.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -23,13 +24,14 @@
 #include <brume/codegen/interp.hpp>
 #include <brume/codegen/ir.hpp>
 #include <brume/codegen/symbolic.hpp>
-#include <brume/codegen/traced_cloud.hpp>
+#include <brume/codegen/scene_shader.hpp>
 #include <brume/io/file.hpp>
 
 #include "brume/render/image.hpp"
 #include "brume/render/probe.hpp"
-#include "brume/render/renderer.hpp"
-#include "brume/render/scene.hpp"
+#include "brume/render/pixel_shaders.hpp"
+#include "brume/render/scene_renderer.hpp"
+#include "scene_test.hpp"
 
 namespace fs = std::filesystem;
 using namespace brume::render;
@@ -37,10 +39,17 @@ namespace cg = brume::codegen;
 
 namespace {
 
-constexpr int W = default_width, H = default_height;
+namespace sc = brume::scenes;
+
+/// The noise cloud: a puff of brume::cloud_density in [-1, 1]^3, lit from the upper left.
+const sc::scene& cloud() {
+    static const sc::scene s = scene_test::example("noise");
+    return s;
+}
+const int W = cloud().image.width, H = cloud().image.height;
 
 const image& native_default() {
-    static const image img = render_native(default_cloud_scene<float>(), W, H);
+    static const image img = render_scene_native(cloud());
     return img;
 }
 
@@ -57,16 +66,6 @@ std::string read_file(const fs::path& p) {
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
-}
-
-/// The pixel entry that calls brume_render_cloud_pixel with the scene's values as literals,
-/// as renderer.cpp traces it for the GPU shaders.
-cg::Function& trace_cloud_entry(cg::Module& m, const brume::cloud_scene<float>& scene) {
-    cg::Entry e(m, "render_cloud");
-    cg::Int x = e.input<cg::Int>("x"), y = e.input<cg::Int>("y");
-    cg::Int w = e.input<cg::Int>("width"), h = e.input<cg::Int>("height");
-    e.output("pixel", cg::render_cloud_pixel_call(x, y, w, h, cg::traced_constant(scene)));
-    return e.finish();
 }
 
 }  // namespace
@@ -132,7 +131,7 @@ TEST_CASE("the native render looks like a lit cloud: sunward side brighter, shad
 }
 
 TEST_CASE("the native render is deterministic and independent of the thread count") {
-    const image one = render_native(default_cloud_scene<float>(), W, H, 1);
+    const image one = render_scene_native(cloud(), 1);
     const image& two = native_default();
     REQUIRE(one.rgba.size() == two.rgba.size());
     std::size_t differ = 0;
@@ -145,7 +144,7 @@ TEST_CASE("the traced pixel entry, interpreted, equals the native render bit for
     // Tracing, folding, hash-consing and dead-code elimination keep every bit: what differs on
     // a GPU is only its own float arithmetic (exp, inversesqrt, mix, division).
     cg::Module m;
-    const cg::Function& entry = trace_cloud_entry(m, default_cloud_scene<float>());
+    const cg::Function& entry = cg::trace_scene(m, cloud());
     cg::Interpreter interp(m);
     const image& img = native_default();
     int checked = 0, cloudy = 0;
@@ -220,15 +219,15 @@ TEST_CASE("the comparison metric: RMSE over all channels, PSNR against the nativ
 TEST_CASE("the thresholds reject a slightly perturbed scene and accept float noise") {
     // A render with Henyey-Greenstein g = 0.21 instead of 0.2 is a different picture, if only
     // just: it must fail the comparison, or the comparison could not catch a wrong kernel.
-    brume::cloud_scene<float> perturbed = default_cloud_scene<float>();
-    perturbed.medium.hg_g = 0.21f;
-    const comparison c = compare(native_default(), render_native(perturbed, W, H));
+    sc::scene perturbed = cloud();
+    std::get<sc::henyey_greenstein>(perturbed.phase).g = 0.21;
+    const comparison c = compare(native_default(), render_scene_native(perturbed));
     MESSAGE("g 0.2 -> 0.21: RMSE " << c.rmse << ", PSNR " << c.psnr << " dB");
     CHECK_FALSE(passes(c));
     // One more march step moves the samples: also caught.
-    perturbed = default_cloud_scene<float>();
-    perturbed.settings.steps = 49;
-    const comparison s = compare(native_default(), render_native(perturbed, W, H));
+    perturbed = cloud();
+    perturbed.march.steps = 49;
+    const comparison s = compare(native_default(), render_scene_native(perturbed));
     MESSAGE("48 -> 49 steps: RMSE " << s.rmse << ", PSNR " << s.psnr << " dB");
     CHECK_FALSE(passes(s));
     // Every value a few ulps off (more than any GPU's exp or inversesqrt error compounds to
@@ -243,14 +242,12 @@ TEST_CASE("the thresholds reject a slightly perturbed scene and accept float noi
 }
 
 TEST_CASE("the pixel shaders are emitted, compile to valid SPIR-V and pass glslang ES 3.00") {
-    const pixel_shaders s = cloud_shaders(default_cloud_scene<float>());
+    const pixel_shaders s = scene_shaders(cloud()).shaders;
     CHECK(!s.spirv.empty());
-    // The render kernel is traced, not declared: the cloud density and the hash are defined in
-    // the shader, no external function is left.
+    // The pixel is traced, not declared: the noise and its hash are defined in the shader, no
+    // external function is left.
     for (const std::string* src : {&s.compute.glsl, &s.es_fragment.glsl}) {
-        CHECK(src->find("vec4 brume_render_cloud_pixel(int x, int y, int width, int height") !=
-              std::string::npos);
-        CHECK(src->find("float brume_cloud_density(vec3 p) {") != std::string::npos);
+        CHECK(src->find("float brume_value_noise(vec3 p) {") != std::string::npos);
         CHECK(src->find("747796405u") != std::string::npos);
         CHECK(src->find("brume_density(") == std::string::npos);  // no external medium
     }
@@ -265,12 +262,6 @@ TEST_CASE("the pixel shaders are emitted, compile to valid SPIR-V and pass glsla
     CHECK(s.es_fragment.glsl.find("int y = int(gl_FragCoord.y);") != std::string::npos);
     REQUIRE(s.es_fragment.interface.targets.size() == 1);
     CHECK(s.es_fragment.glsl.find(s.es_fragment.interface.targets[0].name + " = vec4(") !=
-          std::string::npos);
-    // The scene's values are the literals of the call, printed shortest round-trip, the scene
-    // passed whole as the GLSL struct of its BRUME_STRUCT description.
-    CHECK(s.compute.glsl.find("brume_render_cloud_pixel(x, y, width, height, brume_cloud_scene(") !=
-          std::string::npos);
-    CHECK(s.compute.glsl.find("brume_march_settings(48, 0.5, 0.01), brume_density_medium(0.2, 6.0, 0.2, 6)") !=
           std::string::npos);
     const pixel_shaders p = hash_probe_shaders();
     CHECK(p.es_fragment.glsl.find("uint") != std::string::npos);

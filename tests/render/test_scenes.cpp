@@ -145,6 +145,19 @@ TEST_CASE_TEMPLATE("examples on the GPU path match the native render", B, vulkan
     }
 }
 
+TEST_CASE_TEMPLATE("the GPU render of a perturbed scene fails the comparison", B, vulkan, gles) {
+    // The comparison can fail: the noise cloud with g = 0.21 instead of 0.2 on the GPU against
+    // the native g = 0.2, while it matches the native render of the same perturbed scene.
+    const sc::scene s = example("noise");
+    sc::scene perturbed = s;
+    std::get<sc::henyey_greenstein>(perturbed.phase).g = 0.21;
+    const image img = B::run(scene_shaders(perturbed), perturbed);
+    const comparison c = compare(render_scene_native(s), img);
+    report((std::string("noise, g = 0.21 against native g = 0.2, ") + B::name).c_str(), c);
+    CHECK_FALSE(passes(c));
+    CHECK(passes(compare(render_scene_native(perturbed), img)));
+}
+
 TEST_CASE_TEMPLATE("a tweaked uniform changes the GPU render as the native one", B, vulkan, gles) {
     sc::scene s = example("fog");  // tweakable: medium.scale_height, light.sun.intensity
     scene_program p = scene_shaders(s);

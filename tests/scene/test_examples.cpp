@@ -1,5 +1,5 @@
-// examples/scenes/: every example loads and validates, noise.json is the renderer's default
-// cloud, the checked-in grid is what its documented formula gives, and docs/scenes.md names
+// examples/scenes/: every example loads and validates, noise.json's medium is
+// brume::cloud_density, the checked-in grid is what its documented formula gives, and docs/scenes.md names
 // every key the loader reads.
 #include "scene_test.hpp"
 
@@ -9,7 +9,6 @@
 #include <string>
 
 #include <brume/noise.hpp>
-#include <brume/render/scene.hpp>
 
 using namespace scene_test;
 namespace sc = brume::scenes;
@@ -60,31 +59,12 @@ TEST_CASE("every example scene loads and validates") {
     CHECK(std::get<sc::density_grid>(cloud.medium).dimensions == std::array<int, 3>{40, 40, 40});
 }
 
-TEST_CASE("noise.json is the renderer's default cloud") {
+TEST_CASE("noise.json's medium is brume::cloud_density") {
     const sc::scene s = io::load_scene(examples / "noise.json");
-    const brume::cloud_scene<float> d = brume::render::default_cloud_scene<float>();
     const auto& n = std::get<sc::noise_cloud>(s.medium);
-    CHECK(to_float(s.camera.eye) == d.camera.eye);
-    CHECK(to_float(s.camera.target) == d.camera.target);
-    CHECK(to_float(s.camera.up) == d.camera.up);
-    CHECK(float(sc::tan_half_fov_y(s.camera)) == d.camera.tan_half_fov_y);
-    CHECK(to_float(n.bounds.min) == d.box_min);
-    CHECK(to_float(n.bounds.max) == d.box_max);
-    CHECK(s.march.steps == d.settings.steps);
-    CHECK(float(std::get<double>(s.march.offset)) == d.settings.offset);
-    CHECK(float(s.march.exit_transmittance) == d.settings.exit_transmittance);
-    CHECK(float(n.sigma_a) == d.medium.sigma_a);
-    CHECK(float(n.sigma_s) == d.medium.sigma_s);
-    CHECK(float(std::get<sc::henyey_greenstein>(s.phase).g) == d.medium.hg_g);
-    REQUIRE(s.light.sun_light);
-    CHECK(s.light.sun_light->shadow_steps == d.medium.shadow_steps);
-    CHECK(to_float(s.light.sun_light->direction) == d.light.to_light);
-    CHECK(to_float(sc::irradiance(*s.light.sun_light)) == d.light.irradiance);
-    CHECK(s.image.width == brume::render::default_width);
-    CHECK(s.image.height == brume::render::default_height);
+    CHECK(to_float(n.bounds.min) == glm::vec3(-1.0f));
+    CHECK(to_float(n.bounds.max) == glm::vec3(1.0f));
     CHECK(std::holds_alternative<sc::no_emission>(s.emission));
-    CHECK(!s.light.ambient);
-
     // The noise parameters are brume::cloud_density's: the same formula with the scene's
     // values gives the same float densities.
     for (const glm::vec3& p :

@@ -132,14 +132,11 @@ TEST_CASE("an unknown subcommand or option is named, with the valid ones") {
     Run bad_value = run_cli("glsl --target nope");
     CHECK(bad_value.status == 2);
     CHECK(contains(bad_value.err, "nope not in {snippet,vulkan-compute,es-fragment}"));
-#ifdef BRUME_RENDER_PATH
-    Run render = run_shell("\"$cli\" --frobnicate", BRUME_RENDER_PATH);
-    CHECK(render.status == 2);
-    CHECK(contains(render.err, "unknown option '--frobnicate' for 'brume-render'"));
-    CHECK(contains(render.err, "--out-dir, --width, --height, --backend"));
-    Run render_extra = run_shell("\"$cli\" extra", BRUME_RENDER_PATH);
-    CHECK(render_extra.status == 2);
-    CHECK(contains(render_extra.err, "unexpected argument 'extra'"));
+#ifdef BRUME_SCENES_PATH
+    Run scenes = run_shell("\"$cli\" --frobnicate", BRUME_SCENES_PATH);
+    CHECK(scenes.status == 2);
+    CHECK(contains(scenes.err, "unknown option '--frobnicate' for 'brume-scenes'"));
+    CHECK(contains(scenes.err, "--out-dir"));
 #endif
 }
 
@@ -155,10 +152,10 @@ TEST_CASE("an empty output path is an error, not standard output") {
     CHECK(no_value.status == 2);
     CHECK(contains(no_value.err, "--output"));
     CHECK(no_value.out.empty());
-#ifdef BRUME_RENDER_PATH
-    Run render = run_shell("\"$cli\" --out-dir ''", BRUME_RENDER_PATH);
-    CHECK(render.status == 2);
-    CHECK(contains(render.err, "--out-dir: the path is empty"));
+#ifdef BRUME_SCENES_PATH
+    Run scenes = run_shell("\"$cli\" --out-dir ''", BRUME_SCENES_PATH);
+    CHECK(scenes.status == 2);
+    CHECK(contains(scenes.err, "--out-dir: the path is empty"));
 #endif
 }
 

@@ -95,7 +95,7 @@ constexpr int frame_w = 900, frame_h = 600, columns = 4;
 /// running the same GLSL; what differs is their exp, pow, inversesqrt and division, which
 /// GLSL ES leaves a few ulp apart, compounded over a march. Measured 141.9-156.4 dB across
 /// the examples (SwiftShader in Chromium 156 against llvmpipe); a perturbation of the scene
-/// that a viewer would barely see (σ ×1.1) gives 35.2-45.9 dB, so 90 dB, brume-render's bound
+/// that a viewer would barely see (σ ×1.1) gives 35.2-45.9 dB, so 90 dB, the bound of brume-scenes
 /// between GPU backends (docs/render.md), separates the two with a wide margin on each side.
 constexpr double min_psnr_db = 90.0;
 /// A page's canvas in its screenshot (scaled up from 64 x 48 by the browser's smooth filter,

@@ -1,6 +1,6 @@
 // brume/render/scene_renderer.hpp - a brume::scene rendered natively, on Vulkan and on GLES.
 //
-// All three evaluate brume::scenes::render_scene_pixel (brume/scene_render.hpp): natively in
+// All three evaluate brume::scenes::render_pixel (brume/scene_render.hpp): natively in
 // float, on the GPU as the pixel shaders traced from it for this one scene
 // (codegen/include/brume/codegen/scene_shader.hpp), holding only the code the scene needs;
 // tweakable values are uniforms (a readonly storage buffer on Vulkan, default-block uniforms
@@ -23,7 +23,7 @@
 #include <brume/scene_render.hpp>
 
 #include "image.hpp"
-#include "renderer.hpp"
+#include "pixel_shaders.hpp"
 
 namespace brume::render {
 

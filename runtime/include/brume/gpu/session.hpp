@@ -2,7 +2,7 @@
 // Vulkan and GLES to open (and with which device, platform and clocks), the skip policy (a
 // machine without a driver or device skips a path; anything else is an error the caller
 // sees), the device's name and how its times are taken. `brume report`, `brume check`,
-// `brume report --kernels`, `brume render`, brume-scenes, brume-render and the tests all open
+// `brume report --kernels`, `brume render`, brume-scenes and the tests all open
 // their contexts through it.
 #pragma once
 

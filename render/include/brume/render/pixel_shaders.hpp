@@ -1,11 +1,9 @@
-// brume/render/renderer.hpp - the cloud rendered natively, on Vulkan and on GLES.
-//
-// All three evaluate the same template, brume::render_cloud_pixel (brume/render.hpp): natively with
-// F = float; on the GPU as the shader the code generator emits from tracing it with
-// F = codegen::Float, wrapped in a pixel entry (codegen/include/brume/codegen/emit.hpp):
-// a Vulkan compute shader with one invocation per pixel, or a GLSL ES 3.00 fragment shader
-// drawn over an RGBA32F target. The scene's values are literals of the shader, taken from the
-// same cloud_scene<float> the native render uses.
+// brume/render/pixel_shaders.hpp - a traced pixel entry as the two GPU shaders, and the runners
+// that draw one over an image: a Vulkan compute shader with one invocation per pixel, or a
+// GLSL ES 3.00 fragment shader drawn over an RGBA32F target (the pixel entry layout of
+// codegen/include/brume/codegen/emit.hpp). The scene renderer (scene_renderer.hpp) builds its
+// shaders with compile_pixel_shaders; the integer-hash probe (probe.hpp) checks that a GPU
+// computes brume's integer hashes bit for bit.
 #pragma once
 
 #include <cstdint>
@@ -16,13 +14,9 @@
 #include <brume/gpu/vulkan.hpp>
 
 #include <brume/codegen/emit.hpp>
-#include <brume/render.hpp>
 #include "image.hpp"
 
 namespace brume::render {
-
-/// Native float render (rows split over `threads` threads; 0 = hardware concurrency).
-image render_native(const cloud_scene<float>& scene, int width, int height, unsigned threads = 0);
 
 /// The hash probe (probe.hpp) evaluated natively.
 image hash_probe_native(int width, int height);
@@ -40,11 +34,7 @@ pixel_shaders compile_pixel_shaders(const codegen::Module& m, const codegen::Fun
 /// The comment lines heading a shader the renderer generates for `what`.
 std::vector<std::string> shader_header(const char* what);
 
-/// Traces brume_render_cloud_pixel for `scene`, emits and compiles both shaders; throws
-/// codegen::Error (with glslang's or spirv-val's log) on failure.
-pixel_shaders cloud_shaders(const cloud_scene<float>& scene,
-                            const codegen::PixelComputeLayout& layout = {});
-/// The same for the hash probe.
+/// Traces the hash probe (probe.hpp), emits and compiles both shaders; throws codegen::Error.
 pixel_shaders hash_probe_shaders(const codegen::PixelComputeLayout& layout = {});
 
 /// Runs the compute shader over width x height pixels; `seconds` receives the dispatch time

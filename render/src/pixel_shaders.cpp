@@ -1,5 +1,6 @@
-// renderer.cpp - native, Vulkan and GLES renders of the cloud (renderer.hpp).
-#include "brume/render/renderer.hpp"
+// pixel_shaders.cpp - pixel entries as GPU shaders, their runners and the hash probe
+// (pixel_shaders.hpp).
+#include "brume/render/pixel_shaders.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -9,7 +10,6 @@
 #include <brume/codegen/ir.hpp>
 #include <brume/codegen/shader_tools.hpp>
 #include <brume/codegen/symbolic.hpp>
-#include <brume/codegen/traced_cloud.hpp>
 
 #include "brume/render/probe.hpp"
 
@@ -93,25 +93,9 @@ pixel_shaders compile_pixel_shaders(const codegen::Module& m, const codegen::Fun
     return s;
 }
 
-image render_native(const cloud_scene<float>& scene, int width, int height, unsigned threads) {
-    return native_image(width, height, threads, [&](int x, int y) {
-        return render_cloud_pixel<float>(x, y, width, height, scene);
-    });
-}
-
 image hash_probe_native(int width, int height) {
     return native_image(width, height, 1,
                         [&](int x, int y) { return hash_probe<float>(x, y, width); });
-}
-
-pixel_shaders cloud_shaders(const cloud_scene<float>& scene,
-                            const codegen::PixelComputeLayout& layout) {
-    return build("render_cloud", layout, [&](codegen::Entry& e) {
-        codegen::Int x, y, w, h;
-        pixel_inputs(e, x, y, w, h);
-        e.output("pixel",
-                 codegen::render_cloud_pixel_call(x, y, w, h, codegen::traced_constant(scene)));
-    });
 }
 
 pixel_shaders hash_probe_shaders(const codegen::PixelComputeLayout& layout) {
