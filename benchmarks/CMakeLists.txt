@@ -37,6 +37,6 @@ endif()
 # Scenes: specialised against general shaders on both GPU paths (docs/scenes.md).
 if(BRUME_BUILD_BENCHMARK_PROGRAMS AND TARGET brume_render AND BRUME_BUILD_SCENE)
     add_executable(brume-bench-scenes scene_benchmark.cpp)
-    target_link_libraries(brume-bench-scenes PRIVATE brume_render brume_scene brume_warnings)
+    target_link_libraries(brume-bench-scenes PRIVATE brume_render brume_scene brume_io brume_warnings)
     target_compile_definitions(brume-bench-scenes PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -4,25 +4,36 @@
 // GPU-path time per frame on Vulkan and GLES (median of --runs, after one warm-up), their
 // ratios, and how far the two images are apart (PSNR of the general render against the
 // specialised one; the general shader marches what the specialised one may compute in closed
-// form). Prints a Markdown table (docs/scenes.md quotes it).
+// form), as a Markdown table.
 //
-//   brume-bench-scenes [--width W] [--height H] [--runs N] [SCENE.json ...]
+//   brume-bench-scenes [--width W] [--height H] [--runs N] [--update-doc FILE] [SCENE.json ...]
 //
 // Then, for each grid scene, the exact GPU read (R32F, texelFetch) against the hardware filter
 // (R16F, R8): time per frame and PSNR against the native render.
-// Default scenes: every examples/scenes/*.json of the source tree.
+// Default scenes: every examples/scenes/*.json of the source tree. --update-doc FILE replaces
+// the block between FILE's brume-bench-scenes markers (scene_benchmark_table.hpp) with the
+// tables and the machine they were measured on: `--update-doc docs/scenes.md` is how that
+// document's tables are made (a test holds their form).
 #include <algorithm>
 #include <chrono>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <brume/codegen/shader_tools.hpp>
 #include <brume/gpu/session.hpp>
+#include <brume/io/file.hpp>
 #include <brume/render/scene_renderer.hpp>
 #include <brume/scene_io/load.hpp>
+
+#include "scene_benchmark_table.hpp"
 
 namespace fs = std::filesystem;
 namespace sc = brume::scenes;
@@ -49,6 +60,34 @@ sizes spirv_sizes(const std::vector<std::uint32_t>& words) {
     return {tools::instruction_count(words), tools::instruction_count(opt)};
 }
 
+/// The tables as printed, kept for --update-doc.
+std::string tables;
+
+[[gnu::format(printf, 1, 2)]] void emit(const char* format, ...) {
+    char line[1024];
+    va_list args;
+    va_start(args, format);
+    std::vsnprintf(line, sizeof line, format, args);
+    va_end(args);
+    std::fputs(line, stdout);
+    std::fflush(stdout);
+    tables += line;
+}
+
+/// Replaces the block between the markers of `doc` with `block` (written whole or not at all).
+void update_doc(const fs::path& doc, const std::string& block) {
+    namespace t = brume_bench::scene_table;
+    std::ifstream in(doc, std::ios::binary);
+    if (!in) throw std::runtime_error(doc.string() + ": cannot be read");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string begin = std::string(t::block_begin) + "\n", end = std::string(t::block_end) + "\n";
+    const std::size_t b = text.find(begin), e = text.find(end);
+    if (b == std::string::npos || e == std::string::npos || e < b || text.find(begin, b + 1) != std::string::npos)
+        throw std::runtime_error(doc.string() + ": needs one '" + t::block_begin + "' line and, after it, one '" +
+                                 t::block_end + "' line");
+    brume::io::write_file(doc, text.substr(0, b + begin.size()) + block + text.substr(e));
+}
+
 template <class Run>
 double time_per_frame(int runs, Run&& run) {
     run();  // warm-up: pipeline / program creation
@@ -59,9 +98,10 @@ double time_per_frame(int runs, Run&& run) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
     int width = 320, height = 180, runs = 5;
     std::vector<fs::path> files;
+    fs::path doc;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto value = [&](int lo, int hi) {
@@ -79,8 +119,14 @@ int main(int argc, char** argv) {
         if (a == "--width") width = value(1, 4096);
         else if (a == "--height") height = value(1, 4096);
         else if (a == "--runs") runs = value(1, 1000);
-        else if (!a.empty() && a[0] == '-') {
-            std::fprintf(stderr, "brume-bench-scenes: unknown option %s; valid: --width, --height, --runs\n", a.c_str());
+        else if (a == "--update-doc") {
+            if (i + 1 >= argc || argv[i + 1][0] == '\0') {
+                std::fprintf(stderr, "brume-bench-scenes: --update-doc needs a file\n");
+                return 2;
+            }
+            doc = argv[++i];
+        } else if (!a.empty() && a[0] == '-') {
+            std::fprintf(stderr, "brume-bench-scenes: unknown option %s; valid: --width, --height, --runs, --update-doc\n", a.c_str());
             return 2;
         } else files.emplace_back(a);
     }
@@ -96,13 +142,12 @@ int main(int argc, char** argv) {
         if (const brume::gpu::error* e = gpus.failure(p)) throw *e;
     brume::gpu::vulkan_context& vk = *gpus.vulkan();
     brume::gpu::gles_context& gl = *gpus.gles();
-    std::printf("Vulkan: %s; GLES: %s; %dx%d pixels, median of %d frames.\n\n",
-                gpus.device_name(brume::gpu::gpu_path::vulkan).c_str(),
-                gpus.device_name(brume::gpu::gpu_path::gles).c_str(), width, height, runs);
-    std::printf("| scene | SPIR-V instructions, specialised / general | after spirv-opt -O | "
-                "Vulkan ms/frame, specialised / general | speed-up | GLES ms/frame, specialised / "
-                "general | speed-up | general vs specialised image |\n");
-    std::printf("|---|---|---|---|---|---|---|---|\n");
+    const std::string machine = "Vulkan " + gpus.device_name(brume::gpu::gpu_path::vulkan) + ", GLES " +
+                                gpus.device_name(brume::gpu::gpu_path::gles) + ", " +
+                                std::to_string(width) + " × " + std::to_string(height) +
+                                " pixels, median of " + std::to_string(runs) + " frames after a warm-up";
+    std::printf("%s.\n\n", machine.c_str());
+    emit("%s", brume_bench::scene_table::shader_header);
     for (const fs::path& f : files) {
         sc::scene s = brume::scene_io::load_scene(f);
         s.image = {width, height};
@@ -127,11 +172,9 @@ int main(int argc, char** argv) {
         const double gs = gl_time(spec), gg = gl_time(general);
         const render::comparison c = render::compare(render::run_scene_vulkan(vk, spec, s),
                                                      render::run_scene_vulkan(vk, general, s));
-        std::printf("| %s | %zu / %zu | %zu / %zu | %.2f / %.2f | %.2f× | %.2f / %.2f | %.2f× | "
-                    "%.1f dB |\n",
-                    f.stem().string().c_str(), a.generated, b.generated, a.optimized, b.optimized,
-                    vs * 1e3, vg * 1e3, vg / vs, gs * 1e3, gg * 1e3, gg / gs, c.psnr);
-        std::fflush(stdout);
+        emit("| %s | %zu / %zu | %zu / %zu | %.2f / %.2f | %.2f× | %.2f / %.2f | %.2f× | %.1f dB |\n",
+             f.stem().string().c_str(), a.generated, b.generated, a.optimized, b.optimized, vs * 1e3,
+             vg * 1e3, vg / vs, gs * 1e3, gg * 1e3, gg / gs, c.psnr);
     }
 
     // Grids: the exact path (R32F, texelFetch + grid_trilinear) against the hardware filter
@@ -143,13 +186,14 @@ int main(int argc, char** argv) {
         if (!g) continue;
         s.image = {width, height};
         if (!header) {
-            std::printf("\n| grid scene | GPU read | Vulkan ms/frame | GLES ms/frame | PSNR vs native "
-                        "(Vulkan / GLES) | max abs diff |\n|---|---|---|---|---|---|\n");
+            emit("\n%s", brume_bench::scene_table::grid_header);
             header = true;
         }
         const render::image native = render::render_scene_native(s);
-        for (sc::grid_filter filter : {sc::grid_filter::exact, sc::grid_filter::linear_r16f,
-                                       sc::grid_filter::linear_r8}) {
+        const sc::grid_filter filters[] = {sc::grid_filter::exact, sc::grid_filter::linear_r16f,
+                                           sc::grid_filter::linear_r8};
+        for (std::size_t k = 0; k < std::size(filters); ++k) {
+            const sc::grid_filter filter = filters[k];
             g->filter = filter;
             const render::scene_program p = render::scene_shaders(s);
             const double tv = time_per_frame(runs, [&] {
@@ -164,13 +208,27 @@ int main(int argc, char** argv) {
             });
             const render::comparison cv = render::compare(native, render::run_scene_vulkan(vk, p, s));
             const render::comparison cg = render::compare(native, render::run_scene_gles(gl, p, s));
-            const char* name = filter == sc::grid_filter::exact ? "exact: R32F texelFetch"
-                               : filter == sc::grid_filter::linear_r16f ? "R16F, linear filter"
-                                                                        : "R8, linear filter";
-            std::printf("| %s | %s | %.2f | %.2f | %.1f / %.1f dB | %.2g |\n", f.stem().string().c_str(),
-                        name, tv * 1e3, tg * 1e3, cv.psnr, cg.psnr, std::max(cv.max_abs, cg.max_abs));
-            std::fflush(stdout);
+            emit("| %s | %s | %.2f | %.2f | %.1f / %.1f dB | %.2g |\n", f.stem().string().c_str(),
+                 brume_bench::scene_table::grid_reads[k], tv * 1e3, tg * 1e3, cv.psnr, cg.psnr,
+                 std::max(cv.max_abs, cg.max_abs));
         }
     }
+    if (!doc.empty()) {
+        char date[16];
+        const std::time_t now = std::time(nullptr);
+        std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+        update_doc(doc, "\n" + std::string(brume_bench::scene_table::generated_by) + " on " + date + ": " +
+                            machine + ".\n\n" + tables + "\n");
+        std::printf("\nbrume-bench-scenes: updated the tables of %s\n", doc.string().c_str());
+    }
     return 0;
+}
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "brume-bench-scenes: %s\n", e.what());
+        return 2;
+    }
 }

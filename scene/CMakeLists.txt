@@ -58,6 +58,9 @@ if(BRUME_BUILD_TESTS)
     add_executable(brume_scene_tests ${scene_test_sources})
     # test_fuzz_regressions.cpp replays the fuzz targets' bodies (fuzz/fuzz_targets.hpp).
     target_include_directories(brume_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+    # test_examples.cpp holds docs/scenes.md's benchmark block to the benchmark's form
+    # (benchmarks/scene_benchmark_table.hpp).
+    target_include_directories(brume_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
     target_link_libraries(brume_scene_tests PRIVATE brume_scene brume_doctest_main brume_warnings)
     target_compile_definitions(brume_scene_tests PRIVATE
         BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -284,10 +284,10 @@ TEST_CASE_TEMPLATE("a grid read through the hardware filter stays within its qua
                    vulkan, gles) {
     // exact: R32F + texelFetch + grid_trilinear, the native arithmetic (the 90 dB of the other
     // comparisons). R16F keeps 11 significant bits of each voxel and R8 8 bits of the range,
-    // and the filter a few bits of sub-texel position, so their renders sit below: measured
-    // 89–107 dB (R16F) and 62–65 dB (R8) on the three grid examples at their own sizes (93–111
-    // and 65–68 dB at 320×180 in brume-bench-scenes, docs/scenes.md); the floors leave 4–5 dB.
-    // A wrong format, an unnormalised R8 or an off-by-half-texel address costs far more.
+    // and the filter a few bits of sub-texel position, so their renders sit below (the test
+    // prints them; brume-bench-scenes measures them at 320 × 180, docs/scenes.md); the floors
+    // leave a few dB under the lowest seen. A wrong format, an unnormalised R8 or an
+    // off-by-half-texel address costs far more.
     for (const char* name : {"cloud", "fire", "smoke"}) {
         CAPTURE(name);
         sc::scene s = example(name);

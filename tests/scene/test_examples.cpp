@@ -3,12 +3,15 @@
 // every key the loader reads.
 #include "scene_test.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include <brume/noise.hpp>
+
+#include "scene_benchmark_table.hpp"
 
 using namespace scene_test;
 namespace sc = brume::scenes;
@@ -130,4 +133,51 @@ TEST_CASE("docs/scenes.md documents every key the loader reads") {
             CAPTURE(path);
             CHECK(std::find(keys.begin(), keys.end(), path) != keys.end());
         }
+}
+
+TEST_CASE("docs/scenes.md's benchmark tables are brume-bench-scenes' block, a row per example") {
+    // Their numbers are one machine's timings, which no test can reproduce; what a test can
+    // hold is that the block is what `brume-bench-scenes --update-doc docs/scenes.md` writes
+    // now: its markers, the machine line, the benchmark's columns, one row per example and one
+    // per grid example and GPU read.
+    namespace t = brume_bench::scene_table;
+    const std::string doc = slurp(source_dir / "docs" / "scenes.md");
+    const std::string begin = std::string(t::block_begin) + "\n", end = std::string(t::block_end) + "\n";
+    const std::size_t b = doc.find(begin), e = doc.find(end);
+    REQUIRE(b != std::string::npos);
+    REQUIRE(e != std::string::npos);
+    REQUIRE(b < e);
+    CHECK(doc.find(begin, b + 1) == std::string::npos);
+    const std::string block = doc.substr(b + begin.size(), e - b - begin.size());
+    CHECK(block.rfind(std::string("\n") + t::generated_by + " on ", 0) == 0);
+    const std::string machine = block.substr(1, block.find('\n', 1) - 1);
+    CAPTURE(machine);
+    CHECK(machine.find(": Vulkan ") != std::string::npos);
+    CHECK(machine.find(", GLES ") != std::string::npos);
+    CHECK(machine.find(" pixels, median of ") != std::string::npos);
+    CHECK(block.find(t::shader_header) != std::string::npos);
+    CHECK(block.find(t::grid_header) != std::string::npos);
+    auto rows_of = [&](const std::string& first_cells) {
+        std::vector<std::string> rows;
+        for (std::size_t at = block.find("\n" + first_cells); at != std::string::npos;
+             at = block.find("\n" + first_cells, at + 1))
+            rows.push_back(block.substr(at + 1, block.find('\n', at + 1) - at - 1));
+        return rows;
+    };
+    int scenes = 0;
+    for (const auto& f : fs::directory_iterator(examples)) {
+        if (f.path().extension() != ".json") continue;
+        ++scenes;
+        const std::string name = f.path().stem().string();
+        CAPTURE(name);
+        const std::vector<std::string> rows = rows_of("| " + name + " | ");
+        const bool grid = std::holds_alternative<sc::density_grid>(io::load_scene(f.path()).medium);
+        REQUIRE(rows.size() == (grid ? 1u + t::grid_reads.size() : 1u));
+        CHECK(std::count(rows[0].begin(), rows[0].end(), '|') == t::shader_columns + 1);
+        for (std::size_t k = 1; k < rows.size(); ++k) {
+            CHECK(std::count(rows[k].begin(), rows[k].end(), '|') == t::grid_columns + 1);
+            CHECK(rows[k].find(std::string("| ") + t::grid_reads[k - 1] + " |") != std::string::npos);
+        }
+    }
+    CHECK(scenes >= 6);
 }
