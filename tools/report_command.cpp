@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,7 +36,7 @@ namespace sc = brume::scenes;
 struct report_args {
     std::vector<std::string> scenes;
     std::vector<std::string> backends{"native"};
-    std::string csv, svg, markdown;
+    std::string csv, svg, svg_dir, markdown;
     std::string budget_ms, target_error;
     bool estimate_only = false;
     bool any_grid_path = false;
@@ -138,8 +139,10 @@ int run_report(const report_args& a) {
         throw rp::report_error("--budget-ms needs measured times; with --estimate-only give --target-error");
     if (!a.svg.empty() && a.scenes.size() != 1)
         throw rp::report_error("--svg plots one scene; got " + std::to_string(a.scenes.size()));
-    if (a.estimate_only && !a.svg.empty())
+    if (a.estimate_only && (!a.svg.empty() || !a.svg_dir.empty()))
         throw rp::report_error("--svg plots measured times; --estimate-only measures none");
+    if (!a.svg.empty() && !a.svg_dir.empty())
+        throw rp::report_error("--svg and --svg-dir exclude each other: --svg-dir writes every scene's plot");
     const double budget = a.budget_ms.empty() ? 0.0 : positive_number(a.budget_ms, "--budget-ms", false);
     const double target = a.target_error.empty() ? 0.0 : positive_number(a.target_error, "--target-error", true);
 
@@ -183,6 +186,15 @@ int run_report(const report_args& a) {
 
     if (!a.csv.empty()) io::check_writable(a.csv);
     if (!a.svg.empty()) io::check_writable(a.svg);
+    // --svg-dir: DIR/<scene file's stem>.svg for each scene, two scenes never one file.
+    std::vector<std::filesystem::path> svg_files;
+    for (const std::string& file : a.svg_dir.empty() ? std::vector<std::string>{} : a.scenes) {
+        const std::filesystem::path p = std::filesystem::path(a.svg_dir) / (std::filesystem::path(file).stem().string() + ".svg");
+        if (std::find(svg_files.begin(), svg_files.end(), p) != svg_files.end())
+            throw rp::report_error("--svg-dir: two scenes would write " + p.string() + "; give scene files of distinct names");
+        io::check_writable(p);
+        svg_files.push_back(p);
+    }
     if (!a.markdown.empty()) io::check_writable(a.markdown);
     if (a.estimate_only && !a.markdown.empty())
         throw rp::report_error("--markdown compares measured times; --estimate-only measures none");
@@ -202,6 +214,7 @@ int run_report(const report_args& a) {
     const bool show = a.progress || ::isatty(2) == 1;
     std::ostringstream out, csv;
     std::string svg;
+    std::vector<std::string> svgs;
     std::vector<rp::result> results;
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         const std::string name = std::filesystem::path(a.scenes[i]).filename().string();
@@ -234,12 +247,14 @@ int run_report(const report_args& a) {
         std::istringstream body(rows.substr(header_end + 1));
         for (std::string line; std::getline(body, line);) csv << name << "," << line << "\n";
         if (!a.svg.empty()) svg = rp::svg(r);
+        if (!a.svg_dir.empty()) svgs.push_back(rp::svg(r));
         results.push_back(std::move(r));
     }
     std::cout << out.str();
     std::cout.flush();
     if (!a.csv.empty()) io::write_file(a.csv, csv.str());
     if (!a.svg.empty()) io::write_file(a.svg, svg);
+    for (std::size_t i = 0; i < svgs.size(); ++i) io::write_file(svg_files[i], svgs[i]);
     if (!a.markdown.empty()) io::write_file(a.markdown, rp::markdown_summary(results));
     return 0;
 }
@@ -260,6 +275,9 @@ report_command add_report(CLI::App& app) {
     c->add_option("--csv", a->csv, "also write every row here (written whole, after the sweep)")
         ->check(non_empty_path);
     c->add_option("--svg", a->svg, "also write the log-log plot of error against time here")
+        ->check(non_empty_path);
+    c->add_option("--svg-dir", a->svg_dir,
+                  "also write each scene's plot as DIR/<scene file name without .json>.svg")
         ->check(non_empty_path);
     c->add_option("--markdown", a->markdown,
                   "also write the integrators' head-to-head per scene as a Markdown table (the "

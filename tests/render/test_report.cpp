@@ -369,8 +369,17 @@ TEST_CASE("the README's performance block is the generator's table, one row per 
         REQUIRE(row != std::string::npos);
         const std::string line = block.substr(row + 1, block.find('\n', row + 1) - row - 1);
         CHECK(std::count(line.begin(), line.end(), '|') == 11);
+        // Each scene's plot, written by the same run (--svg-dir docs/images/report).
+        std::ifstream plot(std::filesystem::path(BRUME_SOURCE_DIR) / "docs" / "images" / "report" /
+                           (f.path().stem().string() + ".svg"));
+        REQUIRE(plot);
+        const std::string svg((std::istreambuf_iterator<char>(plot)), std::istreambuf_iterator<char>());
+        CHECK(svg.rfind("<svg ", 0) == 0);
+        CHECK(svg.find("Pareto front") != std::string::npos);
     }
     CHECK(examples >= 6);
+    // The block shows the cloud's plot.
+    CHECK(block.find("](docs/images/report/cloud.svg)") != std::string::npos);
 }
 
 namespace {

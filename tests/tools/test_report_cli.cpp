@@ -56,6 +56,25 @@ TEST_CASE("brume report prints the table and writes the CSV and the SVG") {
     CHECK(!strip(r.out).empty());
 }
 
+TEST_CASE("brume report --svg-dir writes each scene's plot, named by its file") {
+    const fs::path dir = scratch() / "plots";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string other = lean ? "homogeneous_box.json" : "fog.json";
+    const Run r = run_cli("report " + q(examples / swept) + " " + q(examples / other) +
+                          " --width 24 --height 16 --steps 8,32 --shadow-steps 2 --offsets fixed --exit 0 "
+                          "--repeats 1 --tolerance 0.01 --cache-dir " + q(scratch() / "report-cache") +
+                          " --svg-dir " + q(dir));
+    REQUIRE(r.status == 0);
+    for (const std::string& scene : {swept, other}) {
+        CAPTURE(scene);
+        const std::string g = slurp(dir / (fs::path(scene).stem().string() + ".svg"));
+        CHECK(g.rfind("<svg ", 0) == 0);
+        CHECK(contains(g, "Pareto front"));
+    }
+    CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator()) == 2);
+}
+
 TEST_CASE("brume report --target-error and --budget-ms print the setting and its scene JSON") {
     const Run t = run_cli(quick("--target-error 50%"));
     REQUIRE(t.status == 0);
@@ -93,6 +112,10 @@ TEST_CASE("brume report bad input: a clear message, exit 2, no output file") {
         {"report --kernels " + q(examples / "noise.json") + outs, "--kernels takes no scene file"},
         {quick("--kernel hg_phase" + outs), "--kernel belongs to --kernels"},
         {"report " + q(examples / "noise.json") + " " + q(examples / "fog.json") + outs, "--svg plots one scene"},
+        {quick("--svg-dir /nonexistent-dir"), "/nonexistent-dir/" + fs::path(swept).stem().string() + ".svg"},
+        {quick("--svg-dir " + q(scratch()) + outs), "--svg and --svg-dir exclude each other"},
+        {"report " + q(examples / "noise.json") + " " + q(examples / "noise.json") + " --svg-dir " + q(scratch()),
+         "--svg-dir: two scenes would write"},
     };
     for (const Case& c : cases) {
         CAPTURE(c.args);
