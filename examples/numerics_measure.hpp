@@ -1,7 +1,7 @@
 // numerics_measure.hpp - the measurement behind brume-numerics and docs/numerics.md.
 //
 // The kernels measured are brume::all_kernels (brume/kernels.hpp), in its order, and each is
-// evaluated through its one description (brume/kernel.hpp): kernel::evaluate<F, K, media>
+// evaluated through its one description (brume/kernel.hpp): kernel::evaluate<F, K>(r, media)
 // runs K::evaluate on a flat record of inputs, in F = float or double, and the result is
 // compared with a reference evaluated in long double on the same F inputs (cast up exactly).
 // No kernel call is written here.
@@ -55,6 +55,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace brume_numerics {
@@ -1031,7 +1032,8 @@ template <class F, class Externals>
 class output_kinds {
 public:
     using scalar = F;
-    explicit output_kinds(const record& in) : in_(in) {}
+    explicit output_kinds(const record& in, Externals externals = {})
+        : externals_(std::move(externals)), in_(in, externals_) {}
 
     F f() { return in_.f(); }
     brume::int_t<F> i() { return in_.i(); }
@@ -1061,6 +1063,7 @@ public:
     std::vector<output_group> groups;
 
 private:
+    Externals externals_;
     brume::kernel::native_args<F, Externals> in_;
 };
 
@@ -1300,7 +1303,7 @@ kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs,
     const std::vector<output_group> groups = regroup(order, spec, K::name);
 
     auto reference = [&](const record& r) {
-        return spec.ref ? spec.ref(r) : k::evaluate<ld, K, media>(r);
+        return spec.ref ? spec.ref(r) : k::evaluate<ld, K>(r, media{});
     };
     std::vector<std::vector<ld>> described_refs;
     for (const record& r : described) described_refs.push_back(reference(r));
@@ -1309,7 +1312,7 @@ kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs,
         recorder<F> rec(d, spec, groups);
         rec.kernel_order(order);
         for (std::size_t i = 0; i < described.size(); ++i)
-            rec.sample(described[i], k::evaluate<F, K, media>(described[i]), described_refs[i]);
+            rec.sample(described[i], k::evaluate<F, K>(described[i], media{}), described_refs[i]);
         if (spec.extra && with_extra) {
             const std::vector<record> extra = spec.extra(p);
             for (std::size_t i = 0; i < extra.size(); i += std::max<std::size_t>(extra_every, 1)) {
@@ -1318,7 +1321,7 @@ kernel_report measure_kernel(const std::map<std::string, kernel_spec>& specs,
                     throw std::logic_error(std::string(K::name) + ": an extra record has " +
                                            std::to_string(r.size()) + " values, the parameters " +
                                            std::to_string(k::record_floats(d)));
-                rec.sample(r, k::evaluate<F, K, media>(r), reference(r));
+                rec.sample(r, k::evaluate<F, K>(r, media{}), reference(r));
             }
         }
         return rec.s;

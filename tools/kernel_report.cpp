@@ -181,18 +181,18 @@ std::vector<record> numerics_records(const std::map<std::string, nm::kernel_spec
 
 // ---- the blackbody table as an external function ---------------------------------------------
 
-/// lut_entry reads the table `entries` (set before each use): a blackbody colour table
-/// (build_blackbody_lut) instead of the reference media's k ↦ (k, k/2, 1).
+/// lut_entry reads the table `entries`, a blackbody colour table (build_blackbody_lut), instead
+/// of the reference media's k ↦ (k, k/2, 1); the other externals are the reference media's.
 struct blackbody_table {
-    static inline const std::vector<glm::vec3>* entries = nullptr;
+    const std::vector<glm::vec3>& entries;
     template <class F, class Tag>
-    static auto get(Tag t) {
+    auto get(Tag t) const {
         return brume::reference_media::externals::get<F>(t);
     }
     template <class F>
-    static auto get(ext::lut_entry) {
-        return [](int_t<F> k) {
-            const glm::vec3& e = (*entries)[std::size_t(k)];
+    auto get(ext::lut_entry) const {
+        return [this](int_t<F> k) {
+            const glm::vec3& e = entries[std::size_t(k)];
             return vec3<F>(F(e.x), F(e.y), F(e.z));
         };
     }
@@ -311,8 +311,9 @@ private:
 
     template <class V, class E, class ExtV = brume::reference_media::externals>
     void exact(kernel_report_row& row, const std::string& what, const std::vector<record>& rs,
-               bool absolute, const std::function<record(const record&)>& to_exact = {}) {
-        const kc::approximation x = kc::approximation_error<V, E, ExtV>(rs, absolute, to_exact);
+               bool absolute, const std::function<record(const record&)>& to_exact = {},
+               const ExtV& ext_v = ExtV{}) {
+        const kc::approximation x = kc::approximation_error<V, E, ExtV>(rs, absolute, to_exact, ext_v);
         row.exact = what;
         row.measure = absolute ? "abs" : "rel";
         row.exact_error = x.max_error;
@@ -349,14 +350,12 @@ private:
         for (int n : {16, 64, 256, 1024}) {
             const std::vector<glm::dvec3> exact_table = build_blackbody_lut<double>(n, lut_lo, lut_hi);
             std::vector<glm::vec3> table(exact_table.begin(), exact_table.end());
-            blackbody_table::entries = &table;
             kernel_report_row row;
             row.kernel = K::name;
             row.variant = "blackbody table, entries = " + std::to_string(n);
             exact<K, describe::blackbody_rgb, blackbody_table>(
                 row, "blackbody_rgb (1000 ... 12000 K)", lut_records(n, o_.quick), false,
-                [](const record& r) { return record{r[0]}; });
-            blackbody_table::entries = nullptr;
+                [](const record& r) { return record{r[0]}; }, blackbody_table{table});
             // The cost of the lookup (the GPU modules' lut_entry is the reference media's
             // formula, not a texture read), with n entries.
             bc::batch c = pinned(b, offset_of(d, "kelvin_lo"), lut_lo);

@@ -35,15 +35,17 @@ struct approximation {
 /// V in float on each record against E in long double on exact(record) (the record itself
 /// when `exact` is empty): max over records of max_i |v_i − e_i| / max(max_j |e_j|, FLT_MIN)
 /// (relative) or max_i |v_i − e_i| (absolute). Non-finite results count as infinite error.
+/// The external functions of V and of E are `ext_v` and `ext_e`.
 template <class V, class E, class ExtV = brume::reference_media::externals,
           class ExtE = brume::reference_media::externals>
 approximation approximation_error(const std::vector<record>& records, bool absolute,
-                                  const std::function<record(const record&)>& exact = {}) {
+                                  const std::function<record(const record&)>& exact = {},
+                                  const ExtV& ext_v = ExtV{}, const ExtE& ext_e = ExtE{}) {
     approximation a;
     const brume::kernel::description d = V::describe();
     for (const record& r : records) {
-        const std::vector<ld> got = brume::kernel::evaluate<float, V, ExtV>(r);
-        const std::vector<ld> ref = brume::kernel::evaluate<ld, E, ExtE>(exact ? exact(r) : r);
+        const std::vector<ld> got = brume::kernel::evaluate<float, V>(r, ext_v);
+        const std::vector<ld> ref = brume::kernel::evaluate<ld, E>(exact ? exact(r) : r, ext_e);
         if (got.size() != ref.size())
             throw std::logic_error(std::string(V::name) + " writes " +
                                    std::to_string(got.size()) + " outputs, " + E::name + " " +

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstddef>
+#include <deque>
 #include <set>
 #include <utility>
 
@@ -96,12 +97,16 @@ using described::registered_kernel;
 using registered = registered_kernel;
 
 /// brume::all_kernels, then the kernels registered by register_kernel (a user's), with the
-/// doc text those were registered with.
+/// doc text those were registered with, and the registered external definitions. Complete
+/// before its first use: the first reader seals it (sealed_registry), and a registration after
+/// that is an error, so what a reader saw is what every later reader sees. Deques: an entry
+/// never moves, so a pointer to one (find_kernel, registered_extern_definition) stays valid.
 struct kernel_registry {
-    std::vector<registered> kernels;
+    std::deque<registered> kernels;
     std::size_t builtin = 0;
-    std::vector<std::vector<std::string>> user_docs;
-    std::vector<extern_definition_entry> definitions;
+    std::deque<std::vector<std::string>> user_docs;
+    std::deque<extern_definition_entry> definitions;
+    bool sealed = false;
 };
 
 kernel_registry& registry_storage() {
@@ -114,7 +119,22 @@ kernel_registry& registry_storage() {
     return r;
 }
 
-const std::vector<registered>& registry() { return registry_storage().kernels; }
+/// The registry for reading: sealed from now on.
+const kernel_registry& sealed_registry() {
+    kernel_registry& r = registry_storage();
+    r.sealed = true;
+    return r;
+}
+
+/// Throws when the registry was read already: `what` is the registration refused.
+void check_open(const std::string& what) {
+    if (registry_storage().sealed)
+        throw Error(what + ": the kernel registry is complete once it is used (kernels listed, traced "
+                    "or generated); register every kernel and external definition before that "
+                    "(brume_add_shaders' generator registers all of them before it generates)");
+}
+
+const std::deque<registered>& registry() { return sealed_registry().kernels; }
 
 TracedKernel trace_registered(Module& m, const registered& k, int calls = 1) {
     const std::string& name = k.name;
@@ -167,12 +187,11 @@ StructDoc struct_doc(const std::string& name) {
 }
 
 const std::vector<KernelInfo>& kernels() {
-    // Extended when kernels were registered since the last call.
-    static std::vector<KernelInfo> infos;
-    const kernel_registry& reg = registry_storage();
-    if (infos.size() < reg.kernels.size()) {
-        std::vector<KernelInfo>& v = infos;
-        for (std::size_t at = v.size(); at < reg.kernels.size(); ++at) {
+    // Made once, from the sealed (complete) registry: it never grows afterwards.
+    static const std::vector<KernelInfo> infos = [] {
+        const kernel_registry& reg = sealed_registry();
+        std::vector<KernelInfo> v;
+        for (std::size_t at = 0; at < reg.kernels.size(); ++at) {
             const registered& k = reg.kernels[at];
             kernel_doc doc;
             if (at < reg.builtin) doc = find_doc(k.name);
@@ -191,7 +210,8 @@ const std::vector<KernelInfo>& kernels() {
                 info.outputs.push_back(t.function->outputs[o].name);
             v.push_back(std::move(info));
         }
-    }
+        return v;
+    }();
     return infos;
 }
 
@@ -249,13 +269,12 @@ std::vector<std::uint32_t> call_library_kernel(const std::string& name,
 }
 
 void register_kernel(described::registered_kernel k, std::vector<std::string> doc) {
+    check_open("register_kernel('" + k.name + "')");
     kernel_registry& reg = registry_storage();
-    for (const registered& r : reg.kernels)
-        if (r.name == k.name)
+    for (std::size_t at = 0; at < reg.kernels.size(); ++at)
+        if (reg.kernels[at].name == k.name)
             throw Error("kernel '" + k.name + "' is registered twice" +
-                        (&r - reg.kernels.data() < std::ptrdiff_t(reg.builtin)
-                             ? " (brume has a kernel of that name; rename yours)"
-                             : ""));
+                        (at < reg.builtin ? " (brume has a kernel of that name; rename yours)" : ""));
     if (k.name.empty() || !(std::isalpha(static_cast<unsigned char>(k.name[0])) || k.name[0] == '_'))
         throw Error("kernel name '" + k.name + "' is not a GLSL identifier");
     for (char c : k.name)
@@ -266,6 +285,7 @@ void register_kernel(described::registered_kernel k, std::vector<std::string> do
 }
 
 void register_extern_definition(extern_definition_entry d) {
+    check_open("register_extern_definition('" + d.name + "')");
     bool known = false;
     for (const ExternInfo& e : extern_functions()) known = known || e.name == d.name;
     if (!known) {
@@ -273,13 +293,13 @@ void register_extern_definition(extern_definition_entry d) {
         for (const ExternInfo& e : extern_functions()) names += (names.empty() ? "" : ", ") + e.name;
         throw Error("no external function '" + d.name + "' to define; the externals are: " + names);
     }
-    if (registered_extern_definition(d.name) != nullptr)
-        throw Error("external function '" + d.name + "' has two registered definitions");
+    for (const extern_definition_entry& e : registry_storage().definitions)
+        if (e.name == d.name) throw Error("external function '" + d.name + "' has two registered definitions");
     registry_storage().definitions.push_back(std::move(d));
 }
 
 const extern_definition_entry* registered_extern_definition(const std::string& name) {
-    for (const extern_definition_entry& d : registry_storage().definitions)
+    for (const extern_definition_entry& d : sealed_registry().definitions)
         if (d.name == name) return &d;
     return nullptr;
 }

@@ -587,22 +587,25 @@ S<typename std::decay_t<A>::scalar> read(A& a) {
 }
 
 /// Reads a record of inputs (as double: every float input is exact) as F and collects the
-/// outputs as long double, for F = float, double or long double. `Externals` supplies the
-/// external functions: `Externals::template get<F>(tag)` returns the callable.
+/// outputs as long double, for F = float, double or long double. `externals` supplies the
+/// external functions: `externals.template get<F>(tag)` returns the callable. It is a value the
+/// caller owns (a table an external reads is its member, not a global), and must outlive the
+/// reader.
 template <class F, class Externals>
 class native_args : public args_base<native_args<F, Externals>> {
 public:
     using scalar = F;
     using args_base<native_args>::out;
 
-    explicit native_args(std::vector<double> in) : in_(std::move(in)) {}
+    native_args(std::vector<double> in, const Externals& externals)
+        : in_(std::move(in)), externals_(&externals) {}
 
     F f() { return static_cast<F>(next()); }
     int_t<F> i() { return static_cast<int_t<F>>(next()); }
     uint_t<F> u() { return static_cast<uint_t<F>>(next()); }
     template <class Tag>
     auto external(Tag tag) const {
-        return Externals::template get<F>(tag);
+        return externals_->template get<F>(tag);
     }
 
     void out(F x) { outputs.push_back(static_cast<long double>(x)); }
@@ -619,13 +622,15 @@ private:
         return in_[at_++];
     }
     std::vector<double> in_;
+    const Externals* externals_;
     std::size_t at_ = 0;
 };
 
-/// K evaluated natively in F on one record (floats in the compute modules' layout).
+/// K evaluated natively in F on one record (floats in the compute modules' layout), its
+/// external functions from `externals`.
 template <class F, kernel_description K, class Externals>
-std::vector<long double> evaluate(const std::vector<double>& record) {
-    native_args<F, Externals> a(record);
+std::vector<long double> evaluate(const std::vector<double>& record, const Externals& externals = Externals{}) {
+    native_args<F, Externals> a(record, externals);
     K::evaluate(a);
     if (a.consumed() != record.size())
         throw std::logic_error(std::string(K::name) + ": evaluate read " +

@@ -3,6 +3,9 @@
 // case runs in a process of its own (CTest), so registrations do not leak between cases.
 #include <doctest/doctest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -91,8 +94,10 @@ TEST_CASE("the embedded header holds each file's text, interface and all, once")
 }
 
 TEST_CASE("a registered external definition defines brume_density in the snippet and modules") {
-    // Without it the snippet only declares brume_density.
-    const std::string before = brume::codegen::build_library({"march_density_box"}).glsl;
+    // Without it the snippet only declares brume_density (shaders/brume.glsl is brume's own).
+    std::ifstream in(std::filesystem::path(BRUME_SOURCE_DIR) / "shaders" / "brume.glsl");
+    const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(contains(before, "float brume_density(vec3 p);"));
     CHECK_FALSE(contains(before, "float brume_density(vec3 p) {"));
     brume::codegen::register_extern_definition<slope_medium>();
     const brume::codegen::Library lib = brume::codegen::build_library({"march_density_box"});
@@ -104,7 +109,18 @@ TEST_CASE("a registered external definition defines brume_density in the snippet
     // The kernel's SPIR-V module takes it instead of the reference media.
     const auto km = brume::codegen::build_kernel_module("march_density_box");
     CHECK(contains(km.compute.glsl, "return 2.0 + p.x;"));
-    CHECK_THROWS_AS(brume::codegen::register_extern_definition<slope_medium>(), Error);
+    // The registry was used: it is complete, and a registration now is refused.
+    CHECK_THROWS_WITH_AS(brume::codegen::register_extern_definition<slope_medium>(),
+                         doctest::Contains("the kernel registry is complete once it is used"), Error);
+    CHECK_THROWS_WITH_AS(brume::codegen::register_kernel<shadowed_pixel>(),
+                         doctest::Contains("register every kernel and external definition before that"),
+                         Error);
+}
+
+TEST_CASE("a second definition of one external function is refused") {
+    brume::codegen::register_extern_definition<slope_medium>();
+    CHECK_THROWS_WITH_AS(brume::codegen::register_extern_definition<slope_medium>(),
+                         doctest::Contains("has two registered definitions"), Error);
 }
 
 TEST_CASE("a registered pixel kernel needs every external it reaches defined") {

@@ -311,9 +311,9 @@ registered_kernel registration() {
 // ---- A user's kernels and external definitions (docs/codegen.md) ------------------------------
 
 /// Adds a described kernel to the registry after brume's own (kernels(), trace_kernel,
-/// build_library see it; its doc text is `doc`). Throws Error when the name is taken.
-/// Register before generating: the registry grows, so KernelInfo pointers taken earlier
-/// (find_kernel) may move. Not thread-safe.
+/// build_library see it; its doc text is `doc`). Throws Error when the name is taken, and when
+/// the registry was used already: it is complete before its first use (kernels listed, traced
+/// or generated), so register every kernel and definition first. Not thread-safe.
 void register_kernel(described::registered_kernel k, std::vector<std::string> doc = {});
 
 /// A definition of an external function: traced into a module that calls the external.
@@ -321,8 +321,9 @@ struct extern_definition_entry {
     std::string name;               ///< the external's name without brume_ ("density")
     void (*define)(Module&) = nullptr;
 };
-/// Registers the definition every module emitted afterwards uses for external `name` (a user's
-/// density replaces the declaration of brume_density). Throws Error for a second definition.
+/// Registers the definition every module emitted uses for external `name` (a user's density
+/// replaces the declaration of brume_density). Throws Error for a second definition, and, as
+/// register_kernel, once the registry was used.
 void register_extern_definition(extern_definition_entry d);
 /// The registered definition of external `name`, or null.
 const extern_definition_entry* registered_extern_definition(const std::string& name);
