@@ -320,7 +320,7 @@ struct media : brume::reference_media::externals {
     using brume::reference_media::externals::get;
     template <class F>
     static auto get(brume::ext::sigma_t) {
-        return [](const brume::vec3<F>& p) { return F(20) * brume::reference_media::sigma_t<F>(p); };
+        return [](const brume::vec3<F>& p) { return F(20) * brume::ext::sigma_t::reference<F>(p); };
     }
 };
 

@@ -16,7 +16,6 @@
 #include <brume/brume.hpp>
 
 #include "brume/codegen/describe_trace.hpp"
-#include "brume/codegen/reference_media.hpp"
 #include "brume/codegen/symbolic.hpp"
 
 namespace brume::codegen {
@@ -216,25 +215,11 @@ const std::vector<KernelInfo>& kernels() {
 }
 
 const std::vector<ExternInfo>& extern_functions() {
-    static const std::vector<ExternInfo> e = {
-        {"density",
-         {"Density field for march_density_box at scene position p (unit-less multiplier of",
-          "sigma_a and sigma_s), >= 0."}},
-        {"sigma_t",
-         {"Extinction coefficient [1/scene unit] at scene position p, >= 0, for "
-          "shadow_transmittance and shadow_transmittance_graded."}},
-        {"medium_coefficients",
-         {"Medium for march at scene position p: vec2(sigma_a, sigma_s) [1/scene unit], >= 0."}},
-        {"medium_emission",
-         {"Emitted radiance Le at scene position p for march (the source term is sigma_a * Le)."}},
-        {"in_scattering",
-         {"In-scattered radiance per unit sigma_s at scene position p for march",
-          "(phase function times incident radiance)."}},
-        {"lut_entry", {"Entry k (0 <= k < entries) of the colour table read by lut_lookup."}},
-        {"grid_voxel",
-         {"Voxel (i, j, k) of the grid read by grid_trilinear (0 <= i < nx, ...; x fastest in a",
-          "buffer, or texelFetch(s, ivec3(i, j, k), 0).r of a 3D texture)."}},
-    };
+    static const std::vector<ExternInfo> e = [] {
+        std::vector<ExternInfo> v;
+        ext::all::for_each([&]<class Tag>() { v.push_back({Tag::name, split_lines(Tag::doc)}); });
+        return v;
+    }();
     return e;
 }
 
@@ -324,38 +309,14 @@ std::vector<std::string> define_registered_externs(Module& m) {
 }
 
 void define_reference_externs(Module& m, const std::vector<std::string>& names) {
-    namespace ref = brume::reference_media;
     for (const std::string& n : names) {
-        if (n == "density")
-            symbolic_extern(ext::density{}).define(m, [](const Vec3& p) {
-                return ref::density<Float>(p);
-            });
-        else if (n == "sigma_t")
-            symbolic_extern(ext::sigma_t{}).define(m, [](const Vec3& p) {
-                return ref::sigma_t<Float>(p);
-            });
-        else if (n == "medium_coefficients")
-            symbolic_extern(ext::medium_coefficients{}).define(m, [](const Vec3& p) {
-                return ref::medium_coefficients<Float>(p);
-            });
-        else if (n == "medium_emission")
-            symbolic_extern(ext::medium_emission{}).define(m, [](const Vec3& p) {
-                return ref::medium_emission<Float>(p);
-            });
-        else if (n == "in_scattering")
-            symbolic_extern(ext::in_scattering{}).define(m, [](const Vec3& p) {
-                return ref::in_scattering<Float>(p);
-            });
-        else if (n == "lut_entry")
-            symbolic_extern(ext::lut_entry{}).define(m, [](const Int& k) {
-                return ref::lut_entry<Float>(k);
-            });
-        else if (n == "grid_voxel")
-            symbolic_extern(ext::grid_voxel{}).define(m, [](const Int& i, const Int& j, const Int& k) {
-                return ref::grid_voxel<Float>(i, j, k);
-            });
-        else
-            throw Error("no reference definition for external function '" + n + "'");
+        bool defined = false;
+        ext::all::for_each([&]<class Tag>() {
+            if (n != Tag::name) return;
+            symbolic_extern(Tag{}).define(m, [](const auto&... a) { return Tag::template reference<Float>(a...); });
+            defined = true;
+        });
+        if (!defined) throw Error("no reference definition for external function '" + n + "'");
     }
 }
 

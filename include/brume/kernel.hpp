@@ -73,29 +73,115 @@ namespace brume {
 namespace describe {}
 
 /// The external functions kernels are given as callables (the medium a march samples, the
-/// table a lookup reads). Each consumer of the descriptions supplies them: the generator as
-/// declarations the user's shader defines, the native checks as reference media.
+/// table a lookup reads), each described once, here: its GLSL name brume_<name>, parameter
+/// names, signature (`signature<F>`), the text the user's definition must satisfy (`doc`, in
+/// shaders/brume.glsl and shaders/README.md) and its reference medium (`reference<F>`: what the
+/// SPIR-V kernel modules, the interpreter and the native checks use where no user defines it:
+/// simple, smooth and positive test media, not physics). Each consumer of the descriptions
+/// supplies the callables: the generator as declarations the user's shader defines
+/// (codegen/include/brume/codegen/describe_trace.hpp), the checks as the reference media
+/// (codegen/include/brume/codegen/reference_media.hpp). The list is ext::all (below).
 namespace ext {
-struct density {             ///< F(vec3<F> p)
+struct density {
     static constexpr const char* name = "density";
+    static constexpr std::array<const char*, 1> params = {"p"};
+    static constexpr const char* doc =
+        "Density field for march_density_box at scene position p (unit-less multiplier of\n"
+        "sigma_a and sigma_s), >= 0.";
+    template <class F>
+    using signature = F(vec3<F>);
+    /// A Gaussian blob of unit peak density at the origin.
+    template <class F>
+    static F reference(const vec3<F>& p) {
+        return exp(-(p.x * p.x + p.y * p.y + p.z * p.z));
+    }
 };
-struct sigma_t {             ///< F(vec3<F> p)
+struct sigma_t {
     static constexpr const char* name = "sigma_t";
+    static constexpr std::array<const char*, 1> params = {"p"};
+    static constexpr const char* doc =
+        "Extinction coefficient [1/scene unit] at scene position p, >= 0, for "
+        "shadow_transmittance and shadow_transmittance_graded.";
+    template <class F>
+    using signature = F(vec3<F>);
+    /// Extinction 1/(1 + |p|²) [1/scene unit].
+    template <class F>
+    static F reference(const vec3<F>& p) {
+        return F(1) / (F(1) + (p.x * p.x + p.y * p.y + p.z * p.z));
+    }
 };
-struct medium_coefficients { ///< vec2<F>(vec3<F> p): (sigma_a, sigma_s)
+struct medium_coefficients {
     static constexpr const char* name = "medium_coefficients";
+    static constexpr std::array<const char*, 1> params = {"p"};
+    static constexpr const char* doc =
+        "Medium for march at scene position p: vec2(sigma_a, sigma_s) [1/scene unit], >= 0.";
+    template <class F>
+    using signature = vec2<F>(vec3<F>);
+    /// (σa, σs) = (0.25, 0.75)·density(p).
+    template <class F>
+    static vec2<F> reference(const vec3<F>& p) {
+        F rho = density::reference<F>(p);
+        return vec2<F>(F(0.25) * rho, F(0.75) * rho);
+    }
 };
-struct medium_emission {     ///< vec3<F>(vec3<F> p)
+struct medium_emission {
     static constexpr const char* name = "medium_emission";
+    static constexpr std::array<const char*, 1> params = {"p"};
+    static constexpr const char* doc =
+        "Emitted radiance Le at scene position p for march (the source term is sigma_a * Le).";
+    template <class F>
+    using signature = vec3<F>(vec3<F>);
+    /// Emitted radiance (0.5, 0.25, 0.125)·density(p).
+    template <class F>
+    static vec3<F> reference(const vec3<F>& p) {
+        F rho = density::reference<F>(p);
+        return vec3<F>(F(0.5) * rho, F(0.25) * rho, F(0.125) * rho);
+    }
 };
-struct in_scattering {       ///< vec3<F>(vec3<F> p)
+struct in_scattering {
     static constexpr const char* name = "in_scattering";
+    static constexpr std::array<const char*, 1> params = {"p"};
+    static constexpr const char* doc =
+        "In-scattered radiance per unit sigma_s at scene position p for march\n"
+        "(phase function times incident radiance).";
+    template <class F>
+    using signature = vec3<F>(vec3<F>);
+    /// In-scattered radiance (1, 0.9, 0.8)/(1 + |p|²).
+    template <class F>
+    static vec3<F> reference(const vec3<F>& p) {
+        F w = sigma_t::reference<F>(p);
+        return vec3<F>(w, F(0.9) * w, F(0.8) * w);
+    }
 };
-struct lut_entry {           ///< vec3<F>(int_t<F> k)
+struct lut_entry {
     static constexpr const char* name = "lut_entry";
+    static constexpr std::array<const char*, 1> params = {"k"};
+    static constexpr const char* doc = "Entry k (0 <= k < entries) of the colour table read by lut_lookup.";
+    template <class F>
+    using signature = vec3<F>(int_t<F>);
+    /// Entry k = (k, k/2, 1).
+    template <class F>
+    static vec3<F> reference(int_t<F> k) {
+        F x = F(k);
+        return vec3<F>(x, F(0.5) * x, F(1));
+    }
 };
-struct grid_voxel {          ///< F(int_t<F> i, int_t<F> j, int_t<F> k)
+struct grid_voxel {
     static constexpr const char* name = "grid_voxel";
+    static constexpr std::array<const char*, 3> params = {"i", "j", "k"};
+    static constexpr const char* doc =
+        "Voxel (i, j, k) of the grid read by grid_trilinear (0 <= i < nx, ...; x fastest in a\n"
+        "buffer, or texelFetch(s, ivec3(i, j, k), 0).r of a 3D texture).";
+    template <class F>
+    using signature = F(int_t<F>, int_t<F>, int_t<F>);
+    /// Voxel (i, j, k) = (1 + i² + 2j + 3k²)/16: exact in every type for the grids the checks
+    /// use, positive, and not trilinear (so interpolating it tests the weights, not just the
+    /// corners).
+    template <class F>
+    static F reference(int_t<F> i, int_t<F> j, int_t<F> k) {
+        using I = int_t<F>;
+        return F(I(1) + i * i + I(2) * j + I(3) * (k * k)) * F(0.0625);
+    }
 };
 }  // namespace ext
 
@@ -492,6 +578,16 @@ struct concat_lists<list<A...>, list<B...>, L...> {
 };
 template <class... L>
 using concat = typename concat_lists<L...>::type;
+
+}  // namespace kernel
+
+namespace ext {
+/// Every external function, in the order of their docs.
+using all = kernel::list<density, sigma_t, medium_coefficients, medium_emission, in_scattering,
+                         lut_entry, grid_voxel>;
+}  // namespace ext
+
+namespace kernel {
 
 // ---- Native evaluation --------------------------------------------------------------------
 

@@ -93,6 +93,29 @@ TEST_CASE("shaders/README.md and brume.glsl document every described kernel and 
     CHECK(count_substr(readme, ".spv` | `") == brume::kernel::names().size());  // module rows
 }
 
+TEST_CASE("every external function a kernel calls is one of brume::ext::all, documented and defined") {
+    // The one table of externals (brume/kernel.hpp) drives the declarations' docs, the reference
+    // definitions and register_extern_definition: a tag a kernel calls but the list misses
+    // would have neither.
+    std::set<std::string> listed;
+    brume::ext::all::for_each([&]<class Tag>() { listed.insert(Tag::name); });
+    std::set<std::string> documented;
+    for (const brume::codegen::ExternInfo& e : brume::codegen::extern_functions()) {
+        CHECK_FALSE(e.doc.empty());
+        documented.insert(e.name);
+    }
+    CHECK(documented == listed);
+    std::set<std::string> called;
+    for (const brume::codegen::KernelInfo& k : brume::codegen::kernels())
+        for (const std::string& x : k.externs) called.insert(x);
+    CHECK(called == listed);  // and each one is called by some kernel
+    brume::codegen::Module m;
+    brume::codegen::define_reference_externs(m, std::vector<std::string>(listed.begin(), listed.end()));
+    CHECK_THROWS_WITH_AS(brume::codegen::define_reference_externs(m, {"no_such_medium"}),
+                         doctest::Contains("no reference definition for external function 'no_such_medium'"),
+                         brume::codegen::Error);
+}
+
 TEST_CASE("every struct that brume.glsl declares is documented in shaders/README.md") {
     const std::string readme = read_source_file("shaders/README.md");
     const std::string glsl = read_source_file("shaders/brume.glsl");

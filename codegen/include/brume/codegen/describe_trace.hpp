@@ -19,21 +19,11 @@ namespace brume::codegen {
 
 // ---- External functions ---------------------------------------------------------------------
 
-/// The external function of a brume::ext tag as traced: a call records brume_<name>(...).
-inline extern_function<Float(Vec3)> symbolic_extern(ext::density) { return {"density", {"p"}}; }
-inline extern_function<Float(Vec3)> symbolic_extern(ext::sigma_t) { return {"sigma_t", {"p"}}; }
-inline extern_function<Vec2(Vec3)> symbolic_extern(ext::medium_coefficients) {
-    return {"medium_coefficients", {"p"}};
-}
-inline extern_function<Vec3(Vec3)> symbolic_extern(ext::medium_emission) {
-    return {"medium_emission", {"p"}};
-}
-inline extern_function<Vec3(Vec3)> symbolic_extern(ext::in_scattering) {
-    return {"in_scattering", {"p"}};
-}
-inline extern_function<Vec3(Int)> symbolic_extern(ext::lut_entry) { return {"lut_entry", {"k"}}; }
-inline extern_function<Float(Int, Int, Int)> symbolic_extern(ext::grid_voxel) {
-    return {"grid_voxel", {"i", "j", "k"}};
+/// The external function of a brume::ext tag as traced: a call records brume_<name>(...), its
+/// signature and parameter names those of the tag (brume/kernel.hpp).
+template <class Tag>
+extern_function<typename Tag::template signature<Float>> symbolic_extern(Tag) {
+    return {Tag::name, std::vector<std::string>(Tag::params.begin(), Tag::params.end())};
 }
 
 namespace described {
