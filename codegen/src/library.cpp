@@ -2,8 +2,9 @@
 //
 // Nothing here is per kernel: the list is brume::all_kernels (include/brume/kernels.hpp), each
 // kernel's parameters, outputs and boundary flag come from its description (brume/kernel.hpp),
-// its doc text from its own `///` comment in the header (embedded at build time by
-// cmake/embed_files.cmake), its external functions from tracing it.
+// its doc text from its own `///` comment in the header, the one that ends in the marker line
+// `/// GLSL: brume_<name>` (headers embedded at build time by cmake/embed_files.cmake), its
+// external functions from tracing it.
 #include "brume/codegen/library.hpp"
 
 #include <algorithm>
@@ -55,40 +56,38 @@ struct kernel_doc {
     std::vector<std::string> lines;
 };
 
-/// The `///` comment right above the first namespace-scope template declaration whose first
-/// line (without indentation, after its `template` / `requires` lines) contains `needle`.
-bool find_comment(const std::string& needle, kernel_doc& out) {
+/// The `///` comment that ends in the marker line `/// GLSL: <marker>` (at the start of a line
+/// of a header in include/brume), without the marker: the doc text of a kernel (marker
+/// brume_<name>) or of a described struct (struct brume_<name>). False when no header has the
+/// marker; Error when two have it.
+bool find_comment(const std::string& marker, kernel_doc& out) {
+    const std::string line = "/// GLSL: " + marker;
+    bool found = false;
     for (const embedded_header& h : embedded_headers) {
         const std::vector<std::string> lines = split_lines(h.text);
-        for (std::size_t i = 1; i < lines.size(); ++i) {
-            const std::string& l = lines[i];
-            if (l.empty() || l[0] == ' ' || starts_with(l, "//") || l.find(needle) == std::string::npos)
-                continue;
-            std::size_t j = i;
-            while (j > 0 && (starts_with(lines[j - 1], "template") || starts_with(lines[j - 1], "requires")))
-                --j;
-            if (j == i) continue;  // not a template declaration
-            std::size_t k = j;
+        for (std::size_t i = 0; i < lines.size(); ++i) {
+            if (lines[i] != line) continue;
+            if (found) throw Error("two doc comments are marked '" + line + "' in include/brume");
+            found = true;
+            std::size_t k = i;
             while (k > 0 && starts_with(lines[k - 1], "///")) --k;
-            if (k == j) continue;
             out = kernel_doc{h.file, {}};
-            for (; k < j; ++k) {
+            for (; k < i; ++k) {
                 std::string t = lines[k].substr(3);
                 if (!t.empty() && t[0] == ' ') t.erase(0, 1);
                 out.lines.push_back(std::move(t));
             }
-            return true;
         }
     }
-    return false;
+    return found;
 }
 
-/// A kernel's comment: above its declaration (a line containing " name(").
+/// A kernel's comment: the one marked `/// GLSL: brume_<name>`.
 kernel_doc find_doc(const std::string& name) {
     kernel_doc d;
-    if (!find_comment(" " + name + "(", d))
-        throw Error("kernel '" + name +
-                    "' has no /// doc comment above its declaration in include/brume/*.hpp");
+    if (!find_comment("brume_" + name, d) || d.lines.empty())
+        throw Error("kernel '" + name + "' has no /// doc comment ending in the line '/// GLSL: brume_" +
+                    name + "' in include/brume/*.hpp");
     return d;
 }
 
@@ -179,9 +178,9 @@ TracedKernel trace_registered(Module& m, const registered& k, int calls = 1) {
 
 StructDoc struct_doc(const std::string& name) {
     kernel_doc d;
-    if (!find_comment("struct " + name + " {", d))
-        throw Error("struct '" + name +
-                    "' has no /// doc comment above its definition in include/brume/*.hpp");
+    if (!find_comment("struct brume_" + name, d) || d.lines.empty())
+        throw Error("struct '" + name + "' has no /// doc comment ending in the line '/// GLSL: struct brume_" +
+                    name + "' in include/brume/*.hpp");
     return {d.header, d.lines};
 }
 

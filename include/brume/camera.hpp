@@ -9,6 +9,7 @@ namespace brume {
 
 /// A pinhole camera looking from `eye` toward `target`, with `up` fixing the roll and a
 /// vertical field of view given as tan(fov_y/2) (dimensionless, > 0).
+/// GLSL: struct brume_pinhole_camera
 template <class F>
 struct pinhole_camera {
     vec3<F> eye;
@@ -29,6 +30,7 @@ BRUME_STRUCT(pinhole_camera, eye, target, up, tan_half_fov_y)
 /// direction).
 /// Float error: 6.7e-7 of the largest direction component (11 ulp) against the long-double
 /// instantiation on the same inputs (brume-numerics, docs/numerics.md).
+/// GLSL: brume_camera_ray
 template <class F>
 ray<F> camera_ray(const pinhole_camera<F>& camera, int_t<F> x, int_t<F> y, int_t<F> width, int_t<F> height) {
     vec3<F> forward = normalize(camera.target - camera.eye);

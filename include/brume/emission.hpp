@@ -166,6 +166,7 @@ F saturate_nan_to_zero(F u) {
 
 /// Planck spectral radiance B(λ,T) [W·sr⁻¹·m⁻²·nm⁻¹] of a blackbody at `kelvin` [K] and
 /// `wavelength_nm` [nm]. See the file comment for the formula, domain and measured error.
+/// GLSL: brume_planck
 template <class F>
 F planck(F wavelength_nm, F kelvin) {
     return call_function<F, describe::planck>(
@@ -187,6 +188,7 @@ F planck(F wavelength_nm, F kelvin) {
 
 /// CIE 1931 XYZ of a blackbody at `kelvin` [K], normalised to Y = 1 (dimensionless).
 /// See the file comment for the band weights and why they cannot underflow.
+/// GLSL: brume_blackbody_xyz
 template <class F>
 vec3<F> blackbody_xyz(F kelvin) {
     return call_function<F, describe::blackbody_xyz>(
@@ -219,6 +221,7 @@ vec3<F> blackbody_xyz(F kelvin) {
 
 /// Linear sRGB (Rec. 709 primaries, D65) of a blackbody at `kelvin` [K], luminance Y = 1,
 /// every component ≥ 0 (out-of-gamut colours desaturated toward white; see the file comment).
+/// GLSL: brume_blackbody_rgb
 template <class F>
 vec3<F> blackbody_rgb(F kelvin) {
     return call_function<F, describe::blackbody_rgb>(
@@ -237,6 +240,7 @@ vec3<F> blackbody_rgb(F kelvin) {
 }
 
 /// ∫ B(λ,T)·ȳ(λ) dλ over 360–830 nm [W·sr⁻¹·m⁻²] (rectangle rule, 5 nm); ×683 lm/W gives cd/m².
+/// GLSL: brume_blackbody_luminance
 template <class F>
 F blackbody_luminance(F kelvin) {
     return call_function<F, describe::blackbody_luminance>(
@@ -315,6 +319,7 @@ std::vector<glm::vec<3, F>> build_blackbody_lut(int entries, F kelvin_lo, F kelv
 /// [kelvin_lo, kelvin_hi] (as built by build_blackbody_lut), clamped to the end entries.
 /// `fetch_entry(int_t<F> k)` returns entry k as vec3<F>; it is only called with
 /// 0 ≤ k ≤ entries − 1. Traceable: no host-side branch on F values.
+/// GLSL: brume_lut_lookup
 template <class F, class Fetch>
 vec3<F> lut_lookup(F kelvin, F kelvin_lo, F kelvin_hi, int_t<F> entries, Fetch&& fetch_entry) {
     using I = int_t<F>;
@@ -335,6 +340,7 @@ vec3<F> lut_lookup(F kelvin, F kelvin_lo, F kelvin_hi, int_t<F> entries, Fetch&&
 
 /// Linear, clamped remap of a density in [density_lo, density_hi] to a temperature in
 /// [kelvin_lo, kelvin_hi] [K]; density_hi == density_lo gives a step at density_lo.
+/// GLSL: brume_density_to_temperature
 template <class F>
 F density_to_temperature(F density, F density_lo, F density_hi, F kelvin_lo, F kelvin_hi) {
     return call_function<F, describe::density_to_temperature>(

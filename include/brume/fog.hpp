@@ -19,6 +19,7 @@ struct exponential_fog_optical_depth;
 }  // namespace describe
 
 /// Exponential height fog: σt(y) = sigma_ref · e^(−(y − ref_height)/scale_height).
+/// GLSL: struct brume_exponential_fog
 template <class F>
 struct exponential_fog {
     F sigma_ref;     ///< extinction at ref_height [1/scene unit], ≥ 0
@@ -44,6 +45,7 @@ BRUME_STRUCT(exponential_fog, sigma_ref, ref_height, scale_height)
 /// Float error: 1.3e-5 relative (174 ulp) against the closed form in long double, from e^(−m):
 /// one ulp of m is |m| ulp of e^(−m), m up to 80 (docs/numerics.md); 9.6e-7 against a
 /// long-double quadrature on the rays of tests/test_fog.cpp.
+/// GLSL: brume_exponential_fog_optical_depth
 template <class F>
 F exponential_fog_optical_depth(const ray<F>& view, F t_min, F t_max, const exponential_fog<F>& fog) {
     F span = t_max - t_min;

@@ -7,6 +7,7 @@
 namespace brume {
 
 /// A ray x(t) = origin + t·direction; direction need not be unit length (t then scales).
+/// GLSL: struct brume_ray
 template <class F>
 struct ray {
     vec3<F> origin;
@@ -17,6 +18,7 @@ BRUME_STRUCT(ray, origin, direction)
 /// Parametric interval where a ray overlaps a box. `hit` is true when the interval is
 /// non-empty and not entirely behind the origin (t_exit ≥ 0). t_enter is negative when the
 /// origin is inside the box: march from max(t_enter, 0).
+/// GLSL: struct brume_box_interval
 template <class F>
 struct box_interval {
     F t_enter;
@@ -57,6 +59,7 @@ void slab(F origin, F direction, F lo, F hi, F& t_near, F& t_far,
 /// Float error: 1.6e-7 relative (2 ulp) measured (brume-numerics, docs/numerics.md).
 /// Outside the domain: box_min > box_max on an axis is an empty box, and a NaN component of
 /// the origin, direction or box gives hit = false, with unspecified t_enter and t_exit.
+/// GLSL: brume_intersect_box
 template <class F>
 box_interval<F> intersect_box(const ray<F>& r, const vec3<F>& box_min, const vec3<F>& box_max) {
     F nx, fx, ny, fy, nz, fz;

@@ -111,6 +111,7 @@ vec3<F> grid_coordinates(const vec3<F>& p, const vec3<F>& box_min, const vec3<F>
 /// difference, plus ~1.5 ulp per lerp level.
 /// Float error: 4.3e-7 relative (5 ulp) against the long-double instantiation on the same
 /// inputs (docs/numerics.md).
+/// GLSL: brume_grid_trilinear
 template <class F, class Fetch>
 F grid_trilinear(const vec3<F>& p, const vec3<F>& box_min, const vec3<F>& box_max, int_t<F> nx,
                  int_t<F> ny, int_t<F> nz, Fetch&& fetch) {

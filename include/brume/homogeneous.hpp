@@ -52,6 +52,7 @@ F exponential_piece(F sigma, F x, F slope, F len) {
 /// counts as 0 (the lit face), so an opaque medium's lit face is lit on every backend.
 /// Float error: 4.5e-6 relative (55 ulp) against the long-double instantiation on the same
 /// inputs (docs/numerics.md); tests/test_homogeneous.cpp compares it with a fine march.
+/// GLSL: brume_homogeneous_box_sun_integral
 template <class F>
 F homogeneous_box_sun_integral(const ray<F>& view, F t_min, F t_max, const vec3<F>& box_min,
                                const vec3<F>& box_max, F sigma_t, const vec3<F>& to_light) {

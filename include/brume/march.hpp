@@ -33,6 +33,7 @@ namespace brume {
 /// How a march samples its interval. Values outside the domains below are not errors inside
 /// a kernel (a shader cannot report one): each has the defined meaning stated, and the CLI and
 /// scene layers reject them before they get here.
+/// GLSL: struct brume_march_settings
 template <class F>
 struct march_settings {
     int_t<F> steps;           ///< number of primary steps N ≥ 1; N < 1 is marched as 1 step
@@ -46,6 +47,7 @@ BRUME_STRUCT(march_settings, steps, offset, exit_transmittance)
 /// Result of a march: premultiplied colour (radiance toward the eye) and the transmittance of
 /// the whole marched interval; composite as `radiance + transmittance·background`,
 /// alpha = 1 − transmittance.
+/// GLSL: struct brume_march_result
 template <class F>
 struct march_result {
     vec3<F> radiance;
@@ -145,6 +147,7 @@ F clamp_exit(F e) {
 /// compensated sums keep it there at any step count: 5.2e-8 (L) and 1.6e-7 (T) at 1e5 and at
 /// 1e6 steps through a smooth field, where plain running sums gave 3.0e-6 and 7.7e-6 at 1e5
 /// steps and up to 4.6 % (T) at 1e6 equal steps (tests/test_stability.cpp, test_march.cpp).
+/// GLSL: brume_march
 template <class F, class Medium, class InScattering>
 march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>& settings,
                       Medium&& medium, InScattering&& in_scattering) {
@@ -192,6 +195,7 @@ march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>
 /// unshadowed 1).
 /// Float error: 5.5e-6 relative measured (1 … 64 steps), from exp of the rounded summed depth
 /// (docs/numerics.md); 3.0e-8 at 1e6 equal steps, where a plain sum gave 2.3 %.
+/// GLSL: brume_shadow_transmittance
 template <class F, class SigmaT>
 F shadow_transmittance(const vec3<F>& position, const vec3<F>& to_light, F distance,
                        int_t<F> steps, SigmaT&& sigma_t) {
@@ -225,6 +229,7 @@ F shadow_transmittance(const vec3<F>& position, const vec3<F>& to_light, F dista
 /// Float error: 6.3e-6 relative measured (1 … 64 steps, growth 1 … 8), from exp of the
 /// rounded summed depth, as the uniform rule (docs/numerics.md); the same at 65 536 steps
 /// (tests/test_march.cpp), where step lengths by recurrence were 1.7e-2 off.
+/// GLSL: brume_shadow_transmittance_graded
 template <class F, class SigmaT>
 F shadow_transmittance_graded(const vec3<F>& position, const vec3<F>& to_light, F distance,
                               int_t<F> steps, F growth, SigmaT&& sigma_t) {
@@ -255,6 +260,7 @@ F shadow_transmittance_graded(const vec3<F>& position, const vec3<F>& to_light, 
 
 /// A directional light (the sun): unit direction toward the light and the irradiance it
 /// delivers to a surface facing it [radiance unit × sr].
+/// GLSL: struct brume_directional_light
 template <class F>
 struct directional_light {
     vec3<F> to_light;
@@ -264,6 +270,7 @@ BRUME_STRUCT(directional_light, to_light, irradiance)
 
 /// A homogeneous-coefficient medium whose density is a field: σa = density·sigma_a,
 /// σs = density·sigma_s at every point (coefficients per unit density).
+/// GLSL: struct brume_density_medium
 template <class F>
 struct density_medium {
     F sigma_a;
@@ -276,6 +283,7 @@ BRUME_STRUCT(density_medium, sigma_a, sigma_s, hg_g, shadow_steps)
 /// The common case in one call: a density field `density(vec3<F>) -> F` inside the box
 /// [box_min, box_max], lit by a directional light with HG phase and shadow rays marched to the
 /// box exit. Returns radiance toward the eye and transmittance (1 where the ray misses).
+/// GLSL: brume_march_density_box
 template <class F, class Density>
 march_result<F> march_density_box(const ray<F>& view, const vec3<F>& box_min, const vec3<F>& box_max,
                                   const march_settings<F>& settings, const density_medium<F>& medium,

@@ -21,6 +21,7 @@ struct coefficients {
 /// Outside the domain it is the plain sum (negative or NaN coefficients give a negative or NaN
 /// σt); the kernels that take σt (optical_depth, transmittance, single_scatter_albedo) treat
 /// σt ≤ 0 and NaN as an empty medium.
+/// GLSL: brume_extinction
 template <class F>
 F extinction(F sigma_a, F sigma_s) {
     return sigma_a + sigma_s;
@@ -37,6 +38,7 @@ F extinction(const coefficients<F>& c) {
 /// coefficients overload). Outside it the result is clamped to [0, 1] (clamp_to_domain):
 /// σs > σt gives 1, σs < 0 gives 0, σt ≤ 0 or NaN gives 0, NaN σs gives 0.
 /// Float error: 6.0e-8 relative (one division, correctly rounded: 0 ulp) measured.
+/// GLSL: brume_single_scatter_albedo
 template <class F>
 F single_scatter_albedo(F sigma_s, F sigma_t) {
     bool_t<F> empty = !(sigma_t > F(0));

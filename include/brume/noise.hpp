@@ -25,6 +25,7 @@ struct cloud_density;
 /// all modulo 2^32. A bijection on uint32 with good avalanche. Defined for every uint.
 /// F only selects the uint type; it defaults to float, so `hash_pcg(5u)` compiles natively
 /// (every native F gives the same result).
+/// GLSL: brume_hash_pcg
 template <class F = float>
 uint_t<F> hash_pcg(uint_t<F> v) {
     return call_function<F, describe::hash_pcg>([](uint_t<F> v_) {
@@ -37,6 +38,7 @@ uint_t<F> hash_pcg(uint_t<F> v) {
 
 /// Hash of an integer lattice point, nested so that each axis permutes the next. Defined for
 /// every int (the conversion to uint wraps). F defaults to float, as for hash_pcg.
+/// GLSL: brume_hash_lattice
 template <class F = float>
 uint_t<F> hash_lattice(int_t<F> x, int_t<F> y, int_t<F> z) {
     using U = uint_t<F>;
@@ -45,6 +47,7 @@ uint_t<F> hash_lattice(int_t<F> x, int_t<F> y, int_t<F> z) {
 
 /// The lattice value at an integer point: the hash's top 24 bits scaled to [0, 1), exact in
 /// float (every 24-bit integer is representable). F defaults to float, as for hash_pcg.
+/// GLSL: brume_lattice_value
 template <class F = float>
 F lattice_value(int_t<F> x, int_t<F> y, int_t<F> z) {
     using U = uint_t<F>;
@@ -92,6 +95,7 @@ F value_noise_body(const vec3<F>& p) {
 /// boundary, so a shader calls it once per octave instead of inlining every octave.
 /// Float error: 1.7e-7 absolute (1.5 ulp of 1) against the long-double instantiation on the
 /// same inputs (the lattice values are exact; brume-numerics, docs/numerics.md).
+/// GLSL: brume_value_noise
 template <class F>
 F value_noise(const vec3<F>& p) {
     return call_function<F, describe::value_noise>([](const vec3<F>& p_) {
@@ -113,6 +117,7 @@ component_t<V> value_noise(const V& p) {
 /// shaders, which a driver unrolls for a constant count).
 /// Float error: 1.4e-6 absolute at up to 8 octaves, |p| ≤ 8, against the long-double
 /// instantiation on the same inputs (docs/numerics.md).
+/// GLSL: brume_fbm_noise
 template <class F>
 F fbm_noise(const vec3<F>& p, int_t<F> octaves) {
     int_t<F> n = max(octaves, int_t<F>(1));
@@ -141,6 +146,7 @@ component_t<V> fbm_noise(const V& p, int octaves) {
 /// for a NaN p, and finite for every p.
 /// Float error: 5.4e-6 absolute (densities reach ~3) against the long-double instantiation on
 /// the same inputs (brume-numerics, docs/numerics.md).
+/// GLSL: brume_cloud_density
 template <class F>
 F cloud_density(const vec3<F>& p) {
     return call_function<F, describe::cloud_density>([](const vec3<F>& p_) {

@@ -32,6 +32,7 @@ struct sample_hg;
 }  // namespace describe
 
 /// Isotropic phase function p = 1/(4π) [1/sr]. Exact to the rounding of 1/(4π).
+/// GLSL: brume_isotropic_phase
 template <class F>
 F isotropic_phase() {
     return call_function<F, describe::isotropic_phase>([]() { return inv_four_pi<F>(); });
@@ -48,6 +49,7 @@ F isotropic_phase() {
 /// [0, 1 − 2^−p], so cosθ = 1 + 1 ulp gives the peak value and g = ±1 a finite, narrowest lobe.
 /// Float error: 4.4e-7 relative (6 ulp) measured for |g| ≤ 0.9999 at every cosθ, including
 /// ±1 and within 1e-9 of ±1; the naive form is 0.1 off at g = 0.999 (docs/numerics.md).
+/// GLSL: brume_hg_phase
 template <class F>
 F hg_phase(F cos_theta, F g) {
     return call_function<F, describe::hg_phase>([](F cos_theta_, F g_) {
@@ -66,6 +68,7 @@ F hg_phase(F cos_theta, F g) {
 /// Typically g1 > 0 (forward corona) and g2 < 0 (back-scatter). Domain: as hg_phase,
 /// blend ∈ [0, 1] (clamped; NaN gives 0, the first lobe).
 /// Float error: 4.7e-7 relative (6 ulp) measured (docs/numerics.md).
+/// GLSL: brume_dual_lobe_hg_phase
 template <class F>
 F dual_lobe_hg_phase(F cos_theta, F g1, F g2, F blend) {
     return call_function<F, describe::dual_lobe_hg_phase>(
@@ -91,6 +94,7 @@ F dual_lobe_hg_phase(F cos_theta, F g1, F g2, F blend) {
 /// Against hg_phase (the approximation, not rounding): largest in the backward tail, 1.5 %
 /// relative at g = 0.1, 23 % at 0.5, 89 % at 0.9 (`brume report --kernels`, docs/report.md).
 /// Float error: 1.8e-6 relative (24 ulp) measured (docs/numerics.md).
+/// GLSL: brume_hg_phase_schlick
 template <class F>
 F hg_phase_schlick(F cos_theta, F g) {
     return call_function<F, describe::hg_phase_schlick>([](F cos_theta_, F g_) {
@@ -139,6 +143,7 @@ G sample_hg_nonnegative(G g, G v) {
 /// The result is clamped to [−1, 1] against rounding.
 /// Float error: 1.2e-6 absolute in cosθ (10 ulp of 1), largest for |g| just above ¼, measured
 /// against the exact inverse CDF (docs/numerics.md).
+/// GLSL: brume_sample_hg
 template <class F>
 F sample_hg(F g, F u) {
     return call_function<F, describe::sample_hg>([](F g_, F u_) {
@@ -162,6 +167,7 @@ F sample_hg(F g, F u) {
 /// unit length gives a result off by as much (no NaN for any finite axis with |axis.z| ≤ 1 +
 /// a few ulp, since the basis divides by sign(z) + z, whose magnitude is ≥ 1).
 /// Float error: 4.3e-7 relative to the unit length (5 ulp), measured (docs/numerics.md).
+/// GLSL: brume_direction_from_cos_theta
 template <class F>
 vec3<F> direction_from_cos_theta(const vec3<F>& axis, F cos_theta, F u) {
     F sign = select(axis.z < F(0), F(-1), F(1));

@@ -60,6 +60,7 @@ F one_minus_exp_over_x_series(F x) {
 /// Form: Taylor series (Horner) for |x| < ln 2, direct 1 − exp(−x) above; no expm1 call.
 /// Float error: 1.2e-7 relative (2 ulp) measured against −expm1 in long double
 /// (docs/numerics.md).
+/// GLSL: brume_one_minus_exp
 template <class F>
 F one_minus_exp(F x) {
     return call_function<F, describe::one_minus_exp>([](F x_) {
@@ -77,6 +78,7 @@ F one_minus_exp(F x) {
 /// forms it as one_minus_exp times albedo weights instead, so that σs·S cannot overflow).
 /// Float error: 1.3e-7 relative (2 ulp) measured against −expm1(−x)/x in long double
 /// (docs/numerics.md).
+/// GLSL: brume_one_minus_exp_over_x
 template <class F>
 F one_minus_exp_over_x(F x) {
     return call_function<F, describe::one_minus_exp_over_x>([](F x_) {
@@ -94,6 +96,7 @@ F one_minus_exp_over_x(F x) {
 /// Domain: σt ≥ 0 [1/scene unit], d ≥ 0 [scene units]. Outside it the result is 0: a
 /// negative or NaN σt or d is an empty segment, so τ ≥ 0 and transmittance ≤ 1 always
 /// (a negative coefficient never amplifies light).
+/// GLSL: brume_optical_depth
 template <class F>
 F optical_depth(F sigma_t, F distance) {
     return select(sigma_t > F(0) && distance > F(0), sigma_t * distance, F(0));
@@ -106,6 +109,7 @@ F optical_depth(F sigma_t, F distance) {
 /// Float error: 3.9e-6 relative measured (at τ ≈ 68, docs/numerics.md). It is ≤ 1 ulp against
 /// exp of the rounded product; against the exact σt·d the product's rounding is amplified by
 /// τ, about ε·(1 + τ)/2 relative. Inherent to any evaluation from a float σt·d.
+/// GLSL: brume_transmittance
 template <class F>
 F transmittance(F sigma_t, F distance) {
     return call_function<F, describe::transmittance>([](F sigma_t_, F distance_) {
@@ -121,6 +125,7 @@ F transmittance(F sigma_t, F distance) {
 /// rounded product: the argument's relative error ε·(1 + τ)/2 becomes about ε·(1 + 2τ)/2
 /// relative in T, twice transmittance's amplification at large τ.
 /// Float error: 7.3e-6 relative measured, against transmittance's 3.9e-6 (docs/numerics.md).
+/// GLSL: brume_transmittance_exp2
 template <class F>
 F transmittance_exp2(F sigma_t, F distance) {
     return call_function<F, describe::transmittance_exp2>([](F sigma_t_, F distance_) {
@@ -133,12 +138,14 @@ F transmittance_exp2(F sigma_t, F distance) {
 /// and exponentiates it, rather than multiplying per-step transmittances, so 1e5 steps do not
 /// compound 1e5 rounding errors of exp. Not clamped: τ < 0 gives e^|τ| > 1 and NaN gives NaN;
 /// a sum of optical_depth values is never negative.
+/// GLSL: brume_transmittance_from_optical_depth
 template <class F>
 F transmittance_from_optical_depth(F tau) {
     return exp(-tau);
 }
 
 /// Adds a homogeneous segment's optical depth to a running total (summed optical depth).
+/// GLSL: brume_accumulate_optical_depth
 template <class F>
 F accumulate_optical_depth(F tau, F sigma_t, F distance) {
     return tau + optical_depth(sigma_t, distance);

@@ -29,9 +29,9 @@ struct ExternInfo {
     std::vector<std::string> doc;  ///< what the user's definition must compute
 };
 
-/// The C++ doc text of a described struct: the `///` comment above `struct <name> {` in
-/// include/brume (embedded at build time), and the header it is in. Throws Error when the
-/// struct has no such comment.
+/// The C++ doc text of a described struct: the `///` comment in include/brume (embedded at
+/// build time) that ends in the line `/// GLSL: struct brume_<name>`, and the header it is in.
+/// Throws Error when the struct has no such comment.
 struct StructDoc {
     std::string header;
     std::vector<std::string> lines;
