@@ -16,6 +16,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/numerics.cpp AND TARGET brume_codegen)
     add_executable(brume-numerics numerics.cpp)
     target_link_libraries(brume-numerics PRIVATE brume::brume brume_codegen brume_warnings)
+    # The measurement, header-only: brume/conformance/numerics.hpp.
+    target_include_directories(brume-numerics PRIVATE ${PROJECT_SOURCE_DIR}/conformance/include)
 
     if(BRUME_BUILD_TESTS)
         # Every kernel on its description's inputs; the full measurement (about a minute in

@@ -8,9 +8,9 @@
 //   --reduced    every kernel on its description's inputs only, without the extra samples
 //                (a quick check that every kernel runs without a bad sample; its figures are
 //                not the ones docs/numerics.md quotes).
-// The measurement itself lives in numerics_measure.hpp, shared with
+// The measurement itself lives in brume/conformance/numerics.hpp, shared with
 // tests/test_numerics_doc.cpp, which checks the doc's figures against a fresh run.
-#include "numerics_measure.hpp"
+#include <brume/conformance/numerics.hpp>
 
 #include <chrono>
 #include <cstdio>

@@ -6,8 +6,8 @@
 
 file(GLOB brume_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(SORT brume_test_sources)
-# examples/numerics_measure.hpp (test_numerics_doc, test_stability) evaluates the kernels with
-# the code generator's reference media (brume/codegen/reference_media.hpp).
+# brume/conformance/numerics.hpp (test_numerics_doc, test_stability), a header of conformance/,
+# evaluates the kernels with the code generator's reference media (brume/codegen/reference_media.hpp).
 if(NOT TARGET brume_codegen)
     list(REMOVE_ITEM brume_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/test_numerics_doc.cpp
                                         ${CMAKE_CURRENT_SOURCE_DIR}/test_stability.cpp)
@@ -20,8 +20,6 @@ foreach(source IN LISTS brume_test_sources)
 
     add_executable(${target} ${source})
     target_link_libraries(${target} PRIVATE brume::brume brume_doctest_main brume_warnings)
-    # examples/numerics_measure.hpp: the measurement that docs/numerics.md quotes.
-    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples)
     target_compile_definitions(${target} PRIVATE BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                  BRUME_CMAKE_COMMAND="${CMAKE_COMMAND}")
 
@@ -30,7 +28,10 @@ foreach(source IN LISTS brume_test_sources)
         target_compile_definitions(${target} PRIVATE BRUME_BINARY_DIR="${PROJECT_BINARY_DIR}")
     endif()
     if(stem STREQUAL "numerics_doc" OR stem STREQUAL "stability")
+        # The measurement that docs/numerics.md quotes: header-only, so its include folder and
+        # the code generator (reference media) without the conformance library's GPU runtime.
         target_link_libraries(${target} PRIVATE brume_codegen)
+        target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/conformance/include)
     endif()
 
     brume_discover_tests(${target} PREFIX "${stem}/")

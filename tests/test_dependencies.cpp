@@ -386,3 +386,25 @@ TEST_CASE("the dependency check catches a package left out of install-deps") {
     CHECK(tried >= 5);
     CHECK(zlib_tried);
 }
+
+TEST_CASE("the shipped brume command compiles nothing from examples/") {
+    // examples/ is sample code, not part of what `brume` is built from: every header its
+    // objects were compiled with (the compilers' dependency files) lies outside it.
+    const fs::path objects = binary_dir / "tools" / "CMakeFiles" / "brume_cli.dir";
+    REQUIRE_MESSAGE(fs::is_directory(objects), objects.string() << ": build brume_cli first");
+    const std::string examples = (fs::path(BRUME_SOURCE_DIR) / "examples").lexically_normal().string() + "/";
+    std::size_t depfiles = 0;
+    for (const auto& e : fs::recursive_directory_iterator(objects)) {
+        const std::string name = e.path().filename().string();
+        if (!e.is_regular_file() || name.size() < 4 || name.compare(name.size() - 4, 4, ".o.d") != 0) continue;
+        ++depfiles;
+        std::string text = read_text(e.path());
+        std::replace(text.begin(), text.end(), '\\', ' ');
+        std::istringstream words(text);
+        for (std::string w; words >> w;) {
+            CAPTURE(e.path().string());
+            CHECK_MESSAGE(fs::path(w).lexically_normal().string().rfind(examples, 0) != 0, w);
+        }
+    }
+    CHECK(depfiles > 0);
+}

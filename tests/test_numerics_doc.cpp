@@ -1,6 +1,6 @@
 // docs/numerics.md against a fresh measurement: the doc quotes the Markdown table of
 // brume-numerics (examples/numerics.cpp) between <!-- numerics-table:begin --> and
-// <!-- numerics-table:end -->. This test runs the same measurement (examples/numerics_measure.hpp)
+// <!-- numerics-table:end -->. This test runs the same measurement (brume/conformance/numerics.hpp)
 // and checks that
 //   - the tool measures exactly brume::all_kernels, in its order, and every kernel of
 //     all_kernels has a row in the quoted table and a section in the doc, and the table has no
@@ -14,7 +14,7 @@
 // If a kernel changes, regenerate the table with `brume-numerics --markdown` and paste it.
 #include <doctest/doctest.h>
 
-#include "numerics_measure.hpp"  // examples/
+#include <brume/conformance/numerics.hpp>
 
 #include <brume/kernels.hpp>
 

@@ -1,6 +1,6 @@
 // Stiff and extreme inputs: every kernel stays finite and non-negative (cosθ from sample_hg in
 // [−1, 1]) and within a stated relative error of a long-double reference evaluated on the same
-// F inputs (cast up exactly). References are those of examples/numerics_measure.hpp (the
+// F inputs (cast up exactly). References are those of brume/conformance/numerics.hpp (the
 // brume-numerics tool): −expm1l, expl, a cancellation-free HG in long double, the HG inverse
 // CDF refined on the closed-form CDF, Planck with expm1l, and the long-double instantiation of
 // the march.
@@ -11,7 +11,7 @@
 // Debian 12 / g++ 12.2 / glibc 2.36, x86-64, -O2 and -O0 alike (the bounds leave ~1.5–3× room).
 #include <doctest/doctest.h>
 
-#include "numerics_measure.hpp"  // examples/
+#include <brume/conformance/numerics.hpp>
 
 #include <brume/brume.hpp>
 

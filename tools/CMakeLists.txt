@@ -25,8 +25,7 @@ if(TARGET brume_conformance)
     target_link_libraries(brume_cli PRIVATE brume_conformance)
     target_compile_definitions(brume_cli PRIVATE BRUME_HAVE_CONFORMANCE=1)
     # brume report --kernels (kernel_report.cpp, below): the numerics measurement
-    # (examples/numerics_measure.hpp) and conformance's batches and GPU runs.
-    target_include_directories(brume_cli PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+    # (brume/conformance/numerics.hpp) and conformance's batches and GPU runs.
 endif()
 
 # Scene files (brume glsl/spirv SCENE, brume render): scene/, render/ and the runtime.
@@ -97,7 +96,7 @@ target_compile_definitions(brume_tools_tests PRIVATE
     BRUME_CLI_PATH="${cli}" BRUME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # test_report_kernels.cpp runs the report's measurements on descriptions of its own.
 target_include_directories(brume_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools
-                                                     ${PROJECT_SOURCE_DIR}/examples
+                                                     ${PROJECT_SOURCE_DIR}/conformance/include
                                                      ${PROJECT_SOURCE_DIR}/fuzz)
 # test_cli_fuzz_regressions.cpp replays the command-line fuzz target (fuzz/, tools/cli.hpp).
 target_link_libraries(brume_tools_tests PRIVATE CLI11::CLI11)

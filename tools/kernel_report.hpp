@@ -1,7 +1,7 @@
 // kernel_report.hpp - `brume report --kernels`: every kernel's float error and cost, and the
 // cheaper variants' error against the kernel they stand in for (docs/report.md, "Kernel report").
 //
-// Errors come from the numerics measurement (examples/numerics_measure.hpp, the one behind
+// Errors come from the numerics measurement (brume/conformance/numerics.hpp, the one behind
 // docs/numerics.md); a variant's error against its exact kernel is the variant in float on the
 // same inputs against the exact kernel in long double (kernel_report_measure.hpp). Costs are ns
 // per call natively and per invocation on Vulkan and GLES, from the conformance batch of each

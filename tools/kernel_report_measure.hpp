@@ -19,7 +19,7 @@
 #include <brume/codegen/reference_media.hpp>
 #include <brume/kernels.hpp>
 
-#include "numerics_measure.hpp"
+#include <brume/conformance/numerics.hpp>
 
 namespace brume::tools::kernel_cost {
 

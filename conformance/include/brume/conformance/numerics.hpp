@@ -1,4 +1,5 @@
-// numerics_measure.hpp - the measurement behind brume-numerics and docs/numerics.md.
+// brume/conformance/numerics.hpp - the measurement behind brume-numerics, docs/numerics.md and
+// the error columns of `brume report --kernels` (header-only).
 //
 // The kernels measured are brume::all_kernels (brume/kernels.hpp), in its order, and each is
 // evaluated through its one description (brume/kernel.hpp): kernel::evaluate<F, K>(r, media)
@@ -36,8 +37,9 @@
 // the reference (intersect_box's hit flag). The test tests/test_numerics_doc.cpp requires no
 // bad samples.
 //
-// Used by examples/numerics.cpp (the tool) and tests/test_numerics_doc.cpp (which checks the
-// figures quoted in docs/numerics.md against a fresh measurement).
+// Used by examples/numerics.cpp (the tool), tools/kernel_report.cpp (brume report --kernels)
+// and tests/test_numerics_doc.cpp (which checks the figures quoted in docs/numerics.md against
+// a fresh measurement).
 #pragma once
 
 #include <brume/brume.hpp>
