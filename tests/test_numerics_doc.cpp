@@ -11,7 +11,7 @@
 //     (the doc never understates) and at most twice it (so it stays informative);
 //   - no kernel produced a bad sample (non-finite, negative, cosθ outside [−1, 1], hit-flag
 //     mismatch).
-// If a kernel changes, regenerate the table with `brume-numerics --markdown` and paste it.
+// If a kernel changes, regenerate with `brume-numerics --update-doc docs/numerics.md`.
 #include <doctest/doctest.h>
 
 #include <brume/conformance/numerics.hpp>
@@ -194,13 +194,33 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
     SUBCASE("docs/numerics.md quotes the brume-numerics table with the command that produced it") {
         const std::string doc = read_doc();
         REQUIRE(!doc.empty());
-        CHECK(doc.find("brume-numerics --markdown") != std::string::npos);
+        CHECK(doc.find("brume-numerics --update-doc docs/numerics.md") != std::string::npos);
         const quoted_table& t = doc_table();
         REQUIRE(t.found);
         // The header is the tool's, verbatim.
         CHECK(cells(std::string(nm::table_header())
                         .substr(0, std::string(nm::table_header()).find('\n'))) == t.header);
     }
+    SUBCASE("docs/numerics.md's table and measured lines are what brume-numerics --update-doc writes") {
+        // The full measurement (release preset) is deterministic: the doc's generated parts
+        // are its output byte for byte, the prose around them untouched. The lean run samples
+        // less, so it is held to the bounds below instead.
+        const std::string doc = read_doc();
+        if (!lean) {
+            const std::string fresh = nm::updated_doc(doc, measured());
+            CHECK_MESSAGE(fresh == doc, "regenerate: build/release/examples/brume-numerics --update-doc docs/numerics.md");
+        }
+        // The generator finds what it rewrites, and refuses a doc without it.
+        CHECK_THROWS_WITH_AS(nm::updated_doc("no markers", measured()), doctest::Contains("table markers"),
+                             std::runtime_error);
+        std::string no_line = doc;
+        const std::size_t at = no_line.find(std::string("\n") + nm::measured_prefix);
+        REQUIRE(at != std::string::npos);
+        no_line.replace(at + 1, std::string(nm::measured_prefix).size(), "Quoted: ");
+        CHECK_THROWS_WITH_AS(nm::updated_doc(no_line, measured()), doctest::Contains("has no line starting"),
+                             std::runtime_error);
+    }
+
     SUBCASE("brume-numerics measures every kernel of brume::all_kernels, in its order") {
         std::vector<std::string> tool;
         for (const auto& r : measured()) tool.push_back(r.kernel);

@@ -1397,4 +1397,48 @@ inline std::string markdown_table(const std::vector<kernel_report>& rows) {
     return t;
 }
 
+// ---- docs/numerics.md, generated ---------------------------------------------------------------
+
+inline constexpr const char* table_begin = "<!-- numerics-table:begin -->";
+inline constexpr const char* table_end = "<!-- numerics-table:end -->";
+inline constexpr const char* measured_prefix = "Measured (from the table): ";
+
+/// The sentence that closes each kernel's section of docs/numerics.md: its row's figures.
+inline std::string measured_sentence(const kernel_report& r) {
+    return std::string(measured_prefix) + "float max rel " + round_up(r.as_float.max_rel) + ", max ulp " +
+           round_up(r.as_float.max_ulp) + "; double max rel " + round_up(r.as_double.max_rel) +
+           ", max ulp " + round_up(r.as_double.max_ulp) + ".";
+}
+
+/// `doc` (docs/numerics.md) with what the measurement `rows` makes of it: the table between
+/// table_begin and table_end, and in each kernel's section (from "### `name`" to the next
+/// heading) the line that starts with measured_prefix. Only these are generated; the prose is
+/// the doc's. Throws std::runtime_error naming what is missing: a marker, a kernel's section,
+/// or its measured line (once per section).
+inline std::string updated_doc(const std::string& doc, const std::vector<kernel_report>& rows) {
+    const std::size_t b = doc.find(table_begin), e = doc.find(table_end);
+    if (b == std::string::npos || e == std::string::npos || e < b)
+        throw std::runtime_error(std::string("the table markers ") + table_begin + " and " + table_end +
+                                 " are missing or out of order");
+    std::string out = doc.substr(0, b) + table_begin + "\n" + markdown_table(rows) + doc.substr(e);
+    for (const kernel_report& r : rows) {
+        const std::string heading = "\n### `" + r.kernel + "`\n";
+        const std::size_t at = out.find(heading);
+        if (at == std::string::npos) throw std::runtime_error("no section '### `" + r.kernel + "`'");
+        const std::size_t next = out.find("\n#", at + heading.size());
+        const std::size_t stop = next == std::string::npos ? out.size() : next;
+        const std::size_t line = out.find(std::string("\n") + measured_prefix, at);
+        if (line == std::string::npos || line >= stop)
+            throw std::runtime_error("the section of `" + r.kernel + "` has no line starting '" +
+                                     measured_prefix + "'");
+        if (out.find(std::string("\n") + measured_prefix, line + 1) < stop)
+            throw std::runtime_error("the section of `" + r.kernel + "` has two lines starting '" +
+                                     measured_prefix + "'");
+        const std::size_t line_end = out.find('\n', line + 1);
+        out.replace(line + 1, (line_end == std::string::npos ? out.size() : line_end) - line - 1,
+                    measured_sentence(r));
+    }
+    return out;
+}
+
 }  // namespace brume_numerics
