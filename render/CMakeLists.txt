@@ -59,7 +59,11 @@ foreach(source IN LISTS render_tests)
     target_compile_options(${target} PRIVATE ${BRUME_RENDER_FP_FLAGS})
     target_compile_definitions(${target} PRIVATE
         BRUME_RENDER_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/test-output")
-    brume_discover_tests(${target} PREFIX "render/${stem}/" TIMEOUT 600 SKIP_77)
+    if(stem STREQUAL "report")  # a case in the doctest suite "timing" (cmake/BrumeTesting.cmake)
+        brume_discover_tests(${target} PREFIX "render/${stem}/" TIMEOUT 600 SKIP_77 LABELS_FROM_SUITES)
+    else()
+        brume_discover_tests(${target} PREFIX "render/${stem}/" TIMEOUT 600 SKIP_77)
+    endif()
 endforeach()
 
 # The skip path, forced: without a Vulkan ICD or an EGL vendor library the GPU comparisons must

@@ -166,7 +166,7 @@ std::vector<record> pinned(std::vector<record> rs, std::size_t offset, double va
 }
 
 /// The numerics measurement's float inputs of K: its description's, plus the extra sample set
-/// of its numerics entry unless quick.
+/// of its description's numerics() unless quick.
 template <class K>
 std::vector<record> numerics_records(const std::map<std::string, nm::kernel_spec>& specs,
                                      bool quick) {

@@ -44,6 +44,33 @@ ray<F> camera_ray(const pinhole_camera<F>& camera, int_t<F> x, int_t<F> y, int_t
 
 // ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
 
+// ---- Numerics: the samples and references of docs/numerics.md -------------------------------
+
+// Extra samples and independent long-double references of this header's kernels, named by
+// their descriptions' numerics() (brume/kernel_numerics.hpp).
+namespace kernel::numerics {
+
+template <class F>
+std::vector<record> samples_camera_ray() {
+    std::vector<record> out;
+    source rng(1717);
+    using V = glm::vec<3, F>;
+    for (int k = 0; k < 20000; ++k) {
+        const F distance = F(rng.uniform(1, 10));
+        const V eye = random_unit<F>(rng) * distance;
+        const ld z = rng.uniform(-1, 1), y = rng.uniform(-1, 1), x = rng.uniform(-1, 1);
+        const V target{F(x), F(y), F(z)};
+        const V up_dir = random_unit<F>(rng);
+        const F tan_half = F(rng.log_uniform(0.05L, 3));
+        const int width = 1 + rng.pick(2048), height = 1 + rng.pick(2048);
+        const int px = rng.pick(width), py = rng.pick(height);
+        out.push_back(make_record(eye, target, up_dir, tan_half, px, py, width, height));
+    }
+    return out;
+}
+
+}  // namespace kernel::numerics
+
 namespace describe {
 
 struct camera_ray {
@@ -66,6 +93,16 @@ struct camera_ray {
                 .tolerance = {flush_floor, "3 normalize (2 ulp inversesqrt), 2 divisions: ~10 ulp"}};
     }
     /// The ray: origin (the eye) and unit direction.
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "eye at 1 … 10 from [−1, 1]³ targets, random up, tan(fov/2) ∈ [0.05, 3], "
+                  "images up to 2048², random pixels",
+        .stable_form = "normalised forward, right = forward × up, pixel-centre offsets",
+        .extra = in_both([]<class F>() { return samples_camera_ray<F>(); }),
+        .lo = -signed_range};
+    }
     static void evaluate(auto& a) {
         auto camera = kernel::read<pinhole_camera>(a);
         auto x = a.i();

@@ -360,6 +360,131 @@ F density_to_temperature(F density, F density_lo, F density_hi, F kelvin_lo, F k
 // Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
 // reference where the reference is a normal float: median / max.
 
+// ---- Numerics: the samples and references of docs/numerics.md -------------------------------
+
+// Extra samples and independent long-double references of this header's kernels, named by
+// their descriptions' numerics() (brume/kernel_numerics.hpp).
+namespace kernel::numerics {
+
+/// The colour kernels clamp T to [1e-3, 1e20] K; the references do the same.
+inline ld colour_temperature(const record& r) { return std::clamp(ld(r[0]), 1e-3L, 1e20L); }
+
+// Planck constants as in brume/emission.hpp (from the SI 2019 exact h, c and k).
+inline constexpr ld c1_nm = 1.191042972e20L;  // c1L·1e36
+inline constexpr ld c2_nm = 1.438776877e7L;   // c2·1e9
+
+/// B(λ, T) = c1/λ⁵ / expm1(c2/(λT)); 0 for T ≤ 0 and where expm1 overflows long double.
+inline ld ref_planck(ld lambda, ld kelvin) {
+    if (kelvin <= 0) return 0;
+    const ld l2 = lambda * lambda;
+    return c1_nm / (l2 * l2 * lambda) / std::expm1(c2_nm / (lambda * kelvin));
+}
+
+inline ld cie(const auto& table, int i) { return ld(table.values[std::size_t(i)]); }
+
+/// XYZ / Y by direct summation over the 95 CIE bands, with B(λ)/B(830 nm) as
+/// (830/λ)⁵ · e^(−(c2/T)(830 − λ)/(830λ)) · expm1(c2/(830T))/expm1(c2/(λT)) (using expm1 where the
+/// kernel uses 1 − e^(−x)), so that 1 K does not underflow; (830 − λ)/(830λ) rather than
+/// 1/λ − 1/830 keeps the exponent free of cancellation.
+inline glm::vec<3, ld> ref_xyz(ld kelvin) {
+    ld X = 0, Y = 0, Z = 0;
+    const ld k = c2_nm / kelvin;
+    for (int i = 0; i < 95; ++i) {
+        const ld lambda = 360 + 5 * i;
+        const ld r = 830 / lambda;
+        const ld w = r * r * r * r * r * std::exp(-k * (830 - lambda) / (830 * lambda)) *
+                     std::expm1(-k / 830) / std::expm1(-k / lambda);
+        X += w * cie(brume::detail::cie1931_x, i);
+        Y += w * cie(brume::detail::cie1931_y, i);
+        Z += w * cie(brume::detail::cie1931_z, i);
+    }
+    return {X / Y, 1, Z / Y};
+}
+
+/// XYZ → linear sRGB (the matrix of brume/emission.hpp, IEC 61966-2-1), then the kernel's documented desaturation toward white.
+inline glm::vec<3, ld> ref_rgb(ld kelvin) {
+    const glm::vec<3, ld> c = ref_xyz(kelvin);
+    ld rgb[3] = {3.2409699L * c.x - 1.5373832L * c.y - 0.4986108L * c.z,
+                 -0.9692436L * c.x + 1.8759675L * c.y + 0.0415551L * c.z,
+                 0.0556301L * c.x - 0.2039770L * c.y + 1.0569715L * c.z};
+    const ld m = std::min({ld(0), rgb[0], rgb[1], rgb[2]});
+    return {(rgb[0] - m) / (1 - m), (rgb[1] - m) / (1 - m), (rgb[2] - m) / (1 - m)};
+}
+
+inline ld ref_luminance(ld kelvin) {
+    ld sum = 0;
+    for (int i = 0; i < 95; ++i)
+        sum += ref_planck(360 + 5 * i, kelvin) * cie(brume::detail::cie1931_y, i);
+    return sum * 5;
+}
+
+template <class F>
+std::vector<record> samples_planck() {
+    std::vector<record> out;
+    const std::vector<F> ts = log_grid<F>(1, 1e7L, 601);
+    for (F lambda : log_grid<F>(100, 20000, 120))
+        for (F t : ts) out.push_back(make_record(lambda, t));
+    for (F lambda : {F(360), F(550), F(830)})
+        for (F t : ts) out.push_back(make_record(lambda, t));
+    // Random: a third over the whole domain, a third where x = c2/(λT) ∈ [30, 115], the stiff
+    // end where the error (≈ x·ε) grows, and a third at λ ∈ [100, 120] nm, x ∈ [95, 115],
+    // where it peaks: the largest x at which B is still a normal float.
+    source rng(1313);
+    for (int k = 0; k < 300000; ++k) {
+        const int part = k % 3;
+        const F lambda = F(part == 2 ? rng.uniform(100, 120) : rng.log_uniform(100, 20000));
+        const F t = part == 0   ? F(rng.log_uniform(1, 1e7L))
+                    : part == 1 ? F(c2_nm / (ld(lambda) * rng.uniform(30, 115)))
+                                : F(c2_nm / (ld(lambda) * rng.uniform(95, 115)));
+        out.push_back(make_record(lambda, t));
+    }
+    return out;
+}
+
+/// T ∈ [1, 1e7] K: 400 log-spaced and 10000 log-uniform random.
+template <class F>
+std::vector<record> samples_temperature() {
+    std::vector<record> out;
+    for (F t : log_grid<F>(1, 1e7L, 400)) out.push_back(make_record(t));
+    source rng(1414);
+    for (int k = 0; k < 10000; ++k) out.push_back(make_record(F(rng.log_uniform(1, 1e7L))));
+    return out;
+}
+
+template <class F>
+std::vector<record> samples_lut_lookup() {
+    std::vector<record> out;
+    const int entries = 64;
+    const F lo = F(1000), hi = F(12000);
+    auto one = [&](F t) { out.push_back(make_record(t, lo, hi, entries)); };
+    // Every node, 0, 1e9 and uniform over [500, 13000] K.
+    for (int k = 0; k < entries; ++k)
+        one(F(ld(lo) + (ld(hi) - ld(lo)) * ld(k) / ld(entries - 1)));
+    one(F(0));
+    one(F(1e9));
+    source rng(909);
+    for (int k = 0; k < 49934; ++k) one(F(rng.uniform(500, 13000)));
+    return out;
+}
+
+template <class F>
+std::vector<record> samples_density_to_temperature() {
+    std::vector<record> out;
+    source rng(1010);
+    for (int k = 0; k < 50000; ++k) {
+        const F rho_lo = F(rng.uniform(-1, 1));
+        const ld span = rng.log_uniform(1e-3L, 1e3L) * (rng.pick(5) == 0 ? -1 : 1);
+        const F rho_hi = k % 500 == 0 ? rho_lo : F(ld(rho_lo) + span);
+        const F rho = F(ld(rho_lo) + span * rng.uniform(-0.5L, 1.5L));
+        const F t_lo = F(rng.uniform(100, 2000));
+        const F t_hi = F(ld(t_lo) + rng.uniform(0, 1e4L));
+        out.push_back(make_record(rho, rho_lo, rho_hi, t_lo, t_hi));
+    }
+    return out;
+}
+
+}  // namespace kernel::numerics
+
 namespace describe {
 
 // x = (c2/λ)/T carries two 2.5-ulp divisions; e^(−x/2)·e^(−x/2) turns them into ~5x ulp
@@ -376,6 +501,17 @@ struct planck {
                                 {360.0f, 830.0f, 100.0f, 1.0f, 5e4f}),
                            real("kelvin", log_uniform(1, 1e7), t)},
                 .tolerance = {flush_floor, "~(7x + 15) ulp, x = c2/(lambda T): median 29, p90 250"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "λ ∈ [100, 20000] nm (120) and 360, 550, 830 nm × T ∈ [1, 1e7] K (601), 3e5 "
+                  "random, ⅔ at the stiff end",
+        .stable_form = "e^(−x/2)·(c1/λ⁵)·e^(−x/2) / (1 − e^(−x)): underflows to 0, never inf/inf",
+        .reference = "c1/λ⁵ / expm1l(c2/(λT))",
+        .extra = in_both([]<class F>() { return samples_planck<F>(); }),
+        .ref = [](const record& r) { return one(ref_planck(ld(r[0]), ld(r[1]))); }};
     }
     static void evaluate(auto& a) {
         auto l = a.f();
@@ -401,6 +537,16 @@ struct blackbody_xyz {
                                         colour_kelvin_extremes())},
                 .tolerance = {kernel::flush_floor, "95 weighted bands / Y: median 120 ulp, p90 280"}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "T ∈ [1, 1e7] K (400 log-spaced, 1e4 random)",
+        .stable_form = "band weights relative to 830 nm (no 0/0 at 1 K)",
+        .reference = "95-band sum with expm1l, weights relative to 830 nm",
+        .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
+        .ref = [](const record& r) { return three(ref_xyz(colour_temperature(r))); }};
+    }
     static void evaluate(auto& a) { a.out(brume::blackbody_xyz(a.f())); }
 };
 
@@ -414,6 +560,16 @@ struct blackbody_rgb {
                 .tolerance = {kernel::flush_floor,
                               "xyz + cancelling 3x3 matrix + desaturation: median 1.9e3 ulp"}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "T ∈ [1, 1e7] K (400 log-spaced, 1e4 random)",
+        .stable_form = "XYZ → sRGB matrix, desaturation toward white",
+        .reference = "matrix and desaturation of the XYZ reference",
+        .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
+        .ref = [](const record& r) { return three(ref_rgb(colour_temperature(r))); }};
+    }
     static void evaluate(auto& a) { a.out(brume::blackbody_rgb(a.f())); }
 };
 
@@ -424,6 +580,18 @@ struct blackbody_luminance {
         return {.params = {kernel::real("kelvin", kernel::log_uniform(1, 1e7),
                                         {0.0f, 1.0f, 170.0f, 200.0f, 300.0f, 6504.0f, 1e7f})},
                 .tolerance = {kernel::flush_floor, "95 planck terms summed: median 100 ulp, p90 420"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "T ∈ [1, 1e7] K (400 log-spaced, 1e4 random)",
+        .stable_form = "95-band sum of the stable planck",
+        .reference = "Σ B·ȳ·5 nm, B with expm1l",
+        .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
+        .ref = [](const record& r) {
+            return one(r[0] > 0 ? ref_luminance(std::min(ld(r[0]), 1e20L)) : 0);
+        }};
     }
     static void evaluate(auto& a) { a.out(brume::blackbody_luminance(a.f())); }
 };
@@ -445,6 +613,20 @@ struct density_to_temperature {
                           {0.5f, 0.5f, 0.5f, 300.0f, 2000.0f},
                           {0.6f, 0.5f, 0.5f, 300.0f, 2000.0f},
                           {0.25f, 1.0f, 0.0f, 300.0f, 2000.0f}}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "ranges 1e-3 … 1e3 (⅕ reversed, 1% empty), ρ ± ½ range outside",
+        .stable_form = "clamped remap, divisor replaced by 1 where the range is empty",
+        .reference = "the same remap",
+        .extra = in_both([]<class F>() { return samples_density_to_temperature<F>(); }),
+        .ref = [](const record& r) {
+            const ld rho = ld(r[0]), lo = ld(r[1]), span = ld(r[2]) - lo;
+            const ld u = span != 0 ? std::clamp((rho - lo) / span, ld(0), ld(1)) : (rho < lo ? 0 : 1);
+            return one(ld(r[3]) + (ld(r[4]) - ld(r[3])) * u);
+        }};
     }
     static void evaluate(auto& a) {
         auto rho = a.f();
@@ -477,6 +659,28 @@ struct lut_lookup {
                           {999.0f, 1000.0f, 1000.0f, 8.0f},
                           {1000.0f, 1000.0f, 1000.0f, 8.0f},
                           {5000.0f, 1000.0f, 9000.0f, 1.0f}}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "64 entries on [1000, 12000] K; T at the nodes, 0, 1e9, [500, 13000]",
+        .stable_form = "clamped node position, NaN-safe saturate",
+        .reference = "linear interpolation of the same entries",
+        .extra = in_both([]<class F>() { return samples_lut_lookup<F>(); }),
+        .ref = [](const record& r) {
+            // The kernel's documented map: clamped to the end entries, a step where the span
+            // is empty, entry 0 for a single entry (and for entries ≤ 0).
+            const ld t = ld(r[0]), lo = ld(r[1]), span = ld(r[2]) - lo;
+            const long last = std::max(long(r[3]) - 1, 0L);
+            const ld u = span > 0 ? std::clamp((t - lo) / span, ld(0), ld(1)) : (t >= lo ? 1 : 0);
+            const ld pos = u * ld(last);
+            const long i0 = std::clamp(long(std::floor(pos)), 0L, std::max(last - 1, 0L));
+            const long i1 = std::min(i0 + 1, last);
+            const ld f = pos - ld(i0);
+            const auto entry = [](int k) { return brume::ext::lut_entry::reference<ld>(k); };
+            return three(entry(int(i0)) * (1 - f) + entry(int(i1)) * f);
+        }};
     }
     static void evaluate(auto& a) {
         auto t = a.f();

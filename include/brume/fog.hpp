@@ -98,6 +98,29 @@ struct exponential_fog_optical_depth {
                           {0, 3, 0, 0, -1, 0, 0, 6, 0.5f, 0, 1},
                           {0, -60, 0, 0.6f, 0.8f, 0, 0, 5, 0.5f, 0, 1}}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "σ·e^(−m)·L, m the lower end's height, L = Δ·(1 − e^(−\\|x\\|))/\\|x\\| (series "
+                       "below ln 2) or (1 − e^(−\\|x\\|))·H/\\|d_y\\| for \\|x\\| ≥ 1",
+        .reference = "σ·e^(min(−m, 80))·Δ·(−expm1l(−\\|x\\|))/\\|x\\| in long double (the exact "
+                     "integral below the density cap)",
+        .ref = [](const record& r) {
+            // view (o, d), t_min, t_max, fog (sigma_ref, ref_height, scale_height)
+            const ld oy = ld(r[1]), dy = ld(r[4]), t0 = ld(r[6]), t1 = ld(r[7]);
+            const ld sigma = ld(r[8]), h = ld(r[9]), H = ld(r[10]) > 0 ? ld(r[10]) : ld(1e-30);
+            const ld span = t1 > t0 ? t1 - t0 : 0;
+            if (!(sigma > 0) || span == 0) return one(0);
+            const ld a0 = (oy + t0 * dy - h) / H, x = std::fabs(dy) * span / H;
+            const ld m = dy < 0 ? a0 - x : a0;
+            const ld density = std::exp(std::min(-m, ld(80)));
+            const ld weighted = x == 0 ? span
+                                : std::isinf(span) ? H / std::fabs(dy)
+                                                   : -std::expm1(-x) * H / std::fabs(dy);
+            return one(sigma * density * weighted);
+        }};
+    }
     static void evaluate(auto& a) {
         auto view = kernel::read<ray>(a);
         auto t0 = a.f();

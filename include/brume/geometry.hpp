@@ -157,6 +157,47 @@ box_interval<F> intersect_hull(const ray<F>& r, const vec3<F>& box_min, const ve
 // Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
 // reference where the reference is a normal float: median / max.
 
+// ---- Numerics: the samples and references of docs/numerics.md -------------------------------
+
+// Extra samples and independent long-double references of this header's kernels, named by
+// their descriptions' numerics() (brume/kernel_numerics.hpp).
+namespace kernel::numerics {
+
+template <class F>
+std::vector<record> samples_intersect_box() {
+    std::vector<record> out;
+    source rng(808);
+    using V = glm::vec<3, F>;
+    auto draw3 = [&](ld lo, ld hi) {
+        const ld z = rng.uniform(lo, hi), y = rng.uniform(lo, hi), x = rng.uniform(lo, hi);
+        return glm::vec<3, ld>(x, y, z);
+    };
+    for (int k = 0; k < 100000; ++k) {
+        const ld size = rng.log_uniform(1e-2L, 1e2L);
+        const glm::vec<3, ld> centre = draw3(-10, 10);
+        const glm::vec<3, ld> below = draw3(0.2L, 1), above = draw3(0.2L, 1);
+        const V lo(centre - size * below), hi(centre + size * above);
+        // Origins inside and around the box, aimed roughly at it; a quarter of the directions
+        // get one or two components of +0 or −0 (rays parallel to slabs).
+        const V origin(centre + 3 * size * draw3(-1, 1));
+        V dir = random_unit<F>(rng);
+        const glm::vec<3, ld> aim = centre - up(origin);
+        if (rng.pick(2) == 0) {
+            const ld n = std::sqrt(aim.x * aim.x + aim.y * aim.y + aim.z * aim.z);
+            if (n > 0) dir = V(aim / n + 0.2L * up(dir));
+        }
+        if (rng.pick(4) == 0) {
+            const int axis = rng.pick(3);
+            dir[axis] = rng.pick(2) ? F(0) : F(-0.0);
+            if (rng.pick(2)) dir[(axis + 1) % 3] = rng.pick(2) ? F(0) : F(-0.0);
+        }
+        out.push_back(make_record(origin, dir, lo, hi));
+    }
+    return out;
+}
+
+}  // namespace kernel::numerics
+
 namespace describe {
 
 // Per slab 1/d (2.5 ulp) times (lo − o) (1 ulp + the subtraction's 1 ulp, which cancels when
@@ -186,6 +227,18 @@ struct intersect_box {
                           {1, 1, 1, -1, -0.0f, 0, -1, -1, -1, 1, 1, 1},
                           {0, 0, 5, 0, 0, 1, -1, -1, -1, 1, 1, 1}},
                 .constrain = [](std::vector<float>& r) { order_box(r, 6, 9); }};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "boxes 1e-2 … 1e2 at ±10, origins in and around, ¼ of directions with ±0 "
+                  "components",
+        .stable_form = "slab test, ±0 direction selected explicitly (no 0·∞)",
+        .relative_to = "\\|ref\\| (t_enter, t_exit, on a hit); hit exact",
+        .extra = in_both([]<class F>() { return samples_intersect_box<F>(); }),
+        .lo = -signed_range,
+        .only_where_flags_set = true};
     }
     static void evaluate(auto& a) {
         auto view = kernel::read<ray>(a);

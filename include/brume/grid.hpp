@@ -339,6 +339,41 @@ box_interval<F> grid_content_interval(const ray<F>& r, F t_min, F t_max, const v
 
 // ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
 
+// ---- Numerics: the samples and references of docs/numerics.md -------------------------------
+
+// Extra samples and independent long-double references of this header's kernels, named by
+// their descriptions' numerics() (brume/kernel_numerics.hpp).
+namespace kernel::numerics {
+
+/// A 64 × 32 × 16 grid on [−1, 1]³: every x centre on a line, then uniform points in the box
+/// enlarged by ¼ on each side; then the same grid on random boxes.
+template <class F>
+std::vector<record> samples_grid_trilinear() {
+    std::vector<record> out;
+    using v3 = glm::vec<3, F>;
+    const v3 lo(F(-1)), hi(F(1));
+    for (int i = 0; i < 64; ++i)
+        out.push_back(make_record(v3(F(-1 + (2 * i + 1) / 64.0), F(0.1), F(0.2)), lo, hi, 64, 32, 16));
+    source rng(1111);
+    for (int k = 0; k < 25000; ++k) {
+        const v3 p(F(rng.uniform(-1.25L, 1.25L)), F(rng.uniform(-1.25L, 1.25L)),
+                   F(rng.uniform(-1.25L, 1.25L)));
+        out.push_back(make_record(p, lo, hi, 64, 32, 16));
+    }
+    for (int k = 0; k < 25000; ++k) {
+        const v3 a(F(rng.uniform(-3, 0)), F(rng.uniform(-3, 0)), F(rng.uniform(-3, 0)));
+        const v3 b(F(ld(a.x) + rng.log_uniform(1e-2L, 1e2L)), F(ld(a.y) + rng.log_uniform(1e-2L, 1e2L)),
+                   F(ld(a.z) + rng.log_uniform(1e-2L, 1e2L)));
+        const v3 p(F(ld(a.x) + (ld(b.x) - ld(a.x)) * rng.uniform(-0.25L, 1.25L)),
+                   F(ld(a.y) + (ld(b.y) - ld(a.y)) * rng.uniform(-0.25L, 1.25L)),
+                   F(ld(a.z) + (ld(b.z) - ld(a.z)) * rng.uniform(-0.25L, 1.25L)));
+        out.push_back(make_record(p, a, b, 64, 32, 16));
+    }
+    return out;
+}
+
+}  // namespace kernel::numerics
+
 namespace describe {
 
 // s: subtraction and 2.5-ulp division; u = s·n − ½ (n ≤ 64: ~2n ulp of s in u), floor, and
@@ -372,6 +407,16 @@ struct grid_trilinear {
                           {0.3f, 0.2f, 0.1f, -1, -1, -1, 1, 1, 1, 1, 1, 1},
                           {0.3f, 0.2f, 0.1f, -1, -1, -1, 1, 1, 1, 0, -1, 0}},
                 .constrain = [](std::vector<float>& r) { kernel::domains::order_box(r, 3, 6); }};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "a 64 × 32 × 16 grid on [−1, 1]³ and on random boxes; p at every x centre, "
+                  "uniform in the box ± ¼",
+        .stable_form = "u = s·n − ½ clamped to [0, n − 1] before floor; lerps exact at t = 0 and "
+                       "for equal neighbours",
+        .extra = in_both([]<class F>() { return samples_grid_trilinear<F>(); })};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();

@@ -149,6 +149,13 @@ struct homogeneous_box_sun_integral {
                 },
                 .cost = 2};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "≤ 4 pieces where the light distance switches axes, each ∫ e^(−(c + k·u)) du "
+                       "written from its brighter end with (1 − e^(−x))/x"};
+    }
     static void evaluate(auto& a) {
         auto view = kernel::read<ray>(a);
         auto t0 = a.f();

@@ -66,6 +66,7 @@
 #include <vector>
 
 #include "math.hpp"
+#include "kernel_numerics.hpp"
 
 namespace brume {
 

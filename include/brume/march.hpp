@@ -312,6 +312,72 @@ march_result<F> march_density_box(const ray<F>& view, const vec3<F>& box_min, co
 // Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
 // reference where the reference is a normal float: median / max.
 
+// ---- Numerics: the samples and references of docs/numerics.md -------------------------------
+
+// Extra samples and independent long-double references of this header's kernels, named by
+// their descriptions' numerics() (brume/kernel_numerics.hpp).
+namespace kernel::numerics {
+
+/// Shadow rays from [−1, 1]³ in random directions over up to 3.5 units, 1 … 64 steps; with
+/// `graded`, a growth as well (a tenth 1, the rest uniform in [1, 8]).
+template <class F>
+std::vector<record> samples_shadow_rays(bool graded) {
+    std::vector<record> out;
+    source rng(graded ? 1113 : 1111);
+    const std::array<int, 7> step_counts{1, 2, 4, 8, 16, 32, 64};
+    for (int k = 0; k < 10000; ++k) {
+        const ld z = rng.uniform(-1, 1), y = rng.uniform(-1, 1), x = rng.uniform(-1, 1);
+        const glm::vec<3, F> p{F(x), F(y), F(z)};
+        const glm::vec<3, F> l = random_unit<F>(rng);
+        const F distance = k == 0 ? F(0) : F(rng.uniform(0, 3.5L));
+        if (!graded) rng.log_uniform(1e-3L, 10);  // the stream of the former σt scale, kept
+        const int steps = step_counts[std::size_t(rng.pick(7))];
+        if (!graded) {
+            out.push_back(make_record(p, l, distance, steps));
+            continue;
+        }
+        const F growth = k % 10 == 0 ? F(1) : F(rng.uniform(1, 8));
+        out.push_back(make_record(p, l, distance, steps, growth));
+    }
+    return out;
+}
+
+template <class F>
+std::vector<record> samples_march_density_box() {
+    std::vector<record> out;
+    source rng(1212);
+    using V = glm::vec<3, F>;
+    const std::array<int, 4> step_counts{8, 32, 128, 256};
+    const std::array<int, 3> shadow_counts{1, 4, 8};
+    for (int k = 0; k < 600; ++k) {
+        // Origin on a sphere of radius 3 (every fifth inside the box), aimed at a random point
+        // of the box [−1, 1]³.
+        const ld tz = rng.uniform(-0.9L, 0.9L), ty = rng.uniform(-0.9L, 0.9L),
+                 tx = rng.uniform(-0.9L, 0.9L);
+        V origin(F(0));
+        if (k % 5 == 0) {
+            const ld oy = rng.uniform(-0.5L, 0.5L), ox = rng.uniform(-0.5L, 0.5L);
+            origin = V(F(ox), F(oy), F(0));
+        } else {
+            origin = random_unit<F>(rng) * F(3);
+        }
+        const glm::vec<3, ld> d = glm::vec<3, ld>(tx, ty, tz) - up(origin);
+        const V dir(d / std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z));
+        const int steps = step_counts[std::size_t(rng.pick(4))];
+        const F offset = F(rng.uniform());
+        const F sigma_a = F(rng.log_uniform(1e-3L, 3)), sigma_s = F(rng.log_uniform(1e-3L, 3));
+        const F g = F(rng.uniform(-0.95L, 0.95L));
+        const int shadow_steps = shadow_counts[std::size_t(rng.pick(3))];
+        const V to_light = random_unit<F>(rng);
+        // exit_transmittance 0, so that both precisions run every step.
+        out.push_back(make_record(origin, dir, V(F(-1)), V(F(1)), steps, offset, F(0), sigma_a,
+                                  sigma_s, g, shadow_steps, to_light, V(F(1), F(0.9), F(0.7))));
+    }
+    return out;
+}
+
+}  // namespace kernel::numerics
+
 namespace describe {
 
 /// The shadow ray's inputs, shared by both shadow kernels: position, to_light, distance, steps.
@@ -332,6 +398,15 @@ struct shadow_transmittance {
         return {.params = shadow_ray_params(),
                 .tolerance = {flush_floor, "steps x sigma_t(q) summed, then exp: median 54 ulp, max 530"},
                 .cost = 2};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps",
+        .stable_form = "exp of the compensated sum of optical depths",
+        .extra = in_both([]<class F>() { return samples_shadow_rays<F>(false); }),
+        .hi = 1};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();
@@ -357,6 +432,16 @@ struct shadow_transmittance_graded {
                 .tolerance = {flush_floor,
                               "steps x sigma_t(q) summed over graded steps, then exp: median 551 ulp, max 8.4e3"},
                 .cost = 2};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps, growth 1 … 8",
+        .stable_form = "first step from omeox ratios (no q − 1 cancellation), step j its own exp "
+                       "(no drift), the last the remainder; compensated positions and optical depth",
+        .extra = in_both([]<class F>() { return samples_shadow_rays<F>(true); }),
+        .hi = 1};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();
@@ -397,6 +482,15 @@ struct march {
     }
     /// The medium is the external functions medium_coefficients (x = sigma_a, y = sigma_s) and
     /// medium_emission.
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "energy-conserving step T·(1 − e^(−σt·dt))·(ωs·S + ωa·Le), "
+                                 "compensated L and τ",
+                  .relative_to = "largest component; \\|ref\\| for T",
+                  .groups = {3, 1}};
+    }
     static void evaluate(auto& a) {
         using F = kernel::scalar_of<decltype(a)>;
         auto view = kernel::read<ray>(a);
@@ -451,6 +545,16 @@ struct march_density_box {
         return d;
     }
     /// The density is the external function density.
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "[−1, 1]³, 8 … 256 steps, shadow 1 … 8, σa, σs ∈ [1e-3, 3], \\|g\\| ≤ 0.95",
+        .stable_form = "march through intersect_box, hg_phase and shadow rays",
+        .relative_to = "largest component; \\|ref\\| for T",
+        .extra = in_both([]<class F>() { return samples_march_density_box<F>(); }),
+        .groups = {3, 1}};
+    }
     static void evaluate(auto& a) {
         auto view = kernel::read<ray>(a);
         auto lo = a.v3();

@@ -76,6 +76,26 @@ BRUME_STRUCT(medium_sample, sigma_a, sigma_s, emission)
 // Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
 // reference where the reference is a normal float: median / max.
 
+// ---- Numerics: the samples and references of docs/numerics.md -------------------------------
+
+// Extra samples and independent long-double references of this header's kernels, named by
+// their descriptions' numerics() (brume/kernel_numerics.hpp).
+namespace kernel::numerics {
+
+template <class F>
+std::vector<record> samples_single_scatter_albedo() {
+    std::vector<record> out{make_record(F(0), F(0)), make_record(F(0), F(1))};
+    source rng(303);
+    for (int k = 0; k < 49999; ++k) {
+        const ld t = rng.log_uniform(1e-6L, 1e6L);
+        const ld w = rng.uniform();
+        out.push_back(make_record(F(t * w), F(t)));  // sigma_s, sigma_t
+    }
+    return out;
+}
+
+}  // namespace kernel::numerics
+
 namespace describe {
 
 struct extinction {
@@ -86,6 +106,14 @@ struct extinction {
         return {.params = {kernel::real("sigma_a", coefficient_draw(), {0.0f, 1e-30f, 1e30f}),
                            kernel::real("sigma_s", coefficient_draw(), {0.0f, 1e-30f, 1e30f})},
                 .tolerance = {kernel::flush_floor, "1 ulp: one sum"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "σa + σs",
+                       .reference = "σa + σs",
+                       .ref = [](const record& r) { return one(ld(r[0]) + ld(r[1])); }};
     }
     static void evaluate(auto& a) {
         auto x = a.f();
@@ -111,6 +139,19 @@ struct single_scatter_albedo {
                     else if (r[0] > r[1])
                         std::swap(r[0], r[1]);
                 }};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "σt ∈ {0} ∪ [1e-6, 1e6], σs ∈ [0, σt]",
+        .stable_form = "σs/σt with the divisor replaced by 1 where σt = 0",
+        .reference = "σs/σt",
+        .extra = in_both([]<class F>() { return samples_single_scatter_albedo<F>(); }),
+        .ref = [](const record& r) {
+            return one(r[1] > 0 ? std::clamp(ld(r[0]) / ld(r[1]), ld(0), ld(1)) : 0);
+        },
+        .hi = 1};
     }
     static void evaluate(auto& a) {
         auto x = a.f();

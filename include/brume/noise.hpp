@@ -165,6 +165,39 @@ component_t<V> cloud_density(const V& p) {
 
 // ---- Descriptions (brume/kernel.hpp) ------------------------------------------------------
 
+// ---- Numerics: the samples and references of docs/numerics.md -------------------------------
+
+// Extra samples and independent long-double references of this header's kernels, named by
+// their descriptions' numerics() (brume/kernel_numerics.hpp).
+namespace kernel::numerics {
+
+template <class F>
+std::vector<record> samples_value_noise() {
+    std::vector<record> out;
+    source rng(1515);
+    for (int k = 0; k < 50000; ++k) {
+        const ld scale = k % 5 == 0 ? 1e4L : 100;  // a fifth far from the origin
+        const ld z = rng.uniform(-scale, scale), y = rng.uniform(-scale, scale),
+                 x = rng.uniform(-scale, scale);
+        out.push_back(make_record(glm::vec<3, F>(F(x), F(y), F(z))));
+    }
+    return out;
+}
+
+template <class F>
+std::vector<record> samples_cloud_density() {
+    std::vector<record> out;
+    source rng(1616);
+    for (int k = 0; k < 20000; ++k) {
+        const ld z = rng.uniform(-1.2L, 1.2L), y = rng.uniform(-1.2L, 1.2L),
+                 x = rng.uniform(-1.2L, 1.2L);
+        out.push_back(make_record(glm::vec<3, F>(F(x), F(y), F(z))));
+    }
+    return out;
+}
+
+}  // namespace kernel::numerics
+
 namespace describe {
 
 // Integer inputs and outputs travel through the compute modules' float layout (exact below
@@ -175,6 +208,12 @@ struct hash_pcg {
     static kernel::description describe() {
         return {.params = {kernel::unsigned_integer("v", 0, 16777215u, {0u, 1u, 2u, 16777215u})},
                 .tolerance = {kernel::flush_floor, "exact (uint arithmetic mod 2^32)"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "32-bit uint arithmetic (wraps)"};
     }
     static void evaluate(auto& a) { a.out(brume::hash_pcg<kernel::scalar_of<decltype(a)>>(a.u())); }
 };
@@ -192,6 +231,12 @@ struct hash_lattice {
         return {.params = lattice_params(),
                 .tolerance = {kernel::flush_floor, "exact (uint arithmetic mod 2^32)"}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "nested hash_pcg"};
+    }
     static void evaluate(auto& a) {
         auto x = a.i();
         auto y = a.i();
@@ -206,6 +251,12 @@ struct lattice_value {
     static kernel::description describe() {
         return {.params = lattice_params(),
                 .tolerance = {kernel::flush_floor, "exact: 24-bit integer times 2^-24"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "top 24 bits of the hash × 2⁻²⁴"};
     }
     static void evaluate(auto& a) {
         auto x = a.i();
@@ -228,6 +279,16 @@ struct value_noise {
                                     {-0.25f, 7.75f, 3.5f}})},
                 .tolerance = {flush_floor, "exact lattice values, fade + 7 mix: ~ulp(1) absolute"}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "p ∈ [−100, 100]³ (⅘) and [−1e4, 1e4]³ (⅕), uniform",
+        .stable_form = "exact integer-hash lattice, C¹ fade, trilinear mix",
+        .extra = in_both([]<class F>() { return samples_value_noise<F>(); }),
+        .how = measure::absolute,
+        .hi = 1};
+    }
     static void evaluate(auto& a) { a.out(brume::value_noise<kernel::scalar_of<decltype(a)>>(a.v3())); }
 };
 
@@ -241,6 +302,14 @@ struct fbm_noise {
                            integer("octaves", 1, 8, {0, 1, 4, 8})},
                 .tolerance = {flush_floor, "octaves x value_noise (~ulp(1) absolute), 3 sums, 1 division"},
                 .cost = 4};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "Σ 2^−(k+1)·value_noise(q_k) over Σ 2^−(k+1) (exact), a loop over octaves",
+        .how = measure::absolute,
+        .hi = 1};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();
@@ -258,6 +327,15 @@ struct cloud_density {
                                    components(uniform(-1.2, 1.2), uniform(-1.2, 1.2), uniform(-1.2, 1.2)),
                                    {{0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f}, {0.2f, -0.3f, 0.1f}})},
                 .tolerance = {flush_floor, "4 value_noise octaves, length (sqrt 4.5 ulp), max"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "p ∈ [−1.2, 1.2]³, uniform",
+        .stable_form = "4 octaves of value noise carved by a soft sphere, max(·, 0)",
+        .extra = in_both([]<class F>() { return samples_cloud_density<F>(); }),
+        .how = measure::absolute};
     }
     static void evaluate(auto& a) {
         a.out(brume::cloud_density<kernel::scalar_of<decltype(a)>>(a.v3()));

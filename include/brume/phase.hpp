@@ -186,6 +186,162 @@ vec3<F> direction_from_cos_theta(const vec3<F>& axis, F cos_theta, F u) {
 // Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
 // reference where the reference is a normal float: median / max.
 
+// ---- Numerics: the samples and references of docs/numerics.md -------------------------------
+
+// Extra samples and independent long-double references of this header's kernels, named by
+// their descriptions' numerics() (brume/kernel_numerics.hpp).
+namespace kernel::numerics {
+
+inline constexpr ld ref_inv_four_pi = 0.0795774715459476678844418816862571810L;
+
+/// HG with its base written as (g − cosθ)² + (1 − cosθ)(1 + cosθ) = 1 + g² − 2g·cosθ: both
+/// terms are non-negative, so it has no cancellation for either sign of g (the naive
+/// 1 + g² − 2g·cosθ in long double would lose ~27 of its 64 bits at g = 0.9999, cosθ → 1:
+/// enough for float inputs, not for double).
+inline ld ref_hg(ld c, ld g) {
+    const ld base = (g - c) * (g - c) + (1 - c) * (1 + c);
+    return ref_inv_four_pi * (1 - g) * (1 + g) / (base * std::sqrt(base));
+}
+
+/// HG cumulative distribution P(cosθ ≤ c) in closed form without the 1/g of the textbook
+/// (1 − g²)/(2g)·(b^(−1/2) − 1/(1 + g)): P = (1 − g)(1 + c) / (√b (1 + g + √b)), b the HG base.
+inline ld ref_hg_cdf(ld c, ld g) {
+    const ld base =
+        g >= 0 ? (1 - g) * (1 - g) + 2 * g * (1 - c) : (1 + g) * (1 + g) - 2 * g * (1 + c);
+    const ld root = std::sqrt(base);
+    return (1 - g) * (1 + c) / (root * (1 + g + root));
+}
+
+/// cosθ with P(cosθ) = u: the classic inverse CDF (1 + g² − s²)/(2g), s = (1 − g²)/(1 − g + 2gu)
+/// (isotropic 2u − 1 as the start for |g| < 1e-3, where the classic form loses ε/g), refined by
+/// Newton steps on the closed-form CDF; for u > 1/2 the equation is solved as
+/// Q(c) = 1 − u with the complementary CDF Q_g(c) = P_{−g}(−c), so that u near 1 keeps its
+/// precision. Accurate to a few long-double ulp of cosθ (far below double's).
+inline ld ref_sample_hg(ld g, ld u) {
+    ld c = 2 * u - 1;
+    if (std::fabs(g) >= 1e-3L) {
+        const ld s = (1 - g * g) / (1 - g + 2 * g * u);
+        c = (1 + g * g - s * s) / (2 * g);
+    }
+    for (int k = 0; k < 4; ++k) {
+        c = std::clamp(c, ld(-1), ld(1));
+        const ld residual = u <= 0.5L ? ref_hg_cdf(c, g) - u : (1 - u) - ref_hg_cdf(-c, -g);
+        const ld base = (g - c) * (g - c) + (1 - c) * (1 + c);
+        const ld density = (1 - g) * (1 + g) / (2 * base * std::sqrt(base));  // dP/dc
+        c -= residual / density;
+    }
+    return std::clamp(c, ld(-1), ld(1));
+}
+
+template <class F>
+std::vector<record> samples_hg_phase() {
+    std::vector<record> out;
+    source rng(404);
+    const std::vector<F> cs = cos_grid<F>(rng);
+    for (F g : g_grid<F>())
+        for (F c : cs) out.push_back(make_record(c, g));
+    for (int k = 0; k < 400000; ++k) {
+        const F g = random_g<F>(rng);
+        const F c = random_cos<F>(rng);
+        out.push_back(make_record(c, g));
+    }
+    return out;
+}
+
+template <class F>
+std::vector<record> samples_dual_lobe_hg_phase() {
+    std::vector<record> out;
+    source rng(505);
+    const std::vector<F> cs = cos_grid<F>(rng);
+    for (int k = 0; k < 60; ++k) {
+        const F g1 = F(1 - rng.log_uniform(1e-4L, 1));
+        const F g2 = F(-(1 - rng.log_uniform(1e-4L, 1)));
+        const F w = k == 0 ? F(0) : k == 1 ? F(1) : F(rng.uniform());
+        for (F c : cs) out.push_back(make_record(c, g1, g2, w));
+    }
+    for (int k = 0; k < 100000; ++k) {
+        const F c = random_cos<F>(rng);
+        const F g1 = F(std::fabs(ld(random_g<F>(rng))));
+        const F g2 = F(-std::fabs(ld(random_g<F>(rng))));
+        const F w = F(rng.uniform());
+        out.push_back(make_record(c, g1, g2, w));
+    }
+    return out;
+}
+
+template <class F>
+std::vector<record> samples_sample_hg() {
+    std::vector<record> out;
+    source rng(606);
+    std::vector<F> gs = g_grid<F>();
+    // Either side of the switch between the rational and the classic form at |g| = 1/4.
+    for (F s : {F(1), F(-1)}) {
+        gs.push_back(s * F(0.25));
+        gs.push_back(s * std::nextafter(F(0.25), F(0)));
+        gs.push_back(s * std::nextafter(F(0.25), F(1)));
+    }
+    std::vector<F> us{F(0), F(0.5), F(1)};
+    for (int j : near_one_exponents<F>()) {
+        us.push_back(F(std::ldexp(ld(1), -j)));
+        us.push_back(F(1 - std::ldexp(ld(1), -j)));
+    }
+    for (int k = 0; k < 100; ++k) us.push_back(F(rng.uniform()));
+    for (F g : gs)
+        for (F u : us) out.push_back(make_record(g, u));
+    // The worst inputs of a denser sweep (2.4e7 samples with |g| in [1/4, 0.32] and u near 0 or
+    // 1, run once offline): the error peaks there at ~10 ulp of 1, which 3e5 random samples miss.
+    for (auto [g, u] : {std::pair{-0.254309356f, 0.999996781f}, std::pair{-0.251699269f, 0.999999583f},
+                        std::pair{0.264333189f, 1.22301908e-05f}})
+        out.push_back(make_record(F(g), F(u)));
+    // Random: half of the g in ±[1/4, 0.27], just above the switch to the classic form, whose
+    // error (≈ ε/g) is largest there.
+    for (int k = 0; k < 300000; ++k) {
+        F g;
+        if (k % 2 == 0) {
+            const ld sign = rng.pick(2) ? 1 : -1;
+            g = F(sign * rng.uniform(0.25L, 0.27L));
+        } else {
+            g = random_g<F>(rng);
+        }
+        const F u = random_u<F>(rng);
+        out.push_back(make_record(g, u));
+    }
+    return out;
+}
+
+template <class F>
+std::vector<record> samples_direction_from_cos_theta() {
+    std::vector<record> out;
+    source rng(707);
+    std::vector<glm::vec<3, F>> axes{{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                     {0, -1, 0}, {0, 0, 1},  {0, 0, -1},
+                                     {F(-0.0), F(-0.0), F(-1)}, {F(0), F(0), F(-0.0)}};
+    // Near ±z, where a basis built from 1/(1 + z) would fail for z → −1.
+    for (int j : near_one_exponents<F>()) {
+        const ld z = 1 - std::ldexp(ld(1), -j), r = std::sqrt(1 - z * z);
+        axes.push_back({F(r * 0.6L), F(r * 0.8L), F(-z)});
+        axes.push_back({F(r * 0.8L), F(-r * 0.6L), F(z)});
+    }
+    while (axes.size() < 200) axes.push_back(random_unit<F>(rng));
+    const std::vector<F> cs = cos_grid<F>(rng);
+    for (const auto& axis : axes)
+        for (int k = 0; k < 50; ++k) {
+            const F c = cs[std::size_t(rng.pick(int(cs.size())))];
+            out.push_back(make_record(axis, c, F(rng.uniform())));
+        }
+    // 1800 further random axes, half of the cosines random.
+    for (int a = 0; a < 1800; ++a) {
+        const glm::vec<3, F> axis = random_unit<F>(rng);
+        for (int k = 0; k < 50; ++k) {
+            const F c = k % 2 ? cs[std::size_t(rng.pick(int(cs.size())))] : random_cos<F>(rng);
+            out.push_back(make_record(axis, c, F(rng.uniform())));
+        }
+    }
+    return out;
+}
+
+}  // namespace kernel::numerics
+
 namespace describe {
 
 // The float constant 1/(4π): its 0.43-ulp distance from 1/(4π) is the method term; no
@@ -196,6 +352,14 @@ struct isotropic_phase {
     static kernel::description describe() {
         return {.tolerance = {kernel::flush_floor,
                               "the float constant 1/(4 pi): 0.43 ulp (method term)"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "the constant 1/(4π) rounded once",
+                            .reference = "1/(4π)",
+                            .ref = [](const record&) { return one(ref_inv_four_pi); }};
     }
     static void evaluate(auto& a) { a.out(brume::isotropic_phase<kernel::scalar_of<decltype(a)>>()); }
 };
@@ -213,6 +377,17 @@ struct hg_phase {
                 .tolerance = {flush_floor,
                               "1-ulp ops, sqrt ~4.5, division 2.5, no cancellation: 8-26 ulp "
                               "(median 16)"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "g ∈ ±[0, 0.9999] (81 values of 1 − \\|g\\| log-spaced), cosθ ∈ ±1, ±(1 − 2^−j), "
+                  "100 uniform",
+        .stable_form = "base (1 − \\|g\\|)² + 2\\|g\\|(1 ∓ cosθ), mirrored for g < 0",
+        .reference = "(1 − g)(1 + g)/(4π b^(3/2)), b = (g − cosθ)² + (1 − cosθ)(1 + cosθ)",
+        .extra = in_both([]<class F>() { return samples_hg_phase<F>(); }),
+        .ref = [](const record& r) { return one(ref_hg(ld(r[0]), ld(r[1]))); }};
     }
     static void evaluate(auto& a) {
         auto c = a.f();
@@ -241,6 +416,19 @@ struct dual_lobe_hg_phase {
             }
         return d;
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "g1 ∈ [0, 0.9999], g2 ∈ [−0.9999, 0], blend ∈ [0, 1], cosθ as hg_phase",
+        .stable_form = "mix of two stable HG lobes",
+        .reference = "(1 − w)·HG(g1) + w·HG(g2), HG as above",
+        .extra = in_both([]<class F>() { return samples_dual_lobe_hg_phase<F>(); }),
+        .ref = [](const record& r) {
+            const ld c = ld(r[0]), w = std::clamp(ld(r[3]), ld(0), ld(1));
+            return one((1 - w) * ref_hg(c, ld(r[1])) + w * ref_hg(c, ld(r[2])));
+        }};
+    }
     static void evaluate(auto& a) {
         auto c = a.f();
         auto g1 = a.f();
@@ -264,6 +452,14 @@ struct hg_phase_schlick {
                               "1-ulp ops, square, division 2.5; 1 - 0.55|g|(1+|g|) cancels "
                               "toward |g| = 0.9"}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "g and cosθ as hg_phase (\\|g\\| > 0.9 clamped)",
+        .stable_form = "1 − k = (1 − \\|g\\|)(1 − 0.55\\|g\\|(1 + \\|g\\|)), base (1 − \\|k\\|) + \\|k\\|(1 ∓ cosθ)",
+        .extra = in_both([]<class F>() { return samples_hg_phase<F>(); })};
+    }
     static void evaluate(auto& a) {
         auto c = a.f();
         auto g = a.f();
@@ -284,6 +480,21 @@ struct sample_hg {
                                 {0.0f, 1.0f, 0.5f, 1e-7f, below_one, 0.25f, 0.75f})},
                 .tolerance = {flush_floor,
                               "cancelling inverse CDF: median 12 ulp, ~ulp(1) absolute near 0"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "g as hg_phase and ±1/4 ± 1 ulp, u ∈ {0, ½, 1, 2^−j, 1 − 2^−j} ∪ 100 uniform",
+        .stable_form =
+            "rational inverse CDF (no 1/g) for \\|g\\| < 1/4, classic above; mirror for g < 0",
+        .reference = "classic inverse CDF, Newton-refined on the closed-form CDF",
+        .relative_to = "1 (cosθ)",
+        .extra = in_both([]<class F>() { return samples_sample_hg<F>(); }),
+        .ref = [](const record& r) { return one(ref_sample_hg(ld(r[0]), ld(r[1]))); },
+        .how = measure::absolute,
+        .lo = -1,
+        .hi = 1};
     }
     static void evaluate(auto& a) {
         auto g = a.f();
@@ -313,6 +524,15 @@ struct direction_from_cos_theta {
                            real("u", uniform(0, 1), {0.0f, 0.25f, 0.5f, 0.75f, below_one})},
                 .tolerance = {flush_floor,
                               "sin/cos 2^-11 absolute x sin(theta): median 8.2e3 ulp"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "axis: ±x, ±y, ±z, ±0, near ±z, random; cosθ as hg_phase; u ∈ [0, 1)",
+        .stable_form = "Duff et al. branch-free basis; sinθ = √((1 − c)(1 + c))",
+        .extra = in_both([]<class F>() { return samples_direction_from_cos_theta<F>(); }),
+        .lo = -signed_range};
     }
     static void evaluate(auto& a) {
         auto axis = a.v3();

@@ -155,6 +155,69 @@ F accumulate_optical_depth(F tau, F sigma_t, F distance) {
 // Tolerances: the propagated bound over `brume check`'s default batch (seed 1), in ulps of the
 // reference where the reference is a normal float: median / max.
 
+// ---- Numerics: the samples and references of docs/numerics.md -------------------------------
+
+// Extra samples and independent long-double references of this header's kernels, named by
+// their descriptions' numerics() (brume/kernel_numerics.hpp).
+namespace kernel::numerics {
+
+/// −expm1(−x) = 1 − e^(−x).
+inline ld ref_one_minus_exp(ld x) { return -std::expm1(-x); }
+
+inline ld ref_one_minus_exp_over_x(ld x) {
+    if (x == 0) return 1;
+    if (std::isinf(x)) return 0;
+    return -std::expm1(-x) / x;
+}
+
+template <class F>
+std::vector<record> samples_transmittance() {
+    std::vector<record> out;
+    std::vector<F> sig = log_grid<F>(1e-6L, 1e4L, 61), dist = log_grid<F>(1e-4L, 1e2L, 61);
+    sig.push_back(F(0));
+    dist.push_back(F(0));
+    for (F s : sig)
+        for (F d : dist) out.push_back(make_record(s, d));
+    source rng(101);
+    for (int k = 0; k < 100000; ++k) {
+        const F d = F(rng.log_uniform(1e-4L, 1e2L));
+        const F s = F(rng.log_uniform(1e-6L, 1e4L));
+        out.push_back(make_record(s, d));
+    }
+    return out;
+}
+
+/// x ∈ {0, +inf} ∪ log-spaced [1e-12, 1e6] ∪ the 400 F values either side of ln 2 ∪ uniform
+/// [0, 4]; negative: −log-spaced [1e-12, 50] (only for one_minus_exp).
+template <class F>
+std::vector<record> exp_arguments(bool with_negative) {
+    std::vector<F> x{F(0), std::numeric_limits<F>::infinity()};
+    for (F v : log_grid<F>(1e-12L, 1e6L, 3601)) x.push_back(v);
+    F below = F(0.693147180559945309417232121458176568L), above = below;
+    for (int k = 0; k < 400; ++k) {
+        x.push_back(below);
+        x.push_back(above);
+        below = std::nextafter(below, F(0));
+        above = std::nextafter(above, F(1));
+    }
+    source rng(202);
+    for (int k = 0; k < 52000; ++k) x.push_back(F(rng.uniform(0, 4)));
+    for (int k = 0; k < 50000; ++k) x.push_back(F(rng.log_uniform(1e-12L, 1e6L)));
+    if (with_negative) {
+        for (F v : log_grid<F>(1e-12L, 50, 1001)) x.push_back(-v);
+        for (int k = 0; k < 50000; ++k) x.push_back(-F(rng.log_uniform(1e-12L, 50)));
+    } else {
+        // Same count as with the negative block: more of [0, 4] instead.
+        source more(203);
+        for (int k = 0; k < 51001; ++k) x.push_back(F(more.uniform(0, 4)));
+    }
+    std::vector<record> out;
+    for (F v : x) out.push_back(make_record(v));
+    return out;
+}
+
+}  // namespace kernel::numerics
+
 namespace describe {
 
 // Below ln 2 a 10-term Horner series, 2 correctly rounded operations per term (1 ulp each,
@@ -173,6 +236,17 @@ struct one_minus_exp {
                               "series ~2-4 ulp; 1 - exp(-x): (3+2x) ulp of e^-x + 1 (median 2, "
                               "max 26 for normal results)"}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "x ∈ {0, +∞} ∪ [1e-12, 1e6] ∪ 800 floats at ln 2 ∪ [−50, −1e-12]",
+        .stable_form = "Horner Taylor series for \\|x\\| < ln 2, 1 − e^(−x) above",
+        .reference = "−expm1l(−x)",
+        .extra = in_both([]<class F>() { return exp_arguments<F>(true); }),
+        .ref = [](const record& r) { return one(ref_one_minus_exp(ld(r[0]))); },
+        .lo = -signed_range};
+    }
     static void evaluate(auto& a) { a.out(brume::one_minus_exp(a.f())); }
 };
 
@@ -188,6 +262,16 @@ struct one_minus_exp_over_x {
                 .tolerance = {kernel::flush_floor,
                               "as one_minus_exp + 2.5 ulp division (median 3.7, max 26)"}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "x ∈ {0, +∞} ∪ [1e-12, 1e6] ∪ 800 floats at ln 2 ∪ [0, 4]",
+        .stable_form = "the same series without the factor x; divisor kept ≠ 0 by select",
+        .reference = "−expm1l(−x)/x",
+        .extra = in_both([]<class F>() { return exp_arguments<F>(false); }),
+        .ref = [](const record& r) { return one(ref_one_minus_exp_over_x(ld(r[0]))); }};
+    }
     static void evaluate(auto& a) { a.out(brume::one_minus_exp_over_x(a.f())); }
 };
 
@@ -200,6 +284,16 @@ struct optical_depth {
         return {.params = {kernel::real("sigma_t", coefficient_draw(), {0.0f, 1e-12f, 1e6f, flt_min}),
                            kernel::real("distance", coefficient_draw(), {0.0f, 1e-6f, 1e3f})},
                 .tolerance = {kernel::flush_floor, "1 ulp: one product"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "σt·d, exactly 0 (selected) when σt or d is 0",
+        .reference = "σt·d",
+        .ref = [](const record& r) {
+            return one(r[0] > 0 && r[1] > 0 ? ld(r[0]) * ld(r[1]) : 0);
+        }};
     }
     static void evaluate(auto& a) {
         auto s = a.f();
@@ -225,6 +319,19 @@ struct transmittance {
                               "rounding"},
                 .cases = {{1e-12f, 1.0f}, {1e6f, 1.0f}, {1.0f, 104.0f}, {0.5f, 1.386294f}}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "σt ∈ {0} ∪ [1e-6, 1e4], d ∈ {0} ∪ [1e-4, 1e2] (τ to 1e6)",
+        .stable_form = "exp(−τ), τ exactly 0 when σt or d is 0",
+        .reference = "expl(−σt·d)",
+        .extra = in_both([]<class F>() { return samples_transmittance<F>(); }),
+        .ref = [](const record& r) {
+            return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
+        },
+        .hi = 1};
+    }
     static void evaluate(auto& a) {
         auto s = a.f();
         auto d = a.f();
@@ -243,6 +350,19 @@ struct transmittance_exp2 {
                                  "two products' rounding";
         return d;
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.domain = "as transmittance",
+        .stable_form = "exp2(−log2(e)·τ), τ exactly 0 when σt or d is 0",
+        .reference = "expl(−σt·d)",
+        .extra = in_both([]<class F>() { return samples_transmittance<F>(); }),
+        .ref = [](const record& r) {
+            return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
+        },
+        .hi = 1};
+    }
     static void evaluate(auto& a) {
         auto s = a.f();
         auto d = a.f();
@@ -260,6 +380,15 @@ struct transmittance_from_optical_depth {
                                 domains::optical_depth_extremes())},
                 .tolerance = {flush_floor, "exp(-tau): 3 + 2 tau ulp"}};
     }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "exp(−τ) of the summed depth",
+        .reference = "expl(−τ)",
+        .ref = [](const record& r) { return one(std::exp(-ld(r[0]))); },
+        .hi = 1};
+    }
     static void evaluate(auto& a) { a.out(brume::transmittance_from_optical_depth(a.f())); }
 };
 
@@ -273,6 +402,16 @@ struct accumulate_optical_depth {
                            kernel::real("sigma_t", coefficient_draw(), {0.0f, 1e3f}),
                            kernel::real("distance", coefficient_draw(), {0.0f, 1e3f})},
                 .tolerance = {kernel::flush_floor, "2 ulp: product, sum"}};
+    }
+    /// What the measurement of docs/numerics.md adds to this description
+    /// (brume/kernel_numerics.hpp).
+    static kernel::numerics::kernel_spec numerics() {
+        using namespace kernel::numerics;
+        return {.stable_form = "τ + σt·d, the product as optical_depth",
+        .reference = "τ + σt·d",
+        .ref = [](const record& r) {
+            return one(ld(r[0]) + (r[1] > 0 && r[2] > 0 ? ld(r[1]) * ld(r[2]) : 0));
+        }};
     }
     static void evaluate(auto& a) {
         auto t = a.f();

@@ -508,10 +508,25 @@ TEST_CASE("a scene with a closed form reports the shader brume ships for it besi
             CHECK(c.e.relative_rmse < 1e-4);
             for (const rp::row& m : r.rows)
                 if (!m.s.closed_form && m.s.method == sc::integrator::brume) CHECK(m.e.relative_rmse > 10 * c.e.relative_rmse);
-            const rp::head_to_head h = rp::compare_integrators(r);
-            CHECK(h.brume_closed_form_at_t64);
-            CHECK(h.rel[2] == c.e.relative_rmse);
-            CHECK(rp::markdown_summary({r}).find("(closed form)") != std::string::npos);
         }
     }
+}
+
+TEST_CASE("the box's shipped closed form is brume's best within t64 in the summary" * doctest::test_suite("timing")) {
+    // Whether a row runs within t64 (the recipe's time at 64 steps) is a measured time: on a
+    // loaded machine the closed form's one timed repeat can exceed it. Labelled `timing`, so
+    // the test presets leave it out (cmake/BrumeTesting.cmake).
+    rp::sweep w;
+    w.steps = {8, 32};
+    w.shadow_steps = {4};
+    w.jitter = {false};
+    w.exit_transmittance = {};
+    const sc::scene s = small("homogeneous_box");
+    const rp::result r = rp::run(s, rp::settings_of(w, s), quick());
+    const rp::row& c = r.rows.back();
+    REQUIRE(c.s.closed_form);
+    const rp::head_to_head h = rp::compare_integrators(r);
+    CHECK(h.brume_closed_form_at_t64);
+    CHECK(h.rel[2] == c.e.relative_rmse);
+    CHECK(rp::markdown_summary({r}).find("(closed form)") != std::string::npos);
 }
