@@ -179,6 +179,28 @@ std::vector<record> numerics_records(const std::map<std::string, nm::kernel_spec
     return rs;
 }
 
+/// A kernel that a cheaper variant stands in for (its description's numerics().stands_in_for),
+/// found by name at run time: its description, numerics inputs and long-double evaluation.
+struct exact_kernel {
+    kernel::description description;
+    std::function<std::vector<record>(bool quick)> records;
+    std::function<std::vector<ld>(const record&)> evaluate;
+};
+
+const exact_kernel& exact_kernel_named(const std::string& name,
+                                       const std::map<std::string, nm::kernel_spec>& specs) {
+    static std::map<std::string, exact_kernel> table;
+    if (table.empty())
+        all_kernels::for_each([&]<class K>() {
+            table[K::name] = {K::describe(), [&specs](bool quick) { return numerics_records<K>(specs, quick); },
+                              [](const record& r) { return kernel::evaluate<ld, K>(r, brume::reference_media::externals{}); }};
+        });
+    const auto it = table.find(name);
+    if (it == table.end())
+        throw std::logic_error("a variant stands in for '" + name + "', which is no kernel of brume::all_kernels");
+    return it->second;
+}
+
 // ---- the blackbody table as an external function ---------------------------------------------
 
 /// lut_entry reads the table `entries`, a blackbody colour table (build_blackbody_lut), instead
@@ -290,23 +312,30 @@ private:
         row.float_max_ulp = double(m.as_float.max_ulp);
         costs<K>(row, a, b);
         const std::string name = K::name;
-        if (name == "hg_phase_schlick") {
-            // HG's inputs in Schlick's domain (|g| ≤ 0.9).
-            std::vector<record> rs;
-            for (const record& r : numerics_records<describe::hg_phase>(specs_, o_.quick))
-                if (std::fabs(r[1]) <= 0.9) rs.push_back(r);
-            exact<K, describe::hg_phase>(row, "hg_phase", rs, false);
-        } else if (name == "transmittance_exp2") {
-            exact<K, describe::transmittance>(
-                row, "transmittance", numerics_records<describe::transmittance>(specs_, o_.quick),
-                false);
+        const auto spec = specs_.find(name);
+        const nm::stand_in variant = spec == specs_.end() ? nm::stand_in{} : spec->second.stands_in_for;
+        if (variant.exact != nullptr) {
+            // The exact kernel's inputs, within the variant's domain where it names a bound.
+            const exact_kernel& e = exact_kernel_named(variant.exact, specs_);
+            std::vector<record> rs = e.records(o_.quick);
+            if (variant.restrict_to != nullptr) {
+                const std::size_t at = offset_of(e.description, variant.restrict_to);
+                std::erase_if(rs, [&](const record& r) { return !(std::fabs(r[at]) <= variant.max_abs); });
+            }
+            const kc::approximation x = kc::approximation_error_of<K>(rs, false, variant.exact, e.evaluate);
+            row.exact = variant.exact;
+            row.measure = "rel";
+            row.exact_error = x.max_error;
+            row.exact_samples = x.samples;
         }
         r_.rows.push_back(row);
 
+        // The one relation that needs more than the description: lut_lookup reads a table of
+        // blackbody colours and stands in for blackbody_rgb, whose parameters differ.
         if (name == "lut_lookup") lut_rows<K>(a, b);
-        if (name == "shadow_transmittance" || name == "shadow_transmittance_graded")
-            parameter_rows<K>(a, b, "steps", {1, 2, 4, 8, 16, 32}, 4096, true);
-        if (name == "fbm_noise") parameter_rows<K>(a, b, "octaves", {1, 2, 3, 4, 6, 8}, 16, true);
+        if (spec != specs_.end())
+            for (const nm::parameter_sweep& p : spec->second.sweeps)
+                parameter_rows<K>(a, b, p.param, p.values, p.reference, p.absolute);
     }
 
     template <class V, class E, class ExtV = brume::reference_media::externals>

@@ -35,20 +35,21 @@ struct approximation {
 /// V in float on each record against E in long double on exact(record) (the record itself
 /// when `exact` is empty): max over records of max_i |v_i − e_i| / max(max_j |e_j|, FLT_MIN)
 /// (relative) or max_i |v_i − e_i| (absolute). Non-finite results count as infinite error.
-/// The external functions of V and of E are `ext_v` and `ext_e`.
-template <class V, class E, class ExtV = brume::reference_media::externals,
-          class ExtE = brume::reference_media::externals>
-approximation approximation_error(const std::vector<record>& records, bool absolute,
-                                  const std::function<record(const record&)>& exact = {},
-                                  const ExtV& ext_v = ExtV{}, const ExtE& ext_e = ExtE{}) {
+/// The same against `reference(record)`, the long-double outputs of the kernel `exact_name`
+/// (a kernel chosen at run time: a variant's stands_in_for).
+template <class V, class ExtV = brume::reference_media::externals>
+approximation approximation_error_of(const std::vector<record>& records, bool absolute,
+                                     const std::string& exact_name,
+                                     const std::function<std::vector<ld>(const record&)>& reference,
+                                     const ExtV& ext_v = ExtV{}) {
     approximation a;
     const brume::kernel::description d = V::describe();
     for (const record& r : records) {
         const std::vector<ld> got = brume::kernel::evaluate<float, V>(r, ext_v);
-        const std::vector<ld> ref = brume::kernel::evaluate<ld, E>(exact ? exact(r) : r, ext_e);
+        const std::vector<ld> ref = reference(r);
         if (got.size() != ref.size())
             throw std::logic_error(std::string(V::name) + " writes " +
-                                   std::to_string(got.size()) + " outputs, " + E::name + " " +
+                                   std::to_string(got.size()) + " outputs, " + exact_name + " " +
                                    std::to_string(ref.size()));
         ld scale = ld(std::numeric_limits<float>::min());
         for (ld x : ref) scale = std::max(scale, std::fabs(x));
@@ -66,6 +67,17 @@ approximation approximation_error(const std::vector<record>& records, bool absol
         }
     }
     return a;
+}
+
+/// The external functions of V and of E are `ext_v` and `ext_e`.
+template <class V, class E, class ExtV = brume::reference_media::externals,
+          class ExtE = brume::reference_media::externals>
+approximation approximation_error(const std::vector<record>& records, bool absolute,
+                                  const std::function<record(const record&)>& exact = {},
+                                  const ExtV& ext_v = ExtV{}, const ExtE& ext_e = ExtE{}) {
+    return approximation_error_of<V, ExtV>(
+        records, absolute, E::name,
+        [&](const record& r) { return brume::kernel::evaluate<ld, E>(exact ? exact(r) : r, ext_e); }, ext_v);
 }
 
 /// The argument reader of the cost loop: inputs read as F from one record of floats, the

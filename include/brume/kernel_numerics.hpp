@@ -158,6 +158,25 @@ enum class measure {
     absolute,  ///< absolute error, ulp in units of ε (values of order 1)
 };
 
+/// A cheaper variant's relation to the kernel it stands in for, which takes the same
+/// parameters: `brume report --kernels` measures the variant against that kernel in long double,
+/// on that kernel's numerics inputs, only where |restrict_to| <= max_abs when it names a
+/// parameter (the variant's own domain).
+struct stand_in {
+    const char* exact = nullptr;        ///< the kernel's name; null: not a variant
+    const char* restrict_to = nullptr;  ///< a parameter the variant's domain bounds
+    double max_abs = std::numeric_limits<double>::infinity();
+};
+
+/// A parameter `brume report --kernels` sweeps: a row per value, each against the same kernel in
+/// long double with the parameter at `reference`.
+struct parameter_sweep {
+    const char* param = nullptr;
+    std::vector<int> values{};
+    int reference = 0;
+    bool absolute = false;  ///< absolute error (results of order 1), else relative
+};
+
 /// What a kernel's row needs beyond its description. Every field is optional.
 struct kernel_spec {
     const char* domain = nullptr;       ///< the extra samples, as the table's domain cell says
@@ -176,7 +195,10 @@ struct kernel_spec {
     ld lo = 0, hi = std::numeric_limits<ld>::infinity();
     /// Real outputs are measured only where every exact output of the reference is non-zero
     /// (intersect_box: t_enter and t_exit only on a hit).
-    bool only_where_flags_set = false;
+    bool only_where_flags_set = false;    /// For a cheaper variant: the kernel it stands in for (brume report --kernels).
+    stand_in stands_in_for{};
+    /// The parameters brume report --kernels sweeps.
+    std::vector<parameter_sweep> sweeps{};
 };
 
 /// Calls g.template operator()<F>() with F = float or double.

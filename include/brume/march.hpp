@@ -406,7 +406,8 @@ struct shadow_transmittance {
         return {.domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps",
         .stable_form = "exp of the compensated sum of optical depths",
         .extra = in_both([]<class F>() { return samples_shadow_rays<F>(false); }),
-        .hi = 1};
+        .hi = 1,
+        .sweeps = {{"steps", {1, 2, 4, 8, 16, 32}, 4096, true}}};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();
@@ -441,7 +442,8 @@ struct shadow_transmittance_graded {
         .stable_form = "first step from omeox ratios (no q − 1 cancellation), step j its own exp "
                        "(no drift), the last the remainder; compensated positions and optical depth",
         .extra = in_both([]<class F>() { return samples_shadow_rays<F>(true); }),
-        .hi = 1};
+        .hi = 1,
+        .sweeps = {{"steps", {1, 2, 4, 8, 16, 32}, 4096, true}}};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();

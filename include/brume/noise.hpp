@@ -309,7 +309,8 @@ struct fbm_noise {
         using namespace kernel::numerics;
         return {.stable_form = "Σ 2^−(k+1)·value_noise(q_k) over Σ 2^−(k+1) (exact), a loop over octaves",
         .how = measure::absolute,
-        .hi = 1};
+        .hi = 1,
+        .sweeps = {{"octaves", {1, 2, 3, 4, 6, 8}, 16, true}}};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();

@@ -458,7 +458,8 @@ struct hg_phase_schlick {
         using namespace kernel::numerics;
         return {.domain = "g and cosθ as hg_phase (\\|g\\| > 0.9 clamped)",
         .stable_form = "1 − k = (1 − \\|g\\|)(1 − 0.55\\|g\\|(1 + \\|g\\|)), base (1 − \\|k\\|) + \\|k\\|(1 ∓ cosθ)",
-        .extra = in_both([]<class F>() { return samples_hg_phase<F>(); })};
+        .extra = in_both([]<class F>() { return samples_hg_phase<F>(); }),
+        .stands_in_for = {"hg_phase", "g", 0.9}};  // Schlick's domain: |g| <= 0.9
     }
     static void evaluate(auto& a) {
         auto c = a.f();

@@ -361,7 +361,8 @@ struct transmittance_exp2 {
         .ref = [](const record& r) {
             return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
         },
-        .hi = 1};
+        .hi = 1,
+        .stands_in_for = {"transmittance"}};
     }
     static void evaluate(auto& a) {
         auto s = a.f();
