@@ -24,7 +24,6 @@ namespace gpu = brume::gpu;
 
 namespace {
 
-
 /// Fastest dispatch (timestamps) and submit-to-fence seconds of 5 runs after a warm-up.
 std::array<double, 2> vulkan_seconds(gpu::vulkan_context& vk, std::uint32_t rounds) {
     std::vector<std::uint32_t> out(4096);
@@ -43,7 +42,6 @@ std::array<double, 2> vulkan_seconds(gpu::vulkan_context& vk, std::uint32_t roun
     return best;
 }
 
-
 /// Fastest timer-query (NaN without one) and draw-to-glFinish seconds of 5 draws over 64x64.
 std::array<double, 2> gles_seconds(gpu::gles_context& gl, unsigned rounds) {
     gpu::fragment_job job;
@@ -55,7 +53,8 @@ std::array<double, 2> gles_seconds(gpu::gles_context& gl, unsigned rounds) {
     std::array<double, 2> best{NAN, INFINITY};
     for (int k = 0; k < 5; ++k) {
         const gpu::fragment_stats s = gl.run(job, out);
-        if (!std::isnan(s.gpu_s)) best[0] = std::isnan(best[0]) ? s.gpu_s : std::min(best[0], s.gpu_s);
+        if (!std::isnan(s.gpu_s))
+            best[0] = std::isnan(best[0]) ? s.gpu_s : std::min(best[0], s.gpu_s);
         best[1] = std::min(best[1], s.finish_s);
     }
     return best;
@@ -65,7 +64,8 @@ void print(const char* clock, double one, double eight) {
     if (std::isnan(one) || std::isnan(eight))
         std::printf("  %-26s not available\n", clock);
     else
-        std::printf("  %-26s %9.3f ms -> %9.3f ms   x%.2f for x8 work\n", clock, one * 1e3, eight * 1e3, eight / one);
+        std::printf("  %-26s %9.3f ms -> %9.3f ms   x%.2f for x8 work\n", clock, one * 1e3,
+                    eight * 1e3, eight / one);
 }
 
 }  // namespace
@@ -84,7 +84,8 @@ int main() {
         if (p == gpu::gpu_path::vulkan) {
             gpu::vulkan_context& vk = *gpus.vulkan();
             const auto one = vulkan_seconds(vk, 2000), eight = vulkan_seconds(vk, 16000);
-            print("timestamps (dispatch)", vk.timestamps() ? one[0] : NAN, vk.timestamps() ? eight[0] : NAN);
+            print("timestamps (dispatch)", vk.timestamps() ? one[0] : NAN,
+                  vk.timestamps() ? eight[0] : NAN);
             print("submit to fence (wall)", one[1], eight[1]);
         } else {
             gpu::gles_context& gl = *gpus.gles();

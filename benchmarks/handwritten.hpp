@@ -39,10 +39,11 @@ struct cloud_scene {
 
 /// The kernels' pixel: brume::camera_ray, then brume::march_density_box of `density`.
 template <class F, class Density>
-brume::vec4<F> kernel_pixel(int x, int y, int width, int height, const cloud_scene<F>& sc, Density&& density) {
+brume::vec4<F> kernel_pixel(int x, int y, int width, int height, const cloud_scene<F>& sc,
+                            Density&& density) {
     brume::ray<F> view = brume::camera_ray(sc.camera, x, y, width, height);
-    brume::march_result<F> m =
-        brume::march_density_box(view, sc.box_min, sc.box_max, sc.settings, sc.medium, sc.light, density);
+    brume::march_result<F> m = brume::march_density_box(view, sc.box_min, sc.box_max, sc.settings,
+                                                        sc.medium, sc.light, density);
     return brume::vec4<F>(m.radiance.x, m.radiance.y, m.radiance.z, m.transmittance);
 }
 
@@ -61,7 +62,8 @@ inline std::uint32_t hash_pcg(std::uint32_t v) {
 
 template <class F>
 F lattice(int x, int y, int z) {
-    std::uint32_t h = hash_pcg(std::uint32_t(x) + hash_pcg(std::uint32_t(y) + hash_pcg(std::uint32_t(z))));
+    std::uint32_t h =
+        hash_pcg(std::uint32_t(x) + hash_pcg(std::uint32_t(y) + hash_pcg(std::uint32_t(z))));
     return F(h >> 8u) * F(5.9604644775390625e-8);
 }
 
@@ -124,7 +126,8 @@ F sphere_density(const vec3<F>& p) {
 template <class F>
 F sphere_density_kernel(const brume::vec3<F>& p) {
     using brume::max;
-    return max(F(1) - length(p), F(0)) * F(3);  // length by argument-dependent lookup, as in kernels
+    return max(F(1) - length(p), F(0)) *
+           F(3);  // length by argument-dependent lookup, as in kernels
 }
 
 template <class F>
@@ -199,7 +202,8 @@ F scaled(F rho, F k) {
 
 /// brume_bench::kernel_pixel with `density` for its density.
 template <class F, class Density>
-glm::vec<4, F> pixel(int px, int py, int width, int height, const cloud_scene<F>& sc, Density&& density) {
+glm::vec<4, F> pixel(int px, int py, int width, int height, const cloud_scene<F>& sc,
+                     Density&& density) {
     const brume::ray<F> view = brume::camera_ray(sc.camera, px, py, width, height);
     const F phase = brume::hg_phase(glm::dot(sc.light.to_light, view.direction), sc.medium.hg_g);
     F t_enter, t_exit;
@@ -264,8 +268,9 @@ template <class F, class Density>
 #if defined(__GNUC__) || defined(__clang__)
 [[gnu::flatten]]
 #endif
-glm::vec<4, F> pixel_flattened(int px, int py, int width, int height, const cloud_scene<F>& sc,
-                               Density&& density) {
+glm::vec<4, F>
+pixel_flattened(int px, int py, int width, int height, const cloud_scene<F>& sc,
+                Density&& density) {
     return pixel(px, py, width, height, sc, density);
 }
 
@@ -283,7 +288,9 @@ image<F> render(int width, int height, Pixel&& pixel) {
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
             const glm::vec<4, F> v = pixel(x, y);
-            F* out = &img[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 4];
+            F* out = &img[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                           static_cast<std::size_t>(x)) *
+                          4];
             out[0] = v.x;
             out[1] = v.y;
             out[2] = v.z;
@@ -299,28 +306,38 @@ template <class F>
 image<F> kernel_image(const cloud_scene<F>& scene, field f, int width, int height) {
     if (f == field::cloud)
         return render<F>(width, height, [&](int x, int y) {
-            return kernel_pixel<F>(x, y, width, height, scene,
-                                   [](const brume::vec3<F>& p) { return brume::cloud_density<F>(p); });
+            return kernel_pixel<F>(x, y, width, height, scene, [](const brume::vec3<F>& p) {
+                return brume::cloud_density<F>(p);
+            });
         });
     return render<F>(width, height, [&](int x, int y) {
-        return kernel_pixel<F>(x, y, width, height, scene,
-                               [](const brume::vec3<F>& p) { return hand::sphere_density_kernel<F>(p); });
+        return kernel_pixel<F>(x, y, width, height, scene, [](const brume::vec3<F>& p) {
+            return hand::sphere_density_kernel<F>(p);
+        });
     });
 }
 
 /// The same image through the hand-written loop (hand::pixel, or hand::pixel_flattened).
 template <class F>
-image<F> hand_image(const cloud_scene<F>& scene, field f, int width, int height, bool flattened = false) {
+image<F> hand_image(const cloud_scene<F>& scene, field f, int width, int height,
+                    bool flattened = false) {
     auto cloud = [](const hand::vec3<F>& p) { return hand::cloud_density<F>(p); };
     auto sphere = [](const hand::vec3<F>& p) { return hand::sphere_density<F>(p); };
     if (flattened) {
         if (f == field::cloud)
-            return render<F>(width, height, [&](int x, int y) { return hand::pixel_flattened(x, y, width, height, scene, cloud); });
-        return render<F>(width, height, [&](int x, int y) { return hand::pixel_flattened(x, y, width, height, scene, sphere); });
+            return render<F>(width, height, [&](int x, int y) {
+                return hand::pixel_flattened(x, y, width, height, scene, cloud);
+            });
+        return render<F>(width, height, [&](int x, int y) {
+            return hand::pixel_flattened(x, y, width, height, scene, sphere);
+        });
     }
     if (f == field::cloud)
-        return render<F>(width, height, [&](int x, int y) { return hand::pixel(x, y, width, height, scene, cloud); });
-    return render<F>(width, height, [&](int x, int y) { return hand::pixel(x, y, width, height, scene, sphere); });
+        return render<F>(width, height, [&](int x, int y) {
+            return hand::pixel(x, y, width, height, scene, cloud);
+        });
+    return render<F>(width, height,
+                     [&](int x, int y) { return hand::pixel(x, y, width, height, scene, sphere); });
 }
 
 /// The values of examples/scenes/noise.json, whose noise medium is brume::cloud_density
@@ -332,8 +349,9 @@ image<F> hand_image(const cloud_scene<F>& scene, field f, int width, int height,
 template <class F>
 cloud_scene<F> bench_scene() {
     cloud_scene<F> s{
-        brume::pinhole_camera<F>{brume::vec3<F>(F(0), F(0.3), F(3.2)), brume::vec3<F>(F(0), F(0), F(0)),
-                                 brume::vec3<F>(F(0), F(1), F(0)), F(0.42)},
+        brume::pinhole_camera<F>{brume::vec3<F>(F(0), F(0.3), F(3.2)),
+                                 brume::vec3<F>(F(0), F(0), F(0)), brume::vec3<F>(F(0), F(1), F(0)),
+                                 F(0.42)},
         brume::vec3<F>(F(-1), F(-1), F(-1)),
         brume::vec3<F>(F(1), F(1), F(1)),
         brume::march_settings<F>{brume::int_t<F>(64), F(0.5), F(0.01)},

@@ -38,7 +38,8 @@ enum class path { kernel, hand, hand_flat };
 const char* const path_names[] = {"kernel", "hand", "hand-flat"};
 
 template <class F>
-brume_bench::image<F> image_of(path p, const brume_bench::cloud_scene<F>& scene, brume_bench::field f) {
+brume_bench::image<F> image_of(path p, const brume_bench::cloud_scene<F>& scene,
+                               brume_bench::field f) {
     if (p == path::kernel) return brume_bench::kernel_image<F>(scene, f, image_size, image_size);
     return brume_bench::hand_image<F>(scene, f, image_size, image_size, p == path::hand_flat);
 }
@@ -90,7 +91,8 @@ bool identical(brume_bench::field f) {
     const auto a = image_of<F>(path::kernel, scene, f);
     for (path p : {path::hand, path::hand_flat}) {
         const auto b = image_of<F>(p, scene, f);
-        if (a.size() != b.size() || std::memcmp(a.data(), b.data(), a.size() * sizeof(F)) != 0) return false;
+        if (a.size() != b.size() || std::memcmp(a.data(), b.data(), a.size() * sizeof(F)) != 0)
+            return false;
     }
     return true;
 }
@@ -124,22 +126,28 @@ void print_paired(brume_bench::field f, int turns, const std::string& key) {
 
 /// --once=PATH/TYPE/FIELD: renders that image once; exit status 2 on a bad value.
 int run_once(const std::string& spec) {
-    const std::string usage = "kernel|hand|hand-flat / float|double / cloud|sphere, e.g. kernel/float/sphere";
+    const std::string usage =
+        "kernel|hand|hand-flat / float|double / cloud|sphere, e.g. kernel/float/sphere";
     const std::size_t a = spec.find('/'), b = a == std::string::npos ? a : spec.find('/', a + 1);
     if (b == std::string::npos) {
-        std::fprintf(stderr, "brume-bench-march: --once must be PATH/TYPE/FIELD (%s), got '%s'\n", usage.c_str(), spec.c_str());
+        std::fprintf(stderr, "brume-bench-march: --once must be PATH/TYPE/FIELD (%s), got '%s'\n",
+                     usage.c_str(), spec.c_str());
         return 2;
     }
-    const std::string p = spec.substr(0, a), type = spec.substr(a + 1, b - a - 1), field = spec.substr(b + 1);
+    const std::string p = spec.substr(0, a), type = spec.substr(a + 1, b - a - 1),
+                      field = spec.substr(b + 1);
     int pi = -1;
     for (int k = 0; k < 3; ++k)
         if (p == path_names[k]) pi = k;
-    if (pi < 0 || (type != "float" && type != "double") || (field != "cloud" && field != "sphere")) {
-        std::fprintf(stderr, "brume-bench-march: --once: unknown case '%s'; allowed: %s\n", spec.c_str(), usage.c_str());
+    if (pi < 0 || (type != "float" && type != "double") ||
+        (field != "cloud" && field != "sphere")) {
+        std::fprintf(stderr, "brume-bench-march: --once: unknown case '%s'; allowed: %s\n",
+                     spec.c_str(), usage.c_str());
         return 2;
     }
     const auto f = field == "cloud" ? brume_bench::field::cloud : brume_bench::field::sphere;
-    const double sum = type == "float" ? render_once<float>(path(pi), f) : render_once<double>(path(pi), f);
+    const double sum =
+        type == "float" ? render_once<float>(path(pi), f) : render_once<double>(path(pi), f);
     std::printf("%s %dx%d: sum of the image %.17g\n", spec.c_str(), image_size, image_size, sum);
     return 0;
 }
@@ -154,7 +162,9 @@ int main(int argc, char** argv) {
         if (std::strncmp(argv[k], "--paired=", 9) == 0) {
             paired_turns = std::atoi(argv[k] + 9);
             if (paired_turns < 1 || paired_turns > 10000) {
-                std::fprintf(stderr, "brume-bench-march: --paired must be in [1, 10000], got '%s'\n", argv[k] + 9);
+                std::fprintf(stderr,
+                             "brume-bench-march: --paired must be in [1, 10000], got '%s'\n",
+                             argv[k] + 9);
                 return 2;
             }
             continue;
@@ -166,7 +176,8 @@ int main(int argc, char** argv) {
         if (std::strncmp(argv[k], "--size=", 7) == 0) {
             image_size = std::atoi(argv[k] + 7);
             if (image_size < 1 || image_size > 4096) {
-                std::fprintf(stderr, "brume-bench-march: --size must be in [1, 4096], got '%s'\n", argv[k] + 7);
+                std::fprintf(stderr, "brume-bench-march: --size must be in [1, 4096], got '%s'\n",
+                             argv[k] + 7);
                 return 2;
             }
             continue;
@@ -184,11 +195,14 @@ int main(int argc, char** argv) {
         const std::string name = fields[static_cast<int>(f)];
         for (const char* type : {"float", "double"})
             for (path p : {path::kernel, path::hand, path::hand_flat}) {
-                const std::string bm = std::string(path_names[static_cast<int>(p)]) + "/" + type + "/" + name;
+                const std::string bm =
+                    std::string(path_names[static_cast<int>(p)]) + "/" + type + "/" + name;
                 if (std::strcmp(type, "float") == 0)
-                    benchmark::RegisterBenchmark(bm.c_str(), bm_render<float>, p, f)->Unit(benchmark::kMillisecond);
+                    benchmark::RegisterBenchmark(bm.c_str(), bm_render<float>, p, f)
+                        ->Unit(benchmark::kMillisecond);
                 else
-                    benchmark::RegisterBenchmark(bm.c_str(), bm_render<double>, p, f)->Unit(benchmark::kMillisecond);
+                    benchmark::RegisterBenchmark(bm.c_str(), bm_render<double>, p, f)
+                        ->Unit(benchmark::kMillisecond);
             }
     }
     recording_reporter reporter;
@@ -202,35 +216,48 @@ int main(int argc, char** argv) {
                 ""
 #endif
     );
-    std::printf("%-16s %10s %10s %8s %14s %8s  %s\n", "case", "kernel ms", "hand ms", "ratio", "hand-flat ms",
-                "ratio", "images");
+    std::printf("%-16s %10s %10s %8s %14s %8s  %s\n", "case", "kernel ms", "hand ms", "ratio",
+                "hand-flat ms", "ratio", "images");
     bool all_identical = true;
     for (const char* type : {"float", "double"})
         for (field f : {field::cloud, field::sphere}) {
             const std::string key = std::string(type) + "/" + fields[static_cast<int>(f)];
-            const bool same = std::strcmp(type, "float") == 0 ? identical<float>(f) : identical<double>(f);
+            const bool same =
+                std::strcmp(type, "float") == 0 ? identical<float>(f) : identical<double>(f);
             all_identical = all_identical && same;
-            const auto k = reporter.seconds.find("kernel/" + key), h = reporter.seconds.find("hand/" + key),
-                       hf = reporter.seconds.find("hand-flat/" + key), none = reporter.seconds.end();
+            const auto k = reporter.seconds.find("kernel/" + key),
+                       h = reporter.seconds.find("hand/" + key),
+                       hf = reporter.seconds.find("hand-flat/" + key),
+                       none = reporter.seconds.end();
             std::printf("%-16s", key.c_str());
-            if (k == none) std::printf(" %10s", "-");
-            else std::printf(" %10.2f", k->second * 1e3);
+            if (k == none)
+                std::printf(" %10s", "-");
+            else
+                std::printf(" %10.2f", k->second * 1e3);
             for (auto base : {h, hf}) {
                 const int width = base == h ? 10 : 14;
-                if (base == none) std::printf(" %*s %8s", width, "-", "-");
-                else if (k == none) std::printf(" %*.2f %8s", width, base->second * 1e3, "-");
-                else std::printf(" %*.2f %8.3f", width, base->second * 1e3, k->second / base->second);
+                if (base == none)
+                    std::printf(" %*s %8s", width, "-", "-");
+                else if (k == none)
+                    std::printf(" %*.2f %8s", width, base->second * 1e3, "-");
+                else
+                    std::printf(" %*.2f %8.3f", width, base->second * 1e3,
+                                k->second / base->second);
             }
             std::printf("  %s\n", same ? "identical" : "DIFFER");
         }
     if (paired_turns > 0) {
-        std::printf("\npaired, %d turns: kernel / hand and kernel / hand-flat CPU time, per turn: median "
-                    "(min-max); of the fastest turns\n", paired_turns);
+        std::printf(
+            "\npaired, %d turns: kernel / hand and kernel / hand-flat CPU time, per turn: median "
+            "(min-max); of the fastest turns\n",
+            paired_turns);
         for (const char* type : {"float", "double"})
             for (field f : {field::cloud, field::sphere}) {
                 const std::string key = std::string(type) + "/" + fields[static_cast<int>(f)];
-                if (std::strcmp(type, "float") == 0) print_paired<float>(f, paired_turns, key);
-                else print_paired<double>(f, paired_turns, key);
+                if (std::strcmp(type, "float") == 0)
+                    print_paired<float>(f, paired_turns, key);
+                else
+                    print_paired<double>(f, paired_turns, key);
             }
     }
     return all_identical ? 0 : 1;

@@ -80,11 +80,13 @@ void update_doc(const fs::path& doc, const std::string& block) {
     std::ifstream in(doc, std::ios::binary);
     if (!in) throw std::runtime_error(doc.string() + ": cannot be read");
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string begin = std::string(t::block_begin) + "\n", end = std::string(t::block_end) + "\n";
+    const std::string begin = std::string(t::block_begin) + "\n",
+                      end = std::string(t::block_end) + "\n";
     const std::size_t b = text.find(begin), e = text.find(end);
-    if (b == std::string::npos || e == std::string::npos || e < b || text.find(begin, b + 1) != std::string::npos)
-        throw std::runtime_error(doc.string() + ": needs one '" + t::block_begin + "' line and, after it, one '" +
-                                 t::block_end + "' line");
+    if (b == std::string::npos || e == std::string::npos || e < b ||
+        text.find(begin, b + 1) != std::string::npos)
+        throw std::runtime_error(doc.string() + ": needs one '" + t::block_begin +
+                                 "' line and, after it, one '" + t::block_end + "' line");
     brume::io::write_file(doc, text.substr(0, b + begin.size()) + block + text.substr(e));
 }
 
@@ -111,14 +113,18 @@ int run(int argc, char** argv) {
             }
             const int v = std::atoi(argv[++i]);
             if (v < lo || v > hi) {
-                std::fprintf(stderr, "brume-bench-scenes: %s must be in [%d, %d]\n", a.c_str(), lo, hi);
+                std::fprintf(stderr, "brume-bench-scenes: %s must be in [%d, %d]\n", a.c_str(), lo,
+                             hi);
                 std::exit(2);
             }
             return v;
         };
-        if (a == "--width") width = value(1, 4096);
-        else if (a == "--height") height = value(1, 4096);
-        else if (a == "--runs") runs = value(1, 1000);
+        if (a == "--width")
+            width = value(1, 4096);
+        else if (a == "--height")
+            height = value(1, 4096);
+        else if (a == "--runs")
+            runs = value(1, 1000);
         else if (a == "--update-doc") {
             if (i + 1 >= argc || argv[i + 1][0] == '\0') {
                 std::fprintf(stderr, "brume-bench-scenes: --update-doc needs a file\n");
@@ -126,12 +132,17 @@ int run(int argc, char** argv) {
             }
             doc = argv[++i];
         } else if (!a.empty() && a[0] == '-') {
-            std::fprintf(stderr, "brume-bench-scenes: unknown option %s; valid: --width, --height, --runs, --update-doc\n", a.c_str());
+            std::fprintf(stderr,
+                         "brume-bench-scenes: unknown option %s; valid: --width, --height, --runs, "
+                         "--update-doc\n",
+                         a.c_str());
             return 2;
-        } else files.emplace_back(a);
+        } else
+            files.emplace_back(a);
     }
     if (files.empty()) {
-        for (const auto& e : fs::directory_iterator(fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes"))
+        for (const auto& e :
+             fs::directory_iterator(fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes"))
             if (e.path().extension() == ".json") files.push_back(e.path());
         std::sort(files.begin(), files.end());
     }
@@ -142,10 +153,11 @@ int run(int argc, char** argv) {
         if (const brume::gpu::error* e = gpus.failure(p)) throw *e;
     brume::gpu::vulkan_context& vk = *gpus.vulkan();
     brume::gpu::gles_context& gl = *gpus.gles();
-    const std::string machine = "Vulkan " + gpus.device_name(brume::gpu::gpu_path::vulkan) + ", GLES " +
-                                gpus.device_name(brume::gpu::gpu_path::gles) + ", " +
+    const std::string machine = "Vulkan " + gpus.device_name(brume::gpu::gpu_path::vulkan) +
+                                ", GLES " + gpus.device_name(brume::gpu::gpu_path::gles) + ", " +
                                 std::to_string(width) + " × " + std::to_string(height) +
-                                " pixels, median of " + std::to_string(runs) + " frames after a warm-up";
+                                " pixels, median of " + std::to_string(runs) +
+                                " frames after a warm-up";
     std::printf("%s.\n\n", machine.c_str());
     emit("%s", brume_bench::scene_table::shader_header);
     for (const fs::path& f : files) {
@@ -172,9 +184,11 @@ int run(int argc, char** argv) {
         const double gs = gl_time(spec), gg = gl_time(general);
         const render::comparison c = render::compare(render::run_scene_vulkan(vk, spec, s),
                                                      render::run_scene_vulkan(vk, general, s));
-        emit("| %s | %zu / %zu | %zu / %zu | %.2f / %.2f | %.2f× | %.2f / %.2f | %.2f× | %.1f dB |\n",
-             f.stem().string().c_str(), a.generated, b.generated, a.optimized, b.optimized, vs * 1e3,
-             vg * 1e3, vg / vs, gs * 1e3, gg * 1e3, gg / gs, c.psnr);
+        emit(
+            "| %s | %zu / %zu | %zu / %zu | %.2f / %.2f | %.2f× | %.2f / %.2f | %.2f× | %.1f dB "
+            "|\n",
+            f.stem().string().c_str(), a.generated, b.generated, a.optimized, b.optimized, vs * 1e3,
+            vg * 1e3, vg / vs, gs * 1e3, gg * 1e3, gg / gs, c.psnr);
     }
 
     // Grids: the exact path (R32F, texelFetch + grid_trilinear) against the hardware filter
@@ -206,7 +220,8 @@ int run(int argc, char** argv) {
                 render::run_scene_gles(gl, p, s, &t);
                 return t;
             });
-            const render::comparison cv = render::compare(native, render::run_scene_vulkan(vk, p, s));
+            const render::comparison cv =
+                render::compare(native, render::run_scene_vulkan(vk, p, s));
             const render::comparison cg = render::compare(native, render::run_scene_gles(gl, p, s));
             emit("| %s | %s | %.2f | %.2f | %.1f / %.1f dB | %.2g |\n", f.stem().string().c_str(),
                  brume_bench::scene_table::grid_reads[k], tv * 1e3, tg * 1e3, cv.psnr, cg.psnr,
@@ -217,8 +232,8 @@ int run(int argc, char** argv) {
         char date[16];
         const std::time_t now = std::time(nullptr);
         std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
-        update_doc(doc, "\n" + std::string(brume_bench::scene_table::generated_by) + " on " + date + ": " +
-                            machine + ".\n\n" + tables + "\n");
+        update_doc(doc, "\n" + std::string(brume_bench::scene_table::generated_by) + " on " + date +
+                            ": " + machine + ".\n\n" + tables + "\n");
         std::printf("\nbrume-bench-scenes: updated the tables of %s\n", doc.string().c_str());
     }
     return 0;

@@ -18,7 +18,8 @@ std::size_t differing(const brume_bench::image<F>& a, const brume_bench::image<F
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("the hand-written march gives the kernels' image bit for bit", F, float, double) {
+TEST_CASE_TEMPLATE("the hand-written march gives the kernels' image bit for bit", F, float,
+                   double) {
     const brume_bench::cloud_scene<F> scene = brume_bench::bench_scene<F>();
     for (brume_bench::field f : {brume_bench::field::cloud, brume_bench::field::sphere}) {
         INFO((f == brume_bench::field::cloud ? "cloud" : "sphere"));

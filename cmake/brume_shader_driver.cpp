@@ -29,9 +29,8 @@ inline bool add(void (*f)()) {
 
 #define BRUME_SHADER_KERNELS_CAT2(a, b) a##b
 #define BRUME_SHADER_KERNELS_CAT(a, b) BRUME_SHADER_KERNELS_CAT2(a, b)
-#define BRUME_SHADER_KERNELS(...)                                                          \
-    [[maybe_unused]] static const bool BRUME_SHADER_KERNELS_CAT(brume_registered_,         \
-                                                                __COUNTER__) =             \
+#define BRUME_SHADER_KERNELS(...)                                                                 \
+    [[maybe_unused]] static const bool BRUME_SHADER_KERNELS_CAT(brume_registered_, __COUNTER__) = \
         ::brume_shader_driver::add(&::brume::codegen::register_list<__VA_ARGS__>)
 
 #include BRUME_SHADER_DRIVER_INCLUDES

@@ -30,7 +30,8 @@ namespace {
 
 /// Rewrites `path` with the generated parts of `rows` (brume_numerics::updated_doc), through a
 /// temporary file and a rename: whole or not at all.
-void update_doc(const std::filesystem::path& path, const std::vector<brume_numerics::kernel_report>& rows) {
+void update_doc(const std::filesystem::path& path,
+                const std::vector<brume_numerics::kernel_report>& rows) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error(path.string() + ": cannot be read");
     const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -54,16 +55,20 @@ int main(int argc, char** argv) {
             markdown = true;
         } else if (std::strcmp(argv[i], "--reduced") == 0) {
             reduced = true;
-        } else if (std::strcmp(argv[i], "--update-doc") == 0 && i + 1 < argc && argv[i + 1][0] != '\0') {
+        } else if (std::strcmp(argv[i], "--update-doc") == 0 && i + 1 < argc &&
+                   argv[i + 1][0] != '\0') {
             doc = argv[++i];
         } else {
-            std::fprintf(stderr, "%s: unknown option or missing value '%s'; valid: --markdown, --update-doc FILE, --reduced\n",
+            std::fprintf(stderr,
+                         "%s: unknown option or missing value '%s'; valid: --markdown, "
+                         "--update-doc FILE, --reduced\n",
                          argv[0], argv[i]);
             return 2;
         }
     }
     if (!doc.empty() && reduced) {
-        std::fprintf(stderr, "%s: --update-doc writes the full measurement; --reduced is not it\n", argv[0]);
+        std::fprintf(stderr, "%s: --update-doc writes the full measurement; --reduced is not it\n",
+                     argv[0]);
         return 2;
     }
 
@@ -77,7 +82,8 @@ int main(int argc, char** argv) {
 
     if (!doc.empty()) {
         if (bad != 0) {
-            std::fprintf(stderr, "%s: %ld bad samples; %s is left as it was\n", argv[0], bad, doc.c_str());
+            std::fprintf(stderr, "%s: %ld bad samples; %s is left as it was\n", argv[0], bad,
+                         doc.c_str());
             return 1;
         }
         try {
@@ -86,7 +92,8 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "%s: %s: %s\n", argv[0], doc.c_str(), e.what());
             return 2;
         }
-        std::printf("brume-numerics: updated the table and the measured lines of %s\n", doc.c_str());
+        std::printf("brume-numerics: updated the table and the measured lines of %s\n",
+                    doc.c_str());
         return 0;
     }
     if (markdown) {
@@ -104,8 +111,7 @@ int main(int argc, char** argv) {
     std::puts(
         "N the smallest normal; ulp: |f - fl(r)| / ulp(fl(r)), fl(r) the reference rounded to the "
         "type.");
-    std::puts(
-        "Vectors: relative to the largest reference component; sample_hg, value_noise and");
+    std::puts("Vectors: relative to the largest reference component; sample_hg, value_noise and");
     std::puts("cloud_density: absolute, ulp of 1; bool, int and uint outputs: exact.");
     std::puts("Figures are rounded up to two digits.\n");
     std::fputs(brume_numerics::markdown_table(rows).c_str(), stdout);
@@ -124,8 +130,7 @@ int main(int argc, char** argv) {
             std::printf("  - BAD double samples: %ld, first: %s\n", r.as_double.bad,
                         r.as_double.first_bad.c_str());
     }
-    std::printf("\nbad samples (non-finite, out of range, exact output mismatch): %ld\n",
-                bad);
+    std::printf("\nbad samples (non-finite, out of range, exact output mismatch): %ld\n", bad);
     std::printf("measured in %.3f s\n", seconds);
     return bad == 0 ? 0 : 1;
 }

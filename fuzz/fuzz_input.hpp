@@ -36,7 +36,8 @@ inline std::filesystem::path write(const std::string& name, std::string_view byt
 }
 
 /// The input split at its first NUL: (before, after); after is empty without a NUL.
-inline std::pair<std::string_view, std::string_view> split(const std::uint8_t* data, std::size_t size) {
+inline std::pair<std::string_view, std::string_view> split(const std::uint8_t* data,
+                                                           std::size_t size) {
     const std::string_view all(reinterpret_cast<const char*>(data), size);
     const std::size_t nul = all.find('\0');
     if (nul == std::string_view::npos) return {all, {}};

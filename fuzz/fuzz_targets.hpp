@@ -36,7 +36,8 @@ inline void grid_input(const std::uint8_t* data, std::size_t size) {
     if (size < 4) return;
     const std::uint8_t how = data[0];
     const std::array<int, 3> dims{1 + data[1] % 64, 1 + data[2] % 64, 1 + data[3] % 64};
-    const auto file = write("grid", std::string_view(reinterpret_cast<const char*>(data + 4), size - 4));
+    const auto file =
+        write("grid", std::string_view(reinterpret_cast<const char*>(data + 4), size - 4));
     try {
         if (how & 1) {
             (void)io::read_nrrd_grid(file);
@@ -44,7 +45,8 @@ inline void grid_input(const std::uint8_t* data, std::size_t size) {
             const io::voxel_type t = (how >> 1) % 3 == 0   ? io::voxel_type::u8
                                      : (how >> 1) % 3 == 1 ? io::voxel_type::u16
                                                            : io::voxel_type::f32;
-            (void)io::read_raw_grid(file, dims, t, (how & 8) ? io::byte_order::big : io::byte_order::little);
+            (void)io::read_raw_grid(file, dims, t,
+                                    (how & 8) ? io::byte_order::big : io::byte_order::little);
         }
     } catch (const io::grid_error&) {
     }
@@ -52,7 +54,8 @@ inline void grid_input(const std::uint8_t* data, std::size_t size) {
 
 /// The OpenVDB reader: the grids listed, then the float grid the loader would choose read.
 inline void vdb_input(const std::uint8_t* data, std::size_t size) {
-    const auto file = write("grid.vdb", std::string_view(reinterpret_cast<const char*>(data), size));
+    const auto file =
+        write("grid.vdb", std::string_view(reinterpret_cast<const char*>(data), size));
     try {
         (void)io::read_vdb_grid(file, [](const std::vector<io::vdb_grid_info>& grids) {
             for (const io::vdb_grid_info& g : grids)

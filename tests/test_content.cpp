@@ -32,7 +32,8 @@ sc::density_grid sparse_grid(std::mt19937_64& rng, int nx, int ny, int nz) {
         for (int k = std::max(0, ck - r); k <= std::min(nz - 1, ck + r); ++k)
             for (int j = std::max(0, cj - r); j <= std::min(ny - 1, cj + r); ++j)
                 for (int i = std::max(0, ci - r); i <= std::min(nx - 1, ci + r); ++i)
-                    g.densities[std::size_t(i) + std::size_t(nx) * (j + std::size_t(ny) * k)] = value(rng);
+                    g.densities[std::size_t(i) + std::size_t(nx) * (j + std::size_t(ny) * k)] =
+                        value(rng);
     }
     return g;
 }
@@ -40,8 +41,8 @@ sc::density_grid sparse_grid(std::mt19937_64& rng, int nx, int ny, int nz) {
 template <class F>
 brume::slab_hull<F> hull_as(const brume::slab_hull<double>& h) {
     auto v = [](const glm::dvec3& x) { return V<F>(x); };
-    return {v(h.axis_lo), v(h.axis_hi), v(h.sum_lo),  v(h.sum_hi),  v(h.diff_lo),
-            v(h.diff_hi), v(h.odd_lo),  v(h.odd_hi),  F(h.all_lo),  F(h.all_hi)};
+    return {v(h.axis_lo), v(h.axis_hi), v(h.sum_lo), v(h.sum_hi), v(h.diff_lo),
+            v(h.diff_hi), v(h.odd_lo),  v(h.odd_hi), F(h.all_lo), F(h.all_hi)};
 }
 
 template <class F>
@@ -146,7 +147,8 @@ TEST_CASE_TEMPLATE("grid_content_interval is conservative and ends in cells with
     int with_content = 0, empty_rays = 0, loose = 0;
     for (int trial = 0; trial < 10; ++trial) {
         const int nx = 6 + trial, ny = 10, nz = 8;
-        grid_scene<F> s{sparse_grid(rng, nx, ny, nz), V<F>(F(-1), F(-1), F(-1)), V<F>(F(1), F(2), F(1))};
+        grid_scene<F> s{sparse_grid(rng, nx, ny, nz), V<F>(F(-1), F(-1), F(-1)),
+                        V<F>(F(1), F(2), F(1))};
         const V<F> size = s.hi - s.lo;
         const F cell = std::sqrt(std::pow(size.x / F(nx), F(2)) + std::pow(size.y / F(ny), F(2)) +
                                  std::pow(size.z / F(nz), F(2)));
@@ -204,9 +206,11 @@ TEST_CASE("grid_content_interval: an all-empty grid gives no interval, a full on
     for (const std::vector<float>* data : {&zeros, &ones}) {
         const brume::dense_grid_view<float> v{data->data(), n, n, n};
         auto density = [&](const glm::dvec3& p) {
-            return double(brume::sample_grid_exact<float>(v, glm::vec3(p), glm::vec3(lo), glm::vec3(hi), n, n, n));
+            return double(brume::sample_grid_exact<float>(v, glm::vec3(p), glm::vec3(lo),
+                                                          glm::vec3(hi), n, n, n));
         };
-        const auto c = brume::grid_content_interval(r, box.t_enter, box.t_exit, lo, hi, n, n, n, density);
+        const auto c =
+            brume::grid_content_interval(r, box.t_enter, box.t_exit, lo, hi, n, n, n, density);
         if (data == &zeros) {
             CHECK_FALSE(c.hit);
             CHECK(c.t_exit == c.t_enter);

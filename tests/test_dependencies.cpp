@@ -152,7 +152,8 @@ dpkg_database read_dpkg() {
 }
 
 /// The packages a fresh machine has after install-deps installs `listed`.
-std::set<std::string> fresh_closure(const dpkg_database& db, const std::vector<std::string>& listed) {
+std::set<std::string> fresh_closure(const dpkg_database& db,
+                                    const std::vector<std::string>& listed) {
     std::set<std::string> have;
     std::vector<std::string> todo;
     auto add = [&](const std::string& p) {
@@ -209,7 +210,8 @@ void from_cache(evidence& ev, std::vector<std::string>& not_found) {
         // <Package>_DIR: where find_package(<Package> CONFIG) found its config file.
         const bool is_dir_key = key.size() > 4 && key.compare(key.size() - 4, 4, "_DIR") == 0 &&
                                 key.find("INCLUDE_DIR") == std::string::npos;
-        if (is_dir_key && value.size() > 9 && value.compare(value.size() - 9, 9, "-NOTFOUND") == 0) {
+        if (is_dir_key && value.size() > 9 &&
+            value.compare(value.size() - 9, 9, "-NOTFOUND") == 0) {
             not_found.push_back(key);
             continue;
         }
@@ -220,7 +222,8 @@ void from_cache(evidence& ev, std::vector<std::string>& not_found) {
             !inside(value, binary_dir) && !inside(value, source_dir)) {
             const std::string pkg = key.substr(0, key.size() - 4);
             std::string lower = pkg;
-            std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+            std::transform(lower.begin(), lower.end(), lower.begin(),
+                           [](unsigned char c) { return char(std::tolower(c)); });
             for (const std::string& name : {pkg + "Config.cmake", lower + "-config.cmake"})
                 note(ev, (fs::path(value) / name).string(), where);
         }
@@ -228,11 +231,14 @@ void from_cache(evidence& ev, std::vector<std::string>& not_found) {
 }
 
 void from_depfiles_and_link_lines(evidence& ev, std::size_t& depfiles, std::size_t& link_lines) {
-    const std::vector<fs::path> library_dirs{"/usr/lib/x86_64-linux-gnu", "/usr/lib", "/lib/x86_64-linux-gnu", "/lib"};
-    for (auto it = fs::recursive_directory_iterator(binary_dir); it != fs::recursive_directory_iterator(); ++it) {
+    const std::vector<fs::path> library_dirs{"/usr/lib/x86_64-linux-gnu", "/usr/lib",
+                                             "/lib/x86_64-linux-gnu", "/lib"};
+    for (auto it = fs::recursive_directory_iterator(binary_dir);
+         it != fs::recursive_directory_iterator(); ++it) {
         const fs::path& p = it->path();
         const std::string name = p.filename().string();
-        if (it->is_directory() && it.depth() == 0 && name == "Testing") it.disable_recursion_pending();
+        if (it->is_directory() && it.depth() == 0 && name == "Testing")
+            it.disable_recursion_pending();
         if (!it->is_regular_file()) continue;
         const bool depfile = name.size() > 4 && name.compare(name.size() - 4, 4, ".o.d") == 0;
         const bool link_txt = name == "link.txt";
@@ -247,12 +253,20 @@ void from_depfiles_and_link_lines(evidence& ev, std::size_t& depfiles, std::size
                 note(ev, w, where);
             } else if (w.rfind("-l", 0) == 0 && w.size() > 2) {
                 for (const auto& d : library_dirs) {
-                    const fs::path so = d / ("lib" + w.substr(2) + ".so"), a = d / ("lib" + w.substr(2) + ".a");
+                    const fs::path so = d / ("lib" + w.substr(2) + ".so"),
+                                   a = d / ("lib" + w.substr(2) + ".a");
                     std::error_code ec;
-                    if (fs::exists(so, ec)) { note(ev, so.string(), where); break; }
-                    if (fs::exists(a, ec)) { note(ev, a.string(), where); break; }
+                    if (fs::exists(so, ec)) {
+                        note(ev, so.string(), where);
+                        break;
+                    }
+                    if (fs::exists(a, ec)) {
+                        note(ev, a.string(), where);
+                        break;
+                    }
                 }
-            } else if (w.find(".so") != std::string::npos || (w.size() > 2 && w.compare(w.size() - 2, 2, ".a") == 0)) {
+            } else if (w.find(".so") != std::string::npos ||
+                       (w.size() > 2 && w.compare(w.size() - 2, 2, ".a") == 0)) {
                 note(ev, w, where);
             }
         }
@@ -288,11 +302,13 @@ struct finding {
     std::vector<std::string> owners;  // empty: no package owns it
 };
 
-std::vector<finding> unlisted(const dpkg_database& db, const evidence& ev, const std::set<std::string>& fresh) {
+std::vector<finding> unlisted(const dpkg_database& db, const evidence& ev,
+                              const std::set<std::string>& fresh) {
     std::vector<finding> out;
     for (const auto& [path, where] : ev) {
         const auto owners = owners_of(db, path);
-        const bool ok = std::any_of(owners.begin(), owners.end(), [&](const std::string& o) { return fresh.count(o) > 0; });
+        const bool ok = std::any_of(owners.begin(), owners.end(),
+                                    [&](const std::string& o) { return fresh.count(o) > 0; });
         if (!ok) out.push_back({path, where, owners});
     }
     return out;
@@ -336,20 +352,24 @@ const dpkg_database& the_dpkg() {
 }  // namespace
 
 TEST_CASE("every file the build took from the system comes from a package install-deps installs") {
-    REQUIRE_MESSAGE(fs::exists(dpkg_dir / "status"), "this test reads dpkg's database: brume is built on Debian 12");
+    REQUIRE_MESSAGE(fs::exists(dpkg_dir / "status"),
+                    "this test reads dpkg's database: brume is built on Debian 12");
     const auto listed = install_deps_packages();
     REQUIRE(listed.size() > 10);
     const dpkg_database& db = the_dpkg();
-    for (const auto& p : listed) CHECK_MESSAGE(db.installed.count(p), "install-deps lists '" << p << "', which is not installed");
+    for (const auto& p : listed)
+        CHECK_MESSAGE(db.installed.count(p),
+                      "install-deps lists '" << p << "', which is not installed");
     const build_evidence& b = the_build();
     // The build tree must be complete: dependency files from every compiled source, link lines.
     CHECK(b.depfiles > 50);
     CHECK(b.link_lines > 10);
     CHECK(b.ev.size() > 300);
     const auto bad = unlisted(db, b.ev, fresh_closure(db, listed));
-    MESSAGE(b.ev.size() << " system files used by the build, from " << b.depfiles << " dependency files and "
-                        << b.link_lines << " link lines");
-    CHECK_MESSAGE(bad.empty(), "files a fresh Debian 12 would lack after scripts/install-deps:\n" << describe(bad));
+    MESSAGE(b.ev.size() << " system files used by the build, from " << b.depfiles
+                        << " dependency files and " << b.link_lines << " link lines");
+    CHECK_MESSAGE(bad.empty(), "files a fresh Debian 12 would lack after scripts/install-deps:\n"
+                                   << describe(bad));
     std::string missing;
     for (const auto& k : b.not_found) missing += " " + k;
     CHECK_MESSAGE(b.not_found.empty(), "find_package found no config package for:" << missing);
@@ -392,11 +412,14 @@ TEST_CASE("the shipped brume command compiles nothing from examples/") {
     // objects were compiled with (the compilers' dependency files) lies outside it.
     const fs::path objects = binary_dir / "tools" / "CMakeFiles" / "brume_cli.dir";
     REQUIRE_MESSAGE(fs::is_directory(objects), objects.string() << ": build brume_cli first");
-    const std::string examples = (fs::path(BRUME_SOURCE_DIR) / "examples").lexically_normal().string() + "/";
+    const std::string examples =
+        (fs::path(BRUME_SOURCE_DIR) / "examples").lexically_normal().string() + "/";
     std::size_t depfiles = 0;
     for (const auto& e : fs::recursive_directory_iterator(objects)) {
         const std::string name = e.path().filename().string();
-        if (!e.is_regular_file() || name.size() < 4 || name.compare(name.size() - 4, 4, ".o.d") != 0) continue;
+        if (!e.is_regular_file() || name.size() < 4 ||
+            name.compare(name.size() - 4, 4, ".o.d") != 0)
+            continue;
         ++depfiles;
         std::string text = read_text(e.path());
         std::replace(text.begin(), text.end(), '\\', ' ');

@@ -55,7 +55,7 @@ bool finite(const glm::vec<3, F>& v) {
 
 template <class F>
 const std::vector<F>& asymmetries() {
-    static const std::vector<F> g{F(-0.9999), F(-0.9), F(-0.3), F(0), F(0.2),  F(0.5),
+    static const std::vector<F> g{F(-0.9999), F(-0.9), F(-0.3),  F(0),      F(0.2),   F(0.5),
                                   F(0.9),     F(0.99), F(0.999), F(0.9995), F(0.9999)};
     return g;
 }
@@ -81,7 +81,8 @@ TEST_CASE_TEMPLATE("hg_phase at a cosine one or two ulp outside [-1, 1] is its v
         for (F g : {F(0.9995), F(0.9999)}) {
             const F one_minus_g = F(1) - g;
             const F base = one_minus_g * one_minus_g + F(2) * g * (F(1) - c);
-            const F unclamped = F(0.0795774715) * one_minus_g * (F(1) + g) / (base * std::sqrt(base));
+            const F unclamped =
+                F(0.0795774715) * one_minus_g * (F(1) + g) / (base * std::sqrt(base));
             const F peak = brume::hg_phase(F(1), g);
             INFO("g = ", g, ": unclamped ", unclamped, ", peak ", peak);
             CHECK(!(std::fabs(unclamped - peak) < F(0.5) * peak));  // NaN or far off
@@ -136,8 +137,8 @@ TEST_CASE_TEMPLATE("hg_phase at g one or two ulp outside (-1, 1) is the narrowes
     CHECK(brume::hg_phase(F(1), F(1)) > F(1e6) * brume::hg_phase(F(1), F(0.9999)));
 }
 
-TEST_CASE_TEMPLATE("dual_lobe_hg_phase clamps its cosine, its asymmetries and its blend", F,
-                   float, double) {
+TEST_CASE_TEMPLATE("dual_lobe_hg_phase clamps its cosine, its asymmetries and its blend", F, float,
+                   double) {
     for (F c : just_outside(F(-1), F(1))) {
         const F edge = c > F(0) ? F(1) : F(-1);
         CHECK(same(brume::dual_lobe_hg_phase(c, F(0.9999), F(-0.5), F(0.3)),
@@ -224,7 +225,7 @@ TEST_CASE_TEMPLATE("phase kernels give their documented values for NaN arguments
     const F q = nan<F>();
     for (F g : asymmetries<F>()) {
         INFO("g = ", g);
-        CHECK(same(brume::hg_phase(q, g), brume::hg_phase(F(-1), g)));  // NaN cosθ: −1
+        CHECK(same(brume::hg_phase(q, g), brume::hg_phase(F(-1), g)));   // NaN cosθ: −1
         CHECK(same(brume::sample_hg(g, q), brume::sample_hg(g, F(0))));  // NaN u: 0
     }
     for (F c : {F(-1), F(0), F(0.7), F(1)}) {
@@ -390,7 +391,8 @@ TEST_CASE("vector and uint arguments deduce like GLM and give the explicit forms
     const glm::dvec3 pd{0.3, -1.7, 2.25};
     static_assert(std::is_same_v<decltype(brume::value_noise(p)), float>);
     static_assert(std::is_same_v<decltype(brume::value_noise(pd)), double>);
-    static_assert(std::is_same_v<decltype(brume::cloud_density(glm::vec3{0.1f, 0.2f, 0.3f})), float>);
+    static_assert(
+        std::is_same_v<decltype(brume::cloud_density(glm::vec3{0.1f, 0.2f, 0.3f})), float>);
     CHECK(same(brume::value_noise(p), brume::value_noise<float>(p)));
     CHECK(same(brume::value_noise(pd), brume::value_noise<double>(pd)));
     CHECK(same(brume::value_noise(glm::vec3{0.1f, 0.2f, 0.3f}),

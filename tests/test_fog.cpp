@@ -30,16 +30,18 @@ brume::ray<F> ray_of(F ox, F oy, F oz, F dx, F dy, F dz) {
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("exponential_fog_optical_depth matches a long-double quadrature", F, float, double) {
+TEST_CASE_TEMPLATE("exponential_fog_optical_depth matches a long-double quadrature", F, float,
+                   double) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(0, 1);
     const double tol = std::is_same_v<F, float> ? 4e-6 : 5e-14;
     double worst = 0;
     for (int k = 0; k < 300; ++k) {
-        const brume::ray<F> r = ray_of<F>(F(u(rng) * 4 - 2), F(u(rng) * 6 - 3), F(0), F(u(rng) * 2 - 1),
-                                         F(u(rng) * 2 - 1), F(u(rng) * 2 - 1));
+        const brume::ray<F> r = ray_of<F>(F(u(rng) * 4 - 2), F(u(rng) * 6 - 3), F(0),
+                                          F(u(rng) * 2 - 1), F(u(rng) * 2 - 1), F(u(rng) * 2 - 1));
         const F t0 = F(u(rng) * 2), t1 = F(t0 + u(rng) * 8);
-        const brume::exponential_fog<F> fog{F(0.1 + u(rng) * 3), F(u(rng) * 2 - 1), F(0.2 + u(rng) * 3)};
+        const brume::exponential_fog<F> fog{F(0.1 + u(rng) * 3), F(u(rng) * 2 - 1),
+                                            F(0.2 + u(rng) * 3)};
         const ld ref = quadrature(r.origin.y, r.direction.y, t0, t1, fog.sigma_ref, fog.ref_height,
                                   fog.scale_height);
         const F got = brume::exponential_fog_optical_depth(r, t0, t1, fog);
@@ -51,7 +53,8 @@ TEST_CASE_TEMPLATE("exponential_fog_optical_depth matches a long-double quadratu
     MESSAGE("worst relative error " << worst);
 }
 
-TEST_CASE_TEMPLATE("the fog's closed form agrees with a midpoint march of its density", F, float, double) {
+TEST_CASE_TEMPLATE("the fog's closed form agrees with a midpoint march of its density", F, float,
+                   double) {
     const brume::ray<F> r = ray_of<F>(F(0), F(-1), F(0), F(0.6), F(0.8), F(0));
     const brume::exponential_fog<F> fog{F(2), F(0), F(0.5)};
     const F t0 = F(0.25), t1 = F(4);
@@ -66,7 +69,8 @@ TEST_CASE_TEMPLATE("the fog's closed form agrees with a midpoint march of its de
     CHECK(std::fabs(double(closed) - marched) / marched < (std::is_same_v<F, float> ? 1e-5 : 1e-7));
 }
 
-TEST_CASE_TEMPLATE("fog edge values: empty segments, no fog, level and unbounded rays", F, float, double) {
+TEST_CASE_TEMPLATE("fog edge values: empty segments, no fog, level and unbounded rays", F, float,
+                   double) {
     const F inf = std::numeric_limits<F>::infinity();
     const brume::exponential_fog<F> fog{F(0.5), F(1), F(2)};
     const brume::ray<F> level = ray_of<F>(F(0), F(3), F(0), F(1), F(0), F(0));
@@ -76,7 +80,8 @@ TEST_CASE_TEMPLATE("fog edge values: empty segments, no fog, level and unbounded
     CHECK(brume::exponential_fog_optical_depth(level, F(5), F(5), fog) == F(0));
     CHECK(brume::exponential_fog_optical_depth(level, F(5), F(1), fog) == F(0));
     // No fog is no fog, also on an infinite segment (not 0·inf).
-    CHECK(brume::exponential_fog_optical_depth(level, F(0), inf, brume::exponential_fog<F>{F(0), F(1), F(2)}) == F(0));
+    CHECK(brume::exponential_fog_optical_depth(
+              level, F(0), inf, brume::exponential_fog<F>{F(0), F(1), F(2)}) == F(0));
     // A level ray sees the constant density σ(y)·Δ.
     const F expected_level = F(0.5) * std::exp(F(-1)) * F(10);  // y = 3: (3 − 1)/2 = 1
     CHECK(brume::exponential_fog_optical_depth(level, F(0), F(10), fog) ==
@@ -90,13 +95,16 @@ TEST_CASE_TEMPLATE("fog edge values: empty segments, no fog, level and unbounded
     CHECK(std::exp(-deep) == F(0));
     // A scale height ≤ 0 or NaN is a sheet, never NaN.
     for (F h : {F(0), F(-1), std::numeric_limits<F>::quiet_NaN()}) {
-        const F t = brume::exponential_fog_optical_depth(level, F(0), F(10), brume::exponential_fog<F>{F(1), F(0), h});
+        const F t = brume::exponential_fog_optical_depth(level, F(0), F(10),
+                                                         brume::exponential_fog<F>{F(1), F(0), h});
         CHECK(!std::isnan(t));
         CHECK(t >= F(0));
     }
 }
 
-TEST_CASE_TEMPLATE("a direction one or two ulps off unit length changes the fog's depth by as many ulps", F, float, double) {
+TEST_CASE_TEMPLATE(
+    "a direction one or two ulps off unit length changes the fog's depth by as many ulps", F, float,
+    double) {
     const F eps = std::numeric_limits<F>::epsilon();
     const brume::exponential_fog<F> fog{F(0.7), F(0.5), F(1.5)};
     for (const brume::ray<F>& r : {ray_of<F>(F(0), F(-1), F(0), F(0.6), F(0.8), F(0)),

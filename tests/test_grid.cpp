@@ -48,7 +48,8 @@ TEST_CASE_TEMPLATE("dense_grid_view::fetch reads x fastest", F, float, double) {
     CHECK(g.values[2 + 4 * (1 + 2 * 7)] == g.value(2, 1, 7));
 }
 
-TEST_CASE_TEMPLATE("grid_trilinear reproduces every voxel exactly at its centre", F, float, double) {
+TEST_CASE_TEMPLATE("grid_trilinear reproduces every voxel exactly at its centre", F, float,
+                   double) {
     fixture<F> g;
     for (int k = 0; k < g.nz; ++k)
         for (int j = 0; j < g.ny; ++j)
@@ -115,7 +116,7 @@ TEST_CASE_TEMPLATE("grids with one voxel along an axis are constant along it", F
     // A flat box (box_min = box_max on y) reads the middle layer.
     const glm::vec<3, F> flat_hi(F(1), F(0), F(1));
     CHECK(brume::grid_trilinear<F>(glm::vec<3, F>(F(0.5), F(5), F(0.25)), lo, flat_hi, 3, 1, 2,
-                                fetch) == F(2));
+                                   fetch) == F(2));
 }
 
 TEST_CASE_TEMPLATE("grid_coordinates maps the box to the unit cube", F, float, double) {
@@ -138,7 +139,8 @@ TEST_CASE_TEMPLATE("dense_grid_view::sample is grid_trilinear at grid_coordinate
         return F(state >> 8) / F(1 << 24);
     };
     for (int n = 0; n < 2000; ++n) {
-        const glm::vec<3, F> p(F(-1.5) + F(3) * next(), F(-1) + F(6) * next(), F(1) + F(10) * next());
+        const glm::vec<3, F> p(F(-1.5) + F(3) * next(), F(-1) + F(6) * next(),
+                               F(1) + F(10) * next());
         CHECK(brume::sample_grid_filtered<F>(g.view, p, g.lo, g.hi) ==
               brume::sample_grid_exact<F>(g.view, p, g.lo, g.hi, g.nx, g.ny, g.nz));
         CHECK(brume::sample_grid_exact<F>(g.view, p, g.lo, g.hi, g.nx, g.ny, g.nz) == g.at(p));
@@ -151,14 +153,16 @@ TEST_CASE_TEMPLATE("dense_grid_view::sample with 8 sub-texel bits rounds the wei
     brume::dense_grid_view<F> hw = g.view;
     hw.subtexel_bits = 8;
     // Exact where every weight is a multiple of 1/256 (centres, a quarter of the way).
-    const glm::vec<3, F> c = brume::grid_coordinates<F>(g.centre(F(1.25), F(0), F(3.5)), g.lo, g.hi);
+    const glm::vec<3, F> c =
+        brume::grid_coordinates<F>(g.centre(F(1.25), F(0), F(3.5)), g.lo, g.hi);
     CHECK(hw.sample(c) == g.view.sample(c));
     // A weight of 1/1000 rounds to 0: the lower voxel exactly.
     const glm::vec<3, F> d = brume::grid_coordinates<F>(g.centre(F(1.001), F(1), F(3)), g.lo, g.hi);
     CHECK(hw.sample(d) == g.value(1, 1, 3));
     CHECK(g.view.sample(d) != g.value(1, 1, 3));
     // In general within half a weight step (1/512) times the largest neighbour difference.
-    const glm::vec<3, F> e = brume::grid_coordinates<F>(g.centre(F(2.3), F(0.7), F(4.1)), g.lo, g.hi);
+    const glm::vec<3, F> e =
+        brume::grid_coordinates<F>(g.centre(F(2.3), F(0.7), F(4.1)), g.lo, g.hi);
     const F step = g.value(2, 1, 5) - g.value(2, 0, 4);  // bounds every neighbour difference
     CHECK(std::fabs(hw.sample(e) - g.view.sample(e)) <= F(3) * step / F(512));
     CHECK(hw.sample(e) != g.view.sample(e));
@@ -171,7 +175,8 @@ TEST_CASE("grid_trilinear and grid_coordinates deduce F from the vectors") {
     const glm::vec3 lo(0.0f), hi(1.0f), p(0.3f, 0.6f, 0.9f);
     CHECK(brume::grid_trilinear(p, lo, hi, 2, 2, 2, fetch) ==
           brume::grid_trilinear<float>(p, lo, hi, 2, 2, 2, fetch));
-    const glm::dvec3 s = brume::grid_coordinates(glm::dvec3(0.25), glm::dvec3(0.0), glm::dvec3(2.0));
+    const glm::dvec3 s =
+        brume::grid_coordinates(glm::dvec3(0.25), glm::dvec3(0.0), glm::dvec3(2.0));
     CHECK(s == glm::dvec3(0.125));
 }
 

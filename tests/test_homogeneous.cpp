@@ -20,7 +20,8 @@ double marched(const brume::ray<double>& v, double t0, double t1, const brume::v
     for (int i = 0; i < n; ++i) {
         const double t = t0 + (i + 0.5) * dt;
         const brume::vec3<double> p = v.origin + t * v.direction;
-        const double d = std::max(brume::intersect_box(brume::ray<double>{p, l}, lo, hi).t_exit, 0.0);
+        const double d =
+            std::max(brume::intersect_box(brume::ray<double>{p, l}, lo, hi).t_exit, 0.0);
         sum += std::exp(-sigma * (t - t0)) * std::exp(-sigma * d) * dt;
     }
     return sum;
@@ -33,10 +34,13 @@ brume::vec3<double> unit(std::mt19937& rng) {
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("homogeneous_box_sun_integral matches a fine march of the same box", F, float, double) {
+TEST_CASE_TEMPLATE("homogeneous_box_sun_integral matches a fine march of the same box", F, float,
+                   double) {
     std::mt19937 rng(5);
     std::uniform_real_distribution<double> u(0, 1);
-    auto round = [](const brume::vec3<double>& v) { return brume::vec3<double>(brume::vec3<F>(v)); };
+    auto round = [](const brume::vec3<double>& v) {
+        return brume::vec3<double>(brume::vec3<F>(v));
+    };
     double worst = 0;
     for (int k = 0; k < 60; ++k) {
         // Inputs drawn in double, rounded to F; the reference marches the rounded values, so
@@ -55,8 +59,8 @@ TEST_CASE_TEMPLATE("homogeneous_box_sun_integral matches a fine march of the sam
         // at each kink: below 1e-8 of the integral at 200000 steps for σ ≤ 20.
         const double ref = marched(v, t0, t1, lo, hi, sigma, l, 200000);
         const brume::ray<F> vf{brume::vec3<F>(v.origin), brume::vec3<F>(v.direction)};
-        const F got = brume::homogeneous_box_sun_integral(vf, F(t0), F(t1), brume::vec3<F>(lo), brume::vec3<F>(hi),
-                                                          F(sigma), brume::vec3<F>(l));
+        const F got = brume::homogeneous_box_sun_integral(
+            vf, F(t0), F(t1), brume::vec3<F>(lo), brume::vec3<F>(hi), F(sigma), brume::vec3<F>(l));
         const double err = std::fabs(double(got) - ref) / ref;
         worst = std::max(worst, err);
         INFO("k=" << k << " got=" << double(got) << " marched=" << ref << " sigma=" << sigma);
@@ -71,8 +75,10 @@ TEST_CASE_TEMPLATE("homogeneous_box_sun_integral edge values", F, float, double)
     // Empty segment, no extinction, no light.
     CHECK(brume::homogeneous_box_sun_integral(v, F(3), F(3), lo, hi, F(2), up) == F(0));
     CHECK(brume::homogeneous_box_sun_integral(v, F(3), F(1), lo, hi, F(2), up) == F(0));
-    CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, F(0), up) == doctest::Approx(F(2)));
-    CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, F(2), brume::vec3<F>(F(0))) == F(0));
+    CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, F(0), up) ==
+          doctest::Approx(F(2)));
+    CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, F(2), brume::vec3<F>(F(0))) ==
+          F(0));
     // Lit from +y along the x axis: d = 1 everywhere, so I = e^(−σ)·(1 − e^(−2σ))/σ.
     const F sigma = F(1.5);
     const F expected = std::exp(-sigma) * (F(1) - std::exp(F(-2) * sigma)) / sigma;
@@ -81,15 +87,18 @@ TEST_CASE_TEMPLATE("homogeneous_box_sun_integral edge values", F, float, double)
     // Lit from behind (to_light = −x): d(t) = t − 2, so I = ∫ e^(−2σ(t − 2)) dt = (1 − e^(−4σ))/(2σ).
     const brume::vec3<F> back(F(-1), F(0), F(0));
     CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, sigma, back) ==
-          doctest::Approx((F(1) - std::exp(F(-4) * sigma)) / (F(2) * sigma)).epsilon(std::is_same_v<F, float> ? 1e-6 : 1e-13));
+          doctest::Approx((F(1) - std::exp(F(-4) * sigma)) / (F(2) * sigma))
+              .epsilon(std::is_same_v<F, float> ? 1e-6 : 1e-13));
     // Lit from ahead (+x): d(t) = 4 − t, the integrand e^(−σ·2) is constant: I = 2·e^(−2σ).
     const brume::vec3<F> ahead(F(1), F(0), F(0));
     CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, sigma, ahead) ==
-          doctest::Approx(F(2) * std::exp(F(-2) * sigma)).epsilon(std::is_same_v<F, float> ? 1e-6 : 1e-13));
+          doctest::Approx(F(2) * std::exp(F(-2) * sigma))
+              .epsilon(std::is_same_v<F, float> ? 1e-6 : 1e-13));
 }
 
-TEST_CASE_TEMPLATE("homogeneous_box_sun_integral of an opaque or infinitely dense medium: the limit, never NaN", F, float,
-                   double) {
+TEST_CASE_TEMPLATE(
+    "homogeneous_box_sun_integral of an opaque or infinitely dense medium: the limit, never NaN", F,
+    float, double) {
     const brume::vec3<F> lo(F(-1)), hi(F(1));
     const F inf = std::numeric_limits<F>::infinity();
     // Entering through the lit face (lit from −x, the ray along +x from x = −3): d(t) = t − 2,
@@ -107,7 +116,8 @@ TEST_CASE_TEMPLATE("homogeneous_box_sun_integral of an opaque or infinitely dens
             const auto s = brume::intersect_box(v, lo, hi);
             REQUIRE(s.hit);
             for (F sigma : {F(1e10), F(1e30), F(3e38)}) {
-                const F got = brume::homogeneous_box_sun_integral(v, s.t_enter, s.t_exit, lo, hi, sigma, back);
+                const F got = brume::homogeneous_box_sun_integral(v, s.t_enter, s.t_exit, lo, hi,
+                                                                  sigma, back);
                 // Along the ray the view depth grows by 1 and the light depth by d.x per unit t.
                 const double rate = double(sigma) * (1.0 + double(d.x));
                 if (rate * 4 < double(std::numeric_limits<F>::max())) {
@@ -128,6 +138,7 @@ TEST_CASE_TEMPLATE("homogeneous_box_sun_integral of an opaque or infinitely dens
         CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, inf, l) == F(0));
         CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(2), lo, hi, inf, l) == F(0));
         CHECK(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, F(3e38), l) >= F(0));
-        CHECK(std::isfinite(double(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, F(3e38), l))));
+        CHECK(std::isfinite(
+            double(brume::homogeneous_box_sun_integral(v, F(2), F(4), lo, hi, F(3e38), l))));
     }
 }

@@ -205,10 +205,10 @@ TEST_CASE("the layer checks catch includes and links that point the wrong way") 
         1);
     CHECK(link_violations(l, "x", "target_link_libraries(brume_render PRIVATE brume_cli)").size() ==
           1);
-    CHECK(link_violations(l, "x", "target_link_libraries(brume_render PRIVATE brume::scene)").size() ==
-          1);
-    CHECK(include_violations(l, "codegen", root, file, "#include <brume/scene_io/load.hpp>\n").size() ==
-          1);
+    CHECK(link_violations(l, "x", "target_link_libraries(brume_render PRIVATE brume::scene)")
+              .size() == 1);
+    CHECK(include_violations(l, "codegen", root, file, "#include <brume/scene_io/load.hpp>\n")
+              .size() == 1);
     CHECK(include_violations(l, "scene", source_dir / "scene", source_dir / "scene/src/a.cpp",
                              "#include <brume/scene.hpp>\n#include <brume/io/file.hpp>\n")
               .empty());

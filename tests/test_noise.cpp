@@ -20,7 +20,8 @@ TEST_CASE("hash_pcg is a bijection with strong avalanche") {
     int count = 0;
     for (std::uint32_t v = 1; v < 4096; v += 3) {
         for (int b = 0; b < 32; ++b) {
-            flips += std::popcount(brume::hash_pcg<float>(v) ^ brume::hash_pcg<float>(v ^ (1u << b)));
+            flips +=
+                std::popcount(brume::hash_pcg<float>(v) ^ brume::hash_pcg<float>(v ^ (1u << b)));
             ++count;
         }
     }
@@ -41,10 +42,12 @@ TEST_CASE_TEMPLATE("lattice values are exact multiples of 2^-24 below one", F, f
         }
     }
     // Float and double read the same lattice.
-    CHECK(double(brume::lattice_value<float>(7, -2, 11)) == brume::lattice_value<double>(7, -2, 11));
+    CHECK(double(brume::lattice_value<float>(7, -2, 11)) ==
+          brume::lattice_value<double>(7, -2, 11));
 }
 
-TEST_CASE_TEMPLATE("value noise interpolates the lattice and is continuous across cells", F, float, double) {
+TEST_CASE_TEMPLATE("value noise interpolates the lattice and is continuous across cells", F, float,
+                   double) {
     using V = glm::vec<3, F>;
     // At lattice points it equals the lattice value.
     CHECK(brume::value_noise<F>(V(F(2), F(-3), F(5))) == brume::lattice_value<F>(2, -3, 5));
@@ -66,7 +69,8 @@ TEST_CASE_TEMPLATE("value noise interpolates the lattice and is continuous acros
     }
 }
 
-TEST_CASE_TEMPLATE("the procedural cloud is non-negative, zero far away and dense at its core", F, float, double) {
+TEST_CASE_TEMPLATE("the procedural cloud is non-negative, zero far away and dense at its core", F,
+                   float, double) {
     using V = glm::vec<3, F>;
     int inside = 0;
     for (int i = 0; i < 2000; ++i) {
@@ -82,7 +86,8 @@ TEST_CASE_TEMPLATE("the procedural cloud is non-negative, zero far away and dens
     CHECK(brume::cloud_density<F>(V(F(0))) > F(0.5));
 }
 
-TEST_CASE_TEMPLATE("camera rays are unit length and span the field of view symmetrically", F, float, double) {
+TEST_CASE_TEMPLATE("camera rays are unit length and span the field of view symmetrically", F, float,
+                   double) {
     using V = glm::vec<3, F>;
     brume::pinhole_camera<F> cam{V(F(0), F(0), F(-3)), V(F(0)), V(F(0), F(1), F(0)), F(0.5)};
     // The centre of a 33×33 image looks at the target.
@@ -98,16 +103,20 @@ TEST_CASE_TEMPLATE("camera rays are unit length and span the field of view symme
     CHECK(top_left.direction.x == doctest::Approx(-bottom_right.direction.x));
     CHECK(top_left.direction.y == doctest::Approx(-bottom_right.direction.y));
     // Vertical half-angle: the pixel-centre ray of the top row is within one pixel of tan = 0.5.
-    CHECK(double(top_left.direction.y / top_left.direction.z) == doctest::Approx(0.5 * 31.0 / 32.0));
-    CHECK(double(top_left.direction.x / top_left.direction.z) == doctest::Approx(0.5 * 2.0 * 63.0 / 64.0));
+    CHECK(double(top_left.direction.y / top_left.direction.z) ==
+          doctest::Approx(0.5 * 31.0 / 32.0));
+    CHECK(double(top_left.direction.x / top_left.direction.z) ==
+          doctest::Approx(0.5 * 2.0 * 63.0 / 64.0));
 }
 
-TEST_CASE_TEMPLATE("fbm_noise takes fewer than one octave as one, and its weights sum exactly", F, float, double) {
+TEST_CASE_TEMPLATE("fbm_noise takes fewer than one octave as one, and its weights sum exactly", F,
+                   float, double) {
     const brume::vec3<F> p(F(0.3), F(-1.7), F(2.2));
     CHECK(brume::fbm_noise(p, 0) == brume::fbm_noise(p, 1));
     CHECK(brume::fbm_noise(p, -5) == brume::fbm_noise(p, 1));
     CHECK(brume::fbm_noise(p, 1) == brume::value_noise(p));  // one octave: 0.5·v / 0.5
     // Two octaves by hand: (0.5·v(p) + 0.25·v(2p + shift)) / 0.75.
     const brume::vec3<F> q = p * F(2) + brume::vec3<F>(F(17.13), F(-3.71), F(9.29));
-    CHECK(brume::fbm_noise(p, 2) == (F(0.5) * brume::value_noise(p) + F(0.25) * brume::value_noise(q)) / F(0.75));
+    CHECK(brume::fbm_noise(p, 2) ==
+          (F(0.5) * brume::value_noise(p) + F(0.25) * brume::value_noise(q)) / F(0.75));
 }

@@ -144,7 +144,8 @@ void check_figure(const std::string& kernel, const std::string& what, const std:
 /// `//   name(...` starts a section documenting `name` (emission.hpp's file comment).
 std::multimap<std::string, std::string> header_comments() {
     std::multimap<std::string, std::string> out;
-    for (const auto& entry : std::filesystem::directory_iterator(BRUME_SOURCE_DIR "/include/brume")) {
+    for (const auto& entry :
+         std::filesystem::directory_iterator(BRUME_SOURCE_DIR "/include/brume")) {
         if (entry.path().extension() != ".hpp") continue;
         std::ifstream in(entry.path());
         std::string line, block, section, section_name;
@@ -161,10 +162,12 @@ std::multimap<std::string, std::string> header_comments() {
                 pending = true;
                 block += t + "\n";
                 const auto open = t.find('(');
-                if (t.rfind("//   ", 0) == 0 && t.size() > 5 && t[5] != ' ' && open != std::string::npos) {
+                if (t.rfind("//   ", 0) == 0 && t.size() > 5 && t[5] != ' ' &&
+                    open != std::string::npos) {
                     const std::string name = t.substr(5, open - 5);
-                    if (!name.empty() && name.find_first_not_of(
-                                             "abcdefghijklmnopqrstuvwxyz_0123456789") == std::string::npos) {
+                    if (!name.empty() &&
+                        name.find_first_not_of("abcdefghijklmnopqrstuvwxyz_0123456789") ==
+                            std::string::npos) {
                         flush_section();
                         section_name = name;
                     }
@@ -179,7 +182,8 @@ std::multimap<std::string, std::string> header_comments() {
             const auto open = t.find('(');
             if (open == std::string::npos) continue;
             auto b = t.find_last_of(" *&>", open);
-            const std::string name = t.substr(b == std::string::npos ? 0 : b + 1, open - (b == std::string::npos ? 0 : b + 1));
+            const std::string name = t.substr(b == std::string::npos ? 0 : b + 1,
+                                              open - (b == std::string::npos ? 0 : b + 1));
             out.emplace(name, block);
         }
     }
@@ -201,24 +205,27 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
         CHECK(cells(std::string(nm::table_header())
                         .substr(0, std::string(nm::table_header()).find('\n'))) == t.header);
     }
-    SUBCASE("docs/numerics.md's table and measured lines are what brume-numerics --update-doc writes") {
+    SUBCASE(
+        "docs/numerics.md's table and measured lines are what brume-numerics --update-doc writes") {
         // The full measurement (release preset) is deterministic: the doc's generated parts
         // are its output byte for byte, the prose around them untouched. The lean run samples
         // less, so it is held to the bounds below instead.
         const std::string doc = read_doc();
         if (!lean) {
             const std::string fresh = nm::updated_doc(doc, measured());
-            CHECK_MESSAGE(fresh == doc, "regenerate: build/release/examples/brume-numerics --update-doc docs/numerics.md");
+            CHECK_MESSAGE(
+                fresh == doc,
+                "regenerate: build/release/examples/brume-numerics --update-doc docs/numerics.md");
         }
         // The generator finds what it rewrites, and refuses a doc without it.
-        CHECK_THROWS_WITH_AS(nm::updated_doc("no markers", measured()), doctest::Contains("table markers"),
-                             std::runtime_error);
+        CHECK_THROWS_WITH_AS(nm::updated_doc("no markers", measured()),
+                             doctest::Contains("table markers"), std::runtime_error);
         std::string no_line = doc;
         const std::size_t at = no_line.find(std::string("\n") + nm::measured_prefix);
         REQUIRE(at != std::string::npos);
         no_line.replace(at + 1, std::string(nm::measured_prefix).size(), "Quoted: ");
-        CHECK_THROWS_WITH_AS(nm::updated_doc(no_line, measured()), doctest::Contains("has no line starting"),
-                             std::runtime_error);
+        CHECK_THROWS_WITH_AS(nm::updated_doc(no_line, measured()),
+                             doctest::Contains("has no line starting"), std::runtime_error);
     }
 
     SUBCASE("brume-numerics measures every kernel of brume::all_kernels, in its order") {
@@ -263,12 +270,15 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
             for (int k = 0; k < samples; ++k)
                 CHECK(it->second[std::size_t(k)] == c[std::size_t(k)]);
             if (lean)  // a subset of the quoted samples
-                CHECK(std::stol(c[std::size_t(samples)]) <= std::stol(it->second[std::size_t(samples)]));
+                CHECK(std::stol(c[std::size_t(samples)]) <=
+                      std::stol(it->second[std::size_t(samples)]));
             else
                 CHECK(it->second[std::size_t(samples)] == c[std::size_t(samples)]);
         }
     }
-    SUBCASE("the quoted float and double errors bound the measured ones and overstate them at most twofold") {
+    SUBCASE(
+        "the quoted float and double errors bound the measured ones and overstate them at most "
+        "twofold") {
         const quoted_table& t = doc_table();
         REQUIRE(t.found);
         const int frel = column(t, "float max rel"), fulp = column(t, "float max ulp");
@@ -288,7 +298,8 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
             check_figure(r.kernel, "double max ulp", c[std::size_t(dulp)], r.as_double.max_ulp);
         }
     }
-    SUBCASE("no kernel gives a non-finite or negative or out-of-range result on the sampled domains") {
+    SUBCASE(
+        "no kernel gives a non-finite or negative or out-of-range result on the sampled domains") {
         for (const auto& r : measured()) {
             INFO("kernel ", r.kernel, ": float ", r.as_float.first_bad, "; double ",
                  r.as_double.first_bad);
@@ -305,7 +316,8 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
                 return out;
             }();
             if (brume::kernel::record_floats(d) > 0)
-                CHECK(r.as_float.samples >= long(d.cases.size()) + long(nm::description_draws / std::max(d.cost, 1.0)));
+                CHECK(r.as_float.samples >=
+                      long(d.cases.size()) + long(nm::description_draws / std::max(d.cost, 1.0)));
         }
     }
     SUBCASE("each kernel's section quotes the same figures as the table") {
@@ -336,15 +348,33 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
     SUBCASE("each kernel's header comment that quotes a float error quotes the table's") {
         // A comment documenting a kernel that says "Float error: X" has X the table's float max
         // rel: the header never drifts from the measurement. The kernels that quote one:
-        const std::vector<std::string> quoting = {
-            "one_minus_exp", "one_minus_exp_over_x", "transmittance", "hg_phase",
-            "dual_lobe_hg_phase", "sample_hg", "direction_from_cos_theta", "single_scatter_albedo",
-            "planck", "blackbody_xyz", "blackbody_rgb", "blackbody_luminance",
-            "density_to_temperature", "lut_lookup", "intersect_box", "shadow_transmittance",
-            "shadow_transmittance_graded",
-            "march", "value_noise", "cloud_density", "camera_ray", "exponential_fog_optical_depth", "fbm_noise",
-            "homogeneous_box_sun_integral", "grid_trilinear", "transmittance_exp2",
-            "hg_phase_schlick"};
+        const std::vector<std::string> quoting = {"one_minus_exp",
+                                                  "one_minus_exp_over_x",
+                                                  "transmittance",
+                                                  "hg_phase",
+                                                  "dual_lobe_hg_phase",
+                                                  "sample_hg",
+                                                  "direction_from_cos_theta",
+                                                  "single_scatter_albedo",
+                                                  "planck",
+                                                  "blackbody_xyz",
+                                                  "blackbody_rgb",
+                                                  "blackbody_luminance",
+                                                  "density_to_temperature",
+                                                  "lut_lookup",
+                                                  "intersect_box",
+                                                  "shadow_transmittance",
+                                                  "shadow_transmittance_graded",
+                                                  "march",
+                                                  "value_noise",
+                                                  "cloud_density",
+                                                  "camera_ray",
+                                                  "exponential_fog_optical_depth",
+                                                  "fbm_noise",
+                                                  "homogeneous_box_sun_integral",
+                                                  "grid_trilinear",
+                                                  "transmittance_exp2",
+                                                  "hg_phase_schlick"};
         const quoted_table& t = doc_table();
         REQUIRE(t.found);
         const auto comments = header_comments();

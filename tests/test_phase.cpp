@@ -712,9 +712,9 @@ TEST_CASE_TEMPLATE("Schlick's approximation departs from HG as g grows, most in 
         double w = 0;
         for (int j = 0; j <= 200; ++j) {
             const F g = F(gd), c = F(-1 + j / 100.0);
-            w = std::max(w, std::fabs(double(brume::hg_phase_schlick(c, g)) /
-                                          double(brume::hg_phase(c, g)) -
-                                      1));
+            w = std::max(
+                w, std::fabs(double(brume::hg_phase_schlick(c, g)) / double(brume::hg_phase(c, g)) -
+                             1));
         }
         return w;
     };

@@ -136,7 +136,8 @@ struct brume::scalar_traits<standin::Real> {
         return standin::Real(table.values[static_cast<std::size_t>(index.v)]);
     }
     template <class Fn, class... Args>
-    static auto call(const char* name, std::initializer_list<const char*>, Fn&& fn, const Args&... args) {
+    static auto call(const char* name, std::initializer_list<const char*>, Fn&& fn,
+                     const Args&... args) {
         ++standin::function_calls()[name];
         return fn(args...);
     }
@@ -167,7 +168,8 @@ TEST_CASE("transmittance and medium kernels trace and match native double bit fo
         CHECK(same(brume::one_minus_exp_over_x(x), brume::one_minus_exp_over_x(Real(x))));
         CHECK(same(brume::transmittance(1.5, x), brume::transmittance(Real(1.5), Real(x))));
         CHECK(same(brume::optical_depth(x, 2.0), brume::optical_depth(Real(x), Real(2.0))));
-        CHECK(same(brume::single_scatter_albedo(0.5 * x, x), brume::single_scatter_albedo(Real(0.5 * x), Real(x))));
+        CHECK(same(brume::single_scatter_albedo(0.5 * x, x),
+                   brume::single_scatter_albedo(Real(0.5 * x), Real(x))));
     }
     CHECK(same(brume::extinction(0.25, 0.5), brume::extinction(Real(0.25), Real(0.5))));
     CHECK(standin::function_calls()["one_minus_exp"] == 9);
@@ -181,10 +183,12 @@ TEST_CASE("phase kernels trace and match native double bit for bit") {
             CHECK(same(brume::dual_lobe_hg_phase(c, g, -0.3, 0.2),
                        brume::dual_lobe_hg_phase(Real(c), Real(g), Real(-0.3), Real(0.2))));
         }
-        for (double u : {0.0, 0.1, 0.5, 0.999}) CHECK(same(brume::sample_hg(g, u), brume::sample_hg(Real(g), Real(u))));
+        for (double u : {0.0, 0.1, 0.5, 0.999})
+            CHECK(same(brume::sample_hg(g, u), brume::sample_hg(Real(g), Real(u))));
     }
     D axis = glm::normalize(D(0.3, -0.4, 0.8));
-    CHECK(same(brume::direction_from_cos_theta(axis, 0.4, 0.7), brume::direction_from_cos_theta(sv(axis), Real(0.4), Real(0.7))));
+    CHECK(same(brume::direction_from_cos_theta(axis, 0.4, 0.7),
+               brume::direction_from_cos_theta(sv(axis), Real(0.4), Real(0.7))));
 }
 
 TEST_CASE("geometry and march kernels trace and match native double bit for bit") {
@@ -210,8 +214,10 @@ TEST_CASE("geometry and march kernels trace and match native double bit for bit"
     CHECK(same(rd.transmittance, rsr.transmittance));
     CHECK(rd.transmittance < 1.0);  // the ray did cross the medium
 
-    CHECK(same(brume::shadow_transmittance(r.origin, ld.to_light, 2.0, 7, [](const D& p) { return p.x * p.x; }),
-               brume::shadow_transmittance(rs.origin, ls.to_light, Real(2.0), standin::Int(7), [](const V& p) { return p.x * p.x; })));
+    CHECK(same(brume::shadow_transmittance(r.origin, ld.to_light, 2.0, 7,
+                                           [](const D& p) { return p.x * p.x; }),
+               brume::shadow_transmittance(rs.origin, ls.to_light, Real(2.0), standin::Int(7),
+                                           [](const V& p) { return p.x * p.x; })));
 }
 
 TEST_CASE("emission kernels trace and match native double bit for bit") {
@@ -221,19 +227,22 @@ TEST_CASE("emission kernels trace and match native double bit for bit") {
         CHECK(same(brume::blackbody_rgb(t), brume::blackbody_rgb(Real(t))));
         CHECK(same(brume::blackbody_luminance(t), brume::blackbody_luminance(Real(t))));
         CHECK(same(brume::density_to_temperature(t * 1e-4, 0.1, 0.9, 300.0, 2000.0),
-                   brume::density_to_temperature(Real(t * 1e-4), Real(0.1), Real(0.9), Real(300.0), Real(2000.0))));
+                   brume::density_to_temperature(Real(t * 1e-4), Real(0.1), Real(0.9), Real(300.0),
+                                                 Real(2000.0))));
     }
     auto lut = brume::build_blackbody_lut<double>(16, 1000.0, 3000.0);
     auto fetch_d = [&](int i) { return lut[static_cast<std::size_t>(i)]; };
     auto fetch_s = [&](standin::Int i) { return sv(lut[static_cast<std::size_t>(i.v)]); };
     for (double t : {500.0, 1000.0, 1234.5, 2999.0, 4000.0}) {
-        CHECK(same(brume::lut_lookup(t, 1000.0, 3000.0, 16, fetch_d),
-                   brume::lut_lookup(Real(t), Real(1000.0), Real(3000.0), standin::Int(16), fetch_s)));
+        CHECK(same(
+            brume::lut_lookup(t, 1000.0, 3000.0, 16, fetch_d),
+            brume::lut_lookup(Real(t), Real(1000.0), Real(3000.0), standin::Int(16), fetch_s)));
     }
 }
 
 TEST_CASE("noise and camera kernels trace and match native double bit for bit") {
-    for (std::uint32_t v : {0u, 1u, 12345u, 0xffffffffu}) CHECK(brume::hash_pcg<double>(v) == brume::hash_pcg<Real>(standin::UInt(v)).v);
+    for (std::uint32_t v : {0u, 1u, 12345u, 0xffffffffu})
+        CHECK(brume::hash_pcg<double>(v) == brume::hash_pcg<Real>(standin::UInt(v)).v);
     for (D p : {D(0.1, 0.2, 0.3), D(-1.7, 2.25, 0.5), D(0.0, -0.0, 3.0)}) {
         CHECK(same(brume::value_noise<double>(p), brume::value_noise<Real>(sv(p))));
         CHECK(same(brume::fbm_noise<double>(p, 3), brume::fbm_noise<Real>(sv(p), standin::Int(3))));
@@ -243,7 +252,8 @@ TEST_CASE("noise and camera kernels trace and match native double bit for bit") 
     brume::pinhole_camera<Real> cs{sv(cd.eye), sv(cd.target), sv(cd.up), Real(0.6)};
     for (int y : {0, 7, 31}) {
         auto rd = brume::camera_ray(cd, 5, y, 48, 32);
-        auto rs = brume::camera_ray(cs, standin::Int(5), standin::Int(y), standin::Int(48), standin::Int(32));
+        auto rs = brume::camera_ray(cs, standin::Int(5), standin::Int(y), standin::Int(48),
+                                    standin::Int(32));
         CHECK(same(rd.direction, rs.direction));
         CHECK(same(rd.origin, rs.origin));
     }

@@ -64,9 +64,9 @@ using namespace brume::codegen;
 
 namespace {
 
+using brume::tools::add_any_grid_path_flag;
 using brume::tools::exit_usage;
 using brume::tools::non_empty_path;
-using brume::tools::add_any_grid_path_flag;
 constexpr int exit_out_of_date = 1;
 
 /// Test hook: BRUME_CODEGEN_TEST_CORRUPT=1 damages each output just before its validation, so
@@ -293,15 +293,15 @@ Command add_glsl(CLI::App& app) {
     };
     auto a = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand(
-        "glsl", "GLSL: the snippet library (default), one kernel's full shader, or a scene "
-                "file's WebGL2 program");
+        "glsl",
+        "GLSL: the snippet library (default), one kernel's full shader, or a scene "
+        "file's WebGL2 program");
 #if defined(BRUME_HAVE_SCENES)
     c->add_option("scene", a->scene,
                   "a scene file (docs/scenes.md): print its WebGL2 program (vertex and fragment "
                   "shader) instead")
         ->check(non_empty_path);
-    c->add_flag("--fragment-only", a->fragment_only,
-                "with a scene: the fragment shader alone");
+    c->add_flag("--fragment-only", a->fragment_only, "with a scene: the fragment shader alone");
     add_any_grid_path_flag(c, a->any_grid_path);
 #endif
     c->add_option("-k,--kernel", a->kernels,
@@ -316,16 +316,18 @@ Command add_glsl(CLI::App& app) {
         ->check(non_empty_path);
     return {c, [a, c] {
 #if defined(BRUME_HAVE_SCENES)
-        if (!a->scene.empty()) {
-            if (!a->kernels.empty() || c->count("--target") > 0)
-                throw Error("a scene file takes no --kernel or --target (its program is one "
+                if (!a->scene.empty()) {
+                    if (!a->kernels.empty() || c->count("--target") > 0)
+                        throw Error(
+                            "a scene file takes no --kernel or --target (its program is one "
                             "WebGL2 fragment shader; --fragment-only prints it alone)");
-            return brume::tools::run_glsl_scene({a->scene, a->fragment_only, a->out, a->any_grid_path});
-        }
-        if (a->fragment_only) throw Error("--fragment-only needs a scene file");
+                    return brume::tools::run_glsl_scene(
+                        {a->scene, a->fragment_only, a->out, a->any_grid_path});
+                }
+                if (a->fragment_only) throw Error("--fragment-only needs a scene file");
 #endif
-        return run_glsl(a->kernels, a->target, a->out);
-    }};
+                return run_glsl(a->kernels, a->target, a->out);
+            }};
 }
 
 Command add_spirv(CLI::App& app) {
@@ -352,13 +354,13 @@ Command add_spirv(CLI::App& app) {
         ->check(non_empty_path);
     return {c, [a] {
 #if defined(BRUME_HAVE_SCENES)
-        if (!a->scene.empty()) {
-            if (!a->kernels.empty()) throw Error("a scene file takes no --kernel");
-            return brume::tools::run_spirv_scene(a->scene, a->out, a->any_grid_path);
-        }
+                if (!a->scene.empty()) {
+                    if (!a->kernels.empty()) throw Error("a scene file takes no --kernel");
+                    return brume::tools::run_spirv_scene(a->scene, a->out, a->any_grid_path);
+                }
 #endif
-        return run_spirv(a->kernels, a->out);
-    }};
+                return run_spirv(a->kernels, a->out);
+            }};
 }
 
 Command add_generate(CLI::App& app) {
@@ -407,7 +409,8 @@ Command add_docs(CLI::App& app) {
     auto a = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand(
         "docs", "write (or --check) the key tables of docs/scenes.md from the scene schema");
-    c->add_option("-f,--file", a->file, "the file (default: docs/scenes.md)")->check(non_empty_path);
+    c->add_option("-f,--file", a->file, "the file (default: docs/scenes.md)")
+        ->check(non_empty_path);
     c->add_flag("--check", a->check, "compare instead of writing; exit 1 if the tables differ");
     return {c, [a] { return run_docs(a->file, a->check); }};
 }

@@ -18,20 +18,24 @@
 
 #include <brume/grid.hpp>
 #include <brume/io/file.hpp>
-#include <brume/scene_render.hpp>
 #include <brume/scene_io/load.hpp>
+#include <brume/scene_render.hpp>
 
 #include "cli.hpp"
 
 namespace sc = brume::scenes;
 
 int main(int argc, char** argv) {
-    CLI::App app{"brume-bake-noise: a noise scene's density as a uint8 NRRD grid", "brume-bake-noise"};
+    CLI::App app{"brume-bake-noise: a noise scene's density as a uint8 NRRD grid",
+                 "brume-bake-noise"};
     std::string scene_file, out;
     int size = 40;
     app.add_option("scene", scene_file, "a scene file whose medium is \"noise\"")->required();
-    app.add_option("-o,--output", out, "the .nrrd file to write")->required()->check(brume::tools::non_empty_path);
-    app.add_option("--size", size, "voxels per axis (default 40)")->check(brume::tools::integer_in(2, 512));
+    app.add_option("-o,--output", out, "the .nrrd file to write")
+        ->required()
+        ->check(brume::tools::non_empty_path);
+    app.add_option("--size", size, "voxels per axis (default 40)")
+        ->check(brume::tools::integer_in(2, 512));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -52,20 +56,23 @@ int main(int argc, char** argv) {
                 for (int i = 0; i < size; ++i) {
                     const glm::dvec3 t((i + 0.5) / size, (j + 0.5) / size, (k + 0.5) / size);
                     const glm::vec3 p(lo + (hi - lo) * t);
-                    rho[(std::size_t(k) * size + j) * size + i] = sc::scene_density<float>(w, v, p, no_grid);
+                    rho[(std::size_t(k) * size + j) * size + i] =
+                        sc::scene_density<float>(w, v, p, no_grid);
                 }
         const float top = *std::max_element(rho.begin(), rho.end());
-        if (!(top > 0.0f)) throw std::runtime_error(scene_file + ": the noise density is 0 everywhere in its box");
-        std::string bytes = "NRRD0004\n# brume-bake-noise: the density of " +
-                            std::filesystem::path(scene_file).filename().string() +
-                            " at voxel centres, v = round(255 * density / " +
-                            sc::format_number(double(top)) + ")\ntype: uint8\ndimension: 3\nsizes: " +
-                            std::to_string(size) + " " + std::to_string(size) + " " + std::to_string(size) +
-                            "\nencoding: raw\n\n";
+        if (!(top > 0.0f))
+            throw std::runtime_error(scene_file + ": the noise density is 0 everywhere in its box");
+        std::string bytes =
+            "NRRD0004\n# brume-bake-noise: the density of " +
+            std::filesystem::path(scene_file).filename().string() +
+            " at voxel centres, v = round(255 * density / " + sc::format_number(double(top)) +
+            ")\ntype: uint8\ndimension: 3\nsizes: " + std::to_string(size) + " " +
+            std::to_string(size) + " " + std::to_string(size) + "\nencoding: raw\n\n";
         for (float r : rho) bytes += char(brume::unorm8_density(r, top));
         brume::io::write_file(out, bytes);
-        std::printf("brume-bake-noise: wrote %s (%d^3 uint8, %zu bytes); density_scale for the grid: %s\n",
-                    out.c_str(), size, bytes.size(), sc::format_number(double(top)).c_str());
+        std::printf(
+            "brume-bake-noise: wrote %s (%d^3 uint8, %zu bytes); density_scale for the grid: %s\n",
+            out.c_str(), size, bytes.size(), sc::format_number(double(top)).c_str());
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "brume-bake-noise: error: %s\n", e.what());

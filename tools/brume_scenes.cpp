@@ -67,9 +67,10 @@ std::string ms(double s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"brume-scenes: every example scene generated, rendered natively, on Vulkan and on "
-                 "GLES, compared and written",
-                 "brume-scenes"};
+    CLI::App app{
+        "brume-scenes: every example scene generated, rendered natively, on Vulkan and on "
+        "GLES, compared and written",
+        "brume-scenes"};
     std::string out_dir = "brume-scenes-out";
     std::vector<std::string> files;
     bool any_grid_path = false;
@@ -83,7 +84,8 @@ int main(int argc, char** argv) {
         return brume::tools::report_parse_error(app, e);
     }
     if (files.empty()) {
-        for (const auto& e : fs::directory_iterator(fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes"))
+        for (const auto& e :
+             fs::directory_iterator(fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes"))
             if (e.path().extension() == ".json") files.push_back(e.path().string());
         std::sort(files.begin(), files.end());
     }
@@ -93,7 +95,8 @@ int main(int argc, char** argv) {
     for (const brume::gpu::gpu_path p : {brume::gpu::gpu_path::vulkan, brume::gpu::gpu_path::gles})
         if (gpus.failure(p) && !gpus.skipped(p)) throw *gpus.failure(p);
     const auto device = [&](brume::gpu::gpu_path p) {
-        return gpus.open(p) ? gpus.device_name(p) : "SKIPPED (" + std::string(gpus.failure(p)->what()) + ")";
+        return gpus.open(p) ? gpus.device_name(p)
+                            : "SKIPPED (" + std::string(gpus.failure(p)->what()) + ")";
     };
     std::printf("Vulkan: %s\nGLES:   %s\n\n", device(brume::gpu::gpu_path::vulkan).c_str(),
                 device(brume::gpu::gpu_path::gles).c_str());
@@ -112,14 +115,17 @@ int main(int argc, char** argv) {
             const fs::path dir = fs::path(out_dir) / name;
             std::error_code ec;
             fs::create_directories(dir, ec);
-            if (ec) throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
+            if (ec)
+                throw std::runtime_error("cannot create '" + dir.string() + "': " + ec.message());
             // Shaders: the WebGL2 program and the compute module.
             const webgl2_program web = scene_webgl2(s);
             brume::io::write_file(dir / (name + ".vert"), web.vertex);
             brume::io::write_file(dir / (name + ".frag"), web.fragment);
             const scene_program spec = scene_shaders(s);
-            brume::io::write_file(dir / (name + ".spv"), brume::codegen::spirv_bytes(spec.shaders.spirv));
-            const std::size_t spec_size = brume::codegen::shader_tools::instruction_count(spec.shaders.spirv);
+            brume::io::write_file(dir / (name + ".spv"),
+                                  brume::codegen::spirv_bytes(spec.shaders.spirv));
+            const std::size_t spec_size =
+                brume::codegen::shader_tools::instruction_count(spec.shaders.spirv);
             // The general shader renders every scene: a failure to make it is a failure.
             const scene_program gen = general_scene_shaders(s);
             const std::string general_size =
@@ -144,8 +150,10 @@ int main(int argc, char** argv) {
                 // machine: the cloud's 84 ms against 11 ms once cached).
                 image img;
                 for (int run = 0; run < 2; ++run) {
-                    if (b == 0) img = run_scene_vulkan(*g.vk, spec, s, &gpu_s[b], &how[b]);
-                    else img = run_scene_gles(*g.gl, spec, s, &gpu_s[b], &how[b]);
+                    if (b == 0)
+                        img = run_scene_vulkan(*g.vk, spec, s, &gpu_s[b], &how[b]);
+                    else
+                        img = run_scene_gles(*g.gl, spec, s, &gpu_s[b], &how[b]);
                 }
                 // A device time that was refused (brume/gpu/device_time.hpp) is replaced by the
                 // wall time, marked, and the reason listed under the table.
@@ -153,7 +161,8 @@ int main(int argc, char** argv) {
                 methods[b].insert(how[b]);
                 if (std::string(how[b]).rfind("wall (", 0) == 0) {
                     times[b] += " *";
-                    footnotes.push_back("* " + name + ", " + (b == 0 ? "Vulkan" : "GLES") + ": " + how[b]);
+                    footnotes.push_back("* " + name + ", " + (b == 0 ? "Vulkan" : "GLES") + ": " +
+                                        how[b]);
                 }
                 write_image_files(dir, b == 0 ? "vulkan" : "gles", img, t);
                 const comparison c = compare(native, img);
@@ -162,21 +171,24 @@ int main(int argc, char** argv) {
                 cells[b] = db(c.psnr) + (ok ? "" : " FAIL");
             }
             std::string exact = "—";
-            if (const std::optional<image> e = render_scene_exact(s)) exact = db(compare(*e, native).psnr);
+            if (const std::optional<image> e = render_scene_exact(s))
+                exact = db(compare(*e, native).psnr);
             char row[512];
-            std::snprintf(row, sizeof row, "| %s | %zu / %s | %s | %s / %s | %s | %s | %s |", name.c_str(),
-                          spec_size, general_size.c_str(), ms(native_s).c_str(), times[0].c_str(),
-                          times[1].c_str(),
-                          cells[0].c_str(), cells[1].c_str(), exact.c_str());
+            std::snprintf(row, sizeof row, "| %s | %zu / %s | %s | %s / %s | %s | %s | %s |",
+                          name.c_str(), spec_size, general_size.c_str(), ms(native_s).c_str(),
+                          times[0].c_str(), times[1].c_str(), cells[0].c_str(), cells[1].c_str(),
+                          exact.c_str());
             rows.push_back(row);
-            std::fprintf(stderr, "brume-scenes: %s done (%s)\n", name.c_str(), dir.string().c_str());
+            std::fprintf(stderr, "brume-scenes: %s done (%s)\n", name.c_str(),
+                         dir.string().c_str());
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "brume-scenes: error: %s\n", e.what());
         return brume::tools::exit_usage;
     }
-    std::printf("| scene | SPIR-V instructions, specialised / general | native | Vulkan / GLES time | "
-                "Vulkan vs native | GLES vs native | native vs exact |\n|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| scene | SPIR-V instructions, specialised / general | native | Vulkan / GLES time | "
+        "Vulkan vs native | GLES vs native | native vs exact |\n|---|---|---|---|---|---|---|\n");
     for (const std::string& r : rows) std::printf("%s\n", r.c_str());
     for (int b = 0; b < 2; ++b) {
         std::string m;
@@ -185,9 +197,10 @@ int main(int argc, char** argv) {
     }
     std::printf("\n");
     for (const std::string& f : footnotes) std::printf("%s\n", f.c_str());
-    std::printf("\nbrume-scenes: wrote %s/<scene>/{native,vulkan,gles}.{png,pfm} and the shaders; %d "
-                "comparison(s) failed\n",
-                out_dir.c_str(), failed);
+    std::printf(
+        "\nbrume-scenes: wrote %s/<scene>/{native,vulkan,gles}.{png,pfm} and the shaders; %d "
+        "comparison(s) failed\n",
+        out_dir.c_str(), failed);
     if (failed) return 1;
     return (g.vk && g.gl) ? 0 : 77;
 }

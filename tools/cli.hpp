@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <system_error>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -72,7 +72,8 @@ inline CLI::Validator integer_in(long long lo, long long hi) {
 /// infinities are refused: a comparison with NaN is always false, so a plain range check let
 /// "nan" through).
 inline CLI::Validator number_in(double lo, double hi, bool lo_open = false) {
-    const std::string range = (lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + "]";
+    const std::string range =
+        (lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + "]";
     return CLI::Validator(
         [lo, hi, lo_open, range](std::string& s) {
             double v = 0;
@@ -80,7 +81,8 @@ inline CLI::Validator number_in(double lo, double hi, bool lo_open = false) {
             if (s.empty() || r.ec == std::errc::invalid_argument || r.ptr != s.data() + s.size() ||
                 !std::isfinite(v))
                 return quoted_input(s) + " is not a finite number; expected a number in " + range;
-            if (r.ec == std::errc::result_out_of_range || v > hi || (lo_open ? !(v > lo) : !(v >= lo)))
+            if (r.ec == std::errc::result_out_of_range || v > hi ||
+                (lo_open ? !(v > lo) : !(v >= lo)))
                 return quoted_input(s) + " is outside " + range;
             return std::string();
         },

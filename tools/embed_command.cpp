@@ -38,13 +38,15 @@ struct embed_args {
 };
 
 #if defined(BRUME_HAVE_SCENES)
-std::vector<embed::item> scene_items(const std::string& path, const std::vector<std::string>& formats) {
+std::vector<embed::item> scene_items(const std::string& path,
+                                     const std::vector<std::string>& formats) {
     const scenes::scene s = scene_io::load_scene(path);
     const render::scene_program p = render::scene_shaders(s);  // compiled and validated
     const std::string stem = std::filesystem::path(path).stem().string();
     std::vector<std::pair<std::string, std::vector<float>>> values;
     for (const codegen::scene_uniform_value& u : p.uniforms)
-        values.emplace_back(u.uniform, u.integer ? std::vector<float>{float(u.int_value)} : u.floats);
+        values.emplace_back(u.uniform,
+                            u.integer ? std::vector<float>{float(u.int_value)} : u.floats);
     auto with_size = [&](const codegen::ShaderInterface& i) {
         auto v = values;
         for (const auto& u : i.uniforms) {
@@ -103,8 +105,8 @@ int run_embed(const embed_args& a) {
 #endif
     if (!a.set.empty()) {
         if (a.kernels.empty())
-            throw codegen::Error("--set " + a.set + " names no --kernel; valid kernels: " +
-                                 codegen::kernel_list());
+            throw codegen::Error("--set " + a.set +
+                                 " names no --kernel; valid kernels: " + codegen::kernel_list());
         for (embed::item& it : embed::kernel_set(a.set, a.kernels, formats))
             items.push_back(std::move(it));
     }
@@ -117,9 +119,12 @@ int run_embed(const embed_args& a) {
 embed_command add_embed(CLI::App& app) {
     auto a = std::make_shared<embed_args>();
     CLI::App* c = app.add_subcommand(
-        "embed", "shader files and a C++ header embedding them with their interfaces (what "
-                 "brume_add_shaders runs; docs/codegen.md)");
-    c->add_option("--out-dir", a->out_dir, "directory of the shader files")->required()->check(non_empty_path);
+        "embed",
+        "shader files and a C++ header embedding them with their interfaces (what "
+        "brume_add_shaders runs; docs/codegen.md)");
+    c->add_option("--out-dir", a->out_dir, "directory of the shader files")
+        ->required()
+        ->check(non_empty_path);
     c->add_option("--header", a->header, "the header to write")->required()->check(non_empty_path);
     c->add_option("--namespace", a->ns, "C++ namespace of the header's definitions")->required();
     c->add_option("--format", a->formats, "glsl and/or spirv (repeatable; default both)")
@@ -129,7 +134,8 @@ embed_command add_embed(CLI::App& app) {
         ->check(non_empty_path);
     c->add_flag("--part", a->part, "leave out `all` (brume_add_shaders' header defines it)");
     c->add_option("--set", a->set, "name of the snippet set of the --kernel kernels");
-    c->add_option("-k,--kernel", a->kernels, "a brume kernel of the set (repeatable)")->delimiter(',');
+    c->add_option("-k,--kernel", a->kernels, "a brume kernel of the set (repeatable)")
+        ->delimiter(',');
     return {c, [a] { return run_embed(*a); }};
 }
 

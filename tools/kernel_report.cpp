@@ -86,7 +86,8 @@ gpu_sample gpu_run(gpu_contexts& g, const std::string& backend, const bc::adapte
     gpu::fragment_stats st;
     bc::run_gles(*g.gl, k, nullptr, &st);
     const bool timed = st.gpu_verdict == gpu::device_time_verdict::plausible;
-    return {timed ? st.gpu_s : st.finish_s, gpu::timing_method(st.gpu_verdict, gpu::device_clock::gles_timer_query)};
+    return {timed ? st.gpu_s : st.finish_s,
+            gpu::timing_method(st.gpu_verdict, gpu::device_clock::gles_timer_query)};
 }
 
 double median(std::vector<double> v) {
@@ -138,7 +139,8 @@ gpu_cost gpu_ns_per_call(gpu_contexts& g, const std::string& backend, const bc::
     const double fastest_n = *std::min_element(tn.begin(), tn.end());
     const double fastest_1 = *std::min_element(t1.begin(), t1.end());
     c.ns = std::max(0.0, (fastest_n - fastest_1) / calls * 1e9);
-    c.noise_ns = std::max(median_abs_deviation(t1) + median_abs_deviation(tn), resolution) / calls * 1e9;
+    c.noise_ns =
+        std::max(median_abs_deviation(t1) + median_abs_deviation(tn), resolution) / calls * 1e9;
     return c;
 }
 
@@ -192,12 +194,16 @@ const exact_kernel& exact_kernel_named(const std::string& name,
     static std::map<std::string, exact_kernel> table;
     if (table.empty())
         all_kernels::for_each([&]<class K>() {
-            table[K::name] = {K::describe(), [&specs](bool quick) { return numerics_records<K>(specs, quick); },
-                              [](const record& r) { return kernel::evaluate<ld, K>(r, brume::reference_media::externals{}); }};
+            table[K::name] = {
+                K::describe(), [&specs](bool quick) { return numerics_records<K>(specs, quick); },
+                [](const record& r) {
+                    return kernel::evaluate<ld, K>(r, brume::reference_media::externals{});
+                }};
         });
     const auto it = table.find(name);
     if (it == table.end())
-        throw std::logic_error("a variant stands in for '" + name + "', which is no kernel of brume::all_kernels");
+        throw std::logic_error("a variant stands in for '" + name +
+                               "', which is no kernel of brume::all_kernels");
     return it->second;
 }
 
@@ -267,7 +273,8 @@ private:
         for (const gpu::gpu_path p : {gpu::gpu_path::vulkan, gpu::gpu_path::gles}) {
             if (!gpus_->asked(p)) continue;
             const gpu::error* e = gpus_->failure(p);
-            r_.devices[gpu::path_name(p)] = e ? std::string("unavailable: ") + e->what() : gpus_->device_description(p);
+            r_.devices[gpu::path_name(p)] =
+                e ? std::string("unavailable: ") + e->what() : gpus_->device_description(p);
         }
     }
 
@@ -313,16 +320,19 @@ private:
         costs<K>(row, a, b);
         const std::string name = K::name;
         const auto spec = specs_.find(name);
-        const nm::stand_in variant = spec == specs_.end() ? nm::stand_in{} : spec->second.stands_in_for;
+        const nm::stand_in variant =
+            spec == specs_.end() ? nm::stand_in{} : spec->second.stands_in_for;
         if (variant.exact != nullptr) {
             // The exact kernel's inputs, within the variant's domain where it names a bound.
             const exact_kernel& e = exact_kernel_named(variant.exact, specs_);
             std::vector<record> rs = e.records(o_.quick);
             if (variant.restrict_to != nullptr) {
                 const std::size_t at = offset_of(e.description, variant.restrict_to);
-                std::erase_if(rs, [&](const record& r) { return !(std::fabs(r[at]) <= variant.max_abs); });
+                std::erase_if(
+                    rs, [&](const record& r) { return !(std::fabs(r[at]) <= variant.max_abs); });
             }
-            const kc::approximation x = kc::approximation_error_of<K>(rs, false, variant.exact, e.evaluate);
+            const kc::approximation x =
+                kc::approximation_error_of<K>(rs, false, variant.exact, e.evaluate);
             row.exact = variant.exact;
             row.measure = "rel";
             row.exact_error = x.max_error;
@@ -342,7 +352,8 @@ private:
     void exact(kernel_report_row& row, const std::string& what, const std::vector<record>& rs,
                bool absolute, const std::function<record(const record&)>& to_exact = {},
                const ExtV& ext_v = ExtV{}) {
-        const kc::approximation x = kc::approximation_error<V, E, ExtV>(rs, absolute, to_exact, ext_v);
+        const kc::approximation x =
+            kc::approximation_error<V, E, ExtV>(rs, absolute, to_exact, ext_v);
         row.exact = what;
         row.measure = absolute ? "abs" : "rel";
         row.exact_error = x.max_error;
@@ -361,8 +372,9 @@ private:
             row.kernel = K::name;
             row.variant = param + " = " + std::to_string(v);
             const std::vector<record> rs = pinned(numerics_records<K>(specs_, o_.quick), at, v);
-            exact<K, K>(row, std::string(K::name) + ", " + param + " = " + std::to_string(reference),
-                        rs, absolute, [at, reference](const record& r) {
+            exact<K, K>(row,
+                        std::string(K::name) + ", " + param + " = " + std::to_string(reference), rs,
+                        absolute, [at, reference](const record& r) {
                             record e = r;
                             e[at] = reference;
                             return e;
@@ -377,7 +389,8 @@ private:
     void lut_rows(const bc::adapter& a, const bc::batch& b) {
         const kernel::description d = K::describe();
         for (int n : {16, 64, 256, 1024}) {
-            const std::vector<glm::dvec3> exact_table = build_blackbody_lut<double>(n, lut_lo, lut_hi);
+            const std::vector<glm::dvec3> exact_table =
+                build_blackbody_lut<double>(n, lut_lo, lut_hi);
             std::vector<glm::vec3> table(exact_table.begin(), exact_table.end());
             kernel_report_row row;
             row.kernel = K::name;
@@ -437,11 +450,10 @@ std::string kernel_report_table(const kernel_report& r) {
         const char* head;
         bool left;
     };
-    const std::vector<col> cols = {{"kernel", true},        {"variant", true},
-                                   {"float max rel", false}, {"float max ulp", false},
-                                   {"vs exact", true},       {"error vs exact", false},
-                                   {"native ns", false},     {"vulkan ns", false},
-                                   {"gles ns", false}};
+    const std::vector<col> cols = {
+        {"kernel", true},         {"variant", true},    {"float max rel", false},
+        {"float max ulp", false}, {"vs exact", true},   {"error vs exact", false},
+        {"native ns", false},     {"vulkan ns", false}, {"gles ns", false}};
     std::vector<std::vector<std::string>> cells;
     for (const kernel_report_row& x : r.rows)
         cells.push_back({x.kernel, x.variant, figure(x.float_max_rel), figure(x.float_max_ulp),
@@ -471,20 +483,22 @@ std::string kernel_report_table(const kernel_report& r) {
         t += "  " + backend + ": " + device +
              (how == r.timing.end() ? "" : "; timed by " + how->second) + "\n";
     }
-    t += "\nfloat max rel / ulp: the numerics measurement (docs/numerics.md), against long double.\n"
-         "error vs exact: the variant in float against the kernel it stands in for, in long double\n"
-         "(rel: to the largest reference component; abs: absolute).\n"
-         "ns: per call natively (median pass of chained calls minus an empty-kernel loop) and per\n"
-         "invocation on each GPU path ((t(1 + C calls) - t(1 call)) / (C x invocations), t the\n"
-         "fastest dispatch or draw as timed above; +- the noise: the timings' median absolute\n"
-         "deviations over C x invocations, at least the timer's resolution); see docs/report.md.\n";
+    t +=
+        "\nfloat max rel / ulp: the numerics measurement (docs/numerics.md), against long double.\n"
+        "error vs exact: the variant in float against the kernel it stands in for, in long double\n"
+        "(rel: to the largest reference component; abs: absolute).\n"
+        "ns: per call natively (median pass of chained calls minus an empty-kernel loop) and per\n"
+        "invocation on each GPU path ((t(1 + C calls) - t(1 call)) / (C x invocations), t the\n"
+        "fastest dispatch or draw as timed above; +- the noise: the timings' median absolute\n"
+        "deviations over C x invocations, at least the timer's resolution); see docs/report.md.\n";
     return t;
 }
 
 std::string kernel_report_csv(const kernel_report& r) {
-    std::string t = "kernel,variant,samples,float_max_rel,float_max_ulp,exact,exact_measure,"
-                    "exact_max_error,exact_samples,native_ns,vulkan_ns,gles_ns,vulkan_noise_ns,"
-                    "gles_noise_ns\n";
+    std::string t =
+        "kernel,variant,samples,float_max_rel,float_max_ulp,exact,exact_measure,"
+        "exact_max_error,exact_samples,native_ns,vulkan_ns,gles_ns,vulkan_noise_ns,"
+        "gles_noise_ns\n";
     auto num = [](double x) {
         if (std::isnan(x)) return std::string();
         char buf[32];

@@ -21,7 +21,7 @@ struct kernel_report_options {
     /// Few samples and repeats (CI): the error columns use the description's inputs only
     /// (brume-numerics --reduced), the costs a few short repeats. Not the documented figures.
     bool quick = false;
-    std::string csv;  ///< also write the CSV here ("-": standard output); "" none
+    std::string csv;                   ///< also write the CSV here ("-": standard output); "" none
     std::vector<std::string> kernels;  ///< only these kernels (and their variants); empty: all
 };
 
@@ -32,8 +32,8 @@ struct kernel_report_row {
     std::string variant;  ///< "" for the kernel as listed; "steps = 4", "entries = 64", ...
     long samples = 0;     ///< inputs of the float error measurement (0: not measured)
     double float_max_rel = not_measured, float_max_ulp = not_measured;  ///< vs long double
-    std::string exact;     ///< what the variant stands in for ("" for plain kernels)
-    std::string measure;   ///< "rel" or "abs": how the error against `exact` is measured
+    std::string exact;    ///< what the variant stands in for ("" for plain kernels)
+    std::string measure;  ///< "rel" or "abs": how the error against `exact` is measured
     double exact_error = not_measured;  ///< max error against `exact` in long double
     long exact_samples = 0;
     double native_ns = not_measured, vulkan_ns = not_measured, gles_ns = not_measured;

@@ -48,9 +48,8 @@ approximation approximation_error_of(const std::vector<record>& records, bool ab
         const std::vector<ld> got = brume::kernel::evaluate<float, V>(r, ext_v);
         const std::vector<ld> ref = reference(r);
         if (got.size() != ref.size())
-            throw std::logic_error(std::string(V::name) + " writes " +
-                                   std::to_string(got.size()) + " outputs, " + exact_name + " " +
-                                   std::to_string(ref.size()));
+            throw std::logic_error(std::string(V::name) + " writes " + std::to_string(got.size()) +
+                                   " outputs, " + exact_name + " " + std::to_string(ref.size()));
         ld scale = ld(std::numeric_limits<float>::min());
         for (ld x : ref) scale = std::max(scale, std::fabs(x));
         double err = 0;
@@ -77,7 +76,10 @@ approximation approximation_error(const std::vector<record>& records, bool absol
                                   const ExtV& ext_v = ExtV{}, const ExtE& ext_e = ExtE{}) {
     return approximation_error_of<V, ExtV>(
         records, absolute, E::name,
-        [&](const record& r) { return brume::kernel::evaluate<ld, E>(exact ? exact(r) : r, ext_e); }, ext_v);
+        [&](const record& r) {
+            return brume::kernel::evaluate<ld, E>(exact ? exact(r) : r, ext_e);
+        },
+        ext_v);
 }
 
 /// The argument reader of the cost loop: inputs read as F from one record of floats, the

@@ -67,15 +67,18 @@ double positive_number(const std::string& text, const std::string& what, bool pe
     char* end = nullptr;
     const double v = std::strtod(t.c_str(), &end);
     if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(v) || !(v > 0.0))
-        throw rp::report_error(what + ": expected a positive number" +
-                               (percent_allowed ? std::string(" (a fraction, 0.01, or a percentage, 1%)") : "") +
-                               ", got " + quoted_input(text));
+        throw rp::report_error(
+            what + ": expected a positive number" +
+            (percent_allowed ? std::string(" (a fraction, 0.01, or a percentage, 1%)") : "") +
+            ", got " + quoted_input(text));
     return v * scale;
 }
 
 std::string default_cache_dir() {
-    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/brume/report";
-    if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/brume/report";
+    if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
+        return std::string(x) + "/brume/report";
+    if (const char* h = std::getenv("HOME"); h && *h)
+        return std::string(h) + "/.cache/brume/report";
     return {};
 }
 
@@ -94,7 +97,8 @@ struct progress_lines {
 /// plus the shadow samples each): --estimate-only has no times.
 const rp::row& cheapest_estimate(const rp::result& r, double target) {
     auto work = [](const rp::setting& k) {
-        return double(k.steps) * (1.0 + (k.method == sc::integrator::recipe ? 1.0 : double(k.shadow_steps)));
+        return double(k.steps) *
+               (1.0 + (k.method == sc::integrator::recipe ? 1.0 : double(k.shadow_steps)));
     };
     const rp::row* best = nullptr;
     const rp::row* closest = nullptr;
@@ -103,8 +107,9 @@ const rp::row& cheapest_estimate(const rp::result& r, double target) {
         if (w.estimate <= target && (!best || work(w.s) < work(best->s))) best = &w;
     }
     if (!best)
-        throw rp::report_error("no setting's estimate reaches a relative RMSE of " + sc::format_number(target) +
-                               "; the closest is " + rp::label(closest->s) + " with an estimated " +
+        throw rp::report_error("no setting's estimate reaches a relative RMSE of " +
+                               sc::format_number(target) + "; the closest is " +
+                               rp::label(closest->s) + " with an estimated " +
                                sc::format_number(closest->estimate));
     return *best;
 }
@@ -132,25 +137,31 @@ int run_report(const report_args& a) {
     }
     if (a.scenes.empty()) throw rp::report_error("a scene file is required (or --kernels)");
     if (!a.kernel_names.empty() || a.quick)
-        throw rp::report_error(std::string(a.quick ? "--quick" : "--kernel") + " belongs to --kernels");
+        throw rp::report_error(std::string(a.quick ? "--quick" : "--kernel") +
+                               " belongs to --kernels");
     if (!a.budget_ms.empty() && !a.target_error.empty())
         throw rp::report_error("--budget-ms and --target-error exclude each other: give one");
     if (a.estimate_only && !a.budget_ms.empty())
-        throw rp::report_error("--budget-ms needs measured times; with --estimate-only give --target-error");
+        throw rp::report_error(
+            "--budget-ms needs measured times; with --estimate-only give --target-error");
     if (!a.svg.empty() && a.scenes.size() != 1)
         throw rp::report_error("--svg plots one scene; got " + std::to_string(a.scenes.size()));
     if (a.estimate_only && (!a.svg.empty() || !a.svg_dir.empty()))
         throw rp::report_error("--svg plots measured times; --estimate-only measures none");
     if (!a.svg.empty() && !a.svg_dir.empty())
-        throw rp::report_error("--svg and --svg-dir exclude each other: --svg-dir writes every scene's plot");
-    const double budget = a.budget_ms.empty() ? 0.0 : positive_number(a.budget_ms, "--budget-ms", false);
-    const double target = a.target_error.empty() ? 0.0 : positive_number(a.target_error, "--target-error", true);
+        throw rp::report_error(
+            "--svg and --svg-dir exclude each other: --svg-dir writes every scene's plot");
+    const double budget =
+        a.budget_ms.empty() ? 0.0 : positive_number(a.budget_ms, "--budget-ms", false);
+    const double target =
+        a.target_error.empty() ? 0.0 : positive_number(a.target_error, "--target-error", true);
 
     rp::options o;
     o.backends.clear();
     for (const std::string& b : a.backends) {
         auto add = [&](rp::backend x) {
-            if (std::find(o.backends.begin(), o.backends.end(), x) == o.backends.end()) o.backends.push_back(x);
+            if (std::find(o.backends.begin(), o.backends.end(), x) == o.backends.end())
+                o.backends.push_back(x);
         };
         if (b == "native" || b == "all") add(rp::backend::native);
         if (b == "vulkan" || b == "all") add(rp::backend::vulkan);
@@ -162,7 +173,8 @@ int run_report(const report_args& a) {
     o.gpu_queries = !a.wall_time;
     o.ref.tolerance = a.tolerance;
     o.ref.threads = a.threads;
-    o.ref.cache_dir = a.no_cache ? std::string() : (a.cache_dir.empty() ? default_cache_dir() : a.cache_dir);
+    o.ref.cache_dir =
+        a.no_cache ? std::string() : (a.cache_dir.empty() ? default_cache_dir() : a.cache_dir);
 
     rp::sweep w;
     w.steps = rp::parse_int_range(a.steps, "--steps", 1, sc::max_steps);
@@ -171,8 +183,9 @@ int run_report(const report_args& a) {
     w.integrators.clear();
     for (const std::string& m : a.integrators)
         w.integrators.push_back(m == "recipe" ? sc::integrator::recipe
-                                : m == "recipe_marched_shadow" ? sc::integrator::recipe_marched_shadow
-                                                               : sc::integrator::brume);
+                                : m == "recipe_marched_shadow"
+                                    ? sc::integrator::recipe_marched_shadow
+                                    : sc::integrator::brume);
     w.jitter.clear();
     for (const std::string& f : a.offsets) w.jitter.push_back(f == "jitter");
     w.exit_transmittance.clear();
@@ -189,9 +202,11 @@ int run_report(const report_args& a) {
     // --svg-dir: DIR/<scene file's stem>.svg for each scene, two scenes never one file.
     std::vector<std::filesystem::path> svg_files;
     for (const std::string& file : a.svg_dir.empty() ? std::vector<std::string>{} : a.scenes) {
-        const std::filesystem::path p = std::filesystem::path(a.svg_dir) / (std::filesystem::path(file).stem().string() + ".svg");
+        const std::filesystem::path p = std::filesystem::path(a.svg_dir) /
+                                        (std::filesystem::path(file).stem().string() + ".svg");
         if (std::find(svg_files.begin(), svg_files.end(), p) != svg_files.end())
-            throw rp::report_error("--svg-dir: two scenes would write " + p.string() + "; give scene files of distinct names");
+            throw rp::report_error("--svg-dir: two scenes would write " + p.string() +
+                                   "; give scene files of distinct names");
         io::check_writable(p);
         svg_files.push_back(p);
     }
@@ -229,16 +244,19 @@ int run_report(const report_args& a) {
             const rp::row& pick = a.estimate_only ? cheapest_estimate(r, target)
                                   : budget > 0.0  ? rp::within_budget(r, budget)
                                                   : rp::reaching(r, target);
-            out << (budget > 0.0 ? "most accurate within " + sc::format_number(budget) + " ms on " +
-                                       rp::backend_name(r.ranked)
-                                 : "cheapest reaching a relative RMSE of " + sc::format_number(target) +
-                                       (a.estimate_only ? " (by the estimate; cost = samples)" : ""))
+            out << (budget > 0.0
+                        ? "most accurate within " + sc::format_number(budget) + " ms on " +
+                              rp::backend_name(r.ranked)
+                        : "cheapest reaching a relative RMSE of " + sc::format_number(target) +
+                              (a.estimate_only ? " (by the estimate; cost = samples)" : ""))
                 << ": " << rp::label(pick.s);
             if (!a.estimate_only)
                 out << " (relative RMSE " << sc::format_number(pick.e.relative_rmse) << ", "
                     << sc::format_number(pick.ms[int(r.ranked)]) << " ms)";
             out << "\nscene JSON:\n"
-                << brume::scene_io::write_scene_keys(rp::apply(scenes[i], pick.s), rp::setting_keys(pick.s)) << "\n";
+                << brume::scene_io::write_scene_keys(rp::apply(scenes[i], pick.s),
+                                                     rp::setting_keys(pick.s))
+                << "\n";
         }
         out << "\n";
         std::string rows = rp::csv(r);
@@ -264,8 +282,9 @@ int run_report(const report_args& a) {
 report_command add_report(CLI::App& app) {
     auto a = std::make_shared<report_args>();
     CLI::App* c = app.add_subcommand(
-        "report", "error against run time of a scene's settings (integrator, steps, shadow steps, "
-                  "offset, early exit, emission table), with the Pareto front (docs/report.md)");
+        "report",
+        "error against run time of a scene's settings (integrator, steps, shadow steps, "
+        "offset, early exit, emission table), with the Pareto front (docs/report.md)");
     c->add_option("scene", a->scenes, "scene files (docs/scenes.md)")->check(non_empty_path);
     c->add_option("-b,--backend", a->backends,
                   "where to time: native (all cores), vulkan, gles or all (comma-separated; the "
@@ -284,10 +303,14 @@ report_command add_report(CLI::App& app) {
                   "README's performance section, scripts/report-readme)")
         ->check(non_empty_path);
     // An empty value is an error, not "not given" (the text is parsed in run_report).
-    const CLI::Validator given([](std::string& v) {
-        return v.empty() ? std::string("the value is empty; expected a positive number") : std::string();
-    }, "");
-    c->add_option("--budget-ms", a->budget_ms, "print the most accurate setting within T ms per frame")
+    const CLI::Validator given(
+        [](std::string& v) {
+            return v.empty() ? std::string("the value is empty; expected a positive number")
+                             : std::string();
+        },
+        "");
+    c->add_option("--budget-ms", a->budget_ms,
+                  "print the most accurate setting within T ms per frame")
         ->check(given);
     c->add_option("--target-error", a->target_error,
                   "print the cheapest setting reaching relative RMSE E (0.01 or 1%)")
@@ -300,7 +323,8 @@ report_command add_report(CLI::App& app) {
                   "with --kernels: only this kernel and its variants (repeatable)")
         ->delimiter(',');
     c->add_flag("--quick", a->quick, "with --kernels: few samples and short timings");
-    c->add_option("--steps", a->steps, "primary steps: LO..HI (powers of two) or a list (default 8..512)");
+    c->add_option("--steps", a->steps,
+                  "primary steps: LO..HI (powers of two) or a list (default 8..512)");
     c->add_option("--shadow-steps", a->shadow_steps, "shadow steps, as --steps (default 1..32)");
     c->add_option("--integrators", a->integrators,
                   "recipe, recipe_marched_shadow, brume (comma-separated; default all three)")
@@ -309,36 +333,43 @@ report_command add_report(CLI::App& app) {
     c->add_option("--offsets", a->offsets, "fixed, jitter (comma-separated; default both)")
         ->delimiter(',')
         ->check(CLI::IsMember({"fixed", "jitter"}));
-    c->add_option("--exit", a->exits,
-                  "early-exit thresholds swept besides the scene's, at its steps (default 0,0.001,0.05)")
+    c->add_option(
+         "--exit", a->exits,
+         "early-exit thresholds swept besides the scene's, at its steps (default 0,0.001,0.05)")
         ->delimiter(',');
     c->add_option("--lut", a->luts, "emission table sizes, as --steps (default 16,64,256,1024)");
-    c->add_option("--width", a->width, "image width (default: the scene's)")->check(brume::tools::integer_in(1, sc::max_image_size));
-    c->add_option("--height", a->height, "image height (default: the scene's)")->check(brume::tools::integer_in(1, sc::max_image_size));
-    c->add_option("--repeats", a->repeats, "timed repeats after the warm-up (default 3)")->check(brume::tools::integer_in(1, 100));
-    c->add_option("--threads", a->threads, "native threads (default 0: every core)")->check(brume::tools::integer_in(0, 1024));
-    c->add_option("--tolerance", a->tolerance,
-                  "reference: relative RMSE between successive doublings that ends them (default 1e-3)")
+    c->add_option("--width", a->width, "image width (default: the scene's)")
+        ->check(brume::tools::integer_in(1, sc::max_image_size));
+    c->add_option("--height", a->height, "image height (default: the scene's)")
+        ->check(brume::tools::integer_in(1, sc::max_image_size));
+    c->add_option("--repeats", a->repeats, "timed repeats after the warm-up (default 3)")
+        ->check(brume::tools::integer_in(1, 100));
+    c->add_option("--threads", a->threads, "native threads (default 0: every core)")
+        ->check(brume::tools::integer_in(0, 1024));
+    c->add_option(
+         "--tolerance", a->tolerance,
+         "reference: relative RMSE between successive doublings that ends them (default 1e-3)")
         ->check(brume::tools::number_in(1e-7, 0.5));
     c->add_option("--cache-dir", a->cache_dir,
                   "where references are cached (default $XDG_CACHE_HOME/brume/report or "
                   "~/.cache/brume/report)")
         ->check(non_empty_path);
-    c->add_flag("--no-cache", a->no_cache, "compute the reference, neither read nor write the cache");
+    c->add_flag("--no-cache", a->no_cache,
+                "compute the reference, neither read nor write the cache");
     c->add_flag("--progress", a->progress, "progress on stderr even when it is not a terminal");
     add_any_grid_path_flag(c, a->any_grid_path);
     c->add_flag("--wall-time", a->wall_time,
                 "time the GPU paths by wall clock even where the device has timestamp or timer "
                 "queries");
     return {c, [a, c] {
-        a->backend_given = c->count("--backend") > 0;
-        try {
-            return run_report(*a);
-        } catch (const rp::report_error& e) {
-            std::cerr << "brume report: error: " << e.what() << "\n";
-            return exit_usage;
-        }
-    }};
+                a->backend_given = c->count("--backend") > 0;
+                try {
+                    return run_report(*a);
+                } catch (const rp::report_error& e) {
+                    std::cerr << "brume report: error: " << e.what() << "\n";
+                    return exit_usage;
+                }
+            }};
 }
 
 }  // namespace brume::tools

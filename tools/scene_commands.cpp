@@ -67,8 +67,9 @@ public:
         if (percent == last_) return;
         last_ = percent;
         const int filled = percent * 40 / 100;
-        std::fprintf(stderr, "\rbrume render: [%s%s] %3d%%  %.1f s", std::string(filled, '#').c_str(),
-                     std::string(40 - filled, '.').c_str(), percent, t);
+        std::fprintf(stderr, "\rbrume render: [%s%s] %3d%%  %.1f s",
+                     std::string(filled, '#').c_str(), std::string(40 - filled, '.').c_str(),
+                     percent, t);
         if (fraction >= 1.0) std::fprintf(stderr, "\n");
         std::fflush(stderr);
         shown_ = true;
@@ -110,7 +111,8 @@ int run_render(const render_args& a) {
     render::image img;
     if (a.backend == "native") {
         progress_bar bar(a.progress);
-        img = render::render_scene_native(s, a.threads, [&](double f_) { bar(f_); }, f);
+        img = render::render_scene_native(
+            s, a.threads, [&](double f_) { bar(f_); }, f);
     } else {
         const render::scene_program p = render::scene_shaders(s, f);
         gpu::session_options so;
@@ -119,16 +121,17 @@ int run_render(const render_args& a) {
         gpu::session gpus(so);
         const gpu::gpu_path path = so.vulkan ? gpu::gpu_path::vulkan : gpu::gpu_path::gles;
         if (const gpu::error* e = gpus.failure(path)) throw *e;
-        img = so.vulkan ? render::run_scene_vulkan(*gpus.vulkan(), p, s) : render::run_scene_gles(*gpus.gles(), p, s);
+        img = so.vulkan ? render::run_scene_vulkan(*gpus.vulkan(), p, s)
+                        : render::run_scene_gles(*gpus.gles(), p, s);
     }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (std::size_t k = 0; k < img.rgba.size(); ++k)
         if (!std::isfinite(img.rgba[k]))
-            throw std::runtime_error("the " + a.backend + " render produced a non-finite value at pixel " +
-                                     std::to_string(k / 4 % std::size_t(img.width)) + ", " +
-                                     std::to_string(k / 4 / std::size_t(img.width)) +
-                                     "; nothing written");
+            throw std::runtime_error(
+                "the " + a.backend + " render produced a non-finite value at pixel " +
+                std::to_string(k / 4 % std::size_t(img.width)) + ", " +
+                std::to_string(k / 4 / std::size_t(img.width)) + "; nothing written");
     render::tonemap t;
     t.sky = glm::vec3(0.0f);  // the scene's background is in the image already
     t.exposure = 1.0f;
@@ -165,7 +168,9 @@ render_command add_render(CLI::App& app) {
     auto a = std::make_shared<render_args>();
     CLI::App* c = app.add_subcommand(
         "render", "render a scene file natively or on the GPU path to a PNG or PFM file");
-    c->add_option("scene", a->scene, "the scene file (docs/scenes.md)")->required()->check(non_empty_path);
+    c->add_option("scene", a->scene, "the scene file (docs/scenes.md)")
+        ->required()
+        ->check(non_empty_path);
     c->add_option("-b,--backend", a->backend, "native (all cores), vulkan or gles (default native)")
         ->check(CLI::IsMember({"native", "vulkan", "gles"}));
     c->add_option("-o,--output", a->out, "output file: .png (tonemapped sRGB) or .pfm (linear)")

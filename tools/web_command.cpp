@@ -83,18 +83,19 @@ void check_webgl2_limits(const scenes::scene& s) {
                         "^3, or render it with brume render");
     if (const auto* b = std::get_if<scenes::blackbody>(&s.emission))
         if (b->lut_size > webgl2_min_max_texture_size)
-            throw scenes::scene_error(
-                "emission.lut_size",
-                std::to_string(b->lut_size) + " entries; the page keeps the table in a 2D "
-                "texture, which WebGL2 guarantees up to " +
-                    std::to_string(webgl2_min_max_texture_size) +
-                    " texels wide (the spec's minimum MAX_TEXTURE_SIZE)");
+            throw scenes::scene_error("emission.lut_size",
+                                      std::to_string(b->lut_size) +
+                                          " entries; the page keeps the table in a 2D "
+                                          "texture, which WebGL2 guarantees up to " +
+                                          std::to_string(webgl2_min_max_texture_size) +
+                                          " texels wide (the spec's minimum MAX_TEXTURE_SIZE)");
     for (const auto& [path, side] :
          {std::pair{"image.width", s.image.width}, std::pair{"image.height", s.image.height}})
         if (side > webgl2_min_max_texture_size)
             throw scenes::scene_error(
-                path, std::to_string(side) + " pixels; the page renders into an RGBA32F texture "
-                      "of the image's size, which WebGL2 guarantees up to " +
+                path, std::to_string(side) +
+                          " pixels; the page renders into an RGBA32F texture "
+                          "of the image's size, which WebGL2 guarantees up to " +
                           std::to_string(webgl2_min_max_texture_size) +
                           " (the spec's minimum MAX_TEXTURE_SIZE); pass a smaller --width / "
                           "--height");
@@ -196,7 +197,8 @@ json settings(const scenes::scene& s, const std::string& source) {
     std::visit(
         [&](const auto& p) {
             using P = std::decay_t<decltype(p)>;
-            if constexpr (std::is_same_v<P, scenes::isotropic>) row("phase", "isotropic");
+            if constexpr (std::is_same_v<P, scenes::isotropic>)
+                row("phase", "isotropic");
             else if constexpr (std::is_same_v<P, scenes::henyey_greenstein>)
                 row("phase", "Henyey-Greenstein, g " + format_number(p.g));
             else
@@ -241,9 +243,10 @@ page build_page(const scenes::scene& s, const std::string& source) {
     m["shaders"] = {{"vertex", "scene.vert"}, {"fragment", "scene.frag"}};
     m["extensions"] = json::array(
         {{{"name", "EXT_color_buffer_float"},
-          {"why", "The page renders the scene into an RGBA32F texture (the linear radiance and "
-                  "transmittance that brume's GLES path reads back) and needs this extension "
-                  "to draw into float textures."}}});
+          {"why",
+           "The page renders the scene into an RGBA32F texture (the linear radiance and "
+           "transmittance that brume's GLES path reads back) and needs this extension "
+           "to draw into float textures."}}});
     using Role = codegen::ShaderInterface::Role;
     json sizes, uniforms = json::array();
     for (const codegen::ShaderInterface::Uniform& u : p.interface.uniforms) {
@@ -262,7 +265,8 @@ page build_page(const scenes::scene& s, const std::string& source) {
         // The slider's range: the key's rule (brume/scene_schema.hpp), within its domain and wide
         // enough to explore around the scene's value.
         const scenes::scene_key* key = scenes::present_key(s, v->path);
-        if (!key) throw std::logic_error("brume web: uniform " + u.name + " has no scene key " + v->path);
+        if (!key)
+            throw std::logic_error("brume web: uniform " + u.name + " has no scene key " + v->path);
         const scenes::slider_rule slider = key->slider;
         json j;
         j["name"] = v->uniform;
@@ -370,20 +374,21 @@ void write_folder(fs::path dir, const page& files, bool force) {
     struct stat st {};
     bool replace = false;
     if (::lstat(dir.c_str(), &st) == 0) {
-        if (S_ISLNK(st.st_mode))
-            fail(dir, "it is a symbolic link; name the folder itself");
+        if (S_ISLNK(st.st_mode)) fail(dir, "it is a symbolic link; name the folder itself");
         if (!S_ISDIR(st.st_mode)) fail(dir, "it exists and is not a folder");
         std::error_code ec;
         const bool empty = fs::is_empty(dir, ec);
         if (ec) fail(dir, ec.message());
         if (!empty) {
             if (!force)
-                fail(dir, "the folder exists and is not empty; pass --force to replace a page "
-                          "that brume web wrote there, or choose a new folder");
+                fail(dir,
+                     "the folder exists and is not empty; pass --force to replace a page "
+                     "that brume web wrote there, or choose a new folder");
             if (!is_page_folder(dir))
-                fail(dir, "the folder is not a page that brume web wrote (it has no "
-                          "manifest.json of one); --force replaces only such a folder, so "
-                          "nothing was changed");
+                fail(dir,
+                     "the folder is not a page that brume web wrote (it has no "
+                     "manifest.json of one); --force replaces only such a folder, so "
+                     "nothing was changed");
         }
         replace = !empty;
     } else if (errno == ENOTDIR) {
@@ -462,8 +467,9 @@ int run_web(const web_args& a) {
 web_command add_web(CLI::App& app) {
     auto a = std::make_shared<web_args>();
     CLI::App* c = app.add_subcommand(
-        "web", "write a static WebGL2 page of a scene: the generated shaders, an orbit camera "
-               "and a slider per tweakable (docs/web.md)");
+        "web",
+        "write a static WebGL2 page of a scene: the generated shaders, an orbit camera "
+        "and a slider per tweakable (docs/web.md)");
     c->add_option("scene", a->scene, "the scene file (docs/scenes.md)")
         ->required()
         ->check(non_empty_path);

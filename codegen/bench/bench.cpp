@@ -57,7 +57,9 @@ int main(int argc, char** argv) {
     std::printf(
         "  trace + emit the snippet library : %8.2f ms  (median of %d; first run %.2f ms)\n",
         trace_emit * 1e3, runs, first * 1e3);
-    std::printf("  glslang start-up (once)          : %8.2f ms  (InitializeProcess + built-in tables)\n", init * 1e3);
+    std::printf(
+        "  glslang start-up (once)          : %8.2f ms  (InitializeProcess + built-in tables)\n",
+        init * 1e3);
     std::printf("  validate the library (ES + SPIR-V): %7.2f ms\n", validate * 1e3);
     std::printf("  all SPIR-V modules, linked        : %7.2f ms\n", spirv * 1e3);
     return 0;

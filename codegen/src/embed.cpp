@@ -40,10 +40,18 @@ std::string quoted(const std::string& s) {
     std::string q = "\"";
     for (char c : s) {
         switch (c) {
-            case '"': q += "\\\""; break;
-            case '\\': q += "\\\\"; break;
-            case '\n': q += "\\n"; break;
-            case '\t': q += "\\t"; break;
+            case '"':
+                q += "\\\"";
+                break;
+            case '\\':
+                q += "\\\\";
+                break;
+            case '\n':
+                q += "\\n";
+                break;
+            case '\t':
+                q += "\\t";
+                break;
             default:
                 if (static_cast<unsigned char>(c) < 0x20) {
                     char buf[8];
@@ -79,17 +87,23 @@ std::string float_literal(float v) {
 
 const char* role_name(ShaderInterface::Role r) {
     switch (r) {
-        case ShaderInterface::Role::image_width: return "image_width";
-        case ShaderInterface::Role::image_height: return "image_height";
-        default: return "value";
+        case ShaderInterface::Role::image_width:
+            return "image_width";
+        case ShaderInterface::Role::image_height:
+            return "image_height";
+        default:
+            return "value";
     }
 }
 
 const char* holds_name(ShaderInterface::Buffer::Holds h) {
     switch (h) {
-        case ShaderInterface::Buffer::Holds::outputs: return "outputs";
-        case ShaderInterface::Buffer::Holds::uniforms: return "uniforms";
-        default: return "inputs";
+        case ShaderInterface::Buffer::Holds::outputs:
+            return "outputs";
+        case ShaderInterface::Buffer::Holds::uniforms:
+            return "uniforms";
+        default:
+            return "inputs";
     }
 }
 
@@ -187,8 +201,8 @@ std::string header(const std::string& ns, const std::vector<item>& items, bool p
                 v.resize(4, 0.0f);
                 h += "    {" + quoted(u.name) + ", " + quoted(u.type) + ", " + quoted(u.storage) +
                      ", " + std::to_string(u.offset) + ", " + quoted(u.role) + ", {" +
-                     float_literal(v[0]) + ", " + float_literal(v[1]) + ", " +
-                     float_literal(v[2]) + ", " + float_literal(v[3]) + "}},\n";
+                     float_literal(v[0]) + ", " + float_literal(v[1]) + ", " + float_literal(v[2]) +
+                     ", " + float_literal(v[3]) + "}},\n";
             }
             h += "};\n";
         }
@@ -209,15 +223,18 @@ std::string header(const std::string& ns, const std::vector<item>& items, bool p
             h += "};\n";
         }
         auto list = [&](bool any, const char* suffix) {
-            return any ? id + suffix + ", std::size(" + id + suffix + ")" : std::string("nullptr, 0");
+            return any ? id + suffix + ", std::size(" + id + suffix + ")"
+                       : std::string("nullptr, 0");
         };
         h += "inline constexpr brume::embedded::shader " + id + " = {\n";
-        h += "    " + quoted(it.name) + ", " + quoted(it.file) + ", brume::embedded::kind::" +
-             it.kind + ", " + quoted(it.kind == "snippet" ? "" : i.entry_point) + ",\n";
+        h += "    " + quoted(it.name) + ", " + quoted(it.file) +
+             ", brume::embedded::kind::" + it.kind + ", " +
+             quoted(it.kind == "snippet" ? "" : i.entry_point) + ",\n";
         h += spirv ? "    {}, " + id + "_words, std::size(" + id + "_words),\n"
                    : "    {" + id + "_text, sizeof " + id + "_text - 1}, nullptr, 0,\n";
-        h += "    {" + std::to_string(i.workgroup_size[0]) + ", " + std::to_string(i.workgroup_size[1]) +
-             ", " + std::to_string(i.workgroup_size[2]) + "},\n";
+        h += "    {" + std::to_string(i.workgroup_size[0]) + ", " +
+             std::to_string(i.workgroup_size[1]) + ", " + std::to_string(i.workgroup_size[2]) +
+             "},\n";
         h += "    " + list(!rows.empty(), "_uniforms") + ",\n";
         h += "    " + list(!i.samplers.empty(), "_samplers") + ",\n";
         h += "    " + list(!i.buffers.empty(), "_buffers") + ",\n";
@@ -248,7 +265,9 @@ std::vector<item> kernel_set(const std::string& name, const std::vector<std::str
              "below without a definition here are your shader's to define (docs/codegen.md)."});
         std::string what;
         const shader_tools::Check c = validate_library(lib, &what);
-        if (!c.ok) throw Error("validation of the snippet '" + name + "' by " + what + " failed:\n" + c.log);
+        if (!c.ok)
+            throw Error("validation of the snippet '" + name + "' by " + what + " failed:\n" +
+                        c.log);
         item it;
         it.name = name;
         it.file = name + ".glsl";
@@ -264,8 +283,10 @@ std::vector<item> kernel_set(const std::string& name, const std::vector<std::str
         it.spirv = build_spirv(kernels);  // validated
         // One entry point per kernel; the layout (bindings, record strides) is the first
         // kernel's when one was asked for, shaders/README.md's in general.
-        if (kernels.size() == 1) it.interface = build_kernel_module(kernels[0]).compute.interface;
-        else it.interface.entry_point = "";
+        if (kernels.size() == 1)
+            it.interface = build_kernel_module(kernels[0]).compute.interface;
+        else
+            it.interface.entry_point = "";
         out.push_back(std::move(it));
     }
     return out;
@@ -313,13 +334,15 @@ std::vector<item> pixel_kernel(const std::string& kernel, const std::vector<std:
     if (!missing.empty()) {
         std::string names;
         for (const std::string& n : missing) names += (names.empty() ? "brume_" : ", brume_") + n;
-        throw Error("kernel '" + kernel + "' calls external functions that no registered "
-                    "definition defines: " + names +
-                    " (list a definition of each in the kernel list, docs/codegen.md)");
+        throw Error("kernel '" + kernel +
+                    "' calls external functions that no registered "
+                    "definition defines: " +
+                    names + " (list a definition of each in the kernel list, docs/codegen.md)");
     }
     const std::vector<std::string> head = {
-        "brume_" + kernel + " - GENERATED by brume_add_shaders from its C++ description; do not "
-        "edit.",
+        "brume_" + kernel +
+            " - GENERATED by brume_add_shaders from its C++ description; do not "
+            "edit.",
         "Pixel entry layout: brume/codegen/emit.hpp (emit_pixel_*)."};
     std::vector<item> out;
     if (has_format(formats, "glsl")) {
@@ -328,8 +351,10 @@ std::vector<item> pixel_kernel(const std::string& kernel, const std::vector<std:
         it.file = kernel + ".frag";
         it.kind = "es_fragment";
         EmittedShader s = emit_pixel_es_fragment_shader(*p.module, *p.traced.entry, head);
-        const shader_tools::Check c = shader_tools::check_glsl_es(s.glsl, shader_tools::Stage::Fragment);
-        if (!c.ok) throw Error("glslang (GLSL ES 3.00) failed for kernel '" + kernel + "':\n" + c.log);
+        const shader_tools::Check c =
+            shader_tools::check_glsl_es(s.glsl, shader_tools::Stage::Fragment);
+        if (!c.ok)
+            throw Error("glslang (GLSL ES 3.00) failed for kernel '" + kernel + "':\n" + c.log);
         it.glsl = std::move(s.glsl);
         it.interface = std::move(s.interface);
         out.push_back(std::move(it));
@@ -383,7 +408,8 @@ void write_outputs(const std::string& out_dir, const std::string& header_path,
     std::error_code ec;
     std::filesystem::create_directories(out_dir, ec);
     if (ec) throw Error("cannot create the directory '" + out_dir + "': " + ec.message());
-    for (const item& it : items) write_whole(std::filesystem::path(out_dir) / it.file, file_bytes(it));
+    for (const item& it : items)
+        write_whole(std::filesystem::path(out_dir) / it.file, file_bytes(it));
     const std::filesystem::path hp(header_path);
     if (hp.has_parent_path()) std::filesystem::create_directories(hp.parent_path(), ec);
     write_whole(hp, h);
@@ -401,14 +427,22 @@ int run_generator(int argc, const char* const* argv) {
                 if (k + 1 >= argc) throw Error("option '" + a + "' needs a value");
                 return argv[++k];
             };
-            if (a == "--out-dir") out_dir = value();
-            else if (a == "--header") header_path = value();
-            else if (a == "--namespace") ns = value();
-            else if (a == "--set") set = value();
-            else if (a == "--kernel") kernels.push_back(value());
-            else if (a == "--entry") entries.push_back(value());
-            else if (a == "--format") formats.push_back(value());
-            else if (a == "--part") part = true;
+            if (a == "--out-dir")
+                out_dir = value();
+            else if (a == "--header")
+                header_path = value();
+            else if (a == "--namespace")
+                ns = value();
+            else if (a == "--set")
+                set = value();
+            else if (a == "--kernel")
+                kernels.push_back(value());
+            else if (a == "--entry")
+                entries.push_back(value());
+            else if (a == "--format")
+                formats.push_back(value());
+            else if (a == "--part")
+                part = true;
             else
                 throw Error("unknown argument '" + a +
                             "'; valid options: --out-dir, --header, --namespace, --set, --kernel, "
@@ -423,7 +457,8 @@ int run_generator(int argc, const char* const* argv) {
             std::vector<std::string> names = kernels;
             for (const std::string& u : registered_user_kernels()) names.push_back(u);
             if (names.empty())
-                throw Error("the set '" + set + "' has no kernels: name brume kernels or register "
+                throw Error("the set '" + set +
+                            "' has no kernels: name brume kernels or register "
                             "your own with BRUME_SHADER_KERNELS (docs/codegen.md)");
             for (item& it : kernel_set(set, names, formats)) items.push_back(std::move(it));
         }

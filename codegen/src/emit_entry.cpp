@@ -93,8 +93,8 @@ std::string uniform_declarations(const ShaderInterface& i) {
     std::string out;
     for (const ShaderInterface::Uniform& u : i.uniforms)
         if (u.role == ShaderInterface::Role::value)
-            out += (i.uniform_block ? "    " : "uniform ") + glsl_type(u.shape) + " " + u.name +
-                   ";\n";
+            out +=
+                (i.uniform_block ? "    " : "uniform ") + glsl_type(u.shape) + " " + u.name + ";\n";
     if (out.empty()) return "";
     if (i.uniform_block)
         out = "layout(std140, set = 0, binding = " + std::to_string(i.uniform_block_binding) +
@@ -114,8 +114,8 @@ bool wrapper_name(const std::string& s) {
 /// first-use order), after checking that no name clashes with another global of the shader
 /// and, in Vulkan (`who` names the emitter), that no binding is a buffer's or the uniform
 /// block's.
-void describe_samplers(const Module& m, const Closure& c, std::uint32_t first,
-                       ShaderInterface& i, const char* who = nullptr) {
+void describe_samplers(const Module& m, const Closure& c, std::uint32_t first, ShaderInterface& i,
+                       const char* who = nullptr) {
     for (std::uint32_t s : c.uses.samplers) {
         const SamplerDecl& d = m.samplers[s];
         auto clash = [&](const std::string& what) {
@@ -138,9 +138,10 @@ void describe_samplers(const Module& m, const Closure& c, std::uint32_t first,
             bool taken = i.uniform_block && i.uniform_block_binding == first;
             for (const ShaderInterface::Buffer& b : i.buffers) taken = taken || b.binding == first;
             if (taken)
-                throw Error(std::string(who) + ": sampler '" + d.name + "' would take binding " +
-                            std::to_string(first) +
-                            ", which a buffer or the uniform block has; raise first_sampler_binding");
+                throw Error(
+                    std::string(who) + ": sampler '" + d.name + "' would take binding " +
+                    std::to_string(first) +
+                    ", which a buffer or the uniform block has; raise first_sampler_binding");
         }
         i.samplers.push_back({d.name, d.dimension, first++, d.components, filtered});
     }
@@ -207,10 +208,10 @@ EmittedShader emit_compute_shader(const Module& m, const Function& entry,
     if (n_out == 0) throw Error("emit_compute_shader: entry '" + entry.name + "' has no outputs");
     using Buffer = ShaderInterface::Buffer;
     if (n_in > 0)
-        i.buffers.push_back({0, layout.input_binding, "BrumeInput", "brume_in", Shape{},
-                             true, false, Buffer::Holds::inputs, n_in});
-    i.buffers.push_back({0, layout.output_binding, "BrumeOutput", "brume_out", Shape{}, false,
-                         true, Buffer::Holds::outputs, n_out});
+        i.buffers.push_back({0, layout.input_binding, "BrumeInput", "brume_in", Shape{}, true,
+                             false, Buffer::Holds::inputs, n_in});
+    i.buffers.push_back({0, layout.output_binding, "BrumeOutput", "brume_out", Shape{}, false, true,
+                         Buffer::Holds::outputs, n_out});
     describe_uniforms(m, c.uses.uniforms, true, layout.uniform_binding, i);
     if (!c.uses.samplers.empty() &&
         layout.first_sampler_binding <=
@@ -368,8 +369,14 @@ EmittedShader emit_pixel_compute_shader(const Module& m, const Function& entry,
             i.uniforms.push_back({m.uniforms[u].name, s, off, Role::value});
             off += 4u * s.width;
         }
-        ShaderInterface::Buffer b{0, layout.uniform_binding, "BrumeUniforms", "", Shape{}, true,
-                                  false, ShaderInterface::Buffer::Holds::uniforms,
+        ShaderInterface::Buffer b{0,
+                                  layout.uniform_binding,
+                                  "BrumeUniforms",
+                                  "",
+                                  Shape{},
+                                  true,
+                                  false,
+                                  ShaderInterface::Buffer::Holds::uniforms,
                                   (off + 15u) / 16u * 4u};
         i.buffers.push_back(b);
     }
@@ -446,8 +453,7 @@ EmittedShader emit_pixel_es_fragment_shader(const Module& m, const Function& ent
     if (!top_row_at_top) out += "    int " + in[1] + " = int(gl_FragCoord.y);\n";
     out += "    int " + in[2] + " = " + i.uniforms[0].name + ";\n";
     out += "    int " + in[3] + " = " + i.uniforms[1].name + ";\n";
-    if (top_row_at_top)
-        out += "    int " + in[1] + " = " + in[3] + " - 1 - int(gl_FragCoord.y);\n";
+    if (top_row_at_top) out += "    int " + in[1] + " = " + in[3] + " - 1 - int(gl_FragCoord.y);\n";
     out += "    if (" + in[0] + " >= " + in[2] + " || " + in[1] + " >= " + in[3] + ") discard;\n";
     out += t.statements;
     out += "    " + i.targets[0].name + " = " + pixel_value(entry, t) + ";\n";

@@ -145,7 +145,6 @@ struct Expr {
 
 std::string paren(const Expr& e, bool need) { return need ? "(" + e.text + ")" : e.text; }
 
-
 std::string literal_text(Type t, std::uint32_t bits, int& prec) {
     prec = p_atom;
     switch (t) {
@@ -308,7 +307,8 @@ private:
     }
     bool inlinable(std::uint32_t n) const {
         return !is_atom(n) && !force_[n] && uses_[n] == 1 && !cross_[n] && node(n).op != Op::Loop &&
-               node(n).op != Op::If && !statement_call(n) && node(n).op != Op::Call && node(n).op != Op::Extern;
+               node(n).op != Op::If && !statement_call(n) && node(n).op != Op::Call &&
+               node(n).op != Op::Extern;
     }
 
     void count_uses() {
@@ -433,8 +433,9 @@ private:
         return p;
     }
     std::uint32_t port_width(const Port& p) const {
-        return p.structure == none ? p.shape.width
-                                   : static_cast<std::uint32_t>(m_.structs[p.structure].types.size());
+        return p.structure == none
+                   ? p.shape.width
+                   : static_cast<std::uint32_t>(m_.structs[p.structure].types.size());
     }
     static bool same_type(const Port& a, const Port& b) {
         return a.structure == b.structure && (a.structure != none || a.shape == b.shape);
@@ -536,7 +537,8 @@ private:
         if (nd.op == Op::Call) return m_.functions[nd.index]->outputs;
         auto it = extern_ports_.find(nd.index);
         if (it == extern_ports_.end())
-            it = extern_ports_.emplace(nd.index, std::vector<Port>{Port{"", m_.externs[nd.index].result}})
+            it = extern_ports_
+                     .emplace(nd.index, std::vector<Port>{Port{"", m_.externs[nd.index].result}})
                      .first;
         return it->second;
     }
@@ -617,9 +619,9 @@ private:
                 // undefined in a march's non-uniform control flow (and absent in compute).
                 const SamplerDecl& s = m_.samplers[nd.index];
                 const bool fetch = nd.op == Op::TexelFetch;
-                const Expr c = vec_expr(fn_.operands.data() + nd.first,
-                                        Shape{fetch ? Type::Int : Type::Float,
-                                              static_cast<std::uint8_t>(nd.count)});
+                const Expr c = vec_expr(
+                    fn_.operands.data() + nd.first,
+                    Shape{fetch ? Type::Int : Type::Float, static_cast<std::uint8_t>(nd.count)});
                 return {std::string(op_name(nd.op)) + "(" + s.name + ", " + c.text +
                             (fetch ? ", 0)." : ", 0.0).") + swizzle_letter(nd.aux),
                         p_atom};
@@ -745,11 +747,13 @@ private:
         emit_region(then_text, nd.index, indent + 1);
         for (std::uint32_t k = 0; k < nv; ++k)
             if (live[k] && op(n, 1 + nv + k) != op(n, 1 + k))
-                then_text += inner + if_var_names_.at({n, k}) + " = " + expr(op(n, 1 + nv + k)).text + ";\n";
+                then_text +=
+                    inner + if_var_names_.at({n, k}) + " = " + expr(op(n, 1 + nv + k)).text + ";\n";
         emit_region(else_text, nd.aux, indent + 1);
         for (std::uint32_t k = 0; k < nv; ++k)
             if (live[k] && op(n, 1 + 2 * nv + k) != op(n, 1 + k))
-                else_text += inner + if_var_names_.at({n, k}) + " = " + expr(op(n, 1 + 2 * nv + k)).text + ";\n";
+                else_text += inner + if_var_names_.at({n, k}) + " = " +
+                             expr(op(n, 1 + 2 * nv + k)).text + ";\n";
         out += pad + "if (" + cond + ") {\n" + then_text;
         if (!else_text.empty()) out += pad + "} else {\n" + else_text;
         out += pad + "}\n";
@@ -973,7 +977,8 @@ std::string glsl_zero_value(const Module& m, const Port& p) {
     const StructDecl& d = m.structs.at(p.structure);
     std::string t = "brume_" + d.name + "(";
     for (std::size_t k = 0; k < d.fields.size(); ++k)
-        t += (k ? ", " : "") + glsl_zero_value(m, Port{"", d.fields[k].shape, d.fields[k].structure, 0});
+        t += (k ? ", " : "") +
+             glsl_zero_value(m, Port{"", d.fields[k].shape, d.fields[k].structure, 0});
     return t + ")";
 }
 
@@ -992,9 +997,15 @@ void add_leaves(const Module& m, const Port& p, const std::string& e, const std:
         const std::string v = p.shape.width > 1 ? e + "." + component[c] : e;
         out += "    " + sum + " += ";
         switch (p.shape.type) {
-            case Type::Float: out += v; break;
-            case Type::Bool: out += "(" + v + " ? 1.0 : 0.0)"; break;
-            default: out += "float(" + v + ")"; break;
+            case Type::Float:
+                out += v;
+                break;
+            case Type::Bool:
+                out += "(" + v + " ? 1.0 : 0.0)";
+                break;
+            default:
+                out += "float(" + v + ")";
+                break;
         }
         out += ";\n";
     }
@@ -1014,7 +1025,8 @@ std::string glsl_call_with_zeros(const Module& m, const Function& fn, const std:
     }
     call += ")";
     const std::string result = prefix + "_0";
-    std::string out = decls + "    " + glsl_type(m, fn.outputs[0]) + " " + result + " = " + call + ";\n";
+    std::string out =
+        decls + "    " + glsl_type(m, fn.outputs[0]) + " " + result + " = " + call + ";\n";
     add_leaves(m, fn.outputs[0], result, sum, out);
     for (std::size_t k = 1; k < fn.outputs.size(); ++k)
         add_leaves(m, fn.outputs[k], prefix + "_" + std::to_string(k), sum, out);

@@ -66,7 +66,8 @@ std::pair<std::string, std::string> validation_parts(const Library& lib) {
     }
     std::string body = "    float brume_sum = 0.0;\n";
     for (std::uint32_t f : lib.roots)
-        body += glsl_call_with_zeros(m, *m.functions[f], "brume_sum", "brume_v" + std::to_string(f));
+        body +=
+            glsl_call_with_zeros(m, *m.functions[f], "brume_sum", "brume_v" + std::to_string(f));
     return {stubs, body};
 }
 
@@ -117,16 +118,16 @@ std::string es_validation_shader(const Library& lib) {
     std::string defines;
     for (const std::string& d : extern_guard_defines(lib)) defines += d + "\n";
     return "#version 300 es\nprecision highp float;\nprecision highp int;\n" + defines + "\n" +
-           lib.glsl + "\n" +
-           stubs + "\nout vec4 brume_validation_color;\n\nvoid main() {\n" + body +
-           "    brume_validation_color = vec4(brume_sum);\n}\n";
+           lib.glsl + "\n" + stubs + "\nout vec4 brume_validation_color;\n\nvoid main() {\n" +
+           body + "    brume_validation_color = vec4(brume_sum);\n}\n";
 }
 
 std::string vulkan_validation_shader(const Library& lib) {
     auto [stubs, body] = validation_parts(lib);
     std::string defines;
     for (const std::string& d : extern_guard_defines(lib)) defines += d + "\n";
-    return "#version 450\n" + defines + "layout(local_size_x = 1) in;\n"
+    return "#version 450\n" + defines +
+           "layout(local_size_x = 1) in;\n"
            "layout(std430, set = 0, binding = 0) writeonly buffer BrumeValidation {\n    float "
            "brume_validation[];\n};\n\n" +
            lib.glsl + "\n" + stubs + "\nvoid main() {\n" + body +
@@ -203,12 +204,13 @@ KernelModule build_kernel_module(const std::string& kernel, const ComputeLayout&
 }
 
 KernelModule build_cost_module(const std::string& kernel, int calls, const ComputeLayout& layout) {
-    if (calls < 1) throw Error("build_cost_module: calls = " + std::to_string(calls) + "; need >= 1");
+    if (calls < 1)
+        throw Error("build_cost_module: calls = " + std::to_string(calls) + "; need >= 1");
     KernelShader k = trace_kernel_shader(kernel, calls);
     KernelModule out;
     out.kernel = kernel;
-    out.compute = emit_compute_shader(*k.module, *k.traced.entry, layout,
-                                      module_header(k, "compute kernel"));
+    out.compute =
+        emit_compute_shader(*k.module, *k.traced.entry, layout, module_header(k, "compute kernel"));
     // The SPIR-V entry point is named after the kernel (several link into one module).
     out.compute.interface.entry_point = kernel;
     out.es_fragment =
@@ -303,7 +305,8 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
     for (const StructDecl& d : m.structs) {
         r += "### Struct `brume_" + d.name + "`\n\n```glsl\nstruct brume_" + d.name + " {\n";
         for (const StructField& f : d.fields)
-            r += "    " + glsl_type(m, Port{f.name, f.shape, f.structure, 0}) + " " + f.name + ";\n";
+            r +=
+                "    " + glsl_type(m, Port{f.name, f.shape, f.structure, 0}) + " " + f.name + ";\n";
         r += "};\n```\n\n";
         const StructDoc doc = struct_doc(d.name);
         for (const std::string& line : doc.lines) r += line + "\n";
@@ -318,8 +321,8 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
         for (std::size_t p = 0; p < fn.params.size(); ++p)
             sig += (p ? ", " : "") + glsl_type(m, fn.params[p]) + " " + fn.params[p].name;
         for (std::size_t p = 1; p < fn.outputs.size(); ++p)
-            sig += (p > 1 || !fn.params.empty() ? ", out " : "out ") +
-                   glsl_type(m, fn.outputs[p]) + " " + fn.outputs[p].name;
+            sig += (p > 1 || !fn.params.empty() ? ", out " : "out ") + glsl_type(m, fn.outputs[p]) +
+                   " " + fn.outputs[p].name;
         sig += ")";
         r += "### `" + glsl_function_name(m, fn) + "`\n\n```glsl\n" + sig + "\n```\n\n";
         for (const std::string& line : k->doc) r += line + "\n";
@@ -330,8 +333,8 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
                 r += (e ? "," : "") + std::string(" `brume_") + k->externs[e] + "`";
             r += "; in `brume.glsl` only with";
             for (std::size_t e = 0; e < k->externs.size(); ++e)
-                r += (e ? " and" : "") + std::string(" `") + extern_guard_macro(k->externs[e]) +
-                     "`";
+                r +=
+                    (e ? " and" : "") + std::string(" `") + extern_guard_macro(k->externs[e]) + "`";
             r += " defined.";
         }
         r += "\n\n";
@@ -370,7 +373,8 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
 
     // The layout is the interface every module shares (ComputeLayout's defaults), read from
     // the modules themselves so that the text cannot drift from the shaders.
-    const ShaderInterface layout = modules.empty() ? ShaderInterface{} : modules[0].compute.interface;
+    const ShaderInterface layout =
+        modules.empty() ? ShaderInterface{} : modules[0].compute.interface;
     for (const KernelModule& km : modules) {
         const ShaderInterface& i = km.compute.interface;
         if (i.workgroup_size != layout.workgroup_size ||
@@ -408,10 +412,13 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
     r += "\n";
     r += "Invocation `id = gl_GlobalInvocationID.x` reads `" + in_array +
          "[id * N_in + k]` and writes\n"
-         "`" + out_array + "[id * N_out + k]`; invocations with `id >= length(" + out_array +
+         "`" +
+         out_array + "[id * N_out + k]`; invocations with `id >= length(" + out_array +
          ") / N_out` do "
          "nothing, so\n"
-         "dispatch `ceil(n / " + local_x + ")` groups with an output buffer of exactly `n * N_out` floats. A "
+         "dispatch `ceil(n / " +
+         local_x +
+         ")` groups with an output buffer of exactly `n * N_out` floats. A "
          "`vecN` is N\n"
          "consecutive floats; an `int` input is stored as a float holding the integer value (exact "
          "below\n"
@@ -419,8 +426,10 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
          "constants,\n"
          "no uniforms, no specialization constants. External functions are defined by their "
          "reference\n"
-         "media (each external's `reference<F>`, `brume::ext` in `include/brume/kernel.hpp`), which a\n"
-         "runtime can also evaluate natively to compare. `brume spirv --kernel A --kernel B -o FILE` links several\n"
+         "media (each external's `reference<F>`, `brume::ext` in `include/brume/kernel.hpp`), "
+         "which a\n"
+         "runtime can also evaluate natively to compare. `brume spirv --kernel A --kernel B -o "
+         "FILE` links several\n"
          "kernels into one module with one entry point each.\n\n";
     r += "| Module | Entry point | N_in | Inputs (float offset) | N_out | Outputs (float offset) | "
          "Reference media |\n";
@@ -440,8 +449,8 @@ std::string shaders_readme(const Library& lib, const std::vector<KernelModule>& 
             media += (media.empty() ? "" : ", ") + std::string("`brume_") + e + "`";
         if (media.empty()) media = "-";
         r += "| `spirv/" + km.kernel + ".spv` | `" + i.entry_point + "` | " +
-             std::to_string(i.input_floats) + " | " + in + " | " +
-             std::to_string(i.output_floats) + " | " + out + " | " + media + " |\n";
+             std::to_string(i.input_floats) + " | " + in + " | " + std::to_string(i.output_floats) +
+             " | " + out + " | " + media + " |\n";
     }
     return r;
 }

@@ -163,9 +163,10 @@ void Interpreter::eval_region(const Function& fn, const Prepared& p, std::uint32
                     throw Error("interpreter: no texture data for sampler '" + d.name + "'");
                 const Texture& t = it->second;
                 const std::size_t comps = d.components;
-                if (t.width < 1 || t.height < 1 || t.depth < 1 || (d.dimension == 2 && t.depth != 1) ||
-                    t.texels.size() != std::size_t(t.width) * std::size_t(t.height) *
-                                           std::size_t(t.depth) * comps)
+                if (t.width < 1 || t.height < 1 || t.depth < 1 ||
+                    (d.dimension == 2 && t.depth != 1) ||
+                    t.texels.size() !=
+                        std::size_t(t.width) * std::size_t(t.height) * std::size_t(t.depth) * comps)
                     throw Error("interpreter: the texture data of sampler '" + d.name +
                                 "' does not hold width x height x depth texels of " +
                                 std::to_string(comps) + " floats");
@@ -180,14 +181,15 @@ void Interpreter::eval_region(const Function& fn, const Prepared& p, std::uint32
                                     std::to_string(c[1]) + ", " + std::to_string(c[2]) + ")");
                     const std::size_t at =
                         std::size_t(c[0]) +
-                        std::size_t(t.width) * (std::size_t(c[1]) + std::size_t(t.height) * std::size_t(c[2]));
+                        std::size_t(t.width) *
+                            (std::size_t(c[1]) + std::size_t(t.height) * std::size_t(c[2]));
                     v[n] = float_bits(t.texels[at * comps + nd.aux]);
                 } else {
                     glm::vec3 s(0.5f);
                     for (std::uint32_t k = 0; k < nd.count; ++k) s[int(k)] = bits_float(v[ops[k]]);
-                    const brume::dense_grid_view<float> view{t.texels.data() + nd.aux, t.width,
-                                                             t.height, t.depth, t.subtexel_bits,
-                                                             static_cast<int>(comps)};
+                    const brume::dense_grid_view<float> view{
+                        t.texels.data() + nd.aux, t.width, t.height, t.depth, t.subtexel_bits,
+                        static_cast<int>(comps)};
                     v[n] = float_bits(view.sample(s));
                 }
                 break;

@@ -86,8 +86,9 @@ bool find_comment(const std::string& marker, kernel_doc& out) {
 kernel_doc find_doc(const std::string& name) {
     kernel_doc d;
     if (!find_comment("brume_" + name, d) || d.lines.empty())
-        throw Error("kernel '" + name + "' has no /// doc comment ending in the line '/// GLSL: brume_" +
-                    name + "' in include/brume/*.hpp");
+        throw Error("kernel '" + name +
+                    "' has no /// doc comment ending in the line '/// GLSL: brume_" + name +
+                    "' in include/brume/*.hpp");
     return d;
 }
 
@@ -110,7 +111,8 @@ struct kernel_registry {
 kernel_registry& registry_storage() {
     static kernel_registry r = [] {
         kernel_registry k;
-        all_kernels::for_each([&]<class K>() { k.kernels.push_back(described::registration<K>()); });
+        all_kernels::for_each(
+            [&]<class K>() { k.kernels.push_back(described::registration<K>()); });
         k.builtin = k.kernels.size();
         return k;
     }();
@@ -127,7 +129,8 @@ const kernel_registry& sealed_registry() {
 /// Throws when the registry was read already: `what` is the registration refused.
 void check_open(const std::string& what) {
     if (registry_storage().sealed)
-        throw Error(what + ": the kernel registry is complete once it is used (kernels listed, traced "
+        throw Error(what +
+                    ": the kernel registry is complete once it is used (kernels listed, traced "
                     "or generated); register every kernel and external definition before that "
                     "(brume_add_shaders' generator registers all of them before it generates)");
 }
@@ -166,10 +169,10 @@ TracedKernel trace_registered(Module& m, const registered& k, int calls = 1) {
         if (!same)
             throw Error("kernel '" + name + "': parameter " + std::to_string(p) + " of brume_" +
                         name + " is " + glsl_type(m, f.params[p]) + " " + f.params[p].name +
-                        (p < described.size() ? ", the description says " +
-                                                    glsl_type(m, described[p]) + " " +
-                                                    described[p].name
-                                              : ", the description has no such parameter"));
+                        (p < described.size()
+                             ? ", the description says " + glsl_type(m, described[p]) + " " +
+                                   described[p].name
+                             : ", the description has no such parameter"));
     }
     return t;
 }
@@ -179,8 +182,9 @@ TracedKernel trace_registered(Module& m, const registered& k, int calls = 1) {
 StructDoc struct_doc(const std::string& name) {
     kernel_doc d;
     if (!find_comment("struct brume_" + name, d) || d.lines.empty())
-        throw Error("struct '" + name + "' has no /// doc comment ending in the line '/// GLSL: struct brume_" +
-                    name + "' in include/brume/*.hpp");
+        throw Error("struct '" + name +
+                    "' has no /// doc comment ending in the line '/// GLSL: struct brume_" + name +
+                    "' in include/brume/*.hpp");
     return {d.header, d.lines};
 }
 
@@ -192,8 +196,10 @@ const std::vector<KernelInfo>& kernels() {
         for (std::size_t at = 0; at < reg.kernels.size(); ++at) {
             const registered& k = reg.kernels[at];
             kernel_doc doc;
-            if (at < reg.builtin) doc = find_doc(k.name);
-            else doc = kernel_doc{"", reg.user_docs[at - reg.builtin]};
+            if (at < reg.builtin)
+                doc = find_doc(k.name);
+            else
+                doc = kernel_doc{"", reg.user_docs[at - reg.builtin]};
             KernelInfo info;
             info.name = k.name;
             info.header = doc.header;
@@ -245,8 +251,8 @@ std::vector<std::uint32_t> call_library_kernel(const std::string& name,
     for (const registered& k : registry())
         if (k.name == name) {
             if (k.wrapped == nullptr)
-                throw Error("kernel '" + name +
-                            "' is a function boundary: call brume::" + name + " itself");
+                throw Error("kernel '" + name + "' is a function boundary: call brume::" + name +
+                            " itself");
             return builder::call(k.wrapped(*builder::current().module), args);
         }
     throw Error("unknown kernel '" + name + "'; valid kernels: " + kernel_list());
@@ -257,9 +263,11 @@ void register_kernel(described::registered_kernel k, std::vector<std::string> do
     kernel_registry& reg = registry_storage();
     for (std::size_t at = 0; at < reg.kernels.size(); ++at)
         if (reg.kernels[at].name == k.name)
-            throw Error("kernel '" + k.name + "' is registered twice" +
-                        (at < reg.builtin ? " (brume has a kernel of that name; rename yours)" : ""));
-    if (k.name.empty() || !(std::isalpha(static_cast<unsigned char>(k.name[0])) || k.name[0] == '_'))
+            throw Error(
+                "kernel '" + k.name + "' is registered twice" +
+                (at < reg.builtin ? " (brume has a kernel of that name; rename yours)" : ""));
+    if (k.name.empty() ||
+        !(std::isalpha(static_cast<unsigned char>(k.name[0])) || k.name[0] == '_'))
         throw Error("kernel name '" + k.name + "' is not a GLSL identifier");
     for (char c : k.name)
         if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
@@ -274,11 +282,13 @@ void register_extern_definition(extern_definition_entry d) {
     for (const ExternInfo& e : extern_functions()) known = known || e.name == d.name;
     if (!known) {
         std::string names;
-        for (const ExternInfo& e : extern_functions()) names += (names.empty() ? "" : ", ") + e.name;
+        for (const ExternInfo& e : extern_functions())
+            names += (names.empty() ? "" : ", ") + e.name;
         throw Error("no external function '" + d.name + "' to define; the externals are: " + names);
     }
     for (const extern_definition_entry& e : registry_storage().definitions)
-        if (e.name == d.name) throw Error("external function '" + d.name + "' has two registered definitions");
+        if (e.name == d.name)
+            throw Error("external function '" + d.name + "' has two registered definitions");
     registry_storage().definitions.push_back(std::move(d));
 }
 
@@ -312,7 +322,8 @@ void define_reference_externs(Module& m, const std::vector<std::string>& names) 
         bool defined = false;
         ext::all::for_each([&]<class Tag>() {
             if (n != Tag::name) return;
-            symbolic_extern(Tag{}).define(m, [](const auto&... a) { return Tag::template reference<Float>(a...); });
+            symbolic_extern(Tag{}).define(
+                m, [](const auto&... a) { return Tag::template reference<Float>(a...); });
             defined = true;
         });
         if (!defined) throw Error("no reference definition for external function '" + n + "'");

@@ -145,8 +145,7 @@ struct sampled_grid {
 std::vector<scene_uniform_value> scene_uniform_values(const scenes::scene& s) {
     std::vector<scene_uniform_value> out;
     (void)scenes::bind_values<float>(s, collecting_source{s, out});
-    std::sort(out.begin(), out.end(),
-              [](const auto& a, const auto& b) { return a.path < b.path; });
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.path < b.path; });
     return out;
 }
 
@@ -155,8 +154,7 @@ std::vector<scene_uniform_value> general_uniform_values(const scenes::scene& s) 
     const collecting_source all{s, out, true};
     (void)scenes::bind_values<float>(s, all);
     (void)scenes::bind_switches<float>(s, all);
-    std::sort(out.begin(), out.end(),
-              [](const auto& a, const auto& b) { return a.path < b.path; });
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.path < b.path; });
     return out;
 }
 

@@ -105,8 +105,8 @@ batch make_batch(const adapter& a, std::size_t n, std::uint32_t seed) {
     // that however many cases and extremes came before.
     const double scaled = static_cast<double>(n) / (a.cost > 0 ? a.cost : 1.0);
     const auto wanted = static_cast<std::size_t>(std::ceil(scaled));
-    const std::size_t target = b.records + std::max(wanted > b.records ? wanted - b.records : 0,
-                                                    (wanted + 3) / 4);
+    const std::size_t target =
+        b.records + std::max(wanted > b.records ? wanted - b.records : 0, (wanted + 3) / 4);
     while (b.records < target) push(draw_record(), true);
     if (b.records == 0) push({}, false);  // a kernel without parameters still runs once
     return b;

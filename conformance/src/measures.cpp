@@ -178,8 +178,7 @@ std::string describe_worst(const prepared_kernel& k, const judgement& j) {
     std::string name = "result";
     for (const codegen::ShaderInterface::Field& p : k.module.compute.interface.outputs) {
         if (c < p.shape.width) {
-            name = p.name +
-                   (p.shape.width > 1 ? std::string(".") + "xyzw"[c] : std::string());
+            name = p.name + (p.shape.width > 1 ? std::string(".") + "xyzw"[c] : std::string());
             break;
         }
         c -= p.shape.width;

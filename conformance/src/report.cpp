@@ -78,7 +78,8 @@ void print_report(const check_result& r, std::ostream& out,
             out << "  " << row.kernel << ": NOT CHECKED: " << row.note << "\n";
             continue;
         }
-        if (row.status == row_status::skipped) continue;  // the device section gives the reason once
+        if (row.status == row_status::skipped)
+            continue;  // the device section gives the reason once
         if (!any_note) out << "\nNotes:\n";
         any_note = true;
         out << "  " << row.kernel << " / " << row.backend << ": " << row.note << "\n";
@@ -117,7 +118,8 @@ std::string to_csv(const check_result& r) {
     for (const check_row& row : r.rows) {
         const judgement& j = row.stats;
         const bool stats = row.status == row_status::pass || row.status == row_status::fail;
-        s += q(row.kernel) + "," + q(row.backend) + "," + q(row.device) + "," + q(to_string(row.status)) + ",";
+        s += q(row.kernel) + "," + q(row.backend) + "," + q(row.device) + "," +
+             q(to_string(row.status)) + ",";
         s += std::to_string(j.samples) + "," + std::to_string(j.judged) + "," +
              std::to_string(j.failures) + ",";
         s += (stats ? num(j.max_abs) : "") + "," + (stats ? num(j.max_rel) : "") + "," +

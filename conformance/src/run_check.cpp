@@ -31,8 +31,9 @@ std::size_t check_result::passed() const {
         rows.begin(), rows.end(), [](const check_row& r) { return r.status == row_status::pass; }));
 }
 std::size_t check_result::skipped() const {
-    return static_cast<std::size_t>(std::count_if(
-        rows.begin(), rows.end(), [](const check_row& r) { return r.status == row_status::skipped; }));
+    return static_cast<std::size_t>(std::count_if(rows.begin(), rows.end(), [](const check_row& r) {
+        return r.status == row_status::skipped;
+    }));
 }
 std::size_t check_result::failed() const { return rows.size() - passed() - skipped(); }
 

@@ -32,7 +32,8 @@ BRUME_STRUCT(pinhole_camera, eye, target, up, tan_half_fov_y)
 /// instantiation on the same inputs (brume-numerics, docs/numerics.md).
 /// GLSL: brume_camera_ray
 template <class F>
-ray<F> camera_ray(const pinhole_camera<F>& camera, int_t<F> x, int_t<F> y, int_t<F> width, int_t<F> height) {
+ray<F> camera_ray(const pinhole_camera<F>& camera, int_t<F> x, int_t<F> y, int_t<F> width,
+                  int_t<F> height) {
     vec3<F> forward = normalize(camera.target - camera.eye);
     vec3<F> right = normalize(cross(forward, camera.up));
     vec3<F> true_up = cross(right, forward);
@@ -78,30 +79,35 @@ struct camera_ray {
     static constexpr bool boundary = false;
     static kernel::description describe() {
         using namespace kernel;
-        return {.params = {structure<pinhole_camera>(
-                               "camera",
-                               {vector3("eye", components(uniform(-4, 4), uniform(-4, 4), uniform(2, 5)),
-                                        {{0.0f, 0.3f, 3.2f}}),
-                                vector3("target",
-                                        components(uniform(-0.5, 0.5), uniform(-0.5, 0.5), uniform(-0.5, 0.5)),
-                                        {{0.0f, 0.0f, 0.0f}}),
-                                vector3("up", components(uniform(-0.2, 0.2), constant(1.0f), uniform(-0.2, 0.2)),
-                                        {{0.0f, 1.0f, 0.0f}}),
-                                real("tan_half_fov_y", uniform(0.1, 1.5), {0.42f})}),
-                           integer("x", 0, 95, {0, 95}), integer("y", 0, 63, {0, 63}),
-                           integer("width", 96, 512, {96}), integer("height", 64, 512, {64})},
-                .tolerance = {flush_floor, "3 normalize (2 ulp inversesqrt), 2 divisions: ~10 ulp"}};
+        return {
+            .params =
+                {structure<pinhole_camera>(
+                     "camera",
+                     {vector3("eye", components(uniform(-4, 4), uniform(-4, 4), uniform(2, 5)),
+                              {{0.0f, 0.3f, 3.2f}}),
+                      vector3(
+                          "target",
+                          components(uniform(-0.5, 0.5), uniform(-0.5, 0.5), uniform(-0.5, 0.5)),
+                          {{0.0f, 0.0f, 0.0f}}),
+                      vector3("up",
+                              components(uniform(-0.2, 0.2), constant(1.0f), uniform(-0.2, 0.2)),
+                              {{0.0f, 1.0f, 0.0f}}),
+                      real("tan_half_fov_y", uniform(0.1, 1.5), {0.42f})}),
+                 integer("x", 0, 95, {0, 95}), integer("y", 0, 63, {0, 63}),
+                 integer("width", 96, 512, {96}), integer("height", 64, 512, {64})},
+            .tolerance = {flush_floor, "3 normalize (2 ulp inversesqrt), 2 divisions: ~10 ulp"}};
     }
     /// The ray: origin (the eye) and unit direction.
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.domain = "eye at 1 … 10 from [−1, 1]³ targets, random up, tan(fov/2) ∈ [0.05, 3], "
-                  "images up to 2048², random pixels",
-        .stable_form = "normalised forward, right = forward × up, pixel-centre offsets",
-        .extra = in_both([]<class F>() { return samples_camera_ray<F>(); }),
-        .lo = -signed_range};
+        return {.domain =
+                    "eye at 1 … 10 from [−1, 1]³ targets, random up, tan(fov/2) ∈ [0.05, 3], "
+                    "images up to 2048², random pixels",
+                .stable_form = "normalised forward, right = forward × up, pixel-centre offsets",
+                .extra = in_both([]<class F>() { return samples_camera_ray<F>(); }),
+                .lo = -signed_range};
     }
     static void evaluate(auto& a) {
         auto camera = kernel::read<pinhole_camera>(a);

@@ -50,7 +50,7 @@ struct uniform {
 /// A texture the shader reads: GLES texture unit or Vulkan binding in set 0.
 struct sampler {
     const char* name;
-    std::uint32_t dimension;   ///< 2 or 3
+    std::uint32_t dimension;  ///< 2 or 3
     std::uint32_t binding;
     std::uint32_t components;  ///< channels read (1: R, 4: RGBA)
     bool filtered;             ///< LINEAR + CLAMP_TO_EDGE when true, texelFetch otherwise
@@ -67,11 +67,11 @@ struct buffer {
 };
 
 struct shader {
-    const char* name;         ///< the scene's file stem, the kernel's name, or the set's name
-    const char* file;         ///< the file written next to the header, e.g. "cloud.frag"
+    const char* name;  ///< the scene's file stem, the kernel's name, or the set's name
+    const char* file;  ///< the file written next to the header, e.g. "cloud.frag"
     embedded::kind kind;
-    const char* entry_point;  ///< "main" or the compute entry point
-    std::string_view text;    ///< GLSL text (empty for SPIR-V)
+    const char* entry_point;     ///< "main" or the compute entry point
+    std::string_view text;       ///< GLSL text (empty for SPIR-V)
     const std::uint32_t* words;  ///< SPIR-V words (null for GLSL)
     std::size_t word_count;
     std::uint32_t workgroup_size[3];

@@ -458,8 +458,7 @@ std::vector<record> samples_lut_lookup() {
     const F lo = F(1000), hi = F(12000);
     auto one = [&](F t) { out.push_back(make_record(t, lo, hi, entries)); };
     // Every node, 0, 1e9 and uniform over [500, 13000] K.
-    for (int k = 0; k < entries; ++k)
-        one(F(ld(lo) + (ld(hi) - ld(lo)) * ld(k) / ld(entries - 1)));
+    for (int k = 0; k < entries; ++k) one(F(ld(lo) + (ld(hi) - ld(lo)) * ld(k) / ld(entries - 1)));
     one(F(0));
     one(F(1e9));
     source rng(909);
@@ -497,21 +496,24 @@ struct planck {
         using namespace kernel;
         std::vector<float> t = domains::kelvin_extremes();
         t.push_back(0.0f);
-        return {.params = {real("wavelength_nm", log_uniform(100, 20000),
-                                {360.0f, 830.0f, 100.0f, 1.0f, 5e4f}),
-                           real("kelvin", log_uniform(1, 1e7), t)},
-                .tolerance = {flush_floor, "~(7x + 15) ulp, x = c2/(lambda T): median 29, p90 250"}};
+        return {
+            .params = {real("wavelength_nm", log_uniform(100, 20000),
+                            {360.0f, 830.0f, 100.0f, 1.0f, 5e4f}),
+                       real("kelvin", log_uniform(1, 1e7), t)},
+            .tolerance = {flush_floor, "~(7x + 15) ulp, x = c2/(lambda T): median 29, p90 250"}};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.domain = "λ ∈ [100, 20000] nm (120) and 360, 550, 830 nm × T ∈ [1, 1e7] K (601), 3e5 "
-                  "random, ⅔ at the stiff end",
-        .stable_form = "e^(−x/2)·(c1/λ⁵)·e^(−x/2) / (1 − e^(−x)): underflows to 0, never inf/inf",
-        .reference = "c1/λ⁵ / expm1l(c2/(λT))",
-        .extra = in_both([]<class F>() { return samples_planck<F>(); }),
-        .ref = [](const record& r) { return one(ref_planck(ld(r[0]), ld(r[1]))); }};
+        return {.domain =
+                    "λ ∈ [100, 20000] nm (120) and 360, 550, 830 nm × T ∈ [1, 1e7] K (601), 3e5 "
+                    "random, ⅔ at the stiff end",
+                .stable_form =
+                    "e^(−x/2)·(c1/λ⁵)·e^(−x/2) / (1 − e^(−x)): underflows to 0, never inf/inf",
+                .reference = "c1/λ⁵ / expm1l(c2/(λT))",
+                .extra = in_both([]<class F>() { return samples_planck<F>(); }),
+                .ref = [](const record& r) { return one(ref_planck(ld(r[0]), ld(r[1]))); }};
     }
     static void evaluate(auto& a) {
         auto l = a.f();
@@ -533,19 +535,20 @@ struct blackbody_xyz {
     static constexpr const char* name = "blackbody_xyz";
     static constexpr bool boundary = true;
     static kernel::description describe() {
-        return {.params = {kernel::real("kelvin", kernel::log_uniform(1, 1e7),
-                                        colour_kelvin_extremes())},
-                .tolerance = {kernel::flush_floor, "95 weighted bands / Y: median 120 ulp, p90 280"}};
+        return {
+            .params = {kernel::real("kelvin", kernel::log_uniform(1, 1e7),
+                                    colour_kelvin_extremes())},
+            .tolerance = {kernel::flush_floor, "95 weighted bands / Y: median 120 ulp, p90 280"}};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "T ∈ [1, 1e7] K (400 log-spaced, 1e4 random)",
-        .stable_form = "band weights relative to 830 nm (no 0/0 at 1 K)",
-        .reference = "95-band sum with expm1l, weights relative to 830 nm",
-        .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
-        .ref = [](const record& r) { return three(ref_xyz(colour_temperature(r))); }};
+                .stable_form = "band weights relative to 830 nm (no 0/0 at 1 K)",
+                .reference = "95-band sum with expm1l, weights relative to 830 nm",
+                .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
+                .ref = [](const record& r) { return three(ref_xyz(colour_temperature(r))); }};
     }
     static void evaluate(auto& a) { a.out(brume::blackbody_xyz(a.f())); }
 };
@@ -565,10 +568,10 @@ struct blackbody_rgb {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "T ∈ [1, 1e7] K (400 log-spaced, 1e4 random)",
-        .stable_form = "XYZ → sRGB matrix, desaturation toward white",
-        .reference = "matrix and desaturation of the XYZ reference",
-        .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
-        .ref = [](const record& r) { return three(ref_rgb(colour_temperature(r))); }};
+                .stable_form = "XYZ → sRGB matrix, desaturation toward white",
+                .reference = "matrix and desaturation of the XYZ reference",
+                .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
+                .ref = [](const record& r) { return three(ref_rgb(colour_temperature(r))); }};
     }
     static void evaluate(auto& a) { a.out(brume::blackbody_rgb(a.f())); }
 };
@@ -577,21 +580,22 @@ struct blackbody_luminance {
     static constexpr const char* name = "blackbody_luminance";
     static constexpr bool boundary = true;
     static kernel::description describe() {
-        return {.params = {kernel::real("kelvin", kernel::log_uniform(1, 1e7),
-                                        {0.0f, 1.0f, 170.0f, 200.0f, 300.0f, 6504.0f, 1e7f})},
-                .tolerance = {kernel::flush_floor, "95 planck terms summed: median 100 ulp, p90 420"}};
+        return {
+            .params = {kernel::real("kelvin", kernel::log_uniform(1, 1e7),
+                                    {0.0f, 1.0f, 170.0f, 200.0f, 300.0f, 6504.0f, 1e7f})},
+            .tolerance = {kernel::flush_floor, "95 planck terms summed: median 100 ulp, p90 420"}};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "T ∈ [1, 1e7] K (400 log-spaced, 1e4 random)",
-        .stable_form = "95-band sum of the stable planck",
-        .reference = "Σ B·ȳ·5 nm, B with expm1l",
-        .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
-        .ref = [](const record& r) {
-            return one(r[0] > 0 ? ref_luminance(std::min(ld(r[0]), 1e20L)) : 0);
-        }};
+                .stable_form = "95-band sum of the stable planck",
+                .reference = "Σ B·ȳ·5 nm, B with expm1l",
+                .extra = in_both([]<class F>() { return samples_temperature<F>(); }),
+                .ref = [](const record& r) {
+                    return one(r[0] > 0 ? ref_luminance(std::min(ld(r[0]), 1e20L)) : 0);
+                }};
     }
     static void evaluate(auto& a) { a.out(brume::blackbody_luminance(a.f())); }
 };
@@ -601,32 +605,33 @@ struct density_to_temperature {
     static constexpr bool boundary = true;
     static kernel::description describe() {
         using namespace kernel;
-        return {.params = {real("density", uniform(-0.5, 2), {0.0f, 1.0f, -0.5f, 2.0f}),
-                           real("density_lo", uniform(0, 0.5), {0.0f}),
-                           real("density_hi", uniform(0.5, 1.5), {1.0f}),
-                           real("kelvin_lo", log_uniform(100, 3000), {300.0f}),
-                           real("kelvin_hi", log_uniform(1000, 1e5), {2000.0f, 1e7f})},
-                .tolerance = {flush_floor,
-                              "subtraction, 2.5-ulp division, clamp, mix: median 6 ulp"},
-                // A step (density_hi == density_lo) below, at and above it; a reversed map.
-                .cases = {{0.4f, 0.5f, 0.5f, 300.0f, 2000.0f},
-                          {0.5f, 0.5f, 0.5f, 300.0f, 2000.0f},
-                          {0.6f, 0.5f, 0.5f, 300.0f, 2000.0f},
-                          {0.25f, 1.0f, 0.0f, 300.0f, 2000.0f}}};
+        return {
+            .params = {real("density", uniform(-0.5, 2), {0.0f, 1.0f, -0.5f, 2.0f}),
+                       real("density_lo", uniform(0, 0.5), {0.0f}),
+                       real("density_hi", uniform(0.5, 1.5), {1.0f}),
+                       real("kelvin_lo", log_uniform(100, 3000), {300.0f}),
+                       real("kelvin_hi", log_uniform(1000, 1e5), {2000.0f, 1e7f})},
+            .tolerance = {flush_floor, "subtraction, 2.5-ulp division, clamp, mix: median 6 ulp"},
+            // A step (density_hi == density_lo) below, at and above it; a reversed map.
+            .cases = {{0.4f, 0.5f, 0.5f, 300.0f, 2000.0f},
+                      {0.5f, 0.5f, 0.5f, 300.0f, 2000.0f},
+                      {0.6f, 0.5f, 0.5f, 300.0f, 2000.0f},
+                      {0.25f, 1.0f, 0.0f, 300.0f, 2000.0f}}};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "ranges 1e-3 … 1e3 (⅕ reversed, 1% empty), ρ ± ½ range outside",
-        .stable_form = "clamped remap, divisor replaced by 1 where the range is empty",
-        .reference = "the same remap",
-        .extra = in_both([]<class F>() { return samples_density_to_temperature<F>(); }),
-        .ref = [](const record& r) {
-            const ld rho = ld(r[0]), lo = ld(r[1]), span = ld(r[2]) - lo;
-            const ld u = span != 0 ? std::clamp((rho - lo) / span, ld(0), ld(1)) : (rho < lo ? 0 : 1);
-            return one(ld(r[3]) + (ld(r[4]) - ld(r[3])) * u);
-        }};
+                .stable_form = "clamped remap, divisor replaced by 1 where the range is empty",
+                .reference = "the same remap",
+                .extra = in_both([]<class F>() { return samples_density_to_temperature<F>(); }),
+                .ref = [](const record& r) {
+                    const ld rho = ld(r[0]), lo = ld(r[1]), span = ld(r[2]) - lo;
+                    const ld u = span != 0 ? std::clamp((rho - lo) / span, ld(0), ld(1))
+                                           : (rho < lo ? 0 : 1);
+                    return one(ld(r[3]) + (ld(r[4]) - ld(r[3])) * u);
+                }};
     }
     static void evaluate(auto& a) {
         auto rho = a.f();
@@ -665,22 +670,25 @@ struct lut_lookup {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "64 entries on [1000, 12000] K; T at the nodes, 0, 1e9, [500, 13000]",
-        .stable_form = "clamped node position, NaN-safe saturate",
-        .reference = "linear interpolation of the same entries",
-        .extra = in_both([]<class F>() { return samples_lut_lookup<F>(); }),
-        .ref = [](const record& r) {
-            // The kernel's documented map: clamped to the end entries, a step where the span
-            // is empty, entry 0 for a single entry (and for entries ≤ 0).
-            const ld t = ld(r[0]), lo = ld(r[1]), span = ld(r[2]) - lo;
-            const long last = std::max(long(r[3]) - 1, 0L);
-            const ld u = span > 0 ? std::clamp((t - lo) / span, ld(0), ld(1)) : (t >= lo ? 1 : 0);
-            const ld pos = u * ld(last);
-            const long i0 = std::clamp(long(std::floor(pos)), 0L, std::max(last - 1, 0L));
-            const long i1 = std::min(i0 + 1, last);
-            const ld f = pos - ld(i0);
-            const auto entry = [](int k) { return brume::ext::lut_entry::reference<ld>(k); };
-            return three(entry(int(i0)) * (1 - f) + entry(int(i1)) * f);
-        }};
+                .stable_form = "clamped node position, NaN-safe saturate",
+                .reference = "linear interpolation of the same entries",
+                .extra = in_both([]<class F>() { return samples_lut_lookup<F>(); }),
+                .ref = [](const record& r) {
+                    // The kernel's documented map: clamped to the end entries, a step where the span
+                    // is empty, entry 0 for a single entry (and for entries ≤ 0).
+                    const ld t = ld(r[0]), lo = ld(r[1]), span = ld(r[2]) - lo;
+                    const long last = std::max(long(r[3]) - 1, 0L);
+                    const ld u =
+                        span > 0 ? std::clamp((t - lo) / span, ld(0), ld(1)) : (t >= lo ? 1 : 0);
+                    const ld pos = u * ld(last);
+                    const long i0 = std::clamp(long(std::floor(pos)), 0L, std::max(last - 1, 0L));
+                    const long i1 = std::min(i0 + 1, last);
+                    const ld f = pos - ld(i0);
+                    const auto entry = [](int k) {
+                        return brume::ext::lut_entry::reference<ld>(k);
+                    };
+                    return three(entry(int(i0)) * (1 - f) + entry(int(i1)) * f);
+                }};
     }
     static void evaluate(auto& a) {
         auto t = a.f();
@@ -693,9 +701,8 @@ struct lut_lookup {
 
 }  // namespace describe
 
-using emission_kernels =
-    kernel::list<describe::planck, describe::blackbody_xyz, describe::blackbody_rgb,
-                 describe::blackbody_luminance, describe::density_to_temperature,
-                 describe::lut_lookup>;
+using emission_kernels = kernel::list<describe::planck, describe::blackbody_xyz,
+                                      describe::blackbody_rgb, describe::blackbody_luminance,
+                                      describe::density_to_temperature, describe::lut_lookup>;
 
 }  // namespace brume

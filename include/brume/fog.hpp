@@ -47,7 +47,8 @@ BRUME_STRUCT(exponential_fog, sigma_ref, ref_height, scale_height)
 /// long-double quadrature on the rays of tests/test_fog.cpp.
 /// GLSL: brume_exponential_fog_optical_depth
 template <class F>
-F exponential_fog_optical_depth(const ray<F>& view, F t_min, F t_max, const exponential_fog<F>& fog) {
+F exponential_fog_optical_depth(const ray<F>& view, F t_min, F t_max,
+                                const exponential_fog<F>& fog) {
     F span = t_max - t_min;
     F length_ = select(span > F(0), span, F(0));
     F scale = select(fog.scale_height > F(0), fog.scale_height, F(1e-30));
@@ -72,54 +73,58 @@ struct exponential_fog_optical_depth {
     static constexpr bool boundary = false;
     static kernel::description describe() {
         using namespace kernel;
-        return {.params = {structure<ray>("view",
-                                          {vector3("origin", components(uniform(-5, 5), uniform(-3, 6),
-                                                                        uniform(-5, 5))),
-                                           vector3("direction", unit_vector(),
-                                                   {{1.0f, 0.0f, 0.0f},
-                                                    {0.0f, 1.0f, 0.0f},
-                                                    {0.0f, -1.0f, 0.0f},
-                                                    normalized(1, 1e-4, 0)})}),
-                           real("t_min", uniform(0, 2), {0.0f}),
-                           real("t_max", either(0.9, uniform(0, 20), log_uniform(20, 1e6)),
-                                {0.0f, 1e-6f, 1e6f}),
-                           structure<exponential_fog>(
-                               "fog", {real("sigma_ref", log_uniform(1e-3, 10), {0.0f, 1.0f}),
-                                       real("ref_height", uniform(-2, 2), {0.0f}),
-                                       real("scale_height", log_uniform(0.05, 10), {0.05f, 10.0f})})},
-                .tolerance = {kernel::flush_floor,
-                              "a, x: 2 ops each; exp(-m): 3 + 2|m| ulp; one_minus_exp(_over_x), a "
-                              "division, two products"},
-                // Level, rising and falling rays through the reference height, one unbounded
-                // upward (L = H/d_y), one from 60 scale heights below (the density cap is not
-                // reached).
-                .cases = {{0, 0, 0, 1, 0, 0, 0, 10, 0.5f, 0, 1},
-                          {0, 0, 0, 0, 1, 0, 0, 1e30f, 0.5f, 0, 1},
-                          {0, 3, 0, 0, -1, 0, 0, 6, 0.5f, 0, 1},
-                          {0, -60, 0, 0.6f, 0.8f, 0, 0, 5, 0.5f, 0, 1}}};
+        return {
+            .params = {structure<ray>("view",
+                                      {vector3("origin", components(uniform(-5, 5), uniform(-3, 6),
+                                                                    uniform(-5, 5))),
+                                       vector3("direction", unit_vector(),
+                                               {{1.0f, 0.0f, 0.0f},
+                                                {0.0f, 1.0f, 0.0f},
+                                                {0.0f, -1.0f, 0.0f},
+                                                normalized(1, 1e-4, 0)})}),
+                       real("t_min", uniform(0, 2), {0.0f}),
+                       real("t_max", either(0.9, uniform(0, 20), log_uniform(20, 1e6)),
+                            {0.0f, 1e-6f, 1e6f}),
+                       structure<exponential_fog>(
+                           "fog", {real("sigma_ref", log_uniform(1e-3, 10), {0.0f, 1.0f}),
+                                   real("ref_height", uniform(-2, 2), {0.0f}),
+                                   real("scale_height", log_uniform(0.05, 10), {0.05f, 10.0f})})},
+            .tolerance = {kernel::flush_floor,
+                          "a, x: 2 ops each; exp(-m): 3 + 2|m| ulp; one_minus_exp(_over_x), a "
+                          "division, two products"},
+            // Level, rising and falling rays through the reference height, one unbounded
+            // upward (L = H/d_y), one from 60 scale heights below (the density cap is not
+            // reached).
+            .cases = {{0, 0, 0, 1, 0, 0, 0, 10, 0.5f, 0, 1},
+                      {0, 0, 0, 0, 1, 0, 0, 1e30f, 0.5f, 0, 1},
+                      {0, 3, 0, 0, -1, 0, 0, 6, 0.5f, 0, 1},
+                      {0, -60, 0, 0.6f, 0.8f, 0, 0, 5, 0.5f, 0, 1}}};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.stable_form = "σ·e^(−m)·L, m the lower end's height, L = Δ·(1 − e^(−\\|x\\|))/\\|x\\| (series "
-                       "below ln 2) or (1 − e^(−\\|x\\|))·H/\\|d_y\\| for \\|x\\| ≥ 1",
-        .reference = "σ·e^(min(−m, 80))·Δ·(−expm1l(−\\|x\\|))/\\|x\\| in long double (the exact "
-                     "integral below the density cap)",
-        .ref = [](const record& r) {
-            // view (o, d), t_min, t_max, fog (sigma_ref, ref_height, scale_height)
-            const ld oy = ld(r[1]), dy = ld(r[4]), t0 = ld(r[6]), t1 = ld(r[7]);
-            const ld sigma = ld(r[8]), h = ld(r[9]), H = ld(r[10]) > 0 ? ld(r[10]) : ld(1e-30);
-            const ld span = t1 > t0 ? t1 - t0 : 0;
-            if (!(sigma > 0) || span == 0) return one(0);
-            const ld a0 = (oy + t0 * dy - h) / H, x = std::fabs(dy) * span / H;
-            const ld m = dy < 0 ? a0 - x : a0;
-            const ld density = std::exp(std::min(-m, ld(80)));
-            const ld weighted = x == 0 ? span
-                                : std::isinf(span) ? H / std::fabs(dy)
-                                                   : -std::expm1(-x) * H / std::fabs(dy);
-            return one(sigma * density * weighted);
-        }};
+        return {
+            .stable_form =
+                "σ·e^(−m)·L, m the lower end's height, L = Δ·(1 − e^(−\\|x\\|))/\\|x\\| (series "
+                "below ln 2) or (1 − e^(−\\|x\\|))·H/\\|d_y\\| for \\|x\\| ≥ 1",
+            .reference =
+                "σ·e^(min(−m, 80))·Δ·(−expm1l(−\\|x\\|))/\\|x\\| in long double (the exact "
+                "integral below the density cap)",
+            .ref = [](const record& r) {
+                // view (o, d), t_min, t_max, fog (sigma_ref, ref_height, scale_height)
+                const ld oy = ld(r[1]), dy = ld(r[4]), t0 = ld(r[6]), t1 = ld(r[7]);
+                const ld sigma = ld(r[8]), h = ld(r[9]), H = ld(r[10]) > 0 ? ld(r[10]) : ld(1e-30);
+                const ld span = t1 > t0 ? t1 - t0 : 0;
+                if (!(sigma > 0) || span == 0) return one(0);
+                const ld a0 = (oy + t0 * dy - h) / H, x = std::fabs(dy) * span / H;
+                const ld m = dy < 0 ? a0 - x : a0;
+                const ld density = std::exp(std::min(-m, ld(80)));
+                const ld weighted = x == 0             ? span
+                                    : std::isinf(span) ? H / std::fabs(dy)
+                                                       : -std::expm1(-x) * H / std::fabs(dy);
+                return one(sigma * density * weighted);
+            }};
     }
     static void evaluate(auto& a) {
         auto view = kernel::read<ray>(a);

@@ -97,8 +97,8 @@ BRUME_STRUCT(slab_hull, axis_lo, axis_hi, sum_lo, sum_hi, diff_lo, diff_hi, odd_
 /// The whole box as a slab_hull: every slab at the range n·s takes over [0, 1]³.
 template <class F>
 slab_hull<F> box_hull() {
-    return {vec3<F>(F(0)), vec3<F>(F(1)), vec3<F>(F(0)), vec3<F>(F(2)), vec3<F>(F(-1)),
-            vec3<F>(F(1)), vec3<F>(F(-1)), vec3<F>(F(2)), F(0), F(3)};
+    return {vec3<F>(F(0)), vec3<F>(F(1)),  vec3<F>(F(0)), vec3<F>(F(2)), vec3<F>(F(-1)),
+            vec3<F>(F(1)), vec3<F>(F(-1)), vec3<F>(F(2)), F(0),          F(3)};
 }
 
 /// Where a ray overlaps the box [box_min, box_max] and the hull inside it: the slab method of
@@ -209,11 +209,12 @@ struct intersect_box {
     static kernel::description describe() {
         using namespace kernel;
         using namespace kernel::domains;
-        return {.params = {structure<ray>("view",
-                                              {vector3("origin",
-                                                       components(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3)),
-                                                       {{0.0f, 0.0f, 0.0f}}),
-                                               vector3("direction", unit_vector(), direction_extremes())}),
+        return {.params = {structure<ray>(
+                               "view",
+                               {vector3("origin",
+                                        components(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3)),
+                                        {{0.0f, 0.0f, 0.0f}}),
+                                vector3("direction", unit_vector(), direction_extremes())}),
                            vector3("box_min", components(box_low(), box_low(), box_low())),
                            vector3("box_max", components(box_high(), box_high(), box_high()))},
                 .tolerance = {flush_floor,
@@ -232,13 +233,14 @@ struct intersect_box {
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.domain = "boxes 1e-2 … 1e2 at ±10, origins in and around, ¼ of directions with ±0 "
-                  "components",
-        .stable_form = "slab test, ±0 direction selected explicitly (no 0·∞)",
-        .relative_to = "\\|ref\\| (t_enter, t_exit, on a hit); hit exact",
-        .extra = in_both([]<class F>() { return samples_intersect_box<F>(); }),
-        .lo = -signed_range,
-        .only_where_flags_set = true};
+        return {.domain =
+                    "boxes 1e-2 … 1e2 at ±10, origins in and around, ¼ of directions with ±0 "
+                    "components",
+                .stable_form = "slab test, ±0 direction selected explicitly (no 0·∞)",
+                .relative_to = "\\|ref\\| (t_enter, t_exit, on a hit); hit exact",
+                .extra = in_both([]<class F>() { return samples_intersect_box<F>(); }),
+                .lo = -signed_range,
+                .only_where_flags_set = true};
     }
     static void evaluate(auto& a) {
         auto view = kernel::read<ray>(a);

@@ -116,7 +116,7 @@ template <class F, class Fetch>
 F grid_trilinear(const vec3<F>& p, const vec3<F>& box_min, const vec3<F>& box_max, int_t<F> nx,
                  int_t<F> ny, int_t<F> nz, Fetch&& fetch) {
     return detail::trilinear_at<F>(grid_coordinates<F>(p, box_min, box_max), nx, ny, nz, fetch,
-                                [](F t) { return t; });
+                                   [](F t) { return t; });
 }
 
 /// grid_coordinates and grid_trilinear with F deduced from the vectors, as GLM deduces:
@@ -184,8 +184,9 @@ inline std::uint8_t unorm8_density(float density, float scale) {
 template <class F, class Grid>
 F sample_grid_exact(const Grid& grid, const vec3<F>& p, const vec3<F>& box_min,
                     const vec3<F>& box_max, int_t<F> nx, int_t<F> ny, int_t<F> nz) {
-    return grid_trilinear<F>(p, box_min, box_max, nx, ny, nz,
-                          [&grid](int_t<F> i, int_t<F> j, int_t<F> k) { return grid.fetch(i, j, k); });
+    return grid_trilinear<F>(
+        p, box_min, box_max, nx, ny, nz,
+        [&grid](int_t<F> i, int_t<F> j, int_t<F> k) { return grid.fetch(i, j, k); });
 }
 
 /// The filtered path: `grid.sample(grid_coordinates(p, box_min, box_max))` (a shader's
@@ -353,7 +354,8 @@ std::vector<record> samples_grid_trilinear() {
     using v3 = glm::vec<3, F>;
     const v3 lo(F(-1)), hi(F(1));
     for (int i = 0; i < 64; ++i)
-        out.push_back(make_record(v3(F(-1 + (2 * i + 1) / 64.0), F(0.1), F(0.2)), lo, hi, 64, 32, 16));
+        out.push_back(
+            make_record(v3(F(-1 + (2 * i + 1) / 64.0), F(0.1), F(0.2)), lo, hi, 64, 32, 16));
     source rng(1111);
     for (int k = 0; k < 25000; ++k) {
         const v3 p(F(rng.uniform(-1.25L, 1.25L)), F(rng.uniform(-1.25L, 1.25L)),
@@ -362,7 +364,8 @@ std::vector<record> samples_grid_trilinear() {
     }
     for (int k = 0; k < 25000; ++k) {
         const v3 a(F(rng.uniform(-3, 0)), F(rng.uniform(-3, 0)), F(rng.uniform(-3, 0)));
-        const v3 b(F(ld(a.x) + rng.log_uniform(1e-2L, 1e2L)), F(ld(a.y) + rng.log_uniform(1e-2L, 1e2L)),
+        const v3 b(F(ld(a.x) + rng.log_uniform(1e-2L, 1e2L)),
+                   F(ld(a.y) + rng.log_uniform(1e-2L, 1e2L)),
                    F(ld(a.z) + rng.log_uniform(1e-2L, 1e2L)));
         const v3 p(F(ld(a.x) + (ld(b.x) - ld(a.x)) * rng.uniform(-0.25L, 1.25L)),
                    F(ld(a.y) + (ld(b.y) - ld(a.y)) * rng.uniform(-0.25L, 1.25L)),
@@ -389,8 +392,7 @@ struct grid_trilinear {
                                    {{0.0f, 0.0f, 0.0f}, {-1.0f, -1.0f, -1.0f}, {1.0f, 1.0f, 1.0f}}),
                            vector3("box_min", components(low, low, low), {{-1.0f, -1.0f, -1.0f}}),
                            vector3("box_max", components(high, high, high), {{1.0f, 1.0f, 1.0f}}),
-                           integer("nx", 1, 16, {1, 2, 64}),
-                           integer("ny", 1, 16, {1, 3}),
+                           integer("nx", 1, 16, {1, 2, 64}), integer("ny", 1, 16, {1, 3}),
                            integer("nz", 1, 16, {1, 4})},
                 .tolerance = {flush_floor,
                               "division, u = s n - 1/2, floor, 7 lerps: ~2n ulp of s times the "
@@ -412,11 +414,13 @@ struct grid_trilinear {
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.domain = "a 64 × 32 × 16 grid on [−1, 1]³ and on random boxes; p at every x centre, "
-                  "uniform in the box ± ¼",
-        .stable_form = "u = s·n − ½ clamped to [0, n − 1] before floor; lerps exact at t = 0 and "
-                       "for equal neighbours",
-        .extra = in_both([]<class F>() { return samples_grid_trilinear<F>(); })};
+        return {.domain =
+                    "a 64 × 32 × 16 grid on [−1, 1]³ and on random boxes; p at every x centre, "
+                    "uniform in the box ± ¼",
+                .stable_form =
+                    "u = s·n − ½ clamped to [0, n − 1] before floor; lerps exact at t = 0 and "
+                    "for equal neighbours",
+                .extra = in_both([]<class F>() { return samples_grid_trilinear<F>(); })};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();

@@ -118,14 +118,15 @@ struct homogeneous_box_sun_integral {
     static kernel::description describe() {
         using namespace kernel;
         using namespace kernel::domains;
-        return {.params = {structure<ray>("view",
-                                          {vector3("origin", components(uniform(-3, 3), uniform(-3, 3),
-                                                                        uniform(-3, 3))),
-                                           vector3("direction", unit_vector())}),
+        return {.params = {structure<ray>(
+                               "view", {vector3("origin", components(uniform(-3, 3), uniform(-3, 3),
+                                                                     uniform(-3, 3))),
+                                        vector3("direction", unit_vector())}),
                            real("t_min", uniform(0, 1)), real("t_max", uniform(0, 4)),
                            vector3("box_min", components(box_low(), box_low(), box_low())),
                            vector3("box_max", components(box_high(), box_high(), box_high())),
-                           real("sigma_t", either(0.1, constant(0.0f), log_uniform(0.01, 20)), {0.0f}),
+                           real("sigma_t", either(0.1, constant(0.0f), log_uniform(0.01, 20)),
+                                {0.0f}),
                            vector3("to_light", unit_vector(),
                                    {{0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, -1.0f}, normalized(1, 1, 1)})},
                 .tolerance = {flush_floor,
@@ -139,22 +140,25 @@ struct homogeneous_box_sun_integral {
                           {-2, -2, -2, 0.57735026f, 0.57735026f, 0.57735026f, 1.7320508f, 5.196152f,
                            -1, -1, -1, 1, 1, 1, 3, 0.26726124f, 0.53452248f, 0.80178373f}},
                 // The segment is the view ray's part inside the box, as a renderer passes it.
-                .constrain = [](std::vector<float>& r) {
-                    order_box(r, 8, 11);
-                    const box_interval<double> s = brume::intersect_box(
-                        ray<double>{vec3<double>(r[0], r[1], r[2]), vec3<double>(r[3], r[4], r[5])},
-                        vec3<double>(r[8], r[9], r[10]), vec3<double>(r[11], r[12], r[13]));
-                    r[6] = s.hit ? static_cast<float>(std::max(s.t_enter, 0.0)) : 0.0f;
-                    r[7] = s.hit ? static_cast<float>(s.t_exit) : 0.0f;
-                },
+                .constrain =
+                    [](std::vector<float>& r) {
+                        order_box(r, 8, 11);
+                        const box_interval<double> s = brume::intersect_box(
+                            ray<double>{vec3<double>(r[0], r[1], r[2]),
+                                        vec3<double>(r[3], r[4], r[5])},
+                            vec3<double>(r[8], r[9], r[10]), vec3<double>(r[11], r[12], r[13]));
+                        r[6] = s.hit ? static_cast<float>(std::max(s.t_enter, 0.0)) : 0.0f;
+                        r[7] = s.hit ? static_cast<float>(s.t_exit) : 0.0f;
+                    },
                 .cost = 2};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.stable_form = "≤ 4 pieces where the light distance switches axes, each ∫ e^(−(c + k·u)) du "
-                       "written from its brighter end with (1 − e^(−x))/x"};
+        return {.stable_form =
+                    "≤ 4 pieces where the light distance switches axes, each ∫ e^(−(c + k·u)) du "
+                    "written from its brighter end with (1 − e^(−x))/x"};
     }
     static void evaluate(auto& a) {
         auto view = kernel::read<ray>(a);

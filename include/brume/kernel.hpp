@@ -65,8 +65,8 @@
 #include <utility>
 #include <vector>
 
-#include "math.hpp"
 #include "kernel_numerics.hpp"
+#include "math.hpp"
 
 namespace brume {
 
@@ -157,7 +157,8 @@ struct in_scattering {
 struct lut_entry {
     static constexpr const char* name = "lut_entry";
     static constexpr std::array<const char*, 1> params = {"k"};
-    static constexpr const char* doc = "Entry k (0 <= k < entries) of the colour table read by lut_lookup.";
+    static constexpr const char* doc =
+        "Entry k (0 <= k < entries) of the colour table read by lut_lookup.";
     template <class F>
     using signature = vec3<F>(int_t<F>);
     /// Entry k = (k, k/2, 1).
@@ -275,22 +276,34 @@ enum class value_type { real, integer, unsigned_integer, vec2, vec3, vec4, struc
 
 inline int width(value_type t) {
     switch (t) {
-        case value_type::vec2: return 2;
-        case value_type::vec3: return 3;
-        case value_type::vec4: return 4;
-        case value_type::structure: return 0;  // the sum of its fields' (param::width)
-        default: return 1;
+        case value_type::vec2:
+            return 2;
+        case value_type::vec3:
+            return 3;
+        case value_type::vec4:
+            return 4;
+        case value_type::structure:
+            return 0;  // the sum of its fields' (param::width)
+        default:
+            return 1;
     }
 }
 inline const char* type_name(value_type t) {
     switch (t) {
-        case value_type::real: return "float";
-        case value_type::integer: return "int";
-        case value_type::unsigned_integer: return "uint";
-        case value_type::vec2: return "vec2";
-        case value_type::vec3: return "vec3";
-        case value_type::vec4: return "vec4";
-        case value_type::structure: return "struct";
+        case value_type::real:
+            return "float";
+        case value_type::integer:
+            return "int";
+        case value_type::unsigned_integer:
+            return "uint";
+        case value_type::vec2:
+            return "vec2";
+        case value_type::vec3:
+            return "vec3";
+        case value_type::vec4:
+            return "vec4";
+        case value_type::structure:
+            return "struct";
     }
     return "?";
 }
@@ -303,7 +316,7 @@ struct param {
     value_type type = value_type::real;
     std::function<std::vector<float>(rng&)> draw;  ///< a value within the kernel's domain
     std::vector<std::vector<float>> extremes;      ///< values every batch contains
-    std::string struct_name{};   ///< structure: the BRUME_STRUCT name (GLSL brume_<struct_name>)
+    std::string struct_name{};    ///< structure: the BRUME_STRUCT name (GLSL brume_<struct_name>)
     std::vector<param> fields{};  ///< structure: one parameter per field, in field order
     /// Floats of one value.
     int width() const {
@@ -352,14 +365,24 @@ namespace detail {
 /// The value_type of a field of S<float>, or structure for a described struct.
 template <class M>
 constexpr value_type field_type() {
-    if constexpr (described<M>) return value_type::structure;
-    else if constexpr (std::is_same_v<M, float>) return value_type::real;
-    else if constexpr (std::is_same_v<M, int>) return value_type::integer;
-    else if constexpr (std::is_same_v<M, std::uint32_t>) return value_type::unsigned_integer;
-    else if constexpr (std::is_same_v<M, vec2<float>>) return value_type::vec2;
-    else if constexpr (std::is_same_v<M, vec3<float>>) return value_type::vec3;
-    else if constexpr (std::is_same_v<M, vec4<float>>) return value_type::vec4;
-    else static_assert(sizeof(M) == 0, "a kernel parameter's field must be F, int_t<F>, uint_t<F>, vecN<F> or a described struct");
+    if constexpr (described<M>)
+        return value_type::structure;
+    else if constexpr (std::is_same_v<M, float>)
+        return value_type::real;
+    else if constexpr (std::is_same_v<M, int>)
+        return value_type::integer;
+    else if constexpr (std::is_same_v<M, std::uint32_t>)
+        return value_type::unsigned_integer;
+    else if constexpr (std::is_same_v<M, vec2<float>>)
+        return value_type::vec2;
+    else if constexpr (std::is_same_v<M, vec3<float>>)
+        return value_type::vec3;
+    else if constexpr (std::is_same_v<M, vec4<float>>)
+        return value_type::vec4;
+    else
+        static_assert(sizeof(M) == 0,
+                      "a kernel parameter's field must be F, int_t<F>, uint_t<F>, vecN<F> or a "
+                      "described struct");
 }
 
 }  // namespace detail
@@ -374,7 +397,8 @@ param structure(std::string name, std::vector<param> fields) {
     param p{std::move(name), value_type::structure, {}, {}};
     p.struct_name = struct_name<T>();
     auto fail = [&](const std::string& what) {
-        throw std::logic_error("parameter '" + p.name + "' (struct " + p.struct_name + "): " + what);
+        throw std::logic_error("parameter '" + p.name + "' (struct " + p.struct_name +
+                               "): " + what);
     };
     if (fields.size() != field_count<T>())
         fail(std::to_string(fields.size()) + " fields described, BRUME_STRUCT(" + p.struct_name +
@@ -494,7 +518,7 @@ struct tolerance_rule {
 /// The data part of a kernel's description (its name, boundary flag and evaluation are the
 /// static members of the describe:: struct).
 struct description {
-    std::vector<param> params{};       ///< in the kernel's order
+    std::vector<param> params{};         ///< in the kernel's order
     std::vector<std::string> outputs{};  ///< names of the out parameters after the return value
     tolerance_rule tolerance{};
     /// Whole records every batch contains (the extreme cases that involve several parameters).
@@ -656,7 +680,9 @@ T read_value(A& a) {
             return a.template read_struct<T>();
         } else {
             T t{};
-            for_each_field(t, [&](const char*, auto& f) { f = read_value<std::remove_cvref_t<decltype(f)>>(a); });
+            for_each_field(t, [&](const char*, auto& f) {
+                f = read_value<std::remove_cvref_t<decltype(f)>>(a);
+            });
             return t;
         }
     } else if constexpr (std::is_same_v<T, F>) {
@@ -726,7 +752,8 @@ private:
 /// K evaluated natively in F on one record (floats in the compute modules' layout), its
 /// external functions from `externals`.
 template <class F, kernel_description K, class Externals>
-std::vector<long double> evaluate(const std::vector<double>& record, const Externals& externals = Externals{}) {
+std::vector<long double> evaluate(const std::vector<double>& record,
+                                  const Externals& externals = Externals{}) {
     native_args<F, Externals> a(record, externals);
     K::evaluate(a);
     if (a.consumed() != record.size())

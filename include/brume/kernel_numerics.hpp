@@ -88,9 +88,12 @@ std::vector<F> g_grid() {
 template <class F>
 F random_cos(source& rng) {
     switch (rng.pick(4)) {
-        case 0: return F(1 - rng.log_uniform(1e-9L, 2));
-        case 1: return F(rng.log_uniform(1e-9L, 2) - 1);
-        default: return F(rng.uniform(-1, 1));
+        case 0:
+            return F(1 - rng.log_uniform(1e-9L, 2));
+        case 1:
+            return F(rng.log_uniform(1e-9L, 2) - 1);
+        default:
+            return F(rng.uniform(-1, 1));
     }
 }
 
@@ -106,9 +109,12 @@ F random_g(source& rng) {
 template <class F>
 F random_u(source& rng) {
     switch (rng.pick(4)) {
-        case 0: return F(rng.log_uniform(1e-9L, 1));
-        case 1: return F(1 - rng.log_uniform(1e-9L, 1));
-        default: return F(rng.uniform());
+        case 0:
+            return F(rng.log_uniform(1e-9L, 1));
+        case 1:
+            return F(1 - rng.log_uniform(1e-9L, 1));
+        default:
+            return F(rng.uniform());
     }
 }
 
@@ -195,7 +201,8 @@ struct kernel_spec {
     ld lo = 0, hi = std::numeric_limits<ld>::infinity();
     /// Real outputs are measured only where every exact output of the reference is non-zero
     /// (intersect_box: t_enter and t_exit only on a hit).
-    bool only_where_flags_set = false;    /// For a cheaper variant: the kernel it stands in for (brume report --kernels).
+    bool only_where_flags_set =
+        false;  /// For a cheaper variant: the kernel it stands in for (brume report --kernels).
     stand_in stands_in_for{};
     /// The parameters brume report --kernels sweeps.
     std::vector<parameter_sweep> sweeps{};

@@ -23,7 +23,8 @@ namespace brume {
 
 using all_kernels =
     kernel::concat<transmittance_kernels, phase_kernels, medium_kernels, emission_kernels,
-                   geometry_kernels, grid_kernels, fog_kernels, homogeneous_kernels, march_kernels, noise_kernels, camera_kernels>;
+                   geometry_kernels, grid_kernels, fog_kernels, homogeneous_kernels, march_kernels,
+                   noise_kernels, camera_kernels>;
 
 namespace kernel {
 

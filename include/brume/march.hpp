@@ -36,11 +36,11 @@ namespace brume {
 /// GLSL: struct brume_march_settings
 template <class F>
 struct march_settings {
-    int_t<F> steps;           ///< number of primary steps N ≥ 1; N < 1 is marched as 1 step
-    F offset;                 ///< sample position within a step, in [0, 1]; 0.5 = midpoint, jitter
-                              ///< otherwise; outside [0, 1] clamped to it, NaN taken as 0.5
-    F exit_transmittance;     ///< stop once transmittance falls below this, in [0, 1] (0.01
-                              ///< typical; 0 never stops); above 1 taken as 1, below 0 or NaN as 0
+    int_t<F> steps;        ///< number of primary steps N ≥ 1; N < 1 is marched as 1 step
+    F offset;              ///< sample position within a step, in [0, 1]; 0.5 = midpoint, jitter
+                           ///< otherwise; outside [0, 1] clamped to it, NaN taken as 0.5
+    F exit_transmittance;  ///< stop once transmittance falls below this, in [0, 1] (0.01
+                           ///< typical; 0 never stops); above 1 taken as 1, below 0 or NaN as 0
 };
 BRUME_STRUCT(march_settings, steps, offset, exit_transmittance)
 
@@ -169,12 +169,13 @@ march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>
         // A sample with exactly zero extinction adds exactly 0 (an unchanged compensated sum):
         // skip its in-scattering (the shadow ray) and emission. A real branch natively and in
         // the shaders; no cut-off, so no light is lost.
-        auto lit = if_stmt<F>(sigma_t != F(0), std::make_tuple(radiance, radiance_err), [&](auto& l) {
-            auto& [l_sum, l_err] = l;
-            vec3<F> source = detail::source_per_extinction(m.sigma_a, m.sigma_s,
-                                                           in_scattering(position), m.emission);
-            detail::compensated_add(l_sum, l_err, source * (transmittance * one_minus_exp(x)));
-        });
+        auto lit =
+            if_stmt<F>(sigma_t != F(0), std::make_tuple(radiance, radiance_err), [&](auto& l) {
+                auto& [l_sum, l_err] = l;
+                vec3<F> source = detail::source_per_extinction(m.sigma_a, m.sigma_s,
+                                                               in_scattering(position), m.emission);
+                detail::compensated_add(l_sum, l_err, source * (transmittance * one_minus_exp(x)));
+            });
         radiance = std::get<0>(lit);
         radiance_err = std::get<1>(lit);
         detail::compensated_add(tau, tau_err, x);
@@ -197,8 +198,8 @@ march_result<F> march(const ray<F>& r, F t_min, F t_max, const march_settings<F>
 /// (docs/numerics.md); 3.0e-8 at 1e6 equal steps, where a plain sum gave 2.3 %.
 /// GLSL: brume_shadow_transmittance
 template <class F, class SigmaT>
-F shadow_transmittance(const vec3<F>& position, const vec3<F>& to_light, F distance,
-                       int_t<F> steps, SigmaT&& sigma_t) {
+F shadow_transmittance(const vec3<F>& position, const vec3<F>& to_light, F distance, int_t<F> steps,
+                       SigmaT&& sigma_t) {
     int_t<F> n = max(steps, int_t<F>(1));
     F ds = select(distance > F(0), distance, F(0)) / F(n);
     auto state = std::make_tuple(F(0), F(0));  // τ and its error
@@ -238,7 +239,8 @@ F shadow_transmittance_graded(const vec3<F>& position, const vec3<F>& to_light, 
     F d = select(distance > F(0), distance, F(0));
     F ratio = select(growth > F(1), min(growth, F(1048576)), F(1));
     F lambda = select(n > I(1), log(ratio) / F(max(n - I(1), I(1))), F(0));
-    F first = d * one_minus_exp_over_x(lambda) / (F(n) * ratio * one_minus_exp_over_x(F(n) * lambda));
+    F first =
+        d * one_minus_exp_over_x(lambda) / (F(n) * ratio * one_minus_exp_over_x(F(n) * lambda));
     // τ and its error, s_j and its error
     auto state = std::make_tuple(F(0), F(0), F(0), F(0));
     state = bounded_loop<F>(n, state, [&](I j, auto& s) {
@@ -275,7 +277,7 @@ template <class F>
 struct density_medium {
     F sigma_a;
     F sigma_s;
-    F hg_g;            ///< Henyey–Greenstein asymmetry of the scattering
+    F hg_g;  ///< Henyey–Greenstein asymmetry of the scattering
     int_t<F> shadow_steps;
 };
 BRUME_STRUCT(density_medium, sigma_a, sigma_s, hg_g, shadow_steps)
@@ -285,8 +287,9 @@ BRUME_STRUCT(density_medium, sigma_a, sigma_s, hg_g, shadow_steps)
 /// box exit. Returns radiance toward the eye and transmittance (1 where the ray misses).
 /// GLSL: brume_march_density_box
 template <class F, class Density>
-march_result<F> march_density_box(const ray<F>& view, const vec3<F>& box_min, const vec3<F>& box_max,
-                                  const march_settings<F>& settings, const density_medium<F>& medium,
+march_result<F> march_density_box(const ray<F>& view, const vec3<F>& box_min,
+                                  const vec3<F>& box_max, const march_settings<F>& settings,
+                                  const density_medium<F>& medium,
                                   const directional_light<F>& light, Density&& density) {
     box_interval<F> span = intersect_box(view, box_min, box_max);
     // A miss marches the empty interval [0, 0], never sampling at a ±float_max sentinel.
@@ -301,8 +304,9 @@ march_result<F> march_density_box(const ray<F>& view, const vec3<F>& box_min, co
     };
     auto sun = [&](const vec3<F>& p) {
         F to_exit = max(intersect_box(ray<F>{p, light.to_light}, box_min, box_max).t_exit, F(0));
-        F shadow = shadow_transmittance(p, light.to_light, to_exit, medium.shadow_steps,
-                                        [&](const vec3<F>& q) { return detail::per_density(density(q), sigma_t_per_density); });
+        F shadow = shadow_transmittance(
+            p, light.to_light, to_exit, medium.shadow_steps,
+            [&](const vec3<F>& q) { return detail::per_density(density(q), sigma_t_per_density); });
         return light.irradiance * (phase * shadow);
     };
     return march(view, t_min, t_max, settings, sample_medium, sun);
@@ -383,9 +387,11 @@ namespace describe {
 /// The shadow ray's inputs, shared by both shadow kernels: position, to_light, distance, steps.
 inline std::vector<kernel::param> shadow_ray_params() {
     using namespace kernel;
-    return {vector3("position", components(uniform(-2, 2), uniform(-2, 2), uniform(-2, 2)), {{0.0f, 0.0f, 0.0f}}),
+    return {vector3("position", components(uniform(-2, 2), uniform(-2, 2), uniform(-2, 2)),
+                    {{0.0f, 0.0f, 0.0f}}),
             vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}}),
-            real("distance", uniform(0, 10), {0.0f, 1e-6f, 100.0f}), integer("steps", 0, 300, {0, 1, 2, 300})};
+            real("distance", uniform(0, 10), {0.0f, 1e-6f, 100.0f}),
+            integer("steps", 0, 300, {0, 1, 2, 300})};
 }
 
 // Every step's operations, accumulated over `steps` (up to 300 in the batch): two exps of the
@@ -396,7 +402,8 @@ struct shadow_transmittance {
     static kernel::description describe() {
         using namespace kernel;
         return {.params = shadow_ray_params(),
-                .tolerance = {flush_floor, "steps x sigma_t(q) summed, then exp: median 54 ulp, max 530"},
+                .tolerance = {flush_floor,
+                              "steps x sigma_t(q) summed, then exp: median 54 ulp, max 530"},
                 .cost = 2};
     }
     /// What the measurement of docs/numerics.md adds to this description
@@ -404,10 +411,10 @@ struct shadow_transmittance {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps",
-        .stable_form = "exp of the compensated sum of optical depths",
-        .extra = in_both([]<class F>() { return samples_shadow_rays<F>(false); }),
-        .hi = 1,
-        .sweeps = {{"steps", {1, 2, 4, 8, 16, 32}, 4096, true}}};
+                .stable_form = "exp of the compensated sum of optical depths",
+                .extra = in_both([]<class F>() { return samples_shadow_rays<F>(false); }),
+                .hi = 1,
+                .sweeps = {{"steps", {1, 2, 4, 8, 16, 32}, 4096, true}}};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();
@@ -428,22 +435,27 @@ struct shadow_transmittance_graded {
     static kernel::description describe() {
         using namespace kernel;
         std::vector<param> params = shadow_ray_params();
-        params.push_back(real("growth", either(0.2, constant(1.0f), uniform(1, 8)), {1.0f, 4.0f, 1e6f}));
+        params.push_back(
+            real("growth", either(0.2, constant(1.0f), uniform(1, 8)), {1.0f, 4.0f, 1e6f}));
         return {.params = std::move(params),
                 .tolerance = {flush_floor,
-                              "steps x sigma_t(q) summed over graded steps, then exp: median 551 ulp, max 8.4e3"},
+                              "steps x sigma_t(q) summed over graded steps, then exp: median 551 "
+                              "ulp, max 8.4e3"},
                 .cost = 2};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.domain = "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps, growth 1 … 8",
-        .stable_form = "first step from omeox ratios (no q − 1 cancellation), step j its own exp "
-                       "(no drift), the last the remainder; compensated positions and optical depth",
-        .extra = in_both([]<class F>() { return samples_shadow_rays<F>(true); }),
-        .hi = 1,
-        .sweeps = {{"steps", {1, 2, 4, 8, 16, 32}, 4096, true}}};
+        return {.domain =
+                    "σt = 20/(1 + \\|p\\|²); p ∈ [−1, 1]³, distance [0, 3.5], 1 … 64 steps, growth "
+                    "1 … 8",
+                .stable_form =
+                    "first step from omeox ratios (no q − 1 cancellation), step j its own exp "
+                    "(no drift), the last the remainder; compensated positions and optical depth",
+                .extra = in_both([]<class F>() { return samples_shadow_rays<F>(true); }),
+                .hi = 1,
+                .sweeps = {{"steps", {1, 2, 4, 8, 16, 32}, 4096, true}}};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();
@@ -461,26 +473,27 @@ struct march {
     static kernel::description describe() {
         using namespace kernel;
         using domains::below_one;
-        return {.params = {structure<ray>("view",
-                                              {vector3("origin", components(uniform(-3, 3), uniform(-3, 3),
-                                                                            uniform(-3, 3))),
-                                               vector3("direction", unit_vector(),
-                                                       {{0.0f, 0.0f, 1.0f}, {-0.0f, 0.0f, -1.0f}})}),
-                           real("t_min", uniform(-1, 1), {0.0f}),
-                           real("t_max", uniform(0, 8), {0.0f, 1e-6f, 20.0f}),
-                           structure<march_settings>(
-                               "settings",
-                               {integer("steps", 1, 300, {0, 1, 300}),
-                                real("offset", uniform(0, 1), {0.0f, 0.5f, below_one}),
-                                real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.3)),
-                                     {0.0f, 0.01f, 0.5f})})},
-                .tolerance = {flush_floor,
-                              "steps x (exp, one_minus_exp_over_x, sums): median 160 ulp, max 2.5e3"},
-                // Through the medium's centre, long and dense enough to reach the early exit.
-                .cases = {{0, 0, -3, 0, 0, 1, 0, 6, 300, 0.5f, 0.0f},
-                          {0, 0, -3, 0, 0, 1, 0, 6, 300, 0.5f, 0.01f},
-                          {0.2f, -0.1f, -3, 0, 0, 1, 0, 6, 1, 0.5f, 0.0f}},
-                .cost = 2};
+        return {
+            .params = {structure<ray>("view",
+                                      {vector3("origin", components(uniform(-3, 3), uniform(-3, 3),
+                                                                    uniform(-3, 3))),
+                                       vector3("direction", unit_vector(),
+                                               {{0.0f, 0.0f, 1.0f}, {-0.0f, 0.0f, -1.0f}})}),
+                       real("t_min", uniform(-1, 1), {0.0f}),
+                       real("t_max", uniform(0, 8), {0.0f, 1e-6f, 20.0f}),
+                       structure<march_settings>(
+                           "settings",
+                           {integer("steps", 1, 300, {0, 1, 300}),
+                            real("offset", uniform(0, 1), {0.0f, 0.5f, below_one}),
+                            real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.3)),
+                                 {0.0f, 0.01f, 0.5f})})},
+            .tolerance = {flush_floor,
+                          "steps x (exp, one_minus_exp_over_x, sums): median 160 ulp, max 2.5e3"},
+            // Through the medium's centre, long and dense enough to reach the early exit.
+            .cases = {{0, 0, -3, 0, 0, 1, 0, 6, 300, 0.5f, 0.0f},
+                      {0, 0, -3, 0, 0, 1, 0, 6, 300, 0.5f, 0.01f},
+                      {0.2f, -0.1f, -3, 0, 0, 1, 0, 6, 1, 0.5f, 0.0f}},
+            .cost = 2};
     }
     /// The medium is the external functions medium_coefficients (x = sigma_a, y = sigma_s) and
     /// medium_emission.
@@ -488,10 +501,11 @@ struct march {
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.stable_form = "energy-conserving step T·(1 − e^(−σt·dt))·(ωs·S + ωa·Le), "
-                                 "compensated L and τ",
-                  .relative_to = "largest component; \\|ref\\| for T",
-                  .groups = {3, 1}};
+        return {.stable_form =
+                    "energy-conserving step T·(1 − e^(−σt·dt))·(ωs·S + ωa·Le), "
+                    "compensated L and τ",
+                .relative_to = "largest component; \\|ref\\| for T",
+                .groups = {3, 1}};
     }
     static void evaluate(auto& a) {
         using F = kernel::scalar_of<decltype(a)>;
@@ -517,26 +531,30 @@ struct march_density_box {
         using namespace kernel::domains;
         kernel::description d{
             .params = {structure<ray>("view",
-                                      {vector3("origin", components(uniform(-4, 4), uniform(-4, 4), uniform(-4, 4))),
+                                      {vector3("origin", components(uniform(-4, 4), uniform(-4, 4),
+                                                                    uniform(-4, 4))),
                                        vector3("direction", unit_vector(),
                                                {{0.0f, 0.0f, 1.0f}, {0.0f, -0.0f, -1.0f}})}),
                        vector3("box_min", components(box_low(), box_low(), box_low())),
                        vector3("box_max", components(box_high(), box_high(), box_high())),
                        structure<march_settings>(
-                           "settings", {integer("steps", 1, 200, {0, 1, 200}),
-                                        real("offset", uniform(0, 1), {0.0f, 0.5f}),
-                                        real("exit_transmittance",
-                                             either(0.5, constant(0.0f), uniform(0, 0.3)), {0.0f, 0.01f})}),
+                           "settings",
+                           {integer("steps", 1, 200, {0, 1, 200}),
+                            real("offset", uniform(0, 1), {0.0f, 0.5f}),
+                            real("exit_transmittance", either(0.5, constant(0.0f), uniform(0, 0.3)),
+                                 {0.0f, 0.01f})}),
                        structure<density_medium>(
                            "medium", {real("sigma_a", log_uniform(0.01, 10), {0.0f}),
                                       real("sigma_s", log_uniform(0.01, 20), {0.0f}),
                                       real("hg_g", uniform(-0.9, 0.9), {0.9999f, -0.9999f, 0.0f}),
                                       integer("shadow_steps", 0, 16, {0, 1, 32})}),
                        structure<directional_light>(
-                           "light",
-                           {vector3("to_light", unit_vector(), {{0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, -1.0f}}),
-                            vector3("irradiance", components(uniform(0, 3), uniform(0, 3), uniform(0, 3)))})},
-            .tolerance = {flush_floor, "march + intersect_box + hg_phase + shadow rays: up to 870 ulp"},
+                           "light", {vector3("to_light", unit_vector(),
+                                             {{0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, -1.0f}}),
+                                     vector3("irradiance", components(uniform(0, 3), uniform(0, 3),
+                                                                      uniform(0, 3)))})},
+            .tolerance = {flush_floor,
+                          "march + intersect_box + hg_phase + shadow rays: up to 870 ulp"},
             .constrain = [](std::vector<float>& r) { order_box(r, 6, 9); },
             .cost = 4};
         // Straight through the box centre, toward and against the light, at HG's extremes.
@@ -551,11 +569,12 @@ struct march_density_box {
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.domain = "[−1, 1]³, 8 … 256 steps, shadow 1 … 8, σa, σs ∈ [1e-3, 3], \\|g\\| ≤ 0.95",
-        .stable_form = "march through intersect_box, hg_phase and shadow rays",
-        .relative_to = "largest component; \\|ref\\| for T",
-        .extra = in_both([]<class F>() { return samples_march_density_box<F>(); }),
-        .groups = {3, 1}};
+        return {
+            .domain = "[−1, 1]³, 8 … 256 steps, shadow 1 … 8, σa, σs ∈ [1e-3, 3], \\|g\\| ≤ 0.95",
+            .stable_form = "march through intersect_box, hg_phase and shadow rays",
+            .relative_to = "largest component; \\|ref\\| for T",
+            .extra = in_both([]<class F>() { return samples_march_density_box<F>(); }),
+            .groups = {3, 1}};
     }
     static void evaluate(auto& a) {
         auto view = kernel::read<ray>(a);
@@ -572,7 +591,7 @@ struct march_density_box {
 }  // namespace describe
 
 using march_kernels =
-    kernel::list<describe::shadow_transmittance, describe::shadow_transmittance_graded, describe::march,
-                 describe::march_density_box>;
+    kernel::list<describe::shadow_transmittance, describe::shadow_transmittance_graded,
+                 describe::march, describe::march_density_box>;
 
 }  // namespace brume

@@ -24,10 +24,10 @@
 #include <type_traits>
 #include <utility>
 
+#include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
-#include <glm/geometric.hpp>
 
 #include "detail/describe.hpp"
 #include "detail/generic_vec.hpp"
@@ -114,12 +114,18 @@ struct scalar_traits<F> {
     }
 };
 
-template <class F> using bool_t = typename scalar_traits<F>::bool_type;
-template <class F> using int_t = typename scalar_traits<F>::int_type;
-template <class F> using uint_t = typename scalar_traits<F>::uint_type;
-template <class F> using vec2 = typename scalar_traits<F>::vec2;
-template <class F> using vec3 = typename scalar_traits<F>::vec3;
-template <class F> using vec4 = typename scalar_traits<F>::vec4;
+template <class F>
+using bool_t = typename scalar_traits<F>::bool_type;
+template <class F>
+using int_t = typename scalar_traits<F>::int_type;
+template <class F>
+using uint_t = typename scalar_traits<F>::uint_type;
+template <class F>
+using vec2 = typename scalar_traits<F>::vec2;
+template <class F>
+using vec3 = typename scalar_traits<F>::vec3;
+template <class F>
+using vec4 = typename scalar_traits<F>::vec4;
 
 /// Structured loop with loop-carried `state` and early exit (see scalar_traits::loop).
 /// `body` has the signature `bool_t<F>(int_t<F> i, State& state)`; State is a traced value, a
@@ -144,14 +150,14 @@ State bounded_loop(int_t<F> count, State state, Body&& body) {
 /// declared before the `if`; work inside a branch is never hoisted out of it.
 template <class F, class State, class Then, class Else>
 State if_stmt(bool_t<F> cond, State state, Then&& then_body, Else&& else_body) {
-    return scalar_traits<F>::branch(std::move(cond), std::move(state), std::forward<Then>(then_body),
-                                    std::forward<Else>(else_body));
+    return scalar_traits<F>::branch(std::move(cond), std::move(state),
+                                    std::forward<Then>(then_body), std::forward<Else>(else_body));
 }
 
 template <class F, class State, class Then>
 State if_stmt(bool_t<F> cond, State state, Then&& then_body) {
-    return scalar_traits<F>::branch(std::move(cond), std::move(state), std::forward<Then>(then_body),
-                                    [](State&) {});
+    return scalar_traits<F>::branch(std::move(cond), std::move(state),
+                                    std::forward<Then>(then_body), [](State&) {});
 }
 
 /// Reads `table[index]` (index in [0, N)).
@@ -162,56 +168,123 @@ F fetch(const constant_table<N>& table, int_t<F> index) {
 
 // ---- Native math (GLSL ES 3.00 §8.1-8.3) ----------------------------------------------------
 
-template <std::floating_point F> F abs(F x) { return std::fabs(x); }
-template <std::floating_point F> F sqrt(F x) { return std::sqrt(x); }
-template <std::floating_point F> F inversesqrt(F x) { return F(1) / std::sqrt(x); }
-template <std::floating_point F> F exp(F x) { return std::exp(x); }
-template <std::floating_point F> F exp2(F x) { return std::exp2(x); }
-template <std::floating_point F> F log(F x) { return std::log(x); }
-template <std::floating_point F> F log2(F x) { return std::log2(x); }
-template <std::floating_point F> F pow(F x, F y) { return std::pow(x, y); }
-template <std::floating_point F> F sin(F x) { return std::sin(x); }
-template <std::floating_point F> F cos(F x) { return std::cos(x); }
-template <std::floating_point F> F tan(F x) { return std::tan(x); }
-template <std::floating_point F> F floor(F x) { return std::floor(x); }
-template <std::floating_point F> F ceil(F x) { return std::ceil(x); }
+template <std::floating_point F>
+F abs(F x) {
+    return std::fabs(x);
+}
+template <std::floating_point F>
+F sqrt(F x) {
+    return std::sqrt(x);
+}
+template <std::floating_point F>
+F inversesqrt(F x) {
+    return F(1) / std::sqrt(x);
+}
+template <std::floating_point F>
+F exp(F x) {
+    return std::exp(x);
+}
+template <std::floating_point F>
+F exp2(F x) {
+    return std::exp2(x);
+}
+template <std::floating_point F>
+F log(F x) {
+    return std::log(x);
+}
+template <std::floating_point F>
+F log2(F x) {
+    return std::log2(x);
+}
+template <std::floating_point F>
+F pow(F x, F y) {
+    return std::pow(x, y);
+}
+template <std::floating_point F>
+F sin(F x) {
+    return std::sin(x);
+}
+template <std::floating_point F>
+F cos(F x) {
+    return std::cos(x);
+}
+template <std::floating_point F>
+F tan(F x) {
+    return std::tan(x);
+}
+template <std::floating_point F>
+F floor(F x) {
+    return std::floor(x);
+}
+template <std::floating_point F>
+F ceil(F x) {
+    return std::ceil(x);
+}
 /// GLSL fract: x - floor(x).
-template <std::floating_point F> F fract(F x) { return x - std::floor(x); }
+template <std::floating_point F>
+F fract(F x) {
+    return x - std::floor(x);
+}
 /// GLSL min/max: `y < x ? y : x` and `x < y ? y : x` (the spec's definitions).
-template <class T> requires std::floating_point<T> || std::integral<T>
-T min(T x, T y) { return y < x ? y : x; }
-template <class T> requires std::floating_point<T> || std::integral<T>
-T max(T x, T y) { return x < y ? y : x; }
-template <class T> requires std::floating_point<T> || std::integral<T>
-T clamp(T x, T lo, T hi) { return min(max(x, lo), hi); }
+template <class T>
+requires std::floating_point<T> || std::integral<T> T min(T x, T y) { return y < x ? y : x; }
+template <class T>
+requires std::floating_point<T> || std::integral<T> T max(T x, T y) { return x < y ? y : x; }
+template <class T>
+requires std::floating_point<T> || std::integral<T> T clamp(T x, T lo, T hi) {
+    return min(max(x, lo), hi);
+}
 /// GLSL mix: x·(1 − a) + y·a (exact at a = 0 and a = 1).
-template <std::floating_point F> F mix(F x, F y, F a) { return x * (F(1) - a) + y * a; }
-template <std::floating_point F> F step(F edge, F x) { return x < edge ? F(0) : F(1); }
+template <std::floating_point F>
+F mix(F x, F y, F a) {
+    return x * (F(1) - a) + y * a;
+}
+template <std::floating_point F>
+F step(F edge, F x) {
+    return x < edge ? F(0) : F(1);
+}
 
 /// Value selection without control flow: `c ? a : b` (GLSL `c ? a : b` / `mix(b, a, bvec)`).
 /// Both operands are evaluated; an unselected NaN or infinity is discarded.
 template <class T>
-T select(bool c, const T& a, const T& b) { return c ? a : b; }
+T select(bool c, const T& a, const T& b) {
+    return c ? a : b;
+}
 
 /// Constants used by several kernels, given to 36 digits and rounded once to F (π, 2π and
 /// 1/(4π) are irrational: F(…) is the nearest F, e.g. π in float is 3.14159274, 8.7e-8 above).
-template <class F> F pi() { return F(3.141592653589793238462643383279502884); }
-template <class F> F two_pi() { return F(6.283185307179586476925286766559005768); }
-template <class F> F inv_four_pi() { return F(0.07957747154594766788444188168625718101); }
+template <class F>
+F pi() {
+    return F(3.141592653589793238462643383279502884);
+}
+template <class F>
+F two_pi() {
+    return F(6.283185307179586476925286766559005768);
+}
+template <class F>
+F inv_four_pi() {
+    return F(0.07957747154594766788444188168625718101);
+}
 
 /// The smallest positive normal number of F's precision (FLT_MIN for float and the symbolic
 /// type, DBL_MIN for double and wider): below it a reciprocal can overflow.
-template <class F> F smallest_normal() {
-    return scalar_traits<F>::mantissa_bits > 24 ? F(2.2250738585072014e-308) : F(1.1754943508222875e-38);
+template <class F>
+F smallest_normal() {
+    return scalar_traits<F>::mantissa_bits > 24 ? F(2.2250738585072014e-308)
+                                                : F(1.1754943508222875e-38);
 }
 
 /// The largest finite float, usable as an "infinite" sentinel in GLSL ES 3.00, whose
 /// implementations need not support infinities (§4.5.1).
-template <class F> F float_max() { return F(3.4028234663852886e38); }
+template <class F>
+F float_max() {
+    return F(3.4028234663852886e38);
+}
 
 /// The largest value of F's precision below 1: 1 − 2^−p, p = mantissa_bits (0.99999994 for
 /// float and the symbolic type). Formed as F(1) − F(2^−p), exact in F.
-template <class F> F largest_below_one() {
+template <class F>
+F largest_below_one() {
     return F(1) - F(std::ldexp(1.0, -scalar_traits<F>::mantissa_bits));
 }
 
@@ -220,11 +293,17 @@ template <class F> F largest_below_one() {
 /// 1 + 1 ulp from the dot product of two normalised vectors) or a NaN gives a defined result.
 /// (GLSL's min, max and clamp are undefined for NaN operands; the comparison is false for NaN
 /// natively and on GPUs whose comparisons follow IEEE 754.)
-template <class F> F clamp_to_domain(F x, F lo, F hi) { return select(x > lo, min(x, hi), lo); }
+template <class F>
+F clamp_to_domain(F x, F lo, F hi) {
+    return select(x > lo, min(x, hi), lo);
+}
 /// Natively the same values written as one nested conditional: GCC 12 turned the select of a
 /// min into a compare-and-blend on the critical path of value_noise's lattice index, where this
 /// form gives predictable branches (float cloud_density 9 % faster).
-template <std::floating_point F> F clamp_to_domain(F x, F lo, F hi) { return x > lo ? (hi < x ? hi : x) : lo; }
+template <std::floating_point F>
+F clamp_to_domain(F x, F lo, F hi) {
+    return x > lo ? (hi < x ? hi : x) : lo;
+}
 
 // ---- The scalar concept ---------------------------------------------------------------------
 
@@ -247,7 +326,7 @@ concept scalar = requires(F a, F b, F c, bool_t<F> cond, int_t<F> i) {
     F(i);
     { a + b } -> std::same_as<F>;
     { a - b } -> std::same_as<F>;
-    { a * b } -> std::same_as<F>;
+    { a* b } -> std::same_as<F>;
     { a / b } -> std::same_as<F>;
     { -a } -> std::same_as<F>;
     { a < b } -> std::same_as<bool_t<F>>;
@@ -255,7 +334,7 @@ concept scalar = requires(F a, F b, F c, bool_t<F> cond, int_t<F> i) {
     { a > b } -> std::same_as<bool_t<F>>;
     { a >= b } -> std::same_as<bool_t<F>>;
     { a == b } -> std::same_as<bool_t<F>>;
-    { cond && cond } -> std::same_as<bool_t<F>>;
+    { cond&& cond } -> std::same_as<bool_t<F>>;
     { cond || cond } -> std::same_as<bool_t<F>>;
     { !cond } -> std::same_as<bool_t<F>>;
     { select(cond, a, b) } -> std::same_as<F>;
@@ -288,7 +367,9 @@ using component_t = std::remove_cvref_t<decltype(std::declval<const V&>().x)>;
 /// cloud_density) add an overload constrained on it, so `value_noise(glm::vec3{...})` deduces
 /// F = float and calls `value_noise<float>`.
 template <class V>
-concept vec3_of_scalar = requires { typename component_t<V>; } && scalar<component_t<V>> &&
-                         std::same_as<V, vec3<component_t<V>>>;
+concept vec3_of_scalar = requires {
+    typename component_t<V>;
+}
+&&scalar<component_t<V>>&& std::same_as<V, vec3<component_t<V>>>;
 
 }  // namespace brume

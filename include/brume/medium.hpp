@@ -42,8 +42,7 @@ F extinction(const coefficients<F>& c) {
 template <class F>
 F single_scatter_albedo(F sigma_s, F sigma_t) {
     bool_t<F> empty = !(sigma_t > F(0));
-    return select(empty, F(0),
-                  clamp_to_domain(sigma_s / select(empty, F(1), sigma_t), F(0), F(1)));
+    return select(empty, F(0), clamp_to_domain(sigma_s / select(empty, F(1), sigma_t), F(0), F(1)));
 }
 
 /// Albedo from the coefficients themselves, as ω = 1/(1 + σa/σs): the same value, but it never
@@ -111,9 +110,9 @@ struct extinction {
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.stable_form = "σa + σs",
-                       .reference = "σa + σs",
-                       .ref = [](const record& r) { return one(ld(r[0]) + ld(r[1])); }};
+        return {.stable_form = "σa + σs", .reference = "σa + σs", .ref = [](const record& r) {
+                    return one(ld(r[0]) + ld(r[1]));
+                }};
     }
     static void evaluate(auto& a) {
         auto x = a.f();
@@ -145,13 +144,14 @@ struct single_scatter_albedo {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "σt ∈ {0} ∪ [1e-6, 1e6], σs ∈ [0, σt]",
-        .stable_form = "σs/σt with the divisor replaced by 1 where σt = 0",
-        .reference = "σs/σt",
-        .extra = in_both([]<class F>() { return samples_single_scatter_albedo<F>(); }),
-        .ref = [](const record& r) {
-            return one(r[1] > 0 ? std::clamp(ld(r[0]) / ld(r[1]), ld(0), ld(1)) : 0);
-        },
-        .hi = 1};
+                .stable_form = "σs/σt with the divisor replaced by 1 where σt = 0",
+                .reference = "σs/σt",
+                .extra = in_both([]<class F>() { return samples_single_scatter_albedo<F>(); }),
+                .ref =
+                    [](const record& r) {
+                        return one(r[1] > 0 ? std::clamp(ld(r[0]) / ld(r[1]), ld(0), ld(1)) : 0);
+                    },
+                .hi = 1};
     }
     static void evaluate(auto& a) {
         auto x = a.f();

@@ -28,12 +28,14 @@ struct cloud_density;
 /// GLSL: brume_hash_pcg
 template <class F = float>
 uint_t<F> hash_pcg(uint_t<F> v) {
-    return call_function<F, describe::hash_pcg>([](uint_t<F> v_) {
-        using U = decltype(v_);
-        U state = v_ * U(747796405u) + U(2891336453u);
-        U word = ((state >> ((state >> U(28u)) + U(4u))) ^ state) * U(277803737u);
-        return (word >> U(22u)) ^ word;
-    }, v);
+    return call_function<F, describe::hash_pcg>(
+        [](uint_t<F> v_) {
+            using U = decltype(v_);
+            U state = v_ * U(747796405u) + U(2891336453u);
+            U word = ((state >> ((state >> U(28u)) + U(4u))) ^ state) * U(277803737u);
+            return (word >> U(22u)) ^ word;
+        },
+        v);
 }
 
 /// Hash of an integer lattice point, nested so that each axis permutes the next. Defined for
@@ -98,10 +100,12 @@ F value_noise_body(const vec3<F>& p) {
 /// GLSL: brume_value_noise
 template <class F>
 F value_noise(const vec3<F>& p) {
-    return call_function<F, describe::value_noise>([](const vec3<F>& p_) {
-        using G = std::decay_t<decltype(p_.x)>;
-        return detail::value_noise_body<G>(p_);
-    }, p);
+    return call_function<F, describe::value_noise>(
+        [](const vec3<F>& p_) {
+            using G = std::decay_t<decltype(p_.x)>;
+            return detail::value_noise_body<G>(p_);
+        },
+        p);
 }
 
 /// value_noise with F deduced from the vector, as GLM deduces: value_noise(glm::vec3{...}).
@@ -149,12 +153,15 @@ component_t<V> fbm_noise(const V& p, int octaves) {
 /// GLSL: brume_cloud_density
 template <class F>
 F cloud_density(const vec3<F>& p) {
-    return call_function<F, describe::cloud_density>([](const vec3<F>& p_) {
-        using G = typename std::decay_t<decltype(p_.x)>;
-        G shape = fbm_noise<G>(p_ * G(2.5), int_t<G>(4)) - G(0.3) - G(0.9) * (length(p_) - G(0.55));
-        // select rather than max: NaN (a NaN p) gives 0; GLSL's max(NaN, 0) is undefined.
-        return select(shape > G(0), shape, G(0)) * G(4);
-    }, p);
+    return call_function<F, describe::cloud_density>(
+        [](const vec3<F>& p_) {
+            using G = typename std::decay_t<decltype(p_.x)>;
+            G shape =
+                fbm_noise<G>(p_ * G(2.5), int_t<G>(4)) - G(0.3) - G(0.9) * (length(p_) - G(0.55));
+            // select rather than max: NaN (a NaN p) gives 0; GLSL's max(NaN, 0) is undefined.
+            return select(shape > G(0), shape, G(0)) * G(4);
+        },
+        p);
 }
 
 /// cloud_density with F deduced from the vector: cloud_density(glm::vec3{...}).
@@ -284,12 +291,14 @@ struct value_noise {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "p ∈ [−100, 100]³ (⅘) and [−1e4, 1e4]³ (⅕), uniform",
-        .stable_form = "exact integer-hash lattice, C¹ fade, trilinear mix",
-        .extra = in_both([]<class F>() { return samples_value_noise<F>(); }),
-        .how = measure::absolute,
-        .hi = 1};
+                .stable_form = "exact integer-hash lattice, C¹ fade, trilinear mix",
+                .extra = in_both([]<class F>() { return samples_value_noise<F>(); }),
+                .how = measure::absolute,
+                .hi = 1};
     }
-    static void evaluate(auto& a) { a.out(brume::value_noise<kernel::scalar_of<decltype(a)>>(a.v3())); }
+    static void evaluate(auto& a) {
+        a.out(brume::value_noise<kernel::scalar_of<decltype(a)>>(a.v3()));
+    }
 };
 
 struct fbm_noise {
@@ -300,17 +309,19 @@ struct fbm_noise {
         return {.params = {vector3("p", components(uniform(-8, 8), uniform(-8, 8), uniform(-8, 8)),
                                    {{0.0f, 0.0f, 0.0f}, {0.2f, -0.3f, 0.1f}}),
                            integer("octaves", 1, 8, {0, 1, 4, 8})},
-                .tolerance = {flush_floor, "octaves x value_noise (~ulp(1) absolute), 3 sums, 1 division"},
+                .tolerance = {flush_floor,
+                              "octaves x value_noise (~ulp(1) absolute), 3 sums, 1 division"},
                 .cost = 4};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.stable_form = "Σ 2^−(k+1)·value_noise(q_k) over Σ 2^−(k+1) (exact), a loop over octaves",
-        .how = measure::absolute,
-        .hi = 1,
-        .sweeps = {{"octaves", {1, 2, 3, 4, 6, 8}, 16, true}}};
+        return {.stable_form =
+                    "Σ 2^−(k+1)·value_noise(q_k) over Σ 2^−(k+1) (exact), a loop over octaves",
+                .how = measure::absolute,
+                .hi = 1,
+                .sweeps = {{"octaves", {1, 2, 3, 4, 6, 8}, 16, true}}};
     }
     static void evaluate(auto& a) {
         auto p = a.v3();
@@ -324,9 +335,9 @@ struct cloud_density {
     static constexpr bool boundary = true;
     static kernel::description describe() {
         using namespace kernel;
-        return {.params = {vector3("p",
-                                   components(uniform(-1.2, 1.2), uniform(-1.2, 1.2), uniform(-1.2, 1.2)),
-                                   {{0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f}, {0.2f, -0.3f, 0.1f}})},
+        return {.params = {vector3(
+                    "p", components(uniform(-1.2, 1.2), uniform(-1.2, 1.2), uniform(-1.2, 1.2)),
+                    {{0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f}, {0.2f, -0.3f, 0.1f}})},
                 .tolerance = {flush_floor, "4 value_noise octaves, length (sqrt 4.5 ulp), max"}};
     }
     /// What the measurement of docs/numerics.md adds to this description
@@ -334,9 +345,9 @@ struct cloud_density {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "p ∈ [−1.2, 1.2]³, uniform",
-        .stable_form = "4 octaves of value noise carved by a soft sphere, max(·, 0)",
-        .extra = in_both([]<class F>() { return samples_cloud_density<F>(); }),
-        .how = measure::absolute};
+                .stable_form = "4 octaves of value noise carved by a soft sphere, max(·, 0)",
+                .extra = in_both([]<class F>() { return samples_cloud_density<F>(); }),
+                .how = measure::absolute};
     }
     static void evaluate(auto& a) {
         a.out(brume::cloud_density<kernel::scalar_of<decltype(a)>>(a.v3()));
@@ -345,7 +356,8 @@ struct cloud_density {
 
 }  // namespace describe
 
-using noise_kernels = kernel::list<describe::hash_pcg, describe::hash_lattice, describe::lattice_value,
-                                   describe::value_noise, describe::fbm_noise, describe::cloud_density>;
+using noise_kernels =
+    kernel::list<describe::hash_pcg, describe::hash_lattice, describe::lattice_value,
+                 describe::value_noise, describe::fbm_noise, describe::cloud_density>;
 
 }  // namespace brume

@@ -52,16 +52,18 @@ F isotropic_phase() {
 /// GLSL: brume_hg_phase
 template <class F>
 F hg_phase(F cos_theta, F g) {
-    return call_function<F, describe::hg_phase>([](F cos_theta_, F g_) {
-        using G = decltype(g_);
-        G c = clamp_to_domain(cos_theta_, G(-1), G(1));
-        G abs_g = clamp_to_domain(abs(g_), G(0), largest_below_one<G>());
-        // cosθ measured toward the lobe's peak: +cosθ for g ≥ 0, −cosθ for g < 0.
-        G toward_peak = select(g_ < G(0), -c, c);
-        G one_minus_g = G(1) - abs_g;
-        G base = one_minus_g * one_minus_g + G(2) * abs_g * (G(1) - toward_peak);
-        return inv_four_pi<G>() * one_minus_g * (G(1) + abs_g) / (base * sqrt(base));
-    }, cos_theta, g);
+    return call_function<F, describe::hg_phase>(
+        [](F cos_theta_, F g_) {
+            using G = decltype(g_);
+            G c = clamp_to_domain(cos_theta_, G(-1), G(1));
+            G abs_g = clamp_to_domain(abs(g_), G(0), largest_below_one<G>());
+            // cosθ measured toward the lobe's peak: +cosθ for g ≥ 0, −cosθ for g < 0.
+            G toward_peak = select(g_ < G(0), -c, c);
+            G one_minus_g = G(1) - abs_g;
+            G base = one_minus_g * one_minus_g + G(2) * abs_g * (G(1) - toward_peak);
+            return inv_four_pi<G>() * one_minus_g * (G(1) + abs_g) / (base * sqrt(base));
+        },
+        cos_theta, g);
 }
 
 /// Dual-lobe Henyey–Greenstein: p = (1 − blend)·HG(cosθ, g1) + blend·HG(cosθ, g2) [1/sr].
@@ -97,16 +99,18 @@ F dual_lobe_hg_phase(F cos_theta, F g1, F g2, F blend) {
 /// GLSL: brume_hg_phase_schlick
 template <class F>
 F hg_phase_schlick(F cos_theta, F g) {
-    return call_function<F, describe::hg_phase_schlick>([](F cos_theta_, F g_) {
-        using G = decltype(g_);
-        G c = clamp_to_domain(cos_theta_, G(-1), G(1));
-        G abs_g = clamp_to_domain(abs(g_), G(0), G(0.9));
-        G toward_peak = select(g_ < G(0), -c, c);
-        G k = abs_g * (G(1.55) - G(0.55) * abs_g * abs_g);
-        G one_minus_k = (G(1) - abs_g) * (G(1) - G(0.55) * abs_g * (G(1) + abs_g));
-        G base = one_minus_k + k * (G(1) - toward_peak);
-        return inv_four_pi<G>() * one_minus_k * (G(1) + k) / (base * base);
-    }, cos_theta, g);
+    return call_function<F, describe::hg_phase_schlick>(
+        [](F cos_theta_, F g_) {
+            using G = decltype(g_);
+            G c = clamp_to_domain(cos_theta_, G(-1), G(1));
+            G abs_g = clamp_to_domain(abs(g_), G(0), G(0.9));
+            G toward_peak = select(g_ < G(0), -c, c);
+            G k = abs_g * (G(1.55) - G(0.55) * abs_g * abs_g);
+            G one_minus_k = (G(1) - abs_g) * (G(1) - G(0.55) * abs_g * (G(1) + abs_g));
+            G base = one_minus_k + k * (G(1) - toward_peak);
+            return inv_four_pi<G>() * one_minus_k * (G(1) + k) / (base * base);
+        },
+        cos_theta, g);
 }
 
 namespace detail {
@@ -146,14 +150,17 @@ G sample_hg_nonnegative(G g, G v) {
 /// GLSL: brume_sample_hg
 template <class F>
 F sample_hg(F g, F u) {
-    return call_function<F, describe::sample_hg>([](F g_, F u_) {
-        using G = decltype(g_);
-        bool_t<G> backward = g_ < G(0);
-        G u = clamp_to_domain(u_, G(0), G(1));
-        G v = select(backward, G(1) - u, u);
-        G c = detail::sample_hg_nonnegative(clamp_to_domain(abs(g_), G(0), largest_below_one<G>()), v);
-        return clamp(select(backward, -c, c), G(-1), G(1));
-    }, g, u);
+    return call_function<F, describe::sample_hg>(
+        [](F g_, F u_) {
+            using G = decltype(g_);
+            bool_t<G> backward = g_ < G(0);
+            G u = clamp_to_domain(u_, G(0), G(1));
+            G v = select(backward, G(1) - u, u);
+            G c = detail::sample_hg_nonnegative(
+                clamp_to_domain(abs(g_), G(0), largest_below_one<G>()), v);
+            return clamp(select(backward, -c, c), G(-1), G(1));
+        },
+        g, u);
 }
 
 /// Builds the unit direction at angle θ (given as cos_theta) from the unit `axis` and azimuth
@@ -290,8 +297,9 @@ std::vector<record> samples_sample_hg() {
         for (F u : us) out.push_back(make_record(g, u));
     // The worst inputs of a denser sweep (2.4e7 samples with |g| in [1/4, 0.32] and u near 0 or
     // 1, run once offline): the error peaks there at ~10 ulp of 1, which 3e5 random samples miss.
-    for (auto [g, u] : {std::pair{-0.254309356f, 0.999996781f}, std::pair{-0.251699269f, 0.999999583f},
-                        std::pair{0.264333189f, 1.22301908e-05f}})
+    for (auto [g, u] :
+         {std::pair{-0.254309356f, 0.999996781f}, std::pair{-0.251699269f, 0.999999583f},
+          std::pair{0.264333189f, 1.22301908e-05f}})
         out.push_back(make_record(F(g), F(u)));
     // Random: half of the g in ±[1/4, 0.27], just above the switch to the classic form, whose
     // error (≈ ε/g) is largest there.
@@ -313,9 +321,14 @@ template <class F>
 std::vector<record> samples_direction_from_cos_theta() {
     std::vector<record> out;
     source rng(707);
-    std::vector<glm::vec<3, F>> axes{{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                     {0, -1, 0}, {0, 0, 1},  {0, 0, -1},
-                                     {F(-0.0), F(-0.0), F(-1)}, {F(0), F(0), F(-0.0)}};
+    std::vector<glm::vec<3, F>> axes{{1, 0, 0},
+                                     {-1, 0, 0},
+                                     {0, 1, 0},
+                                     {0, -1, 0},
+                                     {0, 0, 1},
+                                     {0, 0, -1},
+                                     {F(-0.0), F(-0.0), F(-1)},
+                                     {F(0), F(0), F(-0.0)}};
     // Near ±z, where a basis built from 1/(1 + z) would fail for z → −1.
     for (int j : near_one_exponents<F>()) {
         const ld z = 1 - std::ldexp(ld(1), -j), r = std::sqrt(1 - z * z);
@@ -358,10 +371,12 @@ struct isotropic_phase {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.stable_form = "the constant 1/(4π) rounded once",
-                            .reference = "1/(4π)",
-                            .ref = [](const record&) { return one(ref_inv_four_pi); }};
+                .reference = "1/(4π)",
+                .ref = [](const record&) { return one(ref_inv_four_pi); }};
     }
-    static void evaluate(auto& a) { a.out(brume::isotropic_phase<kernel::scalar_of<decltype(a)>>()); }
+    static void evaluate(auto& a) {
+        a.out(brume::isotropic_phase<kernel::scalar_of<decltype(a)>>());
+    }
 };
 
 // base = (1−|g|)² + 2|g|(1 − s·cosθ), sums of non-negative terms (1 ulp per operation, no
@@ -382,12 +397,14 @@ struct hg_phase {
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.domain = "g ∈ ±[0, 0.9999] (81 values of 1 − \\|g\\| log-spaced), cosθ ∈ ±1, ±(1 − 2^−j), "
-                  "100 uniform",
-        .stable_form = "base (1 − \\|g\\|)² + 2\\|g\\|(1 ∓ cosθ), mirrored for g < 0",
-        .reference = "(1 − g)(1 + g)/(4π b^(3/2)), b = (g − cosθ)² + (1 − cosθ)(1 + cosθ)",
-        .extra = in_both([]<class F>() { return samples_hg_phase<F>(); }),
-        .ref = [](const record& r) { return one(ref_hg(ld(r[0]), ld(r[1]))); }};
+        return {
+            .domain =
+                "g ∈ ±[0, 0.9999] (81 values of 1 − \\|g\\| log-spaced), cosθ ∈ ±1, ±(1 − 2^−j), "
+                "100 uniform",
+            .stable_form = "base (1 − \\|g\\|)² + 2\\|g\\|(1 ∓ cosθ), mirrored for g < 0",
+            .reference = "(1 − g)(1 + g)/(4π b^(3/2)), b = (g − cosθ)² + (1 − cosθ)(1 + cosθ)",
+            .extra = in_both([]<class F>() { return samples_hg_phase<F>(); }),
+            .ref = [](const record& r) { return one(ref_hg(ld(r[0]), ld(r[1]))); }};
     }
     static void evaluate(auto& a) {
         auto c = a.f();
@@ -421,13 +438,13 @@ struct dual_lobe_hg_phase {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "g1 ∈ [0, 0.9999], g2 ∈ [−0.9999, 0], blend ∈ [0, 1], cosθ as hg_phase",
-        .stable_form = "mix of two stable HG lobes",
-        .reference = "(1 − w)·HG(g1) + w·HG(g2), HG as above",
-        .extra = in_both([]<class F>() { return samples_dual_lobe_hg_phase<F>(); }),
-        .ref = [](const record& r) {
-            const ld c = ld(r[0]), w = std::clamp(ld(r[3]), ld(0), ld(1));
-            return one((1 - w) * ref_hg(c, ld(r[1])) + w * ref_hg(c, ld(r[2])));
-        }};
+                .stable_form = "mix of two stable HG lobes",
+                .reference = "(1 − w)·HG(g1) + w·HG(g2), HG as above",
+                .extra = in_both([]<class F>() { return samples_dual_lobe_hg_phase<F>(); }),
+                .ref = [](const record& r) {
+                    const ld c = ld(r[0]), w = std::clamp(ld(r[3]), ld(0), ld(1));
+                    return one((1 - w) * ref_hg(c, ld(r[1])) + w * ref_hg(c, ld(r[2])));
+                }};
     }
     static void evaluate(auto& a) {
         auto c = a.f();
@@ -457,9 +474,11 @@ struct hg_phase_schlick {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "g and cosθ as hg_phase (\\|g\\| > 0.9 clamped)",
-        .stable_form = "1 − k = (1 − \\|g\\|)(1 − 0.55\\|g\\|(1 + \\|g\\|)), base (1 − \\|k\\|) + \\|k\\|(1 ∓ cosθ)",
-        .extra = in_both([]<class F>() { return samples_hg_phase<F>(); }),
-        .stands_in_for = {"hg_phase", "g", 0.9}};  // Schlick's domain: |g| <= 0.9
+                .stable_form =
+                    "1 − k = (1 − \\|g\\|)(1 − 0.55\\|g\\|(1 + \\|g\\|)), base (1 − \\|k\\|) + "
+                    "\\|k\\|(1 ∓ cosθ)",
+                .extra = in_both([]<class F>() { return samples_hg_phase<F>(); }),
+                .stands_in_for = {"hg_phase", "g", 0.9}};  // Schlick's domain: |g| <= 0.9
     }
     static void evaluate(auto& a) {
         auto c = a.f();
@@ -486,16 +505,17 @@ struct sample_hg {
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
-        return {.domain = "g as hg_phase and ±1/4 ± 1 ulp, u ∈ {0, ½, 1, 2^−j, 1 − 2^−j} ∪ 100 uniform",
-        .stable_form =
-            "rational inverse CDF (no 1/g) for \\|g\\| < 1/4, classic above; mirror for g < 0",
-        .reference = "classic inverse CDF, Newton-refined on the closed-form CDF",
-        .relative_to = "1 (cosθ)",
-        .extra = in_both([]<class F>() { return samples_sample_hg<F>(); }),
-        .ref = [](const record& r) { return one(ref_sample_hg(ld(r[0]), ld(r[1]))); },
-        .how = measure::absolute,
-        .lo = -1,
-        .hi = 1};
+        return {
+            .domain = "g as hg_phase and ±1/4 ± 1 ulp, u ∈ {0, ½, 1, 2^−j, 1 − 2^−j} ∪ 100 uniform",
+            .stable_form =
+                "rational inverse CDF (no 1/g) for \\|g\\| < 1/4, classic above; mirror for g < 0",
+            .reference = "classic inverse CDF, Newton-refined on the closed-form CDF",
+            .relative_to = "1 (cosθ)",
+            .extra = in_both([]<class F>() { return samples_sample_hg<F>(); }),
+            .ref = [](const record& r) { return one(ref_sample_hg(ld(r[0]), ld(r[1]))); },
+            .how = measure::absolute,
+            .lo = -1,
+            .hi = 1};
     }
     static void evaluate(auto& a) {
         auto g = a.f();
@@ -512,28 +532,28 @@ struct direction_from_cos_theta {
     static kernel::description describe() {
         using namespace kernel;
         using domains::below_one;
-        return {.params = {vector3("axis", unit_vector(),
-                                   {{0.0f, 0.0f, 1.0f},
-                                    {0.0f, 0.0f, -1.0f},
-                                    {0.0f, -0.0f, 1.0f},
-                                    {-0.0f, 0.0f, -1.0f},
-                                    {1.0f, 0.0f, 0.0f},
-                                    {0.0f, 1.0f, 0.0f},
-                                    normalized(1e-4, 0, -1),
-                                    normalized(0.6, 0, 0.8)}),
-                           real("cos_theta", uniform(-1, 1), domains::cos_theta_extremes()),
-                           real("u", uniform(0, 1), {0.0f, 0.25f, 0.5f, 0.75f, below_one})},
-                .tolerance = {flush_floor,
-                              "sin/cos 2^-11 absolute x sin(theta): median 8.2e3 ulp"}};
+        return {
+            .params = {vector3("axis", unit_vector(),
+                               {{0.0f, 0.0f, 1.0f},
+                                {0.0f, 0.0f, -1.0f},
+                                {0.0f, -0.0f, 1.0f},
+                                {-0.0f, 0.0f, -1.0f},
+                                {1.0f, 0.0f, 0.0f},
+                                {0.0f, 1.0f, 0.0f},
+                                normalized(1e-4, 0, -1),
+                                normalized(0.6, 0, 0.8)}),
+                       real("cos_theta", uniform(-1, 1), domains::cos_theta_extremes()),
+                       real("u", uniform(0, 1), {0.0f, 0.25f, 0.5f, 0.75f, below_one})},
+            .tolerance = {flush_floor, "sin/cos 2^-11 absolute x sin(theta): median 8.2e3 ulp"}};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "axis: ±x, ±y, ±z, ±0, near ±z, random; cosθ as hg_phase; u ∈ [0, 1)",
-        .stable_form = "Duff et al. branch-free basis; sinθ = √((1 − c)(1 + c))",
-        .extra = in_both([]<class F>() { return samples_direction_from_cos_theta<F>(); }),
-        .lo = -signed_range};
+                .stable_form = "Duff et al. branch-free basis; sinθ = √((1 − c)(1 + c))",
+                .extra = in_both([]<class F>() { return samples_direction_from_cos_theta<F>(); }),
+                .lo = -signed_range};
     }
     static void evaluate(auto& a) {
         auto axis = a.v3();
@@ -545,9 +565,8 @@ struct direction_from_cos_theta {
 
 }  // namespace describe
 
-using phase_kernels =
-    kernel::list<describe::isotropic_phase, describe::hg_phase, describe::dual_lobe_hg_phase,
-                 describe::hg_phase_schlick, describe::sample_hg,
-                 describe::direction_from_cos_theta>;
+using phase_kernels = kernel::list<describe::isotropic_phase, describe::hg_phase,
+                                   describe::dual_lobe_hg_phase, describe::hg_phase_schlick,
+                                   describe::sample_hg, describe::direction_from_cos_theta>;
 
 }  // namespace brume

@@ -30,7 +30,8 @@ namespace brume {
 /// The recipe's shadow: exp(−σt(x + d·l)·d), one sample of sigma_t(vec3<F>) -> F at distance d
 /// toward the light. d ≥ 0; σt ≥ 0 (+inf gives 0).
 template <class F, class SigmaT>
-F one_sample_shadow(const vec3<F>& position, const vec3<F>& to_light, F distance, SigmaT&& sigma_t) {
+F one_sample_shadow(const vec3<F>& position, const vec3<F>& to_light, F distance,
+                    SigmaT&& sigma_t) {
     return exp(-(sigma_t(position + to_light * distance) * distance));
 }
 
@@ -56,12 +57,13 @@ march_result<F> recipe_march(const ray<F>& r, F t_min, F t_max, const march_sett
         F t = t_min + (F(i) + offset) * dt;
         vec3<F> position = r.origin + r.direction * t;
         F rho = density(position);
-        auto stepped = if_stmt<F>(rho >= density_cutoff, std::make_tuple(colour, transmit), [&](auto& c) {
-            auto& [c_colour, c_transmit] = c;
-            F step_transmit = exp(-(sigma_t_per_density * rho * dt));
-            c_colour = c_colour + source(position, rho) * (c_transmit * (F(1) - step_transmit));
-            c_transmit = c_transmit * step_transmit;
-        });
+        auto stepped =
+            if_stmt<F>(rho >= density_cutoff, std::make_tuple(colour, transmit), [&](auto& c) {
+                auto& [c_colour, c_transmit] = c;
+                F step_transmit = exp(-(sigma_t_per_density * rho * dt));
+                c_colour = c_colour + source(position, rho) * (c_transmit * (F(1) - step_transmit));
+                c_transmit = c_transmit * step_transmit;
+            });
         colour = std::get<0>(stepped);
         transmit = std::get<1>(stepped);
         return transmit >= exit_transmittance;

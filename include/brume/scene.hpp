@@ -76,9 +76,9 @@ struct density_grid {
     std::array<int, 3> dimensions{1, 1, 1};  ///< nx, ny, nz, each in [1, max_grid_dimension]
     std::vector<float> densities;  ///< nx·ny·nz values, x fastest, then y, then z; ≥ 0
     box bounds;
-    double density_scale = 1.0;  ///< multiplies every density, ≥ 0
-    double sigma_a = 0.1;        ///< absorption per unit density [1/scene unit], ≥ 0
-    double sigma_s = 1.0;        ///< scattering per unit density [1/scene unit], ≥ 0
+    double density_scale = 1.0;               ///< multiplies every density, ≥ 0
+    double sigma_a = 0.1;                     ///< absorption per unit density [1/scene unit], ≥ 0
+    double sigma_s = 1.0;                     ///< scattering per unit density [1/scene unit], ≥ 0
     grid_filter filter = grid_filter::exact;  ///< how the GPU shaders sample it
     bool operator==(const density_grid&) const = default;
 };
@@ -189,9 +189,12 @@ enum class march_span { content, box };
 
 inline const char* integrator_name(integrator i) {
     switch (i) {
-        case integrator::recipe: return "recipe";
-        case integrator::recipe_marched_shadow: return "recipe_marched_shadow";
-        default: return "brume";
+        case integrator::recipe:
+            return "recipe";
+        case integrator::recipe_marched_shadow:
+            return "recipe_marched_shadow";
+        default:
+            return "brume";
     }
 }
 
@@ -201,8 +204,8 @@ struct marching {
     std::variant<double, jittered> offset = 0.5;  ///< sample position within a step, [0, 1]
     scenes::integrator integrator = scenes::integrator::brume;
     scenes::march_span span = scenes::march_span::content;  ///< brume's march of a grid
-    double density_cutoff = 0.001;   ///< recipes: samples of lower density are skipped, >= 0
-    double shadow_distance = 0.3;    ///< recipe: the one shadow sample's distance, > 0 [scene units]
+    double density_cutoff = 0.001;  ///< recipes: samples of lower density are skipped, >= 0
+    double shadow_distance = 0.3;   ///< recipe: the one shadow sample's distance, > 0 [scene units]
     bool operator==(const marching&) const = default;
 };
 
@@ -297,11 +300,13 @@ inline void require_within(const std::string& path, double v, double hi) {
     if (std::abs(v) > hi)
         throw scene_error(path, "must be at most " + format_number(hi) +
                                     " in magnitude (scene values are rendered in float, whose "
-                                    "largest is 3.4e+38), got " + format_number(v));
+                                    "largest is 3.4e+38), got " +
+                                    format_number(v));
 }
 
 inline void require_finite(const std::string& path, double v, double hi = max_value) {
-    if (!std::isfinite(v)) throw scene_error(path, "must be a finite number, got " + format_number(v));
+    if (!std::isfinite(v))
+        throw scene_error(path, "must be a finite number, got " + format_number(v));
     require_within(path, v, hi);
 }
 

@@ -82,23 +82,23 @@ inline constexpr double shadow_growth = 3.0;
 /// variants do not use holds its default (it is never read).
 template <class F>
 struct scene_values {
-    F sigma_a, sigma_s;                 // medium.sigma_a, medium.sigma_s
-    brume::vec3<F> box_min, box_max;           // medium.box.min, .max
-    F reference_height, scale_height;   // height fog
+    F sigma_a, sigma_s;                       // medium.sigma_a, medium.sigma_s
+    brume::vec3<F> box_min, box_max;          // medium.box.min, .max
+    F reference_height, scale_height;         // height fog
     F frequency, threshold, falloff, radius;  // noise
-    F density_scale;                    // grid, noise
-    F g, g1, g2, blend;                 // phase
-    brume::vec3<F> to_light, sun_colour;       // light.sun.direction, .colour
-    F sun_intensity;                    // light.sun.intensity
-    int_t<F> shadow_steps;              // light.sun.shadow_steps
-    brume::vec3<F> ambient;                    // light.ambient
-    F density_lo, density_hi;           // emission
-    int_t<F> steps;                     // march.steps
-    F exit_transmittance, offset;       // march
-    F density_cutoff, shadow_distance;  // march, the recipe integrators
-    slab_hull<F> hull;                  // a grid's occupied_hull (box_hull otherwise); derived
-    brume::vec3<F> eye, target, up;            // camera
-    F tan_half_fov_y;                   // tan(camera.fov_y / 2)
+    F density_scale;                          // grid, noise
+    F g, g1, g2, blend;                       // phase
+    brume::vec3<F> to_light, sun_colour;      // light.sun.direction, .colour
+    F sun_intensity;                          // light.sun.intensity
+    int_t<F> shadow_steps;                    // light.sun.shadow_steps
+    brume::vec3<F> ambient;                   // light.ambient
+    F density_lo, density_hi;                 // emission
+    int_t<F> steps;                           // march.steps
+    F exit_transmittance, offset;             // march
+    F density_cutoff, shadow_distance;        // march, the recipe integrators
+    slab_hull<F> hull;               // a grid's occupied_hull (box_hull otherwise); derived
+    brume::vec3<F> eye, target, up;  // camera
+    F tan_half_fov_y;                // tan(camera.fov_y / 2)
     brume::vec3<F> background;
 };
 
@@ -114,9 +114,9 @@ inline slab_hull<double> occupied_hull(const density_grid& g) {
     const int nx = std::max(g.dimensions[0], 1), ny = std::max(g.dimensions[1], 1),
               nz = std::max(g.dimensions[2], 1);
     // The 13 normals in slab_hull's order: axes, sums, differences, odd diagonals, all.
-    static constexpr int normals[13][3] = {{1, 0, 0},  {0, 1, 0},  {0, 0, 1},  {1, 1, 0},  {1, 0, 1},
-                                           {0, 1, 1},  {1, -1, 0}, {1, 0, -1}, {0, 1, -1}, {1, 1, -1},
-                                           {1, -1, 1}, {-1, 1, 1}, {1, 1, 1}};
+    static constexpr int normals[13][3] = {
+        {1, 0, 0},  {0, 1, 0},  {0, 0, 1},  {1, 1, 0},  {1, 0, 1},  {0, 1, 1}, {1, -1, 0},
+        {1, 0, -1}, {0, 1, -1}, {1, 1, -1}, {1, -1, 1}, {-1, 1, 1}, {1, 1, 1}};
     const double hx = 1.0 / nx, hy = 1.0 / ny, hz = 1.0 / nz;
     double lo[13], hi[13], reach[13];
     for (int m = 0; m < 13; ++m) {
@@ -129,7 +129,8 @@ inline slab_hull<double> occupied_hull(const density_grid& g) {
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i) {
-                const std::size_t at = std::size_t(i) + std::size_t(nx) * (std::size_t(j) + std::size_t(ny) * k);
+                const std::size_t at =
+                    std::size_t(i) + std::size_t(nx) * (std::size_t(j) + std::size_t(ny) * k);
                 if (at >= g.densities.size() || at >= count || g.densities[at] == 0.0f) continue;
                 const double c[3] = {(i + 0.5) * hx, (j + 0.5) * hy, (k + 0.5) * hz};
                 for (int m = 0; m < 13; ++m) {
@@ -149,9 +150,16 @@ inline slab_hull<double> occupied_hull(const density_grid& g) {
             hi[m] += reach[m] + margin;
         }
     }
-    return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}, {lo[3], lo[4], lo[5]}, {hi[3], hi[4], hi[5]},
-            {lo[6], lo[7], lo[8]}, {hi[6], hi[7], hi[8]}, {lo[9], lo[10], lo[11]}, {hi[9], hi[10], hi[11]},
-            lo[12], hi[12]};
+    return {{lo[0], lo[1], lo[2]},
+            {hi[0], hi[1], hi[2]},
+            {lo[3], lo[4], lo[5]},
+            {hi[3], hi[4], hi[5]},
+            {lo[6], lo[7], lo[8]},
+            {hi[6], hi[7], hi[8]},
+            {lo[9], lo[10], lo[11]},
+            {hi[9], hi[10], hi[11]},
+            lo[12],
+            hi[12]};
 }
 
 /// Fills scene_values from `s` through `src`, which decides what each value becomes:
@@ -202,11 +210,12 @@ scene_values<F> bind_values(const scene& s, Source&& src) {
     v.background = vector("background");
     const auto* grid = std::get_if<density_grid>(&s.medium);
     const slab_hull<double> h = grid ? occupied_hull(*grid) : box_hull<double>();
-    v.hull = {src.vector("medium.hull.axis_lo", h.axis_lo), src.vector("medium.hull.axis_hi", h.axis_hi),
-              src.vector("medium.hull.sum_lo", h.sum_lo),   src.vector("medium.hull.sum_hi", h.sum_hi),
-              src.vector("medium.hull.diff_lo", h.diff_lo), src.vector("medium.hull.diff_hi", h.diff_hi),
-              src.vector("medium.hull.odd_lo", h.odd_lo),   src.vector("medium.hull.odd_hi", h.odd_hi),
-              src.real("medium.hull.all_lo", h.all_lo),     src.real("medium.hull.all_hi", h.all_hi)};
+    v.hull = {
+        src.vector("medium.hull.axis_lo", h.axis_lo), src.vector("medium.hull.axis_hi", h.axis_hi),
+        src.vector("medium.hull.sum_lo", h.sum_lo),   src.vector("medium.hull.sum_hi", h.sum_hi),
+        src.vector("medium.hull.diff_lo", h.diff_lo), src.vector("medium.hull.diff_hi", h.diff_hi),
+        src.vector("medium.hull.odd_lo", h.odd_lo),   src.vector("medium.hull.odd_hi", h.odd_hi),
+        src.real("medium.hull.all_lo", h.all_lo),     src.real("medium.hull.all_hi", h.all_hi)};
     return v;
 }
 
@@ -216,7 +225,9 @@ struct literal_source {
     F real(const char*, double x) const { return F(x); }
     int_t<F> integer(const char*, int x) const { return int_t<F>(x); }
     bool_t<F> boolean(const char*, bool b) const { return bool_t<F>(b); }
-    brume::vec3<F> vector(const char*, const vec3& x) const { return brume::vec3<F>(F(x.x), F(x.y), F(x.z)); }
+    brume::vec3<F> vector(const char*, const vec3& x) const {
+        return brume::vec3<F>(F(x.x), F(x.y), F(x.z));
+    }
     F tan_half_angle(const char*, double degrees) const {
         return F(std::tan(degrees * (3.14159265358979323846 / 360.0)));
     }
@@ -228,11 +239,12 @@ struct literal_source {
 inline std::vector<glm::vec3> emission_table(const scene& s) {
     const auto* e = std::get_if<blackbody>(&s.emission);
     if (!e) return {};
-    const double lo = std::min(e->kelvin_lo, e->kelvin_hi), hi = std::max(e->kelvin_lo, e->kelvin_hi);
+    const double lo = std::min(e->kelvin_lo, e->kelvin_hi),
+                 hi = std::max(e->kelvin_lo, e->kelvin_hi);
     const double top = blackbody_luminance(hi);
-    const std::vector<glm::dvec3> t = build_blackbody_lut<double>(
-        e->lut_size, lo, hi > lo ? hi : lo * (1.0 + 1e-9), lut_scaling::radiance,
-        top > 0.0 ? 1.0 / top : 0.0);
+    const std::vector<glm::dvec3> t =
+        build_blackbody_lut<double>(e->lut_size, lo, hi > lo ? hi : lo * (1.0 + 1e-9),
+                                    lut_scaling::radiance, top > 0.0 ? 1.0 / top : 0.0);
     std::vector<glm::vec3> out(t.size());
     for (std::size_t k = 0; k < t.size(); ++k) out[k] = glm::vec3(t[k]);
     return out;
@@ -251,7 +263,7 @@ F fog_march_distance(const ray<F>& view, const exponential_fog<F>& fog, F tau) {
     F scale = max(fog.scale_height, F(1e-30));
     F a = (view.origin.y - fog.ref_height) / scale;
     F start = fog.sigma_ref * exp(min(-a, F(80)));  // σt at the origin
-    F c = tau / max(start, F(1e-30));              // level-ray distance
+    F c = tau / max(start, F(1e-30));               // level-ray distance
     F dy = view.direction.y;
     F k = abs(dy) / scale;
     F ck = c * k;
@@ -302,8 +314,9 @@ scene_switches<F> bind_switches(const scene& s, Source&& src) {
     const blackbody* fire = std::get_if<blackbody>(&s.emission);
     const height_fog* fog = std::get_if<height_fog>(&s.medium);
     const noise_cloud* noise = std::get_if<noise_cloud>(&s.medium);
-    int phase = std::holds_alternative<isotropic>(s.phase) ? 0
-                : std::holds_alternative<henyey_greenstein>(s.phase) ? 1 : 2;
+    int phase = std::holds_alternative<isotropic>(s.phase)           ? 0
+                : std::holds_alternative<henyey_greenstein>(s.phase) ? 1
+                                                                     : 2;
     scene_switches<F> w{};
     w.medium = src.integer("switch.medium", int(s.medium.index()));
     w.phase = src.integer("switch.phase", phase);
@@ -318,9 +331,12 @@ scene_switches<F> bind_switches(const scene& s, Source&& src) {
     w.ambient = src.boolean("switch.ambient", s.light.ambient.has_value());
     w.emission = src.boolean("switch.emission", fire != nullptr);
     w.jitter = src.boolean("switch.jitter", std::holds_alternative<jittered>(s.march.offset));
-    w.content_span = src.boolean("switch.content_span", grid != nullptr && s.march.span == march_span::content);
-    w.kelvin_lo = src.real("switch.kelvin_lo", fire ? std::min(fire->kelvin_lo, fire->kelvin_hi) : 0.0);
-    w.kelvin_hi = src.real("switch.kelvin_hi", fire ? std::max(fire->kelvin_lo, fire->kelvin_hi) : 1.0);
+    w.content_span =
+        src.boolean("switch.content_span", grid != nullptr && s.march.span == march_span::content);
+    w.kelvin_lo =
+        src.real("switch.kelvin_lo", fire ? std::min(fire->kelvin_lo, fire->kelvin_hi) : 0.0);
+    w.kelvin_hi =
+        src.real("switch.kelvin_hi", fire ? std::max(fire->kelvin_lo, fire->kelvin_hi) : 1.0);
     return w;
 }
 
@@ -427,7 +443,8 @@ brume::vec4<F> render_pixel(const scene_switches<F>& w, const scene_values<F>& v
     auto density = [&](const V3& p) -> F { return scene_density<F>(w, v, p, grid); };
     auto emitted = [&](F rho) -> V3 {
         return if_stmt<F>(w.emission, V3(F(0)), [&](V3& e) {
-            F kelvin = density_to_temperature(rho, v.density_lo, v.density_hi, w.kelvin_lo, w.kelvin_hi);
+            F kelvin =
+                density_to_temperature(rho, v.density_lo, v.density_hi, w.kelvin_lo, w.kelvin_hi);
             e = lut_lookup(kelvin, w.kelvin_lo, w.kelvin_hi, w.lut_entries, lut);
         });
     };
@@ -454,23 +471,26 @@ brume::vec4<F> render_pixel(const scene_switches<F>& w, const scene_values<F>& v
     // Every other medium (and every medium when not closed): marched.
     auto marched_medium = [&](std::tuple<V3, F>& out) {
         // A grid: within the hull, from its first cell with content to the last.
-        const auto content = if_stmt<F>(content_clip, std::make_tuple(t_min, t_max), [&](std::tuple<F, F>& ts) {
-            auto& [lo, hi] = ts;
-            box_interval<F> c = grid_content_interval(view, lo, hi, v.box_min, v.box_max, w.grid_nx,
-                                                      w.grid_ny, w.grid_nz, density);
-            lo = c.t_enter;
-            hi = c.t_exit;
-        });
+        const auto content =
+            if_stmt<F>(content_clip, std::make_tuple(t_min, t_max), [&](std::tuple<F, F>& ts) {
+                auto& [lo, hi] = ts;
+                box_interval<F> c = grid_content_interval(view, lo, hi, v.box_min, v.box_max,
+                                                          w.grid_nx, w.grid_ny, w.grid_nz, density);
+                lo = c.t_enter;
+                hi = c.t_exit;
+            });
         const F lo = std::get<0>(content), hi = std::get<1>(content);
         march_settings<F> settings{v.steps, v.offset, v.exit_transmittance};
-        settings.offset = if_stmt<F>(w.jitter, settings.offset,
-                                     [&](F& o) { o = lattice_value<F>(x, y, I(0)); });
+        settings.offset =
+            if_stmt<F>(w.jitter, settings.offset, [&](F& o) { o = lattice_value<F>(x, y, I(0)); });
         auto sample_medium = [&](const V3& p) {
             F rho = density(p);
             return medium_sample<F>{brume::detail::per_density(rho, v.sigma_a),
                                     brume::detail::per_density(rho, v.sigma_s), emitted(rho)};
         };
-        auto sigma_t_at = [&](const V3& q) { return brume::detail::per_density(density(q), sigma_t); };
+        auto sigma_t_at = [&](const V3& q) {
+            return brume::detail::per_density(density(q), sigma_t);
+        };
         // Distance from p to the medium's far side toward the sun: the box's (1e30 for an
         // unbounded fog), or with content_clip the hull's (0 where the light ray misses the
         // hull: no density lies ahead).
@@ -480,12 +500,13 @@ brume::vec4<F> render_pixel(const scene_switches<F>& w, const scene_values<F>& v
             });
         };
         auto to_exit = [&](const V3& p) -> F {
-            return if_stmt<F>(content_clip, F(0), [&](F& d) { d = detail::hull_exit_distance(v, p); },
-                              [&](F& d) { d = to_box_exit(p); });
+            return if_stmt<F>(
+                content_clip, F(0), [&](F& d) { d = detail::hull_exit_distance(v, p); },
+                [&](F& d) { d = to_box_exit(p); });
         };
         auto graded_shadow = [&](const V3& p, F& shadow) {
-            shadow = shadow_transmittance_graded(p, v.to_light, min(to_exit(p), F(1e6)), v.shadow_steps,
-                                                 F(shadow_growth), sigma_t_at);
+            shadow = shadow_transmittance_graded(p, v.to_light, min(to_exit(p), F(1e6)),
+                                                 v.shadow_steps, F(shadow_growth), sigma_t_at);
         };
         auto in_scattering = [&](const V3& p) -> V3 {
             return if_stmt<F>(w.sun, sky, [&](V3& s_total) {
@@ -511,15 +532,16 @@ brume::vec4<F> render_pixel(const scene_switches<F>& w, const scene_values<F>& v
             // shadow one sample at march.shadow_distance or marched to the far side.
             auto source = [&](const V3& p, F rho) -> V3 {
                 V3 s_total = if_stmt<F>(w.sun, sky, [&](V3& t) {
-                    F shadow = method.with == integrator::recipe
-                                   ? one_sample_shadow(p, v.to_light, v.shadow_distance, sigma_t_at)
-                                   : shadow_transmittance(p, v.to_light, min(to_box_exit(p), F(1e6)),
-                                                          v.shadow_steps, sigma_t_at);
+                    F shadow =
+                        method.with == integrator::recipe
+                            ? one_sample_shadow(p, v.to_light, v.shadow_distance, sigma_t_at)
+                            : shadow_transmittance(p, v.to_light, min(to_box_exit(p), F(1e6)),
+                                                   v.shadow_steps, sigma_t_at);
                     t = t + sun_radiance * shadow;
                 });
                 return brume::detail::source_per_extinction(
-                    brume::detail::per_density(rho, v.sigma_a), brume::detail::per_density(rho, v.sigma_s),
-                    s_total, emitted(rho));
+                    brume::detail::per_density(rho, v.sigma_a),
+                    brume::detail::per_density(rho, v.sigma_s), s_total, emitted(rho));
             };
             return recipe_march(view, lo, hi, settings, sigma_t, v.density_cutoff, density, source);
         };
@@ -531,7 +553,8 @@ brume::vec4<F> render_pixel(const scene_switches<F>& w, const scene_values<F>& v
         if (closed)
             transmittance = if_stmt<F>(is_fog, transmittance, [&](F& t) {
                 t = transmittance_from_optical_depth(exponential_fog_optical_depth(
-                    view, lo, if_stmt<F>(w.bounded, F(INFINITY), [&](F& far) { far = hi; }), fog_k));
+                    view, lo, if_stmt<F>(w.bounded, F(INFINITY), [&](F& far) { far = hi; }),
+                    fog_k));
             });
     };
     std::tuple<V3, F> lit(V3(F(0)), F(1));
@@ -550,8 +573,8 @@ template <class F, class Grid, class Lut>
 brume::vec4<F> render_scene_pixel(const scene& s, const scene_values<F>& v, int_t<F> x, int_t<F> y,
                                   int_t<F> width, int_t<F> height, const Grid& grid, const Lut& lut,
                                   form f = form::closed) {
-    return render_pixel<F>(bind_switches<F>(s, literal_source<F>{}), v, x, y, width, height, grid, lut,
-                           pixel_method{f, s.march.integrator});
+    return render_pixel<F>(bind_switches<F>(s, literal_source<F>{}), v, x, y, width, height, grid,
+                           lut, pixel_method{f, s.march.integrator});
 }
 
 /// The scene's pixel natively in float: a grid read exactly (brume::sample_grid_exact, the

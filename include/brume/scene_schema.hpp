@@ -26,18 +26,18 @@ namespace brume::scenes {
 
 /// What a key holds in the JSON form.
 enum class key_type {
-    integer,          ///< a whole number (may be written 48.0)
-    number,           ///< a real number
-    vector,           ///< [x, y, z]
-    colour,           ///< [r, g, b], linear, each >= 0
-    direction,        ///< [x, y, z] of unit length
-    integer_triple,   ///< [nx, ny, nz]
-    choice,           ///< one of the row's choices (a "type" key picks its object's variant)
-    number_or_choice, ///< a number in the domain, or one of the choices
-    object,           ///< an object whose keys are rows of their own
-    numbers,          ///< [number, ...]
-    text,             ///< a string: a file path or a grid's name
-    paths,            ///< [string, ...] of key paths
+    integer,           ///< a whole number (may be written 48.0)
+    number,            ///< a real number
+    vector,            ///< [x, y, z]
+    colour,            ///< [r, g, b], linear, each >= 0
+    direction,         ///< [x, y, z] of unit length
+    integer_triple,    ///< [nx, ny, nz]
+    choice,            ///< one of the row's choices (a "type" key picks its object's variant)
+    number_or_choice,  ///< a number in the domain, or one of the choices
+    object,            ///< an object whose keys are rows of their own
+    numbers,           ///< [number, ...]
+    text,              ///< a string: a file path or a grid's name
+    paths,             ///< [string, ...] of key paths
 };
 
 /// A value's domain; `magnitude` bounds |v| where float rendering stays finite.
@@ -62,15 +62,20 @@ struct slider_rule {
     std::pair<double, double> range(double v) const {
         const double a = std::abs(v);
         switch (kind) {
-            case fixed: return {lo, hi};
-            case count: return {1.0, std::max(2.0 * v, 16.0)};
-            case positive: return {a / 100.0, std::max(4.0 * a, 1.0)};
-            case non_negative: return {0.0, std::max(4.0 * a, 1.0)};
+            case fixed:
+                return {lo, hi};
+            case count:
+                return {1.0, std::max(2.0 * v, 16.0)};
+            case positive:
+                return {a / 100.0, std::max(4.0 * a, 1.0)};
+            case non_negative:
+                return {0.0, std::max(4.0 * a, 1.0)};
             case around: {
                 const double reach = std::max(1.0, 2.0 * a);
                 return {v - reach, v + reach};
             }
-            default: return {v, v};
+            default:
+                return {v, v};
         }
     }
 };
@@ -82,7 +87,7 @@ struct scene_key {
     std::string_view path = {};     ///< "medium.scale_height"
     std::string_view variant = {};  ///< the value of its object's "type" it belongs to; "" all
     key_type type = key_type::number;
-    std::string_view unit = {};     ///< "" where dimensionless or not a quantity
+    std::string_view unit = {};  ///< "" where dimensionless or not a quantity
     key_domain domain = {};
     /// Empty: a numeric key a shader may keep as a uniform (scene::tweakable). Otherwise why it
     /// is always a literal (shown in docs/scenes.md).
@@ -184,11 +189,14 @@ bool choose_name(scene& s, std::string_view name, const std::vector<std::string_
     return false;
 }
 
-inline const std::vector<std::string_view> medium_names = {"homogeneous", "height_fog", "grid", "noise"};
-inline const std::vector<std::string_view> phase_names = {"isotropic", "henyey_greenstein", "dual_lobe"};
+inline const std::vector<std::string_view> medium_names = {"homogeneous", "height_fog", "grid",
+                                                           "noise"};
+inline const std::vector<std::string_view> phase_names = {"isotropic", "henyey_greenstein",
+                                                          "dual_lobe"};
 inline const std::vector<std::string_view> emission_names = {"none", "blackbody"};
 inline const std::vector<std::string_view> filter_names = {"exact", "r16f", "r8"};
-inline const std::vector<std::string_view> integrator_names = {"brume", "recipe", "recipe_marched_shadow"};
+inline const std::vector<std::string_view> integrator_names = {"brume", "recipe",
+                                                               "recipe_marched_shadow"};
 inline const std::vector<std::string_view> span_names = {"content", "box"};
 
 /// A march enum's name, and the enum set by name (its values are the names' indices).
@@ -217,7 +225,8 @@ inline void box_order(const scene& s) {
     for (int i = 0; i < 3; ++i)
         if (!((*lo)[i] < (*hi)[i]))
             throw scene_error("medium.box", "min must be below max in every component, got min " +
-                                                format_vector(*lo) + " and max " + format_vector(*hi));
+                                                format_vector(*lo) + " and max " +
+                                                format_vector(*hi));
 }
 
 inline void grid_dimensions(const scene& s) {
@@ -225,29 +234,33 @@ inline void grid_dimensions(const scene& s) {
     if (!g) return;
     std::int64_t voxels = 1;
     for (int i = 0; i < 3; ++i) {
-        detail::require_int("medium.dimensions[" + std::to_string(i) + "]", g->dimensions[std::size_t(i)], 1,
-                            max_grid_dimension);
+        detail::require_int("medium.dimensions[" + std::to_string(i) + "]",
+                            g->dimensions[std::size_t(i)], 1, max_grid_dimension);
         voxels *= g->dimensions[std::size_t(i)];
     }
     if (voxels > max_grid_voxels)
-        throw scene_error("medium.dimensions",
-                          "at most " + std::to_string(max_grid_voxels) + " voxels, got " + std::to_string(voxels));
+        throw scene_error("medium.dimensions", "at most " + std::to_string(max_grid_voxels) +
+                                                   " voxels, got " + std::to_string(voxels));
 }
 
 inline void grid_data(const scene& s) {
     const auto* g = std::get_if<density_grid>(&s.medium);
     if (!g) return;
-    const std::int64_t voxels = std::int64_t(g->dimensions[0]) * g->dimensions[1] * g->dimensions[2];
+    const std::int64_t voxels =
+        std::int64_t(g->dimensions[0]) * g->dimensions[1] * g->dimensions[2];
     if (std::int64_t(g->densities.size()) != voxels)
-        throw scene_error("medium.data", "must hold nx*ny*nz = " + std::to_string(voxels) + " densities, got " +
+        throw scene_error("medium.data", "must hold nx*ny*nz = " + std::to_string(voxels) +
+                                             " densities, got " +
                                              std::to_string(g->densities.size()));
     for (std::size_t k = 0; k < g->densities.size(); ++k) {
         const float d = g->densities[k];
         if (!std::isfinite(d) || d < 0.0f) {
-            const std::size_t nx = std::size_t(g->dimensions[0]), ny = std::size_t(g->dimensions[1]);
+            const std::size_t nx = std::size_t(g->dimensions[0]),
+                              ny = std::size_t(g->dimensions[1]);
             throw scene_error("medium.data[" + std::to_string(k) + "]",
-                              "densities must be finite and >= 0, got " + format_number(double(d)) + " at voxel (" +
-                                  std::to_string(k % nx) + ", " + std::to_string(k / nx % ny) + ", " +
+                              "densities must be finite and >= 0, got " + format_number(double(d)) +
+                                  " at voxel (" + std::to_string(k % nx) + ", " +
+                                  std::to_string(k / nx % ny) + ", " +
                                   std::to_string(k / (nx * ny)) + ")");
         }
     }
@@ -259,14 +272,16 @@ inline void unit_direction(const scene& s) {
     const double len = glm::length(d);
     if (!(std::abs(len - 1.0) <= unit_tolerance)) {
         std::string hint = len > 0.0 ? "; normalised it is " + format_vector(d / len) : "";
-        throw scene_error("light.sun.direction", "must have unit length (within " + format_number(unit_tolerance) +
+        throw scene_error("light.sun.direction", "must have unit length (within " +
+                                                     format_number(unit_tolerance) +
                                                      "), got length " + format_number(len) + hint);
     }
 }
 
 inline void camera_target(const scene& s) {
     if (!(glm::length(s.camera.target - s.camera.eye) > 0.0))
-        throw scene_error("camera.target", "must differ from camera.eye, both are " + format_vector(s.camera.eye));
+        throw scene_error("camera.target",
+                          "must differ from camera.eye, both are " + format_vector(s.camera.eye));
 }
 
 inline void camera_up(const scene& s) {
@@ -275,8 +290,8 @@ inline void camera_up(const scene& s) {
     const vec3 forward = c.target - c.eye;
     const double sine = glm::length(glm::cross(glm::normalize(forward), glm::normalize(c.up)));
     if (!(sine > 1e-6))
-        throw scene_error("camera.up", "must not be parallel to target - eye " + format_vector(forward) +
-                                           ", got " + format_vector(c.up));
+        throw scene_error("camera.up", "must not be parallel to target - eye " +
+                                           format_vector(forward) + ", got " + format_vector(c.up));
 }
 
 constexpr key_domain non_negative_coefficient{key_domain::at_least, 0.0, 0.0, max_coefficient};
@@ -297,252 +312,515 @@ constexpr std::string_view recipe_constant =
     "a constant of the baseline recipe integrators, measured as the common recipe writes it";
 
 /// The coefficient rows of one medium variant.
-inline void coefficients(std::vector<scene_key>& rows, std::string_view variant, std::string_view unit,
-                         double* (*a)(scene&), double* (*s)(scene&), std::string_view where) {
-    rows.push_back({.path = "medium.sigma_a", .variant = variant, .type = key_type::number, .unit = unit,
-                    .domain = non_negative_coefficient, .slider = zero_up, .doc = where, .real = a});
-    rows.push_back({.path = "medium.sigma_s", .variant = variant, .type = key_type::number, .unit = unit,
-                    .domain = non_negative_coefficient, .slider = zero_up, .doc = where, .real = s});
+inline void coefficients(std::vector<scene_key>& rows, std::string_view variant,
+                         std::string_view unit, double* (*a)(scene&), double* (*s)(scene&),
+                         std::string_view where) {
+    rows.push_back({.path = "medium.sigma_a",
+                    .variant = variant,
+                    .type = key_type::number,
+                    .unit = unit,
+                    .domain = non_negative_coefficient,
+                    .slider = zero_up,
+                    .doc = where,
+                    .real = a});
+    rows.push_back({.path = "medium.sigma_s",
+                    .variant = variant,
+                    .type = key_type::number,
+                    .unit = unit,
+                    .domain = non_negative_coefficient,
+                    .slider = zero_up,
+                    .doc = where,
+                    .real = s});
 }
 
 inline std::vector<scene_key> make_rows() {
     using k = key_type;
     std::vector<scene_key> r;
-    const auto medium_box = [&](std::string_view variant, std::string_view doc, std::string_view dflt) {
-        r.push_back({.path = "medium.box", .variant = variant, .type = k::object, .unit = "box",
-                     .default_text = dflt, .doc = doc});
+    const auto medium_box = [&](std::string_view variant, std::string_view doc,
+                                std::string_view dflt) {
+        r.push_back({.path = "medium.box",
+                     .variant = variant,
+                     .type = k::object,
+                     .unit = "box",
+                     .default_text = dflt,
+                     .doc = doc});
     };
     // ---- medium
-    r.push_back({.path = "medium.type", .type = k::choice, .default_text = "required",
-                 .doc = "picks the medium: the keys below depend on it",
-                 .choices = medium_names,
-                 .chosen = [](const scene& s) { return chosen_name<&scene::medium>(s, medium_names); },
-                 .choose = [](scene& s, std::string_view n) { return choose_name<&scene::medium>(s, n, medium_names); }});
-    coefficients(r, "homogeneous", "1/scene unit", medium_field<homogeneous_box, &homogeneous_box::sigma_a>,
+    r.push_back(
+        {.path = "medium.type",
+         .type = k::choice,
+         .default_text = "required",
+         .doc = "picks the medium: the keys below depend on it",
+         .choices = medium_names,
+         .chosen = [](const scene& s) { return chosen_name<&scene::medium>(s, medium_names); },
+         .choose =
+             [](scene& s, std::string_view n) {
+                 return choose_name<&scene::medium>(s, n, medium_names);
+             }});
+    coefficients(r, "homogeneous", "1/scene unit",
+                 medium_field<homogeneous_box, &homogeneous_box::sigma_a>,
                  medium_field<homogeneous_box, &homogeneous_box::sigma_s>, "");
     medium_box("homogeneous", "the medium fills it", "");
 
     coefficients(r, "height_fog", "1/scene unit", medium_field<height_fog, &height_fog::sigma_a>,
                  medium_field<height_fog, &height_fog::sigma_s>, "at the reference height");
-    r.push_back({.path = "medium.reference_height", .variant = "height_fog", .type = k::number, .unit = "scene units",
-                 .domain = coordinate, .slider = around, .doc = "where the coefficients are sigma_a and sigma_s",
+    r.push_back({.path = "medium.reference_height",
+                 .variant = "height_fog",
+                 .type = k::number,
+                 .unit = "scene units",
+                 .domain = coordinate,
+                 .slider = around,
+                 .doc = "where the coefficients are sigma_a and sigma_s",
                  .real = medium_field<height_fog, &height_fog::reference_height>});
-    r.push_back({.path = "medium.scale_height", .variant = "height_fog", .type = k::number, .unit = "scene units",
-                 .domain = {key_domain::above, 0.0, 0.0, max_coordinate}, .slider = {slider_rule::positive},
+    r.push_back({.path = "medium.scale_height",
+                 .variant = "height_fog",
+                 .type = k::number,
+                 .unit = "scene units",
+                 .domain = {key_domain::above, 0.0, 0.0, max_coordinate},
+                 .slider = {slider_rule::positive},
                  .doc = "the height over which σ falls by e",
                  .real = medium_field<height_fog, &height_fog::scale_height>});
     medium_box("height_fog", "the fog exists only inside it", "absent: unbounded");
 
     coefficients(r, "grid", per_density, medium_field<density_grid, &density_grid::sigma_a>,
                  medium_field<density_grid, &density_grid::sigma_s>, "");
-    r.push_back({.path = "medium.density_scale", .variant = "grid", .type = k::number, .domain = non_negative,
-                 .slider = zero_up, .doc = "multiplies every density",
+    r.push_back({.path = "medium.density_scale",
+                 .variant = "grid",
+                 .type = k::number,
+                 .domain = non_negative,
+                 .slider = zero_up,
+                 .doc = "multiplies every density",
                  .real = medium_field<density_grid, &density_grid::density_scale>});
     medium_box("grid", "the voxels divide it evenly", "");
-    r.push_back({.path = "medium.dimensions", .variant = "grid", .type = k::integer_triple,
+    r.push_back({.path = "medium.dimensions",
+                 .variant = "grid",
+                 .type = k::integer_triple,
                  .domain = {key_domain::integer, 1.0, double(max_grid_dimension)},
-                 .default_text = "required for `data` and raw files; a NRRD header or an OpenVDB grid gives it",
-                 .doc = "at most 2^28 voxels; for NRRD and OpenVDB, if given, must equal the header's sizes or "
+                 .default_text =
+                     "required for `data` and raw files; a NRRD header or an OpenVDB grid gives it",
+                 .doc = "at most 2^28 voxels; for NRRD and OpenVDB, if given, must equal the "
+                        "header's sizes or "
                         "the grid's active bounding box",
                  .check = &grid_dimensions});
-    r.push_back({.path = "medium.data", .variant = "grid", .type = k::numbers, .default_text = "",
-                 .doc = "nx·ny·nz densities, x fastest, each finite and ≥ 0", .check = &grid_data});
-    r.push_back({.path = "medium.file", .variant = "grid", .type = k::text, .unit = "path",
-                 .doc = "a grid file, relative to the scene file's folder, in it or below (security.md)"});
-    r.push_back({.path = "medium.format", .variant = "grid", .type = k::choice,
-                 .default_text = "from the extension: `.raw` → `raw`, `.nrrd` → `nrrd`, `.vdb` → `vdb`",
-                 .doc = "the grid file's format", .choices = {"raw", "nrrd", "vdb"}});
-    r.push_back({.path = "medium.voxel_type", .variant = "grid", .type = k::choice, .default_text = "required for raw",
-                 .doc = "raw only", .choices = {"u8", "u16", "f32"}});
-    r.push_back({.path = "medium.byte_order", .variant = "grid", .type = k::choice, .default_text = "`\"little\"`",
-                 .doc = "raw only", .choices = {"little", "big"}});
-    r.push_back({.path = "medium.grid", .variant = "grid", .type = k::text,
+    r.push_back({.path = "medium.data",
+                 .variant = "grid",
+                 .type = k::numbers,
+                 .default_text = "",
+                 .doc = "nx·ny·nz densities, x fastest, each finite and ≥ 0",
+                 .check = &grid_data});
+    r.push_back(
+        {.path = "medium.file",
+         .variant = "grid",
+         .type = k::text,
+         .unit = "path",
+         .doc = "a grid file, relative to the scene file's folder, in it or below (security.md)"});
+    r.push_back(
+        {.path = "medium.format",
+         .variant = "grid",
+         .type = k::choice,
+         .default_text = "from the extension: `.raw` → `raw`, `.nrrd` → `nrrd`, `.vdb` → `vdb`",
+         .doc = "the grid file's format",
+         .choices = {"raw", "nrrd", "vdb"}});
+    r.push_back({.path = "medium.voxel_type",
+                 .variant = "grid",
+                 .type = k::choice,
+                 .default_text = "required for raw",
+                 .doc = "raw only",
+                 .choices = {"u8", "u16", "f32"}});
+    r.push_back({.path = "medium.byte_order",
+                 .variant = "grid",
+                 .type = k::choice,
+                 .default_text = "`\"little\"`",
+                 .doc = "raw only",
+                 .choices = {"little", "big"}});
+    r.push_back({.path = "medium.grid",
+                 .variant = "grid",
+                 .type = k::text,
                  .default_text = "the float grid named `density`, else the file's only float grid",
                  .doc = "the name of a float grid of the file; OpenVDB only"});
-    r.push_back({.path = "medium.filter", .variant = "grid", .type = k::choice,
-                 .doc = "how the GPU shaders read the grid: `\"exact\"` (an R32F 3D texture, texelFetch of the 8 "
-                        "voxels and `brume::grid_trilinear`, the native render's arithmetic), `\"r16f\"` or "
-                        "`\"r8\"` (a half-float or 8-bit texture and the hardware's trilinear filter: cheaper, and "
-                        "within the format's quantisation and the filter's sub-texel precision of the exact "
-                        "result). The native render is always exact",
-                 .choices = filter_names,
-                 .chosen = [](const scene& s) -> std::string_view {
-                     const auto* g = std::get_if<density_grid>(&s.medium);
-                     return filter_names[g ? std::size_t(g->filter) : 0];
-                 },
-                 .choose = [](scene& s, std::string_view n) {
-                     auto* g = std::get_if<density_grid>(&s.medium);
-                     for (std::size_t i = 0; g && i < filter_names.size(); ++i)
-                         if (filter_names[i] == n) {
-                             g->filter = grid_filter(i);
-                             return true;
-                         }
-                     return false;
-                 }});
+    r.push_back(
+        {.path = "medium.filter",
+         .variant = "grid",
+         .type = k::choice,
+         .doc =
+             "how the GPU shaders read the grid: `\"exact\"` (an R32F 3D texture, texelFetch of "
+             "the 8 "
+             "voxels and `brume::grid_trilinear`, the native render's arithmetic), `\"r16f\"` or "
+             "`\"r8\"` (a half-float or 8-bit texture and the hardware's trilinear filter: "
+             "cheaper, and "
+             "within the format's quantisation and the filter's sub-texel precision of the exact "
+             "result). The native render is always exact",
+         .choices = filter_names,
+         .chosen = [](const scene& s) -> std::string_view {
+             const auto* g = std::get_if<density_grid>(&s.medium);
+             return filter_names[g ? std::size_t(g->filter) : 0];
+         },
+         .choose =
+             [](scene& s, std::string_view n) {
+                 auto* g = std::get_if<density_grid>(&s.medium);
+                 for (std::size_t i = 0; g && i < filter_names.size(); ++i)
+                     if (filter_names[i] == n) {
+                         g->filter = grid_filter(i);
+                         return true;
+                     }
+                 return false;
+             }});
 
     coefficients(r, "noise", per_density, medium_field<noise_cloud, &noise_cloud::sigma_a>,
                  medium_field<noise_cloud, &noise_cloud::sigma_s>, "");
-    r.push_back({.path = "medium.frequency", .variant = "noise", .type = k::number,
-                 .unit = "lattice cells per scene unit", .domain = positive, .slider = {slider_rule::positive},
-                 .doc = "", .real = medium_field<noise_cloud, &noise_cloud::frequency>});
-    r.push_back({.path = "medium.octaves", .variant = "noise", .type = k::integer,
-                 .domain = {key_domain::integer, 1.0, double(max_octaves)},
-                 .fixed_because = "the loop count of `brume::fbm_noise`, a loop bound of the shader",
-                 .doc = "", .integer = medium_field<noise_cloud, &noise_cloud::octaves>});
-    r.push_back({.path = "medium.threshold", .variant = "noise", .type = k::number, .domain = any_finite,
-                 .slider = around, .doc = "subtracted from the fbm value",
+    r.push_back({.path = "medium.frequency",
+                 .variant = "noise",
+                 .type = k::number,
+                 .unit = "lattice cells per scene unit",
+                 .domain = positive,
+                 .slider = {slider_rule::positive},
+                 .doc = "",
+                 .real = medium_field<noise_cloud, &noise_cloud::frequency>});
+    r.push_back(
+        {.path = "medium.octaves",
+         .variant = "noise",
+         .type = k::integer,
+         .domain = {key_domain::integer, 1.0, double(max_octaves)},
+         .fixed_because = "the loop count of `brume::fbm_noise`, a loop bound of the shader",
+         .doc = "",
+         .integer = medium_field<noise_cloud, &noise_cloud::octaves>});
+    r.push_back({.path = "medium.threshold",
+                 .variant = "noise",
+                 .type = k::number,
+                 .domain = any_finite,
+                 .slider = around,
+                 .doc = "subtracted from the fbm value",
                  .real = medium_field<noise_cloud, &noise_cloud::threshold>});
-    r.push_back({.path = "medium.falloff", .variant = "noise", .type = k::number, .unit = "per scene unit",
-                 .domain = non_negative, .slider = zero_up, .doc = "beyond `radius`",
+    r.push_back({.path = "medium.falloff",
+                 .variant = "noise",
+                 .type = k::number,
+                 .unit = "per scene unit",
+                 .domain = non_negative,
+                 .slider = zero_up,
+                 .doc = "beyond `radius`",
                  .real = medium_field<noise_cloud, &noise_cloud::falloff>});
-    r.push_back({.path = "medium.radius", .variant = "noise", .type = k::number, .unit = "scene units",
-                 .domain = non_negative, .slider = zero_up, .doc = "of the carving sphere",
+    r.push_back({.path = "medium.radius",
+                 .variant = "noise",
+                 .type = k::number,
+                 .unit = "scene units",
+                 .domain = non_negative,
+                 .slider = zero_up,
+                 .doc = "of the carving sphere",
                  .real = medium_field<noise_cloud, &noise_cloud::radius>});
-    r.push_back({.path = "medium.density_scale", .variant = "noise", .type = k::number, .domain = non_negative,
-                 .slider = zero_up, .doc = "multiplies the carved value",
+    r.push_back({.path = "medium.density_scale",
+                 .variant = "noise",
+                 .type = k::number,
+                 .domain = non_negative,
+                 .slider = zero_up,
+                 .doc = "multiplies the carved value",
                  .real = medium_field<noise_cloud, &noise_cloud::density_scale>});
     medium_box("noise", "the noise exists only inside it", "");
 
-    r.push_back({.path = "medium.box.min", .type = k::vector, .unit = "scene units", .domain = coordinate,
-                 .slider = around, .doc = "below max in every component", .vector = &box_corner<&box::min>});
-    r.push_back({.path = "medium.box.max", .type = k::vector, .unit = "scene units", .domain = coordinate,
-                 .slider = around, .doc = "", .vector = &box_corner<&box::max>, .check = &box_order});
+    r.push_back({.path = "medium.box.min",
+                 .type = k::vector,
+                 .unit = "scene units",
+                 .domain = coordinate,
+                 .slider = around,
+                 .doc = "below max in every component",
+                 .vector = &box_corner<&box::min>});
+    r.push_back({.path = "medium.box.max",
+                 .type = k::vector,
+                 .unit = "scene units",
+                 .domain = coordinate,
+                 .slider = around,
+                 .doc = "",
+                 .vector = &box_corner<&box::max>,
+                 .check = &box_order});
 
     // ---- phase
-    r.push_back({.path = "phase.type", .type = k::choice, .doc = "picks the phase function", .choices = phase_names,
-                 .chosen = [](const scene& s) { return chosen_name<&scene::phase>(s, phase_names); },
-                 .choose = [](scene& s, std::string_view n) { return choose_name<&scene::phase>(s, n, phase_names); }});
-    r.push_back({.path = "phase.g", .variant = "henyey_greenstein", .type = k::number, .domain = asymmetry,
-                 .slider = {slider_rule::fixed, -0.99, 0.99}, .doc = "the asymmetry; > 0 scatters forward",
+    r.push_back(
+        {.path = "phase.type",
+         .type = k::choice,
+         .doc = "picks the phase function",
+         .choices = phase_names,
+         .chosen = [](const scene& s) { return chosen_name<&scene::phase>(s, phase_names); },
+         .choose =
+             [](scene& s, std::string_view n) {
+                 return choose_name<&scene::phase>(s, n, phase_names);
+             }});
+    r.push_back({.path = "phase.g",
+                 .variant = "henyey_greenstein",
+                 .type = k::number,
+                 .domain = asymmetry,
+                 .slider = {slider_rule::fixed, -0.99, 0.99},
+                 .doc = "the asymmetry; > 0 scatters forward",
                  .real = field_of<&scene::phase, henyey_greenstein, &henyey_greenstein::g>});
-    r.push_back({.path = "phase.g1", .variant = "dual_lobe", .type = k::number, .domain = asymmetry,
-                 .slider = {slider_rule::fixed, -0.99, 0.99}, .doc = "the first lobe's asymmetry",
+    r.push_back({.path = "phase.g1",
+                 .variant = "dual_lobe",
+                 .type = k::number,
+                 .domain = asymmetry,
+                 .slider = {slider_rule::fixed, -0.99, 0.99},
+                 .doc = "the first lobe's asymmetry",
                  .real = field_of<&scene::phase, dual_lobe, &dual_lobe::g1>});
-    r.push_back({.path = "phase.g2", .variant = "dual_lobe", .type = k::number, .domain = asymmetry,
-                 .slider = {slider_rule::fixed, -0.99, 0.99}, .doc = "the second lobe's asymmetry",
+    r.push_back({.path = "phase.g2",
+                 .variant = "dual_lobe",
+                 .type = k::number,
+                 .domain = asymmetry,
+                 .slider = {slider_rule::fixed, -0.99, 0.99},
+                 .doc = "the second lobe's asymmetry",
                  .real = field_of<&scene::phase, dual_lobe, &dual_lobe::g2>});
-    r.push_back({.path = "phase.blend", .variant = "dual_lobe", .type = k::number, .domain = unit_interval,
-                 .slider = {slider_rule::fixed, 0.0, 1.0}, .doc = "p = (1 − blend)·HG(g1) + blend·HG(g2)",
+    r.push_back({.path = "phase.blend",
+                 .variant = "dual_lobe",
+                 .type = k::number,
+                 .domain = unit_interval,
+                 .slider = {slider_rule::fixed, 0.0, 1.0},
+                 .doc = "p = (1 − blend)·HG(g1) + blend·HG(g2)",
                  .real = field_of<&scene::phase, dual_lobe, &dual_lobe::blend>});
 
     // ---- light
-    r.push_back({.path = "light.sun", .type = k::object, .default_text = "absent",
+    r.push_back({.path = "light.sun",
+                 .type = k::object,
+                 .default_text = "absent",
                  .doc = "a directional light; absent, no sun and no shadow march"});
-    r.push_back({.path = "light.sun.direction", .type = k::direction, .domain = any_finite,
-                 .slider = {slider_rule::fixed, -1.0, 1.0},
-                 .doc = "toward the light; unit length within 1e-4 (the error gives the normalised vector)",
-                 .vector = &sun_field<&sun::direction>, .check = &unit_direction});
-    r.push_back({.path = "light.sun.colour", .type = k::colour, .unit = "linear RGB", .slider = zero_up, .doc = "",
+    r.push_back(
+        {.path = "light.sun.direction",
+         .type = k::direction,
+         .domain = any_finite,
+         .slider = {slider_rule::fixed, -1.0, 1.0},
+         .doc = "toward the light; unit length within 1e-4 (the error gives the normalised vector)",
+         .vector = &sun_field<&sun::direction>,
+         .check = &unit_direction});
+    r.push_back({.path = "light.sun.colour",
+                 .type = k::colour,
+                 .unit = "linear RGB",
+                 .slider = zero_up,
+                 .doc = "",
                  .vector = &sun_field<&sun::colour>});
-    r.push_back({.path = "light.sun.intensity", .type = k::number, .domain = non_negative, .slider = zero_up,
-                 .doc = "irradiance = colour · intensity [radiance unit × sr]", .real = &sun_field<&sun::intensity>});
-    r.push_back({.path = "light.sun.shadow_steps", .type = k::integer,
-                 .domain = {key_domain::integer, 1.0, double(max_shadow_steps)}, .slider = {slider_rule::count},
-                 .doc = "the shadow ray's steps", .integer = &sun_field<&sun::shadow_steps>});
-    r.push_back({.path = "light.ambient", .type = k::colour, .unit = "radiance, linear RGB", .slider = zero_up,
-                 .default_text = "absent", .doc = "uniform sky radiance from every direction", .vector = &ambient});
+    r.push_back({.path = "light.sun.intensity",
+                 .type = k::number,
+                 .domain = non_negative,
+                 .slider = zero_up,
+                 .doc = "irradiance = colour · intensity [radiance unit × sr]",
+                 .real = &sun_field<&sun::intensity>});
+    r.push_back({.path = "light.sun.shadow_steps",
+                 .type = k::integer,
+                 .domain = {key_domain::integer, 1.0, double(max_shadow_steps)},
+                 .slider = {slider_rule::count},
+                 .doc = "the shadow ray's steps",
+                 .integer = &sun_field<&sun::shadow_steps>});
+    r.push_back({.path = "light.ambient",
+                 .type = k::colour,
+                 .unit = "radiance, linear RGB",
+                 .slider = zero_up,
+                 .default_text = "absent",
+                 .doc = "uniform sky radiance from every direction",
+                 .vector = &ambient});
 
     // ---- emission
-    r.push_back({.path = "emission.type", .type = k::choice, .doc = "picks the emission", .choices = emission_names,
-                 .chosen = [](const scene& s) { return chosen_name<&scene::emission>(s, emission_names); },
-                 .choose = [](scene& s, std::string_view n) {
-                     return choose_name<&scene::emission>(s, n, emission_names);
-                 }});
-    r.push_back({.path = "emission.density_lo", .variant = "blackbody", .type = k::number, .unit = "density",
-                 .domain = any_finite, .slider = zero_up, .doc = "mapped to `kelvin_lo`",
+    r.push_back(
+        {.path = "emission.type",
+         .type = k::choice,
+         .doc = "picks the emission",
+         .choices = emission_names,
+         .chosen = [](const scene& s) { return chosen_name<&scene::emission>(s, emission_names); },
+         .choose =
+             [](scene& s, std::string_view n) {
+                 return choose_name<&scene::emission>(s, n, emission_names);
+             }});
+    r.push_back({.path = "emission.density_lo",
+                 .variant = "blackbody",
+                 .type = k::number,
+                 .unit = "density",
+                 .domain = any_finite,
+                 .slider = zero_up,
+                 .doc = "mapped to `kelvin_lo`",
                  .real = field_of<&scene::emission, blackbody, &blackbody::density_lo>});
-    r.push_back({.path = "emission.density_hi", .variant = "blackbody", .type = k::number, .unit = "density",
-                 .domain = any_finite, .slider = zero_up, .doc = "mapped to `kelvin_hi`",
+    r.push_back({.path = "emission.density_hi",
+                 .variant = "blackbody",
+                 .type = k::number,
+                 .unit = "density",
+                 .domain = any_finite,
+                 .slider = zero_up,
+                 .doc = "mapped to `kelvin_hi`",
                  .real = field_of<&scene::emission, blackbody, &blackbody::density_hi>});
-    r.push_back({.path = "emission.kelvin_lo", .variant = "blackbody", .type = k::number, .unit = "K",
-                 .domain = positive, .fixed_because = "it fixes the blackbody table, a constant of the shader",
-                 .doc = "", .real = field_of<&scene::emission, blackbody, &blackbody::kelvin_lo>});
-    r.push_back({.path = "emission.kelvin_hi", .variant = "blackbody", .type = k::number, .unit = "K",
-                 .domain = positive, .fixed_because = "it fixes the blackbody table, a constant of the shader",
-                 .doc = "", .real = field_of<&scene::emission, blackbody, &blackbody::kelvin_hi>});
-    r.push_back({.path = "emission.lut_size", .variant = "blackbody", .type = k::integer, .unit = "entries",
+    r.push_back({.path = "emission.kelvin_lo",
+                 .variant = "blackbody",
+                 .type = k::number,
+                 .unit = "K",
+                 .domain = positive,
+                 .fixed_because = "it fixes the blackbody table, a constant of the shader",
+                 .doc = "",
+                 .real = field_of<&scene::emission, blackbody, &blackbody::kelvin_lo>});
+    r.push_back({.path = "emission.kelvin_hi",
+                 .variant = "blackbody",
+                 .type = k::number,
+                 .unit = "K",
+                 .domain = positive,
+                 .fixed_because = "it fixes the blackbody table, a constant of the shader",
+                 .doc = "",
+                 .real = field_of<&scene::emission, blackbody, &blackbody::kelvin_hi>});
+    r.push_back({.path = "emission.lut_size",
+                 .variant = "blackbody",
+                 .type = k::integer,
+                 .unit = "entries",
                  .domain = {key_domain::integer, double(min_lut_size), double(max_lut_size)},
                  .fixed_because = "the size of the blackbody table, a resource of the shader",
                  .doc = "the temperature → colour table",
                  .integer = field_of<&scene::emission, blackbody, &blackbody::lut_size>});
 
     // ---- march
-    r.push_back({.path = "march.steps", .type = k::integer, .domain = {key_domain::integer, 1.0, double(max_steps)},
-                 .slider = {slider_rule::count}, .doc = "primary steps through the medium",
+    r.push_back({.path = "march.steps",
+                 .type = k::integer,
+                 .domain = {key_domain::integer, 1.0, double(max_steps)},
+                 .slider = {slider_rule::count},
+                 .doc = "primary steps through the medium",
                  .integer = &member<&scene::march, &marching::steps>});
-    r.push_back({.path = "march.exit_transmittance", .type = k::number, .domain = unit_interval,
+    r.push_back({.path = "march.exit_transmittance",
+                 .type = k::number,
+                 .domain = unit_interval,
                  .slider = {slider_rule::fixed, 0.0, 1.0},
                  .doc = "stop once the transmittance falls below it (0 never stops)",
                  .real = &member<&scene::march, &marching::exit_transmittance>});
-    r.push_back({.path = "march.offset", .type = k::number_or_choice, .unit = "fraction of a step",
-                 .domain = unit_interval, .slider = {slider_rule::fixed, 0.0, 1.0},
-                 .doc = "the sample's place within each step (0.5 the midpoint); `\"jitter\"`: drawn per pixel",
-                 .real = &fixed_offset, .choices = {"jitter"}});
-    r.push_back({.path = "march.integrator", .type = k::choice,
-                 .doc = "`\"brume\"` (`brume::march`, shadow rays marched to the far side in graded steps), "
-                        "`\"recipe\"` (the common shader recipe, `brume::recipe_march`: per-step exp products, a "
-                        "density cut-off, a one-sample shadow), `\"recipe_marched_shadow\"` (the recipe with its "
-                        "shadow marched to the far side); the recipes are baselines for `brume report` "
-                        "(docs/report.md) and are always marched, even where a closed form exists",
-                 .choices = integrator_names,
-                 .chosen = &enum_name<&marching::integrator, &integrator_names>,
-                 .choose = &choose_enum<&marching::integrator, &integrator_names>});
-    r.push_back({.path = "march.span", .type = k::choice,
-                 .doc = "where brume's integrator marches a `grid`: `\"content\"`, over the part of each view ray "
-                        "where the grid can be non-zero (its occupied hull, a 26-sided convex bound of the voxels "
-                        "with density, then the walk of `brume::grid_content_interval` from each end to the first "
-                        "cell with content), with shadow rays ending at the hull's far side; or `\"box\"`, over the "
-                        "whole box. The images agree in the limit (the report's reference is marched over the "
-                        "box); at a given step count `\"content\"` puts every step where the density is "
-                        "(docs/report.md). Other media and the recipes ignore it",
-                 .choices = span_names,
-                 .chosen = &enum_name<&marching::span, &span_names>,
-                 .choose = &choose_enum<&marching::span, &span_names>});
-    r.push_back({.path = "march.density_cutoff", .type = k::number, .unit = "density factor", .domain = non_negative,
-                 .fixed_because = recipe_constant, .doc = "the recipes skip samples of lower density",
+    r.push_back({.path = "march.offset",
+                 .type = k::number_or_choice,
+                 .unit = "fraction of a step",
+                 .domain = unit_interval,
+                 .slider = {slider_rule::fixed, 0.0, 1.0},
+                 .doc = "the sample's place within each step (0.5 the midpoint); `\"jitter\"`: "
+                        "drawn per pixel",
+                 .real = &fixed_offset,
+                 .choices = {"jitter"}});
+    r.push_back(
+        {.path = "march.integrator",
+         .type = k::choice,
+         .doc =
+             "`\"brume\"` (`brume::march`, shadow rays marched to the far side in graded steps), "
+             "`\"recipe\"` (the common shader recipe, `brume::recipe_march`: per-step exp "
+             "products, a "
+             "density cut-off, a one-sample shadow), `\"recipe_marched_shadow\"` (the recipe with "
+             "its "
+             "shadow marched to the far side); the recipes are baselines for `brume report` "
+             "(docs/report.md) and are always marched, even where a closed form exists",
+         .choices = integrator_names,
+         .chosen = &enum_name<&marching::integrator, &integrator_names>,
+         .choose = &choose_enum<&marching::integrator, &integrator_names>});
+    r.push_back(
+        {.path = "march.span",
+         .type = k::choice,
+         .doc =
+             "where brume's integrator marches a `grid`: `\"content\"`, over the part of each view "
+             "ray "
+             "where the grid can be non-zero (its occupied hull, a 26-sided convex bound of the "
+             "voxels "
+             "with density, then the walk of `brume::grid_content_interval` from each end to the "
+             "first "
+             "cell with content), with shadow rays ending at the hull's far side; or `\"box\"`, "
+             "over the "
+             "whole box. The images agree in the limit (the report's reference is marched over the "
+             "box); at a given step count `\"content\"` puts every step where the density is "
+             "(docs/report.md). Other media and the recipes ignore it",
+         .choices = span_names,
+         .chosen = &enum_name<&marching::span, &span_names>,
+         .choose = &choose_enum<&marching::span, &span_names>});
+    r.push_back({.path = "march.density_cutoff",
+                 .type = k::number,
+                 .unit = "density factor",
+                 .domain = non_negative,
+                 .fixed_because = recipe_constant,
+                 .doc = "the recipes skip samples of lower density",
                  .real = &member<&scene::march, &marching::density_cutoff>});
-    r.push_back({.path = "march.shadow_distance", .type = k::number, .unit = "scene units", .domain = positive,
-                 .fixed_because = recipe_constant, .doc = "where `\"recipe\"` takes its one shadow sample toward the sun",
+    r.push_back({.path = "march.shadow_distance",
+                 .type = k::number,
+                 .unit = "scene units",
+                 .domain = positive,
+                 .fixed_because = recipe_constant,
+                 .doc = "where `\"recipe\"` takes its one shadow sample toward the sun",
                  .real = &member<&scene::march, &marching::shadow_distance>});
 
     // ---- camera, image
-    r.push_back({.path = "camera.eye", .type = k::vector, .unit = "scene units", .domain = coordinate,
-                 .slider = around, .doc = "", .vector = &member<&scene::camera, &camera::eye>});
-    r.push_back({.path = "camera.target", .type = k::vector, .unit = "scene units", .domain = coordinate,
-                 .slider = around, .doc = "not equal to `eye`", .vector = &member<&scene::camera, &camera::target>,
+    r.push_back({.path = "camera.eye",
+                 .type = k::vector,
+                 .unit = "scene units",
+                 .domain = coordinate,
+                 .slider = around,
+                 .doc = "",
+                 .vector = &member<&scene::camera, &camera::eye>});
+    r.push_back({.path = "camera.target",
+                 .type = k::vector,
+                 .unit = "scene units",
+                 .domain = coordinate,
+                 .slider = around,
+                 .doc = "not equal to `eye`",
+                 .vector = &member<&scene::camera, &camera::target>,
                  .check = &camera_target});
-    r.push_back({.path = "camera.up", .type = k::vector, .domain = any_finite, .slider = around,
-                 .doc = "non-zero, not parallel to target − eye", .vector = &member<&scene::camera, &camera::up>,
+    r.push_back({.path = "camera.up",
+                 .type = k::vector,
+                 .domain = any_finite,
+                 .slider = around,
+                 .doc = "non-zero, not parallel to target − eye",
+                 .vector = &member<&scene::camera, &camera::up>,
                  .check = &camera_up});
-    r.push_back({.path = "camera.fov_y", .type = k::number, .unit = "degrees", .domain = {key_domain::open, 0.0, 180.0},
+    r.push_back({.path = "camera.fov_y",
+                 .type = k::number,
+                 .unit = "degrees",
+                 .domain = {key_domain::open, 0.0, 180.0},
                  .slider = {slider_rule::fixed, 1.0, 179.0},
                  .doc = "the full vertical field of view; the kernels take tan(fov_y / 2) "
                         "(`brume::scenes::tan_half_fov_y`)",
                  .real = &member<&scene::camera, &camera::fov_y>});
-    r.push_back({.path = "image.width", .type = k::integer, .unit = "pixels",
+    r.push_back({.path = "image.width",
+                 .type = k::integer,
+                 .unit = "pixels",
                  .domain = {key_domain::integer, 1.0, double(max_image_size)},
-                 .fixed_because = "the image's size, a resource of the render", .doc = "",
+                 .fixed_because = "the image's size, a resource of the render",
+                 .doc = "",
                  .integer = &member<&scene::image, &image_size::width>});
-    r.push_back({.path = "image.height", .type = k::integer, .unit = "pixels",
+    r.push_back({.path = "image.height",
+                 .type = k::integer,
+                 .unit = "pixels",
                  .domain = {key_domain::integer, 1.0, double(max_image_size)},
-                 .fixed_because = "the image's size, a resource of the render", .doc = "",
+                 .fixed_because = "the image's size, a resource of the render",
+                 .doc = "",
                  .integer = &member<&scene::image, &image_size::height>});
 
     // ---- top level
-    r.push_back({.path = "brume_scene", .type = k::integer, .default_text = "required",
-                 .doc = "the version of this schema: `1`. A file without it, or with another version, is refused"});
-    r.push_back({.path = "medium", .type = k::object, .default_text = "required",
+    r.push_back({.path = "brume_scene",
+                 .type = k::integer,
+                 .default_text = "required",
+                 .doc = "the version of this schema: `1`. A file without it, or with another "
+                        "version, is refused"});
+    r.push_back({.path = "medium",
+                 .type = k::object,
+                 .default_text = "required",
                  .doc = "what fills space; its `type` picks one of the media below"});
-    r.push_back({.path = "phase", .type = k::object, .default_text = "isotropic", .doc = "the phase function"});
-    r.push_back({.path = "light", .type = k::object, .default_text = "no light",
+    r.push_back({.path = "phase",
+                 .type = k::object,
+                 .default_text = "isotropic",
+                 .doc = "the phase function"});
+    r.push_back({.path = "light",
+                 .type = k::object,
+                 .default_text = "no light",
                  .doc = "a sun and an ambient term, each optional"});
-    r.push_back({.path = "emission", .type = k::object, .default_text = "none", .doc = "light the medium emits"});
-    r.push_back({.path = "march", .type = k::object, .default_text = "see below", .doc = "how the view ray is sampled"});
-    r.push_back({.path = "camera", .type = k::object, .default_text = "see below", .doc = "a pinhole camera"});
-    r.push_back({.path = "image", .type = k::object, .default_text = "96 × 64", .doc = "the image size in pixels"});
-    r.push_back({.path = "background", .type = k::colour, .unit = "linear RGB", .slider = zero_up,
-                 .doc = "radiance behind the medium", .vector = &background});
-    r.push_back({.path = "tweakable", .type = k::paths, .default_text = "[]",
+    r.push_back({.path = "emission",
+                 .type = k::object,
+                 .default_text = "none",
+                 .doc = "light the medium emits"});
+    r.push_back({.path = "march",
+                 .type = k::object,
+                 .default_text = "see below",
+                 .doc = "how the view ray is sampled"});
+    r.push_back({.path = "camera",
+                 .type = k::object,
+                 .default_text = "see below",
+                 .doc = "a pinhole camera"});
+    r.push_back({.path = "image",
+                 .type = k::object,
+                 .default_text = "96 × 64",
+                 .doc = "the image size in pixels"});
+    r.push_back({.path = "background",
+                 .type = k::colour,
+                 .unit = "linear RGB",
+                 .slider = zero_up,
+                 .doc = "radiance behind the medium",
+                 .vector = &background});
+    r.push_back({.path = "tweakable",
+                 .type = k::paths,
+                 .default_text = "[]",
                  .doc = "paths of values kept as shader uniforms (see [Tweakables](#tweakables))"});
     return r;
 }
@@ -557,10 +835,12 @@ inline const std::vector<scene_key>& scene_keys() {
 
 /// The rows of the object at `section` ("" the top level, "medium", "light.sun") for its
 /// variant (a row of variant "" belongs to every variant).
-inline std::vector<const scene_key*> keys_of(std::string_view section, std::string_view variant = "") {
+inline std::vector<const scene_key*> keys_of(std::string_view section,
+                                             std::string_view variant = "") {
     std::vector<const scene_key*> out;
     for (const scene_key& k : scene_keys())
-        if (k.section() == section && (k.variant.empty() || k.variant == variant)) out.push_back(&k);
+        if (k.section() == section && (k.variant.empty() || k.variant == variant))
+            out.push_back(&k);
     return out;
 }
 
@@ -568,7 +848,8 @@ inline std::vector<const scene_key*> keys_of(std::string_view section, std::stri
 /// takes the first row of the path); nullptr if none.
 inline const scene_key* find_key(std::string_view path, std::string_view variant = "") {
     for (const scene_key& k : scene_keys())
-        if (k.path == path && (variant.empty() || k.variant.empty() || k.variant == variant)) return &k;
+        if (k.path == path && (variant.empty() || k.variant.empty() || k.variant == variant))
+            return &k;
     return nullptr;
 }
 
@@ -638,12 +919,23 @@ inline void validate_key(const scene_key& k, const scene& s) {
     if (k.real) {
         if (const double* v = k.real(m)) {
             switch (d.kind) {
-                case key_domain::finite: require_finite(path, *v, d.magnitude); break;
-                case key_domain::at_least: require_at_least(path, *v, d.lo, d.magnitude); break;
-                case key_domain::above: require_above(path, *v, d.lo, d.magnitude); break;
-                case key_domain::open: require_open(path, *v, d.lo, d.hi); break;
-                case key_domain::closed: require_closed(path, *v, d.lo, d.hi); break;
-                default: break;
+                case key_domain::finite:
+                    require_finite(path, *v, d.magnitude);
+                    break;
+                case key_domain::at_least:
+                    require_at_least(path, *v, d.lo, d.magnitude);
+                    break;
+                case key_domain::above:
+                    require_above(path, *v, d.lo, d.magnitude);
+                    break;
+                case key_domain::open:
+                    require_open(path, *v, d.lo, d.hi);
+                    break;
+                case key_domain::closed:
+                    require_closed(path, *v, d.lo, d.hi);
+                    break;
+                default:
+                    break;
             }
         }
     } else if (k.integer) {
@@ -681,8 +973,9 @@ inline void validate(const scene& s) {
         if (valid.count(t) == 0) {
             std::string list;
             for (const std::string& v : valid) list += (list.empty() ? "" : ", ") + v;
-            throw scene_error("tweakable",
-                              "\"" + t + "\" is not a tweakable value of this scene; " + "it offers: " + list);
+            throw scene_error(
+                "tweakable",
+                "\"" + t + "\" is not a tweakable value of this scene; " + "it offers: " + list);
         }
 }
 

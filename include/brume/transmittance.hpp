@@ -26,11 +26,17 @@ namespace detail {
 
 /// Below this argument the series is used; at x ≥ ln 2, e^(−x) ≤ 1/2, so 1 − e^(−x) loses at
 /// most one bit to cancellation.
-template <class F> F series_threshold() { return F(0.693147180559945309417232121458176568); }
+template <class F>
+F series_threshold() {
+    return F(0.693147180559945309417232121458176568);
+}
 
 /// Number of Taylor terms needed for 1 − e^(−x) = x·Σ_{k≥0} (−x)^k/(k+1)! to reach full
 /// precision at |x| = ln 2: 10 terms leave a truncation below 2^−26 (float), 17 below 2^−56.
-template <class F> constexpr int series_terms() { return scalar_traits<F>::mantissa_bits > 24 ? 17 : 10; }
+template <class F>
+constexpr int series_terms() {
+    return scalar_traits<F>::mantissa_bits > 24 ? 17 : 10;
+}
 
 /// Σ_{k=0}^{n−1} (−x)^k/(k+1)!  =  (1 − e^(−x))/x  for small |x|, in Horner form.
 template <class F>
@@ -63,12 +69,14 @@ F one_minus_exp_over_x_series(F x) {
 /// GLSL: brume_one_minus_exp
 template <class F>
 F one_minus_exp(F x) {
-    return call_function<F, describe::one_minus_exp>([](F x_) {
-        using G = decltype(x_);
-        G small = x_ * detail::one_minus_exp_over_x_series(x_);
-        G large = G(1) - exp(-x_);
-        return select(abs(x_) < detail::series_threshold<G>(), small, large);
-    }, x);
+    return call_function<F, describe::one_minus_exp>(
+        [](F x_) {
+            using G = decltype(x_);
+            G small = x_ * detail::one_minus_exp_over_x_series(x_);
+            G large = G(1) - exp(-x_);
+            return select(abs(x_) < detail::series_threshold<G>(), small, large);
+        },
+        x);
 }
 
 /// (1 − e^(−x))/x, the mean transmittance across a layer of optical depth x; 1 at x = 0.
@@ -81,14 +89,16 @@ F one_minus_exp(F x) {
 /// GLSL: brume_one_minus_exp_over_x
 template <class F>
 F one_minus_exp_over_x(F x) {
-    return call_function<F, describe::one_minus_exp_over_x>([](F x_) {
-        using G = decltype(x_);
-        G small = detail::one_minus_exp_over_x_series(x_);
-        // The divisor is kept away from 0 in the branch that discards it, so no 0/0 is formed.
-        G safe_x = select(abs(x_) < detail::series_threshold<G>(), G(1), x_);
-        G large = (G(1) - exp(-x_)) / safe_x;
-        return select(abs(x_) < detail::series_threshold<G>(), small, large);
-    }, x);
+    return call_function<F, describe::one_minus_exp_over_x>(
+        [](F x_) {
+            using G = decltype(x_);
+            G small = detail::one_minus_exp_over_x_series(x_);
+            // The divisor is kept away from 0 in the branch that discards it, so no 0/0 is formed.
+            G safe_x = select(abs(x_) < detail::series_threshold<G>(), G(1), x_);
+            G large = (G(1) - exp(-x_)) / safe_x;
+            return select(abs(x_) < detail::series_threshold<G>(), small, large);
+        },
+        x);
 }
 
 /// Optical depth τ = σt·d of a homogeneous segment; exactly 0 when either factor is 0, so a
@@ -112,9 +122,9 @@ F optical_depth(F sigma_t, F distance) {
 /// GLSL: brume_transmittance
 template <class F>
 F transmittance(F sigma_t, F distance) {
-    return call_function<F, describe::transmittance>([](F sigma_t_, F distance_) {
-        return exp(-optical_depth(sigma_t_, distance_));
-    }, sigma_t, distance);
+    return call_function<F, describe::transmittance>(
+        [](F sigma_t_, F distance_) { return exp(-optical_depth(sigma_t_, distance_)); }, sigma_t,
+        distance);
 }
 
 /// Beer–Lambert transmittance through exp2, the cheaper variant shader authors reach for:
@@ -128,10 +138,13 @@ F transmittance(F sigma_t, F distance) {
 /// GLSL: brume_transmittance_exp2
 template <class F>
 F transmittance_exp2(F sigma_t, F distance) {
-    return call_function<F, describe::transmittance_exp2>([](F sigma_t_, F distance_) {
-        using G = decltype(sigma_t_);
-        return exp2(-(G(1.44269504088896340735992468100189214) * optical_depth(sigma_t_, distance_)));
-    }, sigma_t, distance);
+    return call_function<F, describe::transmittance_exp2>(
+        [](F sigma_t_, F distance_) {
+            using G = decltype(sigma_t_);
+            return exp2(
+                -(G(1.44269504088896340735992468100189214) * optical_depth(sigma_t_, distance_)));
+        },
+        sigma_t, distance);
 }
 
 /// Transmittance of an accumulated optical depth (τ ≥ 0). Marching keeps τ as a running sum
@@ -241,11 +254,11 @@ struct one_minus_exp {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "x ∈ {0, +∞} ∪ [1e-12, 1e6] ∪ 800 floats at ln 2 ∪ [−50, −1e-12]",
-        .stable_form = "Horner Taylor series for \\|x\\| < ln 2, 1 − e^(−x) above",
-        .reference = "−expm1l(−x)",
-        .extra = in_both([]<class F>() { return exp_arguments<F>(true); }),
-        .ref = [](const record& r) { return one(ref_one_minus_exp(ld(r[0]))); },
-        .lo = -signed_range};
+                .stable_form = "Horner Taylor series for \\|x\\| < ln 2, 1 − e^(−x) above",
+                .reference = "−expm1l(−x)",
+                .extra = in_both([]<class F>() { return exp_arguments<F>(true); }),
+                .ref = [](const record& r) { return one(ref_one_minus_exp(ld(r[0]))); },
+                .lo = -signed_range};
     }
     static void evaluate(auto& a) { a.out(brume::one_minus_exp(a.f())); }
 };
@@ -267,10 +280,10 @@ struct one_minus_exp_over_x {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "x ∈ {0, +∞} ∪ [1e-12, 1e6] ∪ 800 floats at ln 2 ∪ [0, 4]",
-        .stable_form = "the same series without the factor x; divisor kept ≠ 0 by select",
-        .reference = "−expm1l(−x)/x",
-        .extra = in_both([]<class F>() { return exp_arguments<F>(false); }),
-        .ref = [](const record& r) { return one(ref_one_minus_exp_over_x(ld(r[0]))); }};
+                .stable_form = "the same series without the factor x; divisor kept ≠ 0 by select",
+                .reference = "−expm1l(−x)/x",
+                .extra = in_both([]<class F>() { return exp_arguments<F>(false); }),
+                .ref = [](const record& r) { return one(ref_one_minus_exp_over_x(ld(r[0]))); }};
     }
     static void evaluate(auto& a) { a.out(brume::one_minus_exp_over_x(a.f())); }
 };
@@ -281,19 +294,20 @@ struct optical_depth {
     static constexpr bool boundary = false;
     static kernel::description describe() {
         using namespace kernel::domains;
-        return {.params = {kernel::real("sigma_t", coefficient_draw(), {0.0f, 1e-12f, 1e6f, flt_min}),
-                           kernel::real("distance", coefficient_draw(), {0.0f, 1e-6f, 1e3f})},
-                .tolerance = {kernel::flush_floor, "1 ulp: one product"}};
+        return {
+            .params = {kernel::real("sigma_t", coefficient_draw(), {0.0f, 1e-12f, 1e6f, flt_min}),
+                       kernel::real("distance", coefficient_draw(), {0.0f, 1e-6f, 1e3f})},
+            .tolerance = {kernel::flush_floor, "1 ulp: one product"}};
     }
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.stable_form = "σt·d, exactly 0 (selected) when σt or d is 0",
-        .reference = "σt·d",
-        .ref = [](const record& r) {
-            return one(r[0] > 0 && r[1] > 0 ? ld(r[0]) * ld(r[1]) : 0);
-        }};
+                .reference = "σt·d",
+                .ref = [](const record& r) {
+                    return one(r[0] > 0 && r[1] > 0 ? ld(r[0]) * ld(r[1]) : 0);
+                }};
     }
     static void evaluate(auto& a) {
         auto s = a.f();
@@ -324,13 +338,14 @@ struct transmittance {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "σt ∈ {0} ∪ [1e-6, 1e4], d ∈ {0} ∪ [1e-4, 1e2] (τ to 1e6)",
-        .stable_form = "exp(−τ), τ exactly 0 when σt or d is 0",
-        .reference = "expl(−σt·d)",
-        .extra = in_both([]<class F>() { return samples_transmittance<F>(); }),
-        .ref = [](const record& r) {
-            return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
-        },
-        .hi = 1};
+                .stable_form = "exp(−τ), τ exactly 0 when σt or d is 0",
+                .reference = "expl(−σt·d)",
+                .extra = in_both([]<class F>() { return samples_transmittance<F>(); }),
+                .ref =
+                    [](const record& r) {
+                        return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
+                    },
+                .hi = 1};
     }
     static void evaluate(auto& a) {
         auto s = a.f();
@@ -346,8 +361,9 @@ struct transmittance_exp2 {
     static constexpr bool boundary = true;
     static kernel::description describe() {
         kernel::description d = transmittance::describe();
-        d.tolerance.derivation = "exp2(-1.44 tau): 3 + 2.9 tau ulp, + 2.4..4.3 tau ulp from the "
-                                 "two products' rounding";
+        d.tolerance.derivation =
+            "exp2(-1.44 tau): 3 + 2.9 tau ulp, + 2.4..4.3 tau ulp from the "
+            "two products' rounding";
         return d;
     }
     /// What the measurement of docs/numerics.md adds to this description
@@ -355,14 +371,15 @@ struct transmittance_exp2 {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.domain = "as transmittance",
-        .stable_form = "exp2(−log2(e)·τ), τ exactly 0 when σt or d is 0",
-        .reference = "expl(−σt·d)",
-        .extra = in_both([]<class F>() { return samples_transmittance<F>(); }),
-        .ref = [](const record& r) {
-            return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
-        },
-        .hi = 1,
-        .stands_in_for = {"transmittance"}};
+                .stable_form = "exp2(−log2(e)·τ), τ exactly 0 when σt or d is 0",
+                .reference = "expl(−σt·d)",
+                .extra = in_both([]<class F>() { return samples_transmittance<F>(); }),
+                .ref =
+                    [](const record& r) {
+                        return one(r[0] > 0 && r[1] > 0 ? std::exp(-(ld(r[0]) * ld(r[1]))) : 1);
+                    },
+                .hi = 1,
+                .stands_in_for = {"transmittance"}};
     }
     static void evaluate(auto& a) {
         auto s = a.f();
@@ -386,9 +403,9 @@ struct transmittance_from_optical_depth {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.stable_form = "exp(−τ) of the summed depth",
-        .reference = "expl(−τ)",
-        .ref = [](const record& r) { return one(std::exp(-ld(r[0]))); },
-        .hi = 1};
+                .reference = "expl(−τ)",
+                .ref = [](const record& r) { return one(std::exp(-ld(r[0]))); },
+                .hi = 1};
     }
     static void evaluate(auto& a) { a.out(brume::transmittance_from_optical_depth(a.f())); }
 };
@@ -409,10 +426,10 @@ struct accumulate_optical_depth {
     static kernel::numerics::kernel_spec numerics() {
         using namespace kernel::numerics;
         return {.stable_form = "τ + σt·d, the product as optical_depth",
-        .reference = "τ + σt·d",
-        .ref = [](const record& r) {
-            return one(ld(r[0]) + (r[1] > 0 && r[2] > 0 ? ld(r[1]) * ld(r[2]) : 0));
-        }};
+                .reference = "τ + σt·d",
+                .ref = [](const record& r) {
+                    return one(ld(r[0]) + (r[1] > 0 && r[2] > 0 ? ld(r[1]) * ld(r[2]) : 0));
+                }};
     }
     static void evaluate(auto& a) {
         auto t = a.f();
@@ -427,7 +444,6 @@ struct accumulate_optical_depth {
 using transmittance_kernels =
     kernel::list<describe::one_minus_exp, describe::one_minus_exp_over_x, describe::optical_depth,
                  describe::transmittance, describe::transmittance_exp2,
-                 describe::transmittance_from_optical_depth,
-                 describe::accumulate_optical_depth>;
+                 describe::transmittance_from_optical_depth, describe::accumulate_optical_depth>;
 
 }  // namespace brume

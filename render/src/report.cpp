@@ -24,9 +24,12 @@ namespace sc = brume::scenes;
 
 const char* backend_name(backend b) {
     switch (b) {
-        case backend::vulkan: return "vulkan";
-        case backend::gles: return "gles";
-        default: return "native";
+        case backend::vulkan:
+            return "vulkan";
+        case backend::gles:
+            return "gles";
+        default:
+            return "native";
     }
 }
 
@@ -64,17 +67,19 @@ sc::scene apply(const sc::scene& base, const setting& k) {
         s.march.offset = fixed ? *fixed : 0.5;
     }
     if (s.light.sun_light) s.light.sun_light->shadow_steps = k.shadow_steps;
-    if (auto* e = std::get_if<sc::blackbody>(&s.emission); e && k.lut_size > 0) e->lut_size = k.lut_size;
+    if (auto* e = std::get_if<sc::blackbody>(&s.emission); e && k.lut_size > 0)
+        e->lut_size = k.lut_size;
     return s;
 }
 
 bool has_closed_form(const sc::scene& s) {
-    return std::holds_alternative<sc::homogeneous_box>(s.medium) || std::holds_alternative<sc::height_fog>(s.medium);
+    return std::holds_alternative<sc::homogeneous_box>(s.medium) ||
+           std::holds_alternative<sc::height_fog>(s.medium);
 }
 
 std::string label(const setting& k) {
-    std::string s = std::string(sc::integrator_name(k.method)) + (k.closed_form ? " closed form" : "") +
-                    " N=" + std::to_string(k.steps);
+    std::string s = std::string(sc::integrator_name(k.method)) +
+                    (k.closed_form ? " closed form" : "") + " N=" + std::to_string(k.steps);
     if (k.method != sc::integrator::recipe) s += " S=" + std::to_string(k.shadow_steps);
     s += " " + offset_name(k) + " exit=" + num(k.exit_transmittance);
     if (k.lut_size > 0) s += " lut=" + std::to_string(k.lut_size);
@@ -82,7 +87,8 @@ std::string label(const setting& k) {
 }
 
 std::vector<std::string> setting_keys(const setting& k) {
-    std::vector<std::string> keys = {"march.integrator", "march.steps", "march.exit_transmittance", "march.offset"};
+    std::vector<std::string> keys = {"march.integrator", "march.steps", "march.exit_transmittance",
+                                     "march.offset"};
     if (k.method != sc::integrator::brume) keys.push_back("march.density_cutoff");
     if (k.method == sc::integrator::recipe) keys.push_back("march.shadow_distance");
     if (k.method != sc::integrator::recipe) keys.push_back("light.sun.shadow_steps");
@@ -92,7 +98,8 @@ std::vector<std::string> setting_keys(const setting& k) {
 
 // ---- Sweep ----------------------------------------------------------------------------------
 
-std::vector<int> parse_int_range(const std::string& text, const std::string& what, int min, int max) {
+std::vector<int> parse_int_range(const std::string& text, const std::string& what, int min,
+                                 int max) {
     auto to_int = [&](const std::string& t) {
         std::size_t used = 0;
         long v = 0;
@@ -102,8 +109,9 @@ std::vector<int> parse_int_range(const std::string& text, const std::string& wha
             used = 0;
         }
         if (used == 0 || used != t.size())
-            throw report_error(what + ": '" + t + "' is not an integer (expected LO..HI, powers of "
-                                      "two from LO to HI, or a comma list such as 8,16,64)");
+            throw report_error(what + ": '" + t +
+                               "' is not an integer (expected LO..HI, powers of "
+                               "two from LO to HI, or a comma list such as 8,16,64)");
         if (v < min || v > max)
             throw report_error(what + ": " + t + " is outside [" + std::to_string(min) + ", " +
                                std::to_string(max) + "]");
@@ -115,7 +123,8 @@ std::vector<int> parse_int_range(const std::string& text, const std::string& wha
     if (dots != std::string::npos) {
         const int lo = to_int(text.substr(0, dots)), hi = to_int(text.substr(dots + 2));
         if (lo > hi)
-            throw report_error(what + ": the range " + text + " is inverted (LO must not exceed HI)");
+            throw report_error(what + ": the range " + text +
+                               " is inverted (LO must not exceed HI)");
         for (long v = lo; v <= hi; v *= 2) out.push_back(int(v));
         return out;
     }
@@ -174,10 +183,14 @@ std::vector<setting> settings_of(const sweep& w, const sc::scene& base) {
             }
     }
     // The shipped shader: brume with the scene's closed forms, at the scene's own values.
-    if (has_closed_form(base) &&
-        std::find(w.integrators.begin(), w.integrators.end(), sc::integrator::brume) != w.integrators.end()) {
-        setting k{sc::integrator::brume, n0, s0, std::holds_alternative<sc::jittered>(base.march.offset),
-                  base.march.exit_transmittance, lut};
+    if (has_closed_form(base) && std::find(w.integrators.begin(), w.integrators.end(),
+                                           sc::integrator::brume) != w.integrators.end()) {
+        setting k{sc::integrator::brume,
+                  n0,
+                  s0,
+                  std::holds_alternative<sc::jittered>(base.march.offset),
+                  base.march.exit_transmittance,
+                  lut};
         k.closed_form = true;
         add(k);
     }
@@ -276,7 +289,8 @@ void save_cache(const std::filesystem::path& file, const reference& r) {
       << sc::format_number(r.richardson) << " " << (r.converged ? 1 : 0) << "\n"
       << r.kind << "\n";
     std::string bytes = h.str();
-    bytes.append(reinterpret_cast<const char*>(r.img.rgba.data()), r.img.rgba.size() * sizeof(float));
+    bytes.append(reinterpret_cast<const char*>(r.img.rgba.data()),
+                 r.img.rgba.size() * sizeof(float));
     std::filesystem::create_directories(file.parent_path());
     io::write_file(file, bytes);
 }
@@ -303,7 +317,8 @@ std::optional<reference> load_cache(const std::filesystem::path& file, const std
     r.converged = converged != 0;
     std::getline(in, r.kind);
     r.img.rgba.resize(std::size_t(r.img.width) * std::size_t(r.img.height) * 4);
-    in.read(reinterpret_cast<char*>(r.img.rgba.data()), std::streamsize(r.img.rgba.size() * sizeof(float)));
+    in.read(reinterpret_cast<char*>(r.img.rgba.data()),
+            std::streamsize(r.img.rgba.size() * sizeof(float)));
     if (!in || in.peek() != std::char_traits<char>::eof()) return std::nullopt;
     r.cached = true;
     r.cache_key = key;
@@ -316,16 +331,20 @@ std::string reference_key(const sc::scene& s, const reference_options& o) {
     const sc::scene r = reference_scene(s, 0, 0);
     std::string text = "reference v2;";
     sc::bind_values<double>(r, recording_source{&text});
-    text += "medium=" + std::to_string(r.medium.index()) + ";phase=" + std::to_string(r.phase.index()) +
+    text += "medium=" + std::to_string(r.medium.index()) +
+            ";phase=" + std::to_string(r.phase.index()) +
             ";sun=" + std::to_string(r.light.sun_light.has_value()) +
             ";ambient=" + std::to_string(r.light.ambient.has_value()) +
-            ";emission=" + std::to_string(r.emission.index()) + ";image=" +
-            std::to_string(r.image.width) + "x" + std::to_string(r.image.height) + ";";
-    if (const auto* n = std::get_if<sc::noise_cloud>(&r.medium)) text += "octaves=" + std::to_string(n->octaves) + ";";
+            ";emission=" + std::to_string(r.emission.index()) +
+            ";image=" + std::to_string(r.image.width) + "x" + std::to_string(r.image.height) + ";";
+    if (const auto* n = std::get_if<sc::noise_cloud>(&r.medium))
+        text += "octaves=" + std::to_string(n->octaves) + ";";
     if (const auto* b = std::get_if<sc::blackbody>(&r.emission))
-        text += "kelvin=" + sc::format_number(b->kelvin_lo) + "," + sc::format_number(b->kelvin_hi) + ";";
-    text += "tolerance=" + sc::format_number(o.tolerance) + ";start=" + std::to_string(o.start_steps) +
-            "," + std::to_string(o.start_shadow_steps) + ";max=" + std::to_string(o.max_steps) + ";";
+        text += "kelvin=" + sc::format_number(b->kelvin_lo) + "," +
+                sc::format_number(b->kelvin_hi) + ";";
+    text += "tolerance=" + sc::format_number(o.tolerance) +
+            ";start=" + std::to_string(o.start_steps) + "," + std::to_string(o.start_shadow_steps) +
+            ";max=" + std::to_string(o.max_steps) + ";";
     std::uint64_t h = fnv1a(14695981039346656037ull, text.data(), text.size());
     if (const auto* g = std::get_if<sc::density_grid>(&r.medium)) {
         h = fnv1a(h, g->dimensions.data(), sizeof g->dimensions);
@@ -354,8 +373,9 @@ reference make_reference(const sc::scene& s, const reference_options& o) {
         r.kind = "closed form (homogeneous box, double)";
     } else {
         const bool fog = std::holds_alternative<sc::height_fog>(s.medium);
-        r.kind = fog ? "brume march in double, converged; transmittance and sun shadow in closed form"
-                     : "brume march in double, converged";
+        r.kind =
+            fog ? "brume march in double, converged; transmittance and sun shadow in closed form"
+                : "brume march in double, converged";
         int n = o.start_steps, ss = o.start_shadow_steps;
         render::image prev = render::render_scene_double(reference_scene(s, n, ss), o.threads);
         double prev_change = 0.0;
@@ -366,7 +386,9 @@ reference make_reference(const sc::scene& s, const reference_options& o) {
             }
             n *= 2;
             ss = std::min(ss * 2, sc::max_shadow_steps);
-            if (o.log) o.log("reference: " + std::to_string(n) + " steps, " + std::to_string(ss) + " shadow steps");
+            if (o.log)
+                o.log("reference: " + std::to_string(n) + " steps, " + std::to_string(ss) +
+                      " shadow steps");
             render::image next = render::render_scene_double(reference_scene(s, n, ss), o.threads);
             const double change = report::compare(prev, next, s.background).relative_rmse;
             if (prev_change > 0.0 && change > 0.0) r.order = std::log2(prev_change / change);
@@ -405,10 +427,14 @@ std::string scene_name_of(const sc::scene& s) {
     return std::visit(
         [](const auto& m) -> std::string {
             using M = std::decay_t<decltype(m)>;
-            if constexpr (std::is_same_v<M, sc::homogeneous_box>) return "homogeneous box";
-            else if constexpr (std::is_same_v<M, sc::height_fog>) return "height fog";
-            else if constexpr (std::is_same_v<M, sc::density_grid>) return "grid";
-            else return "noise";
+            if constexpr (std::is_same_v<M, sc::homogeneous_box>)
+                return "homogeneous box";
+            else if constexpr (std::is_same_v<M, sc::height_fog>)
+                return "height fog";
+            else if constexpr (std::is_same_v<M, sc::density_grid>)
+                return "grid";
+            else
+                return "noise";
         },
         s.medium);
 }
@@ -440,7 +466,8 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
     r.ref = make_reference(s, o.ref);
 
     gpu::session_options so;
-    so.vulkan = std::find(o.backends.begin(), o.backends.end(), backend::vulkan) != o.backends.end();
+    so.vulkan =
+        std::find(o.backends.begin(), o.backends.end(), backend::vulkan) != o.backends.end();
     so.gles = std::find(o.backends.begin(), o.backends.end(), backend::gles) != o.backends.end();
     so.device_clocks = o.gpu_queries;
     gpu::session gpus(so);
@@ -451,16 +478,21 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
         std::string m;
         if (b == backend::native) {
             m = "native: wall time of a render on " +
-                std::to_string(o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency())) + " threads";
+                std::to_string(o.threads ? o.threads
+                                         : std::max(1u, std::thread::hardware_concurrency())) +
+                " threads";
         } else {
-            const gpu::gpu_path p = b == backend::vulkan ? gpu::gpu_path::vulkan : gpu::gpu_path::gles;
+            const gpu::gpu_path p =
+                b == backend::vulkan ? gpu::gpu_path::vulkan : gpu::gpu_path::gles;
             if (const gpu::error* e = gpus.failure(p)) {
                 // A GPU path the machine lacks is skipped when several were asked for.
-                if (o.backends.size() == 1) throw report_error(std::string(backend_name(b)) + ": " + e->what());
+                if (o.backends.size() == 1)
+                    throw report_error(std::string(backend_name(b)) + ": " + e->what());
                 r.skipped.push_back(std::string(backend_name(b)) + ": " + e->what());
                 continue;
             }
-            m = std::string(backend_name(b)) + " (" + gpus.device_name(p) + "): " + gpus.timing_method(p);
+            m = std::string(backend_name(b)) + " (" + gpus.device_name(p) +
+                "): " + gpus.timing_method(p);
         }
         method += (method.empty() ? "" : "; ") + m;
         r.backends.push_back(b);
@@ -476,7 +508,8 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
         row& w = r.rows[i];
         const sc::scene run_scene = apply(s, w.s);
         if (o.progress)
-            o.progress("[" + std::to_string(i + 1) + "/" + std::to_string(r.rows.size()) + "] " + label(w.s));
+            o.progress("[" + std::to_string(i + 1) + "/" + std::to_string(r.rows.size()) + "] " +
+                       label(w.s));
         for (backend b : r.backends) {
             // Each backend's errors from its own image, the warm-up's.
             auto measure = [&](render::image& img) {
@@ -486,7 +519,8 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
             std::vector<double> times;
             std::set<std::string> methods;
             if (b == backend::native) {
-                render::image img = render::render_scene_native(run_scene, o.threads, {}, form_of(w.s));
+                render::image img =
+                    render::render_scene_native(run_scene, o.threads, {}, form_of(w.s));
                 measure(img);
                 for (int k = 0; k < repeats; ++k) {
                     const auto t0 = std::chrono::steady_clock::now();
@@ -499,8 +533,9 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
                 for (int k = 0; k <= repeats; ++k) {
                     double t = 0.0;
                     const char* how = "";
-                    render::image img = b == backend::vulkan ? render::run_scene_vulkan(*vk, p, run_scene, &t, &how)
-                                                             : render::run_scene_gles(*gl, p, run_scene, &t, &how);
+                    render::image img = b == backend::vulkan
+                                            ? render::run_scene_vulkan(*vk, p, run_scene, &t, &how)
+                                            : render::run_scene_gles(*gl, p, run_scene, &t, &how);
                     if (k == 0) {
                         measure(img);
                         continue;
@@ -510,14 +545,16 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
                 }
             }
             w.ms[int(b)] = median(times) * 1e3;
-            for (const std::string& m : methods) w.timing[int(b)] += (w.timing[int(b)].empty() ? "" : "+") + m;
+            for (const std::string& m : methods)
+                w.timing[int(b)] += (w.timing[int(b)].empty() ? "" : "+") + m;
         }
         w.e = w.per[int(r.ranked)];
     }
     for (backend b : r.backends) {
         std::set<std::string> seen;
         for (const row& w : r.rows) seen.insert(w.timing[int(b)]);
-        for (const std::string& m : seen) r.timing[int(b)] += (r.timing[int(b)].empty() ? "" : "+") + m;
+        for (const std::string& m : seen)
+            r.timing[int(b)] += (r.timing[int(b)].empty() ? "" : "+") + m;
     }
 
     // How well the estimate predicted: the factor between estimate and measurement.
@@ -525,7 +562,8 @@ result run(const sc::scene& s, const std::vector<setting>& settings, const optio
     for (const row& w : r.rows)
         if (std::isfinite(w.estimate) && w.estimate > 0.0 && w.e.relative_rmse > 0.0 &&
             std::isfinite(w.e.relative_rmse))
-            factors.push_back(std::max(w.estimate / w.e.relative_rmse, w.e.relative_rmse / w.estimate));
+            factors.push_back(
+                std::max(w.estimate / w.e.relative_rmse, w.e.relative_rmse / w.estimate));
     if (!factors.empty()) {
         r.estimate_factor_median = median(factors);
         r.estimate_factor_max = *std::max_element(factors.begin(), factors.end());
@@ -564,8 +602,9 @@ const row& within_budget(const result& r, double budget_ms) {
     }
     if (!fastest) throw report_error("--budget-ms needs timings, and none were measured");
     if (!best)
-        throw report_error("no setting runs within " + num(budget_ms) + " ms on " + backend_name(r.ranked) +
-                           "; the fastest is " + label(fastest->s) + " at " + num(fastest->ms[b]) + " ms");
+        throw report_error("no setting runs within " + num(budget_ms) + " ms on " +
+                           backend_name(r.ranked) + "; the fastest is " + label(fastest->s) +
+                           " at " + num(fastest->ms[b]) + " ms");
     return *best;
 }
 
@@ -580,9 +619,10 @@ const row& reaching(const result& r, double target) {
     }
     if (!closest) throw report_error("--target-error needs measurements, and none were made");
     if (!best)
-        throw report_error("no setting reaches a relative RMSE of " + num(target) + "; the closest is " +
-                           label(closest->s) + " with " + num(closest->e.relative_rmse) + " at " +
-                           num(closest->ms[b]) + " ms on " + backend_name(r.ranked));
+        throw report_error("no setting reaches a relative RMSE of " + num(target) +
+                           "; the closest is " + label(closest->s) + " with " +
+                           num(closest->e.relative_rmse) + " at " + num(closest->ms[b]) +
+                           " ms on " + backend_name(r.ranked));
     return *best;
 }
 
@@ -616,7 +656,8 @@ head_to_head compare_integrators(const result& r) {
     const row* base = nullptr;
     for (const row& w : r.rows)
         if (w.s.method == sc::integrator::recipe && !w.s.jitter && std::isfinite(w.ms[b]) &&
-            (!base || std::abs(std::log2(double(w.s.steps) / 64.0)) < std::abs(std::log2(double(base->s.steps) / 64.0))))
+            (!base || std::abs(std::log2(double(w.s.steps) / 64.0)) <
+                          std::abs(std::log2(double(base->s.steps) / 64.0))))
             base = &w;
     for (int k = 0; k < 3; ++k)
         if (const row* f = fastest_reaching(r, all[k], 0.01)) {
@@ -649,26 +690,31 @@ head_to_head compare_integrators(const result& r) {
 std::string markdown_summary(const std::vector<result>& results) {
     std::ostringstream o;
     auto pc = [](double v) { return std::isnan(v) ? std::string("-") : num(v * 100.0, 3) + " %"; };
-    auto ms = [](double v) { return std::isnan(v) ? std::string("not reached") : num(v, 3) + " ms"; };
+    auto ms = [](double v) {
+        return std::isnan(v) ? std::string("not reached") : num(v, 3) + " ms";
+    };
     if (!results.empty())
         o << "Relative RMSE of the best setting of each integrator within t64, the time of the "
              "recipe at 64 fixed steps; the recipe's error over brume's at the worst budget from "
              "t64 up; the time each needs for 1 % relative RMSE. brume's settings include the "
              "shader it ships for the scene: \"(closed form)\" where that is brume's best. Times: "
           << results.front().timing_method << ".\n\n";
-    o << "| scene | t64 | recipe | recipe, marched shadow | brume | recipe / brume, worst budget ≥ t64 "
-         "| 1 %: recipe | 1 %: recipe, marched shadow | 1 %: brume | T RMSE at t64: recipe, marched shadow / brume |\n"
+    o << "| scene | t64 | recipe | recipe, marched shadow | brume | recipe / brume, worst budget ≥ "
+         "t64 "
+         "| 1 %: recipe | 1 %: recipe, marched shadow | 1 %: brume | T RMSE at t64: recipe, "
+         "marched shadow / brume |\n"
          "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const result& r : results) {
         const head_to_head h = compare_integrators(r);
         const char* closed = " (closed form)";
-        o << "| " << h.scene << " | " << ms(h.t64) << " | " << pc(h.rel[0]) << " | " << pc(h.rel[1]) << " | "
-          << pc(h.rel[2]) << (h.brume_closed_form_at_t64 ? closed : "") << " | "
-          << (std::isnan(h.worst_ratio) ? std::string("-")
-                                        : num(h.worst_ratio, 3) + "× (at " + num(h.worst_ratio_at, 3) + " ms)")
+        o << "| " << h.scene << " | " << ms(h.t64) << " | " << pc(h.rel[0]) << " | " << pc(h.rel[1])
+          << " | " << pc(h.rel[2]) << (h.brume_closed_form_at_t64 ? closed : "") << " | "
+          << (std::isnan(h.worst_ratio)
+                  ? std::string("-")
+                  : num(h.worst_ratio, 3) + "× (at " + num(h.worst_ratio_at, 3) + " ms)")
           << " | " << ms(h.to_1pc[0]) << " | " << ms(h.to_1pc[1]) << " | " << ms(h.to_1pc[2])
-          << (h.brume_closed_form_to_1pc ? closed : "") << " | "
-          << num(h.t_rmse[1], 3) << " / " << num(h.t_rmse[2], 3) << " |\n";
+          << (h.brume_closed_form_to_1pc ? closed : "") << " | " << num(h.t_rmse[1], 3) << " / "
+          << num(h.t_rmse[2], 3) << " |\n";
     }
     return o.str();
 }
@@ -681,21 +727,27 @@ std::string table(const result& r) {
     if (r.ref.img.width > 0) {
         o << "reference: " << r.ref.kind;
         if (r.ref.steps > 0)
-            o << " at " << r.ref.steps << " steps, " << r.ref.shadow_steps << " shadow steps (last doubling changed it by "
-              << num(r.ref.last_change) << " relative RMSE, observed order " << (r.ref.order > 0.0 ? num(r.ref.order) : std::string("- (not observed; 2 assumed)"))
+            o << " at " << r.ref.steps << " steps, " << r.ref.shadow_steps
+              << " shadow steps (last doubling changed it by " << num(r.ref.last_change)
+              << " relative RMSE, observed order "
+              << (r.ref.order > 0.0 ? num(r.ref.order) : std::string("- (not observed; 2 assumed)"))
               << ", Richardson estimate of its own error " << num(r.ref.richardson) << ")"
               << (r.ref.converged ? "" : " NOT CONVERGED to the tolerance");
         o << (r.ref.cached ? " [cached]" : "") << "\n";
     }
     o << "timing: " << r.timing_method << "\n";
     for (const std::string& s : r.skipped) o << "skipped: " << s << "\n";
-    o << "errors: of each backend's own render, over every pixel and channel of the medium's radiance (the image less T x background); "
-         "rel = RMSE / mean reference; est = a-priori estimate of rel; ms = median per frame, timed by `timing`; "
-         "* = Pareto front on " << backend_name(r.ranked) << "\n";
+    o << "errors: of each backend's own render, over every pixel and channel of the medium's "
+         "radiance (the image less T x background); "
+         "rel = RMSE / mean reference; est = a-priori estimate of rel; ms = median per frame, "
+         "timed by `timing`; "
+         "* = Pareto front on "
+      << backend_name(r.ranked) << "\n";
     char line[512];
-    std::snprintf(line, sizeof line, "%-22s %5s %4s %-6s %6s %5s %-7s %10s %10s %10s %10s %7s %10s %-11s",
-                  "integrator", "steps", "shad", "offset", "exit", "lut", "backend", "rel", "est", "max_abs",
-                  "T_rmse", "psnr_dB", "ms", "timing");
+    std::snprintf(line, sizeof line,
+                  "%-22s %5s %4s %-6s %6s %5s %-7s %10s %10s %10s %10s %7s %10s %-11s",
+                  "integrator", "steps", "shad", "offset", "exit", "lut", "backend", "rel", "est",
+                  "max_abs", "T_rmse", "psnr_dB", "ms", "timing");
     o << line << "\n";
     // One line per setting and backend (--estimate-only: per setting, nothing measured).
     const bool measured = !r.backends.empty();
@@ -704,12 +756,14 @@ std::string table(const result& r) {
     for (const row& w : r.rows)
         for (backend b : measured ? r.backends : none) {
             const errors& e = w.per[int(b)];
-            std::snprintf(line, sizeof line, "%-22s %5d %4d %-6s %6s %5s %-7s %10s %10s %10s %10s %7s %10s %-11s",
+            std::snprintf(line, sizeof line,
+                          "%-22s %5d %4d %-6s %6s %5s %-7s %10s %10s %10s %10s %7s %10s %-11s",
                           method_name(w.s).c_str(), w.s.steps, w.s.shadow_steps,
                           offset_name(w.s).c_str(), num(w.s.exit_transmittance).c_str(),
                           w.s.lut_size ? std::to_string(w.s.lut_size).c_str() : "-",
-                          measured ? backend_name(b) : "-", num(measured ? e.relative_rmse : nan).c_str(),
-                          num(w.estimate, 2).c_str(), num(measured ? e.max_abs : nan).c_str(),
+                          measured ? backend_name(b) : "-",
+                          num(measured ? e.relative_rmse : nan).c_str(), num(w.estimate, 2).c_str(),
+                          num(measured ? e.max_abs : nan).c_str(),
                           num(measured ? e.transmittance_rmse : nan).c_str(),
                           num(measured ? e.psnr_db : nan, 4).c_str(), num(w.ms[int(b)]).c_str(),
                           w.timing[int(b)].c_str());
@@ -717,13 +771,15 @@ std::string table(const result& r) {
         }
     if (std::isfinite(r.estimate_factor_median))
         o << "estimate against measurement: within a factor " << num(r.estimate_factor_median, 2)
-          << " (median), " << num(r.estimate_factor_max, 2) << " (worst) over " << r.rows.size() << " settings\n";
+          << " (median), " << num(r.estimate_factor_max, 2) << " (worst) over " << r.rows.size()
+          << " settings\n";
     return o.str();
 }
 
 std::string csv(const result& r) {
     std::ostringstream o;
-    o << "integrator,steps,shadow_steps,offset,exit_transmittance,lut_size,backend,relative_rmse,estimate,"
+    o << "integrator,steps,shadow_steps,offset,exit_transmittance,lut_size,backend,relative_rmse,"
+         "estimate,"
          "max_abs,transmittance_rmse,psnr_db,ms,timing,pareto\n";
     auto field = [](double v) { return std::isnan(v) ? std::string() : sc::format_number(v); };
     // One line per setting and backend (--estimate-only: per setting, no backend).
@@ -736,9 +792,10 @@ std::string csv(const result& r) {
               << offset_name(w.s) << "," << sc::format_number(w.s.exit_transmittance) << ","
               << w.s.lut_size << "," << (measured ? backend_name(b) : "") << ","
               << (measured ? field(e.relative_rmse) : "") << "," << field(w.estimate) << ","
-              << (measured ? field(e.max_abs) : "") << "," << (measured ? field(e.transmittance_rmse) : "") << ","
-              << (measured ? field(e.psnr_db) : "") << "," << field(w.ms[int(b)]) << "," << w.timing[int(b)] << ","
-              << (w.pareto && b == r.ranked ? 1 : 0) << "\n";
+              << (measured ? field(e.max_abs) : "") << ","
+              << (measured ? field(e.transmittance_rmse) : "") << ","
+              << (measured ? field(e.psnr_db) : "") << "," << field(w.ms[int(b)]) << ","
+              << w.timing[int(b)] << "," << (w.pareto && b == r.ranked ? 1 : 0) << "\n";
         }
     return o.str();
 }

@@ -43,8 +43,9 @@ estimator::estimator(const sc::scene& s, unsigned threads) : scene_(s), threads_
     const int nx = std::max(8, s.image.width / 4), ny = std::max(8, s.image.height / 4);
     for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i)
-            pixels_.emplace_back(std::min(s.image.width - 1, int((i + 0.5) * s.image.width / nx)),
-                                 std::min(s.image.height - 1, int((j + 0.5) * s.image.height / ny)));
+            pixels_.emplace_back(
+                std::min(s.image.width - 1, int((i + 0.5) * s.image.width / nx)),
+                std::min(s.image.height - 1, int((j + 0.5) * s.image.height / ny)));
     sc::scene ref = s;
     ref.tweakable.clear();
     ref.march.integrator = sc::integrator::brume;
@@ -58,8 +59,8 @@ estimator::estimator(const sc::scene& s, unsigned threads) : scene_(s), threads_
 }
 
 double estimator::operator()(const setting& k) const {
-    const std::vector<double> got =
-        probe(apply(scene_, k), pixels_, k.closed_form ? sc::form::closed : sc::form::marched, threads_);
+    const std::vector<double> got = probe(
+        apply(scene_, k), pixels_, k.closed_form ? sc::form::closed : sc::form::marched, threads_);
     double sq = 0.0, sum = 0.0;
     for (std::size_t j = 0; j < got.size(); ++j) {
         const double d = got[j] - reference_[j];

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <mutex>
 #include <thread>
@@ -31,10 +31,14 @@ const char* scene_shader_name(const scenes::scene& s) {
     return std::visit(
         [](const auto& m) -> const char* {
             using M = std::decay_t<decltype(m)>;
-            if constexpr (std::is_same_v<M, scenes::homogeneous_box>) return "scene_homogeneous";
-            else if constexpr (std::is_same_v<M, scenes::height_fog>) return "scene_height_fog";
-            else if constexpr (std::is_same_v<M, scenes::density_grid>) return "scene_grid";
-            else return "scene_noise";
+            if constexpr (std::is_same_v<M, scenes::homogeneous_box>)
+                return "scene_homogeneous";
+            else if constexpr (std::is_same_v<M, scenes::height_fog>)
+                return "scene_height_fog";
+            else if constexpr (std::is_same_v<M, scenes::density_grid>)
+                return "scene_grid";
+            else
+                return "scene_noise";
         },
         s.medium);
 }
@@ -131,10 +135,10 @@ std::vector<gpu::texture_image> scene_textures(const codegen::ShaderInterface& i
     return out;
 }
 
-
 image render_scene_native(const scenes::scene& s, unsigned threads,
                           const progress_callback& progress, scenes::form f) {
-    const scenes::scene_values<float> v = scenes::bind_values<float>(s, scenes::literal_source<float>{});
+    const scenes::scene_values<float> v =
+        scenes::bind_values<float>(s, scenes::literal_source<float>{});
     const std::vector<glm::vec3> table = scenes::emission_table(s);
     image img(s.image.width, s.image.height);
     fill_rows(img, threads, progress, [&](int x, int y) {
@@ -158,11 +162,14 @@ std::optional<image> render_scene_exact(const scenes::scene& s, unsigned threads
 }
 
 double_pixels::double_pixels(const scenes::scene& s)
-    : s_(s), v_(scenes::bind_values<double>(s, scenes::literal_source<double>{})),
+    : s_(s),
+      v_(scenes::bind_values<double>(s, scenes::literal_source<double>{})),
       table_(scenes::emission_table(s)) {
     const auto* g = std::get_if<scenes::density_grid>(&s.medium);
-    voxels_ = g ? std::vector<double>(g->densities.begin(), g->densities.end()) : std::vector<double>{0.0};
-    view_ = {voxels_.data(), g ? g->dimensions[0] : 1, g ? g->dimensions[1] : 1, g ? g->dimensions[2] : 1};
+    voxels_ = g ? std::vector<double>(g->densities.begin(), g->densities.end())
+                : std::vector<double>{0.0};
+    view_ = {voxels_.data(), g ? g->dimensions[0] : 1, g ? g->dimensions[1] : 1,
+             g ? g->dimensions[2] : 1};
 }
 
 glm::dvec4 double_pixels::operator()(int x, int y, scenes::form f) const {
@@ -170,7 +177,8 @@ glm::dvec4 double_pixels::operator()(int x, int y, scenes::form f) const {
     auto grid = [&](const glm::dvec3& p, const glm::dvec3& lo, const glm::dvec3& hi) {
         return sample_grid_exact<double>(view_, p, lo, hi, view_.nx, view_.ny, view_.nz);
     };
-    return scenes::render_scene_pixel<double>(s_, v_, x, y, s_.image.width, s_.image.height, grid, lut, f);
+    return scenes::render_scene_pixel<double>(s_, v_, x, y, s_.image.width, s_.image.height, grid,
+                                              lut, f);
 }
 
 image render_scene_double(const scenes::scene& s, unsigned threads, scenes::form f,
@@ -248,7 +256,8 @@ image run_scene_vulkan(gpu::vulkan_context& vk, const scene_program& p, const sc
     const gpu::compute_stats stats = vk.run(job);
     const bool timed = stats.dispatch_verdict == gpu::device_time_verdict::plausible;
     if (seconds) *seconds = timed ? stats.dispatch_s : stats.execute_s;
-    if (method) *method = gpu::timing_method(stats.dispatch_verdict, gpu::device_clock::vulkan_timestamp);
+    if (method)
+        *method = gpu::timing_method(stats.dispatch_verdict, gpu::device_clock::vulkan_timestamp);
     return img;
 }
 
@@ -286,7 +295,8 @@ image run_scene_gles(gpu::gles_context& gl, const scene_program& p, const scenes
     const gpu::fragment_stats stats = gl.run(job, img.rgba);
     const bool timed = stats.gpu_verdict == gpu::device_time_verdict::plausible;
     if (seconds) *seconds = timed ? stats.gpu_s : stats.finish_s;
-    if (method) *method = gpu::timing_method(stats.gpu_verdict, gpu::device_clock::gles_timer_query);
+    if (method)
+        *method = gpu::timing_method(stats.gpu_verdict, gpu::device_clock::gles_timer_query);
     return img;
 }
 
@@ -312,7 +322,8 @@ webgl2_program scene_webgl2(const scenes::scene& s) {
         "}\n";
     const codegen::shader_tools::Check vs =
         codegen::shader_tools::check_glsl_es(p.vertex, codegen::shader_tools::Stage::Vertex);
-    if (!vs.ok) throw codegen::Error("glslang (GLSL ES 3.00) failed for the vertex shader:\n" + vs.log);
+    if (!vs.ok)
+        throw codegen::Error("glslang (GLSL ES 3.00) failed for the vertex shader:\n" + vs.log);
     p.uniforms = codegen::scene_uniform_values(s);
     return p;
 }

@@ -16,8 +16,10 @@ device_time_verdict judge_device_time(double device_s, double wall_s) noexcept {
 const char* timing_method(device_time_verdict v, device_clock clock) noexcept {
     const bool vk = clock == device_clock::vulkan_timestamp;
     switch (v) {
-        case device_time_verdict::plausible: return vk ? "timestamp" : "timer_query";
-        case device_time_verdict::absent: return "wall";
+        case device_time_verdict::plausible:
+            return vk ? "timestamp" : "timer_query";
+        case device_time_verdict::absent:
+            return "wall";
         case device_time_verdict::not_finite:
             return vk ? "wall (timestamp implausible: negative or not finite)"
                       : "wall (timer_query implausible: negative or not finite)";
@@ -25,7 +27,8 @@ const char* timing_method(device_time_verdict v, device_clock clock) noexcept {
             return vk ? "wall (timestamp implausible: above the wall time)"
                       : "wall (timer_query implausible: above the wall time)";
         case device_time_verdict::zero:
-            return vk ? "wall (timestamp implausible: zero)" : "wall (timer_query implausible: zero)";
+            return vk ? "wall (timestamp implausible: zero)"
+                      : "wall (timer_query implausible: zero)";
     }
     return "wall";
 }

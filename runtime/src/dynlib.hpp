@@ -49,12 +49,14 @@ inline void keep_loaded(const char* part) {
     ::dl_iterate_phdr(
         [](dl_phdr_info* info, std::size_t, void* data) {
             auto* f = static_cast<search*>(data);
-            if (info->dlpi_name && std::strstr(info->dlpi_name, f->part)) f->names.emplace_back(info->dlpi_name);
+            if (info->dlpi_name && std::strstr(info->dlpi_name, f->part))
+                f->names.emplace_back(info->dlpi_name);
             return 0;
         },
         &found);
     for (const std::string& name : found.names)
-        (void)::dlopen(name.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // a reference kept for ever
+        (void)::dlopen(name.c_str(),
+                       RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // a reference kept for ever
 }
 
 }  // namespace brume::gpu::detail

@@ -182,19 +182,18 @@ void gles_context::impl::check_job(const fragment_job& job, std::size_t out_floa
     for (const auto& s : job.sampled) {
         const texture_image& t = s.image;
         const std::string what = "sampled texture \"" + s.sampler + "\"";
-        if (auto why = texture_image_problem(t, what, max_texture_2d, max_texture_3d);
-            !why.empty())
+        if (auto why = texture_image_problem(t, what, max_texture_2d, max_texture_3d); !why.empty())
             invalid(why);
         once(s.sampler);
         if (t.filter == texel_filter::linear && is_float32(t.format) &&
             !(info.float_linear && allow_float_linear))
             fail(error::kind::unsupported, step,
                  what + " asks for linear filtering of " + to_string(t.format) + ", which " +
-                     (info.float_linear ? std::string("gles_options::allow_float_linear = false "
-                                                      "forbids (core GLSL ES 3.00 has no "
-                                                      "OES_texture_float_linear)")
-                                        : info.renderer +
-                                              " cannot do: OES_texture_float_linear is missing") +
+                     (info.float_linear
+                          ? std::string("gles_options::allow_float_linear = false "
+                                        "forbids (core GLSL ES 3.00 has no "
+                                        "OES_texture_float_linear)")
+                          : info.renderer + " cannot do: OES_texture_float_linear is missing") +
                      "; use nearest and interpolate texelFetch results, or r16f or r8");
     }
 }

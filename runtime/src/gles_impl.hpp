@@ -175,7 +175,7 @@ struct gles_context::impl {
     GLuint vertex_shader = 0;
     GLuint vao = 0;
     GLuint fbo = 0;
-    GLuint timer = 0;  // the GL_TIME_ELAPSED_EXT query, when info.timer_query
+    GLuint timer = 0;             // the GL_TIME_ELAPSED_EXT query, when info.timer_query
     std::vector<GLuint> targets;  // the RGBA32F colour textures, attachment i = targets[i]
     int target_width = 0, target_height = 0;
 

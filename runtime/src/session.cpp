@@ -69,7 +69,8 @@ std::string session::timing_method(gpu_path p) const {
             return std::string("timestamp queries around the dispatch (resolution ") + ns + " ns)";
         }
         return std::string("wall time from vkQueueSubmit to its fence (") +
-               (options_.device_clocks ? "the device has no timestamp queries)" : "timestamp queries not used)");
+               (options_.device_clocks ? "the device has no timestamp queries)"
+                                       : "timestamp queries not used)");
     }
     if (!gl_) return {};
     if (gl_->info().timer_query) return "GL_TIME_ELAPSED_EXT timer queries around the draw";

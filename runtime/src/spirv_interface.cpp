@@ -64,7 +64,7 @@ struct reader {
     // struct id -> member -> decorations without a value (NonWritable, NonReadable)
     std::map<std::uint32_t, std::map<std::uint32_t, std::vector<std::uint32_t>>> member_flags;
     std::map<std::uint32_t, std::array<std::uint32_t, 3>> local_sizes;  // by function id
-    std::vector<std::uint32_t> entry_functions;                       // per entry point
+    std::vector<std::uint32_t> entry_functions;                         // per entry point
     struct variable {
         std::uint32_t type, id, storage;
     };
@@ -162,9 +162,8 @@ void describe_opaque(const reader& r, std::uint32_t id, spirv_binding& b) {
         const std::string n = sampler_name(b);
         b.what = "combined image sampler" + (n.empty() ? std::string() : " (" + n + ")");
     } else if (opcode == op_type_image) {
-        b.what = image && image->operands.size() >= 6 && image->operands[5] == 2
-                     ? "storage image"
-                     : "separate image";
+        b.what = image && image->operands.size() >= 6 && image->operands[5] == 2 ? "storage image"
+                                                                                 : "separate image";
     } else if (opcode == op_type_sampler) {
         b.what = "separate sampler";
     } else {
@@ -291,7 +290,8 @@ std::optional<std::string> read_spirv_interface(std::span<const std::uint32_t> w
             for (std::uint32_t m = 0; m < st->operands.size(); ++m) {
                 std::uint32_t off = 0;
                 if (offsets != r.member_offsets.end())
-                    if (auto f = offsets->second.find(m); f != offsets->second.end()) off = f->second;
+                    if (auto f = offsets->second.find(m); f != offsets->second.end())
+                        off = f->second;
                 b.member_offsets.push_back(off);
                 std::vector<std::uint32_t> fl;
                 if (flags != r.member_flags.end())

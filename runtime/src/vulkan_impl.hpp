@@ -46,9 +46,7 @@ struct loader {
     std::string why;  // why it could not be loaded
 };
 
-
 const loader& vulkan_loader();
-
 
 #define BRUME_VK_INSTANCE_FUNCTIONS(X)          \
     X(vkDestroyInstance)                        \

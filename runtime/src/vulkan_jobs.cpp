@@ -81,8 +81,8 @@ void vulkan_context::impl::validate(const compute_job& job, const std::string& s
                     " bytes; maxStorageBufferRange is " +
                     std::to_string(limits.maxStorageBufferRange));
     }
-    const std::size_t image_limit = std::min(limits.maxPerStageDescriptorSampledImages,
-                                             limits.maxPerStageDescriptorSamplers);
+    const std::size_t image_limit =
+        std::min(limits.maxPerStageDescriptorSampledImages, limits.maxPerStageDescriptorSamplers);
     if (job.images.size() > image_limit)
         invalid(std::to_string(job.images.size()) + " sampled images; " + info.name + " allows " +
                 std::to_string(image_limit) + " per stage");
@@ -92,8 +92,7 @@ void vulkan_context::impl::validate(const compute_job& job, const std::string& s
         if (im.binding < job.buffers.size())
             invalid(where + " collides with buffers[" + std::to_string(im.binding) +
                     "]: buffers take bindings 0.." + std::to_string(job.buffers.size() - 1) +
-                    ", so images need bindings " + std::to_string(job.buffers.size()) +
-                    " or more");
+                    ", so images need bindings " + std::to_string(job.buffers.size()) + " or more");
         for (std::size_t j = 0; j < i; ++j)
             if (job.images[j].binding == im.binding)
                 invalid("images[" + std::to_string(j) + "] and images[" + std::to_string(i) +
@@ -224,7 +223,8 @@ void vulkan_context::impl::check_interface(const compute_job& job, const spirv_i
                 mismatch(where + " is a " + b.what + " in the shader; the job gives buffers[" +
                          std::to_string(b.binding) + "], a storage buffer, there");
             if (b.arrayed)
-                mismatch(where + " is an array of buffers; the runtime binds one buffer per binding");
+                mismatch(where +
+                         " is an array of buffers; the runtime binds one buffer per binding");
             continue;
         }
         const auto image = std::find_if(job.images.begin(), job.images.end(),
@@ -381,7 +381,8 @@ compute_stats vulkan_context::impl::run(const compute_job& job) {
     if (timestamp_pool) {
         stats.dispatch_query_s = dispatch_seconds();
         stats.dispatch_verdict = judge_device_time(stats.dispatch_query_s, stats.execute_s);
-        if (stats.dispatch_verdict == device_time_verdict::plausible) stats.dispatch_s = stats.dispatch_query_s;
+        if (stats.dispatch_verdict == device_time_verdict::plausible)
+            stats.dispatch_s = stats.dispatch_query_s;
     }
 
     const auto t2 = clock_type::now();
@@ -442,16 +443,16 @@ void vulkan_context::impl::create_images(const compute_job& job, run_resources& 
         const texture_image& t = job.images[i].image;
         auto& r = res.images[i];
         const image_format f = vk_format_of(t.format);
-        const VkDeviceSize bytes = VkDeviceSize(t.width) * VkDeviceSize(t.height) *
-                                   VkDeviceSize(t.depth) * f.texel_bytes;
+        const VkDeviceSize bytes =
+            VkDeviceSize(t.width) * VkDeviceSize(t.height) * VkDeviceSize(t.depth) * f.texel_bytes;
         const std::string step = "create the " + image_where(job.images[i]) + " (" +
                                  to_string(t.format) + ", " + std::to_string(t.width) + "x" +
                                  std::to_string(t.height) + "x" + std::to_string(t.depth) + ")";
         create_host_buffer(r.staging, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, false, step);
         write_texels(t, static_cast<std::byte*>(r.staging.mapped));
         if (!r.staging.coherent) {
-            VkMappedMemoryRange mr{VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE, nullptr,
-                                   r.staging.memory, 0, VK_WHOLE_SIZE};
+            VkMappedMemoryRange mr{VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE, nullptr, r.staging.memory,
+                                   0, VK_WHOLE_SIZE};
             check(vkFlushMappedMemoryRanges(device, 1, &mr), step, "vkFlushMappedMemoryRanges");
         }
 

@@ -54,7 +54,6 @@ std::string lower(std::string s) {
     return s;
 }
 
-
 const loader& vulkan_loader() {
     static const loader l = [] {
         loader r;
@@ -110,7 +109,7 @@ instance::instance() {
     detail::keep_loaded("libvulkan_");
 
 #define BRUME_VK_LOAD_INSTANCE(name) \
-name = reinterpret_cast<PFN_##name>(l.get_instance_proc_addr(handle, #name));
+    name = reinterpret_cast<PFN_##name>(l.get_instance_proc_addr(handle, #name));
     BRUME_VK_INSTANCE_FUNCTIONS(BRUME_VK_LOAD_INSTANCE)
 #undef BRUME_VK_LOAD_INSTANCE
     if (!vkDestroyInstance) {
@@ -118,7 +117,7 @@ name = reinterpret_cast<PFN_##name>(l.get_instance_proc_addr(handle, #name));
         fail(error::kind::failed, "create instance", "vkDestroyInstance is missing");
     }
 #define BRUME_VK_REQUIRE(name) \
-if (!name) fail(error::kind::failed, "load instance functions", #name " is missing");
+    if (!name) fail(error::kind::failed, "load instance functions", #name " is missing");
     BRUME_VK_INSTANCE_FUNCTIONS(BRUME_VK_REQUIRE)
 #undef BRUME_VK_REQUIRE
     if (api_version >= VK_API_VERSION_1_1)

@@ -41,8 +41,8 @@ std::uint32_t assemble(const unsigned char* b, std::size_t n, byte_order order) 
     return v;
 }
 
-std::vector<float> decode(const std::string& bytes, std::size_t offset,
-                          std::int64_t count, voxel_type type, byte_order order) {
+std::vector<float> decode(const std::string& bytes, std::size_t offset, std::int64_t count,
+                          voxel_type type, byte_order order) {
     const std::size_t n = voxel_bytes(type);
     std::vector<float> out(static_cast<std::size_t>(count));
     const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
@@ -109,7 +109,8 @@ grid_data read_nrrd_grid(const std::filesystem::path& file) {
     const std::string where = quoted(file) + ": ";
     // The header first, at most max_nrrd_header_bytes of it; the data's size is checked
     // against the header's before the data is read.
-    std::istringstream in(file_in.read(0, std::size_t(std::min<std::uintmax_t>(file_in.size(), max_nrrd_header_bytes))));
+    std::istringstream in(file_in.read(
+        0, std::size_t(std::min<std::uintmax_t>(file_in.size(), max_nrrd_header_bytes))));
     std::string line;
     if (!std::getline(in, line) || line.size() != 8 || line.rfind("NRRD000", 0) != 0 ||
         line[7] < '1' || line[7] > '5')
@@ -146,8 +147,8 @@ grid_data read_nrrd_grid(const std::filesystem::path& file) {
                              "') are not supported; attach the data to the header");
     for (const char* skip : {"line skip", "lineskip", "byte skip", "byteskip"})
         if (fields.count(skip) && fields.at(skip) != "0")
-            throw grid_error(where + "'" + std::string(skip) + ": " + quote(fields.at(skip), 48, false) +
-                             "' is not supported; only 0");
+            throw grid_error(where + "'" + std::string(skip) + ": " +
+                             quote(fields.at(skip), 48, false) + "' is not supported; only 0");
 
     const std::string type = lower(field("type"));
     voxel_type vt;
@@ -163,7 +164,8 @@ grid_data read_nrrd_grid(const std::filesystem::path& file) {
                          " is not supported; allowed: uint8 (uchar), uint16 (ushort), float");
 
     if (field("dimension") != "3")
-        throw grid_error(where + "dimension " + quote(field("dimension"), 48, false) + " is not supported; only 3");
+        throw grid_error(where + "dimension " + quote(field("dimension"), 48, false) +
+                         " is not supported; only 3");
 
     grid_data g;
     {
@@ -203,8 +205,8 @@ grid_data read_nrrd_grid(const std::filesystem::path& file) {
     const std::uint64_t expected = std::uint64_t(count) * voxel_bytes(vt);
     if (file_in.size() - data_offset != expected)
         throw grid_error(where + "holds " + std::to_string(file_in.size() - data_offset) +
-                         " bytes of data, but sizes " + quote(field("sizes"), 48, false) + " of " + type_name(vt) +
-                         " need " + std::to_string(expected));
+                         " bytes of data, but sizes " + quote(field("sizes"), 48, false) + " of " +
+                         type_name(vt) + " need " + std::to_string(expected));
     g.densities = decode(file_in.read(data_offset, std::size_t(expected)), 0, count, vt, order);
     return g;
 }

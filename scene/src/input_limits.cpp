@@ -21,10 +21,14 @@ std::size_t utf8_length(std::string_view text, std::size_t i) {
     std::size_t n = 0;
     std::uint32_t cp = 0;
     if (c < 0x80) return 1;
-    if (c >= 0xC2 && c <= 0xDF) n = 2, cp = c & 0x1Fu;
-    else if (c >= 0xE0 && c <= 0xEF) n = 3, cp = c & 0x0Fu;
-    else if (c >= 0xF0 && c <= 0xF4) n = 4, cp = c & 0x07u;
-    else return 0;
+    if (c >= 0xC2 && c <= 0xDF)
+        n = 2, cp = c & 0x1Fu;
+    else if (c >= 0xE0 && c <= 0xEF)
+        n = 3, cp = c & 0x0Fu;
+    else if (c >= 0xF0 && c <= 0xF4)
+        n = 4, cp = c & 0x07u;
+    else
+        return 0;
     if (i + n > text.size()) return 0;
     for (std::size_t k = 1; k < n; ++k) {
         if ((byte(i + k) & 0xC0u) != 0x80u) return 0;
@@ -90,7 +94,8 @@ std::string quote(std::string_view text, std::size_t max_chars, bool quotes) {
 
 std::string quote_path(const std::filesystem::path& p) { return quote(p.native(), 160); }
 
-input_file::input_file(const std::filesystem::path& file, std::uintmax_t max_bytes) : name_(quote_path(file)) {
+input_file::input_file(const std::filesystem::path& file, std::uintmax_t max_bytes)
+    : name_(quote_path(file)) {
     // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer for ever.
     fd_ = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
     if (fd_ < 0) {
@@ -119,8 +124,9 @@ input_file::~input_file() { ::close(fd_); }
 
 std::string input_file::read(std::uintmax_t offset, std::size_t n) const {
     if (offset > size_ || n > size_ - offset)
-        throw grid_error(name_ + ": " + std::to_string(n) + " bytes from byte " + std::to_string(offset) +
-                         " lie beyond its " + std::to_string(size_) + " bytes");
+        throw grid_error(name_ + ": " + std::to_string(n) + " bytes from byte " +
+                         std::to_string(offset) + " lie beyond its " + std::to_string(size_) +
+                         " bytes");
     std::string out(n, '\0');
     std::size_t have = 0;
     while (have < n) {
@@ -142,7 +148,8 @@ std::string input_file::read_all() const {
     std::string out = read(0, static_cast<std::size_t>(size_));
     char extra = 0;
     if (::pread(fd_, &extra, 1, off_t(size_)) > 0)
-        throw grid_error(name_ + ": grew beyond its " + std::to_string(size_) + " bytes while read");
+        throw grid_error(name_ + ": grew beyond its " + std::to_string(size_) +
+                         " bytes while read");
     return out;
 }
 

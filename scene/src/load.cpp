@@ -97,7 +97,8 @@ void preview(const json& j, std::string& out, std::size_t budget) {
         std::size_t k = 0;
         for (auto it = j.begin(); it != j.end(); ++it, ++k) {
             if (out.size() >= budget) {
-                out += "... (" + std::to_string(j.size()) + (j.is_array() ? " elements)" : " members)");
+                out += "... (" + std::to_string(j.size()) +
+                       (j.is_array() ? " elements)" : " members)");
                 break;
             }
             if (k) out += ",";
@@ -127,12 +128,14 @@ std::string index_path(const std::string& path, std::size_t i) {
 /// Reading one scene text: errors carry its source name.
 class reader {
 public:
-    reader(std::string source, load_options options) : source_(std::move(source)), options_(options) {}
+    reader(std::string source, load_options options)
+        : source_(std::move(source)), options_(options) {}
 
     /// A grid file must resolve (symbolic links followed) inside the scene's folder, unless
     /// the options allow any path: a scene from elsewhere must not read, nor `brume web`
     /// publish, a file outside it.
-    void grid_file_allowed(const std::filesystem::path& file, const std::filesystem::path& base_dir) const {
+    void grid_file_allowed(const std::filesystem::path& file,
+                           const std::filesystem::path& base_dir) const {
         if (options_.allow_any_grid_path) return;
         std::error_code e1, e2;
         const std::filesystem::path dir = std::filesystem::weakly_canonical(
@@ -143,8 +146,9 @@ public:
                                     (e1 ? e1 : e2).message() + ")");
         const std::filesystem::path rel = real.lexically_relative(dir);
         if (rel.empty() || *rel.begin() == "..")
-            fail("medium.file", "grid file " + quote_path(file) + " resolves to " + quote_path(real) +
-                                    ", outside the scene's folder " + quote_path(dir) +
+            fail("medium.file", "grid file " + quote_path(file) + " resolves to " +
+                                    quote_path(real) + ", outside the scene's folder " +
+                                    quote_path(dir) +
                                     "; a grid file must lie in that folder or below it (pass "
                                     "--allow-any-grid-path to read it anyway)");
     }
@@ -164,18 +168,22 @@ public:
             if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
                 std::vector<std::string> sorted = keys;
                 std::sort(sorted.begin(), sorted.end());
-                fail(join_path(path, quote(key, 48, false)), "unknown key in " + what + "; valid keys: " +
-                                               join(sorted) + suggestion(key, keys));
+                fail(join_path(path, quote(key, 48, false)), "unknown key in " + what +
+                                                                 "; valid keys: " + join(sorted) +
+                                                                 suggestion(key, keys));
             }
         }
     }
 
     /// Reads the numeric keys of the object `obj` at `path` (variant `variant`) that it holds
     /// into `s`, through their rows' accessors; the parts they live in exist already.
-    void numbers_of(const json& obj, const std::string& path, const std::string& variant, scenes::scene& s) const {
+    void numbers_of(const json& obj, const std::string& path, const std::string& variant,
+                    scenes::scene& s) const {
         for (const scenes::scene_key* k : scenes::keys_of(path, variant)) {
             const std::string name(k->name());
-            if (!k->numeric() || !obj.contains(name) || k->type == scenes::key_type::number_or_choice) continue;
+            if (!k->numeric() || !obj.contains(name) ||
+                k->type == scenes::key_type::number_or_choice)
+                continue;
             const json& v = obj[name];
             const std::string at(k->path);
             if (k->real) *k->real(s) = number(v, at);
@@ -185,7 +193,8 @@ public:
     }
 
     /// The choice key `name` of the object `obj` at `path`, made in `s` when `obj` holds it.
-    void choice_of(const json& obj, const std::string& path, const char* name, scenes::scene& s) const {
+    void choice_of(const json& obj, const std::string& path, const char* name,
+                   scenes::scene& s) const {
         if (!obj.contains(name)) return;
         const scenes::scene_key* k = scenes::find_key(join_path(path, name));
         const std::vector<std::string> allowed(k->choices.begin(), k->choices.end());
@@ -226,7 +235,8 @@ public:
     }
 
     /// The variant named by obj["type"] (required) at `path`, made in `s` with its defaults.
-    std::string typed(const json& obj, const std::string& path, const std::string& what, scenes::scene& s) const {
+    std::string typed(const json& obj, const std::string& path, const std::string& what,
+                      scenes::scene& s) const {
         if (!obj.is_object()) fail(path, "expected an object (" + what + "), got " + describe(obj));
         const std::vector<std::string> kinds = variants_of(path);
         if (!obj.contains("type")) fail(join_path(path, "type"), "missing; one of: " + join(kinds));
@@ -324,14 +334,16 @@ public:
             fail("medium.grid", "only for format 'vdb'; it names the grid of an OpenVDB file");
         std::error_code exists_error;
         if (!std::filesystem::exists(file, exists_error))
-            fail("medium.file", "grid file " + quote_path(file) + " does not exist" +
-                                    (exists_error ? " (" + exists_error.message() + ")" : std::string()));
+            fail("medium.file",
+                 "grid file " + quote_path(file) + " does not exist" +
+                     (exists_error ? " (" + exists_error.message() + ")" : std::string()));
         try {
             if (format == "raw") {
                 if (!dims)
                     fail("medium.dimensions", "missing; a raw grid file needs its dimensions");
                 if (!j.contains("voxel_type"))
-                    fail("medium.voxel_type", "missing; one of: " + join(choices_of("medium.voxel_type")));
+                    fail("medium.voxel_type",
+                         "missing; one of: " + join(choices_of("medium.voxel_type")));
                 const std::string t =
                     string(j["voxel_type"], "medium.voxel_type", choices_of("medium.voxel_type"));
                 const voxel_type vt = t == "u8"    ? voxel_type::u8
@@ -339,7 +351,8 @@ public:
                                                    : voxel_type::f32;
                 byte_order order = byte_order::little;
                 if (j.contains("byte_order"))
-                    order = string(j["byte_order"], "medium.byte_order", choices_of("medium.byte_order")) == "big"
+                    order = string(j["byte_order"], "medium.byte_order",
+                                   choices_of("medium.byte_order")) == "big"
                                 ? byte_order::big
                                 : byte_order::little;
                 g.dimensions = *dims;
@@ -379,9 +392,10 @@ public:
                 if (dims && *dims != data.dimensions)
                     fail("medium.dimensions",
                          "[" + std::to_string((*dims)[0]) + ", " + std::to_string((*dims)[1]) +
-                             ", " + std::to_string((*dims)[2]) + "] disagrees with grid " + quote(name) +
-                             ", whose active voxels span " + std::to_string(data.dimensions[0]) +
-                             " x " + std::to_string(data.dimensions[1]) + " x " +
+                             ", " + std::to_string((*dims)[2]) + "] disagrees with grid " +
+                             quote(name) + ", whose active voxels span " +
+                             std::to_string(data.dimensions[0]) + " x " +
+                             std::to_string(data.dimensions[1]) + " x " +
                              std::to_string(data.dimensions[2]));
                 g.dimensions = data.dimensions;
                 g.densities = std::move(data.densities);
@@ -402,7 +416,8 @@ public:
             if (all.size() < 16)
                 all.push_back(quote(g.name, 48, false) + " (" + quote(g.value_type, 24, false) +
                               (g.level_set ? ", level set" : "") + ")");
-            if (g.value_type == "float" && floats.size() < 16) floats.push_back(quote(g.name, 48, false));
+            if (g.value_type == "float" && floats.size() < 16)
+                floats.push_back(quote(g.name, 48, false));
         }
         if (grids.size() > 16) all.push_back("... (" + std::to_string(grids.size()) + " grids)");
         const std::string listing = all.empty() ? "none" : join(all);
@@ -444,8 +459,9 @@ public:
             chosen = float_names[0];
         else
             fail("medium.grid",
-                 "missing, and " + f + " holds several float grids, none named 'density': " +
-                     join(floats) + "; name one, e.g. \"grid\": \"" + quote(float_names[0], 48, false) + "\"");
+                 "missing, and " + f +
+                     " holds several float grids, none named 'density': " + join(floats) +
+                     "; name one, e.g. \"grid\": \"" + quote(float_names[0], 48, false) + "\"");
         for (const vdb_grid_info& g : grids)
             if (g.name == chosen && g.level_set) level_set("medium.file", chosen);
         return chosen;
@@ -490,7 +506,8 @@ public:
     }
 
     /// An object of numeric keys alone (the camera, the image).
-    void plain(const json& j, const std::string& path, const std::string& what, scenes::scene& s) const {
+    void plain(const json& j, const std::string& path, const std::string& what,
+               scenes::scene& s) const {
         check_object(j, path, "", what);
         numbers_of(j, path, "", s);
     }
@@ -611,7 +628,8 @@ public:
         key_ = std::move(k);
         return true;
     }
-    bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& e) override {
+    bool parse_error(std::size_t position, const std::string& token,
+                     const nlohmann::detail::exception& e) override {
         const std::string where = line_and_column(text_, position == 0 ? 0 : position - 1);
         if (e.id == 406) {  // out_of_range: a number beyond double; where its text starts
             const std::size_t start = position >= token.size() ? position - token.size() : 0;
@@ -690,9 +708,10 @@ private:
 scenes::scene parse_scene(std::string_view json_text, const std::filesystem::path& base_dir,
                           const std::string& source, const load_options& options) {
     if (json_text.size() > max_scene_file_bytes)
-        throw load_error(source, "", "the scene text holds " + std::to_string(json_text.size()) +
-                                         " bytes, more than the " + std::to_string(max_scene_file_bytes) +
-                                         " allowed; put a large grid in a grid file");
+        throw load_error(source, "",
+                         "the scene text holds " + std::to_string(json_text.size()) +
+                             " bytes, more than the " + std::to_string(max_scene_file_bytes) +
+                             " allowed; put a large grid in a grid file");
     scene_sax sax(json_text, source);
     (void)json::sax_parse(json_text.begin(), json_text.end(), &sax);  // it throws on every error
     return reader(source, options).scene(sax.result, base_dir);

@@ -14,14 +14,14 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <functional>
 #include <sstream>
 #include <thread>
-#include <cmath>
-#include <cstdint>
-#include <fstream>
 
 #if BRUME_HAVE_OPENVDB
 #include <openvdb/io/Stream.h>
@@ -50,7 +50,8 @@ namespace {
 /// the bound, a small file could make the reader take all the memory there is.
 std::uint64_t vdb_child_memory_bytes(const std::filesystem::path& file) {
     std::error_code ec;
-    const std::uint64_t size = std::min<std::uint64_t>(std::filesystem::file_size(file, ec), max_grid_file_bytes);  // ec: the limit
+    const std::uint64_t size = std::min<std::uint64_t>(std::filesystem::file_size(file, ec),
+                                                       max_grid_file_bytes);  // ec: the limit
     const std::uint64_t largest_grid = std::uint64_t(scenes::max_grid_voxels) * sizeof(float);
     const std::uint64_t threads = std::max(1u, std::thread::hardware_concurrency());
     return 2 * size + 3 * largest_grid + (256u << 20) + threads * (16u << 20);
@@ -231,13 +232,15 @@ struct reader_of {
 std::string in_child(const std::filesystem::path& file, const std::function<void(message&)>& work) {
     int fds[2];
     if (::pipe(fds) != 0)
-        throw grid_error(quoted(file) + ": cannot read the OpenVDB file: no pipe (" + std::strerror(errno) + ")");
+        throw grid_error(quoted(file) + ": cannot read the OpenVDB file: no pipe (" +
+                         std::strerror(errno) + ")");
     std::fflush(nullptr);  // nothing buffered is written twice
     const pid_t pid = ::fork();
     if (pid < 0) {
         ::close(fds[0]);
         ::close(fds[1]);
-        throw grid_error(quoted(file) + ": cannot read the OpenVDB file: cannot fork (" + std::strerror(errno) + ")");
+        throw grid_error(quoted(file) + ": cannot read the OpenVDB file: cannot fork (" +
+                         std::strerror(errno) + ")");
     }
     if (pid == 0) {
         ::close(fds[0]);
@@ -246,7 +249,8 @@ std::string in_child(const std::filesystem::path& file, const std::function<void
         if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, 2);
         // A crash ends the child by the signal's default action, which the parent reports: the
         // host's handlers (a crash reporter, a fuzzer's or a sanitizer's) belong to the parent.
-        for (const int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGTRAP}) ::signal(sig, SIG_DFL);
+        for (const int sig : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGTRAP})
+            ::signal(sig, SIG_DFL);
         limit_data_segment(vdb_child_memory_bytes(file));
         message m;
         char status = 0;
@@ -282,7 +286,8 @@ std::string in_child(const std::filesystem::path& file, const std::function<void
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(limit_s);
     char buf[1 << 16];
     for (;;) {
-        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+            deadline - std::chrono::steady_clock::now());
         if (left.count() <= 0) {
             timed_out = true;
             break;
@@ -306,8 +311,9 @@ std::string in_child(const std::filesystem::path& file, const std::function<void
         throw grid_error(cannot + "OpenVDB's reader took longer than " + std::to_string(limit_s) +
                          " s on it (the file is damaged)");
     if (WIFSIGNALED(status))
-        throw grid_error(cannot + "OpenVDB's reader crashed on it (signal " + std::to_string(WTERMSIG(status)) +
-                         ", " + ::strsignal(WTERMSIG(status)) + "): the file is damaged or not what it claims");
+        throw grid_error(cannot + "OpenVDB's reader crashed on it (signal " +
+                         std::to_string(WTERMSIG(status)) + ", " + ::strsignal(WTERMSIG(status)) +
+                         "): the file is damaged or not what it claims");
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || answer.empty())
         throw grid_error(cannot + "OpenVDB's reader ended without an answer (exit status " +
                          std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
@@ -315,7 +321,8 @@ std::string in_child(const std::filesystem::path& file, const std::function<void
     return answer.substr(1);
 }
 
-std::vector<vdb_grid_info> decode_infos(const std::filesystem::path& file, const std::string& bytes) {
+std::vector<vdb_grid_info> decode_infos(const std::filesystem::path& file,
+                                        const std::string& bytes) {
     reader_of r{bytes};
     std::uint64_t n = 0;
     std::vector<vdb_grid_info> out;
@@ -327,7 +334,9 @@ std::vector<vdb_grid_info> decode_infos(const std::filesystem::path& file, const
         g.level_set = level != 0;
         out.push_back(std::move(g));
     }
-    if (!ok) throw grid_error(quoted(file) + ": cannot read the OpenVDB file: its reader's answer is cut short");
+    if (!ok)
+        throw grid_error(quoted(file) +
+                         ": cannot read the OpenVDB file: its reader's answer is cut short");
     return out;
 }
 
@@ -337,15 +346,15 @@ bool vdb_supported() noexcept { return true; }
 
 std::vector<vdb_grid_info> list_vdb_grids(const std::filesystem::path& file) {
     return decode_infos(file, in_child(file, [&](message& m) {
-        const std::vector<vdb_grid_info> grids = infos(*read_grids(file));
-        m.put_u64(grids.size());
-        for (const vdb_grid_info& g : grids) {
-            m.put_string(g.name);
-            m.put_string(g.value_type);
-            const char level = g.level_set ? 1 : 0;
-            m.put(&level, 1);
-        }
-    }));
+                            const std::vector<vdb_grid_info> grids = infos(*read_grids(file));
+                            m.put_u64(grids.size());
+                            for (const vdb_grid_info& g : grids) {
+                                m.put_string(g.name);
+                                m.put_string(g.value_type);
+                                const char level = g.level_set ? 1 : 0;
+                                m.put(&level, 1);
+                            }
+                        }));
 }
 
 grid_data read_vdb_grid(const std::filesystem::path& file, const vdb_grid_chooser& choose) {
@@ -367,9 +376,12 @@ grid_data read_vdb_grid(const std::filesystem::path& file, const vdb_grid_choose
     grid_data g;
     std::uint64_t dims[3] = {0, 0, 0}, count = 0;
     bool ok = r.u64(dims[0]) && r.u64(dims[1]) && r.u64(dims[2]) && r.u64(count) &&
-              count == dims[0] * dims[1] * dims[2] && count <= std::uint64_t(scenes::max_grid_voxels) &&
+              count == dims[0] * dims[1] * dims[2] &&
+              count <= std::uint64_t(scenes::max_grid_voxels) &&
               count * sizeof(float) == bytes.size() - r.at;
-    if (!ok) throw grid_error(quoted(file) + ": cannot read the OpenVDB file: its reader's answer is malformed");
+    if (!ok)
+        throw grid_error(quoted(file) +
+                         ": cannot read the OpenVDB file: its reader's answer is malformed");
     for (int a = 0; a < 3; ++a) g.dimensions[std::size_t(a)] = int(dims[a]);
     g.densities.resize(std::size_t(count));
     std::memcpy(g.densities.data(), bytes.data() + r.at, std::size_t(count) * sizeof(float));

@@ -25,7 +25,8 @@ std::string variant_of(const scenes::scene& s, const std::string& section) {
 }
 
 /// The object at `section` with the rows `keep` accepts; an empty object where none is written.
-json object_of(const scenes::scene& s, const std::string& section, const std::function<bool(const scene_key&)>& keep) {
+json object_of(const scenes::scene& s, const std::string& section,
+               const std::function<bool(const scene_key&)>& keep) {
     scenes::scene& m = const_cast<scenes::scene&>(s);  // the accessors only locate
     json out = json::object();
     const std::string variant = variant_of(s, section);
@@ -53,9 +54,11 @@ json object_of(const scenes::scene& s, const std::string& section, const std::fu
         } else if (path == "brume_scene") {
             out[name] = scene_version;
         } else if (path == "tweakable") {
-            if (!s.tweakable.empty()) out[name] = json(std::vector<std::string>(s.tweakable.begin(), s.tweakable.end()));
+            if (!s.tweakable.empty())
+                out[name] = json(std::vector<std::string>(s.tweakable.begin(), s.tweakable.end()));
         } else if (const auto* g = std::get_if<scenes::density_grid>(&s.medium)) {
-            if (path == "medium.dimensions") out[name] = json::array({g->dimensions[0], g->dimensions[1], g->dimensions[2]});
+            if (path == "medium.dimensions")
+                out[name] = json::array({g->dimensions[0], g->dimensions[1], g->dimensions[2]});
             if (path == "medium.data") out[name] = json(g->densities);
         }
     }
@@ -69,7 +72,8 @@ std::string text_of(const json& j, int indent, bool one_line = false) {
     if (j.is_number_float()) return scenes::format_number(j.get<double>());
     if (j.is_array()) {
         std::string out = "[";
-        for (std::size_t k = 0; k < j.size(); ++k) out += (k ? ", " : "") + text_of(j[k], indent, one_line);
+        for (std::size_t k = 0; k < j.size(); ++k)
+            out += (k ? ", " : "") + text_of(j[k], indent, one_line);
         return out + "]";
     }
     if (!j.is_object()) return j.dump();
@@ -112,7 +116,8 @@ std::string write_scene_keys(const scenes::scene& s, const std::vector<std::stri
         std::size_t at = 0;
         for (;;) {
             const std::size_t dot = p.find('.', at);
-            const std::string part = p.substr(at, dot == std::string::npos ? std::string::npos : dot - at);
+            const std::string part =
+                p.substr(at, dot == std::string::npos ? std::string::npos : dot - at);
             if (!from->is_object() || !from->contains(part)) break;
             from = &(*from)[part];
             if (dot == std::string::npos) {
@@ -128,7 +133,8 @@ std::string write_scene_keys(const scenes::scene& s, const std::vector<std::stri
     const json& j_ordered = ordered;
     std::string out;
     for (const std::string& top : order)
-        out += (out.empty() ? "" : ",\n") + json(top).dump() + ": " + text_of(j_ordered[top], 1, true);
+        out +=
+            (out.empty() ? "" : ",\n") + json(top).dump() + ": " + text_of(j_ordered[top], 1, true);
     return out;
 }
 

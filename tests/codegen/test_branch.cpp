@@ -48,12 +48,11 @@ F skip_in_loop(F x, F k) {
         t = if_stmt<F>(density > F(0), t, [&](std::tuple<F, F>& u) {
             auto& [sum, tr] = u;
             // Inner loop: loop-invariant exp(k) must stay inside the branch.
-            auto inner = bounded_loop<F>(int_t<F>(4), std::make_tuple(F(0)),
-                                                [&](int_t<F> j, std::tuple<F>& w) {
-                                                    std::get<0>(w) = std::get<0>(w) +
-                                                                     exp(k) * density * F(j);
-                                                    return bool_t<F>(true);
-                                                });
+            auto inner = bounded_loop<F>(
+                int_t<F>(4), std::make_tuple(F(0)), [&](int_t<F> j, std::tuple<F>& w) {
+                    std::get<0>(w) = std::get<0>(w) + exp(k) * density * F(j);
+                    return bool_t<F>(true);
+                });
             sum = sum + tr * std::get<0>(inner);
             tr = tr * exp(-density);
         });
@@ -92,9 +91,8 @@ std::vector<float> sample_values() {
 template <class Kernel>
 void check_against_native(const char* name, Kernel kernel_of_float) {
     Module m;
-    Function& f = trace<Float, Float>(m, name, {"x", "y"}, [&](Float x, Float y) {
-        return kernel_of_float(x, y);
-    });
+    Function& f = trace<Float, Float>(m, name, {"x", "y"},
+                                      [&](Float x, Float y) { return kernel_of_float(x, y); });
     Interpreter in(m);
     int checked = 0;
     for (float x : sample_values())
@@ -122,7 +120,8 @@ TEST_CASE("if_stmt natively is a plain if on the state") {
     CHECK(std::get<1>(s) == 2.0f);
     int then_runs = 0, else_runs = 0;
     auto r = brume::if_stmt<double>(
-        false, 3.0, [&](double& v) { ++then_runs, v = -1.0; }, [&](double& v) { ++else_runs, v *= 2; });
+        false, 3.0, [&](double& v) { ++then_runs, v = -1.0; },
+        [&](double& v) { ++else_runs, v *= 2; });
     CHECK(r == 6.0);
     CHECK(then_runs == 0);  // a real branch: the other body never runs
     CHECK(else_runs == 1);
@@ -138,8 +137,8 @@ TEST_CASE("if_stmt: the interpreter evaluates only the branch taken") {
     // A branch that would divide by zero and produce NaN when evaluated: only taken when safe.
     Module m;
     Function& f = trace<Float>(m, "guarded", {"x"}, [](Float x) {
-        auto r = brume::if_stmt<Float>(x != Float(0), Float(0),
-                                       [&](Float& v) { v = Float(1) / x; });
+        auto r =
+            brume::if_stmt<Float>(x != Float(0), Float(0), [&](Float& v) { v = Float(1) / x; });
         return r;
     });
     Interpreter in(m);
@@ -206,7 +205,8 @@ TEST_CASE("if_stmt: hoisting out of a loop inside a branch stops at the branch")
     Function& f = trace<Float, Float>(m, "loop_in_branch", {"x", "k"}, skip_in_loop<Float>);
     std::uint32_t exp_region = none;
     for (const Node& nd : f.nodes)
-        if (nd.op == Op::Exp && f.nodes[f.operands[nd.first]].op == Op::Param) exp_region = nd.region;
+        if (nd.op == Op::Exp && f.nodes[f.operands[nd.first]].op == Op::Param)
+            exp_region = nd.region;
     REQUIRE(exp_region != none);
     CHECK(f.regions[exp_region].kind == RegionKind::Then);  // out of the inner loop, not further
     const std::string text = emit_function(m, f);

@@ -75,7 +75,8 @@ TEST_CASE("brume_add_shaders formats are glsl and spirv, and an unknown one is n
 }
 
 TEST_CASE("the embedded header holds each file's text, interface and all, once") {
-    const std::vector<embed::item> set = embed::kernel_set("phase_set", {"hg_phase"}, {"glsl", "spirv"});
+    const std::vector<embed::item> set =
+        embed::kernel_set("phase_set", {"hg_phase"}, {"glsl", "spirv"});
     REQUIRE(set.size() == 2);
     CHECK(set[0].file == "phase_set.glsl");
     CHECK(contains(set[0].glsl, "float brume_hg_phase(float cos_theta, float g)"));
@@ -96,7 +97,8 @@ TEST_CASE("the embedded header holds each file's text, interface and all, once")
 TEST_CASE("a registered external definition defines brume_density in the snippet and modules") {
     // Without it the snippet only declares brume_density (shaders/brume.glsl is brume's own).
     std::ifstream in(std::filesystem::path(BRUME_SOURCE_DIR) / "shaders" / "brume.glsl");
-    const std::string before((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string before((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
     CHECK(contains(before, "float brume_density(vec3 p);"));
     CHECK_FALSE(contains(before, "float brume_density(vec3 p) {"));
     brume::codegen::register_extern_definition<slope_medium>();
@@ -111,10 +113,11 @@ TEST_CASE("a registered external definition defines brume_density in the snippet
     CHECK(contains(km.compute.glsl, "return 2.0 + p.x;"));
     // The registry was used: it is complete, and a registration now is refused.
     CHECK_THROWS_WITH_AS(brume::codegen::register_extern_definition<slope_medium>(),
-                         doctest::Contains("the kernel registry is complete once it is used"), Error);
-    CHECK_THROWS_WITH_AS(brume::codegen::register_kernel<shadowed_pixel>(),
-                         doctest::Contains("register every kernel and external definition before that"),
+                         doctest::Contains("the kernel registry is complete once it is used"),
                          Error);
+    CHECK_THROWS_WITH_AS(
+        brume::codegen::register_kernel<shadowed_pixel>(),
+        doctest::Contains("register every kernel and external definition before that"), Error);
 }
 
 TEST_CASE("a second definition of one external function is refused") {
@@ -129,7 +132,8 @@ TEST_CASE("a registered pixel kernel needs every external it reaches defined") {
     CHECK_FALSE(embed::is_pixel_kernel("hg_phase"));
     CHECK(embed::registered_user_kernels() == std::vector<std::string>{"shadowed_pixel"});
     CHECK_THROWS_WITH_AS(embed::pixel_kernel("shadowed_pixel", {"glsl"}),
-                         doctest::Contains("no registered definition defines: brume_sigma_t"), Error);
+                         doctest::Contains("no registered definition defines: brume_sigma_t"),
+                         Error);
     CHECK_THROWS_WITH_AS(embed::pixel_kernel("hg_phase", {"glsl"}),
                          doctest::Contains("is not a pixel entry"), Error);
 }

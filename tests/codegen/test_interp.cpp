@@ -86,7 +86,8 @@ int check_kernel() {
         if (mismatches >= 3) break;
         REQUIRE(rec.size() == in_types.size());
         std::vector<std::uint32_t> bits;
-        for (std::size_t c = 0; c < rec.size(); ++c) bits.push_back(input_bits(in_types[c], rec[c]));
+        for (std::size_t c = 0; c < rec.size(); ++c)
+            bits.push_back(input_bits(in_types[c], rec[c]));
         const std::vector<std::uint32_t> got = interp.run(entry, bits);
         const std::vector<long double> want =
             brume::kernel::evaluate<float, K, brume::reference_media::externals>(

@@ -93,7 +93,8 @@ TEST_CASE("shaders/README.md and brume.glsl document every described kernel and 
     CHECK(count_substr(readme, ".spv` | `") == brume::kernel::names().size());  // module rows
 }
 
-TEST_CASE("every external function a kernel calls is one of brume::ext::all, documented and defined") {
+TEST_CASE(
+    "every external function a kernel calls is one of brume::ext::all, documented and defined") {
     // The one table of externals (brume/kernel.hpp) drives the declarations' docs, the reference
     // definitions and register_extern_definition: a tag a kernel calls but the list misses
     // would have neither.
@@ -110,10 +111,12 @@ TEST_CASE("every external function a kernel calls is one of brume::ext::all, doc
         for (const std::string& x : k.externs) called.insert(x);
     CHECK(called == listed);  // and each one is called by some kernel
     brume::codegen::Module m;
-    brume::codegen::define_reference_externs(m, std::vector<std::string>(listed.begin(), listed.end()));
-    CHECK_THROWS_WITH_AS(brume::codegen::define_reference_externs(m, {"no_such_medium"}),
-                         doctest::Contains("no reference definition for external function 'no_such_medium'"),
-                         brume::codegen::Error);
+    brume::codegen::define_reference_externs(
+        m, std::vector<std::string>(listed.begin(), listed.end()));
+    CHECK_THROWS_WITH_AS(
+        brume::codegen::define_reference_externs(m, {"no_such_medium"}),
+        doctest::Contains("no reference definition for external function 'no_such_medium'"),
+        brume::codegen::Error);
 }
 
 TEST_CASE("every struct that brume.glsl declares is documented in shaders/README.md") {
@@ -143,13 +146,15 @@ TEST_CASE("a structure<> parameter that disagrees with BRUME_STRUCT is an error 
     CHECK(good.struct_name == "ray");
     CHECK_THROWS_WITH(structure<brume::ray>("view", {vector3("origin", unit_vector())}),
                       doctest::Contains("1 fields described, BRUME_STRUCT(ray) has 2"));
-    CHECK_THROWS_WITH(structure<brume::ray>("view", {vector3("direction", unit_vector()),
-                                                     vector3("origin", unit_vector())}),
-                      doctest::Contains("field 0 is 'direction' in the description, 'origin' in BRUME_STRUCT"));
-    CHECK_THROWS_WITH(structure<brume::march_settings>(
-                          "settings", {real("steps", uniform(1, 2)), real("offset", uniform(0, 1)),
-                                       real("exit_transmittance", uniform(0, 1))}),
-                      doctest::Contains("field 'steps' is described as float, BRUME_STRUCT's is int"));
+    CHECK_THROWS_WITH(
+        structure<brume::ray>(
+            "view", {vector3("direction", unit_vector()), vector3("origin", unit_vector())}),
+        doctest::Contains("field 0 is 'direction' in the description, 'origin' in BRUME_STRUCT"));
+    CHECK_THROWS_WITH(
+        structure<brume::march_settings>(
+            "settings", {real("steps", uniform(1, 2)), real("offset", uniform(0, 1)),
+                         real("exit_transmittance", uniform(0, 1))}),
+        doctest::Contains("field 'steps' is described as float, BRUME_STRUCT's is int"));
     // Leaves are named parameter_field, as the compute modules' inputs.
     description d{.params = {good, real("t", uniform(0, 1))}};
     const std::vector<param> leaves = leaf_params(d);
@@ -191,7 +196,8 @@ TEST_CASE("a cost module calls the kernel the asked number of times, chained, wi
         const KernelModule five = build_cost_module(name, 5);
         CHECK(five.compute.interface.input_floats == one.compute.interface.input_floats);
         CHECK(five.compute.interface.output_floats == one.compute.interface.output_floats);
-        CHECK(five.es_fragment.interface.textures.size() == one.es_fragment.interface.textures.size());
+        CHECK(five.es_fragment.interface.textures.size() ==
+              one.es_fragment.interface.textures.size());
         CHECK(build_cost_module(name, 1).compute.glsl == one.compute.glsl);
         // The loop holds the first four calls; the last is after it.
         const bool loops_itself = std::string(name) == "shadow_transmittance";

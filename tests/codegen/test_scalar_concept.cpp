@@ -30,9 +30,12 @@ TEST_CASE("vec2, vec3 and vec4 of the symbolic Float have the same operations") 
     using brume::codegen::Vec4;
     // Instantiated with the stand-in's plain double vectors is impossible (they are GLM), so
     // check that the symbolic instantiations exist and agree in shape.
-    using R2 = decltype(exercise(std::declval<Vec2>(), std::declval<Vec2>(), std::declval<Float>()));
-    using R3 = decltype(exercise(std::declval<Vec3>(), std::declval<Vec3>(), std::declval<Float>()));
-    using R4 = decltype(exercise(std::declval<Vec4>(), std::declval<Vec4>(), std::declval<Float>()));
+    using R2 =
+        decltype(exercise(std::declval<Vec2>(), std::declval<Vec2>(), std::declval<Float>()));
+    using R3 =
+        decltype(exercise(std::declval<Vec3>(), std::declval<Vec3>(), std::declval<Float>()));
+    using R4 =
+        decltype(exercise(std::declval<Vec4>(), std::declval<Vec4>(), std::declval<Float>()));
     CHECK(std::is_same_v<R2, Vec2>);
     CHECK(std::is_same_v<R3, Vec3>);
     CHECK(std::is_same_v<R4, Vec4>);

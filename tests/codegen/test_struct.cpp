@@ -151,7 +151,8 @@ TEST_CASE("structs cross a function boundary as GLSL structs and round-trip exac
     Interpreter in(m);
     for (int k = 0; k < 40; ++k) {
         const brume::ray<float> nr = test_ray<float>(k);
-        const brume::box_interval<float> want = brume::intersect_box(nr, glm::vec3(-1), glm::vec3(1));
+        const brume::box_interval<float> want =
+            brume::intersect_box(nr, glm::vec3(-1), glm::vec3(1));
         const std::vector<std::uint32_t> got = in.run(entry, [&] {
             std::vector<std::uint32_t> bits;
             for (float f : flat(nr)) bits.push_back(float_bits(f));
@@ -214,12 +215,13 @@ TEST_CASE("nested structs: the cloud pixel takes the scene struct, equals the na
     const brume::struct_test::cloud_scene<Float> scene = traced_constant(native);
     CHECK(e.function().nodes[scene.settings.steps.node()].op == Op::Const);
     CHECK(e.function().nodes[scene.light.irradiance.y.node()].aux == float_bits(22.8f));
-    e.output("pixel", function(
-                          "render_cloud_pixel", {"x", "y", "width", "height", "scene"},
-                          [](Int px, Int py, Int w, Int h, const brume::struct_test::cloud_scene<Float>& s) {
-                              return brume::struct_test::render_cloud_pixel(px, py, w, h, s);
-                          },
-                          x, y, Int(24), Int(16), scene));
+    e.output("pixel",
+             function(
+                 "render_cloud_pixel", {"x", "y", "width", "height", "scene"},
+                 [](Int px, Int py, Int w, Int h, const brume::struct_test::cloud_scene<Float>& s) {
+                     return brume::struct_test::render_cloud_pixel(px, py, w, h, s);
+                 },
+                 x, y, Int(24), Int(16), scene));
     e.finish();
 
     const Function* f = m.find_by_name("render_cloud_pixel");
@@ -245,9 +247,10 @@ TEST_CASE("nested structs: the cloud pixel takes the scene struct, equals the na
 
     Interpreter in(m);
     for (auto [px, py] : {std::pair{12, 8}, std::pair{10, 5}, std::pair{0, 0}, std::pair{15, 9}}) {
-        const glm::vec4 want = brume::struct_test::render_cloud_pixel<float>(px, py, 24, 16, native);
-        const std::vector<std::uint32_t> got = in.run(
-            e.function(), {static_cast<std::uint32_t>(px), static_cast<std::uint32_t>(py)});
+        const glm::vec4 want =
+            brume::struct_test::render_cloud_pixel<float>(px, py, 24, 16, native);
+        const std::vector<std::uint32_t> got =
+            in.run(e.function(), {static_cast<std::uint32_t>(px), static_cast<std::uint32_t>(py)});
         REQUIRE(got.size() == 4);
         for (int c = 0; c < 4; ++c) CHECK(same_float(bits_float(got[c]), want[c]));
     }
@@ -294,12 +297,11 @@ TEST_CASE("two different structs under one name are an error") {
     Entry e(m, "t");
     Vec3 p = e.input<Vec3>("p");
     (void)function(
-        "a", {"r"}, [](const brume::ray<Float>& r) { return r.origin.x; },
-        brume::ray<Float>{p, p});
-    CHECK_THROWS_WITH_AS((void)function(
-                             "b", {"r"}, [](const other::ray<Float>& r) { return r.t; },
-                             other::ray<Float>{p.x}),
-                         doctest::Contains("two different structs are both named 'ray'"), Error);
+        "a", {"r"}, [](const brume::ray<Float>& r) { return r.origin.x; }, brume::ray<Float>{p, p});
+    CHECK_THROWS_WITH_AS(
+        (void)function(
+            "b", {"r"}, [](const other::ray<Float>& r) { return r.t; }, other::ray<Float>{p.x}),
+        doctest::Contains("two different structs are both named 'ray'"), Error);
 }
 
 TEST_CASE("traced_constant maps every native field to its literal") {

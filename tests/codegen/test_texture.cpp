@@ -49,7 +49,8 @@ Function& pixel_entry(Module& m) {
     const Int x = e.input<Int>("x"), y = e.input<Int>("y");
     const Int w = e.input<Int>("width"), h = e.input<Int>("height");
     const sampler3d tex("brume_density");
-    const Vec3 p((Float(x) + Float(0.5)) / Float(w), (Float(y) + Float(0.5)) / Float(h), Float(0.5));
+    const Vec3 p((Float(x) + Float(0.5)) / Float(w), (Float(y) + Float(0.5)) / Float(h),
+                 Float(0.5));
     const Vec3 lo(Float(0), Float(0), Float(0)), hi(Float(1), Float(1), Float(1));
     e.output("exact", brume::sample_grid_exact<Float>(tex, p, lo, hi, Int(nx), Int(ny), Int(nz)));
     e.output("filtered", brume::sample_grid_filtered<Float>(tex, p, lo, hi));
@@ -108,17 +109,17 @@ TEST_CASE("a traced grid_trilinear over texelFetch equals the native sampler bit
     CHECK(moved > 0);
 }
 
-TEST_CASE("texture reads are pure: hash-consed, and hoisted out of a loop that does not vary them") {
+TEST_CASE(
+    "texture reads are pure: hash-consed, and hoisted out of a loop that does not vary them") {
     Module m;
     Entry e(m, "hoist");
     const Int i = e.input<Int>("i");
     const sampler3d tex("grid");
-    auto r = brume::bounded_loop<Float>(Int(8), std::tuple<Float>(Float(0)),
-                                        [&](Int, std::tuple<Float>& s) {
-                                            std::get<0>(s) = std::get<0>(s) + tex.fetch(i, i, i) +
-                                                             tex.fetch(i, i, i);
-                                            return Bool(true);
-                                        });
+    auto r = brume::bounded_loop<Float>(
+        Int(8), std::tuple<Float>(Float(0)), [&](Int, std::tuple<Float>& s) {
+            std::get<0>(s) = std::get<0>(s) + tex.fetch(i, i, i) + tex.fetch(i, i, i);
+            return Bool(true);
+        });
     e.output("sum", std::get<0>(r));
     Function& f = e.finish();
     CHECK(count_live(f, Op::TexelFetch) == 1);
@@ -153,7 +154,8 @@ TEST_CASE("shaders reading a 3D sampler compile for GLSL ES 3.00 and Vulkan and 
     CHECK(compute.glsl.find("textureLod(brume_density, vec3(") != std::string::npos);
     vulkan(compute);
     const EmittedShader pixel_compute = emit_pixel_compute_shader(m, pixel);
-    CHECK(pixel_compute.glsl.find("layout(set = 0, binding = 2) uniform sampler3D brume_density;\n") !=
+    CHECK(pixel_compute.glsl.find(
+              "layout(set = 0, binding = 2) uniform sampler3D brume_density;\n") !=
           std::string::npos);
     // A sampler binding that a buffer has is refused.
     PixelComputeLayout taken;
@@ -253,21 +255,23 @@ TEST_CASE("invalid sampler declarations are refused with the reason") {
     for (const char* bad : {"", "1grid", "gl_density", "a__b", "float", "sampler3D", "texelFetch",
                             "my-grid", "grid tex"}) {
         INFO("name '", bad, "'");
-        CHECK_THROWS_WITH_AS(sampler3d{bad}, doctest::Contains("not a valid GLSL identifier"), Error);
+        CHECK_THROWS_WITH_AS(sampler3d{bad}, doctest::Contains("not a valid GLSL identifier"),
+                             Error);
     }
     CHECK_THROWS_WITH_AS(sampler3d("grid", 5), doctest::Contains("allowed: 1 to 4"), Error);
     Module m;
     CHECK_THROWS_WITH_AS(m.sampler("grid", 4, 1), doctest::Contains("allowed: 2 (sampler2D) or 3"),
                          Error);
-    CHECK_THROWS_WITH_AS(m.sampler("bad name", 3, 1), doctest::Contains("not a valid GLSL identifier"),
-                         Error);
+    CHECK_THROWS_WITH_AS(m.sampler("bad name", 3, 1),
+                         doctest::Contains("not a valid GLSL identifier"), Error);
     m.sampler("grid", 3, 1);
     CHECK_THROWS_WITH_AS(m.sampler("grid", 2, 1), doctest::Contains("declared twice"), Error);
     CHECK(m.sampler("grid", 3, 1) == 0);
 
     Entry e(m, "channels");
     const Int i = e.input<Int>("i");
-    CHECK_THROWS_WITH_AS(sampler3d("grid").fetch(i, i, i, 1), doctest::Contains("channel 1"), Error);
+    CHECK_THROWS_WITH_AS(sampler3d("grid").fetch(i, i, i, 1), doctest::Contains("channel 1"),
+                         Error);
     e.output("v", sampler3d("grid").fetch(i, i, i));
     e.finish();
 }
@@ -285,8 +289,8 @@ TEST_CASE("a sampler may not share a name with another global of the shader") {
     const Float y = e2.input<Float>("y");
     e2.output("v", sampler3d("brume_pixel").sample(Vec3(y, y, y)));
     Function& g = e2.finish();
-    CHECK_THROWS_WITH_AS(emit_es_fragment_shader(m2, g), doctest::Contains("the shader entry declares"),
-                         Error);
+    CHECK_THROWS_WITH_AS(emit_es_fragment_shader(m2, g),
+                         doctest::Contains("the shader entry declares"), Error);
 }
 
 TEST_CASE("a kernel parameter named like a sampler is renamed, not allowed to hide it") {
@@ -294,7 +298,8 @@ TEST_CASE("a kernel parameter named like a sampler is renamed, not allowed to hi
     Entry e(m, "shadow");
     const Vec3 p = e.input<Vec3>("p");
     const sampler3d tex("grid");
-    const Float r = function("read_grid", {"grid"}, [&](Vec3 grid) { return tex.sample(grid); }, p);
+    const Float r = function(
+        "read_grid", {"grid"}, [&](Vec3 grid) { return tex.sample(grid); }, p);
     e.output("v", r);
     Function& f = e.finish();
     const EmittedShader sh = emit_compute_shader(m, f);
@@ -312,8 +317,8 @@ TEST_CASE("the interpreter refuses texture reads it has no texels for, or outsid
     e.output("v", sampler3d("vox").fetch(i, Int(0), Int(0)));
     Function& f = e.finish();
     Interpreter interp(m);
-    CHECK_THROWS_WITH_AS(interp.run(f, {0u}), doctest::Contains("no texture data for sampler 'vox'"),
-                         Error);
+    CHECK_THROWS_WITH_AS(interp.run(f, {0u}),
+                         doctest::Contains("no texture data for sampler 'vox'"), Error);
     interp.textures["vox"] = {2, 1, 1, {0.25f, 0.5f}, 0};
     CHECK(interp.run(f, {1u}) == std::vector<std::uint32_t>{float_bits(0.5f)});
     CHECK_THROWS_WITH_AS(interp.run(f, {2u}), doctest::Contains("out of range"), Error);

@@ -64,7 +64,8 @@ TEST_CASE("no parameter is pinned to its one extreme value in most of a batch") 
                     if (std::equal(x.begin(), x.end(), b.record(r) + at)) ++pinned;
                 rng draws(3);
                 bool draw_is_extreme = true;  // a parameter whose draw is that value anyway
-                for (int k = 0; k < 16; ++k) draw_is_extreme = draw_is_extreme && p.draw(draws) == x;
+                for (int k = 0; k < 16; ++k)
+                    draw_is_extreme = draw_is_extreme && p.draw(draws) == x;
                 if (!draw_is_extreme) CHECK(pinned * 2 < b.records);
             }
             at += static_cast<std::size_t>(p.width);
@@ -150,7 +151,8 @@ TEST_CASE("every described kernel has an adapter and a tolerance, in registry or
     for (const adapter& a : adapters()) names.push_back(a.kernel);
     for (const kernel_tolerance& t : kernel_tolerances()) tolerances.push_back(t.kernel);
     std::vector<std::string> registry;
-    for (const brume::codegen::KernelInfo& k : brume::codegen::kernels()) registry.push_back(k.name);
+    for (const brume::codegen::KernelInfo& k : brume::codegen::kernels())
+        registry.push_back(k.name);
     CHECK(names == registry);
     CHECK(tolerances == registry);
     CHECK(registry == brume::kernel::names());

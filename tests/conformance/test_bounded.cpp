@@ -150,8 +150,8 @@ TEST_CASE("a loop whose exit flag is open covers both: stopping there and going 
     diagnostics().reset();
     const auto r = traits::loop(bounded_int(3), std::tuple<bounded>(bounded(0)), count_up);
     CHECK(diagnostics().ambiguous == 0);
-    CHECK(std::get<0>(r).v == 3);              // the nominal run goes on to the end
-    CHECK(std::get<0>(r).lower() <= 1.0);      // and the bound reaches the value it stops at
+    CHECK(std::get<0>(r).v == 3);          // the nominal run goes on to the end
+    CHECK(std::get<0>(r).lower() <= 1.0);  // and the bound reaches the value it stops at
     CHECK(std::get<0>(r).upper() >= 3.0);
     // After the last iteration an open flag changes nothing.
     const auto one = traits::loop(bounded_int(1), std::tuple<bounded>(bounded(0)), count_up);
@@ -184,8 +184,8 @@ TEST_CASE("explore_paths runs each integer an open floor may give and merges the
     CHECK(diagnostics().ambiguous == 0);
     CHECK(runs.runs == 2);
     CHECK(runs.exhausted);
-    CHECK(r.v == 40);                              // floor(2.00000006) = 2: the nominal entry
-    CHECK(r.lower() == doctest::Approx(20.0));     // and entry 1, which a GPU may read
+    CHECK(r.v == 40);                           // floor(2.00000006) = 2: the nominal entry
+    CHECK(r.lower() == doctest::Approx(20.0));  // and entry 1, which a GPU may read
     CHECK(!brume::conformance::exploring().active);
 }
 
@@ -272,6 +272,7 @@ TEST_CASE("the compensated sum's rule bounds every evaluation the rounding rules
         op_by_op operator-(const op_by_op& o) const { return {b - o.b}; }
     };
     op_by_op s{bounded(0)}, e{bounded(0)};
-    for (int k = 0; k < 64; ++k) brume::detail::compensated_add(s, e, op_by_op{in(terms[std::size_t(k)])});
+    for (int k = 0; k < 64; ++k)
+        brume::detail::compensated_add(s, e, op_by_op{in(terms[std::size_t(k)])});
     CHECK(s.b.e > 1e3 * std::fabs(s.b.v));
 }

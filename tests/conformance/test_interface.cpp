@@ -71,8 +71,7 @@ TEST_CASE("every kernel module's interface is what its SPIR-V declares") {
         CHECK(in == i.input_floats);
         CHECK(out == i.output_floats);
         for (const auto& b : i.buffers)
-            CHECK(b.stride ==
-                  (b.holds == cg::ShaderInterface::Buffer::Holds::inputs ? in : out));
+            CHECK(b.stride == (b.holds == cg::ShaderInterface::Buffer::Holds::inputs ? in : out));
         // The ES shader has one texture per 4 inputs and one target per 4 outputs.
         CHECK(km.es_fragment.interface.textures.size() == (in + 3) / 4);
         CHECK(km.es_fragment.interface.targets.size() == (out + 3) / 4);

@@ -44,7 +44,7 @@ Context& context() {
 struct Paste {
     std::vector<std::string> defines;  ///< macros defined before the snippet
     std::vector<std::string> externs;  ///< external functions the user defines
-    bool call_every_root = false;  ///< main calls every kernel present in the text (else none)
+    bool call_every_root = false;      ///< main calls every kernel present in the text (else none)
 };
 
 /// The user's definitions and the statements of main that add up what the calls return.

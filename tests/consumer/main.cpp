@@ -100,7 +100,8 @@ struct gles {
             return;
         }
         const char* ext = reinterpret_cast<const char*>(glGetString(GL_EXTENSIONS));
-        if (!ext || !std::strstr(ext, "GL_EXT_color_buffer_float")) why = "no EXT_color_buffer_float";
+        if (!ext || !std::strstr(ext, "GL_EXT_color_buffer_float"))
+            why = "no EXT_color_buffer_float";
     }
     ~gles() {
         if (display != EGL_NO_DISPLAY) {
@@ -161,15 +162,21 @@ bool run_fragment(const brume::embedded::shader& sh, int width, int height, imag
         const brume::embedded::uniform& u = sh.uniforms[k];
         const GLint at = glGetUniformLocation(prog, u.name);
         if (at < 0) {
-            std::fprintf(stderr, "%s: uniform %s of the interface is not active\n", sh.file, u.name);
+            std::fprintf(stderr, "%s: uniform %s of the interface is not active\n", sh.file,
+                         u.name);
             return false;
         }
         const std::string role = u.role, type = u.type;
-        if (role == "image_width") glUniform1i(at, width);
-        else if (role == "image_height") glUniform1i(at, height);
-        else if (type == "int") glUniform1i(at, int(u.value[0]));
-        else if (type == "float") glUniform1f(at, u.value[0]);
-        else if (type == "vec3") glUniform3fv(at, 1, u.value);
+        if (role == "image_width")
+            glUniform1i(at, width);
+        else if (role == "image_height")
+            glUniform1i(at, height);
+        else if (type == "int")
+            glUniform1i(at, int(u.value[0]));
+        else if (type == "float")
+            glUniform1f(at, u.value[0]);
+        else if (type == "vec3")
+            glUniform3fv(at, 1, u.value);
         else {
             std::fprintf(stderr, "%s: uniform %s of type %s is not handled here\n", sh.file, u.name,
                          u.type);
@@ -215,7 +222,8 @@ bool read_pfm(const char* path, image& img) {
     std::ifstream in(path, std::ios::binary);
     std::string type;
     double scale = 0;
-    if (!(in >> type >> img.width >> img.height >> scale) || type != "PF" || scale >= 0) return false;
+    if (!(in >> type >> img.width >> img.height >> scale) || type != "PF" || scale >= 0)
+        return false;
     in.get();
     img.rgba.assign(std::size_t(img.width) * img.height * 4, 0.0f);
     for (int row = img.height - 1; row >= 0; --row)
@@ -308,12 +316,15 @@ struct vulkan {
 /// Runs the embedded pixel compute module `sh` over width x height invocations: its output
 /// buffer (one vec4 per pixel, row 0 first) at the binding the interface names, its push
 /// constants (the image size by role) at the offsets it gives. False (with a message) on failure.
-bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width, int height, image& out) {
+bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width, int height,
+                 image& out) {
     if (sh.kind != brume::embedded::kind::spirv_compute || sh.sampler_count != 0 ||
         sh.buffer_count != 1 || std::string(sh.buffers[0].holds) != "outputs" ||
         sh.buffers[0].stride != 4) {
-        std::fprintf(stderr, "%s: expected a SPIR-V pixel compute module with one vec4 output "
-                             "buffer and no textures\n", sh.file);
+        std::fprintf(stderr,
+                     "%s: expected a SPIR-V pixel compute module with one vec4 output "
+                     "buffer and no textures\n",
+                     sh.file);
         return false;
     }
     std::vector<unsigned char> push(sh.push_constant_bytes);
@@ -323,12 +334,15 @@ bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width,
         std::uint32_t bytes = 0;
         unsigned char value[16] = {};
         if (role == "image_width" || role == "image_height" || type == "int") {
-            const std::int32_t v = role == "image_width" ? width : role == "image_height" ? height : int(u.value[0]);
+            const std::int32_t v = role == "image_width"    ? width
+                                   : role == "image_height" ? height
+                                                            : int(u.value[0]);
             std::memcpy(value, &v, bytes = 4);
         } else if (type == "float" || type == "vec3") {
             std::memcpy(value, u.value, bytes = type == "float" ? 4 : 12);
         }
-        if (std::string(u.storage) != "push_constant" || bytes == 0 || u.offset + bytes > push.size()) {
+        if (std::string(u.storage) != "push_constant" || bytes == 0 ||
+            u.offset + bytes > push.size()) {
             std::fprintf(stderr, "%s: uniform %s (%s, %s) is not handled here\n", sh.file, u.name,
                          u.type, u.storage);
             return false;
@@ -361,7 +375,8 @@ bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width,
         }
     } h{vk.device};
     auto ok = [&](VkResult r, const char* what) {
-        if (r != VK_SUCCESS) std::fprintf(stderr, "%s: %s failed (VkResult %d)\n", sh.file, what, int(r));
+        if (r != VK_SUCCESS)
+            std::fprintf(stderr, "%s: %s failed (VkResult %d)\n", sh.file, what, int(r));
         return r == VK_SUCCESS;
     };
 
@@ -376,16 +391,19 @@ bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width,
     vkGetBufferMemoryRequirements(vk.device, h.buffer, &req);
     VkPhysicalDeviceMemoryProperties mem{};
     vkGetPhysicalDeviceMemoryProperties(vk.physical, &mem);
-    const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    const VkMemoryPropertyFlags host =
+        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
     VkMemoryAllocateInfo mai{};
     mai.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
     mai.allocationSize = req.size;
     mai.memoryTypeIndex = mem.memoryTypeCount;
-    for (std::uint32_t k = 0; k < mem.memoryTypeCount && mai.memoryTypeIndex == mem.memoryTypeCount; ++k)
+    for (std::uint32_t k = 0; k < mem.memoryTypeCount && mai.memoryTypeIndex == mem.memoryTypeCount;
+         ++k)
         if ((req.memoryTypeBits & (1u << k)) && (mem.memoryTypes[k].propertyFlags & host) == host)
             mai.memoryTypeIndex = k;
     if (mai.memoryTypeIndex == mem.memoryTypeCount) {
-        std::fprintf(stderr, "%s: no host-visible, coherent memory for the output buffer\n", sh.file);
+        std::fprintf(stderr, "%s: no host-visible, coherent memory for the output buffer\n",
+                     sh.file);
         return false;
     }
     if (!ok(vkAllocateMemory(vk.device, &mai, nullptr, &h.memory), "vkAllocateMemory") ||
@@ -397,7 +415,8 @@ bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width,
     smi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
     smi.codeSize = sh.word_count * sizeof(std::uint32_t);
     smi.pCode = sh.words;
-    if (!ok(vkCreateShaderModule(vk.device, &smi, nullptr, &h.module), "vkCreateShaderModule")) return false;
+    if (!ok(vkCreateShaderModule(vk.device, &smi, nullptr, &h.module), "vkCreateShaderModule"))
+        return false;
     VkDescriptorSetLayoutBinding binding{};
     binding.binding = sh.buffers[0].binding;
     binding.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
@@ -407,7 +426,8 @@ bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width,
     dsl.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
     dsl.bindingCount = 1;
     dsl.pBindings = &binding;
-    if (!ok(vkCreateDescriptorSetLayout(vk.device, &dsl, nullptr, &h.set_layout), "vkCreateDescriptorSetLayout"))
+    if (!ok(vkCreateDescriptorSetLayout(vk.device, &dsl, nullptr, &h.set_layout),
+            "vkCreateDescriptorSetLayout"))
         return false;
     const VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, std::uint32_t(push.size())};
     VkPipelineLayoutCreateInfo pli{};
@@ -416,7 +436,8 @@ bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width,
     pli.pSetLayouts = &h.set_layout;
     pli.pushConstantRangeCount = push.empty() ? 0 : 1;
     pli.pPushConstantRanges = &range;
-    if (!ok(vkCreatePipelineLayout(vk.device, &pli, nullptr, &h.layout), "vkCreatePipelineLayout")) return false;
+    if (!ok(vkCreatePipelineLayout(vk.device, &pli, nullptr, &h.layout), "vkCreatePipelineLayout"))
+        return false;
     VkComputePipelineCreateInfo cpi{};
     cpi.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
     cpi.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
@@ -435,14 +456,16 @@ bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width,
     dpi.maxSets = 1;
     dpi.poolSizeCount = 1;
     dpi.pPoolSizes = &size;
-    if (!ok(vkCreateDescriptorPool(vk.device, &dpi, nullptr, &h.pool), "vkCreateDescriptorPool")) return false;
+    if (!ok(vkCreateDescriptorPool(vk.device, &dpi, nullptr, &h.pool), "vkCreateDescriptorPool"))
+        return false;
     VkDescriptorSetAllocateInfo dsa{};
     dsa.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
     dsa.descriptorPool = h.pool;
     dsa.descriptorSetCount = 1;
     dsa.pSetLayouts = &h.set_layout;
     VkDescriptorSet set = VK_NULL_HANDLE;
-    if (!ok(vkAllocateDescriptorSets(vk.device, &dsa, &set), "vkAllocateDescriptorSets")) return false;
+    if (!ok(vkAllocateDescriptorSets(vk.device, &dsa, &set), "vkAllocateDescriptorSets"))
+        return false;
     const VkDescriptorBufferInfo dbi{h.buffer, 0, bytes};
     VkWriteDescriptorSet write{};
     write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
@@ -457,14 +480,16 @@ bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width,
     VkCommandPoolCreateInfo cpci{};
     cpci.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO;
     cpci.queueFamilyIndex = vk.family;
-    if (!ok(vkCreateCommandPool(vk.device, &cpci, nullptr, &h.commands), "vkCreateCommandPool")) return false;
+    if (!ok(vkCreateCommandPool(vk.device, &cpci, nullptr, &h.commands), "vkCreateCommandPool"))
+        return false;
     VkCommandBufferAllocateInfo cba{};
     cba.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
     cba.commandPool = h.commands;
     cba.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     cba.commandBufferCount = 1;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
-    if (!ok(vkAllocateCommandBuffers(vk.device, &cba, &cmd), "vkAllocateCommandBuffers")) return false;
+    if (!ok(vkAllocateCommandBuffers(vk.device, &cba, &cmd), "vkAllocateCommandBuffers"))
+        return false;
     VkCommandBufferBeginInfo begin{};
     begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -472,16 +497,19 @@ bool run_compute(const vulkan& vk, const brume::embedded::shader& sh, int width,
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, h.pipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, h.layout, 0, 1, &set, 0, nullptr);
     if (!push.empty())
-        vkCmdPushConstants(cmd, h.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, std::uint32_t(push.size()), push.data());
-    const std::uint32_t gx = std::max(1u, sh.workgroup_size[0]), gy = std::max(1u, sh.workgroup_size[1]);
-    vkCmdDispatch(cmd, (std::uint32_t(width) + gx - 1) / gx, (std::uint32_t(height) + gy - 1) / gy, 1);
+        vkCmdPushConstants(cmd, h.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                           std::uint32_t(push.size()), push.data());
+    const std::uint32_t gx = std::max(1u, sh.workgroup_size[0]),
+                        gy = std::max(1u, sh.workgroup_size[1]);
+    vkCmdDispatch(cmd, (std::uint32_t(width) + gx - 1) / gx, (std::uint32_t(height) + gy - 1) / gy,
+                  1);
     // The shader's writes made visible to the host's read of the mapped memory.
     VkMemoryBarrier barrier{};
     barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
     barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
     barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
-                         &barrier, 0, nullptr, 0, nullptr);
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0,
+                         1, &barrier, 0, nullptr, 0, nullptr);
     if (!ok(vkEndCommandBuffer(cmd), "vkEndCommandBuffer")) return false;
     VkFenceCreateInfo fci{};
     fci.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
@@ -526,18 +554,19 @@ int main() {
     // The embedded interface is the generator's: the ring's SPIR-V module is a pixel compute
     // module writing one vec4 per pixel at binding 0.
     const brume::embedded::shader& spv = consumer_shaders::ring_pixel_spv;
-    const bool spv_ok = spv.word_count > 5 && spv.words[0] == 0x07230203u && spv.buffer_count == 1 &&
-                        std::string(spv.buffers[0].holds) == "outputs" && spv.push_constant_bytes == 8;
+    const bool spv_ok = spv.word_count > 5 && spv.words[0] == 0x07230203u &&
+                        spv.buffer_count == 1 && std::string(spv.buffers[0].holds) == "outputs" &&
+                        spv.push_constant_bytes == 8;
     std::printf("ring_pixel.spv: %zu words, %s\n", spv.word_count, spv_ok ? "ok" : "UNEXPECTED");
     if (!spv_ok) ++failures;
 
     // The consumer's own density natively, and a 2 % denser one that the GPUs must not match;
     // the example scene natively (brume render, at build time).
     const int w = 64, h = 48;
-    const image native = ring_native(w, h, [](const glm::vec3& q) { return consumer::ring_density<float>(q); });
-    const image denser = ring_native(w, h, [](const glm::vec3& q) {
-        return 1.02f * consumer::ring_density<float>(q);
-    });
+    const image native =
+        ring_native(w, h, [](const glm::vec3& q) { return consumer::ring_density<float>(q); });
+    const image denser = ring_native(
+        w, h, [](const glm::vec3& q) { return 1.02f * consumer::ring_density<float>(q); });
     image scene_native;
     if (!read_pfm(CONSUMER_SCENE_NATIVE_PFM, scene_native)) {
         std::fprintf(stderr, "cannot read %s\n", CONSUMER_SCENE_NATIVE_PFM);
@@ -557,9 +586,10 @@ int main() {
         double max_abs = 0, peak = 0;
         const double ring_db = psnr_rgb(native, gpu, &max_abs, &peak);
         const double denser_db = psnr_rgb(denser, gpu);
-        std::printf("%s (own density): %s vs native %.1f dB (max abs %.3g, peak %.3g), "
-                    "vs a 2%% denser native render %.1f dB; bound %.0f dB\n",
-                    file, api, ring_db, max_abs, peak, denser_db, psnr_bound_db);
+        std::printf(
+            "%s (own density): %s vs native %.1f dB (max abs %.3g, peak %.3g), "
+            "vs a 2%% denser native render %.1f dB; bound %.0f dB\n",
+            file, api, ring_db, max_abs, peak, denser_db, psnr_bound_db);
         if (!(ring_db >= psnr_bound_db)) ++failures;
         if (!(denser_db < psnr_bound_db)) ++failures;
         if (!(peak > 0.05)) ++failures;  // an empty image would agree trivially
@@ -571,8 +601,10 @@ int main() {
         }
         double max_abs = 0;
         const double scene_db = psnr_rgb(scene_native, gpu, &max_abs);
-        std::printf("noise scene: embedded %s on %s vs brume render --backend native %.1f dB "
-                    "(max abs %.3g); bound %.0f dB\n", file, api, scene_db, max_abs, psnr_bound_db);
+        std::printf(
+            "noise scene: embedded %s on %s vs brume render --backend native %.1f dB "
+            "(max abs %.3g); bound %.0f dB\n",
+            file, api, scene_db, max_abs, psnr_bound_db);
         if (!(scene_db >= psnr_bound_db)) ++failures;
     };
 
@@ -581,11 +613,13 @@ int main() {
     {
         gles gl;
         if (!gl.why.empty()) {
-            std::printf("SKIPPED: the GLES checks need EGL surfaceless + GLES 3 (%s)\n", gl.why.c_str());
+            std::printf("SKIPPED: the GLES checks need EGL surfaceless + GLES 3 (%s)\n",
+                        gl.why.c_str());
             ++skipped;
         } else {
             image gpu;
-            check_ring("GLES", "ring_pixel.frag", run_fragment(consumer_shaders::ring_pixel_frag, w, h, gpu), gpu);
+            check_ring("GLES", "ring_pixel.frag",
+                       run_fragment(consumer_shaders::ring_pixel_frag, w, h, gpu), gpu);
             const bool ran = run_fragment(consumer_shaders::noise_frag, scene_native.width,
                                           scene_native.height, gpu);
             check_scene("GLES", "noise.frag", ran, gpu);
@@ -604,7 +638,8 @@ int main() {
         } else {
             std::printf("Vulkan device: %s\n", vk.name.c_str());
             image gpu;
-            check_ring("Vulkan", "ring_pixel.spv", run_compute(vk, consumer_shaders::ring_pixel_spv, w, h, gpu), gpu);
+            check_ring("Vulkan", "ring_pixel.spv",
+                       run_compute(vk, consumer_shaders::ring_pixel_spv, w, h, gpu), gpu);
             const bool ran = run_compute(vk, consumer_shaders::noise_spv, scene_native.width,
                                          scene_native.height, gpu);
             check_scene("Vulkan", "noise.spv", ran, gpu);

@@ -33,9 +33,8 @@ brume::vec4<F> ring_pixel(brume::int_t<F> x, brume::int_t<F> y, brume::int_t<F> 
     brume::march_settings<F> settings{brume::int_t<F>(32), F(0.5), F(0.01)};
     brume::density_medium<F> medium{F(0.2), F(4), F(0.3), brume::int_t<F>(6)};
     brume::directional_light<F> sun{V(F(-0.6), F(0.64), F(0.48)), V(F(6))};
-    brume::march_result<F> m = brume::march_density_box(view, V(F(-1), F(-0.5), F(-1)),
-                                                        V(F(1), F(0.5), F(1)), settings, medium,
-                                                        sun, density);
+    brume::march_result<F> m = brume::march_density_box(
+        view, V(F(-1), F(-0.5), F(-1)), V(F(1), F(0.5), F(1)), settings, medium, sun, density);
     return brume::vec4<F>(m.radiance.x, m.radiance.y, m.radiance.z, m.transmittance);
 }
 

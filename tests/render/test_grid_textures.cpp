@@ -28,7 +28,7 @@ namespace cg = brume::codegen;
 namespace gpu = brume::gpu;
 
 constexpr int nx = 24, ny = 12, nz = 8;  // the grid
-constexpr int W = 192, H = 96;            // the image: 8 pixels per voxel in x and y
+constexpr int W = 192, H = 96;           // the image: 8 pixels per voxel in x and y
 
 /// Values in [0, 1], not trilinear: (i² + 2j + 3k²) normalised.
 std::vector<float> grid_values() {
@@ -86,10 +86,10 @@ const shaders& grid_shaders() {
         out.es = cg::emit_pixel_es_fragment_shader(m, f);
         out.compute = cg::emit_pixel_compute_shader(m, f);
         std::string log;
-        REQUIRE_MESSAGE(cg::shader_tools::compile_spirv(out.compute.glsl,
-                                                        cg::shader_tools::Stage::Compute, "main",
-                                                        out.spirv, log),
-                        log);
+        REQUIRE_MESSAGE(
+            cg::shader_tools::compile_spirv(out.compute.glsl, cg::shader_tools::Stage::Compute,
+                                            "main", out.spirv, log),
+            log);
         for (const cg::EmittedShader* sh : {&out.es, &out.compute}) {
             REQUIRE(sh->interface.samplers.size() == 1);
             CHECK(sh->interface.samplers[0].name == "brume_density");
@@ -179,10 +179,11 @@ run_result render(bool vulkan, gpu::texel_format format, gpu::texel_filter filte
 }
 
 void print(const char* what, const run_result& r) {
-    std::printf("%-22s exact-path max |diff| %.3g, filtered max |diff| %.3g (vs 8-bit weight "
-                "emulation %.3g), %dx%d in %.2f ms\n",
-                what, r.exact.max_abs, r.filtered.max_abs, r.filtered_vs_8bit.max_abs, W, H,
-                1e3 * r.seconds);
+    std::printf(
+        "%-22s exact-path max |diff| %.3g, filtered max |diff| %.3g (vs 8-bit weight "
+        "emulation %.3g), %dx%d in %.2f ms\n",
+        what, r.exact.max_abs, r.filtered.max_abs, r.filtered_vs_8bit.max_abs, W, H,
+        1e3 * r.seconds);
 }
 
 }  // namespace
@@ -202,11 +203,14 @@ struct vulkan {
 TYPE_TO_STRING(gles);
 TYPE_TO_STRING(vulkan);
 
-TEST_CASE_TEMPLATE("a grid through the generated shader: texelFetch plus the traced trilinear matches native, hardware filtering within its weight precision", B, gles, vulkan) {
+TEST_CASE_TEMPLATE(
+    "a grid through the generated shader: texelFetch plus the traced trilinear matches native, "
+    "hardware filtering within its weight precision",
+    B, gles, vulkan) {
     const std::vector<float> v = grid_values();
     const float step = max_step(v);
-    std::printf("%s on %s; grid %dx%dx%d, largest neighbour step %.3g\n", B::is_vulkan ? "vulkan" : "gles",
-                B::device().c_str(), nx, ny, nz, step);
+    std::printf("%s on %s; grid %dx%dx%d, largest neighbour step %.3g\n",
+                B::is_vulkan ? "vulkan" : "gles", B::device().c_str(), nx, ny, nz, step);
     // Filtering with weights of b >= 4 bits (Vulkan's minimum subTexelPrecisionBits) moves each
     // axis's weight by at most 2^-(b+1): three axes times the largest step.
     const double weight_bound = 3.0 * step / 32.0;
@@ -216,12 +220,14 @@ TEST_CASE_TEMPLATE("a grid through the generated shader: texelFetch plus the tra
     const double exact_bound = 256 * 6e-8 * step + 16 * 6e-8;
 
     {  // R32F read with texelFetch only (nearest is enough), and filtered where allowed.
-        const run_result r = render(B::is_vulkan, gpu::texel_format::r32f, gpu::texel_filter::nearest, v, {}, v);
+        const run_result r =
+            render(B::is_vulkan, gpu::texel_format::r32f, gpu::texel_filter::nearest, v, {}, v);
         print("r32f nearest", r);
         CHECK(r.exact.max_abs <= exact_bound);
     }
     if (B::float_linear()) {
-        const run_result r = render(B::is_vulkan, gpu::texel_format::r32f, gpu::texel_filter::linear, v, {}, v);
+        const run_result r =
+            render(B::is_vulkan, gpu::texel_format::r32f, gpu::texel_filter::linear, v, {}, v);
         print("r32f linear", r);
         CHECK(r.exact.max_abs <= exact_bound);
         CHECK(r.filtered.max_abs <= weight_bound);
@@ -229,7 +235,8 @@ TEST_CASE_TEMPLATE("a grid through the generated shader: texelFetch plus the tra
     {  // R16F: the native side reads the halves the GPU holds.
         std::vector<float> halves;
         for (float x : v) halves.push_back(gpu::from_half(gpu::to_half(x)));
-        const run_result r = render(B::is_vulkan, gpu::texel_format::r16f, gpu::texel_filter::linear, v, {}, halves);
+        const run_result r =
+            render(B::is_vulkan, gpu::texel_format::r16f, gpu::texel_filter::linear, v, {}, halves);
         print("r16f linear", r);
         CHECK(r.exact.max_abs <= exact_bound);
         CHECK(r.filtered.max_abs <= weight_bound);
@@ -241,7 +248,8 @@ TEST_CASE_TEMPLATE("a grid through the generated shader: texelFetch plus the tra
             bytes.push_back(std::uint8_t(std::lround(x * 255.0f)));
             unorm.push_back(float(bytes.back()) / 255.0f);
         }
-        const run_result r = render(B::is_vulkan, gpu::texel_format::r8, gpu::texel_filter::linear, {}, bytes, unorm);
+        const run_result r = render(B::is_vulkan, gpu::texel_format::r8, gpu::texel_filter::linear,
+                                    {}, bytes, unorm);
         print("r8 linear", r);
         CHECK(r.exact.max_abs <= exact_bound);
         CHECK(r.filtered.max_abs <= weight_bound);

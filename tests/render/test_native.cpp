@@ -20,16 +20,16 @@
 #include <stb/stb_image.h>
 
 #include <brume/codegen/emit.hpp>
-#include <brume/gpu/spirv_interface.hpp>
 #include <brume/codegen/interp.hpp>
 #include <brume/codegen/ir.hpp>
-#include <brume/codegen/symbolic.hpp>
 #include <brume/codegen/scene_shader.hpp>
+#include <brume/codegen/symbolic.hpp>
+#include <brume/gpu/spirv_interface.hpp>
 #include <brume/io/file.hpp>
 
 #include "brume/render/image.hpp"
-#include "brume/render/probe.hpp"
 #include "brume/render/pixel_shaders.hpp"
+#include "brume/render/probe.hpp"
 #include "brume/render/scene_renderer.hpp"
 #include "scene_test.hpp"
 
@@ -272,8 +272,8 @@ TEST_CASE("the pixel compute interface is what its SPIR-V declares, for any work
          {cg::PixelComputeLayout{}, cg::PixelComputeLayout{16, 4, 0}}) {
         const pixel_shaders s = hash_probe_shaders(layout);
         const cg::ShaderInterface& i = s.compute.interface;
-        CHECK(i.workgroup_size == std::array<std::uint32_t, 3>{layout.local_size_x,
-                                                              layout.local_size_y, 1});
+        CHECK(i.workgroup_size ==
+              std::array<std::uint32_t, 3>{layout.local_size_x, layout.local_size_y, 1});
         brume::gpu::spirv_interface spv;
         REQUIRE(!brume::gpu::read_spirv_interface(s.spirv, spv));
         REQUIRE(spv.entry_points.size() == 1);

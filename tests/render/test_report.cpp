@@ -14,8 +14,8 @@
 #include <string>
 
 #include <brume/render/report.hpp>
-#include <brume/scene_io/write.hpp>
 #include <brume/render/scene_renderer.hpp>
+#include <brume/scene_io/write.hpp>
 
 #include "scene_test.hpp"
 
@@ -89,7 +89,8 @@ TEST_CASE("a wrong reference or a broken integrator shows up as large error") {
     ro.tolerance = 1e-2;
     const rp::reference ref = rp::make_reference(s, ro);
     rp::setting good{sc::integrator::brume, 64, 16, false, 0.0, 0};
-    const image img = brume::render::render_scene_native(rp::apply(s, good), 0, {}, sc::form::marched);
+    const image img =
+        brume::render::render_scene_native(rp::apply(s, good), 0, {}, sc::form::marched);
     const double fine = rp::compare(img, ref.img).relative_rmse;
     CHECK(fine < 0.1);
 
@@ -103,7 +104,8 @@ TEST_CASE("a wrong reference or a broken integrator shows up as large error") {
     // A recipe whose one shadow sample sits on the point itself: no self-shadowing at all.
     sc::scene broken = rp::apply(s, {sc::integrator::recipe, 64, 1, false, 0.0, 0});
     broken.march.shadow_distance = 1e-6;
-    const rp::errors e = rp::compare(brume::render::render_scene_native(broken, 0, {}, sc::form::marched), ref.img);
+    const rp::errors e =
+        rp::compare(brume::render::render_scene_native(broken, 0, {}, sc::form::marched), ref.img);
     CHECK(e.relative_rmse > 0.5);
     CHECK(e.relative_rmse > 10 * fine);
 }
@@ -137,7 +139,8 @@ TEST_CASE("homogeneous box: the reference is the closed form and the march conve
     double previous = INFINITY;
     for (int n : {16, 32, 64}) {
         const image img = brume::render::render_scene_native(
-            rp::apply(s, {sc::integrator::brume, n, n / 2, false, 0.0, 0}), 0, {}, sc::form::marched);
+            rp::apply(s, {sc::integrator::brume, n, n / 2, false, 0.0, 0}), 0, {},
+            sc::form::marched);
         const double e = rp::compare(img, ref.img).relative_rmse;
         CAPTURE(n);
         CAPTURE(e);
@@ -199,15 +202,16 @@ TEST_CASE("the Pareto front and the budget and target selections") {
 }
 
 TEST_CASE("sweep ranges: powers of two, lists, and what is refused") {
-    CHECK(rp::parse_int_range("8..512", "--steps", 1, 16384) == std::vector<int>{8, 16, 32, 64, 128, 256, 512});
+    CHECK(rp::parse_int_range("8..512", "--steps", 1, 16384) ==
+          std::vector<int>{8, 16, 32, 64, 128, 256, 512});
     CHECK(rp::parse_int_range("3..3", "--steps", 1, 16384) == std::vector<int>{3});
     CHECK(rp::parse_int_range("8,24,96", "--steps", 1, 16384) == std::vector<int>{8, 24, 96});
-    CHECK_THROWS_WITH_AS(rp::parse_int_range("512..8", "--steps", 1, 16384), doctest::Contains("inverted"),
-                         rp::report_error);
+    CHECK_THROWS_WITH_AS(rp::parse_int_range("512..8", "--steps", 1, 16384),
+                         doctest::Contains("inverted"), rp::report_error);
     CHECK_THROWS_WITH_AS(rp::parse_int_range("", "--steps", 1, 16384), doctest::Contains("empty"),
                          rp::report_error);
-    CHECK_THROWS_WITH_AS(rp::parse_int_range("0..8", "--steps", 1, 16384), doctest::Contains("outside [1, 16384]"),
-                         rp::report_error);
+    CHECK_THROWS_WITH_AS(rp::parse_int_range("0..8", "--steps", 1, 16384),
+                         doctest::Contains("outside [1, 16384]"), rp::report_error);
     CHECK_THROWS_WITH_AS(rp::parse_int_range("8,x", "--shadow-steps", 1, 1024),
                          doctest::Contains("'x' is not an integer"), rp::report_error);
     CHECK_THROWS_AS(rp::parse_int_range("8,8", "--steps", 1, 16384), rp::report_error);
@@ -252,10 +256,12 @@ TEST_CASE("the estimate is within a factor 4 of the measurement on the examples"
     }
 }
 
-TEST_CASE("the scene keys of a setting, written, are a scene the loader reads back to that setting") {
+TEST_CASE(
+    "the scene keys of a setting, written, are a scene the loader reads back to that setting") {
     const sc::scene s = small("cloud");
     const rp::setting k{sc::integrator::recipe_marched_shadow, 96, 12, true, 0.001, 0};
-    const std::string fragment = brume::scene_io::write_scene_keys(rp::apply(s, k), rp::setting_keys(k));
+    const std::string fragment =
+        brume::scene_io::write_scene_keys(rp::apply(s, k), rp::setting_keys(k));
     const sc::scene back = brume::scene_io::parse_scene(
         "{\"brume_scene\": 1, \"medium\": {\"type\": \"homogeneous\"},\n" + fragment + "}", ".");
     REQUIRE(back.light.sun_light);
@@ -303,7 +309,8 @@ TEST_CASE_TEMPLATE("the recipe integrators run on the GPU path as natively", B, 
             sc::scene b = s;
             b.march.integrator = sc::integrator::brume;
             if (m == sc::integrator::recipe)
-                CHECK(rp::compare(brume::render::render_scene_native(b, 0, {}, sc::form::marched), gpu)
+                CHECK(rp::compare(brume::render::render_scene_native(b, 0, {}, sc::form::marched),
+                                  gpu)
                           .relative_rmse > 0.01);
         }
     }
@@ -332,7 +339,7 @@ TEST_CASE("the head-to-head reads the recipe's 64-step time and each integrator'
     CHECK(h.rel[2] == 0.04);
     CHECK(h.t_rmse[2] == 0.008);
     CHECK(h.worst_ratio == doctest::Approx(1.4 / 0.04));  // at 2, 6 and 8 ms: 35, 35, 155
-    CHECK(h.to_1pc[0] != h.to_1pc[0]);  // never reached: NaN
+    CHECK(h.to_1pc[0] != h.to_1pc[0]);                    // never reached: NaN
     CHECK(h.to_1pc[1] == 6.0);
     CHECK(h.to_1pc[2] == 8.0);
     const std::string md = rp::markdown_summary({r});
@@ -347,8 +354,10 @@ TEST_CASE("the README's performance block is the generator's table, one row per 
     // columns markdown_summary writes, and one row for every examples/scenes/*.json.
     std::ifstream in(std::filesystem::path(BRUME_SOURCE_DIR) / "README.md");
     REQUIRE(in);
-    const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string begin = "<!-- brume report: begin (written by scripts/report-readme; do not edit) -->\n";
+    const std::string readme((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+    const std::string begin =
+        "<!-- brume report: begin (written by scripts/report-readme; do not edit) -->\n";
     const std::string end = "<!-- brume report: end -->\n";
     const std::size_t b = readme.find(begin), e = readme.find(end);
     REQUIRE(b != std::string::npos);
@@ -360,7 +369,8 @@ TEST_CASE("the README's performance block is the generator's table, one row per 
     const std::string header = rp::markdown_summary({});
     CHECK(block.find(header) != std::string::npos);
     int examples = 0;
-    for (const auto& f : std::filesystem::directory_iterator(std::filesystem::path(BRUME_SOURCE_DIR) / "examples" / "scenes")) {
+    for (const auto& f : std::filesystem::directory_iterator(
+             std::filesystem::path(BRUME_SOURCE_DIR) / "examples" / "scenes")) {
         if (f.path().extension() != ".json") continue;
         ++examples;
         const std::string name = f.path().filename().string();
@@ -373,7 +383,8 @@ TEST_CASE("the README's performance block is the generator's table, one row per 
         std::ifstream plot(std::filesystem::path(BRUME_SOURCE_DIR) / "docs" / "images" / "report" /
                            (f.path().stem().string() + ".svg"));
         REQUIRE(plot);
-        const std::string svg((std::istreambuf_iterator<char>(plot)), std::istreambuf_iterator<char>());
+        const std::string svg((std::istreambuf_iterator<char>(plot)),
+                              std::istreambuf_iterator<char>());
         CHECK(svg.rfind("<svg ", 0) == 0);
         CHECK(svg.find("Pareto front") != std::string::npos);
     }
@@ -417,8 +428,9 @@ TEST_CASE("the GPU paths are timed by their queries where the device has them, e
     CHECK(r.timing[int(rp::backend::vulkan)] == vk_method);
     CHECK(r.timing[int(rp::backend::gles)] == gl_method);
     CHECK(r.rows.at(0).timing[int(rp::backend::vulkan)] == vk_method);
-    CHECK(r.timing_method.find(vk.timestamps() ? "timestamp queries around the dispatch"
-                                               : "wall time from vkQueueSubmit") != std::string::npos);
+    CHECK(r.timing_method.find(vk.timestamps()
+                                   ? "timestamp queries around the dispatch"
+                                   : "wall time from vkQueueSubmit") != std::string::npos);
     const std::string c = rp::csv(r), t = rp::table(r);
     CHECK(c.find(",vulkan,") != std::string::npos);
     CHECK(c.find("," + vk_method + ",") != std::string::npos);
@@ -430,7 +442,8 @@ TEST_CASE("the GPU paths are timed by their queries where the device has them, e
     const rp::result w = gpu_run(s, {rp::backend::vulkan, rp::backend::gles}, false);
     CHECK(w.timing[int(rp::backend::vulkan)] == "wall");
     CHECK(w.timing[int(rp::backend::gles)] == "wall");
-    CHECK(w.timing_method.find("wall time from vkQueueSubmit to its fence (timestamp queries not used)") !=
+    CHECK(w.timing_method.find(
+              "wall time from vkQueueSubmit to its fence (timestamp queries not used)") !=
           std::string::npos);
     CHECK(w.timing_method.find("until glFinish returns") != std::string::npos);
 }
@@ -439,8 +452,10 @@ TEST_CASE("each backend's errors are measured from its own image") {
     (void)brume::gpu::test::vulkan();  // skips without a device
     (void)brume::gpu::test::gles();
     const sc::scene s = small("noise", 16, 8);
-    const int N = int(rp::backend::native), V = int(rp::backend::vulkan), G = int(rp::backend::gles);
-    const rp::result plain = gpu_run(s, {rp::backend::native, rp::backend::vulkan, rp::backend::gles});
+    const int N = int(rp::backend::native), V = int(rp::backend::vulkan),
+              G = int(rp::backend::gles);
+    const rp::result plain =
+        gpu_run(s, {rp::backend::native, rp::backend::vulkan, rp::backend::gles});
     REQUIRE(plain.backends.size() == 3);
     const rp::row& p = plain.rows.at(0);
     CHECK(p.e.relative_rmse == p.per[N].relative_rmse);  // ranked: native, the first
@@ -467,12 +482,16 @@ TEST_CASE("each backend's errors are measured from its own image") {
     // The CSV's vulkan line carries the vulkan error, the others theirs.
     const std::string c = rp::csv(r);
     CHECK(std::count(c.begin(), c.end(), '\n') == 4);
-    CHECK(c.find(",vulkan," + sc::format_number(x.per[V].relative_rmse) + ",") != std::string::npos);
+    CHECK(c.find(",vulkan," + sc::format_number(x.per[V].relative_rmse) + ",") !=
+          std::string::npos);
     CHECK(c.find(",gles," + sc::format_number(x.per[G].relative_rmse) + ",") != std::string::npos);
-    CHECK(c.find(",native," + sc::format_number(x.per[N].relative_rmse) + ",") != std::string::npos);
+    CHECK(c.find(",native," + sc::format_number(x.per[N].relative_rmse) + ",") !=
+          std::string::npos);
 }
 
-TEST_CASE("a scene with a closed form reports the shader brume ships for it beside the marched settings") {
+TEST_CASE(
+    "a scene with a closed form reports the shader brume ships for it beside the marched "
+    "settings") {
     // The box's shipped shader has no march at all; the fog's has exact transmittance and sun
     // shadow. Each is one row, "brume (closed form)", measured against the same reference.
     rp::sweep w;
@@ -484,7 +503,8 @@ TEST_CASE("a scene with a closed form reports the shader brume ships for it besi
         CAPTURE(name);
         const sc::scene s = small(name);
         const std::vector<rp::setting> k = rp::settings_of(w, s);
-        const auto closed = std::count_if(k.begin(), k.end(), [](const rp::setting& x) { return x.closed_form; });
+        const auto closed =
+            std::count_if(k.begin(), k.end(), [](const rp::setting& x) { return x.closed_form; });
         CHECK(rp::has_closed_form(s) == (name != "noise"));
         CHECK(closed == (rp::has_closed_form(s) ? 1 : 0));
         if (!closed) continue;
@@ -496,7 +516,8 @@ TEST_CASE("a scene with a closed form reports the shader brume ships for it besi
         CHECK(std::isfinite(c.ms[0]));
         CHECK(std::isfinite(c.e.relative_rmse));
         // Its error is its own: the native render of the shipped form against the reference.
-        const image shipped = brume::render::render_scene_native(rp::apply(s, c.s), 0, {}, sc::form::closed);
+        const image shipped =
+            brume::render::render_scene_native(rp::apply(s, c.s), 0, {}, sc::form::closed);
         CHECK(rp::compare(shipped, r.ref.img, s.background).relative_rmse == c.e.relative_rmse);
         const std::string t = rp::table(r), csv = rp::csv(r);
         CHECK(t.find("brume (closed form)") != std::string::npos);
@@ -504,15 +525,18 @@ TEST_CASE("a scene with a closed form reports the shader brume ships for it besi
         if (name == "homogeneous_box") {
             // The reference is the closed form in double: the float closed form is within its
             // rounding, far below any marched setting, and brume's best in the summary.
-            MESSAGE("box: closed form " << c.e.relative_rmse << " relative RMSE in " << c.ms[0] << " ms");
+            MESSAGE("box: closed form " << c.e.relative_rmse << " relative RMSE in " << c.ms[0]
+                                        << " ms");
             CHECK(c.e.relative_rmse < 1e-4);
             for (const rp::row& m : r.rows)
-                if (!m.s.closed_form && m.s.method == sc::integrator::brume) CHECK(m.e.relative_rmse > 10 * c.e.relative_rmse);
+                if (!m.s.closed_form && m.s.method == sc::integrator::brume)
+                    CHECK(m.e.relative_rmse > 10 * c.e.relative_rmse);
         }
     }
 }
 
-TEST_CASE("the box's shipped closed form is brume's best within t64 in the summary" * doctest::test_suite("timing")) {
+TEST_CASE("the box's shipped closed form is brume's best within t64 in the summary" *
+          doctest::test_suite("timing")) {
     // Whether a row runs within t64 (the recipe's time at 64 steps) is a measured time: on a
     // loaded machine the closed form's one timed repeat can exceed it. Labelled `timing`, so
     // the test presets leave it out (cmake/BrumeTesting.cmake).

@@ -40,7 +40,7 @@ struct pixel_bounds {
     image ref;
     std::vector<double> allowed;
     std::size_t open = 0;
-    std::string reason;  ///< why the first open pixel is open
+    std::string reason;    ///< why the first open pixel is open
     std::size_t runs = 0;  ///< bounded evaluations, every outcome of the open decisions
 };
 
@@ -55,12 +55,16 @@ pixel_bounds bounds_of(const sc::scene& s, sc::form f = sc::form::closed) {
     struct fetcher {
         const std::vector<float>* data;
         int nx, ny;
-        B fetch(const bc::bounded_int& i, const bc::bounded_int& j, const bc::bounded_int& k) const {
-            if (!i.certain() || !j.certain() || !k.certain()) bc::diagnostics().flag("grid texel index");
-            return B((*data)[std::size_t(i.v) + std::size_t(nx) * (std::size_t(j.v) + std::size_t(ny) * k.v)]);
+        B fetch(const bc::bounded_int& i, const bc::bounded_int& j,
+                const bc::bounded_int& k) const {
+            if (!i.certain() || !j.certain() || !k.certain())
+                bc::diagnostics().flag("grid texel index");
+            return B((*data)[std::size_t(i.v) +
+                             std::size_t(nx) * (std::size_t(j.v) + std::size_t(ny) * k.v)]);
         }
     };
-    const fetcher texels{g ? &g->densities : nullptr, g ? g->dimensions[0] : 1, g ? g->dimensions[1] : 1};
+    const fetcher texels{g ? &g->densities : nullptr, g ? g->dimensions[0] : 1,
+                         g ? g->dimensions[1] : 1};
     auto grid_b = [&](const brume::vec3<B>& p, const brume::vec3<B>& lo, const brume::vec3<B>& hi) {
         return brume::sample_grid_exact<B>(texels, p, lo, hi, bc::bounded_int(g->dimensions[0]),
                                            bc::bounded_int(g->dimensions[1]),
@@ -81,8 +85,8 @@ pixel_bounds bounds_of(const sc::scene& s, sc::form f = sc::form::closed) {
             const brume::vec4<B> b = bc::explore_paths(
                 [&] {
                     return sc::render_scene_pixel<B>(s, vb, bc::bounded_int(x), bc::bounded_int(y),
-                                                     bc::bounded_int(w), bc::bounded_int(h),
-                                                     grid_b, lut_b, f);
+                                                     bc::bounded_int(w), bc::bounded_int(h), grid_b,
+                                                     lut_b, f);
                 },
                 &runs);
             r.runs += std::size_t(runs.runs);
@@ -97,7 +101,8 @@ pixel_bounds bounds_of(const sc::scene& s, sc::form f = sc::form::closed) {
             for (int c = 0; c < 4; ++c) {
                 r.ref.pixel(x, y)[c] = float(ref[c]);
                 r.allowed[(std::size_t(y) * w + x) * 4 + c] =
-                    open ? -1.0 : comps[c].e + std::fabs(comps[c].v - ref[c]) + 1.1754943508222875e-38;
+                    open ? -1.0
+                         : comps[c].e + std::fabs(comps[c].v - ref[c]) + 1.1754943508222875e-38;
             }
         }
     return r;
@@ -106,7 +111,7 @@ pixel_bounds bounds_of(const sc::scene& s, sc::form f = sc::form::closed) {
 /// Judges `got` against `pb` and prints the tally; `what` names the shader.
 void judge(const sc::scene& s, const pixel_bounds& pb, const image& got, const std::string& what) {
     std::size_t judged = 0, failed = 0;
-    double worst = 0;  // largest |gpu − ref| / allowed
+    double worst = 0;              // largest |gpu − ref| / allowed
     std::vector<double> relative;  // allowed / |ref| of the judged colour values
     for (std::size_t k = 0; k < got.rgba.size(); ++k) {
         if (pb.allowed[k] < 0) continue;
@@ -120,12 +125,12 @@ void judge(const sc::scene& s, const pixel_bounds& pb, const image& got, const s
     std::sort(relative.begin(), relative.end());
     const double median = relative.empty() ? 0 : relative[relative.size() / 2];
     const double top = relative.empty() ? 0 : relative.back();
-    std::printf("%s: %zu of %zu pixels judged (%zu left open by the rules%s%s; %.2f "
-                "evaluations per pixel), %zu channel values outside their bound, worst %.1f %% "
-                "of the bound used; bound/value median %.2g, largest %.2g\n",
-                what.c_str(), judged / 4, pixels, pb.open, pb.open ? ", e.g. " : "",
-                pb.reason.c_str(), double(pb.runs) / double(pixels), failed, worst * 100, median,
-                top);
+    std::printf(
+        "%s: %zu of %zu pixels judged (%zu left open by the rules%s%s; %.2f "
+        "evaluations per pixel), %zu channel values outside their bound, worst %.1f %% "
+        "of the bound used; bound/value median %.2g, largest %.2g\n",
+        what.c_str(), judged / 4, pixels, pb.open, pb.open ? ", e.g. " : "", pb.reason.c_str(),
+        double(pb.runs) / double(pixels), failed, worst * 100, median, top);
     CHECK(failed == 0);
     // The bounded run covers an early exit within rounding and every integer an open
     // floor() may give (explore_paths); what remains open is rare: a read at an index
@@ -153,7 +158,8 @@ TEST_CASE_TEMPLATE("every judged pixel of every example is within its derived GP
         // The bounds depend on the scene alone: derived once for both backends.
         static std::map<std::string, pixel_bounds> derived;
         if (!derived.count(name)) derived.emplace(name, bounds_of(s));
-        judge(s, derived.at(name), Bk::run(scene_shaders(s), s), std::string(name) + " on " + Bk::name);
+        judge(s, derived.at(name), Bk::run(scene_shaders(s), s),
+              std::string(name) + " on " + Bk::name);
     }
 }
 

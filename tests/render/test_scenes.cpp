@@ -3,8 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -59,8 +59,10 @@ TEST_CASE("every example renders natively to finite pixels with transmittance in
         double sum = 0;
         for (std::size_t k = 0; k < img.rgba.size(); ++k) {
             bad += std::isfinite(img.rgba[k]) ? 0 : 1;
-            if (k % 4 == 3) bad += (img.rgba[k] >= 0.0f && img.rgba[k] <= 1.0f) ? 0 : 1;
-            else sum += img.rgba[k];
+            if (k % 4 == 3)
+                bad += (img.rgba[k] >= 0.0f && img.rgba[k] <= 1.0f) ? 0 : 1;
+            else
+                sum += img.rgba[k];
         }
         CHECK(bad == 0);
         CHECK(sum > 0.0);  // the medium scatters or the background shows
@@ -119,8 +121,10 @@ TEST_CASE("a grid marched over its content converges to the box march, more accu
         const double fine = error(sc::march_span::content, 512, 64);
         const double coarse_box = error(sc::march_span::box, 32, 16);
         const double coarse_content = error(sc::march_span::content, 32, 16);
-        std::printf("%s: RMSE against the box at 512/64: content 512/64 %.3g; 32/16 box %.3g, content %.3g\n",
-                    name, fine, coarse_box, coarse_content);
+        std::printf(
+            "%s: RMSE against the box at 512/64: content 512/64 %.3g; 32/16 box %.3g, content "
+            "%.3g\n",
+            name, fine, coarse_box, coarse_content);
         CHECK(fine < coarse_content / 10.0);
         CHECK(coarse_content < coarse_box);
     }
@@ -231,8 +235,8 @@ TEST_CASE("a traced scene holds only the code its choices need (IR, not text)") 
 
     // Tweakables are uniforms, named from their paths.
     const cg::ir_summary fog = summary(example("fog"));
-    CHECK(fog.uniforms == std::set<std::string>{"brume_light_sun_intensity",
-                                                "brume_medium_scale_height"});
+    CHECK(fog.uniforms ==
+          std::set<std::string>{"brume_light_sun_intensity", "brume_medium_scale_height"});
 }
 
 TEST_CASE("every tweakable a scene offers becomes a uniform its shader reads") {
@@ -301,7 +305,8 @@ TEST_CASE_TEMPLATE("a grid read through the hardware filter stays within its qua
                 CHECK(smp.filtered == (smp.name == cg::scene_grid_sampler));
             const comparison c = compare(native, B::run(p, s));
             report((std::string(name) + (filter == sc::grid_filter::linear_r8 ? " R8 " : " R16F ") +
-                    B::name + " vs native exact").c_str(),
+                    B::name + " vs native exact")
+                       .c_str(),
                    c);
             CHECK(c.psnr >= floor);
             CHECK(c.psnr < 130.0);  // really filtered: not the exact path's agreement
@@ -320,11 +325,13 @@ TEST_CASE_TEMPLATE("an unbounded height fog renders on the GPU path as natively"
     CHECK(c.psnr >= 90.0);
     // The fog covers the sky: nowhere is the background seen unattenuated.
     double transmittance = 0;
-    for (std::size_t k = 3; k < native.rgba.size(); k += 4) transmittance = std::max(transmittance, double(native.rgba[k]));
+    for (std::size_t k = 3; k < native.rgba.size(); k += 4)
+        transmittance = std::max(transmittance, double(native.rgba[k]));
     CHECK(transmittance < 0.999);
 }
 
-TEST_CASE_TEMPLATE("an opaque homogeneous box renders its lit faces on the GPU path as natively", B, vulkan, gles) {
+TEST_CASE_TEMPLATE("an opaque homogeneous box renders its lit faces on the GPU path as natively", B,
+                   vulkan, gles) {
     // σa = σs = 1e25 (the largest coefficient a scene may have): the closed form's lit faces
     // once lost isolated pixels to the rounding of the entry point's light distance
     // (e^(−σt·ε) = 0), differently natively and on the GPU: 25 dB apart at σ = 1e30.
@@ -346,8 +353,9 @@ TEST_CASE_TEMPLATE("an opaque homogeneous box renders its lit faces on the GPU p
             const float* p = native.pixel(x, y);
             brightest = std::max(brightest, double(p[0]));
             const bool on_box = p[3] < 0.5f;
-            const bool neighbours_lit = native.pixel(x - 1, y)[0] > 0.01f && native.pixel(x + 1, y)[0] > 0.01f &&
-                                        native.pixel(x, y - 1)[0] > 0.01f && native.pixel(x, y + 1)[0] > 0.01f;
+            const bool neighbours_lit =
+                native.pixel(x - 1, y)[0] > 0.01f && native.pixel(x + 1, y)[0] > 0.01f &&
+                native.pixel(x, y - 1)[0] > 0.01f && native.pixel(x, y + 1)[0] > 0.01f;
             dark_in_lit += on_box && neighbours_lit && p[0] < 0.25f * native.pixel(x - 1, y)[0];
         }
     CHECK(brightest > 0.01);
@@ -366,7 +374,8 @@ TEST_CASE("uniform names from scene paths never clash with generated names") {
     s.light.ambient = sc::vec3(0.1);
     s.emission = sc::blackbody{};
     std::set<std::string> uniforms;
-    const sc::medium media[] = {sc::homogeneous_box{}, [] {
+    const sc::medium media[] = {sc::homogeneous_box{},
+                                [] {
                                     sc::height_fog f;
                                     f.bounds = sc::box{};
                                     return f;
@@ -377,7 +386,8 @@ TEST_CASE("uniform names from scene paths never clash with generated names") {
         for (const sc::phase& p : phases) {
             s.medium = m;
             s.phase = p;
-            for (const std::string& path : sc::tweakable_paths(s)) uniforms.insert(cg::scene_uniform_name(path));
+            for (const std::string& path : sc::tweakable_paths(s))
+                uniforms.insert(cg::scene_uniform_name(path));
         }
     CHECK(uniforms.size() >= 30);  // the numeric paths of all variants together
     for (const std::string& u : uniforms) {
@@ -443,7 +453,9 @@ TEST_CASE_TEMPLATE("one general shader renders other choices through its switch 
         const image gpu_img = B::run(p, *other);
         const image native = native_marched(*other);
         const comparison c = compare(native, gpu_img);
-        report((std::string("fog's general shader with another scene's switches, ") + B::name).c_str(), c);
+        report(
+            (std::string("fog's general shader with another scene's switches, ") + B::name).c_str(),
+            c);
         CHECK(c.non_finite == 0);
         CHECK(c.psnr >= 90.0);
         CHECK(compare(native_marched(fog), gpu_img).psnr < 60.0);  // not the fog's image

@@ -56,8 +56,8 @@ inline session& session_of(gpu_path p) {
         auto s = std::make_unique<session>(o);
         if (s->skipped(path)) skip(*s->failure(path));
         if (const error* e = s->failure(path)) throw *e;
-        std::printf("%s: %s, created in %.1f ms\n", path_name(path), s->device_description(path).c_str(),
-                    1e3 * seconds_since(t));
+        std::printf("%s: %s, created in %.1f ms\n", path_name(path),
+                    s->device_description(path).c_str(), 1e3 * seconds_since(t));
         return s;
     };
     if (p == gpu_path::vulkan) {
@@ -71,7 +71,8 @@ inline session& session_of(gpu_path p) {
 inline vulkan_context& vulkan() {
     session& s = session_of(gpu_path::vulkan);
     static const bool logged = [&] {
-        std::printf("vulkan: %s, chosen %s\n", s.vulkan()->device().type.c_str(), s.vulkan()->chosen_by().c_str());
+        std::printf("vulkan: %s, chosen %s\n", s.vulkan()->device().type.c_str(),
+                    s.vulkan()->chosen_by().c_str());
         return true;
     }();
     (void)logged;
@@ -82,8 +83,9 @@ inline gles_context& gles() {
     session& s = session_of(gpu_path::gles);
     static const bool logged = [&] {
         const gles_info& i = s.gles()->info();
-        std::printf("gles: platform %s%s%s | EGL %s %s\n", i.platform.c_str(), i.egl_device.empty() ? "" : " ",
-                    i.egl_device.c_str(), i.egl_vendor.c_str(), i.egl_version.c_str());
+        std::printf("gles: platform %s%s%s | EGL %s %s\n", i.platform.c_str(),
+                    i.egl_device.empty() ? "" : " ", i.egl_device.c_str(), i.egl_vendor.c_str(),
+                    i.egl_version.c_str());
         return true;
     }();
     (void)logged;

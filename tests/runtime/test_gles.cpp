@@ -374,7 +374,8 @@ std::pair<double, double> spin_seconds(gpu::gles_context& gl, unsigned rounds) {
         wall.push_back(s.finish_s);
     }
     // NaN (no timer query) stays NaN: min_element of all-NaN returns the first.
-    return {*std::min_element(query.begin(), query.end()), *std::min_element(wall.begin(), wall.end())};
+    return {*std::min_element(query.begin(), query.end()),
+            *std::min_element(wall.begin(), wall.end())};
 }
 
 }  // namespace
@@ -421,8 +422,8 @@ TEST_CASE("gles: the first draw of a new context and of a new size has a plausib
         job.uniforms = {{"u_rounds", 2000u}};
         std::vector<float> out(std::size_t(size) * size * 4);
         const gpu::fragment_stats s = fresh.run(job, out);
-        std::printf("  %dx%d first draw: timer query %.4g ms, draw to glFinish %.4g ms (%s)\n", size, size,
-                    s.gpu_query_s * 1e3, s.finish_s * 1e3,
+        std::printf("  %dx%d first draw: timer query %.4g ms, draw to glFinish %.4g ms (%s)\n",
+                    size, size, s.gpu_query_s * 1e3, s.finish_s * 1e3,
                     gpu::timing_method(s.gpu_verdict, gpu::device_clock::gles_timer_query));
         if (!fresh.info().timer_query) {
             CHECK(s.gpu_verdict == gpu::device_time_verdict::absent);

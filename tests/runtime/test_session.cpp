@@ -29,7 +29,8 @@ TEST_CASE("a session opens the paths asked for, once, and names the device and i
     gpu::session w(wall);
     REQUIRE(w.open(gpu::gpu_path::vulkan));
     CHECK_FALSE(w.vulkan()->timestamps());
-    CHECK(w.timing_method(gpu::gpu_path::vulkan) == "wall time from vkQueueSubmit to its fence (timestamp queries not used)");
+    CHECK(w.timing_method(gpu::gpu_path::vulkan) ==
+          "wall time from vkQueueSubmit to its fence (timestamp queries not used)");
 }
 
 TEST_CASE("a device named that does not exist is the session's failure, never a skip") {

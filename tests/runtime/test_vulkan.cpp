@@ -281,8 +281,7 @@ namespace {
 // dependent steps per invocation over 4096 invocations), after one warm-up run. The fastest,
 // not the median: other work on the machine (a parallel test, lavapipe's own threads) only
 // adds time, and a median of a few short runs once inverted the 8x ratio under load.
-std::pair<double, double> spin_seconds(gpu::vulkan_context& vk, std::uint32_t rounds,
-                                       int repeats) {
+std::pair<double, double> spin_seconds(gpu::vulkan_context& vk, std::uint32_t rounds, int repeats) {
     std::vector<std::uint32_t> out(4096);
     gpu::compute_job job;
     job.spirv = words(brume_spin_spv);

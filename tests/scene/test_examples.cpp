@@ -128,7 +128,8 @@ TEST_CASE("docs/scenes.md documents every key the loader reads") {
     // The complete example in the text is examples/scenes/noise.json, byte for byte.
     CHECK(doc.find(slurp(examples / "noise.json")) != std::string::npos);
     // And every tweakable path of the examples is a documented key.
-    for (const char* name : {"fog.json", "homogeneous_box.json", "noise.json", "cloud.json", "fire.json"})
+    for (const char* name :
+         {"fog.json", "homogeneous_box.json", "noise.json", "cloud.json", "fire.json"})
         for (const std::string& path : sc::tweakable_paths(io::load_scene(examples / name))) {
             CAPTURE(path);
             CHECK(std::find(keys.begin(), keys.end(), path) != keys.end());
@@ -142,7 +143,8 @@ TEST_CASE("docs/scenes.md's benchmark tables are brume-bench-scenes' block, a ro
     // per grid example and GPU read.
     namespace t = brume_bench::scene_table;
     const std::string doc = slurp(source_dir / "docs" / "scenes.md");
-    const std::string begin = std::string(t::block_begin) + "\n", end = std::string(t::block_end) + "\n";
+    const std::string begin = std::string(t::block_begin) + "\n",
+                      end = std::string(t::block_end) + "\n";
     const std::size_t b = doc.find(begin), e = doc.find(end);
     REQUIRE(b != std::string::npos);
     REQUIRE(e != std::string::npos);
@@ -176,7 +178,8 @@ TEST_CASE("docs/scenes.md's benchmark tables are brume-bench-scenes' block, a ro
         CHECK(std::count(rows[0].begin(), rows[0].end(), '|') == t::shader_columns + 1);
         for (std::size_t k = 1; k < rows.size(); ++k) {
             CHECK(std::count(rows[k].begin(), rows[k].end(), '|') == t::grid_columns + 1);
-            CHECK(rows[k].find(std::string("| ") + t::grid_reads[k - 1] + " |") != std::string::npos);
+            CHECK(rows[k].find(std::string("| ") + t::grid_reads[k - 1] + " |") !=
+                  std::string::npos);
         }
     }
     CHECK(scenes >= 6);

@@ -49,12 +49,14 @@ TEST_CASE("the fuzz seeds and every input a fuzzer found load or are refused, ne
     replay("regressions/vdb", brume_fuzz::vdb_input);
     // The seeds are what the hostile-input tests refuse, and the target refuses them too: the
     // scene target's loader is the real one.
-    const std::string dup = bytes_of(fs::path(BRUME_SOURCE_DIR) / "fuzz/seeds/scene/duplicate_key.json");
+    const std::string dup =
+        bytes_of(fs::path(BRUME_SOURCE_DIR) / "fuzz/seeds/scene/duplicate_key.json");
     CHECK(load_error_of(dup).find("duplicate key") != std::string::npos);
 #if BRUME_HAVE_OPENVDB
     // A smoke.vdb whose blosc chunk claims more bytes than its buffer: OpenVDB's reader overflows
     // the heap, in its own process, and the loader refuses the file.
-    const std::string overflow = bytes_of(fs::path(BRUME_SOURCE_DIR) / "fuzz/regressions/scene/vdb_blosc_chunk_overflows_buffer");
+    const std::string overflow = bytes_of(
+        fs::path(BRUME_SOURCE_DIR) / "fuzz/regressions/scene/vdb_blosc_chunk_overflows_buffer");
     const auto nul = overflow.find('\0');
     REQUIRE(nul != std::string::npos);
     const fs::path dir = scratch("vdb_overflow");

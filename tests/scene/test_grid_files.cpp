@@ -186,8 +186,8 @@ TEST_CASE("a scene's grid file errors name the JSON path and the file") {
           "t.json: medium.dimensions: [1, 2, 1] disagrees with the NRRD sizes 2 1 1");
     CHECK(grid(R"("file": "ok.nrrd", "voxel_type": "u8")") ==
           "t.json: medium.voxel_type: only for format 'raw'; a NRRD header gives it");
-    CHECK(grid(R"("file": "g.raw", "format": "vdb")").rfind(
-              "t.json: medium.file: '" + (dir / "g.raw").string() + "': ", 0) == 0);
+    CHECK(grid(R"("file": "g.raw", "format": "vdb")")
+              .rfind("t.json: medium.file: '" + (dir / "g.raw").string() + "': ", 0) == 0);
     CHECK(grid(R"("file": "g.raw", "format": "dvb")") ==
           "t.json: medium.format: 'dvb' is not one of: raw, nrrd, vdb; did you mean 'vdb'?");
     CHECK(grid(R"("file": "g.bin")") ==
@@ -202,8 +202,9 @@ TEST_CASE("a scene's grid file errors name the JSON path and the file") {
           "t.json: medium.data: must hold nx*ny*nz = 2 densities, got 3");
     CHECK(grid(R"("data": [1, -2], "dimensions": [2, 1, 1])") ==
           "t.json: medium.data[1]: densities must be finite and >= 0, got -2 at voxel (1, 0, 0)");
-    CHECK(grid(R"("data": [1, 1e39], "dimensions": [2, 1, 1])") ==
-          "t.json: medium.data[1]: densities are floats, at most 3.4028234663852886e+38, got 1e+39");
+    CHECK(
+        grid(R"("data": [1, 1e39], "dimensions": [2, 1, 1])") ==
+        "t.json: medium.data[1]: densities are floats, at most 3.4028234663852886e+38, got 1e+39");
     CHECK(grid(R"("data": [1, "x"], "dimensions": [2, 1, 1])") ==
           "t.json: medium.data[1]: expected a number, got string \"x\"");
     CHECK(grid(R"("data": [1, 2], "dimensions": [2, 0, 1])") ==

@@ -136,8 +136,9 @@ TEST_CASE("a value out of range is named by its path with the allowed range") {
           "t.json: march.steps: must be an integer in [1, 16384], got 0");
     CHECK(load_error_of(minimal(R"(, "image": {"width": 10000})")) ==
           "t.json: image.width: must be an integer in [1, 8192], got 10000");
-    CHECK(contains(load_error_of(minimal("", R"({"type": "homogeneous", "sigma_s": 1e999})")),
-                   "t.json: medium.sigma_s: line 1, column 65: the number '1e999' does not fit a double"));
+    CHECK(contains(
+        load_error_of(minimal("", R"({"type": "homogeneous", "sigma_s": 1e999})")),
+        "t.json: medium.sigma_s: line 1, column 65: the number '1e999' does not fit a double"));
     CHECK(load_error_of(minimal(R"(, "light": {"sun": {"direction": [1, 1, 0]}})")) ==
           "t.json: light.sun.direction: must have unit length (within 0.0001), got length "
           "1.4142135623730951; "
@@ -173,8 +174,10 @@ TEST_CASE("load_scene names the file it cannot open") {
 
 TEST_CASE("march.span marches a grid over its content or its box: other values are refused") {
     CHECK(parse_scene(minimal(), ".").march.span == sc::march_span::content);
-    CHECK(parse_scene(minimal(R"(, "march": {"span": "box"})"), ".").march.span == sc::march_span::box);
-    CHECK(parse_scene(minimal(R"(, "march": {"span": "content"})"), ".").march.span == sc::march_span::content);
+    CHECK(parse_scene(minimal(R"(, "march": {"span": "box"})"), ".").march.span ==
+          sc::march_span::box);
+    CHECK(parse_scene(minimal(R"(, "march": {"span": "content"})"), ".").march.span ==
+          sc::march_span::content);
     CHECK(load_error_of(minimal(R"(, "march": {"span": "hull"})")) ==
           "t.json: march.span: 'hull' is not one of: content, box");
 }
@@ -185,12 +188,14 @@ TEST_CASE("march.integrator picks brume's march or a recipe baseline: other name
     CHECK(d.march.density_cutoff == 0.001);
     CHECK(d.march.shadow_distance == 0.3);
     const sc::scene r = parse_scene(
-        minimal(R"(, "march": {"integrator": "recipe", "density_cutoff": 0.01, "shadow_distance": 0.5})"), ".");
+        minimal(
+            R"(, "march": {"integrator": "recipe", "density_cutoff": 0.01, "shadow_distance": 0.5})"),
+        ".");
     CHECK(r.march.integrator == sc::integrator::recipe);
     CHECK(r.march.density_cutoff == 0.01);
     CHECK(r.march.shadow_distance == 0.5);
-    CHECK(parse_scene(minimal(R"(, "march": {"integrator": "recipe_marched_shadow"})"), ".").march.integrator ==
-          sc::integrator::recipe_marched_shadow);
+    CHECK(parse_scene(minimal(R"(, "march": {"integrator": "recipe_marched_shadow"})"), ".")
+              .march.integrator == sc::integrator::recipe_marched_shadow);
     CHECK(load_error_of(minimal(R"(, "march": {"integrator": "seed"})")) ==
           "t.json: march.integrator: 'seed' is not one of: brume, recipe, recipe_marched_shadow");
     CHECK(contains(load_error_of(minimal(R"(, "march": {"shadow_distance": 0})")),

@@ -33,7 +33,8 @@ sc::scene scene_with(const sc::scene_key& k) {
     sc::scene s = sc::default_scene_for(k);
     if (!k.variant.empty()) {
         const std::string section(k.section());
-        REQUIRE(sc::find_key(section.substr(0, section.find('.')) + ".type")->chosen(s) == k.variant);
+        REQUIRE(sc::find_key(section.substr(0, section.find('.')) + ".type")->chosen(s) ==
+                k.variant);
     }
     s.light.ambient = sc::vec3(0.25);
     if (auto* g = std::get_if<sc::density_grid>(&s.medium)) g->densities = {0.5f};
@@ -53,9 +54,12 @@ double changed(const sc::scene_key& k, double v) {
     const sc::key_domain& d = k.domain;
     switch (d.kind) {
         case sc::key_domain::open:
-        case sc::key_domain::closed: return v == 0.25 * d.lo + 0.75 * d.hi ? 0.5 * (d.lo + d.hi) : 0.25 * d.lo + 0.75 * d.hi;
-        case sc::key_domain::integer: return v + 1.0 <= d.hi ? v + 1.0 : v - 1.0;
-        default: return v + 0.375;
+        case sc::key_domain::closed:
+            return v == 0.25 * d.lo + 0.75 * d.hi ? 0.5 * (d.lo + d.hi) : 0.25 * d.lo + 0.75 * d.hi;
+        case sc::key_domain::integer:
+            return v + 1.0 <= d.hi ? v + 1.0 : v - 1.0;
+        default:
+            return v + 0.375;
     }
 }
 
@@ -74,11 +78,13 @@ TEST_CASE("docs/scenes.md's key tables are what the scene schema generates (brum
     REQUIRE(doc.find("<!-- scene-keys: medium:grid -->") != std::string::npos);
     CHECK(io::update_scene_doc(doc) == doc);
     // The generator fills a block from the table, and refuses a block it cannot fill.
-    const std::string filled = io::update_scene_doc("<!-- scene-keys: image -->\nstale\n<!-- scene-keys: end -->\n");
+    const std::string filled =
+        io::update_scene_doc("<!-- scene-keys: image -->\nstale\n<!-- scene-keys: end -->\n");
     CHECK(filled.find("stale") == std::string::npos);
     CHECK(filled.find("| `image.width` | integer | pixels | 96 |") != std::string::npos);
-    CHECK_THROWS_AS((void)io::update_scene_doc("<!-- scene-keys: nothing -->\n<!-- scene-keys: end -->"),
-                    std::invalid_argument);
+    CHECK_THROWS_AS(
+        (void)io::update_scene_doc("<!-- scene-keys: nothing -->\n<!-- scene-keys: end -->"),
+        std::invalid_argument);
     // Every key of the schema is in the docs.
     for (const sc::scene_key& k : sc::scene_keys()) {
         CAPTURE(k.path);
@@ -116,7 +122,7 @@ TEST_CASE("every numeric key is written, read back and validated through its row
         if (k.vector) {
             sc::vec3& v = *k.vector(s);
             v = k.type == sc::key_type::direction ? glm::normalize(v + sc::vec3(0.25, 0.0, 0.5))
-                                                   : v + sc::vec3(0.125, 0.25, 0.375);
+                                                  : v + sc::vec3(0.125, 0.25, 0.375);
             if (k.path == "medium.box.min") v -= sc::vec3(1.0);
         }
         REQUIRE_NOTHROW(sc::validate(s));
@@ -173,13 +179,18 @@ TEST_CASE("write_scene_keys writes the keys asked for, nested, as members to pas
     s.march.offset = sc::jittered{};
     // Each object on one line, however long.
     s.march.integrator = sc::integrator::recipe_marched_shadow;
-    const std::string long_line = io::write_scene_keys(
-        s, {"march.integrator", "march.steps", "march.exit_transmittance", "march.offset", "march.density_cutoff"});
+    const std::string long_line =
+        io::write_scene_keys(s, {"march.integrator", "march.steps", "march.exit_transmittance",
+                                 "march.offset", "march.density_cutoff"});
     CHECK(long_line.find('\n') == std::string::npos);
     CHECK(long_line.size() > 100);
-    const std::string f = io::write_scene_keys(s, {"march.steps", "march.offset", "light.sun.shadow_steps"});
-    CHECK(f == "\"march\": { \"steps\": 96, \"offset\": \"jitter\" },\n\"light\": { \"sun\": { \"shadow_steps\": 12 } }");
-    const sc::scene back = io::parse_scene("{\"brume_scene\": 1, \"medium\": {\"type\": \"homogeneous\"},\n" + f + "}", ".");
+    const std::string f =
+        io::write_scene_keys(s, {"march.steps", "march.offset", "light.sun.shadow_steps"});
+    CHECK(f ==
+          "\"march\": { \"steps\": 96, \"offset\": \"jitter\" },\n\"light\": { \"sun\": { "
+          "\"shadow_steps\": 12 } }");
+    const sc::scene back = io::parse_scene(
+        "{\"brume_scene\": 1, \"medium\": {\"type\": \"homogeneous\"},\n" + f + "}", ".");
     CHECK(back.march.steps == 96);
     CHECK(std::holds_alternative<sc::jittered>(back.march.offset));
     CHECK(back.light.sun_light->shadow_steps == 12);

@@ -182,7 +182,9 @@ TEST_CASE("unreadable and unsuitable OpenVDB files are refused by file and JSON 
             std::uint32_t blosc_compressed = 0;
             std::memcpy(&claimed, &smoke[k], 8);
             std::memcpy(&blosc_compressed, &smoke[k + 8 + 12], 4);
-            if (claimed > 16 && claimed < 100000 && smoke[k + 8] == 2 && blosc_compressed == claimed) at = k;
+            if (claimed > 16 && claimed < 100000 && smoke[k + 8] == 2 &&
+                blosc_compressed == claimed)
+                at = k;
         }
         REQUIRE(at > 0);
         std::vector<unsigned char> claims = smoke;
@@ -191,18 +193,20 @@ TEST_CASE("unreadable and unsuitable OpenVDB files are refused by file and JSON 
         write_bytes(dir / "claims.vdb", claims);
         const std::string e = error(dir / "claims.vdb");
         CAPTURE(e);
-        CHECK(e.rfind("t.json: medium.file: " + q(dir / "claims.vdb") + ": cannot read the OpenVDB file: ", 0) == 0);
+        CHECK(e.rfind("t.json: medium.file: " + q(dir / "claims.vdb") +
+                          ": cannot read the OpenVDB file: ",
+                      0) == 0);
 #if !defined(__SANITIZE_ADDRESS__)  // ASan's operator new ends the reader's process instead
-        CHECK(e.find(" its reader may use (a length in it claims more than the file holds: it is damaged)") !=
-              std::string::npos);
+        CHECK(e.find(" its reader may use (a length in it claims more than the file holds: it is "
+                     "damaged)") != std::string::npos);
 #endif
     }
     // Unreadable: only where permissions apply (not to root).
     write_bytes(dir / "locked.vdb", {0x20, 0x42, 0x44, 0x56, 0, 0, 0, 0});
     fs::permissions(dir / "locked.vdb", fs::perms::none);
     if (!std::ifstream(dir / "locked.vdb"))
-        CHECK(error(dir / "locked.vdb") ==
-              "t.json: medium.file: " + q(dir / "locked.vdb") + ": cannot be opened (Permission denied)");
+        CHECK(error(dir / "locked.vdb") == "t.json: medium.file: " + q(dir / "locked.vdb") +
+                                               ": cannot be opened (Permission denied)");
     fs::permissions(dir / "locked.vdb", fs::perms::owner_all);
 
     const fs::path no_float = vdb_dir / "no_float.vdb";

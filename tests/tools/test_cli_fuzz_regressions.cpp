@@ -29,7 +29,8 @@ int replay(const std::string& folder) {
         std::ostringstream s;
         s << in.rdbuf();
         const std::string b = s.str();
-        CHECK_NOTHROW(brume_fuzz::cli_input(reinterpret_cast<const std::uint8_t*>(b.data()), b.size()));
+        CHECK_NOTHROW(
+            brume_fuzz::cli_input(reinterpret_cast<const std::uint8_t*>(b.data()), b.size()));
     }
     std::cerr.rdbuf(err);
     return int(files.size());
@@ -37,7 +38,9 @@ int replay(const std::string& folder) {
 
 }  // namespace
 
-TEST_CASE("the command-line fuzz seeds and every input a fuzzer found parse or are refused, never crash") {
+TEST_CASE(
+    "the command-line fuzz seeds and every input a fuzzer found parse or are refused, never "
+    "crash") {
     CHECK(replay("seeds/cli") >= 3);
     replay("regressions/cli");
 }

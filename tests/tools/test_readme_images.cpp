@@ -12,7 +12,8 @@
 #include <vector>
 
 namespace web_test {
-bool read_png_rgb(const std::string& path, std::vector<unsigned char>& rgb, int& w, int& h, std::string& why);
+bool read_png_rgb(const std::string& path, std::vector<unsigned char>& rgb, int& w, int& h,
+                  std::string& why);
 }  // namespace web_test
 
 namespace {
@@ -50,7 +51,8 @@ TEST_CASE("the README shows every example scene as brume render draws it now (PS
         std::vector<unsigned char> shipped, now;
         int w = 0, h = 0, w2 = 0, h2 = 0;
         std::string why;
-        const bool read = web_test::read_png_rgb((source / "docs" / "images" / (name + ".png")).string(), shipped, w, h, why);
+        const bool read = web_test::read_png_rgb(
+            (source / "docs" / "images" / (name + ".png")).string(), shipped, w, h, why);
         CAPTURE(why);
         REQUIRE_MESSAGE(read, "run scripts/readme-images");
         const fs::path fresh = scratch() / (name + ".png");

@@ -19,8 +19,10 @@ const std::string swept_exit = lean ? "0.001" : "0.01";  // the scene's own earl
 std::string quick(const std::string& extra, const std::string& steps = "8,32",
                   const std::string& shadow_steps = "2,8") {
     return "report " + q(examples / swept) + " --width 24 --height 16 --steps " + steps +
-           " --shadow-steps " + shadow_steps + " --offsets fixed --exit 0 "
-           "--repeats 1 --tolerance 0.01 --cache-dir " + q(scratch() / "report-cache") + " " + extra;
+           " --shadow-steps " + shadow_steps +
+           " --offsets fixed --exit 0 "
+           "--repeats 1 --tolerance 0.01 --cache-dir " +
+           q(scratch() / "report-cache") + " " + extra;
 }
 
 }  // namespace
@@ -61,10 +63,11 @@ TEST_CASE("brume report --svg-dir writes each scene's plot, named by its file") 
     fs::remove_all(dir);
     fs::create_directories(dir);
     const std::string other = lean ? "homogeneous_box.json" : "fog.json";
-    const Run r = run_cli("report " + q(examples / swept) + " " + q(examples / other) +
-                          " --width 24 --height 16 --steps 8,32 --shadow-steps 2 --offsets fixed --exit 0 "
-                          "--repeats 1 --tolerance 0.01 --cache-dir " + q(scratch() / "report-cache") +
-                          " --svg-dir " + q(dir));
+    const Run r =
+        run_cli("report " + q(examples / swept) + " " + q(examples / other) +
+                " --width 24 --height 16 --steps 8,32 --shadow-steps 2 --offsets fixed --exit 0 "
+                "--repeats 1 --tolerance 0.01 --cache-dir " +
+                q(scratch() / "report-cache") + " --svg-dir " + q(dir));
     REQUIRE(r.status == 0);
     for (const std::string& scene : {swept, other}) {
         CAPTURE(scene);
@@ -84,8 +87,9 @@ TEST_CASE("brume report --target-error and --budget-ms print the setting and its
     REQUIRE(b.status == 0);
     CHECK(contains(b.out, "most accurate within 1e+06 ms on native: "));
     CHECK(contains(b.out, "\"light\": { \"sun\": { \"shadow_steps\": "));
-    const Run e = run_cli("report " + q(examples / swept) +
-                          " --width 24 --height 16 --steps 8,64 --shadow-steps 4 --estimate-only --target-error 0.5");
+    const Run e = run_cli(
+        "report " + q(examples / swept) +
+        " --width 24 --height 16 --steps 8,64 --shadow-steps 4 --estimate-only --target-error 0.5");
     REQUIRE(e.status == 0);
     CHECK(contains(e.out, "(by the estimate; cost = samples)"));
     CHECK(contains(e.out, "timing: none (--estimate-only)"));
@@ -102,8 +106,10 @@ TEST_CASE("brume report bad input: a clear message, exit 2, no output file") {
         {quick(outs, "64..8"), "--steps: the range 64..8 is inverted"},
         {quick(outs, "''"), "--steps: the range is empty"},
         {quick(outs, "8", "0..4"), "--shadow-steps: 0 is outside [1, 1024]"},
-        {quick("--budget-ms 1e-9" + outs), "no setting runs within 1e-09 ms on native; the fastest is"},
-        {quick("--target-error 1e-9" + outs), "no setting reaches a relative RMSE of 1e-09; the closest is "},
+        {quick("--budget-ms 1e-9" + outs),
+         "no setting runs within 1e-09 ms on native; the fastest is"},
+        {quick("--target-error 1e-9" + outs),
+         "no setting reaches a relative RMSE of 1e-09; the closest is "},
         {quick("--target-error 0.1 --budget-ms 3" + outs), "exclude each other"},
         {quick("--target-error -1" + outs), "--target-error: expected a positive number"},
         {quick("--csv /nonexistent-dir/r.csv"), "/nonexistent-dir/r.csv"},
@@ -111,10 +117,13 @@ TEST_CASE("brume report bad input: a clear message, exit 2, no output file") {
         {"report", "a scene file is required"},
         {"report --kernels " + q(examples / "noise.json") + outs, "--kernels takes no scene file"},
         {quick("--kernel hg_phase" + outs), "--kernel belongs to --kernels"},
-        {"report " + q(examples / "noise.json") + " " + q(examples / "fog.json") + outs, "--svg plots one scene"},
-        {quick("--svg-dir /nonexistent-dir"), "/nonexistent-dir/" + fs::path(swept).stem().string() + ".svg"},
+        {"report " + q(examples / "noise.json") + " " + q(examples / "fog.json") + outs,
+         "--svg plots one scene"},
+        {quick("--svg-dir /nonexistent-dir"),
+         "/nonexistent-dir/" + fs::path(swept).stem().string() + ".svg"},
         {quick("--svg-dir " + q(scratch()) + outs), "--svg and --svg-dir exclude each other"},
-        {"report " + q(examples / "noise.json") + " " + q(examples / "noise.json") + " --svg-dir " + q(scratch()),
+        {"report " + q(examples / "noise.json") + " " + q(examples / "noise.json") + " --svg-dir " +
+             q(scratch()),
          "--svg-dir: two scenes would write"},
     };
     for (const Case& c : cases) {

@@ -24,9 +24,12 @@ cells csv_fields(const std::string& line) {
     cells out(1);
     bool quoted = false;
     for (char c : line) {
-        if (c == '"') quoted = !quoted;
-        else if (c == ',' && !quoted) out.emplace_back();
-        else out.back() += c;
+        if (c == '"')
+            quoted = !quoted;
+        else if (c == ',' && !quoted)
+            out.emplace_back();
+        else
+            out.back() += c;
     }
     return out;
 }
@@ -91,7 +94,8 @@ double number(const std::string& s) { return s.empty() ? std::nan("") : std::sto
 
 csv_table report_of(const std::string& kernels) {
     const fs::path csv = scratch() / "kernels.csv";
-    const Run r = run_cli("report --kernels --quick --backend native " + kernels + " --csv " + q(csv));
+    const Run r =
+        run_cli("report --kernels --quick --backend native " + kernels + " --csv " + q(csv));
     INFO(r.err);
     REQUIRE(r.status == 0);
     return parse_csv(slurp(csv));
@@ -112,7 +116,8 @@ const bool lean = std::getenv("BRUME_LEAN_TESTS") != nullptr;
 const csv_table& variant_report() {
     if (!lean) return quick_report();
     static const csv_table t = report_of(
-        "--kernel hg_phase,hg_phase_schlick,transmittance_exp2,lut_lookup,shadow_transmittance,fbm_noise");
+        "--kernel "
+        "hg_phase,hg_phase_schlick,transmittance_exp2,lut_lookup,shadow_transmittance,fbm_noise");
     return t;
 }
 
@@ -157,7 +162,8 @@ TEST_CASE("brume report --kernels: each variant's error against the kernel it st
     // More table entries, shadow steps and octaves: less error, down to small.
     double last = INFINITY;
     for (int n : {16, 64, 256, 1024}) {
-        const double e = exact_error("lut_lookup", "blackbody table, entries = " + std::to_string(n));
+        const double e =
+            exact_error("lut_lookup", "blackbody table, entries = " + std::to_string(n));
         CHECK(e < last);
         last = e;
     }
@@ -173,16 +179,18 @@ TEST_CASE("brume report --kernels: each variant's error against the kernel it st
 TEST_CASE("brume report --kernels: the error columns are reproducible") {
     const csv_table& t = variant_report();
     const fs::path csv = scratch() / "again.csv";
-    const Run r = run_cli("report --kernels --quick --backend native --kernel "
-                          "hg_phase_schlick,lut_lookup,fbm_noise --csv " + q(csv));
+    const Run r = run_cli(
+        "report --kernels --quick --backend native --kernel "
+        "hg_phase_schlick,lut_lookup,fbm_noise --csv " +
+        q(csv));
     REQUIRE(r.status == 0);
     const csv_table again = parse_csv(slurp(csv));
     REQUIRE(again.rows.size() == 1 + 1 + 4 + 1 + 6);
     for (const cells& row : again.rows) {
         const cells* first = t.find(again.at(row, "kernel"), again.at(row, "variant"));
         REQUIRE(first != nullptr);
-        for (const char* c : {"samples", "float_max_rel", "float_max_ulp", "exact", "exact_max_error",
-                              "exact_samples"})
+        for (const char* c : {"samples", "float_max_rel", "float_max_ulp", "exact",
+                              "exact_max_error", "exact_samples"})
             CHECK(again.at(row, c) == t.at(*first, c));
     }
 }
@@ -190,8 +198,8 @@ TEST_CASE("brume report --kernels: the error columns are reproducible") {
 TEST_CASE("brume report --kernels quotes docs/numerics.md's float errors") {
     // Without --quick the error columns are the numerics measurement itself: the table's
     // figures (rounded up as the doc rounds them) equal the doc's.
-    const Run r = run_cli(
-        "report --kernels --backend native --kernel optical_depth,transmittance_exp2");
+    const Run r =
+        run_cli("report --kernels --backend native --kernel optical_depth,transmittance_exp2");
     REQUIRE(r.status == 0);
     const std::string doc = slurp(fs::path(BRUME_SOURCE_DIR) / "docs" / "numerics.md");
     for (const std::string k : {"optical_depth", "transmittance_exp2"}) {
@@ -202,7 +210,7 @@ TEST_CASE("brume report --kernels quotes docs/numerics.md's float errors") {
         for (const std::string& l : lines_of(doc))
             if (l.rfind("| `" + k + "` |", 0) == 0) doc_row = bar_cells(l);
         REQUIRE(report_row.size() >= 4);
-        REQUIRE(doc_row.size() == 12);  // leading and trailing bar: 10 columns
+        REQUIRE(doc_row.size() == 12);       // leading and trailing bar: 10 columns
         CHECK(report_row[2] == doc_row[7]);  // float max rel
         CHECK(report_row[3] == doc_row[8]);  // float max ulp
     }
@@ -231,8 +239,10 @@ TEST_CASE("a broken variant shows a large error against its exact kernel") {
     namespace d = brume::describe;
     const std::vector<kc::record> rs =
         brume_numerics::description_records(d::transmittance::describe(), "transmittance");
-    const kc::approximation good = kc::approximation_error<d::transmittance_exp2, d::transmittance>(rs, false);
-    const kc::approximation bad = kc::approximation_error<exp2_without_log2e, d::transmittance>(rs, false);
+    const kc::approximation good =
+        kc::approximation_error<d::transmittance_exp2, d::transmittance>(rs, false);
+    const kc::approximation bad =
+        kc::approximation_error<exp2_without_log2e, d::transmittance>(rs, false);
     CHECK(good.samples == long(rs.size()));
     CHECK(good.max_error < 1e-4);
     CHECK(bad.max_error > 0.1);
@@ -275,8 +285,9 @@ TEST_CASE("brume report --kernels on the GPU paths: timed dispatches, more work 
     bool ordered = false;
     for (int attempt = 0; attempt < 3 && !ordered; ++attempt) {
         CAPTURE(attempt);
-        const Run r = run_cli("report --kernels --quick --backend vulkan,gles --kernel shadow_transmittance --csv " +
-                              q(csv));
+        const Run r = run_cli(
+            "report --kernels --quick --backend vulkan,gles --kernel shadow_transmittance --csv " +
+            q(csv));
         INFO(r.out, r.err);
         REQUIRE(r.status == 0);
         const csv_table t = parse_csv(slurp(csv));
@@ -294,8 +305,10 @@ TEST_CASE("brume report --kernels on the GPU paths: timed dispatches, more work 
             }
             // lavapipe and llvmpipe have timestamp and timer queries; the method is stated.
             const bool software = r.out.find("llvmpipe") != std::string::npos;
-            if (std::string(backend) == "vulkan" && software) CHECK(contains(r.out, "; timed by timestamp"));
-            if (std::string(backend) == "gles" && software) CHECK(contains(r.out, "; timed by timer_query"));
+            if (std::string(backend) == "vulkan" && software)
+                CHECK(contains(r.out, "; timed by timestamp"));
+            if (std::string(backend) == "gles" && software)
+                CHECK(contains(r.out, "; timed by timer_query"));
             CHECK(number(t.at(*many, std::string(backend) + "_noise_ns")) >= 0);
             CHECK(number(t.at(*one, std::string(backend) + "_noise_ns")) >= 0);
             // 32 steps of a shadow ray per call cost more than 1 (about 11 against 2 ns on

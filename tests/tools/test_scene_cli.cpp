@@ -8,7 +8,6 @@ namespace {
 
 const fs::path examples = fs::path(BRUME_SOURCE_DIR) / "examples" / "scenes";
 
-
 fs::path write_scene(const std::string& name, const std::string& json) {
     const fs::path p = scratch() / name;
     std::ofstream(p) << json;
@@ -26,7 +25,8 @@ TEST_CASE("brume glsl SCENE prints a WebGL2 program: vertex and fragment shader,
     CHECK(contains(r.out, "//   brume_light_sun_intensity = 8   (light.sun.intensity)\n"));
     CHECK(contains(r.out, "uniform float brume_medium_scale_height;"));
     // A canvas shows row 0 at the top.
-    CHECK(contains(r.out, "int height = brume_height;\n    int y = height - 1 - int(gl_FragCoord.y);"));
+    CHECK(contains(r.out,
+                   "int height = brume_height;\n    int y = height - 1 - int(gl_FragCoord.y);"));
     const Run f = run_shell("\"$cli\" glsl --fragment-only " + q(examples / "fog.json"));
     REQUIRE(f.status == 0);
     CHECK(f.out.rfind("#version 300 es\n", 0) == 0);
@@ -35,7 +35,8 @@ TEST_CASE("brume glsl SCENE prints a WebGL2 program: vertex and fragment shader,
 
 TEST_CASE("brume spirv SCENE writes the validated compute module") {
     const fs::path out = scratch() / "box.spv";
-    const Run r = run_shell("\"$cli\" spirv " + q(examples / "homogeneous_box.json") + " -o " + q(out));
+    const Run r =
+        run_shell("\"$cli\" spirv " + q(examples / "homogeneous_box.json") + " -o " + q(out));
     REQUIRE(r.status == 0);
     const std::string words = slurp(out);
     REQUIRE(words.size() > 20);
@@ -55,7 +56,8 @@ TEST_CASE("brume render SCENE writes PNG and PFM natively and on the GPU path") 
         CHECK(contains(r.err, "40x30 on " + std::string(backend)));
     }
     const fs::path pfm = scratch() / "box.pfm";
-    const Run p = run_shell("\"$cli\" render " + q(examples / "homogeneous_box.json") + " -o " + q(pfm));
+    const Run p =
+        run_shell("\"$cli\" render " + q(examples / "homogeneous_box.json") + " -o " + q(pfm));
     REQUIRE(p.status == 0);
     CHECK(slurp(pfm).rfind("PF\n96 64\n", 0) == 0);
 }
@@ -104,7 +106,8 @@ TEST_CASE("command-line numbers: a non-integer, a value out of range and NaN are
     };
     const bad cases[] = {
         // CLI11's own range check said "not in range 1 to 8192" for 1e3.
-        {"render " + scene + " -o " + q(out) + " --width 1e3", "'1e3' is not an integer; expected an integer in [1, 8192]"},
+        {"render " + scene + " -o " + q(out) + " --width 1e3",
+         "'1e3' is not an integer; expected an integer in [1, 8192]"},
         {"render " + scene + " -o " + q(out) + " --width 9000", "'9000' is outside [1, 8192]"},
         {"render " + scene + " -o " + q(out) + " --width 12px", "'12px' is not an integer"},
         // It said "not in range 0.000000 to 0.500000" for 0, and let NaN through.
@@ -136,14 +139,17 @@ TEST_CASE("a grid file outside the scene's folder is refused unless --allow-any-
     CHECK(contains(refused.err, "medium.file: grid file"));
     CHECK(contains(refused.err, "outside the scene's folder"));
     CHECK_FALSE(fs::exists(out));
-    const Run allowed = run_shell("\"$cli\" render " + q(s) + " -o " + q(out) + " --allow-any-grid-path --width 8 --height 8");
+    const Run allowed = run_shell("\"$cli\" render " + q(s) + " -o " + q(out) +
+                                  " --allow-any-grid-path --width 8 --height 8");
     INFO(allowed.err);
     CHECK(allowed.status == 0);
     CHECK(fs::exists(out));
     for (const char* command : {"glsl", "web", "report"}) {
         CAPTURE(command);
-        const Run r = run_shell("\"$cli\" " + std::string(command) + " " + q(s) +
-                                (std::string(command) == "web" ? " -o " + q(scratch() / "confined-web") : std::string()));
+        const Run r =
+            run_shell("\"$cli\" " + std::string(command) + " " + q(s) +
+                      (std::string(command) == "web" ? " -o " + q(scratch() / "confined-web")
+                                                     : std::string()));
         CHECK(r.status == 2);
         CHECK(contains(r.err, "outside the scene's folder"));
     }
@@ -170,9 +176,12 @@ TEST_CASE("brume render shows its progress bar on request only when stderr is no
     CHECK(contains(shown.err, "] 100%"));
 }
 
-TEST_CASE("brume docs --check holds docs/scenes.md's key tables to the schema, and brume docs mends them") {
+TEST_CASE(
+    "brume docs --check holds docs/scenes.md's key tables to the schema, and brume docs mends "
+    "them") {
     const fs::path doc = scratch() / "scenes.md";
-    fs::copy_file(fs::path(BRUME_SOURCE_DIR) / "docs" / "scenes.md", doc, fs::copy_options::overwrite_existing);
+    fs::copy_file(fs::path(BRUME_SOURCE_DIR) / "docs" / "scenes.md", doc,
+                  fs::copy_options::overwrite_existing);
     Run current = run_cli("docs --check --file '" + doc.string() + "'");
     CHECK(current.status == 0);
     CHECK(current.out.find("is current") != std::string::npos);

@@ -31,14 +31,14 @@ fs::path grid_scene(const std::string& name, int nx, int ny, int nz) {
     write_file(raw, std::string(std::size_t(nx) * ny * nz, char(100)));
     return write_file(scratch() / (name + ".json"),
                       R"({"brume_scene": 1, "medium": {"type": "grid", "file": ")" + raw.string() +
-                          R"(", "voxel_type": "u8", "dimensions": [)" +
-                          std::to_string(nx) + ", " + std::to_string(ny) + ", " +
-                          std::to_string(nz) + "]}}");
+                          R"(", "voxel_type": "u8", "dimensions": [)" + std::to_string(nx) + ", " +
+                          std::to_string(ny) + ", " + std::to_string(nz) + "]}}");
 }
 
 }  // namespace
 
-TEST_CASE("brume web writes a page: index.html, brume.js, the shaders, the textures, the manifest") {
+TEST_CASE(
+    "brume web writes a page: index.html, brume.js, the shaders, the textures, the manifest") {
     const fs::path dir = scratch() / "fire-page";
     const Run r = run_cli("web " + q(examples / "fire.json") + " -o " + q(dir) +
                           " --width 80 --height 40 --tweakable phase.blend");
@@ -100,8 +100,9 @@ TEST_CASE("brume web writes a page: index.html, brume.js, the shaders, the textu
     float centre = 0;
     std::memcpy(&centre, bytes.data() + 4 * (8 + 16 * (8 + 16 * 8)), 4);
     const double d = std::sqrt(3.0) / 16.0;  // voxel (8, 8, 8)'s centre from the box's
-    CHECK(centre == doctest::Approx(std::floor(255.0 * (1.0 - d / 0.9) * (1.0 - d / 0.9) + 0.5) / 255.0)
-                        .epsilon(1e-6));
+    CHECK(centre ==
+          doctest::Approx(std::floor(255.0 * (1.0 - d / 0.9) * (1.0 - d / 0.9) + 0.5) / 255.0)
+              .epsilon(1e-6));
 }
 
 TEST_CASE("brume web uploads a filtered grid in its format: R16F halves, R8 bytes") {
@@ -115,7 +116,8 @@ TEST_CASE("brume web uploads a filtered grid in its format: R16F halves, R8 byte
         // outside its own folder, which needs --allow-any-grid-path.
         const fs::path variant = scratch() / (std::string("cloud-") + filter + ".json");
         std::string with_path = json;
-        with_path.replace(with_path.find("\"cloud.nrrd\""), 12, "\"" + (examples / "cloud.nrrd").string() + "\"");
+        with_path.replace(with_path.find("\"cloud.nrrd\""), 12,
+                          "\"" + (examples / "cloud.nrrd").string() + "\"");
         write_file(variant, with_path);
         const fs::path dir = scratch() / (std::string("cloud-") + filter);
         const Run refused = run_cli("web " + q(variant) + " -o " + q(dir));
@@ -144,8 +146,9 @@ TEST_CASE("brume web refuses a scene a WebGL2 page cannot serve, with exit 2 and
     const fs::path big_image = write_file(scratch() / "big_image.json", R"({"brume_scene": 1,
         "medium": {"type": "homogeneous"}, "image": {"width": 4096, "height": 64}})");
     const bad cases[] = {
-        {wide, "", "medium.dimensions: the grid is 257 x 2 x 2 voxels; a WebGL2 page can rely on "
-                   "3D textures of at most 256 on a side"},
+        {wide, "",
+         "medium.dimensions: the grid is 257 x 2 x 2 voxels; a WebGL2 page can rely on "
+         "3D textures of at most 256 on a side"},
         {big_table, "", "emission.lut_size: 4096 entries"},
         {big_image, "", "image.width: 4096 pixels"},
         {examples / "fog.json", " --width 4096", "--width"},
@@ -231,10 +234,12 @@ TEST_CASE("brume web refuses a folder it cannot write, with exit 2 and nothing w
 
 #endif
 
-TEST_CASE("brume web takes a scene file whose name is not UTF-8: the page shows U+FFFD for the byte") {
+TEST_CASE(
+    "brume web takes a scene file whose name is not UTF-8: the page shows U+FFFD for the byte") {
     // The manifest is JSON, which holds UTF-8 only: the name's byte \xff gave nlohmann's raw
     // exception ("invalid UTF-8 byte") instead of a page.
-    const fs::path scene = write_file(scratch() / "box\xff.json", slurp(examples / "homogeneous_box.json"));
+    const fs::path scene =
+        write_file(scratch() / "box\xff.json", slurp(examples / "homogeneous_box.json"));
     const fs::path dir = scratch() / "non_utf8_page";
     const Run r = run_cli("web " + q(scene) + " -o " + q(dir));
     INFO(r.err);

@@ -74,8 +74,9 @@ const test_group& the_group() {
     static const test_group g = [] {
         const char* e = std::getenv("BRUME_WEB_TEST_GROUP");
         if (!e || !*e) {
-            std::fprintf(stderr, "brume_web_browser_tests: set BRUME_WEB_TEST_GROUP to an example's name "
-                                 "(cloud, fire, fog, homogeneous_box, noise, smoke) or to 'messages'\n");
+            std::fprintf(stderr,
+                         "brume_web_browser_tests: set BRUME_WEB_TEST_GROUP to an example's name "
+                         "(cloud, fire, fog, homogeneous_box, noise, smoke) or to 'messages'\n");
             std::exit(2);
         }
         return test_group{e, std::string(e) == "messages"};
@@ -170,9 +171,10 @@ public:
         posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         posix_spawn_file_actions_adddup2(&fa, 1, 2);
         const std::string dir = root.string();
-        const char* argv[] = {"python3", "-u", "-m", "http.server", "0", "--bind", "127.0.0.1",
-                              "--directory", dir.c_str(), nullptr};
-        const int rc = posix_spawnp(&pid_, "python3", &fa, nullptr, const_cast<char**>(argv), environ);
+        const char* argv[] = {"python3", "-u",        "-m",          "http.server", "0",
+                              "--bind",  "127.0.0.1", "--directory", dir.c_str(),   nullptr};
+        const int rc =
+            posix_spawnp(&pid_, "python3", &fa, nullptr, const_cast<char**>(argv), environ);
         posix_spawn_file_actions_destroy(&fa);
         if (rc != 0) skip("cannot start python3 -m http.server (is python3 installed?)");
         // It prints "Serving HTTP on 127.0.0.1 port N (...)" once it listens.
@@ -213,8 +215,8 @@ std::string html_unescape(const std::string& s) {
         }
         const std::size_t end = s.find(';', k);
         const std::string name = end == std::string::npos ? "" : s.substr(k + 1, end - k - 1);
-        const std::map<std::string, char> known = {
-            {"amp", '&'}, {"lt", '<'}, {"gt", '>'}, {"quot", '"'}, {"#39", '\''}, {"nbsp", ' '}};
+        const std::map<std::string, char> known = {{"amp", '&'},  {"lt", '<'},   {"gt", '>'},
+                                                   {"quot", '"'}, {"#39", '\''}, {"nbsp", ' '}};
         const auto it = known.find(name);
         if (it == known.end()) {
             out += '&';
@@ -302,8 +304,10 @@ const std::vector<page_case>& page_cases() {
         for (const page_case& c : all_page_cases())
             if (c.name == the_group().name) out.push_back(c);
         if (out.empty() && !the_group().messages) {
-            std::fprintf(stderr, "brume_web_browser_tests: BRUME_WEB_TEST_GROUP '%s' is neither an "
-                                 "example page nor 'messages'\n", the_group().name.c_str());
+            std::fprintf(stderr,
+                         "brume_web_browser_tests: BRUME_WEB_TEST_GROUP '%s' is neither an "
+                         "example page nor 'messages'\n",
+                         the_group().name.c_str());
             std::exit(2);
         }
         return out;
@@ -325,8 +329,10 @@ void set_value(sc::scene& s, const std::string& path, const std::vector<double>&
     } else if (path == "light.sun.intensity") {
         s.light.sun_light->intensity = v[0];
     } else if (path == "medium.density_scale") {
-        if (auto* g = std::get_if<sc::density_grid>(&s.medium)) g->density_scale = v[0];
-        else std::get<sc::noise_cloud>(s.medium).density_scale = v[0];
+        if (auto* g = std::get_if<sc::density_grid>(&s.medium))
+            g->density_scale = v[0];
+        else
+            std::get<sc::noise_cloud>(s.medium).density_scale = v[0];
     } else if (path == "medium.sigma_s") {
         std::get<sc::homogeneous_box>(s.medium).sigma_s = v[0];
     } else {
@@ -419,22 +425,23 @@ struct picture {
 /// The w x h part of `p` at (x, y).
 picture crop(const picture& p, int x, int y, int w, int h) {
     picture out{w, h, {}};
-    for (int row = y; row < y + h; ++row) out.rgb.insert(out.rgb.end(), p.at(x, row), p.at(x + w, row));
+    for (int row = y; row < y + h; ++row)
+        out.rgb.insert(out.rgb.end(), p.at(x, row), p.at(x + w, row));
     return out;
 }
 
 struct browser_run {
-    json pages;          ///< page name -> its #brume-readback (frames, or an error)
+    json pages;  ///< page name -> its #brume-readback (frames, or an error)
     std::map<std::string, picture> screenshots;  ///< page name -> its part of a --screenshot
-    std::string no_webgl2;   ///< #brume-readback of a page in a browser without WebGL
-    std::string from_file;   ///< #brume-readback of a page opened as file://
+    std::string no_webgl2;  ///< #brume-readback of a page in a browser without WebGL
+    std::string from_file;  ///< #brume-readback of a page opened as file://
     double seconds = 0;
     std::map<std::string, double> browser_seconds;  ///< each Chromium run's wall time
 };
 
 std::string chromium_command(const std::string& chromium, const fs::path& profile,
-                             const std::string& extra, const std::string& url,
-                             const fs::path& dom, const fs::path& log) {
+                             const std::string& extra, const std::string& url, const fs::path& dom,
+                             const fs::path& log) {
     // The virtual time budget lets the page's fetches and frames finish before the dump; it
     // counts virtual time, which stands still while SwiftShader compiles a shader.
     // One CSS pixel per screenshot pixel. --hide-scrollbars is what lets the harness's
@@ -445,9 +452,10 @@ std::string chromium_command(const std::string& chromium, const fs::path& profil
            " --headless=new --use-angle=swiftshader --enable-unsafe-swiftshader --no-sandbox"
            " --no-first-run --no-default-browser-check --disable-extensions"
            " --disable-background-networking --disable-component-update --user-data-dir=" +
-           q(profile.string()) + " --virtual-time-budget=20000 --hide-scrollbars"
-           " --force-device-scale-factor=1 " + extra + " --dump-dom " + q(url) + " >" +
-           q(dom.string()) + " 2>" + q(log.string());
+           q(profile.string()) +
+           " --virtual-time-budget=20000 --hide-scrollbars"
+           " --force-device-scale-factor=1 " +
+           extra + " --dump-dom " + q(url) + " >" + q(dom.string()) + " 2>" + q(log.string());
 }
 
 /// A --screenshot Chromium wrote, which must be a PNG of the window's size.
@@ -496,7 +504,8 @@ iframe { border: 0; width: )" +
 </style></head><body>
 <pre id="results" hidden></pre>
 <script>
-const pages = )" + frames.dump() +
+const pages = )" +
+           frames.dump() +
            R"(;
 const frames = pages.map((p) => {
   const f = document.createElement('iframe');
@@ -525,8 +534,9 @@ const browser_run& run_browser() {
     static const browser_run result = [] {
         const std::string chromium = find_chromium();
         if (chromium.empty())
-            skip("no Chromium found (chromium or chromium-browser on PATH, or BRUME_CHROMIUM); "
-                 "scripts/install-deps installs Debian's chromium");
+            skip(
+                "no Chromium found (chromium or chromium-browser on PATH, or BRUME_CHROMIUM); "
+                "scripts/install-deps installs Debian's chromium");
         (void)brume::gpu::test::gles();  // skips where GLES is unavailable
         const test_group& g = the_group();
         const auto start = std::chrono::steady_clock::now();
@@ -538,8 +548,8 @@ const browser_run& run_browser() {
         if (g.messages) written.push_back(all_page_cases()[3]);
         for (const page_case& c : written) {
             std::string args = q((examples / (c.name + ".json")).string()) + " -o " +
-                               q((site / c.name).string()) + " --width " +
-                               std::to_string(width) + " --height " + std::to_string(height);
+                               q((site / c.name).string()) + " --width " + std::to_string(width) +
+                               " --height " + std::to_string(height);
             if (c.added) args += " --tweakable " + c.path;
             const fs::path log = out_dir / ("brume-web-" + c.name + ".log");
             const int rc = shell("\"" BRUME_CLI_PATH "\" web " + args + " 2>" + q(log.string()));
@@ -552,17 +562,17 @@ const browser_run& run_browser() {
         json frames = json::array();
         for (const page_case& c : page_cases()) {
             const sc::scene s = page_scene(c);
-            const std::string set = uniform_of(c.path) + ",0," +
-                                    sc::format_number(get_value(s, c.path) * c.factor);
-            frames.push_back(
-                {{"name", c.name},
-                 {"url", c.name + "/index.html?readback&set=" + set + "&drag=" +
-                             std::to_string(drag_x) + "," + std::to_string(drag_y) +
-                             "&wheel=" + std::to_string(wheel)}});
+            const std::string set =
+                uniform_of(c.path) + ",0," + sc::format_number(get_value(s, c.path) * c.factor);
+            frames.push_back({{"name", c.name},
+                              {"url", c.name + "/index.html?readback&set=" + set + "&drag=" +
+                                          std::to_string(drag_x) + "," + std::to_string(drag_y) +
+                                          "&wheel=" + std::to_string(wheel)}});
         }
         if (g.messages)
             for (const char* name : {"broken_shader", "missing_extension"})
-                frames.push_back({{"name", name}, {"url", std::string(name) + "/index.html?readback"}});
+                frames.push_back(
+                    {{"name", name}, {"url", std::string(name) + "/index.html?readback"}});
         spit(site / "harness.html", harness_html(frames));
         const static_server server(site);
         auto window_of = [](const json& f) {
@@ -579,12 +589,14 @@ const browser_run& run_browser() {
         struct launch {
             std::string name, extra, url;
         };
-        std::vector<launch> launches = {{"harness", window_flag(harness_window), server.url("harness.html")}};
+        std::vector<launch> launches = {
+            {"harness", window_flag(harness_window), server.url("harness.html")}};
         if (g.messages) {
             launches.push_back({"no-webgl", "--disable-3d-apis " + window_flag(single),
                                 server.url("homogeneous_box/index.html?readback")});
-            launches.push_back({"file", window_flag(single),
-                                "file://" + (site / "homogeneous_box" / "index.html").string() + "?readback"});
+            launches.push_back(
+                {"file", window_flag(single),
+                 "file://" + (site / "homogeneous_box" / "index.html").string() + "?readback"});
         }
         browser_run r;
         for (const launch& l : launches) {
@@ -596,15 +608,17 @@ const browser_run& run_browser() {
             const int code = shell(cmd);
             r.browser_seconds[l.name] =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            if (l.name == "harness" && slurp(out_dir / "harness.dom").find("<html") == std::string::npos &&
-                code != 124 && code != 137)
-                skip("Chromium did not start (exit " + std::to_string(code) + "): " +
-                     tail(slurp(out_dir / "chromium-harness.log")));
+            if (l.name == "harness" &&
+                slurp(out_dir / "harness.dom").find("<html") == std::string::npos && code != 124 &&
+                code != 137)
+                skip("Chromium did not start (exit " + std::to_string(code) +
+                     "): " + tail(slurp(out_dir / "chromium-harness.log")));
             INFO("Chromium (" << l.name << ", " << l.url << ") exit " << code << " after "
                               << r.browser_seconds[l.name] << " s; its log ends: "
                               << tail(slurp(out_dir / ("chromium-" + l.name + ".log"))));
-            REQUIRE_MESSAGE((code != 124 && code != 137),
-                            "Chromium did not finish within " << chromium_timeout_s << " s and was killed");
+            REQUIRE_MESSAGE((code != 124 && code != 137), "Chromium did not finish within "
+                                                              << chromium_timeout_s
+                                                              << " s and was killed");
             REQUIRE(code == 0);
         }
         const std::string results = element_text(slurp(out_dir / "harness.dom"), "results");
@@ -619,17 +633,19 @@ const browser_run& run_browser() {
 
         // Each page as Chromium drew it: its frame of the harness's screenshot, or a whole one.
         {
-            const picture p = read_screenshot(out_dir / "harness.png", harness_window.first, harness_window.second);
+            const picture p = read_screenshot(out_dir / "harness.png", harness_window.first,
+                                              harness_window.second);
             for (std::size_t k = 0; k < frames.size(); ++k) {
                 const std::string name = frames[k].at("name");
-                r.screenshots[name] = crop(p, int(k % columns) * frame_w, int(k / columns) * frame_h,
-                                           frame_w, frame_h);
+                r.screenshots[name] = crop(p, int(k % columns) * frame_w,
+                                           int(k / columns) * frame_h, frame_w, frame_h);
                 write_picture(out_dir / (name + "-screenshot.png"), r.screenshots[name]);
             }
             fs::remove(out_dir / "harness.png");  // kept cut, page by page
         }
         if (g.messages) {
-            r.screenshots["no_webgl2"] = read_screenshot(out_dir / "no-webgl.png", frame_w, frame_h);
+            r.screenshots["no_webgl2"] =
+                read_screenshot(out_dir / "no-webgl.png", frame_w, frame_h);
             r.screenshots["file_url"] = read_screenshot(out_dir / "file.png", frame_w, frame_h);
         }
 
@@ -637,19 +653,23 @@ const browser_run& run_browser() {
         for (const page_case& c : page_cases()) {
             if (!r.pages.contains(c.name) || !r.pages[c.name].contains("frames")) continue;
             for (const json& f : r.pages[c.name]["frames"]) {
-                const std::vector<unsigned char> rgba = base64_decode(f.at("canvas_rgba8").get<std::string>());
+                const std::vector<unsigned char> rgba =
+                    base64_decode(f.at("canvas_rgba8").get<std::string>());
                 if (rgba.size() != std::size_t(width) * height * 4) continue;
                 std::vector<unsigned char> rgb;
-                for (std::size_t k = 0; k < rgba.size(); k += 4) rgb.insert(rgb.end(), {rgba[k], rgba[k + 1], rgba[k + 2]});
-                web_test::write_png_rgb((out_dir / (c.name + "-" + f.at("label").get<std::string>() + ".png")).string(),
-                                        rgb.data(), width, height, width * 3);
+                for (std::size_t k = 0; k < rgba.size(); k += 4)
+                    rgb.insert(rgb.end(), {rgba[k], rgba[k + 1], rgba[k + 2]});
+                web_test::write_png_rgb(
+                    (out_dir / (c.name + "-" + f.at("label").get<std::string>() + ".png")).string(),
+                    rgb.data(), width, height, width * 3);
             }
         }
         r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::string browsers;
         for (const auto& [name, sec] : r.browser_seconds) {
             char b[64];
-            std::snprintf(b, sizeof b, "%s%s %.1f s", browsers.empty() ? "" : ", ", name.c_str(), sec);
+            std::snprintf(b, sizeof b, "%s%s %.1f s", browsers.empty() ? "" : ", ", name.c_str(),
+                          sec);
             browsers += b;
         }
         std::printf("browser group %s: %zu page(s) in %.1f s in all (Chromium: %s); output in %s\n",
@@ -692,11 +712,13 @@ TEST_CASE("every example page renders in Chromium what brume's GLES path renders
         const image browser = float_frame(frame);
         const image ref = gles_render(s);
         const brume::render::comparison same = brume::render::compare(ref, browser);
-        const brume::render::comparison off = brume::render::compare(gles_render(perturbed(s)), browser);
+        const brume::render::comparison off =
+            brume::render::compare(gles_render(perturbed(s)), browser);
         const int levels = canvas_levels(frame, ref);
-        std::printf("%-16s browser vs GLES %6.1f dB (max |d| %.2g), vs the perturbed scene %5.1f dB; "
-                    "canvas within %d levels\n",
-                    c.name.c_str(), same.psnr, same.max_abs, off.psnr, levels);
+        std::printf(
+            "%-16s browser vs GLES %6.1f dB (max |d| %.2g), vs the perturbed scene %5.1f dB; "
+            "canvas within %d levels\n",
+            c.name.c_str(), same.psnr, same.max_abs, off.psnr, levels);
         CHECK(same.non_finite == 0);
         CHECK(same.psnr >= min_psnr_db);
         CHECK(off.psnr < min_psnr_db);  // the comparison can fail
@@ -720,40 +742,53 @@ TEST_CASE("a slider sets its uniform: the image changes as the value says") {
         const image ref = gles_render(as_reported(c, after));
         const brume::render::comparison same = brume::render::compare(ref, a);
         const brume::render::comparison unchanged = brume::render::compare(gles_render(s), a);
-        std::printf("%-16s %s x%g: vs GLES of the changed scene %6.1f dB, of the unchanged %5.1f dB; "
-                    "mean transmittance %.4f -> %.4f, radiance %.4f -> %.4f\n",
-                    c.name.c_str(), c.path.c_str(), c.factor, same.psnr, unchanged.psnr,
-                    mean_channel(b, 3), mean_channel(a, 3), mean_radiance(b), mean_radiance(a));
+        std::printf(
+            "%-16s %s x%g: vs GLES of the changed scene %6.1f dB, of the unchanged %5.1f dB; "
+            "mean transmittance %.4f -> %.4f, radiance %.4f -> %.4f\n",
+            c.name.c_str(), c.path.c_str(), c.factor, same.psnr, unchanged.psnr, mean_channel(b, 3),
+            mean_channel(a, 3), mean_radiance(b), mean_radiance(a));
         CHECK(same.psnr >= min_psnr_db);
         CHECK(unchanged.psnr < min_psnr_db);
         switch (c.e) {
-            case E::less_transmittance: CHECK(mean_channel(a, 3) < mean_channel(b, 3)); break;
-            case E::more_transmittance: CHECK(mean_channel(a, 3) > mean_channel(b, 3)); break;
-            case E::more_radiance: CHECK(mean_radiance(a) > mean_radiance(b)); break;
-            case E::less_radiance: CHECK(mean_radiance(a) < mean_radiance(b)); break;
+            case E::less_transmittance:
+                CHECK(mean_channel(a, 3) < mean_channel(b, 3));
+                break;
+            case E::more_transmittance:
+                CHECK(mean_channel(a, 3) > mean_channel(b, 3));
+                break;
+            case E::more_radiance:
+                CHECK(mean_radiance(a) > mean_radiance(b));
+                break;
+            case E::less_radiance:
+                CHECK(mean_radiance(a) < mean_radiance(b));
+                break;
         }
     }
 }
 
-TEST_CASE("the orbit camera is the eye uniform: a drag and a wheel turn render what GLES renders there") {
+TEST_CASE(
+    "the orbit camera is the eye uniform: a drag and a wheel turn render what GLES renders there") {
     for (const page_case& c : page_cases()) {
         CAPTURE(c.name);
         const json& page = page_result(c.name);
         const json& frame = frame_of(page, "orbit");
         const sc::scene s = page_scene(c);
-        const std::vector<double> eye = frame.at("uniforms").at("brume_camera_eye").get<std::vector<double>>();
+        const std::vector<double> eye =
+            frame.at("uniforms").at("brume_camera_eye").get<std::vector<double>>();
         const glm::dvec3 e{eye[0], eye[1], eye[2]};
         // The wheel moves the eye out by exp(wheel / 1000); the drag turns it about the target.
         const double r0 = glm::length(s.camera.eye - s.camera.target);
-        CHECK(glm::length(e - s.camera.target) == doctest::Approx(r0 * std::exp(wheel * 0.001)).epsilon(1e-5));
+        CHECK(glm::length(e - s.camera.target) ==
+              doctest::Approx(r0 * std::exp(wheel * 0.001)).epsilon(1e-5));
         CHECK(glm::length(e - s.camera.eye) > 0.1 * r0);
         const image browser = float_frame(frame);
         const brume::render::comparison same =
             brume::render::compare(gles_render(as_reported(c, frame)), browser);
         const brume::render::comparison before =
             brume::render::compare(gles_render(as_reported(c, frame_of(page, "set"))), browser);
-        std::printf("%-16s orbit to (%.3f, %.3f, %.3f): vs GLES there %6.1f dB, at the old eye %5.1f dB\n",
-                    c.name.c_str(), e.x, e.y, e.z, same.psnr, before.psnr);
+        std::printf(
+            "%-16s orbit to (%.3f, %.3f, %.3f): vs GLES there %6.1f dB, at the old eye %5.1f dB\n",
+            c.name.c_str(), e.x, e.y, e.z, same.psnr, before.psnr);
         CHECK(same.psnr >= min_psnr_db);
         CHECK(before.psnr < min_psnr_db);
     }
@@ -762,12 +797,14 @@ TEST_CASE("the orbit camera is the eye uniform: a drag and a wheel turn render w
 /// The mean difference, in 8-bit levels over RGB, of the canvas `rgba` (width x height) from
 /// `shot` sampled at the centres of the canvas pixels within `rect` (CSS pixels, the page's
 /// canvas_rect).
-double screenshot_levels(const picture& shot, const json& rect, const std::vector<unsigned char>& rgba) {
+double screenshot_levels(const picture& shot, const json& rect,
+                         const std::vector<unsigned char>& rgba) {
     const double left = rect.at(0), top = rect.at(1), w = rect.at(2), h = rect.at(3);
     double sum = 0;
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
-            const int sx = int(left + (x + 0.5) * w / width), sy = int(top + (y + 0.5) * h / height);
+            const int sx = int(left + (x + 0.5) * w / width),
+                      sy = int(top + (y + 0.5) * h / height);
             const unsigned char* s = shot.at(sx, sy);
             const unsigned char* c = &rgba[(std::size_t(y) * width + x) * 4];
             for (int k = 0; k < 3; ++k) sum += std::abs(int(s[k]) - int(c[k]));
@@ -812,13 +849,17 @@ TEST_CASE("a screenshot of the page shows its canvas where the page drew it") {
         for (int y = 0; y < height; ++y)
             for (int x = 0; x < width; ++x)
                 std::memcpy(&moved[(std::size_t(y) * width + x) * 4],
-                            &canvas[(std::size_t((y + height / 2) % height) * width + (x + width / 2) % width) * 4], 4);
+                            &canvas[(std::size_t((y + height / 2) % height) * width +
+                                     (x + width / 2) % width) *
+                                    4],
+                            4);
         const double own = screenshot_levels(shot, rect, canvas);
         const double other = screenshot_levels(shot, rect, moved);
-        std::printf("%-16s screenshot %dx%d, canvas at (%.0f, %.0f) %.0fx%.0f: within %.2f levels "
-                    "(mean) of the read-back canvas, %.1f of it moved by half its size\n",
-                    c.name.c_str(), shot.w, shot.h, rect.at(0).get<double>(), rect.at(1).get<double>(),
-                    rect.at(2).get<double>(), rect.at(3).get<double>(), own, other);
+        std::printf(
+            "%-16s screenshot %dx%d, canvas at (%.0f, %.0f) %.0fx%.0f: within %.2f levels "
+            "(mean) of the read-back canvas, %.1f of it moved by half its size\n",
+            c.name.c_str(), shot.w, shot.h, rect.at(0).get<double>(), rect.at(1).get<double>(),
+            rect.at(2).get<double>(), rect.at(3).get<double>(), own, other);
         CHECK(own <= max_screenshot_levels);
         CHECK(other > max_screenshot_levels);
     }
@@ -851,6 +892,6 @@ TEST_CASE("a page shows a message, never a blank canvas, when it cannot render")
     INFO("file://: " << r.from_file);
     CHECK(r.from_file.find("python3 -m http.server") != std::string::npos);
     std::printf("messages: %s | %s | %s | %s\n", broken.substr(0, broken.find('\n')).c_str(),
-                missing.substr(0, missing.find('\n')).c_str(),
-                r.no_webgl2.substr(0, 60).c_str(), r.from_file.substr(0, 60).c_str());
+                missing.substr(0, missing.find('\n')).c_str(), r.no_webgl2.substr(0, 60).c_str(),
+                r.from_file.substr(0, 60).c_str());
 }

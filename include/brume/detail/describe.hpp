@@ -45,7 +45,9 @@ constexpr auto describe_struct(const char* name, field_description<T, M>... fiel
 
 /// True for a struct described with BRUME_STRUCT.
 template <class T>
-concept described = requires(const T* p) { brume_describe(p); };
+concept described = requires(const T* p) {
+    brume_describe(p);
+};
 
 /// The description of a described struct: `.name` and `.fields` (a tuple of {name, member}).
 template <described T>
@@ -78,7 +80,8 @@ constexpr void for_each_field(T& value, Fn&& fn) {
 
 // ---- The macro -------------------------------------------------------------------------------
 
-#define BRUME_DETAIL_FIELD(f) ::brume::detail::field_description<brume_self, decltype(brume_self::f)>{#f, &brume_self::f}
+#define BRUME_DETAIL_FIELD(f) \
+    ::brume::detail::field_description<brume_self, decltype(brume_self::f)> { #f, &brume_self::f }
 
 // Applies BRUME_DETAIL_FIELD to each of up to 16 arguments, comma-separated.
 #define BRUME_DETAIL_FE_1(x) BRUME_DETAIL_FIELD(x)
@@ -98,13 +101,13 @@ constexpr void for_each_field(T& value, Fn&& fn) {
 #define BRUME_DETAIL_FE_15(x, ...) BRUME_DETAIL_FIELD(x), BRUME_DETAIL_FE_14(__VA_ARGS__)
 #define BRUME_DETAIL_FE_16(x, ...) BRUME_DETAIL_FIELD(x), BRUME_DETAIL_FE_15(__VA_ARGS__)
 #define BRUME_DETAIL_COUNT(_1, _2, _3, _4, _5, _6, _7, _8, _9, _10, _11, _12, _13, _14, _15, _16, \
-                           n, ...)                                                            \
+                           n, ...)                                                                \
     n
 #define BRUME_DETAIL_CAT2(a, b) a##b
 #define BRUME_DETAIL_CAT(a, b) BRUME_DETAIL_CAT2(a, b)
-#define BRUME_DETAIL_FIELDS(...)                                                                \
-    BRUME_DETAIL_CAT(BRUME_DETAIL_FE_, BRUME_DETAIL_COUNT(__VA_ARGS__, 16, 15, 14, 13, 12, 11, \
-                                                          10, 9, 8, 7, 6, 5, 4, 3, 2, 1))      \
+#define BRUME_DETAIL_FIELDS(...)                                                                   \
+    BRUME_DETAIL_CAT(BRUME_DETAIL_FE_, BRUME_DETAIL_COUNT(__VA_ARGS__, 16, 15, 14, 13, 12, 11, 10, \
+                                                          9, 8, 7, 6, 5, 4, 3, 2, 1))              \
     (__VA_ARGS__)
 
 /// Describes `template <class F> struct Name` (1 to 16 fields); place it after the struct, in
@@ -113,5 +116,6 @@ constexpr void for_each_field(T& value, Fn&& fn) {
     template <class BrumeScalar>                                                               \
     constexpr auto brume_describe(const Name<BrumeScalar>*) {                                  \
         using brume_self = Name<BrumeScalar>;                                                  \
-        return ::brume::detail::describe_struct<brume_self>(#Name, BRUME_DETAIL_FIELDS(__VA_ARGS__)); \
+        return ::brume::detail::describe_struct<brume_self>(#Name,                             \
+                                                            BRUME_DETAIL_FIELDS(__VA_ARGS__)); \
     }

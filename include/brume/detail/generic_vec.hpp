@@ -47,10 +47,12 @@ struct generic_vec4 {
 
 /// One of the three generic vector types.
 template <class V>
-concept generic_vector = requires { typename V::component; } &&
-                         (std::same_as<V, generic_vec2<typename V::component>> ||
-                          std::same_as<V, generic_vec3<typename V::component>> ||
-                          std::same_as<V, generic_vec4<typename V::component>>);
+concept generic_vector = requires {
+    typename V::component;
+}
+&&(std::same_as<V, generic_vec2<typename V::component>> ||
+   std::same_as<V, generic_vec3<typename V::component>> ||
+   std::same_as<V, generic_vec4<typename V::component>>);
 
 namespace detail {
 
@@ -58,10 +60,14 @@ namespace detail {
 template <int I, class T>
 const auto& lane(const T& v) {
     if constexpr (generic_vector<T>) {
-        if constexpr (I == 0) return v.x;
-        else if constexpr (I == 1) return v.y;
-        else if constexpr (I == 2) return v.z;
-        else return v.w;
+        if constexpr (I == 0)
+            return v.x;
+        else if constexpr (I == 1)
+            return v.y;
+        else if constexpr (I == 2)
+            return v.z;
+        else
+            return v.w;
     } else {
         return v;
     }
@@ -82,26 +88,26 @@ V zip(Fn&& fn, const A&... args) {
 }  // namespace detail
 
 // Component-wise arithmetic, vector-vector and vector-scalar.
-#define BRUME_GENERIC_VEC_OP(op)                                                                \
-    template <generic_vector V>                                                                 \
-    V operator op(const V& a, const V& b) {                                                     \
-        return detail::zip<V>([](const auto& p, const auto& q) { return p op q; }, a, b);       \
-    }                                                                                           \
-    template <generic_vector V>                                                                 \
-    V operator op(const V& a, const typename V::component& s) {                                 \
-        return detail::zip<V>([](const auto& p, const auto& q) { return p op q; }, a, s);       \
-    }                                                                                           \
-    template <generic_vector V>                                                                 \
-    V operator op(const typename V::component& s, const V& a) {                                 \
-        return detail::zip<V>([](const auto& p, const auto& q) { return p op q; }, s, a);       \
-    }                                                                                           \
-    template <generic_vector V>                                                                 \
-    V& operator op##=(V& a, const V& b) {                                                       \
-        return a = a op b;                                                                      \
-    }                                                                                           \
-    template <generic_vector V>                                                                 \
-    V& operator op##=(V& a, const typename V::component& s) {                                   \
-        return a = a op s;                                                                      \
+#define BRUME_GENERIC_VEC_OP(op)                                                          \
+    template <generic_vector V>                                                           \
+    V operator op(const V& a, const V& b) {                                               \
+        return detail::zip<V>([](const auto& p, const auto& q) { return p op q; }, a, b); \
+    }                                                                                     \
+    template <generic_vector V>                                                           \
+    V operator op(const V& a, const typename V::component& s) {                           \
+        return detail::zip<V>([](const auto& p, const auto& q) { return p op q; }, a, s); \
+    }                                                                                     \
+    template <generic_vector V>                                                           \
+    V operator op(const typename V::component& s, const V& a) {                           \
+        return detail::zip<V>([](const auto& p, const auto& q) { return p op q; }, s, a); \
+    }                                                                                     \
+    template <generic_vector V>                                                           \
+    V& operator op##=(V& a, const V& b) {                                                 \
+        return a = a op b;                                                                \
+    }                                                                                     \
+    template <generic_vector V>                                                           \
+    V& operator op##=(V& a, const typename V::component& s) {                             \
+        return a = a op s;                                                                \
     }
 BRUME_GENERIC_VEC_OP(+)
 BRUME_GENERIC_VEC_OP(-)
@@ -131,10 +137,14 @@ generic_vec3<F> cross(const generic_vec3<F>& a, const generic_vec3<F>& b) {
 }
 
 template <generic_vector V>
-typename V::component length(const V& a) { return sqrt(dot(a, a)); }
+typename V::component length(const V& a) {
+    return sqrt(dot(a, a));
+}
 
 template <generic_vector V>
-V normalize(const V& a) { return a * inversesqrt(dot(a, a)); }
+V normalize(const V& a) {
+    return a * inversesqrt(dot(a, a));
+}
 
 /// Component-wise select on a scalar condition.
 template <class B, generic_vector V>

@@ -97,8 +97,9 @@ public:
             throw Error("kernel '" + kernel_ + "': evaluate reads " + std::to_string(at_) +
                         " of its " + std::to_string(nodes_.size()) + " described parameters");
         if (ports.size() != desc_.outputs.size() + 1)
-            throw Error("kernel '" + kernel_ + "': evaluate writes " + std::to_string(ports.size()) +
-                        " outputs, the description names " + std::to_string(desc_.outputs.size()) +
+            throw Error("kernel '" + kernel_ + "': evaluate writes " +
+                        std::to_string(ports.size()) + " outputs, the description names " +
+                        std::to_string(desc_.outputs.size()) +
                         " out parameters after the return value");
     }
 
@@ -238,10 +239,14 @@ void trace_described(Module& m, Entry& e, int calls = 1) {
             std::size_t at = 0;
             for (const Port& leaf : leaves)
                 for (std::uint32_t c = 0; c < leaf.shape.width && at < r.size(); ++c, ++at) {
-                    if (leaf.shape.type == Type::Float) sum = sum + Float::from_node(r[at]);
-                    else if (leaf.shape.type == Type::Int) sum = sum + Float(Int::from_node(r[at]));
-                    else if (leaf.shape.type == Type::UInt) sum = sum + Float(UInt::from_node(r[at]));
-                    else sum = sum + select(Bool::from_node(r[at]), Float(1), Float(0));
+                    if (leaf.shape.type == Type::Float)
+                        sum = sum + Float::from_node(r[at]);
+                    else if (leaf.shape.type == Type::Int)
+                        sum = sum + Float(Int::from_node(r[at]));
+                    else if (leaf.shape.type == Type::UInt)
+                        sum = sum + Float(UInt::from_node(r[at]));
+                    else
+                        sum = sum + select(Bool::from_node(r[at]), Float(1), Float(0));
                 }
             return sum;
         };
@@ -260,8 +265,7 @@ void trace_described(Module& m, Entry& e, int calls = 1) {
         results = call_once(std::move(in), flat, ports);
     }
     for (std::size_t k = 0; k < ports.size(); ++k)
-        leaf_ports(m, ports[k], k == 0 ? std::string("result") : d.outputs[k - 1],
-                          entry.outputs);
+        leaf_ports(m, ports[k], k == 0 ? std::string("result") : d.outputs[k - 1], entry.outputs);
     entry.results = std::move(results);
 }
 
@@ -270,9 +274,9 @@ struct registered_kernel {
     std::string name;
     bool boundary = false;
     void (*trace)(Module&, Entry&, int calls) = nullptr;  ///< trace_described<K>
-    Function& (*wrapped)(Module&) = nullptr;  ///< non-boundary kernels only
-    std::vector<std::string> (*signature)() = nullptr;  ///< parameter and out parameter names
-    std::vector<Port> (*ports)(Module&) = nullptr;       ///< the described parameters' ports
+    Function& (*wrapped)(Module&) = nullptr;              ///< non-boundary kernels only
+    std::vector<std::string> (*signature)() = nullptr;    ///< parameter and out parameter names
+    std::vector<Port> (*ports)(Module&) = nullptr;        ///< the described parameters' ports
 };
 
 template <class K>
@@ -290,8 +294,12 @@ std::vector<Port> described_ports(Module& m) {
 /// The registry entry of described kernel K.
 template <class K>
 registered_kernel registration() {
-    registered_kernel r{K::name, K::boundary, &trace_described<K>, nullptr,
-                        &kernel::signature_names<K>, &described_ports<K>};
+    registered_kernel r{K::name,
+                        K::boundary,
+                        &trace_described<K>,
+                        nullptr,
+                        &kernel::signature_names<K>,
+                        &described_ports<K>};
     if constexpr (!K::boundary) r.wrapped = &wrapped_in<K>;
     return r;
 }
@@ -308,7 +316,7 @@ void register_kernel(described::registered_kernel k, std::vector<std::string> do
 
 /// A definition of an external function: traced into a module that calls the external.
 struct extern_definition_entry {
-    std::string name;               ///< the external's name without brume_ ("density")
+    std::string name;  ///< the external's name without brume_ ("density")
     void (*define)(Module&) = nullptr;
 };
 /// Registers the definition every module emitted uses for external `name` (a user's density
@@ -324,14 +332,15 @@ std::vector<std::string> define_registered_externs(Module& m);
 /// Registers described kernel K (brume/kernel.hpp's kernel_description).
 template <class K>
 requires kernel::kernel_description<K>
-void register_kernel() {
-    register_kernel(described::registration<K>());
-}
+void register_kernel() { register_kernel(described::registration<K>()); }
 
 /// A definition of an external function: `D::external` is its brume::ext tag, and
 /// `D::evaluate<F>(args...)` computes it for F (float natively, Float when traced).
 template <class D>
-concept extern_definition_type = requires { typename D::external; D::external::name; };
+concept extern_definition_type = requires {
+    typename D::external;
+    D::external::name;
+};
 
 /// Registers D as the definition of the external D::external.
 template <class D>

@@ -65,7 +65,8 @@ KernelModule build_kernel_module(const std::string& kernel, const ComputeLayout&
 /// chain (trace_kernel's `calls`): the same interface, for measuring the cost of one call as
 /// the difference between two call counts (brume report --kernels). calls = 1 is
 /// build_kernel_module.
-KernelModule build_cost_module(const std::string& kernel, int calls, const ComputeLayout& layout = {});
+KernelModule build_cost_module(const std::string& kernel, int calls,
+                               const ComputeLayout& layout = {});
 
 /// One SPIR-V module with a compute entry point per kernel (all when empty): the kernel's own
 /// module for one kernel, the modules linked (spvtools::Link) for several. Validated.

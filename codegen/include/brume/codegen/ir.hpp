@@ -252,9 +252,9 @@ struct UniformDecl {
 /// Its texels hold `components` float channels; a kernel reads them with TexelFetch (exact
 /// texels) or TextureSample (the hardware's LINEAR filter, CLAMP_TO_EDGE).
 struct SamplerDecl {
-    std::string name;             ///< the GLSL name, as given (a validated identifier)
-    std::uint32_t dimension = 3;  ///< 2 (sampler2D) or 3 (sampler3D)
-    std::uint32_t components = 1; ///< channels read: 1 (R) to 4 (RGBA)
+    std::string name;              ///< the GLSL name, as given (a validated identifier)
+    std::uint32_t dimension = 3;   ///< 2 (sampler2D) or 3 (sampler3D)
+    std::uint32_t components = 1;  ///< channels read: 1 (R) to 4 (RGBA)
 };
 
 /// Options for building nodes; the defaults are what the generator uses. Tests switch passes

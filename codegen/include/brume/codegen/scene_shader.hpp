@@ -53,8 +53,7 @@ float r8_grid_scale(const scenes::density_grid& g);
 /// brume::sample_grid_exact for grid_filter::exact (bind an R32F texture), the hardware filter
 /// (brume::sample_grid_filtered, times r8_grid_scale for r8) for the others.
 /// Throws Error for what the GPU path cannot express.
-Function& trace_scene(Module& m, const scenes::scene& s,
-                      scenes::form f = scenes::form::closed);
+Function& trace_scene(Module& m, const scenes::scene& s, scenes::form f = scenes::form::closed);
 
 /// The general shader (scenes::render_pixel with uniform switches, marched with brume's
 /// integrator: scenes::pixel_method{form::marched, integrator::brume}): the pixel entry "render_general" with

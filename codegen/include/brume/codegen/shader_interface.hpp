@@ -43,11 +43,11 @@ struct ShaderInterface {
     struct Buffer {
         std::uint32_t set = 0;
         std::uint32_t binding = 0;
-        std::string block;         ///< "BrumeInput"
-        std::string array;         ///< "brume_in"
-        Shape element;             ///< float, or vec4 for pixels
-        bool read = false;         ///< the shader reads it (`readonly` when !write)
-        bool write = false;        ///< the shader writes it (`writeonly` when !read)
+        std::string block;   ///< "BrumeInput"
+        std::string array;   ///< "brume_in"
+        Shape element;       ///< float, or vec4 for pixels
+        bool read = false;   ///< the shader reads it (`readonly` when !write)
+        bool write = false;  ///< the shader writes it (`writeonly` when !read)
         /// inputs / outputs: per-invocation records; uniforms: the module uniforms, once,
         /// as members named by `uniforms` at their byte offsets (a pixel compute shader).
         enum class Holds { inputs, outputs, uniforms } holds = Holds::inputs;

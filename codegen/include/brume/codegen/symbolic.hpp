@@ -376,8 +376,9 @@ struct traced<T> {
     }
     static T make(const std::uint32_t*& it) {
         T t{};
-        brume::for_each_field(
-            t, [&](const char*, auto& f) { f = traced<std::remove_cvref_t<decltype(f)>>::make(it); });
+        brume::for_each_field(t, [&](const char*, auto& f) {
+            f = traced<std::remove_cvref_t<decltype(f)>>::make(it);
+        });
         return t;
     }
 };
@@ -627,8 +628,7 @@ public:
         requires(Dim == 3) {
         return read(Op::TexelFetch, {i.node(), j.node(), k.node()}, component);
     }
-    Float fetch(const Int& i, const Int& j, std::uint32_t component = 0) const
-        requires(Dim == 2) {
+    Float fetch(const Int& i, const Int& j, std::uint32_t component = 0) const requires(Dim == 2) {
         return read(Op::TexelFetch, {i.node(), j.node()}, component);
     }
     /// Channel `component` filtered at normalised coordinates s (texel i's centre at
@@ -754,14 +754,15 @@ Vec4 traced_constant(const glm::vec<4, T, Q>& v) {
                 traced_constant(v.w));
 }
 template <template <class> class S, class N>
-requires(std::floating_point<N> && brume::described<S<N>> && brume::described<S<Float>>)
-S<Float> traced_constant(const S<N>& v) {
+requires(std::floating_point<N>&& brume::described<S<N>>&& brume::described<S<Float>>)
+    S<Float> traced_constant(const S<N>& v) {
     S<Float> out{};
     constexpr auto src = brume::description<S<N>>().fields;
     constexpr auto dst = brume::description<S<Float>>().fields;
     [&]<std::size_t... I>(std::index_sequence<I...>) {
         ((out.*(std::get<I>(dst).member) = traced_constant(v.*(std::get<I>(src).member))), ...);
-    }(std::make_index_sequence<std::tuple_size_v<decltype(src)>>{});
+    }
+    (std::make_index_sequence<std::tuple_size_v<decltype(src)>>{});
     return out;
 }
 

@@ -27,8 +27,8 @@
 
 #include <brume/math.hpp>
 
-#include <brume/kernel.hpp>
 #include <brume/codegen/reference_media.hpp>
+#include <brume/kernel.hpp>
 
 #include "bounded.hpp"
 
@@ -52,7 +52,6 @@ struct param {
     std::function<std::vector<float>(rng&)> draw;  ///< a value within the kernel's domain
     std::vector<std::vector<float>> extremes;      ///< values every batch contains
 };
-
 
 // ---- Native evaluation --------------------------------------------------------------------
 

@@ -797,7 +797,8 @@ struct brume::scalar_traits<brume::conformance::bounded> {
                                   const std::tuple<T...>& b) {
         return [&]<std::size_t... I>(std::index_sequence<I...>) {
             return std::tuple<T...>{merge(c, std::get<I>(a), std::get<I>(b))...};
-        }(std::index_sequence_for<T...>{});
+        }
+        (std::index_sequence_for<T...>{});
     }
 
     template <std::size_t N>

@@ -318,7 +318,8 @@ public:
         for (const output_group& grp : groups_) {
             if (grp.exact) continue;
             ld scale = 0;
-            for (int c = 0; c < grp.width; ++c) scale = std::max(scale, std::fabs(r[k + std::size_t(c)]));
+            for (int c = 0; c < grp.width; ++c)
+                scale = std::max(scale, std::fabs(r[k + std::size_t(c)]));
             scale = std::max(scale, ld(std::numeric_limits<F>::min()));
             for (int c = 0; c < grp.width; ++c, ++k) {
                 const ld x = g[k], y = r[k];
@@ -390,9 +391,12 @@ inline std::string relative_to_text(const std::vector<output_group>& groups, mea
         if (std::find(parts.begin(), parts.end(), t) == parts.end()) parts.push_back(t);
     };
     for (const output_group& g : groups) {
-        if (g.exact) add("exact");
-        else if (how == measure::absolute) add("1 (absolute)");
-        else add(g.width == 1 ? "\\|ref\\|" : "largest component");
+        if (g.exact)
+            add("exact");
+        else if (how == measure::absolute)
+            add("1 (absolute)");
+        else
+            add(g.width == 1 ? "\\|ref\\|" : "largest component");
     }
     std::string t;
     for (const auto& p : parts) t += (t.empty() ? "" : "; ") + p;
@@ -518,9 +522,9 @@ inline constexpr const char* measured_prefix = "Measured (from the table): ";
 
 /// The sentence that closes each kernel's section of docs/numerics.md: its row's figures.
 inline std::string measured_sentence(const kernel_report& r) {
-    return std::string(measured_prefix) + "float max rel " + round_up(r.as_float.max_rel) + ", max ulp " +
-           round_up(r.as_float.max_ulp) + "; double max rel " + round_up(r.as_double.max_rel) +
-           ", max ulp " + round_up(r.as_double.max_ulp) + ".";
+    return std::string(measured_prefix) + "float max rel " + round_up(r.as_float.max_rel) +
+           ", max ulp " + round_up(r.as_float.max_ulp) + "; double max rel " +
+           round_up(r.as_double.max_rel) + ", max ulp " + round_up(r.as_double.max_ulp) + ".";
 }
 
 /// `doc` (docs/numerics.md) with what the measurement `rows` makes of it: the table between
@@ -531,13 +535,14 @@ inline std::string measured_sentence(const kernel_report& r) {
 inline std::string updated_doc(const std::string& doc, const std::vector<kernel_report>& rows) {
     const std::size_t b = doc.find(table_begin), e = doc.find(table_end);
     if (b == std::string::npos || e == std::string::npos || e < b)
-        throw std::runtime_error(std::string("the table markers ") + table_begin + " and " + table_end +
-                                 " are missing or out of order");
+        throw std::runtime_error(std::string("the table markers ") + table_begin + " and " +
+                                 table_end + " are missing or out of order");
     std::string out = doc.substr(0, b) + table_begin + "\n" + markdown_table(rows) + doc.substr(e);
     for (const kernel_report& r : rows) {
         const std::string heading = "\n### `" + r.kernel + "`\n";
         const std::size_t at = out.find(heading);
-        if (at == std::string::npos) throw std::runtime_error("no section '### `" + r.kernel + "`'");
+        if (at == std::string::npos)
+            throw std::runtime_error("no section '### `" + r.kernel + "`'");
         const std::size_t next = out.find("\n#", at + heading.size());
         const std::size_t stop = next == std::string::npos ? out.size() : next;
         const std::size_t line = out.find(std::string("\n") + measured_prefix, at);

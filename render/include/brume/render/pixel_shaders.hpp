@@ -23,8 +23,8 @@ image hash_probe_native(int width, int height);
 
 /// A pixel kernel as the two GPU shaders, each with the interface the runners bind.
 struct pixel_shaders {
-    codegen::EmittedShader compute;    ///< Vulkan GLSL 450 (emit_pixel_compute_shader)
-    std::vector<std::uint32_t> spirv;  ///< compiled by glslang, validated by SPIRV-Tools
+    codegen::EmittedShader compute;      ///< Vulkan GLSL 450 (emit_pixel_compute_shader)
+    std::vector<std::uint32_t> spirv;    ///< compiled by glslang, validated by SPIRV-Tools
     codegen::EmittedShader es_fragment;  ///< GLSL ES 3.00 (emit_pixel_es_fragment_shader)
 };
 /// Emits both shaders of the pixel entry `entry` of `m`, compiles the compute one with glslang

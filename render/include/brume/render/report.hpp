@@ -47,10 +47,10 @@ inline constexpr double not_measured = std::numeric_limits<double>::quiet_NaN();
 struct setting {
     scenes::integrator method = scenes::integrator::brume;
     int steps = 64;
-    int shadow_steps = 8;             ///< unused by the one-sample recipe (reported as 1)
+    int shadow_steps = 8;  ///< unused by the one-sample recipe (reported as 1)
     bool jitter = false;
     double exit_transmittance = 0.01;
-    int lut_size = 0;                 ///< 0: the scene has no emission
+    int lut_size = 0;  ///< 0: the scene has no emission
     /// The shader a user ships for the scene (`brume glsl`): brume's integrator with the
     /// scene's closed forms (scenes::form::closed; the homogeneous box's image has no march at
     /// all, a height fog's transmittance and sun shadow are exact). false: every setting of
@@ -88,7 +88,8 @@ struct sweep {
 };
 /// Inclusive powers of two from lo to hi ("8..512"), or a comma list ("8,24,96"); throws
 /// report_error naming `what` for an empty or inverted range or a value outside [min, max].
-std::vector<int> parse_int_range(const std::string& text, const std::string& what, int min, int max);
+std::vector<int> parse_int_range(const std::string& text, const std::string& what, int min,
+                                 int max);
 /// The settings of a sweep for `base`, in a fixed order, without duplicates; last, where the
 /// scene has a closed form and brume's integrator is swept, the shipped shader's row (the
 /// scene's own steps, shadow steps, offset and exit, closed_form set).
@@ -106,20 +107,20 @@ errors compare(const render::image& got, const render::image& ref,
                const glm::dvec3& background = glm::dvec3(0.0));
 
 struct reference_options {
-    double tolerance = 1e-3;   ///< relative RMSE between successive doublings that stops them
+    double tolerance = 1e-3;  ///< relative RMSE between successive doublings that stops them
     int start_steps = 64, start_shadow_steps = 8;
-    int max_steps = 4096;      ///< stop doubling here (not converged: said so)
-    std::string cache_dir;     ///< empty: no cache
+    int max_steps = 4096;   ///< stop doubling here (not converged: said so)
+    std::string cache_dir;  ///< empty: no cache
     unsigned threads = 0;
     std::function<void(const std::string&)> log;  ///< progress lines (stderr)
 };
 struct reference {
     render::image img;
-    std::string kind;             ///< "closed form", "converged march (transmittance closed form)", ...
+    std::string kind;  ///< "closed form", "converged march (transmittance closed form)", ...
     int steps = 0, shadow_steps = 0;
-    double last_change = 0.0;     ///< relative RMSE of the last doubling
-    double order = 0.0;           ///< observed convergence order (0 when not measured)
-    double richardson = 0.0;      ///< estimated remaining relative RMSE of the reference
+    double last_change = 0.0;  ///< relative RMSE of the last doubling
+    double order = 0.0;        ///< observed convergence order (0 when not measured)
+    double richardson = 0.0;   ///< estimated remaining relative RMSE of the reference
     bool converged = true;
     bool cached = false;
     std::string cache_key;
@@ -141,12 +142,12 @@ struct row {
     /// brume/gpu/device_time.hpp); "wall+timer_query"
     /// when the repeats differed (a disjoint event); "" when not measured.
     std::string timing[3];
-    bool pareto = false;             ///< on the front of the backend the report ranks by
+    bool pareto = false;  ///< on the front of the backend the report ranks by
 };
 
 struct options {
     std::vector<backend> backends{backend::native};
-    int repeats = 3;         ///< timed repeats after one warm-up (the warm-up's image is measured)
+    int repeats = 3;  ///< timed repeats after one warm-up (the warm-up's image is measured)
     unsigned threads = 0;
     bool estimate_only = false;
     reference_options ref;
@@ -163,9 +164,9 @@ struct result {
     int width = 0, height = 0;
     reference ref;
     std::vector<row> rows;
-    std::vector<backend> backends;  ///< those that ran
-    std::vector<std::string> skipped;  ///< "vulkan: <why>" for a backend that could not run
-    backend ranked = backend::native;  ///< the Pareto front's and the selections' time
+    std::vector<backend> backends;          ///< those that ran
+    std::vector<std::string> skipped;       ///< "vulkan: <why>" for a backend that could not run
+    backend ranked = backend::native;       ///< the Pareto front's and the selections' time
     backend errors_from = backend::native;  ///< whose errors row::e holds (= ranked)
     std::string timing_method;
     /// Per backend, the timing method of its rows (row::timing) when they all agree, else

@@ -47,8 +47,12 @@ public:
     /// The open context, or nullptr (not asked for, or it failed to open).
     vulkan_context* vulkan() noexcept { return vk_.get(); }
     gles_context* gles() noexcept { return gl_.get(); }
-    bool open(gpu_path p) const noexcept { return p == gpu_path::vulkan ? vk_ != nullptr : gl_ != nullptr; }
-    bool asked(gpu_path p) const noexcept { return p == gpu_path::vulkan ? options_.vulkan : options_.gles; }
+    bool open(gpu_path p) const noexcept {
+        return p == gpu_path::vulkan ? vk_ != nullptr : gl_ != nullptr;
+    }
+    bool asked(gpu_path p) const noexcept {
+        return p == gpu_path::vulkan ? options_.vulkan : options_.gles;
+    }
 
     /// Why a path asked for did not open: nullptr when it is open or was not asked for.
     const error* failure(gpu_path p) const noexcept;
