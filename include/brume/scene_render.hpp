@@ -66,16 +66,11 @@ namespace brume::scenes {
 enum class form { closed, marched };
 
 /// brume's shadow rays take graded steps (brume::shadow_transmittance_graded), the last this
-/// many times the first. Relative RMSE at 32 primary steps and 4 / 8 / 16 shadow steps (noise
-/// at 64 primary steps), grids marched over their content (grid_content_interval), docs/report.md:
-///   growth   cloud                  smoke                  noise
-///   1        3.3 / 0.70 / 0.46 %    26 / 4.4 / 0.86 %      15 / 3.0 / 0.82 %
-///   2        3.4 / 0.72 / 0.46 %    15 / 2.0 / 0.52 %      9.3 / 1.9 / 0.72 %
-///   3        4.3 / 0.81 / 0.46 %    9.5 / 1.8 / 0.40 %     8.4 / 1.9 / 0.75 %
-///   4        5.3 / 0.98 / 0.47 %    7.6 / 1.8 / 0.37 %     8.7 / 2.1 / 0.78 %
-/// 3 is within 1.3× of the best growth of each scene and count (4 was, before grids were
-/// marched over their content, whose shorter shadow rays favour gentler growth: 1.6× worse
-/// for the cloud at 4 shadow steps). The recipes keep uniform steps: they are the baselines.
+/// many times the first: short steps near the sample, where the light's attenuation starts,
+/// long ones toward the light. 3 was chosen as the growth closest to the best one for every
+/// example and shadow-step count, grids marched over their content (docs/report.md, "The
+/// integrators", tabulates the growths tried). The recipes keep uniform steps: they are the
+/// baselines.
 inline constexpr double shadow_growth = 3.0;
 
 /// The numbers of a scene as F values, named by their scene paths. A value that the scene's
