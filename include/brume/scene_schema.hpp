@@ -199,6 +199,18 @@ inline const std::vector<std::string_view> integrator_names = {"brume", "recipe"
                                                                "recipe_marched_shadow"};
 inline const std::vector<std::string_view> span_names = {"content", "box"};
 
+/// A variant's chosen alternative by name, and the alternative set by name (Names in the
+/// variant's order).
+template <auto Part, const std::vector<std::string_view>* Names>
+std::string_view variant_name(const scene& s) {
+    return chosen_name<Part>(s, *Names);
+}
+
+template <auto Part, const std::vector<std::string_view>* Names>
+bool choose_variant(scene& s, std::string_view name) {
+    return choose_name<Part>(s, name, *Names);
+}
+
 /// A march enum's name, and the enum set by name (its values are the names' indices).
 template <auto Field, const std::vector<std::string_view>* Names>
 std::string_view enum_name(const scene& s) {
@@ -346,17 +358,13 @@ inline std::vector<scene_key> make_rows() {
                      .doc = doc});
     };
     // ---- medium
-    r.push_back(
-        {.path = "medium.type",
-         .type = k::choice,
-         .default_text = "required",
-         .doc = "picks the medium: the keys below depend on it",
-         .choices = medium_names,
-         .chosen = [](const scene& s) { return chosen_name<&scene::medium>(s, medium_names); },
-         .choose =
-             [](scene& s, std::string_view n) {
-                 return choose_name<&scene::medium>(s, n, medium_names);
-             }});
+    r.push_back({.path = "medium.type",
+                 .type = k::choice,
+                 .default_text = "required",
+                 .doc = "picks the medium: the keys below depend on it",
+                 .choices = medium_names,
+                 .chosen = &variant_name<&scene::medium, &medium_names>,
+                 .choose = &choose_variant<&scene::medium, &medium_names>});
     coefficients(r, "homogeneous", "1/scene unit",
                  medium_field<homogeneous_box, &homogeneous_box::sigma_a>,
                  medium_field<homogeneous_box, &homogeneous_box::sigma_s>, "");
@@ -442,14 +450,11 @@ inline std::vector<scene_key> make_rows() {
         {.path = "medium.filter",
          .variant = "grid",
          .type = k::choice,
-         .doc =
-             "how the GPU shaders read the grid: `\"exact\"` (an R32F 3D texture, texelFetch of "
-             "the 8 "
-             "voxels and `brume::grid_trilinear`, the native render's arithmetic), `\"r16f\"` or "
-             "`\"r8\"` (a half-float or 8-bit texture and the hardware's trilinear filter: "
-             "cheaper, and "
-             "within the format's quantisation and the filter's sub-texel precision of the exact "
-             "result). The native render is always exact",
+         .doc = "how the GPU shaders read the grid: `\"exact\"` (an R32F 3D texture, texelFetch of "
+                "the 8 voxels and `brume::grid_trilinear`, the native render's arithmetic), "
+                "`\"r16f\"` or `\"r8\"` (a half-float or 8-bit texture and the hardware's "
+                "trilinear filter: cheaper, and within the format's quantisation and the filter's "
+                "sub-texel precision of the exact result). The native render is always exact",
          .choices = filter_names,
          .chosen = [](const scene& s) -> std::string_view {
              const auto* g = std::get_if<density_grid>(&s.medium);
@@ -533,16 +538,12 @@ inline std::vector<scene_key> make_rows() {
                  .check = &box_order});
 
     // ---- phase
-    r.push_back(
-        {.path = "phase.type",
-         .type = k::choice,
-         .doc = "picks the phase function",
-         .choices = phase_names,
-         .chosen = [](const scene& s) { return chosen_name<&scene::phase>(s, phase_names); },
-         .choose =
-             [](scene& s, std::string_view n) {
-                 return choose_name<&scene::phase>(s, n, phase_names);
-             }});
+    r.push_back({.path = "phase.type",
+                 .type = k::choice,
+                 .doc = "picks the phase function",
+                 .choices = phase_names,
+                 .chosen = &variant_name<&scene::phase, &phase_names>,
+                 .choose = &choose_variant<&scene::phase, &phase_names>});
     r.push_back({.path = "phase.g",
                  .variant = "henyey_greenstein",
                  .type = k::number,
@@ -612,16 +613,12 @@ inline std::vector<scene_key> make_rows() {
                  .vector = &ambient});
 
     // ---- emission
-    r.push_back(
-        {.path = "emission.type",
-         .type = k::choice,
-         .doc = "picks the emission",
-         .choices = emission_names,
-         .chosen = [](const scene& s) { return chosen_name<&scene::emission>(s, emission_names); },
-         .choose =
-             [](scene& s, std::string_view n) {
-                 return choose_name<&scene::emission>(s, n, emission_names);
-             }});
+    r.push_back({.path = "emission.type",
+                 .type = k::choice,
+                 .doc = "picks the emission",
+                 .choices = emission_names,
+                 .chosen = &variant_name<&scene::emission, &emission_names>,
+                 .choose = &choose_variant<&scene::emission, &emission_names>});
     r.push_back({.path = "emission.density_lo",
                  .variant = "blackbody",
                  .type = k::number,
