@@ -97,7 +97,6 @@ struct camera_ray {
                  integer("width", 96, 512, {96}), integer("height", 64, 512, {64})},
             .tolerance = {flush_floor, "3 normalize (2 ulp inversesqrt), 2 divisions: ~10 ulp"}};
     }
-    /// The ray: origin (the eye) and unit direction.
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
@@ -109,6 +108,7 @@ struct camera_ray {
                 .extra = in_both([]<class F>() { return samples_camera_ray<F>(); }),
                 .lo = -signed_range};
     }
+    /// The ray: origin (the eye) and unit direction.
     static void evaluate(auto& a) {
         auto camera = kernel::read<pinhole_camera>(a);
         auto x = a.i();

@@ -495,8 +495,6 @@ struct march {
                       {0.2f, -0.1f, -3, 0, 0, 1, 0, 6, 1, 0.5f, 0.0f}},
             .cost = 2};
     }
-    /// The medium is the external functions medium_coefficients (x = sigma_a, y = sigma_s) and
-    /// medium_emission.
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
@@ -507,6 +505,8 @@ struct march {
                 .relative_to = "largest component; \\|ref\\| for T",
                 .groups = {3, 1}};
     }
+    /// The medium is the external functions medium_coefficients (x = sigma_a, y = sigma_s) and
+    /// medium_emission.
     static void evaluate(auto& a) {
         using F = kernel::scalar_of<decltype(a)>;
         auto view = kernel::read<ray>(a);
@@ -564,7 +564,6 @@ struct march_density_box {
                                    0.5f, 0.0f, 0.5f, 2.0f, g, 8, 0,  0,  lz, 1, 1, 1});
         return d;
     }
-    /// The density is the external function density.
     /// What the measurement of docs/numerics.md adds to this description
     /// (brume/kernel_numerics.hpp).
     static kernel::numerics::kernel_spec numerics() {
@@ -576,6 +575,7 @@ struct march_density_box {
             .extra = in_both([]<class F>() { return samples_march_density_box<F>(); }),
             .groups = {3, 1}};
     }
+    /// The density is the external function density.
     static void evaluate(auto& a) {
         auto view = kernel::read<ray>(a);
         auto lo = a.v3();
