@@ -1125,3 +1125,44 @@ brume_ray brume_camera_ray(brume_pinhole_camera camera, int x, int y, int width,
     float t21 = inversesqrt(t18 * t18 + t19 * t19 + t20 * t20);
     return brume_ray(camera.eye, vec3(t18 * t21, t19 * t21, t20 * t21));
 }
+
+// Where `point` appears in a width × height image of `camera`: its continuous pixel
+// coordinates (u, v), pixel (x, y) covering [x, x + 1) × [y, y + 1) with its centre at
+// (x + ½, y + ½) (camera_ray's convention: (0, 0) the top-left corner, u to the right, v down),
+// and its depth, the distance from the eye along the view direction [scene units]. The inverse
+// of camera_ray: every point of camera_ray(camera, x, y, width, height) in front of the eye
+// projects to (x + ½, y + ½). What a renderer needs to find a sample in another frame's image
+// (reprojection with the previous camera). Returns vec3(u, v, depth). Domain: as camera_ray
+// (a camera the host has checked). A point not in front of the eye (depth ≤ 0, NaN included)
+// has no image: (u, v) = (−1, −1), outside every image, with its depth; a point very close to
+// the eye's plane but in front may give |u| or |v| up to +inf (far outside the image), never
+// NaN. Float error: 0.00034 of the larger of u and v (4152 ulp), on points 10⁻³ from the eye
+// where p − eye cancels: the conditioning of a point given in float, not of the formula
+// (brume-numerics, docs/numerics.md).
+vec3 brume_project_to_pixel(brume_pinhole_camera camera, vec3 point, int width, int height) {
+    float t0 = camera.target.x - camera.eye.x;
+    float t1 = camera.target.y - camera.eye.y;
+    float t2 = camera.target.z - camera.eye.z;
+    float t3 = inversesqrt(t0 * t0 + t1 * t1 + t2 * t2);
+    float t4 = t0 * t3;
+    float t5 = t1 * t3;
+    float t6 = t2 * t3;
+    float t7 = t5 * camera.up.z - camera.up.y * t6;
+    float t8 = t6 * camera.up.x - camera.up.z * t4;
+    float t9 = t4 * camera.up.y - camera.up.x * t5;
+    float t10 = inversesqrt(t7 * t7 + t8 * t8 + t9 * t9);
+    float t11 = t7 * t10;
+    float t12 = t8 * t10;
+    float t13 = t9 * t10;
+    float t14 = point.x - camera.eye.x;
+    float t15 = point.y - camera.eye.y;
+    float t16 = point.z - camera.eye.z;
+    float t17 = t14 * t4 + t15 * t5 + t16 * t6;
+    bool t18 = t17 > 0.0;
+    float t19 = t18 ? t17 : 1.0;
+    float t20 = float(height);
+    float t21 = float(width);
+    float t22 = (t14 * (t12 * t6 - t5 * t13) + t15 * (t13 * t4 - t6 * t11) + t16 * (t11 * t5 - t4 * t12)) / (t19 * camera.tan_half_fov_y);
+    float t23 = ((t14 * t11 + t15 * t12 + t16 * t13) / (t19 * (camera.tan_half_fov_y * (t21 / t20))) + 1.0) * (0.5 * t21);
+    return vec3(t18 ? t23 : -1.0, t18 ? (1.0 - t22) * (0.5 * t20) : -1.0, t17);
+}

@@ -369,6 +369,7 @@ TEST_CASE("docs/numerics.md agrees with a fresh brume-numerics measurement") {
                                                   "value_noise",
                                                   "cloud_density",
                                                   "camera_ray",
+                                                  "project_to_pixel",
                                                   "exponential_fog_optical_depth",
                                                   "fbm_noise",
                                                   "homogeneous_box_sun_integral",
