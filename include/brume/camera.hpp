@@ -84,21 +84,38 @@ vec3<F> project_to_pixel(const pinhole_camera<F>& camera, const vec3<F>& point, 
 // their descriptions' numerics() (brume/kernel_numerics.hpp).
 namespace kernel::numerics {
 
+/// A random camera of the camera kernels' samples: the eye 1 … 10 from the origin in a random
+/// direction, the target in [−1, 1]³, a random up, tan(fov/2) log-uniform in [0.05, 3], an
+/// image of up to 2048 × 2048 pixels.
+template <class F>
+struct sample_camera {
+    glm::vec<3, F> eye, target, up;
+    F tan_half;
+    int width, height;
+};
+
+template <class F>
+sample_camera<F> random_camera(source& rng) {
+    sample_camera<F> c;
+    const F distance = F(rng.uniform(1, 10));
+    c.eye = random_unit<F>(rng) * distance;
+    const ld z = rng.uniform(-1, 1), y = rng.uniform(-1, 1), x = rng.uniform(-1, 1);
+    c.target = {F(x), F(y), F(z)};
+    c.up = random_unit<F>(rng);
+    c.tan_half = F(rng.log_uniform(0.05L, 3));
+    c.width = 1 + rng.pick(2048);
+    c.height = 1 + rng.pick(2048);
+    return c;
+}
+
 template <class F>
 std::vector<record> samples_camera_ray() {
     std::vector<record> out;
     source rng(1717);
-    using V = glm::vec<3, F>;
     for (int k = 0; k < 20000; ++k) {
-        const F distance = F(rng.uniform(1, 10));
-        const V eye = random_unit<F>(rng) * distance;
-        const ld z = rng.uniform(-1, 1), y = rng.uniform(-1, 1), x = rng.uniform(-1, 1);
-        const V target{F(x), F(y), F(z)};
-        const V up_dir = random_unit<F>(rng);
-        const F tan_half = F(rng.log_uniform(0.05L, 3));
-        const int width = 1 + rng.pick(2048), height = 1 + rng.pick(2048);
-        const int px = rng.pick(width), py = rng.pick(height);
-        out.push_back(make_record(eye, target, up_dir, tan_half, px, py, width, height));
+        const sample_camera<F> c = random_camera<F>(rng);
+        const int px = rng.pick(c.width), py = rng.pick(c.height);
+        out.push_back(make_record(c.eye, c.target, c.up, c.tan_half, px, py, c.width, c.height));
     }
     return out;
 }
@@ -109,25 +126,18 @@ template <class F>
 std::vector<record> samples_project_to_pixel() {
     std::vector<record> out;
     source rng(1818);
-    using V = glm::vec<3, F>;
     for (int k = 0; k < 20000; ++k) {
-        const F distance = F(rng.uniform(1, 10));
-        const V eye = random_unit<F>(rng) * distance;
-        const ld z = rng.uniform(-1, 1), y = rng.uniform(-1, 1), x = rng.uniform(-1, 1);
-        const V target{F(x), F(y), F(z)};
-        const V up_dir = random_unit<F>(rng);
-        const F tan_half = F(rng.log_uniform(0.05L, 3));
-        const int width = 1 + rng.pick(2048), height = 1 + rng.pick(2048);
+        const sample_camera<F> c = random_camera<F>(rng);
         // A point along the view of a random pixel, computed in long double, rounded to F.
-        const glm::vec<3, ld> e = up(eye), f = glm::normalize(up(target) - e);
-        const glm::vec<3, ld> r = glm::normalize(glm::cross(f, up(up_dir))), u = glm::cross(r, f);
-        const ld aspect = ld(width) / ld(height);
-        const ld sx = (2 * rng.uniform() - 1) * ld(tan_half) * aspect;
-        const ld sy = (2 * rng.uniform() - 1) * ld(tan_half);
+        const glm::vec<3, ld> e = up(c.eye), f = glm::normalize(up(c.target) - e);
+        const glm::vec<3, ld> r = glm::normalize(glm::cross(f, up(c.up))), u = glm::cross(r, f);
+        const ld aspect = ld(c.width) / ld(c.height);
+        const ld sx = (2 * rng.uniform() - 1) * ld(c.tan_half) * aspect;
+        const ld sy = (2 * rng.uniform() - 1) * ld(c.tan_half);
         const ld t = rng.log_uniform(1e-3L, 1e3L) * (rng.pick(8) == 0 ? -1 : 1);
         const glm::vec<3, ld> p = e + (f + r * sx + u * sy) * t;
-        out.push_back(
-            make_record(eye, target, up_dir, tan_half, V(F(p.x), F(p.y), F(p.z)), width, height));
+        const glm::vec<3, F> point(F(p.x), F(p.y), F(p.z));
+        out.push_back(make_record(c.eye, c.target, c.up, c.tan_half, point, c.width, c.height));
     }
     return out;
 }
