@@ -1,5 +1,7 @@
-// brume/camera.hpp - primary rays of a pinhole camera.
+// brume/camera.hpp - primary rays of a pinhole camera, and a point projected back into its image.
 #pragma once
+
+#include <tuple>
 
 #include "geometry.hpp"
 #include "kernel.hpp"
@@ -19,6 +21,16 @@ struct pinhole_camera {
 };
 BRUME_STRUCT(pinhole_camera, eye, target, up, tan_half_fov_y)
 
+/// The camera's orthonormal frame: the view direction, screen right = forward × up and the
+/// true up = right × forward (right-handed), shared by camera_ray and project_to_pixel so that
+/// one is the other's inverse operation for operation.
+template <class F>
+std::tuple<vec3<F>, vec3<F>, vec3<F>> camera_frame(const pinhole_camera<F>& camera) {
+    vec3<F> forward = normalize(camera.target - camera.eye);
+    vec3<F> right = normalize(cross(forward, camera.up));
+    return {forward, right, cross(right, forward)};
+}
+
 /// The unit-direction ray through the centre of pixel (x, y) of a width × height image;
 /// pixel (0, 0) is the top-left corner, x to the right, y down; screen right is
 /// forward × up (right-handed coordinates). Domain: 0 ≤ x < width,
@@ -34,9 +46,7 @@ BRUME_STRUCT(pinhole_camera, eye, target, up, tan_half_fov_y)
 template <class F>
 ray<F> camera_ray(const pinhole_camera<F>& camera, int_t<F> x, int_t<F> y, int_t<F> width,
                   int_t<F> height) {
-    vec3<F> forward = normalize(camera.target - camera.eye);
-    vec3<F> right = normalize(cross(forward, camera.up));
-    vec3<F> true_up = cross(right, forward);
+    const auto [forward, right, true_up] = camera_frame(camera);
     F aspect = F(width) / F(height);
     F sx = (F(2) * (F(x) + F(0.5)) / F(width) - F(1)) * camera.tan_half_fov_y * aspect;
     F sy = (F(1) - F(2) * (F(y) + F(0.5)) / F(height)) * camera.tan_half_fov_y;
@@ -60,9 +70,7 @@ ray<F> camera_ray(const pinhole_camera<F>& camera, int_t<F> x, int_t<F> y, int_t
 template <class F>
 vec3<F> project_to_pixel(const pinhole_camera<F>& camera, const vec3<F>& point, int_t<F> width,
                          int_t<F> height) {
-    vec3<F> forward = normalize(camera.target - camera.eye);
-    vec3<F> right = normalize(cross(forward, camera.up));
-    vec3<F> true_up = cross(right, forward);
+    const auto [forward, right, true_up] = camera_frame(camera);
     vec3<F> d = point - camera.eye;
     F depth = dot(d, forward);
     bool_t<F> in_front = depth > F(0);
